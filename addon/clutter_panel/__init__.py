@@ -1,0 +1,1 @@
+"""Clutter: a Blender add-on that augments furniture scenes with naturalistic clutter."""

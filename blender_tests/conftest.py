@@ -1,0 +1,43 @@
+"""Fixtures for tests run inside Blender (see run.py)."""
+
+import os
+import sys
+
+import pytest
+
+bpy = pytest.importorskip("bpy", reason="blender_tests must run inside Blender: see blender_tests/run.py")
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+ADDON_DIR = os.path.join(REPO, "addon")
+if ADDON_DIR not in sys.path:
+    sys.path.insert(0, ADDON_DIR)
+
+ASSETS_DIR = os.path.normpath(os.path.join(REPO, "..", "shared", "assets", "base_meshes", "models"))
+
+
+@pytest.fixture(autouse=True)
+def factory_scene():
+    """Every test starts from an empty factory scene."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    yield
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+
+
+@pytest.fixture(scope="session")
+def assets_dir():
+    """Folder of the real third-party models (<repo>/../shared/assets/base_meshes/models)."""
+    if not os.path.isdir(ASSETS_DIR):
+        pytest.skip(f"real assets not found: {ASSETS_DIR} does not exist")
+    return ASSETS_DIR
+
+
+@pytest.fixture(scope="session")
+def clutter_native():
+    """The compiled core, loaded the way the add-on loads it."""
+    from clutter_panel import native
+
+    try:
+        return native.load()
+    except ImportError as exc:
+        pytest.fail(f"clutter_native is not importable: {exc}")

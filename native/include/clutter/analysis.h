@@ -1,0 +1,58 @@
+#pragma once
+// Steps 1 to 4 of the data flow for a whole scene: regions per object, visibility and clearance
+// against every object, then weights and drops.
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "clutter/context.h"
+#include "clutter/mesh.h"
+#include "clutter/regions.h"
+#include "clutter/weighting.h"
+
+namespace clutter {
+
+enum class HemisphereMode {
+  Local,      // just over the region: radius from the region's own extent
+  Furniture,  // radius from the bounds of the region's object
+  Scene       // radius from the bounds of the whole scene
+};
+
+struct SceneObject {
+  std::string name;
+  PolygonMesh mesh;
+  double attraction = 1.0;  // F_A
+};
+
+struct AnalysisSettings {
+  double phiDegrees = 10.0;
+  WeightingSettings weighting;
+  HemisphereMode hemisphere = HemisphereMode::Furniture;
+  int clearanceRays = 16;
+  double weldTolerance = 1e-6;  // relative to each object's bounding-box diagonal
+  std::uint64_t seed = 0;
+  int threads = 0;  // 0: one per core
+
+  void validate() const;  // throws InvalidInput
+};
+
+struct AnalysedRegion {
+  Region region;
+  // NaN where not measured (regions dropped for their area before any ray was cast).
+  double visibility = std::numeric_limits<double>::quiet_NaN();
+  double clearance = std::numeric_limits<double>::quiet_NaN();
+  RegionScore score;
+  std::shared_ptr<const RegionSampler> sampler;  // kept regions only
+};
+
+struct SceneAnalysis {
+  std::vector<AnalysedRegion> regions;  // kept, by object then first polygon
+  std::vector<AnalysedRegion> dropped;  // with score.dropReason
+  std::vector<std::string> warnings;
+};
+
+SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const AnalysisSettings& settings,
+                           Context* context = nullptr);
+
+}  // namespace clutter

@@ -1,0 +1,59 @@
+#pragma once
+// Small vector maths shared by the core.
+#include <array>
+#include <cmath>
+
+namespace clutter {
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+  Vec3() = default;
+  constexpr Vec3(double x_, double y_, double z_) : x(x_), y(y_), z(z_) {}
+  Vec3 operator+(const Vec3& o) const { return {x + o.x, y + o.y, z + o.z}; }
+  Vec3 operator-(const Vec3& o) const { return {x - o.x, y - o.y, z - o.z}; }
+  Vec3 operator*(double s) const { return {x * s, y * s, z * s}; }
+  Vec3 operator/(double s) const { return {x / s, y / s, z / s}; }
+  Vec3& operator+=(const Vec3& o) {
+    x += o.x;
+    y += o.y;
+    z += o.z;
+    return *this;
+  }
+  double operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
+};
+
+inline double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline double length(const Vec3& a) { return std::sqrt(dot(a, a)); }
+inline Vec3 normalized(const Vec3& a) {
+  const double l = length(a);
+  return l > 0 ? a / l : Vec3{};
+}
+inline Vec3 minComponents(const Vec3& a, const Vec3& b) {
+  return {std::fmin(a.x, b.x), std::fmin(a.y, b.y), std::fmin(a.z, b.z)};
+}
+inline Vec3 maxComponents(const Vec3& a, const Vec3& b) {
+  return {std::fmax(a.x, b.x), std::fmax(a.y, b.y), std::fmax(a.z, b.z)};
+}
+
+constexpr Vec3 kWorldUp{0, 0, 1};
+
+struct Bounds {
+  Vec3 min{INFINITY, INFINITY, INFINITY};
+  Vec3 max{-INFINITY, -INFINITY, -INFINITY};
+  void extend(const Vec3& p) {
+    min = minComponents(min, p);
+    max = maxComponents(max, p);
+  }
+  void extend(const Bounds& b) {
+    min = minComponents(min, b.min);
+    max = maxComponents(max, b.max);
+  }
+  bool empty() const { return min.x > max.x; }
+  Vec3 centre() const { return (min + max) * 0.5; }
+  double diagonal() const { return empty() ? 0.0 : length(max - min); }
+};
+
+}  // namespace clutter

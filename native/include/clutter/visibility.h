@@ -1,0 +1,63 @@
+#pragma once
+// Ray queries over ALL scene geometry (Embree 3): region visibility (paper 3.3) and clearance.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "clutter/mesh.h"
+#include "clutter/random.h"
+#include "clutter/regions.h"
+
+namespace clutter {
+
+// `count` unit directions on the upper (+Z) hemisphere, evenly spaced along a generalised spiral
+// (Saff and Kuijlaars): equal-area bands in z, with the azimuth stepped by 3.6 / sqrt(N) over
+// the band's radius, N being the point count of the whole sphere.
+std::vector<Vec3> hemisphereSpiral(int count);
+
+// One Embree scene holding every object's triangles. Queries are thread-safe once committed.
+class RayScene {
+ public:
+  RayScene();
+  ~RayScene();
+  RayScene(const RayScene&) = delete;
+  RayScene& operator=(const RayScene&) = delete;
+
+  void addMesh(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles);
+  void commit();  // throws Error on an Embree failure
+  const Bounds& bounds() const;
+
+  // True for each ray that reaches origin + direction * tfar without a hit, traced as one stream.
+  struct Ray {
+    Vec3 origin, direction;
+    double tfar;
+  };
+  void unoccluded(const std::vector<Ray>& rays, std::vector<char>& out) const;
+  // Distance to the first hit, or +infinity.
+  double firstHit(const Vec3& origin, const Vec3& direction) const;
+  // The Embree scene, for benchmarks that measure Embree alone on the same geometry.
+  void* embreeScene() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct VisibilityQuery {
+  Vec3 centre;     // hemisphere centre
+  double radius;   // hemisphere radius
+  int rays;        // one ray per spiral point
+  double surfaceOffset;  // targets are lifted this far along the normal to skip the region itself
+};
+
+// The fraction of rays from the hemisphere's spiral points to random points of the region that
+// arrive unoccluded.
+double regionVisibility(const RayScene& scene, const RegionSampler& sampler, const Vec3& normal,
+                        const VisibilityQuery& query, const std::vector<Vec3>& spiral, Random& random);
+
+// Free height above the region: the least distance that `rays` upward rays from random region
+// points travel before a hit (+infinity when nothing is above).
+double regionClearance(const RayScene& scene, const RegionSampler& sampler, int rays,
+                       double surfaceOffset, Random& random);
+
+}  // namespace clutter

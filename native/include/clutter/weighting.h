@@ -1,0 +1,43 @@
+#pragma once
+// Region weights (paper 3.3): area over the largest area, times visibility when it is trusted,
+// times the furniture's attraction F_A; regions below the area or visibility thresholds drop out.
+#include <string>
+#include <vector>
+
+namespace clutter {
+
+enum class VisibilityUse {
+  Dismiss,  // few rays: visibility only drops regions below the threshold
+  Weight,   // many rays: visibility also scales the weight
+  Automatic // Weight from kWeightingRays rays on, else Dismiss
+};
+constexpr int kWeightingRays = 64;
+
+struct WeightingSettings {
+  double notionalMinArea = 0.01;  // in notional units squared
+  double sceneScale = 1.0;        // scene lengths per notional length
+  double visibilityThreshold = 0.1;
+  VisibilityUse use = VisibilityUse::Automatic;
+  int visibilityRays = 16;
+
+  double minimumArea() const { return notionalMinArea * sceneScale * sceneScale; }
+  bool visibilityWeights() const {
+    return use == VisibilityUse::Weight || (use == VisibilityUse::Automatic && visibilityRays >= kWeightingRays);
+  }
+};
+
+// What the weighting needs of each region, and what it decides.
+struct RegionScore {
+  double area = 0;
+  double visibility = 1;
+  double attraction = 1;  // F_A of the furniture, times any region override
+  double weight = 0;
+  std::string dropReason;  // empty while kept
+};
+
+// Drops regions below the minimum area (reason recorded); visibility need not be known yet.
+void dropSmallRegions(std::vector<RegionScore>& regions, const WeightingSettings& settings);
+// Drops regions below the visibility threshold or with no attraction, and weighs the rest.
+void weighRegions(std::vector<RegionScore>& regions, const WeightingSettings& settings);
+
+}  // namespace clutter

@@ -1,0 +1,77 @@
+#include "clutter/allocation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "clutter/errors.h"
+
+namespace clutter {
+
+namespace {
+
+double checkedSum(const std::vector<double>& weights, bool needPositive) {
+  double sum = 0;
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    if (!std::isfinite(weights[i]) || weights[i] < 0)
+      throw InvalidInput("weight " + std::to_string(i) + " is " + std::to_string(weights[i]) +
+                         "; weights must be finite and >= 0");
+    sum += weights[i];
+  }
+  if (needPositive && !(sum > 0)) throw InvalidInput("the weights sum to 0, so nothing can be allocated");
+  return sum;
+}
+
+}  // namespace
+
+std::vector<std::int64_t> allocateCounts(const std::vector<double>& weights, std::int64_t total) {
+  if (total < 0) throw InvalidInput("the total to allocate is negative");
+  const double sum = checkedSum(weights, total > 0);
+  std::vector<std::int64_t> shares(weights.size(), 0);
+  if (total == 0) return shares;
+  std::vector<double> remainder(weights.size());
+  std::int64_t given = 0;
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    const double exact = static_cast<double>(total) * (weights[i] / sum);
+    shares[i] = static_cast<std::int64_t>(std::floor(exact));
+    remainder[i] = exact - static_cast<double>(shares[i]);
+    given += shares[i];
+  }
+  std::vector<std::size_t> order(weights.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return remainder[a] > remainder[b]; });
+  // Floating error can leave `given` a unit off either way; the loop below settles it exactly.
+  for (std::size_t k = 0; given < total; k = (k + 1) % order.size()) {
+    if (weights[order[k]] > 0) {
+      ++shares[order[k]];
+      ++given;
+    }
+  }
+  for (std::size_t k = order.size(); given > total;) {
+    k = (k + order.size() - 1) % order.size();
+    if (shares[order[k]] > 0) {
+      --shares[order[k]];
+      --given;
+    }
+  }
+  return shares;
+}
+
+std::vector<double> allocateVolume(const std::vector<double>& weights, double total) {
+  if (!std::isfinite(total) || total < 0) throw InvalidInput("the volume to allocate must be finite and >= 0");
+  const double sum = checkedSum(weights, total > 0);
+  std::vector<double> shares(weights.size(), 0.0);
+  if (total == 0) return shares;
+  double given = 0;
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    shares[i] = total * (weights[i] / sum);
+    given += shares[i];
+  }
+  const std::size_t largest =
+      static_cast<std::size_t>(std::max_element(weights.begin(), weights.end()) - weights.begin());
+  shares[largest] += total - given;
+  return shares;
+}
+
+}  // namespace clutter

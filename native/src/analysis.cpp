@@ -1,0 +1,131 @@
+#include "clutter/analysis.h"
+
+#include <cmath>
+#include <limits>
+
+#include "clutter/errors.h"
+#include "clutter/visibility.h"
+#include "detail/parallel.h"
+
+namespace clutter {
+
+void AnalysisSettings::validate() const {
+  if (!(phiDegrees > 0 && phiDegrees < 90))
+    throw InvalidInput("phi_degrees must lie strictly between 0 and 90, got " + std::to_string(phiDegrees));
+  if (!(weighting.notionalMinArea >= 0) || !std::isfinite(weighting.notionalMinArea))
+    throw InvalidInput("min_area must be finite and >= 0");
+  if (!(weighting.sceneScale > 0) || !std::isfinite(weighting.sceneScale))
+    throw InvalidInput("scene_scale must be finite and > 0");
+  if (!(weighting.visibilityThreshold >= 0 && weighting.visibilityThreshold <= 1))
+    throw InvalidInput("visibility_threshold must lie in [0, 1]");
+  if (weighting.visibilityRays < 0 || weighting.visibilityRays > 100000)
+    throw InvalidInput("visibility_rays must lie in [0, 100000]");
+  if (clearanceRays < 0 || clearanceRays > 100000) throw InvalidInput("clearance_rays must lie in [0, 100000]");
+  if (!(weldTolerance >= 0 && weldTolerance < 0.1)) throw InvalidInput("weld_tolerance must lie in [0, 0.1)");
+}
+
+namespace {
+
+double hemisphereRadius(HemisphereMode mode, const Region& region, const Bounds& object, const Bounds& scene) {
+  switch (mode) {
+    case HemisphereMode::Local: return 0.5 * region.bounds.diagonal();
+    case HemisphereMode::Furniture: return 0.5 * object.diagonal();
+    case HemisphereMode::Scene: return 0.5 * scene.diagonal();
+  }
+  return 0;
+}
+
+}  // namespace
+
+SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const AnalysisSettings& settings,
+                           Context* context) {
+  settings.validate();
+  if (objects.empty()) throw InvalidInput("the scene has no objects");
+  for (const SceneObject& o : objects) {
+    o.mesh.validate(o.name);
+    if (!std::isfinite(o.attraction) || o.attraction < 0)
+      throw InvalidInput("object '" + o.name + "': attraction must be finite and >= 0");
+  }
+  setProgress(context, 0.0);
+
+  // Regions, one object per task.
+  const double phi = settings.phiDegrees * M_PI / 180.0;
+  std::vector<std::vector<Region>> perObject(objects.size());
+  std::vector<Bounds> objectBounds(objects.size());
+  detail::parallelFor(objects.size(), settings.threads, [&](std::size_t i) {
+    checkCancelled(context);
+    const EdgeMesh edges(objects[i].mesh, settings.weldTolerance);
+    perObject[i] = findRegions(objects[i].mesh, edges, static_cast<Index>(i), phi);
+    objectBounds[i] = objects[i].mesh.bounds();
+  });
+  checkCancelled(context);
+  setProgress(context, 0.3);
+
+  std::vector<AnalysedRegion> all;
+  for (auto& list : perObject)
+    for (Region& r : list) {
+      AnalysedRegion a;
+      a.score.area = r.area;
+      a.score.attraction = objects[r.objectIndex].attraction;
+      a.region = std::move(r);
+      all.push_back(std::move(a));
+    }
+  std::vector<RegionScore> scores(all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) scores[i] = all[i].score;
+  dropSmallRegions(scores, settings.weighting);
+
+  // One ray scene of ALL geometry, so that one object can hide another's regions.
+  RayScene rays;
+  for (const SceneObject& o : objects)
+    rays.addMesh(o.mesh.vertices, o.mesh.triangles.empty() ? triangulate(o.mesh) : o.mesh.triangles);
+  rays.commit();
+  checkCancelled(context);
+  setProgress(context, 0.5);
+
+  const Bounds& sceneBounds = rays.bounds();
+  const double offset = 1e-5 * std::max(sceneBounds.diagonal(), 1e-9);
+  const std::vector<Vec3> spiral = hemisphereSpiral(settings.weighting.visibilityRays);
+  std::atomic<std::size_t> done{0};
+  detail::parallelFor(all.size(), settings.threads, [&](std::size_t i) {
+    if (!scores[i].dropReason.empty()) return;
+    checkCancelled(context);
+    AnalysedRegion& a = all[i];
+    auto sampler = std::make_shared<RegionSampler>(objects[a.region.objectIndex].mesh, a.region);
+    // Each region's stream depends on its stable id alone, not on scheduling.
+    Random random(deriveSeed(settings.seed, (static_cast<std::uint64_t>(a.region.objectIndex) << 32) |
+                                                a.region.firstPolygon));
+    if (sampler->area() > 0) {
+      const VisibilityQuery query{
+          a.region.centroid,
+          std::max(hemisphereRadius(settings.hemisphere, a.region, objectBounds[a.region.objectIndex], sceneBounds),
+                   10 * offset),
+          settings.weighting.visibilityRays, offset};
+      a.visibility = regionVisibility(rays, *sampler, a.region.normal, query, spiral, random);
+      a.clearance = regionClearance(rays, *sampler, settings.clearanceRays, offset, random);
+    } else {
+      a.visibility = 0;
+    }
+    if (settings.clearanceRays == 0) a.clearance = std::numeric_limits<double>::infinity();
+    scores[i].visibility = a.visibility;
+    a.sampler = std::move(sampler);
+    setProgress(context, 0.5 + 0.5 * static_cast<double>(++done) / static_cast<double>(all.size()));
+  });
+  checkCancelled(context);
+  weighRegions(scores, settings.weighting);
+
+  SceneAnalysis result;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    all[i].score = scores[i];
+    if (scores[i].dropReason.empty()) {
+      result.regions.push_back(std::move(all[i]));
+    } else {
+      all[i].sampler.reset();
+      result.dropped.push_back(std::move(all[i]));
+    }
+  }
+  if (result.regions.empty()) result.warnings.push_back("no region passed the area and visibility thresholds");
+  setProgress(context, 1.0);
+  return result;
+}
+
+}  // namespace clutter

@@ -1,0 +1,259 @@
+#include "clutter/mesh.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "clutter/errors.h"
+#include "detail/hash_table.h"
+
+namespace clutter {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& name, const std::string& what) {
+  throw InvalidInput("object '" + name + "': " + what);
+}
+
+}  // namespace
+
+void PolygonMesh::validate(const std::string& name) const {
+  if (vertices.empty()) fail(name, "mesh has no vertices");
+  if (loopStart.empty()) fail(name, "mesh has no polygons");
+  if (loopStart.size() != loopTotal.size())
+    fail(name, "loop_start has " + std::to_string(loopStart.size()) + " entries but loop_total has " +
+                   std::to_string(loopTotal.size()));
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    const Vec3& v = vertices[i];
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+      fail(name, "vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
+  }
+  const std::size_t n = vertices.size();
+  for (std::size_t p = 0; p < loopStart.size(); ++p) {
+    if (loopTotal[p] < 3)
+      fail(name, "polygon " + std::to_string(p) + " has " + std::to_string(loopTotal[p]) +
+                     " corners; at least 3 are needed");
+    if (static_cast<std::uint64_t>(loopStart[p]) + loopTotal[p] > loops.size())
+      fail(name, "polygon " + std::to_string(p) + " refers to loops beyond the " +
+                     std::to_string(loops.size()) + " given");
+  }
+  for (std::size_t i = 0; i < loops.size(); ++i)
+    if (loops[i] >= n)
+      fail(name, "loop " + std::to_string(i) + " refers to vertex " + std::to_string(loops[i]) +
+                     " but there are " + std::to_string(n) + " vertices");
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    for (Index v : triangles[t])
+      if (v >= n)
+        fail(name, "triangle " + std::to_string(t) + " refers to vertex " + std::to_string(v) +
+                       " but there are " + std::to_string(n) + " vertices");
+}
+
+Bounds PolygonMesh::bounds() const {
+  Bounds b;
+  for (const Vec3& v : vertices) b.extend(v);
+  return b;
+}
+
+Vec3 newellVector(const PolygonMesh& mesh, std::size_t polygon) {
+  const Index count = mesh.loopTotal[polygon];
+  Vec3 n;
+  for (Index i = 0; i < count; ++i) {
+    const Vec3& a = mesh.vertices[mesh.corner(polygon, i)];
+    const Vec3& b = mesh.vertices[mesh.corner(polygon, (i + 1) % count)];
+    n.x += (a.y - b.y) * (a.z + b.z);
+    n.y += (a.z - b.z) * (a.x + b.x);
+    n.z += (a.x - b.x) * (a.y + b.y);
+  }
+  return n;
+}
+
+Vec3 polygonCentroid(const PolygonMesh& mesh, std::size_t polygon) {
+  const Index count = mesh.loopTotal[polygon];
+  const Vec3& origin = mesh.vertices[mesh.corner(polygon, 0)];
+  const Vec3 normal = normalized(newellVector(mesh, polygon));
+  Vec3 sum;
+  double total = 0;
+  for (Index i = 1; i + 1 < count; ++i) {
+    const Vec3& b = mesh.vertices[mesh.corner(polygon, i)];
+    const Vec3& c = mesh.vertices[mesh.corner(polygon, i + 1)];
+    const double w = dot(cross(b - origin, c - origin), normal);  // signed, so concave fans cancel
+    sum += (origin + b + c) * (w / 3.0);
+    total += w;
+  }
+  if (std::fabs(total) <= 0) {
+    Vec3 mean;
+    for (Index i = 0; i < count; ++i) mean += mesh.vertices[mesh.corner(polygon, i)];
+    return mean / count;
+  }
+  return sum / total;
+}
+
+void triangulatePolygon(const PolygonMesh& mesh, std::size_t polygon, std::vector<Triangle>& out) {
+  const Index count = mesh.loopTotal[polygon];
+  auto corner = [&](Index i) { return mesh.corner(polygon, i); };
+  if (count == 3) {
+    out.push_back({corner(0), corner(1), corner(2)});
+    return;
+  }
+  // Project onto the plane orthogonal to the dominant axis of the Newell normal.
+  const Vec3 n = newellVector(mesh, polygon);
+  const double ax = std::fabs(n.x), ay = std::fabs(n.y), az = std::fabs(n.z);
+  const int drop = (ax >= ay && ax >= az) ? 0 : (ay >= az ? 1 : 2);
+  const double sign = n[drop] >= 0 ? 1.0 : -1.0;
+  std::vector<double> u(count), v(count);
+  for (Index i = 0; i < count; ++i) {
+    const Vec3& p = mesh.vertices[corner(i)];
+    u[i] = p[(drop + 1) % 3];
+    v[i] = p[(drop + 2) % 3];
+  }
+  auto area2 = [&](Index a, Index b, Index c) {
+    return sign * ((u[b] - u[a]) * (v[c] - v[a]) - (u[c] - u[a]) * (v[b] - v[a]));
+  };
+  std::vector<Index> ring(count);
+  for (Index i = 0; i < count; ++i) ring[i] = i;
+  bool convex = true;
+  for (Index i = 0; i < count && convex; ++i) convex = area2(i, (i + 1) % count, (i + 2) % count) >= 0;
+  if (convex || (n.x == 0 && n.y == 0 && n.z == 0)) {
+    for (Index i = 1; i + 1 < count; ++i) out.push_back({corner(0), corner(i), corner(i + 1)});
+    return;
+  }
+  auto inside = [&](Index p, Index a, Index b, Index c) {
+    return area2(a, b, p) >= 0 && area2(b, c, p) >= 0 && area2(c, a, p) >= 0;
+  };
+  std::size_t guard = 0;
+  while (ring.size() > 3 && guard < 2 * count * count) {
+    bool clipped = false;
+    for (std::size_t i = 0; i < ring.size(); ++i, ++guard) {
+      const Index a = ring[(i + ring.size() - 1) % ring.size()], b = ring[i],
+                  c = ring[(i + 1) % ring.size()];
+      if (area2(a, b, c) <= 0) continue;
+      bool ear = true;
+      for (Index p : ring)
+        if (p != a && p != b && p != c && inside(p, a, b, c)) {
+          ear = false;
+          break;
+        }
+      if (!ear) continue;
+      out.push_back({corner(a), corner(b), corner(c)});
+      ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(i));
+      clipped = true;
+      break;
+    }
+    if (!clipped) break;  // self-intersecting input: fan the rest rather than loop forever
+  }
+  for (std::size_t i = 1; i + 1 < ring.size(); ++i)
+    out.push_back({corner(ring[0]), corner(ring[i]), corner(ring[i + 1])});
+}
+
+std::vector<Triangle> triangulate(const PolygonMesh& mesh) {
+  std::vector<Triangle> out;
+  out.reserve(mesh.loops.size());
+  for (std::size_t p = 0; p < mesh.polygonCount(); ++p) triangulatePolygon(mesh, p, out);
+  return out;
+}
+
+std::vector<Index> weldVertices(const std::vector<Vec3>& vertices, double tolerance) {
+  const std::size_t n = vertices.size();
+  std::vector<Index> rep(n);
+  if (!(tolerance > 0)) {  // exact matches only: sort, then join equal runs
+    std::vector<Index> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<Index>(i);
+    auto less = [&](Index a, Index c) {
+      const Vec3 &p = vertices[a], &q = vertices[c];
+      if (p.x != q.x) return p.x < q.x;
+      if (p.y != q.y) return p.y < q.y;
+      if (p.z != q.z) return p.z < q.z;
+      return a < c;
+    };
+    std::sort(order.begin(), order.end(), less);
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool same = i > 0 && vertices[order[i - 1]].x == vertices[order[i]].x &&
+                        vertices[order[i - 1]].y == vertices[order[i]].y &&
+                        vertices[order[i - 1]].z == vertices[order[i]].z;
+      rep[order[i]] = same ? rep[order[i - 1]] : order[i];
+    }
+    return rep;
+  }
+  // Cells twice the tolerance wide: every vertex within tolerance of p lies in one of the (at
+  // most) 8 cells that the box p +- tolerance touches.
+  const double cell = 2.0 * tolerance;
+  Bounds b;
+  for (const Vec3& v : vertices) b.extend(v);
+  auto cellOf = [&](double x, double lo) { return static_cast<std::int64_t>(std::floor((x - lo) / cell)); };
+  auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull ^
+           static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full ^
+           static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull;
+  };
+  detail::KeyTable heads(n);                 // cell -> most recent representative in it
+  std::vector<Index> nextInCell(n, kNoIndex);  // chain of representatives sharing a cell key
+  const double tol2 = tolerance * tolerance;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& p = vertices[i];
+    const std::int64_t x0 = cellOf(p.x - tolerance, b.min.x), x1 = cellOf(p.x + tolerance, b.min.x);
+    const std::int64_t y0 = cellOf(p.y - tolerance, b.min.y), y1 = cellOf(p.y + tolerance, b.min.y);
+    const std::int64_t z0 = cellOf(p.z - tolerance, b.min.z), z1 = cellOf(p.z + tolerance, b.min.z);
+    Index best = kNoIndex;
+    for (std::int64_t x = x0; x <= x1; ++x)
+      for (std::int64_t y = y0; y <= y1; ++y)
+        for (std::int64_t z = z0; z <= z1; ++z)
+          for (Index r = heads.find(key(x, y, z)); r != kNoIndex; r = nextInCell[r]) {
+            const Vec3 d = vertices[r] - p;
+            if (dot(d, d) <= tol2 && r < best) best = r;
+          }
+    if (best != kNoIndex) {
+      rep[i] = best;
+      continue;
+    }
+    rep[i] = static_cast<Index>(i);
+    const std::uint64_t k = key(cellOf(p.x, b.min.x), cellOf(p.y, b.min.y), cellOf(p.z, b.min.z));
+    nextInCell[i] = heads.find(k);
+    heads.set(k, static_cast<Index>(i));
+  }
+  return rep;
+}
+
+EdgeMesh::EdgeMesh(const PolygonMesh& mesh, double relativeWeldTolerance) {
+  const Bounds b = mesh.bounds();
+  welded_ = weldVertices(mesh.vertices, relativeWeldTolerance * b.diagonal());
+  const std::size_t faces = mesh.polygonCount();
+  faceStart_.resize(faces + 1);
+  std::size_t total = 0;
+  for (std::size_t p = 0; p < faces; ++p) {
+    faceStart_[p] = static_cast<Index>(total);
+    total += mesh.loopTotal[p];
+  }
+  faceStart_[faces] = static_cast<Index>(total);
+  halfEdgeFace_.resize(total);
+  halfEdgeFrom_.resize(total);
+  halfEdgeTo_.resize(total);
+  halfEdgeEdge_.assign(total, kNoIndex);
+
+  detail::KeyTable edgeOf(total / 2 + 1);
+  std::vector<Index> counts;
+  counts.reserve(total / 2 + 1);
+  for (std::size_t p = 0; p < faces; ++p) {
+    const Index count = mesh.loopTotal[p];
+    for (Index i = 0; i < count; ++i) {
+      const Index h = faceStart_[p] + i;
+      const Index a = welded_[mesh.corner(p, i)], c = welded_[mesh.corner(p, (i + 1) % count)];
+      halfEdgeFace_[h] = static_cast<Index>(p);
+      halfEdgeFrom_[h] = a;
+      halfEdgeTo_[h] = c;
+      if (a == c) continue;
+      const std::uint64_t key = (static_cast<std::uint64_t>(std::min(a, c)) << 32) | std::max(a, c);
+      const Index e = edgeOf.findOrInsert(key, static_cast<Index>(counts.size()));
+      if (e == counts.size()) counts.push_back(0);
+      ++counts[e];
+      halfEdgeEdge_[h] = e;
+    }
+  }
+  edgeOffset_.resize(counts.size() + 1);
+  edgeOffset_[0] = 0;
+  for (std::size_t e = 0; e < counts.size(); ++e) edgeOffset_[e + 1] = edgeOffset_[e] + counts[e];
+  edgeHalfEdges_.resize(edgeOffset_.back());
+  std::vector<Index> fill(edgeOffset_.begin(), edgeOffset_.end() - 1);
+  for (Index h = 0; h < total; ++h)
+    if (halfEdgeEdge_[h] != kNoIndex) edgeHalfEdges_[fill[halfEdgeEdge_[h]]++] = h;
+}
+
+}  // namespace clutter

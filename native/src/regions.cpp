@@ -1,0 +1,166 @@
+#include "clutter/regions.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "clutter/errors.h"
+
+namespace clutter {
+
+namespace {
+
+// Chains a region's boundary half-edges into closed loops of welded vertex ids.
+std::vector<std::vector<Vec3>> boundaryLoops(const PolygonMesh& mesh, const EdgeMesh& edges,
+                                             const std::vector<Index>& polygons,
+                                             const std::vector<int>& regionOfFace, int region) {
+  std::vector<Index> boundary;
+  for (Index p : polygons)
+    for (Index h = edges.firstHalfEdge(p); h < edges.faceEnd(p); ++h) {
+      const Index e = edges.halfEdgeEdge(h);
+      if (e == kNoIndex) continue;
+      int inRegion = 0;
+      for (const Index* o = edges.edgeHalfEdgesBegin(e); o != edges.edgeHalfEdgesEnd(e); ++o)
+        inRegion += regionOfFace[edges.halfEdgeFace(*o)] == region;
+      if (inRegion == 1) boundary.push_back(h);
+    }
+  // Outgoing boundary half-edges by start vertex, sorted so that the walk is deterministic.
+  std::sort(boundary.begin(), boundary.end(), [&](Index a, Index b) {
+    return edges.halfEdgeFrom(a) != edges.halfEdgeFrom(b) ? edges.halfEdgeFrom(a) < edges.halfEdgeFrom(b)
+                                                          : a < b;
+  });
+  auto firstFrom = [&](Index v) {
+    return std::lower_bound(boundary.begin(), boundary.end(), v,
+                            [&](Index h, Index vertex) { return edges.halfEdgeFrom(h) < vertex; });
+  };
+  std::vector<char> used(boundary.size(), 0);
+  std::vector<std::vector<Vec3>> loops;
+  std::vector<double> loopArea;
+  for (std::size_t start = 0; start < boundary.size(); ++start) {
+    if (used[start]) continue;
+    std::vector<Vec3> loop;
+    std::size_t current = start;
+    const Index origin = edges.halfEdgeFrom(boundary[start]);
+    while (true) {
+      used[current] = 1;
+      loop.push_back(mesh.vertices[edges.halfEdgeFrom(boundary[current])]);
+      const Index to = edges.halfEdgeTo(boundary[current]);
+      if (to == origin) break;
+      std::size_t next = boundary.size();
+      for (auto it = firstFrom(to); it != boundary.end() && edges.halfEdgeFrom(*it) == to; ++it) {
+        const std::size_t k = static_cast<std::size_t>(it - boundary.begin());
+        if (!used[k]) {
+          next = k;
+          break;
+        }
+      }
+      if (next == boundary.size()) break;  // open chain (non-manifold corner): keep what we have
+      current = next;
+    }
+    double area = 0;  // projected onto the horizontal plane, for ordering only
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const Vec3 &a = loop[i], &b = loop[(i + 1) % loop.size()];
+      area += a.x * b.y - b.x * a.y;
+    }
+    loops.push_back(std::move(loop));
+    loopArea.push_back(std::fabs(area));
+  }
+  std::vector<std::size_t> order(loops.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return loopArea[a] > loopArea[b]; });
+  std::vector<std::vector<Vec3>> sorted;
+  for (std::size_t i : order) sorted.push_back(std::move(loops[i]));
+  return sorted;
+}
+
+}  // namespace
+
+std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, Index objectIndex,
+                                double phiRadians) {
+  if (!(phiRadians > 0 && phiRadians < M_PI / 2))
+    throw InvalidInput("phi must lie strictly between 0 and 90 degrees");
+  const std::size_t faces = mesh.polygonCount();
+  const double cosPhi = std::cos(phiRadians);
+  // acos(n . up) < phi  <=>  n.z > cos(phi), for a unit normal n.
+  std::vector<Vec3> newell(faces);
+  std::vector<int> regionOfFace(faces, -1);
+  constexpr int kCandidate = -2;
+  for (std::size_t p = 0; p < faces; ++p) {
+    newell[p] = newellVector(mesh, p);
+    const double len = length(newell[p]);
+    if (len > 0 && newell[p].z / len > cosPhi) regionOfFace[p] = kCandidate;
+  }
+  std::vector<Region> regions;
+  std::vector<Index> stack;
+  for (std::size_t seed = 0; seed < faces; ++seed) {
+    if (regionOfFace[seed] != kCandidate) continue;
+    const int id = static_cast<int>(regions.size());
+    Region region;
+    region.objectIndex = objectIndex;
+    regionOfFace[seed] = id;
+    stack.assign(1, static_cast<Index>(seed));
+    while (!stack.empty()) {
+      const Index p = stack.back();
+      stack.pop_back();
+      region.polygons.push_back(p);
+      for (Index h = edges.firstHalfEdge(p); h < edges.faceEnd(p); ++h) {
+        const Index e = edges.halfEdgeEdge(h);
+        if (e == kNoIndex) continue;
+        for (const Index* o = edges.edgeHalfEdgesBegin(e); o != edges.edgeHalfEdgesEnd(e); ++o) {
+          const Index q = edges.halfEdgeFace(*o);
+          if (regionOfFace[q] == kCandidate) {
+            regionOfFace[q] = id;
+            stack.push_back(q);
+          }
+        }
+      }
+    }
+    std::sort(region.polygons.begin(), region.polygons.end());
+    region.firstPolygon = region.polygons.front();
+    Vec3 normalSum, centroidSum;
+    for (Index p : region.polygons) {
+      const double a = 0.5 * length(newell[p]);
+      region.area += a;
+      normalSum += newell[p];
+      centroidSum += polygonCentroid(mesh, p) * a;
+      for (Index i = 0; i < mesh.loopTotal[p]; ++i) region.bounds.extend(mesh.vertices[mesh.corner(p, i)]);
+    }
+    region.normal = normalized(normalSum);
+    region.centroid = region.area > 0 ? centroidSum / region.area : region.bounds.centre();
+    region.planeOffset = dot(region.normal, region.centroid);
+    regions.push_back(std::move(region));
+  }
+  for (std::size_t r = 0; r < regions.size(); ++r)
+    regions[r].boundaryLoops = boundaryLoops(mesh, edges, regions[r].polygons, regionOfFace, static_cast<int>(r));
+  return regions;
+}
+
+RegionSampler::RegionSampler(const PolygonMesh& mesh, const Region& region) {
+  std::vector<Triangle> tris;
+  double total = 0;
+  for (Index p : region.polygons) {
+    tris.clear();
+    triangulatePolygon(mesh, p, tris);
+    for (const Triangle& t : tris) {
+      const std::array<Vec3, 3> corners{mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
+      const double a = 0.5 * length(cross(corners[1] - corners[0], corners[2] - corners[0]));
+      if (!(a > 0)) continue;
+      total += a;
+      triangles_.push_back(corners);
+      cumulative_.push_back(total);
+    }
+  }
+}
+
+Vec3 RegionSampler::sample(Random& random) const {
+  if (triangles_.empty()) throw Error("cannot sample a region of zero area");
+  const double pick = random.uniform() * cumulative_.back();
+  const std::size_t t = std::min<std::size_t>(
+      static_cast<std::size_t>(std::upper_bound(cumulative_.begin(), cumulative_.end(), pick) - cumulative_.begin()),
+      triangles_.size() - 1);
+  // Uniform barycentric weights: w1 = 1 - sqrt(r1), w2 = sqrt(r1) (1 - r2), w3 = sqrt(r1) r2.
+  const double s = std::sqrt(random.uniform()), r2 = random.uniform();
+  const auto& c = triangles_[t];
+  return c[0] * (1 - s) + c[1] * (s * (1 - r2)) + c[2] * (s * r2);
+}
+
+}  // namespace clutter

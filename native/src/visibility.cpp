@@ -1,0 +1,175 @@
+#include "clutter/visibility.h"
+
+#include <embree3/rtcore.h>
+
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <string>
+
+#include "clutter/errors.h"
+
+namespace clutter {
+
+std::vector<Vec3> hemisphereSpiral(int count) {
+  std::vector<Vec3> points;
+  if (count <= 0) return points;
+  points.reserve(static_cast<std::size_t>(count));
+  const double sphereCount = 2.0 * count;
+  double azimuth = 0;
+  for (int k = 0; k < count; ++k) {
+    const double z = 1.0 - (k + 0.5) / count;  // band centres: equal areas on the hemisphere
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    if (k > 0) azimuth += 3.6 / std::sqrt(sphereCount) / r;
+    points.push_back({r * std::cos(azimuth), r * std::sin(azimuth), z});
+  }
+  return points;
+}
+
+namespace {
+
+void embreeError(void* message, RTCError code, const char* text) {
+  auto* out = static_cast<std::string*>(message);
+  if (out->empty()) *out = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (text ? text : "");
+}
+
+}  // namespace
+
+struct RayScene::Impl {
+  std::string lastError;
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  Bounds bounds;
+
+  void check(const char* what) {
+    const RTCError code = rtcGetDeviceError(device);
+    if (code != RTC_ERROR_NONE || !lastError.empty()) {
+      std::string message = std::string(what) + " failed: " +
+                            (lastError.empty() ? "Embree error " + std::to_string(static_cast<int>(code)) : lastError);
+      lastError.clear();
+      throw Error(message);
+    }
+  }
+};
+
+RayScene::RayScene() : impl_(std::make_unique<Impl>()) {
+  impl_->device = rtcNewDevice("threads=1");  // callers parallelise over regions themselves
+  if (!impl_->device) throw Error("Embree could not create a device");
+  rtcSetDeviceErrorFunction(impl_->device, embreeError, &impl_->lastError);
+  impl_->scene = rtcNewScene(impl_->device);
+  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_MEDIUM);
+  impl_->check("creating the Embree scene");
+}
+
+RayScene::~RayScene() {
+  if (impl_->scene) rtcReleaseScene(impl_->scene);
+  if (impl_->device) rtcReleaseDevice(impl_->device);
+}
+
+void RayScene::addMesh(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles) {
+  if (triangles.empty()) return;
+  RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                        3 * sizeof(float), vertices.size()));
+  auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                           3 * sizeof(unsigned), triangles.size()));
+  if (!v || !t) {
+    rtcReleaseGeometry(geometry);
+    impl_->check("allocating Embree buffers");
+    throw Error("allocating Embree buffers failed");
+  }
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    v[3 * i] = static_cast<float>(vertices[i].x);
+    v[3 * i + 1] = static_cast<float>(vertices[i].y);
+    v[3 * i + 2] = static_cast<float>(vertices[i].z);
+    impl_->bounds.extend(vertices[i]);
+  }
+  for (std::size_t i = 0; i < triangles.size(); ++i)
+    for (int k = 0; k < 3; ++k) t[3 * i + k] = triangles[i][k];
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(impl_->scene, geometry);
+  rtcReleaseGeometry(geometry);
+  impl_->check("adding a mesh to the Embree scene");
+}
+
+void RayScene::commit() {
+  rtcCommitScene(impl_->scene);
+  impl_->check("committing the Embree scene");
+}
+
+const Bounds& RayScene::bounds() const { return impl_->bounds; }
+
+void* RayScene::embreeScene() const { return impl_->scene; }
+
+void RayScene::unoccluded(const std::vector<Ray>& rays, std::vector<char>& out) const {
+  std::vector<RTCRay> stream(rays.size());
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    RTCRay& r = stream[i];
+    r.org_x = static_cast<float>(rays[i].origin.x);
+    r.org_y = static_cast<float>(rays[i].origin.y);
+    r.org_z = static_cast<float>(rays[i].origin.z);
+    r.dir_x = static_cast<float>(rays[i].direction.x);
+    r.dir_y = static_cast<float>(rays[i].direction.y);
+    r.dir_z = static_cast<float>(rays[i].direction.z);
+    r.tnear = 0.0f;
+    r.tfar = static_cast<float>(rays[i].tfar);
+    r.time = 0.0f;
+    r.mask = 0xFFFFFFFFu;
+    r.id = static_cast<unsigned>(i);
+    r.flags = 0;
+  }
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcOccluded1M(impl_->scene, &context, stream.data(), static_cast<unsigned>(stream.size()), sizeof(RTCRay));
+  out.resize(rays.size());
+  for (std::size_t i = 0; i < rays.size(); ++i) out[i] = stream[i].tfar >= 0.0f;
+}
+
+double RayScene::firstHit(const Vec3& origin, const Vec3& direction) const {
+  RTCRayHit hit{};
+  hit.ray.org_x = static_cast<float>(origin.x);
+  hit.ray.org_y = static_cast<float>(origin.y);
+  hit.ray.org_z = static_cast<float>(origin.z);
+  hit.ray.dir_x = static_cast<float>(direction.x);
+  hit.ray.dir_y = static_cast<float>(direction.y);
+  hit.ray.dir_z = static_cast<float>(direction.z);
+  hit.ray.tnear = 0.0f;
+  hit.ray.tfar = std::numeric_limits<float>::infinity();
+  hit.ray.mask = 0xFFFFFFFFu;
+  hit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  rtcIntersect1(impl_->scene, &context, &hit);
+  if (hit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::numeric_limits<double>::infinity();
+  return hit.ray.tfar * length(direction);
+}
+
+double regionVisibility(const RayScene& scene, const RegionSampler& sampler, const Vec3& normal,
+                        const VisibilityQuery& query, const std::vector<Vec3>& spiral, Random& random) {
+  const int rays = std::min<int>(query.rays, static_cast<int>(spiral.size()));
+  if (rays <= 0) return 1.0;
+  std::vector<RayScene::Ray> stream(static_cast<std::size_t>(rays));
+  for (int i = 0; i < rays; ++i) {
+    const Vec3 origin = query.centre + spiral[static_cast<std::size_t>(i)] * query.radius;
+    const Vec3 target = sampler.sample(random) + normal * query.surfaceOffset;
+    stream[static_cast<std::size_t>(i)] = {origin, target - origin, 1.0};
+  }
+  std::vector<char> clear;
+  scene.unoccluded(stream, clear);
+  int visible = 0;
+  for (char c : clear) visible += c;
+  return static_cast<double>(visible) / rays;
+}
+
+double regionClearance(const RayScene& scene, const RegionSampler& sampler, int rays, double surfaceOffset,
+                       Random& random) {
+  double least = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < rays; ++i) {
+    const Vec3 origin = sampler.sample(random) + kWorldUp * surfaceOffset;
+    least = std::min(least, scene.firstHit(origin, kWorldUp) + surfaceOffset);
+  }
+  return least;
+}
+
+}  // namespace clutter

@@ -1,0 +1,41 @@
+#include "clutter/weighting.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace clutter {
+
+namespace {
+
+std::string format(const char* pattern, double a, double b) {
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer, pattern, a, b);
+  return buffer;
+}
+
+}  // namespace
+
+void dropSmallRegions(std::vector<RegionScore>& regions, const WeightingSettings& settings) {
+  const double minimum = settings.minimumArea();
+  for (RegionScore& r : regions)
+    if (r.dropReason.empty() && r.area < minimum)
+      r.dropReason = format("area %.6g is below the minimum area %.6g", r.area, minimum);
+}
+
+void weighRegions(std::vector<RegionScore>& regions, const WeightingSettings& settings) {
+  for (RegionScore& r : regions) {
+    if (!r.dropReason.empty()) continue;
+    if (r.visibility < settings.visibilityThreshold)
+      r.dropReason = format("visibility %.3g is below the threshold %.3g", r.visibility, settings.visibilityThreshold);
+    else if (!(r.attraction > 0))
+      r.dropReason = "attraction is 0";
+  }
+  double largest = 0;
+  for (const RegionScore& r : regions)
+    if (r.dropReason.empty()) largest = std::max(largest, r.area);
+  const bool byVisibility = settings.visibilityWeights();
+  for (RegionScore& r : regions)
+    r.weight = r.dropReason.empty() ? (r.area / largest) * (byVisibility ? r.visibility : 1.0) * r.attraction : 0.0;
+}
+
+}  // namespace clutter

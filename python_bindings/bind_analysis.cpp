@@ -1,0 +1,207 @@
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+#include <set>
+
+#include "clutter/analysis.h"
+#include "clutter/errors.h"
+#include "convert.h"
+
+namespace clutter::bindings {
+
+namespace {
+
+struct PyRegion {
+  AnalysedRegion data;
+  std::string objectName;
+};
+
+struct PyAnalysis {
+  std::vector<std::shared_ptr<PyRegion>> regions, dropped;
+  std::vector<std::string> warnings;
+  std::uint64_t seed = 0;
+};
+
+const std::set<std::string> kObjectKeys{"name", "vertices", "loop_start", "loop_total", "loops", "triangles",
+                                        "attraction"};
+
+SceneObject toObject(const py::handle& item, std::size_t index) {
+  if (!py::isinstance<py::dict>(item) && !py::hasattr(item, "keys"))
+    throw InvalidInput("objects[" + std::to_string(index) + "] must be a mapping (dict)");
+  const py::dict d = py::dict(py::reinterpret_borrow<py::object>(item));
+  SceneObject o;
+  if (!d.contains("name") || !py::isinstance<py::str>(d["name"]))
+    throw InvalidInput("objects[" + std::to_string(index) + "] needs a 'name' string");
+  o.name = d["name"].cast<std::string>();
+  for (const auto& kv : d) {
+    const std::string key = py::str(kv.first).cast<std::string>();
+    if (!kObjectKeys.count(key)) throw InvalidInput("object '" + o.name + "': unknown key '" + key + "'");
+  }
+  const std::string prefix = "object '" + o.name + "': ";
+  for (const char* key : {"vertices", "loop_start", "loop_total", "loops"})
+    if (!d.contains(key)) throw InvalidInput(prefix + "missing '" + key + "'");
+  o.mesh.vertices = toPoints(d["vertices"], prefix + "vertices");
+  o.mesh.loopStart = toIndices(d["loop_start"], prefix + "loop_start", 1);
+  o.mesh.loopTotal = toIndices(d["loop_total"], prefix + "loop_total", 1);
+  o.mesh.loops = toIndices(d["loops"], prefix + "loops", 1);
+  if (d.contains("triangles") && !d["triangles"].is_none()) {
+    const std::vector<Index> flat = toIndices(d["triangles"], prefix + "triangles", 2, 3);
+    o.mesh.triangles.resize(flat.size() / 3);
+    for (std::size_t t = 0; t < o.mesh.triangles.size(); ++t)
+      o.mesh.triangles[t] = {flat[3 * t], flat[3 * t + 1], flat[3 * t + 2]};
+  }
+  if (d.contains("attraction")) {
+    const py::handle a = d["attraction"];
+    if (!py::isinstance<py::float_>(a) && !py::isinstance<py::int_>(a))
+      throw InvalidInput(prefix + "attraction must be a number");
+    o.attraction = a.cast<double>();
+  }
+  return o;
+}
+
+VisibilityUse toVisibilityUse(const std::string& s) {
+  if (s == "auto") return VisibilityUse::Automatic;
+  if (s == "dismiss") return VisibilityUse::Dismiss;
+  if (s == "weight") return VisibilityUse::Weight;
+  throw InvalidInput("visibility_use must be 'auto', 'dismiss' or 'weight', got '" + s + "'");
+}
+
+HemisphereMode toHemisphere(const std::string& s) {
+  if (s == "local") return HemisphereMode::Local;
+  if (s == "furniture") return HemisphereMode::Furniture;
+  if (s == "scene") return HemisphereMode::Scene;
+  throw InvalidInput("hemisphere must be 'local', 'furniture' or 'scene', got '" + s + "'");
+}
+
+PyAnalysis analyse(const py::object& objectsArg, double phi, double minArea, double sceneScale, int visibilityRays,
+                   double visibilityThreshold, const std::string& use, const std::string& hemisphere,
+                   int clearanceRays, double weldTolerance, std::uint64_t seed, Context* context) {
+  if (py::isinstance<py::str>(objectsArg) || py::isinstance<py::dict>(objectsArg) ||
+      !py::isinstance<py::sequence>(objectsArg))
+    throw InvalidInput("objects must be a sequence of mappings, one per object");
+  const py::sequence seq = py::reinterpret_borrow<py::sequence>(objectsArg);
+  std::vector<SceneObject> objects;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < seq.size(); ++i) {
+    objects.push_back(toObject(seq[i], i));
+    if (!names.insert(objects.back().name).second)
+      throw InvalidInput("object name '" + objects.back().name + "' is used twice; names must be unique");
+  }
+  AnalysisSettings settings;
+  settings.phiDegrees = phi;
+  settings.weighting.notionalMinArea = minArea;
+  settings.weighting.sceneScale = sceneScale;
+  settings.weighting.visibilityRays = visibilityRays;
+  settings.weighting.visibilityThreshold = visibilityThreshold;
+  settings.weighting.use = toVisibilityUse(use);
+  settings.hemisphere = toHemisphere(hemisphere);
+  settings.clearanceRays = clearanceRays;
+  settings.weldTolerance = weldTolerance;
+  settings.seed = seed;
+
+  SceneAnalysis result;
+  {
+    py::gil_scoped_release release;
+    result = analyseScene(objects, settings, context);
+  }
+  PyAnalysis out;
+  out.seed = seed;
+  out.warnings = result.warnings;
+  auto wrap = [&](std::vector<AnalysedRegion>& from, std::vector<std::shared_ptr<PyRegion>>& to) {
+    for (AnalysedRegion& a : from) {
+      auto r = std::make_shared<PyRegion>();
+      r->objectName = objects[a.region.objectIndex].name;
+      r->data = std::move(a);
+      to.push_back(std::move(r));
+    }
+  };
+  wrap(result.regions, out.regions);
+  wrap(result.dropped, out.dropped);
+  return out;
+}
+
+}  // namespace
+
+void bindAnalysis(py::module_& m) {
+  py::class_<PyRegion, std::shared_ptr<PyRegion>>(m, "Region", "A connected set of upward-facing polygons of one object.")
+      .def_property_readonly("object_index", [](const PyRegion& r) { return r.data.region.objectIndex; })
+      .def_property_readonly("object_name", [](const PyRegion& r) { return r.objectName; })
+      .def_property_readonly("first_polygon", [](const PyRegion& r) { return r.data.region.firstPolygon; })
+      .def_property_readonly("id", [](const PyRegion& r) { return py::make_tuple(r.objectName, r.data.region.firstPolygon); },
+                             "Stable id: (object name, lowest polygon index).")
+      .def_property_readonly("polygons",
+                             [](const PyRegion& r) {
+                               const auto& p = r.data.region.polygons;
+                               py::array_t<std::int64_t> out(static_cast<py::ssize_t>(p.size()));
+                               std::copy(p.begin(), p.end(), out.mutable_data());
+                               return out;
+                             })
+      .def_property_readonly("area", [](const PyRegion& r) { return r.data.region.area; })
+      .def_property_readonly("normal", [](const PyRegion& r) { return vectorArray(r.data.region.normal); })
+      .def_property_readonly("centroid", [](const PyRegion& r) { return vectorArray(r.data.region.centroid); })
+      .def_property_readonly("plane_offset", [](const PyRegion& r) { return r.data.region.planeOffset; })
+      .def_property_readonly("bounds_min", [](const PyRegion& r) { return vectorArray(r.data.region.bounds.min); })
+      .def_property_readonly("bounds_max", [](const PyRegion& r) { return vectorArray(r.data.region.bounds.max); })
+      .def_property_readonly("boundary_loops",
+                             [](const PyRegion& r) {
+                               py::list loops;
+                               for (const auto& loop : r.data.region.boundaryLoops) loops.append(pointsArray(loop));
+                               return loops;
+                             })
+      .def_property_readonly("visibility", [](const PyRegion& r) { return r.data.visibility; })
+      .def_property_readonly("clearance", [](const PyRegion& r) { return r.data.clearance; })
+      .def_property_readonly("weight", [](const PyRegion& r) { return r.data.score.weight; })
+      .def_property_readonly("drop_reason",
+                             [](const PyRegion& r) -> py::object {
+                               if (r.data.score.dropReason.empty()) return py::none();
+                               return py::str(r.data.score.dropReason);
+                             })
+      .def("__repr__", [](const PyRegion& r) {
+        return "<Region " + r.objectName + ":" + std::to_string(r.data.region.firstPolygon) +
+               " area=" + std::to_string(r.data.region.area) + " z=" + std::to_string(r.data.region.centroid.z) +
+               " visibility=" + std::to_string(r.data.visibility) + " weight=" + std::to_string(r.data.score.weight) +
+               (r.data.score.dropReason.empty() ? "" : " dropped: " + r.data.score.dropReason) + ">";
+      });
+
+  py::class_<PyAnalysis>(m, "SceneAnalysis")
+      .def_readonly("regions", &PyAnalysis::regions, "Regions kept, ordered by object then first polygon.")
+      .def_readonly("dropped", &PyAnalysis::dropped, "Regions dismissed, each with its drop_reason.")
+      .def_readonly("warnings", &PyAnalysis::warnings)
+      .def_readonly("seed", &PyAnalysis::seed)
+      .def(
+          "sample_points",
+          [](const PyAnalysis& a, py::ssize_t region, py::ssize_t count, std::uint64_t seed) {
+            if (region < 0 || region >= static_cast<py::ssize_t>(a.regions.size()))
+              throw InvalidInput("region " + std::to_string(region) + " is out of range: there are " +
+                                 std::to_string(a.regions.size()) + " kept regions");
+            if (count < 0 || count > 100000000) throw InvalidInput("count must lie in [0, 1e8]");
+            const RegionSampler& sampler = *a.regions[static_cast<std::size_t>(region)]->data.sampler;
+            if (!(sampler.area() > 0)) throw InvalidInput("region " + std::to_string(region) + " has no area");
+            std::vector<Vec3> points(static_cast<std::size_t>(count));
+            {
+              py::gil_scoped_release release;
+              Random random(seed);
+              for (Vec3& p : points) p = sampler.sample(random);
+            }
+            return pointsArray(points);
+          },
+          py::arg("region"), py::arg("count"), py::arg("seed") = 0,
+          "Uniform random points (count, 3) on kept region number `region`.");
+
+  m.def("analyse_scene", &analyse, py::arg("objects"), py::kw_only(), py::arg("phi_degrees") = 10.0,
+        py::arg("min_area") = 0.01, py::arg("scene_scale") = 1.0, py::arg("visibility_rays") = 16,
+        py::arg("visibility_threshold") = 0.1, py::arg("visibility_use") = "auto",
+        py::arg("hemisphere") = "furniture", py::arg("clearance_rays") = 16, py::arg("weld_tolerance") = 1e-6,
+        py::arg("seed") = 0, py::arg("context") = nullptr,
+        R"doc(Find, weigh and filter the regions of a whole scene.
+
+Each object is a mapping with keys name (str), vertices ((N, 3) float, world space),
+loop_start and loop_total ((P,) int), loops ((L,) int vertex index per loop), optional
+triangles ((T, 3) int) and optional attraction (float >= 0, the furniture's F_A).
+Regions are found per object; visibility and clearance are traced against all objects.
+Raises ValueError for bad input and Cancelled when the context is cancelled.)doc");
+}
+
+}  // namespace clutter::bindings

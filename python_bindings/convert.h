@@ -1,0 +1,30 @@
+#pragma once
+// numpy <-> core conversions with checks that raise ValueError naming the field at fault.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <string>
+#include <vector>
+
+#include "clutter/geometry.h"
+#include "clutter/mesh.h"
+
+namespace clutter::bindings {
+
+namespace py = pybind11;
+
+// Any array-like of a floating dtype, shaped (n, 3), to points.
+std::vector<Vec3> toPoints(const py::handle& value, const std::string& what);
+// Any array-like of an integer dtype, of `ndim` dimensions (and `columns` columns when 2-D), to
+// indices in [0, 2^32 - 1).
+std::vector<Index> toIndices(const py::handle& value, const std::string& what, int ndim, int columns = 0);
+// Any array-like of a real dtype, 1-D.
+std::vector<double> toDoubles(const py::handle& value, const std::string& what);
+
+py::array_t<double> pointsArray(const std::vector<Vec3>& points);
+py::array_t<double> vectorArray(const Vec3& v);
+
+void bindAnalysis(py::module_& m);
+void bindAllocation(py::module_& m);
+
+}  // namespace clutter::bindings
