@@ -26,13 +26,42 @@ void AnalysisSettings::validate() const {
 
 namespace {
 
-double hemisphereRadius(HemisphereMode mode, const Region& region, const Bounds& object, const Bounds& scene) {
-  switch (mode) {
-    case HemisphereMode::Local: return 0.5 * region.bounds.diagonal();
-    case HemisphereMode::Furniture: return 0.5 * object.diagonal();
-    case HemisphereMode::Scene: return 0.5 * scene.diagonal();
+// The smallest hemisphere about the region's centroid that encloses the chosen bounds.
+double hemisphereRadius(const Region& region, const Bounds& b) {
+  const Vec3& c = region.centroid;
+  const Vec3 far{std::fmax(c.x - b.min.x, b.max.x - c.x), std::fmax(c.y - b.min.y, b.max.y - c.y),
+                 std::fmax(c.z - b.min.z, b.max.z - c.z)};
+  return length(far);
+}
+
+// The furniture a region belongs to: its own object, joined with any object of comparable size
+// whose bounds contain the region (a carcass around separate drawer or shelf objects). Much
+// larger containers, such as a room shell, are left out, or every hemisphere would sit outside
+// the walls.
+Bounds furnitureBounds(const Region& region, const std::vector<Bounds>& objects) {
+  constexpr double kAssemblyScale = 4.0;
+  Bounds out = objects[region.objectIndex];
+  const double limit = kAssemblyScale * std::max(out.diagonal(), region.bounds.diagonal());
+  const Vec3& c = region.centroid;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const Bounds& b = objects[i];
+    if (i == region.objectIndex || b.diagonal() > limit) continue;
+    const double margin = 1e-6 * b.diagonal();
+    if (c.x >= b.min.x - margin && c.x <= b.max.x + margin && c.y >= b.min.y - margin && c.y <= b.max.y + margin &&
+        c.z >= b.min.z - margin && c.z <= b.max.z + margin)
+      out.extend(b);
   }
-  return 0;
+  return out;
+}
+
+Bounds hemisphereBounds(HemisphereMode mode, const Region& region, const std::vector<Bounds>& objects,
+                        const Bounds& scene) {
+  switch (mode) {
+    case HemisphereMode::Local: return region.bounds;
+    case HemisphereMode::Furniture: return furnitureBounds(region, objects);
+    case HemisphereMode::Scene: return scene;
+  }
+  return scene;
 }
 
 }  // namespace
@@ -97,7 +126,7 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
     if (sampler->area() > 0) {
       const VisibilityQuery query{
           a.region.centroid,
-          std::max(hemisphereRadius(settings.hemisphere, a.region, objectBounds[a.region.objectIndex], sceneBounds),
+          std::max(hemisphereRadius(a.region, hemisphereBounds(settings.hemisphere, a.region, objectBounds, sceneBounds)),
                    10 * offset),
           settings.weighting.visibilityRays, offset};
       a.visibility = regionVisibility(rays, *sampler, a.region.normal, query, spiral, random);

@@ -1,0 +1,10 @@
+add_executable(clutter_tests
+  allocation_test.cpp
+  analysis_test.cpp
+  mesh_test.cpp
+  regions_test.cpp
+  visibility_test.cpp
+  weighting_test.cpp)
+target_link_libraries(clutter_tests PRIVATE clutter::core GTest::gtest_main clutter_warnings)
+include(GoogleTest)
+gtest_discover_tests(clutter_tests DISCOVERY_TIMEOUT 60)

@@ -13,11 +13,11 @@
 
 namespace clutter {
 
-enum class HemisphereMode {
-  Local,      // just over the region: radius from the region's own extent
-  Furniture,  // radius from the bounds of the region's object
-  Scene       // radius from the bounds of the whole scene
-};
+// The visibility hemisphere is centred on the region's centroid and is the smallest one that
+// encloses the bounds of the region itself, of its furniture (its object, joined with any
+// object of comparable size whose bounds contain the region, such as the carcass around a
+// separate drawer), or of the whole scene.
+enum class HemisphereMode { Local, Furniture, Scene };
 
 struct SceneObject {
   std::string name;
