@@ -1,0 +1,3 @@
+add_executable(clutter_bench core_bench.cpp)
+target_link_libraries(clutter_bench PRIVATE clutter::core embree benchmark::benchmark clutter_warnings)
+target_include_directories(clutter_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp)  # shapes.h

@@ -53,10 +53,14 @@ SceneObject toObject(const py::handle& item, std::size_t index) {
       o.mesh.triangles[t] = {flat[3 * t], flat[3 * t + 1], flat[3 * t + 2]};
   }
   if (d.contains("attraction")) {
+    // Any real scalar, numpy's included; not bools, strings or arrays.
     const py::handle a = d["attraction"];
-    if (!py::isinstance<py::float_>(a) && !py::isinstance<py::int_>(a))
-      throw InvalidInput(prefix + "attraction must be a number");
-    o.attraction = a.cast<double>();
+    const bool real = !PyBool_Check(a.ptr()) && (PyFloat_Check(a.ptr()) || PyLong_Check(a.ptr()) ||
+                                                 (PyObject_HasAttrString(a.ptr(), "__float__") &&
+                                                  PyObject_HasAttrString(a.ptr(), "dtype") &&
+                                                  py::getattr(a, "ndim").cast<int>() == 0));
+    if (!real) throw InvalidInput(prefix + "attraction must be a number");
+    o.attraction = py::float_(py::reinterpret_borrow<py::object>(a)).cast<double>();
   }
   return o;
 }

@@ -11,23 +11,31 @@ namespace clutter {
 
 namespace {
 
-double checkedSum(const std::vector<double>& weights, bool needPositive) {
-  double sum = 0;
+// Checks the weights and returns them divided by the largest, so that their sum cannot
+// overflow however large they are.
+std::vector<double> normalisedWeights(const std::vector<double>& weights, bool needPositive) {
+  double largest = 0;
   for (std::size_t i = 0; i < weights.size(); ++i) {
     if (!std::isfinite(weights[i]) || weights[i] < 0)
       throw InvalidInput("weight " + std::to_string(i) + " is " + std::to_string(weights[i]) +
                          "; weights must be finite and >= 0");
-    sum += weights[i];
+    largest = std::max(largest, weights[i]);
   }
-  if (needPositive && !(sum > 0)) throw InvalidInput("the weights sum to 0, so nothing can be allocated");
-  return sum;
+  if (needPositive && !(largest > 0)) throw InvalidInput("the weights sum to 0, so nothing can be allocated");
+  std::vector<double> out(weights.size(), 0.0);
+  if (largest > 0)
+    for (std::size_t i = 0; i < weights.size(); ++i) out[i] = weights[i] / largest;
+  return out;
 }
 
 }  // namespace
 
-std::vector<std::int64_t> allocateCounts(const std::vector<double>& weights, std::int64_t total) {
+std::vector<std::int64_t> allocateCounts(const std::vector<double>& rawWeights, std::int64_t total) {
   if (total < 0) throw InvalidInput("the total to allocate is negative");
-  const double sum = checkedSum(weights, total > 0);
+  // Beyond 2^53 a double no longer holds every count, so shares could not be exact.
+  if (total > (std::int64_t{1} << 53)) throw InvalidInput("the total to allocate must be at most 2^53");
+  const std::vector<double> weights = normalisedWeights(rawWeights, total > 0);
+  const double sum = std::accumulate(weights.begin(), weights.end(), 0.0);
   std::vector<std::int64_t> shares(weights.size(), 0);
   if (total == 0) return shares;
   std::vector<double> remainder(weights.size());
@@ -58,9 +66,10 @@ std::vector<std::int64_t> allocateCounts(const std::vector<double>& weights, std
   return shares;
 }
 
-std::vector<double> allocateVolume(const std::vector<double>& weights, double total) {
+std::vector<double> allocateVolume(const std::vector<double>& rawWeights, double total) {
   if (!std::isfinite(total) || total < 0) throw InvalidInput("the volume to allocate must be finite and >= 0");
-  const double sum = checkedSum(weights, total > 0);
+  const std::vector<double> weights = normalisedWeights(rawWeights, total > 0);
+  const double sum = std::accumulate(weights.begin(), weights.end(), 0.0);
   std::vector<double> shares(weights.size(), 0.0);
   if (total == 0) return shares;
   double given = 0;

@@ -66,6 +66,18 @@ Bounds hemisphereBounds(HemisphereMode mode, const Region& region, const std::ve
 
 }  // namespace
 
+std::vector<std::vector<Region>> findSceneRegions(const std::vector<SceneObject>& objects, double phiDegrees,
+                                                  double weldTolerance, int threads, Context* context) {
+  const double phi = phiDegrees * M_PI / 180.0;
+  std::vector<std::vector<Region>> perObject(objects.size());
+  detail::parallelFor(objects.size(), threads, [&](std::size_t i) {
+    checkCancelled(context);
+    const EdgeMesh edges(objects[i].mesh, weldTolerance, context);
+    perObject[i] = findRegions(objects[i].mesh, edges, static_cast<Index>(i), phi, context);
+  });
+  return perObject;
+}
+
 SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const AnalysisSettings& settings,
                            Context* context) {
   settings.validate();
@@ -75,18 +87,12 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
     if (!std::isfinite(o.attraction) || o.attraction < 0)
       throw InvalidInput("object '" + o.name + "': attraction must be finite and >= 0");
   }
-  setProgress(context, 0.0);
+  if (context) context->restartProgress();
 
-  // Regions, one object per task.
-  const double phi = settings.phiDegrees * M_PI / 180.0;
-  std::vector<std::vector<Region>> perObject(objects.size());
+  std::vector<std::vector<Region>> perObject =
+      findSceneRegions(objects, settings.phiDegrees, settings.weldTolerance, settings.threads, context);
   std::vector<Bounds> objectBounds(objects.size());
-  detail::parallelFor(objects.size(), settings.threads, [&](std::size_t i) {
-    checkCancelled(context);
-    const EdgeMesh edges(objects[i].mesh, settings.weldTolerance);
-    perObject[i] = findRegions(objects[i].mesh, edges, static_cast<Index>(i), phi);
-    objectBounds[i] = objects[i].mesh.bounds();
-  });
+  for (std::size_t i = 0; i < objects.size(); ++i) objectBounds[i] = objects[i].mesh.bounds();
   checkCancelled(context);
   setProgress(context, 0.3);
 
@@ -107,7 +113,7 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
   RayScene rays;
   for (const SceneObject& o : objects)
     rays.addMesh(o.mesh.vertices, o.mesh.triangles.empty() ? triangulate(o.mesh) : o.mesh.triangles);
-  rays.commit();
+  rays.commit(context);
   checkCancelled(context);
   setProgress(context, 0.5);
 

@@ -26,6 +26,8 @@ void PolygonMesh::validate(const std::string& name) const {
     const Vec3& v = vertices[i];
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
       fail(name, "vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
+    if (std::fabs(v.x) > kMaxCoordinate || std::fabs(v.y) > kMaxCoordinate || std::fabs(v.z) > kMaxCoordinate)
+      fail(name, "vertex " + std::to_string(i) + " has a coordinate beyond 1e12, too far for the ray tracer");
   }
   const std::size_t n = vertices.size();
   for (std::size_t p = 0; p < loopStart.size(); ++p) {
@@ -151,7 +153,7 @@ std::vector<Triangle> triangulate(const PolygonMesh& mesh) {
   return out;
 }
 
-std::vector<Index> weldVertices(const std::vector<Vec3>& vertices, double tolerance) {
+std::vector<Index> weldVertices(const std::vector<Vec3>& vertices, double tolerance, const Context* context) {
   const std::size_t n = vertices.size();
   std::vector<Index> rep(n);
   if (!(tolerance > 0)) {  // exact matches only: sort, then join equal runs
@@ -188,6 +190,7 @@ std::vector<Index> weldVertices(const std::vector<Vec3>& vertices, double tolera
   std::vector<Index> nextInCell(n, kNoIndex);  // chain of representatives sharing a cell key
   const double tol2 = tolerance * tolerance;
   for (std::size_t i = 0; i < n; ++i) {
+    if (i % kCancelPollInterval == 0) checkCancelled(context);
     const Vec3& p = vertices[i];
     const std::int64_t x0 = cellOf(p.x - tolerance, b.min.x), x1 = cellOf(p.x + tolerance, b.min.x);
     const std::int64_t y0 = cellOf(p.y - tolerance, b.min.y), y1 = cellOf(p.y + tolerance, b.min.y);
@@ -212,9 +215,9 @@ std::vector<Index> weldVertices(const std::vector<Vec3>& vertices, double tolera
   return rep;
 }
 
-EdgeMesh::EdgeMesh(const PolygonMesh& mesh, double relativeWeldTolerance) {
+EdgeMesh::EdgeMesh(const PolygonMesh& mesh, double relativeWeldTolerance, const Context* context) {
   const Bounds b = mesh.bounds();
-  welded_ = weldVertices(mesh.vertices, relativeWeldTolerance * b.diagonal());
+  welded_ = weldVertices(mesh.vertices, relativeWeldTolerance * b.diagonal(), context);
   const std::size_t faces = mesh.polygonCount();
   faceStart_.resize(faces + 1);
   std::size_t total = 0;
@@ -232,6 +235,7 @@ EdgeMesh::EdgeMesh(const PolygonMesh& mesh, double relativeWeldTolerance) {
   std::vector<Index> counts;
   counts.reserve(total / 2 + 1);
   for (std::size_t p = 0; p < faces; ++p) {
+    if (p % kCancelPollInterval == 0) checkCancelled(context);
     const Index count = mesh.loopTotal[p];
     for (Index i = 0; i < count; ++i) {
       const Index h = faceStart_[p] + i;

@@ -75,7 +75,7 @@ std::vector<std::vector<Vec3>> boundaryLoops(const PolygonMesh& mesh, const Edge
 }  // namespace
 
 std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, Index objectIndex,
-                                double phiRadians) {
+                                double phiRadians, const Context* context) {
   if (!(phiRadians > 0 && phiRadians < M_PI / 2))
     throw InvalidInput("phi must lie strictly between 0 and 90 degrees");
   const std::size_t faces = mesh.polygonCount();
@@ -85,6 +85,7 @@ std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, 
   std::vector<int> regionOfFace(faces, -1);
   constexpr int kCandidate = -2;
   for (std::size_t p = 0; p < faces; ++p) {
+    if (p % kCancelPollInterval == 0) checkCancelled(context);
     newell[p] = newellVector(mesh, p);
     const double len = length(newell[p]);
     if (len > 0 && newell[p].z / len > cosPhi) regionOfFace[p] = kCandidate;
@@ -92,13 +93,15 @@ std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, 
   std::vector<Region> regions;
   std::vector<Index> stack;
   for (std::size_t seed = 0; seed < faces; ++seed) {
+    if (seed % kCancelPollInterval == 0) checkCancelled(context);
     if (regionOfFace[seed] != kCandidate) continue;
     const int id = static_cast<int>(regions.size());
     Region region;
     region.objectIndex = objectIndex;
     regionOfFace[seed] = id;
     stack.assign(1, static_cast<Index>(seed));
-    while (!stack.empty()) {
+    for (std::size_t visited = 1; !stack.empty(); ++visited) {
+      if (visited % kCancelPollInterval == 0) checkCancelled(context);
       const Index p = stack.back();
       stack.pop_back();
       region.polygons.push_back(p);
@@ -129,38 +132,75 @@ std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, 
     region.planeOffset = dot(region.normal, region.centroid);
     regions.push_back(std::move(region));
   }
-  for (std::size_t r = 0; r < regions.size(); ++r)
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    if (r % 1024 == 0) checkCancelled(context);
     regions[r].boundaryLoops = boundaryLoops(mesh, edges, regions[r].polygons, regionOfFace, static_cast<int>(r));
+  }
   return regions;
 }
 
-RegionSampler::RegionSampler(const PolygonMesh& mesh, const Region& region) {
+RegionSampler::RegionSampler(const PolygonMesh& mesh, const Region& region) : origin_(region.centroid) {
   std::vector<Triangle> tris;
-  double total = 0;
+  std::vector<double> areas;
+  auto store = [](const Vec3& v, float* out) {
+    out[0] = static_cast<float>(v.x);
+    out[1] = static_cast<float>(v.y);
+    out[2] = static_cast<float>(v.z);
+  };
   for (Index p : region.polygons) {
     tris.clear();
     triangulatePolygon(mesh, p, tris);
     for (const Triangle& t : tris) {
-      const std::array<Vec3, 3> corners{mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
-      const double a = 0.5 * length(cross(corners[1] - corners[0], corners[2] - corners[0]));
-      if (!(a > 0)) continue;
-      total += a;
-      triangles_.push_back(corners);
-      cumulative_.push_back(total);
+      const Vec3 a = mesh.vertices[t[0]], e1 = mesh.vertices[t[1]] - a, e2 = mesh.vertices[t[2]] - a;
+      const double area = 0.5 * length(cross(e1, e2));
+      if (!(area > 0)) continue;
+      area_ += area;
+      areas.push_back(area);
+      Piece piece;
+      store(a - origin_, piece.corner);
+      store(e1, piece.edge1);
+      store(e2, piece.edge2);
+      pieces_.push_back(piece);
     }
   }
+  // Vose's construction of the alias table.
+  const std::size_t n = pieces_.size();
+  alias_.resize(n);
+  std::vector<double> scaled(n);
+  std::vector<Index> small, large;
+  for (std::size_t i = 0; i < n; ++i) {
+    scaled[i] = areas[i] * static_cast<double>(n) / area_;
+    (scaled[i] < 1.0 ? small : large).push_back(static_cast<Index>(i));
+  }
+  while (!small.empty() && !large.empty()) {
+    const Index s = small.back(), l = large.back();
+    small.pop_back();
+    alias_[s] = {static_cast<float>(scaled[s]), l};
+    scaled[l] -= 1.0 - scaled[s];
+    if (scaled[l] < 1.0) {
+      large.pop_back();
+      small.push_back(l);
+    }
+  }
+  for (Index i : large) alias_[i] = {1.0f, i};
+  for (Index i : small) alias_[i] = {1.0f, i};  // rounding leftovers
 }
 
 Vec3 RegionSampler::sample(Random& random) const {
-  if (triangles_.empty()) throw Error("cannot sample a region of zero area");
-  const double pick = random.uniform() * cumulative_.back();
-  const std::size_t t = std::min<std::size_t>(
-      static_cast<std::size_t>(std::upper_bound(cumulative_.begin(), cumulative_.end(), pick) - cumulative_.begin()),
-      triangles_.size() - 1);
+  if (pieces_.empty()) throw Error("cannot sample a region of zero area");
+  const double pick = random.uniform() * static_cast<double>(pieces_.size());
+  const std::size_t slot = std::min(static_cast<std::size_t>(pick), pieces_.size() - 1);
+  const Alias& a = alias_[slot];
+  const Piece& p = pieces_[pick - static_cast<double>(slot) < a.keep ? slot : a.other];
   // Uniform barycentric weights: w1 = 1 - sqrt(r1), w2 = sqrt(r1) (1 - r2), w3 = sqrt(r1) r2.
-  const double s = std::sqrt(random.uniform()), r2 = random.uniform();
-  const auto& c = triangles_[t];
-  return c[0] * (1 - s) + c[1] * (s * (1 - r2)) + c[2] * (s * r2);
+  // One draw gives both: its high and low 32 bits.
+  const std::uint64_t bits = random.next();
+  const double s = std::sqrt(static_cast<double>(bits >> 32) * 0x1.0p-32),
+               t = static_cast<double>(bits & 0xFFFFFFFFu) * 0x1.0p-32;
+  const double u = s * (1 - t), v = s * t;
+  return {origin_.x + p.corner[0] + u * p.edge1[0] + v * p.edge2[0],
+          origin_.y + p.corner[1] + u * p.edge1[1] + v * p.edge2[1],
+          origin_.z + p.corner[2] + u * p.edge1[2] + v * p.edge2[2]};
 }
 
 }  // namespace clutter

@@ -2,6 +2,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -92,8 +93,19 @@ void RayScene::addMesh(const std::vector<Vec3>& vertices, const std::vector<Tria
   impl_->check("adding a mesh to the Embree scene");
 }
 
-void RayScene::commit() {
+void RayScene::commit(const Context* context) {
+  if (context) {
+    rtcSetSceneProgressMonitorFunction(
+        impl_->scene, [](void* ctx, double) { return !static_cast<const Context*>(ctx)->cancelled(); },
+        const_cast<Context*>(context));
+  }
   rtcCommitScene(impl_->scene);
+  rtcSetSceneProgressMonitorFunction(impl_->scene, nullptr, nullptr);
+  if (context && context->cancelled()) {
+    rtcGetDeviceError(impl_->device);  // clear RTC_ERROR_CANCELLED
+    impl_->lastError.clear();
+    throw Cancelled();
+  }
   impl_->check("committing the Embree scene");
 }
 
@@ -101,18 +113,20 @@ const Bounds& RayScene::bounds() const { return impl_->bounds; }
 
 void* RayScene::embreeScene() const { return impl_->scene; }
 
-void RayScene::unoccluded(const std::vector<Ray>& rays, std::vector<char>& out) const {
-  std::vector<RTCRay> stream(rays.size());
-  for (std::size_t i = 0; i < rays.size(); ++i) {
+void RayScene::unoccluded(const Vec3* from, const Vec3* to, std::size_t count, char* out) const {
+  thread_local std::vector<RTCRay> stream;
+  stream.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
     RTCRay& r = stream[i];
-    r.org_x = static_cast<float>(rays[i].origin.x);
-    r.org_y = static_cast<float>(rays[i].origin.y);
-    r.org_z = static_cast<float>(rays[i].origin.z);
-    r.dir_x = static_cast<float>(rays[i].direction.x);
-    r.dir_y = static_cast<float>(rays[i].direction.y);
-    r.dir_z = static_cast<float>(rays[i].direction.z);
+    const Vec3 d = to[i] - from[i];
+    r.org_x = static_cast<float>(from[i].x);
+    r.org_y = static_cast<float>(from[i].y);
+    r.org_z = static_cast<float>(from[i].z);
+    r.dir_x = static_cast<float>(d.x);
+    r.dir_y = static_cast<float>(d.y);
+    r.dir_z = static_cast<float>(d.z);
     r.tnear = 0.0f;
-    r.tfar = static_cast<float>(rays[i].tfar);
+    r.tfar = 1.0f;
     r.time = 0.0f;
     r.mask = 0xFFFFFFFFu;
     r.id = static_cast<unsigned>(i);
@@ -121,9 +135,8 @@ void RayScene::unoccluded(const std::vector<Ray>& rays, std::vector<char>& out) 
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  rtcOccluded1M(impl_->scene, &context, stream.data(), static_cast<unsigned>(stream.size()), sizeof(RTCRay));
-  out.resize(rays.size());
-  for (std::size_t i = 0; i < rays.size(); ++i) out[i] = stream[i].tfar >= 0.0f;
+  rtcOccluded1M(impl_->scene, &context, stream.data(), static_cast<unsigned>(count), sizeof(RTCRay));
+  for (std::size_t i = 0; i < count; ++i) out[i] = stream[i].tfar >= 0.0f;
 }
 
 double RayScene::firstHit(const Vec3& origin, const Vec3& direction) const {
@@ -147,19 +160,22 @@ double RayScene::firstHit(const Vec3& origin, const Vec3& direction) const {
 
 double regionVisibility(const RayScene& scene, const RegionSampler& sampler, const Vec3& normal,
                         const VisibilityQuery& query, const std::vector<Vec3>& spiral, Random& random) {
-  const int rays = std::min<int>(query.rays, static_cast<int>(spiral.size()));
-  if (rays <= 0) return 1.0;
-  std::vector<RayScene::Ray> stream(static_cast<std::size_t>(rays));
-  for (int i = 0; i < rays; ++i) {
-    const Vec3 origin = query.centre + spiral[static_cast<std::size_t>(i)] * query.radius;
-    const Vec3 target = sampler.sample(random) + normal * query.surfaceOffset;
-    stream[static_cast<std::size_t>(i)] = {origin, target - origin, 1.0};
+  const std::size_t rays = static_cast<std::size_t>(std::clamp<int>(query.rays, 0, static_cast<int>(spiral.size())));
+  if (rays == 0) return 1.0;
+  thread_local std::vector<Vec3> origins, targets;
+  thread_local std::vector<char> clear;
+  origins.resize(rays);
+  targets.resize(rays);
+  clear.resize(rays);
+  const Vec3 lift = normal * query.surfaceOffset;
+  for (std::size_t i = 0; i < rays; ++i) {
+    origins[i] = query.centre + spiral[i] * query.radius;
+    targets[i] = sampler.sample(random) + lift;
   }
-  std::vector<char> clear;
-  scene.unoccluded(stream, clear);
-  int visible = 0;
-  for (char c : clear) visible += c;
-  return static_cast<double>(visible) / rays;
+  scene.unoccluded(origins.data(), targets.data(), rays, clear.data());
+  std::size_t visible = 0;
+  for (char c : clear) visible += static_cast<std::size_t>(c);
+  return static_cast<double>(visible) / static_cast<double>(rays);
 }
 
 double regionClearance(const RayScene& scene, const RegionSampler& sampler, int rays, double surfaceOffset,

@@ -19,7 +19,7 @@ void dropSmallRegions(std::vector<RegionScore>& regions, const WeightingSettings
   const double minimum = settings.minimumArea();
   for (RegionScore& r : regions)
     if (r.dropReason.empty() && r.area < minimum)
-      r.dropReason = format("area %.6g is below the minimum area %.6g", r.area, minimum);
+      r.dropReason = format("area %.9g is below the minimum area %.9g", r.area, minimum);
 }
 
 void weighRegions(std::vector<RegionScore>& regions, const WeightingSettings& settings) {

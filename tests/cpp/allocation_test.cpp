@@ -52,3 +52,23 @@ TEST(Allocation, BadWeightsAreRejected) {
 
 }  // namespace
 }  // namespace clutter
+
+namespace clutter {
+namespace {
+
+TEST(Allocation, HugeWeightsDoNotOverflowTheirSum) {
+  EXPECT_EQ(allocateCounts({1e308, 1e308, 1e307}, 10), (std::vector<std::int64_t>{5, 5, 0}));
+  const auto v = allocateVolume({1e308, 1e308}, 1.0);
+  EXPECT_DOUBLE_EQ(v[0], 0.5);
+  EXPECT_DOUBLE_EQ(v[1], 0.5);
+}
+
+TEST(Allocation, TotalsBeyondExactDoublesAreRejected) {
+  const std::int64_t limit = std::int64_t{1} << 53;
+  const auto shares = allocateCounts({1, 1, 2}, limit);
+  EXPECT_EQ(shares[0] + shares[1] + shares[2], limit);
+  EXPECT_THROW(allocateCounts({1, 1, 2}, limit + 1), InvalidInput);
+}
+
+}  // namespace
+}  // namespace clutter

@@ -6,7 +6,7 @@
 namespace clutter {
 
 // Integer shares that sum exactly to `total` (largest remainder; ties go to the lower index).
-// Weights must be finite and >= 0, with a positive sum unless total is 0.
+// Weights must be finite and >= 0, with a positive sum unless total is 0; total is at most 2^53.
 std::vector<std::int64_t> allocateCounts(const std::vector<double>& weights, std::int64_t total);
 
 // Volume shares proportional to weights whose sum equals `total` (the rounding residue goes to

@@ -52,6 +52,10 @@ struct SceneAnalysis {
   std::vector<std::string> warnings;
 };
 
+// Regions of every object (welded, flood-filled), objects in parallel; result per object.
+std::vector<std::vector<Region>> findSceneRegions(const std::vector<SceneObject>& objects, double phiDegrees,
+                                                  double weldTolerance, int threads, Context* context = nullptr);
+
 SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const AnalysisSettings& settings,
                            Context* context = nullptr);
 

@@ -10,7 +10,14 @@ class Context {
   void cancel() { cancelled_.store(true, std::memory_order_relaxed); }
   bool cancelled() const { return cancelled_.load(std::memory_order_relaxed); }
   double progress() const { return progress_.load(std::memory_order_relaxed); }
-  void setProgress(double fraction) { progress_.store(fraction, std::memory_order_relaxed); }
+  // Progress only moves forward, even when several threads report it.
+  void setProgress(double fraction) {
+    double seen = progress_.load(std::memory_order_relaxed);
+    while (fraction > seen && !progress_.compare_exchange_weak(seen, fraction, std::memory_order_relaxed)) {
+    }
+  }
+  // Called when a new long call starts with this context.
+  void restartProgress() { progress_.store(0.0, std::memory_order_relaxed); }
   // Throws Cancelled when a cancel was requested; call at safe points.
   void checkCancelled() const;
 
@@ -18,6 +25,9 @@ class Context {
   std::atomic<bool> cancelled_{false};
   std::atomic<double> progress_{0.0};
 };
+
+// How many elements a long loop handles between two polls of the cancel flag.
+constexpr unsigned kCancelPollInterval = 1u << 16;
 
 // Lets the core take an optional context without null checks everywhere.
 inline void checkCancelled(const Context* ctx) {

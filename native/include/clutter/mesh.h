@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "clutter/context.h"
 #include "clutter/geometry.h"
 
 namespace clutter {
@@ -12,6 +13,8 @@ namespace clutter {
 using Index = std::uint32_t;
 using Triangle = std::array<Index, 3>;
 constexpr Index kNoIndex = 0xFFFFFFFFu;
+// Ray tracing runs in single precision; coordinates past this lose all meaning there.
+constexpr double kMaxCoordinate = 1e12;
 
 // Polygons as Blender stores them: polygon p uses loops[loopStart[p] .. loopStart[p]+loopTotal[p]).
 struct PolygonMesh {
@@ -39,14 +42,15 @@ std::vector<Triangle> triangulate(const PolygonMesh& mesh);
 
 // Maps each vertex to the lowest-indexed vertex within `tolerance` of it (chains resolve to the
 // first vertex met in index order), so seams split for UVs or hard edges join up again.
-std::vector<Index> weldVertices(const std::vector<Vec3>& vertices, double tolerance);
+std::vector<Index> weldVertices(const std::vector<Vec3>& vertices, double tolerance,
+                                const Context* context = nullptr);
 
 // Edge structure over welded vertices. Every polygon corner is a half-edge to the next corner;
 // half-edges on the same undirected edge are grouped, so an edge may have one face (boundary or
 // hole), two (manifold) or more (non-manifold). Collapsed edges (both ends welded) are skipped.
 class EdgeMesh {
  public:
-  EdgeMesh(const PolygonMesh& mesh, double relativeWeldTolerance);
+  EdgeMesh(const PolygonMesh& mesh, double relativeWeldTolerance, const Context* context = nullptr);
 
   const std::vector<Index>& welded() const { return welded_; }
   std::size_t halfEdgeCount() const { return halfEdgeFace_.size(); }

@@ -24,19 +24,29 @@ struct Region {
 // qualify, so the result is the set of connected components and does not depend on where a fill
 // starts. phiRadians must lie in (0, pi/2).
 std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, Index objectIndex,
-                                double phiRadians);
+                                double phiRadians, const Context* context = nullptr);
 
-// Uniform random points on a region: a triangle picked by area, then barycentric weights
-// (paper figure 5).
+// Uniform random points on a region: a triangle picked in proportion to its area (by Walker's
+// alias method, so a pick costs O(1)), then uniform barycentric weights (paper figure 5).
 class RegionSampler {
  public:
   RegionSampler(const PolygonMesh& mesh, const Region& region);
   Vec3 sample(Random& random) const;
-  double area() const { return cumulative_.empty() ? 0.0 : cumulative_.back(); }
+  double area() const { return area_; }
 
  private:
-  std::vector<std::array<Vec3, 3>> triangles_;
-  std::vector<double> cumulative_;
+  // Corner and two edges, in floats relative to `origin_`: compact, and precise near the region.
+  struct Piece {
+    float corner[3], edge1[3], edge2[3];
+  };
+  struct Alias {
+    float keep;   // probability of keeping this slot's own piece
+    Index other;  // the piece taken otherwise
+  };
+  Vec3 origin_;
+  double area_ = 0;
+  std::vector<Piece> pieces_;
+  std::vector<Alias> alias_;
 };
 
 }  // namespace clutter

@@ -4,6 +4,7 @@
 #include <memory>
 #include <vector>
 
+#include "clutter/context.h"
 #include "clutter/mesh.h"
 #include "clutter/random.h"
 #include "clutter/regions.h"
@@ -24,15 +25,13 @@ class RayScene {
   RayScene& operator=(const RayScene&) = delete;
 
   void addMesh(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles);
-  void commit();  // throws Error on an Embree failure
+  // Builds the BVH; throws Error on an Embree failure, and Cancelled (polled during the build)
+  // when the context is cancelled.
+  void commit(const Context* context = nullptr);
   const Bounds& bounds() const;
 
-  // True for each ray that reaches origin + direction * tfar without a hit, traced as one stream.
-  struct Ray {
-    Vec3 origin, direction;
-    double tfar;
-  };
-  void unoccluded(const std::vector<Ray>& rays, std::vector<char>& out) const;
+  // For each segment from[i] -> to[i], whether it is free of geometry; traced as one stream.
+  void unoccluded(const Vec3* from, const Vec3* to, std::size_t count, char* out) const;
   // Distance to the first hit, or +infinity.
   double firstHit(const Vec3& origin, const Vec3& direction) const;
   // The Embree scene, for benchmarks that measure Embree alone on the same geometry.
