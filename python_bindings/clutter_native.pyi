@@ -43,7 +43,9 @@ class Region:
     bounds_max: npt.NDArray[np.float64]
     boundary_loops: list[npt.NDArray[np.float64]]
     visibility: float
+    """Fraction of rays that arrived; NaN when dropped for area before any ray."""
     clearance: float
+    """Free height above the region (inf when open); NaN when not measured."""
     weight: float
     drop_reason: Optional[str]
 
@@ -83,11 +85,14 @@ def analyse_scene(
       loop_total  (P,) integer, corner count of each polygon (>= 3)
       loops       (L,) integer, vertex index of each loop
       triangles   optional (T, 3) integer vertex indices; else triangulated
-      attraction  optional float >= 0, the furniture's F_A (default 1)
+      attraction  optional real number >= 0, the furniture's F_A (default 1)
 
     visibility_use: "dismiss" (only drop below threshold), "weight" (also
     scale weight) or "auto" (weight when visibility_rays >= 64).
-    hemisphere: "local", "furniture" or "scene".
+    hemisphere: the visibility hemisphere is the smallest about the region's
+    centroid that encloses the region ("local"), its furniture ("furniture":
+    its object joined with any object of comparable size whose bounds contain
+    the region, such as a carcass around separate drawers) or the scene.
     min_area is notional and is multiplied by scene_scale squared.
     weld_tolerance is relative to each object's bounding-box diagonal.
     """
@@ -95,7 +100,9 @@ def analyse_scene(
 def allocate_counts(
     weights: npt.ArrayLike, total: int
 ) -> npt.NDArray[np.int64]:
-    """Split an item count in proportion to weights; sums exactly to total."""
+    """Split an item count in proportion to weights (largest remainder).
+
+    The shares sum exactly to total, which must lie in [0, 2**53]."""
 
 def allocate_volume(
     weights: npt.ArrayLike, total: float
