@@ -111,3 +111,77 @@ def allocate_volume(
 
 def hemisphere_spiral(count: int) -> npt.NDArray[np.float64]:
     """(count, 3) unit points on the upper (+Z) hemisphere along a spiral."""
+
+class PlacedItem:
+    item_path: str
+    """Library path of the item, e.g. "stationery/books/novel"."""
+    matrix: npt.NDArray[np.float64]
+    """(4, 4) world transform of the item's origin (row-major, Blender's convention)."""
+    position: npt.NDArray[np.float64]
+    """World position of the item's bounding-box centre."""
+    rotation: npt.NDArray[np.float64]
+    """Unit quaternion (w, x, y, z)."""
+    region: Tuple[str, int]
+    batch: int
+    fitness: float
+    terms: dict[str, float]
+    """Each pattern term's score in [0, 1]."""
+    settle_steps: int
+
+class RejectedItem:
+    item_path: str
+    region: Tuple[str, int]
+    reason: str
+
+class PlacementResult:
+    placed: list[PlacedItem]
+    rejected: list[RejectedItem]
+    warnings: list[str]
+    unsettled: list[int]
+    """Indices into placed of items that still moved in the final settle."""
+    timings: dict[str, float]
+    """Seconds per phase."""
+    seed: int
+    analysis: SceneAnalysis
+
+def place_clutter(
+    objects: Sequence[Mapping[str, object]],
+    library: Sequence[Mapping[str, object]],
+    tags: Optional[Mapping[str, object]] = None,
+    *,
+    count: Optional[int] = None,
+    volume: Optional[float] = None,
+    seed: int = 0,
+    population: Tuple[int, int] = (8, 35),
+    generations: Tuple[int, int] = (8, 30),
+    collision_shape: str = "box",
+    attractors: Sequence[Mapping[str, object]] = (),
+    context: Optional[Context] = None,
+    **analysis_settings: object,
+) -> PlacementResult:
+    """Place clutter on the scene's regions (steps 1 to 7 of the data flow).
+
+    objects: as for analyse_scene.
+    library: one mapping per node, parents before children:
+      path        "class/sub/item" (str)
+      item        bool; items also need size (3,), centre_offset (3,), and
+                  optionally hull (n, 3) points, all in the item's local frame
+      edge_weight, neatness, batch_likelihood, notional_scale: optional floats
+      facing_axis optional "+x" | "-x" | "+y" | "-y" | "+z" | "-z"
+      patterns    optional mapping of pattern name -> coefficient; names are
+                  containment, positional, default_orientation,
+                  orientation_conformity, boundary_alignment, disruption,
+                  attractor, facing
+    tags: {"default": TAG, "objects": {name: TAG}, "regions": [OVERRIDE]}
+      TAG         {"composition": {class path: weight}, "attraction": float,
+                   "neatness": float}
+      OVERRIDE    {"object": str, "polygon": int, "enabled": bool,
+                   "composition": {...}, "weight_scale": float}
+    Exactly one of count and volume. population and generations are the
+    (minimum, maximum) budget, interpolated by each batch's neatness.
+    collision_shape: "box" or "hull".
+    attractors: [{"centre": (3,), "radius": float, "falloff": float}].
+    analysis_settings: any keyword of analyse_scene.
+    Raises ValueError for bad input and Cancelled when cancelled; a cancelled
+    call returns nothing.
+    """

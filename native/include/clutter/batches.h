@@ -1,0 +1,35 @@
+#pragma once
+// Items chosen for one region, grouped into batches of related clutter (paper 4.2.1).
+#include <functional>
+#include <vector>
+
+#include "clutter/library.h"
+#include "clutter/tags.h"
+
+namespace clutter {
+
+struct Draw {
+  int item = -1;       // library item node
+  int classNode = -1;  // the composition class it was drawn from (for a retry with another pick)
+  int batch = 0;       // batch number within the region, from 0
+};
+
+// Draws `count` items for a region. The first item of a batch comes from a composition class
+// picked by weight; each later item, with the previous item's batch likelihood, is drawn from
+// the same class and joins its batch, else it starts a new batch. Items `eligible` rejects (too
+// tall for the clearance, say) are never drawn; a class with none left is skipped.
+std::vector<Draw> drawItems(const ResolvedComposition& composition, const Library& library, std::size_t count,
+                            Random& random, const std::function<bool(int)>& eligible);
+
+// As drawItems, but draws until the bounding-box volumes reach `volume` (the last item may pass it).
+std::vector<Draw> drawItemsByVolume(const ResolvedComposition& composition, const Library& library, double volume,
+                                    Random& random, const std::function<bool(int)>& eligible);
+
+// The processing budget between [minimum, maximum] from a batch's neatness O_N = mean(C_N) * F_N.
+struct Budget {
+  int population = 12;
+  int generations = 12;
+};
+Budget budgetFor(double neatness, const Budget& minimum, const Budget& maximum);
+
+}  // namespace clutter

@@ -1,0 +1,24 @@
+#pragma once
+// Convex hulls of small point sets, for positional conformity and item collision shapes.
+#include <array>
+#include <vector>
+
+#include "clutter/geometry.h"
+
+namespace clutter {
+
+// Volume of the convex hull of `points` (0 for fewer than 4 or coplanar points).
+double convexHullVolume(const std::vector<Vec3>& points);
+
+// The hull's vertices (a subset of `points`) and outward triangles indexing into that subset.
+struct ConvexHull {
+  std::vector<Vec3> vertices;
+  std::vector<std::array<int, 3>> triangles;
+};
+// Throws InvalidInput when the points span no volume.
+ConvexHull convexHull(const std::vector<Vec3>& points);
+
+// Area of the 2D convex hull of points (x, y).
+double convexHullArea2D(const std::vector<std::array<double, 2>>& points);
+
+}  // namespace clutter

@@ -1,0 +1,77 @@
+#pragma once
+// The pattern evaluation functions of paper 4.2.1, each returning a value in [0, 1], and the
+// weighted mean that makes a candidate's fitness. All are pure functions of their arguments.
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "clutter/pose.h"
+
+namespace clutter {
+
+// A region's outline projected on the XY plane: the outer loop first, then holes.
+struct RegionShape {
+  std::vector<std::vector<std::array<double, 2>>> loops;
+  double height = 0;  // the region plane's height at its centroid
+  bool contains(double x, double y) const;  // inside the outer loop and outside every hole
+  // Distance to the nearest boundary edge, and that edge's unit direction.
+  double nearestEdge(double x, double y, std::array<double, 2>* direction) const;
+};
+
+struct PatternWeights {
+  double containment = 1.0;
+  double positional = 0.5;
+  double defaultOrientation = 0.3;
+  double orientationConformity = 0.3;
+  double boundaryAlignment = 0.2;
+  double disruption = 0.5;
+  double attractor = 0.0;
+  double facing = 0.0;
+};
+
+struct PatternScores {
+  double containment = 1, positional = 1, defaultOrientation = 1, orientationConformity = 1, boundaryAlignment = 1,
+         disruption = 1, attractor = 1, facing = 1;
+};
+
+// (A*P1 + B*P2 + ...) / (A + B + ...); 1 when every weight is 0.
+double weightedFitness(const PatternScores& scores, const PatternWeights& weights);
+
+struct Attractor {
+  Vec3 centre;
+  double radius = 0;   // 0 for a point; else a disc of this radius (full score inside)
+  double falloff = 0.5;  // distance beyond the radius at which the score halves
+};
+
+// How far an earlier item moved during a candidate's settle.
+struct Movement {
+  double translation = 0;  // metres
+  double rotation = 0;     // radians
+};
+
+namespace patterns {
+
+// Fraction of the box's footprint (its XY projection) that lies inside the region.
+double containment(const OrientedBox& box, const RegionShape& region);
+// Sum of the volumes of the box and the batch's boxes over the volume of their joint convex hull
+// (1 when the batch is empty): tight piles score high, scatter low.
+double positionalConformity(const OrientedBox& box, const std::vector<OrientedBox>& batch);
+// 1 when the item stands as modelled (local +Z up), falling to 0 upside down.
+double defaultOrientation(const Quat& rotation);
+// 1 when the item's rotation matches the batch's mean orientation, modulo the box's symmetry
+// (quarter turns about its up axis), falling to 0 at the largest difference.
+double orientationConformity(const Quat& rotation, const std::vector<Quat>& batch);
+// 1 when the side of the box nearest the region's edge is parallel to that edge, 0 at 45 degrees.
+double boundaryAlignment(const OrientedBox& box, const RegionShape& region);
+// 1 when nothing moved, falling as earlier items are pushed (translation relative to the item's
+// scale, rotation in radians).
+double disruption(const std::vector<Movement>& moved, double itemScale);
+// 1 at an attractor (or inside its radius), falling with distance; 1 when there is none.
+double attraction(const Vec3& position, const std::vector<Attractor>& attractors);
+// 1 when the item's local axis `localAxis` points straight away from the nearest vertical surface
+// (`awayFromWall`: horizontal unit vector from the wall towards the item), 0 when it points at
+// it; 1 when no wall is near.
+double facing(const Quat& rotation, const Vec3& localAxis, const std::optional<Vec3>& awayFromWall);
+
+}  // namespace patterns
+}  // namespace clutter

@@ -1,0 +1,53 @@
+#pragma once
+// Furniture tags (paper 3.1): which clutter a piece of furniture attracts, and how much.
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "clutter/library.h"
+#include "clutter/mesh.h"
+
+namespace clutter {
+
+using Composition = std::vector<std::pair<std::string, double>>;  // class path -> weight
+
+struct Tag {
+  Composition composition;  // empty: the whole library, weighted by item count
+  double attraction = 1.0;  // F_A >= 0
+  double neatness = 1.0;    // F_N in [0, 1]
+};
+
+// A composition checked against the library: class nodes with weights summing to 1.
+struct ResolvedComposition {
+  std::vector<int> nodes;
+  std::vector<double> weights;
+};
+
+// Throws InvalidInput for a negative or non-finite weight, or an unknown class path (naming the
+// path and `tagName`); weights that do not sum to 1 are normalised with a warning appended.
+ResolvedComposition resolveComposition(const Composition& composition, const std::string& tagName,
+                                       const Library& library, std::vector<std::string>& warnings);
+
+// A per-region change, keyed by the region's stable id.
+struct RegionOverride {
+  std::string object;
+  Index firstPolygon = 0;
+  bool enabled = true;
+  std::optional<Composition> composition;
+  double weightScale = 1.0;  // >= 0
+};
+
+struct TagSet {
+  Tag defaultTag;                           // for untagged furniture
+  std::map<std::string, Tag> objectTags;    // by furniture object name
+  std::vector<RegionOverride> regionOverrides;
+
+  const Tag& tagFor(const std::string& object) const;
+  const RegionOverride* overrideFor(const std::string& object, Index firstPolygon) const;
+  // Checks every tag and override (attraction >= 0, neatness in [0, 1], compositions as above).
+  void validate(const Library& library, std::vector<std::string>& warnings) const;
+};
+
+}  // namespace clutter
