@@ -1,11 +1,20 @@
 add_library(clutter_core STATIC
   src/allocation.cpp
   src/analysis.cpp
+  src/batches.cpp
   src/context.cpp
+  src/hull.cpp
+  src/job.cpp
+  src/library.cpp
   src/mesh.cpp
+  src/patterns.cpp
+  src/physics.cpp
+  src/placement.cpp
+  src/pose.cpp
   src/regions.cpp
+  src/tags.cpp
   src/visibility.cpp
   src/weighting.cpp)
 target_include_directories(clutter_core PUBLIC include PRIVATE src)
-target_link_libraries(clutter_core PUBLIC Threads::Threads PRIVATE embree clutter_warnings)
+target_link_libraries(clutter_core PUBLIC Threads::Threads PRIVATE embree PkgConfig::ODE clutter_galib clutter_warnings)
 add_library(clutter::core ALIAS clutter_core)

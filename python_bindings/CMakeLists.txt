@@ -1,4 +1,4 @@
-pybind11_add_module(clutter_native MODULE module.cpp bind_analysis.cpp bind_allocation.cpp)
+pybind11_add_module(clutter_native MODULE module.cpp bind_analysis.cpp bind_allocation.cpp bind_placement.cpp)
 target_link_libraries(clutter_native PRIVATE clutter::core clutter_warnings)
 # The add-on loads the module from its own folder.
 set(CLUTTER_ADDON_DIR "${PROJECT_SOURCE_DIR}/addon/clutter_panel")

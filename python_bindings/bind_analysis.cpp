@@ -79,9 +79,9 @@ HemisphereMode toHemisphere(const std::string& s) {
   throw InvalidInput("hemisphere must be 'local', 'furniture' or 'scene', got '" + s + "'");
 }
 
-PyAnalysis analyse(const py::object& objectsArg, double phi, double minArea, double sceneScale, int visibilityRays,
-                   double visibilityThreshold, const std::string& use, const std::string& hemisphere,
-                   int clearanceRays, double weldTolerance, std::uint64_t seed, Context* context) {
+}  // namespace
+
+std::vector<SceneObject> toObjects(const py::object& objectsArg) {
   if (py::isinstance<py::str>(objectsArg) || py::isinstance<py::dict>(objectsArg) ||
       !py::isinstance<py::sequence>(objectsArg))
     throw InvalidInput("objects must be a sequence of mappings, one per object");
@@ -93,23 +93,50 @@ PyAnalysis analyse(const py::object& objectsArg, double phi, double minArea, dou
     if (!names.insert(objects.back().name).second)
       throw InvalidInput("object name '" + objects.back().name + "' is used twice; names must be unique");
   }
-  AnalysisSettings settings;
-  settings.phiDegrees = phi;
-  settings.weighting.notionalMinArea = minArea;
-  settings.weighting.sceneScale = sceneScale;
-  settings.weighting.visibilityRays = visibilityRays;
-  settings.weighting.visibilityThreshold = visibilityThreshold;
-  settings.weighting.use = toVisibilityUse(use);
-  settings.hemisphere = toHemisphere(hemisphere);
-  settings.clearanceRays = clearanceRays;
-  settings.weldTolerance = weldTolerance;
-  settings.seed = seed;
+  return objects;
+}
 
-  SceneAnalysis result;
-  {
-    py::gil_scoped_release release;
-    result = analyseScene(objects, settings, context);
+// The analysis keywords shared by analyse_scene and place_clutter; unknown ones are errors.
+AnalysisSettings toAnalysisSettings(const py::kwargs& kwargs) {
+  AnalysisSettings s;
+  for (const auto& kv : kwargs) {
+    const std::string key = py::str(kv.first).cast<std::string>();
+    const py::handle v = kv.second;
+    auto real = [&] {
+      if (PyBool_Check(v.ptr()) || py::isinstance<py::str>(v) || !PyNumber_Check(v.ptr()))
+        throw InvalidInput(key + " must be a number");
+      return py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
+    };
+    auto whole = [&] {
+      const double d = real();
+      if (d != std::floor(d) || std::fabs(d) > 1e9) throw InvalidInput(key + " must be a whole number");
+      return static_cast<int>(d);
+    };
+    if (key == "phi_degrees")
+      s.phiDegrees = real();
+    else if (key == "min_area")
+      s.weighting.notionalMinArea = real();
+    else if (key == "scene_scale")
+      s.weighting.sceneScale = real();
+    else if (key == "visibility_rays")
+      s.weighting.visibilityRays = whole();
+    else if (key == "visibility_threshold")
+      s.weighting.visibilityThreshold = real();
+    else if (key == "visibility_use")
+      s.weighting.use = toVisibilityUse(py::str(v).cast<std::string>());
+    else if (key == "hemisphere")
+      s.hemisphere = toHemisphere(py::str(v).cast<std::string>());
+    else if (key == "clearance_rays")
+      s.clearanceRays = whole();
+    else if (key == "weld_tolerance")
+      s.weldTolerance = real();
+    else
+      throw InvalidInput("unknown setting '" + key + "'");
   }
+  return s;
+}
+
+py::object wrapAnalysis(SceneAnalysis result, const std::vector<SceneObject>& objects, std::uint64_t seed) {
   PyAnalysis out;
   out.seed = seed;
   out.warnings = result.warnings;
@@ -123,7 +150,21 @@ PyAnalysis analyse(const py::object& objectsArg, double phi, double minArea, dou
   };
   wrap(result.regions, out.regions);
   wrap(result.dropped, out.dropped);
-  return out;
+  return py::cast(std::move(out));
+}
+
+namespace {
+
+py::object analyse(const py::object& objectsArg, std::uint64_t seed, Context* context, const py::kwargs& kwargs) {
+  const std::vector<SceneObject> objects = toObjects(objectsArg);
+  AnalysisSettings settings = toAnalysisSettings(kwargs);
+  settings.seed = seed;
+  SceneAnalysis result;
+  {
+    py::gil_scoped_release release;
+    result = analyseScene(objects, settings, context);
+  }
+  return wrapAnalysis(std::move(result), objects, seed);
 }
 
 }  // namespace
@@ -194,17 +235,17 @@ void bindAnalysis(py::module_& m) {
           py::arg("region"), py::arg("count"), py::arg("seed") = 0,
           "Uniform random points (count, 3) on kept region number `region`.");
 
-  m.def("analyse_scene", &analyse, py::arg("objects"), py::kw_only(), py::arg("phi_degrees") = 10.0,
-        py::arg("min_area") = 0.01, py::arg("scene_scale") = 1.0, py::arg("visibility_rays") = 16,
-        py::arg("visibility_threshold") = 0.1, py::arg("visibility_use") = "auto",
-        py::arg("hemisphere") = "furniture", py::arg("clearance_rays") = 16, py::arg("weld_tolerance") = 1e-6,
-        py::arg("seed") = 0, py::arg("context") = nullptr,
+  m.def("analyse_scene", &analyse, py::arg("objects"), py::kw_only(), py::arg("seed") = 0,
+        py::arg("context") = nullptr,
         R"doc(Find, weigh and filter the regions of a whole scene.
 
 Each object is a mapping with keys name (str), vertices ((N, 3) float, world space),
 loop_start and loop_total ((P,) int), loops ((L,) int vertex index per loop), optional
 triangles ((T, 3) int) and optional attraction (float >= 0, the furniture's F_A).
 Regions are found per object; visibility and clearance are traced against all objects.
+Settings (keywords, defaults): phi_degrees=10, min_area=0.01, scene_scale=1, visibility_rays=16,
+visibility_threshold=0.1, visibility_use='auto', hemisphere='furniture', clearance_rays=16,
+weld_tolerance=1e-6.
 Raises ValueError for bad input and Cancelled when the context is cancelled.)doc");
 }
 

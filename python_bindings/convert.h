@@ -26,5 +26,6 @@ py::array_t<double> vectorArray(const Vec3& v);
 
 void bindAnalysis(py::module_& m);
 void bindAllocation(py::module_& m);
+void bindPlacement(py::module_& m);
 
 }  // namespace clutter::bindings

@@ -124,4 +124,5 @@ PYBIND11_MODULE(clutter_native, m) {
 
   clutter::bindings::bindAnalysis(m);
   clutter::bindings::bindAllocation(m);
+  clutter::bindings::bindPlacement(m);
 }

@@ -1,8 +1,14 @@
 add_executable(clutter_tests
   allocation_test.cpp
   analysis_test.cpp
+  batches_test.cpp
+  hull_test.cpp
+  library_test.cpp
   mesh_test.cpp
+  patterns_test.cpp
+  pose_test.cpp
   regions_test.cpp
+  tags_test.cpp
   visibility_test.cpp
   weighting_test.cpp)
 target_link_libraries(clutter_tests PRIVATE clutter::core GTest::gtest_main clutter_warnings)

@@ -1,0 +1,177 @@
+"""Class parameters of the clutter library: parsing, validation and inheritance.
+
+A class (or item) may set any of these; the native core inherits unset ones
+from the parent class (``edge_weight`` excepted: it belongs to the edge from
+the parent). The same keys are read from a collection's custom properties and
+from a folder's ``clutter.json``.
+
+``clutter.json`` format (every key optional)::
+
+    {
+      "edge_weight": 2.0, "neatness": 0.8, "batch_likelihood": 0.6,
+      "notional_scale": 1.0, "facing_axis": "-y",
+      "patterns": {"containment": 2.0, "boundary_alignment": 1.0},
+      "items": {"novel": {"edge_weight": 3.0}}
+    }
+
+``items`` maps an item's name (its file name without extension) to that
+item's own parameters.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from typing import Any, Dict, Iterable, List, Mapping, Optional
+
+FLOAT_KEYS = ("edge_weight", "neatness", "batch_likelihood", "notional_scale")
+PATTERN_NAMES = (
+    "containment",
+    "positional",
+    "default_orientation",
+    "orientation_conformity",
+    "boundary_alignment",
+    "disruption",
+    "attractor",
+    "facing",
+)
+FACING_AXES = ("+x", "-x", "+y", "-y", "+z", "-z")
+PARAM_KEYS = FLOAT_KEYS + ("facing_axis", "patterns")
+CLUTTER_JSON = "clutter.json"
+
+# Values the native core uses when nothing on the path to the root sets one.
+ROOT_DEFAULTS: Dict[str, Any] = {
+    "neatness": 0.5,
+    "batch_likelihood": 0.5,
+    "notional_scale": 1.0,
+    "facing_axis": None,
+}
+INHERITED_KEYS = ("neatness", "batch_likelihood", "notional_scale", "facing_axis")
+
+
+def _real(value: Any, where: str, key: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"{where}: {key} must be a number, not {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{where}: {key} must be finite, not {value!r}")
+    return value
+
+
+def parse_params(raw: Mapping[str, Any], where: str, *, strict: bool = True) -> Dict[str, Any]:
+    """Validate class parameters; return a clean dict with only the keys that were set.
+
+    ``where`` names the source (collection or file) in error messages. With
+    ``strict`` an unknown key is an error (for clutter.json); custom
+    properties pass ``strict=False``, since collections carry other properties.
+    """
+    out: Dict[str, Any] = {}
+    for key, value in raw.items():
+        if key in FLOAT_KEYS:
+            v = _real(value, where, key)
+            if key == "edge_weight" and v < 0:
+                raise ValueError(f"{where}: edge_weight must be >= 0, not {v}")
+            if key in ("neatness", "batch_likelihood") and not 0.0 <= v <= 1.0:
+                raise ValueError(f"{where}: {key} must lie in [0, 1], not {v}")
+            if key == "notional_scale" and v <= 0:
+                raise ValueError(f"{where}: notional_scale must be > 0, not {v}")
+            out[key] = v
+        elif key == "facing_axis":
+            if value in (None, ""):
+                continue
+            axis = str(value).lower()
+            if axis not in FACING_AXES:
+                raise ValueError(f"{where}: facing_axis must be one of {', '.join(FACING_AXES)}, not {value!r}")
+            out[key] = axis
+        elif key == "patterns":
+            if not hasattr(value, "items"):
+                raise ValueError(f"{where}: patterns must be a mapping of pattern name to coefficient")
+            patterns = {}
+            for name, coef in value.items():
+                if name not in PATTERN_NAMES:
+                    raise ValueError(
+                        f"{where}: unknown pattern {name!r}; known: {', '.join(PATTERN_NAMES)}"
+                    )
+                c = _real(coef, where, f"patterns.{name}")
+                if c < 0:
+                    raise ValueError(f"{where}: patterns.{name} must be >= 0, not {c}")
+                patterns[name] = c
+            if patterns:
+                out["patterns"] = patterns
+        elif key.startswith("pattern_") and key[len("pattern_"):] in PATTERN_NAMES:
+            # Flat form, handy for collection custom properties: pattern_containment = 2.0
+            c = _real(value, where, key)
+            if c < 0:
+                raise ValueError(f"{where}: {key} must be >= 0, not {c}")
+            out.setdefault("patterns", {})[key[len("pattern_"):]] = c
+        elif strict and key != "items":
+            raise ValueError(f"{where}: unknown parameter {key!r}; known: {', '.join(PARAM_KEYS)}")
+    return out
+
+
+def read_clutter_json(folder: str) -> Dict[str, Any]:
+    """Parameters of the class in ``folder`` from its clutter.json ({} if absent).
+
+    Returns the parsed dict with ``items`` (name -> item params) kept apart
+    under the key ``"items"``. Raises ValueError naming the file on bad JSON.
+    """
+    path = os.path.join(folder, CLUTTER_JSON)
+    if not os.path.isfile(path):
+        return {}
+    try:
+        with open(path, "r", encoding="utf-8") as fh:
+            data = json.load(fh)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc})") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: must hold a JSON object, not {type(data).__name__}")
+    out = parse_params(data, path)
+    items = data.get("items", {})
+    if not isinstance(items, dict):
+        raise ValueError(f"{path}: items must be an object of item name -> parameters")
+    out_items = {}
+    for name, raw in items.items():
+        if not isinstance(raw, dict):
+            raise ValueError(f"{path}: items.{name} must be an object")
+        out_items[name] = parse_params(raw, f"{path} items.{name}")
+    if out_items:
+        out["items"] = out_items
+    return out
+
+
+def resolve(chain: Iterable[Mapping[str, Any]]) -> Dict[str, Any]:
+    """Effective parameters of a node, given the params from the root down to it.
+
+    Mirrors the core's rule: each inheritable key comes from the nearest node
+    that sets it, patterns merge name by name, and ``edge_weight`` is the
+    node's own (None: proportional to the subtree's item count).
+    """
+    chain = list(chain)
+    out: Dict[str, Any] = dict(ROOT_DEFAULTS)
+    patterns: Dict[str, float] = {}
+    for params in chain:
+        for key in INHERITED_KEYS:
+            if key in params:
+                out[key] = params[key]
+        patterns.update(params.get("patterns", {}))
+    out["patterns"] = patterns
+    out["edge_weight"] = chain[-1].get("edge_weight") if chain else None
+    return out
+
+
+def to_native(params: Mapping[str, Any]) -> Dict[str, Any]:
+    """The keys of ``params`` that place_clutter's library nodes take."""
+    out: Dict[str, Any] = {}
+    for key in FLOAT_KEYS:
+        if key in params:
+            out[key] = float(params[key])
+    if params.get("facing_axis"):
+        out["facing_axis"] = params["facing_axis"]
+    if params.get("patterns"):
+        out["patterns"] = {k: float(v) for k, v in params["patterns"].items()}
+    return out
+
+
+def param_names() -> List[str]:
+    return list(FLOAT_KEYS) + ["facing_axis"] + [f"pattern_{p}" for p in PATTERN_NAMES]

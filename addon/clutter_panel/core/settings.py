@@ -1,0 +1,144 @@
+"""Run settings: one record for the panel and the CLI, validated in one place.
+
+:class:`Settings` holds every parameter of a run, with the defaults the
+README's table lists. :meth:`Settings.validate` returns every problem at once
+(as messages naming the setting); :meth:`analysis_kwargs` and
+:meth:`placement_kwargs` give the keywords of ``analyse_scene`` and
+``place_clutter``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+from typing import Any, Dict, List, Optional, Tuple
+
+VISIBILITY_USES = ("auto", "dismiss", "weight")
+HEMISPHERES = ("local", "furniture", "scene")
+COLLISION_SHAPES = ("box", "hull")
+AMOUNT_MODES = ("count", "volume")
+
+
+@dataclass
+class Settings:
+    amount_mode: str = "count"  # "count" or "volume"
+    count: int = 30
+    volume: float = 0.01  # cubic scene units of bounding boxes
+    seed: int = 0
+    phi_degrees: float = 10.0
+    min_area: float = 0.01
+    scene_scale: float = 1.0
+    visibility_rays: int = 16
+    visibility_threshold: float = 0.1
+    visibility_use: str = "auto"
+    hemisphere: str = "furniture"
+    clearance_rays: int = 16
+    population_min: int = 8
+    population_max: int = 35
+    generations_min: int = 8
+    generations_max: int = 30
+    collision_shape: str = "box"
+
+    # Help text per setting, used by the panel's tooltips, the CLI and the README table.
+    HELP = {
+        "amount_mode": "count: a number of items; volume: a total volume of item bounding boxes",
+        "count": "number of items to place (amount mode count)",
+        "volume": "total bounding-box volume to place, in cubic scene units (amount mode volume)",
+        "seed": "random seed; the same inputs and seed give the same result",
+        "phi_degrees": "a polygon belongs to a region when its normal lies within phi of world up",
+        "min_area": "notional minimum region area; the threshold is min_area * scene_scale**2",
+        "scene_scale": "scene lengths per notional length (100 for a scene modelled in centimetres)",
+        "visibility_rays": "rays per region that measure its visibility",
+        "visibility_threshold": "regions seen by fewer rays than this fraction are dismissed",
+        "visibility_use": "dismiss: visibility only drops regions; weight: it also scales weights; auto: weight from 64 rays",
+        "hemisphere": "radius of the ray hemisphere: the region (local), its furniture, or the whole scene",
+        "clearance_rays": "upward rays that measure the free height above a region",
+        "population_min": "GA population for the least neat batches",
+        "population_max": "GA population for the neatest batches",
+        "generations_min": "GA generations for the least neat batches",
+        "generations_max": "GA generations for the neatest batches",
+        "collision_shape": "shape of each item in the physics settle: its bounding box, or its convex hull",
+    }
+
+    def validate(self) -> List[str]:
+        """Every problem, as a message naming the setting; [] when all is well."""
+        errors: List[str] = []
+
+        def check(ok: bool, message: str) -> None:
+            if not ok:
+                errors.append(message)
+
+        def finite(v: Any) -> bool:
+            return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+        check(self.amount_mode in AMOUNT_MODES, f"amount_mode must be one of {AMOUNT_MODES}, not {self.amount_mode!r}")
+        if self.amount_mode == "count":
+            check(isinstance(self.count, int) and self.count >= 0, f"count must be a whole number >= 0, not {self.count!r}")
+        else:
+            check(finite(self.volume) and self.volume >= 0, f"volume must be >= 0, not {self.volume!r}")
+        check(isinstance(self.seed, int) and 0 <= self.seed < 2**63, f"seed must be a whole number >= 0, not {self.seed!r}")
+        check(finite(self.phi_degrees) and 0 < self.phi_degrees < 90, f"phi_degrees must lie in (0, 90), not {self.phi_degrees!r}")
+        check(finite(self.min_area) and self.min_area >= 0, f"min_area must be >= 0, not {self.min_area!r}")
+        check(finite(self.scene_scale) and self.scene_scale > 0, f"scene_scale must be > 0, not {self.scene_scale!r}")
+        check(isinstance(self.visibility_rays, int) and self.visibility_rays >= 0,
+              f"visibility_rays must be a whole number >= 0, not {self.visibility_rays!r}")
+        check(finite(self.visibility_threshold) and 0 <= self.visibility_threshold <= 1,
+              f"visibility_threshold must lie in [0, 1], not {self.visibility_threshold!r}")
+        check(self.visibility_use in VISIBILITY_USES, f"visibility_use must be one of {VISIBILITY_USES}, not {self.visibility_use!r}")
+        check(self.hemisphere in HEMISPHERES, f"hemisphere must be one of {HEMISPHERES}, not {self.hemisphere!r}")
+        check(isinstance(self.clearance_rays, int) and self.clearance_rays >= 0,
+              f"clearance_rays must be a whole number >= 0, not {self.clearance_rays!r}")
+        for name in ("population", "generations"):
+            lo, hi = getattr(self, name + "_min"), getattr(self, name + "_max")
+            ok = isinstance(lo, int) and isinstance(hi, int) and 1 <= lo <= hi
+            check(ok, f"{name} bounds must be whole numbers with 1 <= minimum <= maximum, not ({lo!r}, {hi!r})")
+        check(self.collision_shape in COLLISION_SHAPES,
+              f"collision_shape must be one of {COLLISION_SHAPES}, not {self.collision_shape!r}")
+        return errors
+
+    def check(self) -> "Settings":
+        errors = self.validate()
+        if errors:
+            raise ValueError("; ".join(errors))
+        return self
+
+    def analysis_kwargs(self) -> Dict[str, Any]:
+        return {
+            "phi_degrees": float(self.phi_degrees),
+            "min_area": float(self.min_area),
+            "scene_scale": float(self.scene_scale),
+            "visibility_rays": int(self.visibility_rays),
+            "visibility_threshold": float(self.visibility_threshold),
+            "visibility_use": self.visibility_use,
+            "hemisphere": self.hemisphere,
+            "clearance_rays": int(self.clearance_rays),
+            "seed": int(self.seed),
+        }
+
+    def placement_kwargs(self) -> Dict[str, Any]:
+        kw = self.analysis_kwargs()
+        if self.amount_mode == "count":
+            kw["count"] = int(self.count)
+        else:
+            kw["volume"] = float(self.volume)
+        kw["population"] = (int(self.population_min), int(self.population_max))
+        kw["generations"] = (int(self.generations_min), int(self.generations_max))
+        kw["collision_shape"] = self.collision_shape
+        return kw
+
+    def to_dict(self) -> Dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: Dict[str, Any]) -> "Settings":
+        names = {f.name for f in fields(cls)}
+        unknown = set(data) - names
+        if unknown:
+            raise ValueError(f"unknown settings: {sorted(unknown)}")
+        return cls(**data)
+
+
+def defaults_table() -> List[Tuple[str, Any, str]]:
+    """(name, default, meaning) for every setting, for the README."""
+    s = Settings()
+    return [(f.name, getattr(s, f.name), Settings.HELP[f.name]) for f in fields(Settings)]

@@ -1,0 +1,326 @@
+"""The clutter library on the Blender side: collection trees and folders on disk.
+
+* :func:`from_collection` reads a collection tree: child collections are
+  classes, the mesh objects directly in a collection are its items, and class
+  parameters are custom properties on the collections (and objects).
+* :func:`import_folder` imports a folder into a hidden library collection
+  (sub-folders become child collections, each model file one item object,
+  ``clutter.json`` parameters become custom properties), so the result is
+  again a collection tree.
+* :func:`measure_item` measures an item from its evaluated mesh in the
+  item's frame: the object's own axes with its world scale and rotation
+  applied, but not its location. Bounding box and convex hull therefore come
+  from the mesh, not from where the origin happens to be.
+
+The item frame of object ``o`` is ``linear(o.matrix_world)``; a placed copy
+gets ``matrix_world = PlacedItem.matrix @ linear(o.matrix_world)``.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Dict, List, Optional, Tuple
+
+import bmesh
+import bpy
+import numpy as np
+from mathutils import Matrix
+
+from . import scene_io
+from .core import library as core_library
+from .core import params as core_params
+
+LIBRARY_PROP = "clutter_library_folder"  # on a collection imported from a folder
+
+
+def item_frame(obj) -> Matrix:
+    """The world matrix of ``obj`` without its translation (the item's frame)."""
+    m = obj.matrix_world.copy()
+    m.translation = (0.0, 0.0, 0.0)
+    return m
+
+
+def _vertices_in_item_frame(obj, depsgraph) -> Optional[np.ndarray]:
+    obj_eval = obj.evaluated_get(depsgraph) if depsgraph is not None else obj
+    mesh = obj_eval.to_mesh()
+    try:
+        n = len(mesh.vertices) if mesh is not None else 0
+        if n == 0:
+            return None
+        co = np.empty(n * 3, dtype=np.float64)
+        mesh.vertices.foreach_get("co", co)
+    finally:
+        obj_eval.to_mesh_clear()
+    m = np.array(item_frame(obj), dtype=np.float64)
+    return co.reshape(n, 3) @ m[:3, :3].T
+
+
+def convex_hull_points(points: np.ndarray) -> np.ndarray:
+    """Vertices of the convex hull of ``points`` (bmesh's quickhull)."""
+    bm = bmesh.new()
+    try:
+        for p in points:
+            bm.verts.new(p)
+        res = bmesh.ops.convex_hull(bm, input=list(bm.verts), use_existing_faces=False)
+        interior = {id(v) for v in res.get("geom_interior", [])}
+        unused = {id(v) for v in res.get("geom_unused", [])}
+        hull = [tuple(v.co) for v in bm.verts if id(v) not in interior and id(v) not in unused]
+    finally:
+        bm.free()
+    return np.array(hull, dtype=np.float64).reshape(-1, 3)
+
+
+def measure_item(obj, depsgraph=None) -> Optional[Tuple[List[float], List[float], np.ndarray]]:
+    """(size, centre_offset, hull points) of ``obj`` in its item frame, or None if it has no vertices."""
+    v = _vertices_in_item_frame(obj, depsgraph)
+    if v is None:
+        return None
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    size = np.maximum(hi - lo, 1e-6)
+    centre = (lo + hi) / 2.0
+    hull = convex_hull_points(v) if len(v) >= 4 else v
+    return size.tolist(), centre.tolist(), hull
+
+
+def _idprops(idblock) -> Dict:
+    out = {}
+    for key in idblock.keys():
+        if key.startswith("_") or key in ("cycles",):
+            continue
+        value = idblock[key]
+        if hasattr(value, "to_dict"):
+            value = value.to_dict()
+        out[key] = value
+    return out
+
+
+def params_of(idblock) -> Dict:
+    """Class parameters set as custom properties on a collection or object."""
+    raw = {k: v for k, v in _idprops(idblock).items() if k in core_params.PARAM_KEYS or k.startswith("pattern_")}
+    return core_params.parse_params(raw, f"{type(idblock).__name__} {idblock.name!r}", strict=False)
+
+
+def class_name(coll) -> str:
+    """A class's name: the collection's "clutter_name" property (set by imports, since Blender
+    renames clashing collections to "books.001"), else the collection's name."""
+    return core_library.clean_name(str(coll.get("clutter_name", coll.name)))
+
+
+def from_collection(root, depsgraph=None) -> Tuple[core_library.ClassNode, Dict[str, "bpy.types.Object"]]:
+    """The class tree of collection ``root``, and a map item path -> library object."""
+    objects: Dict[str, bpy.types.Object] = {}
+
+    def build(coll, prefix: str) -> core_library.ClassNode:
+        node = core_library.ClassNode(class_name(coll), params_of(coll))
+        for child in sorted(coll.children, key=class_name):
+            sub = build(child, prefix + class_name(child) + "/")
+            if sub.item_count():
+                node.classes.append(sub)
+        for obj in sorted(coll.objects, key=lambda o: o.name):
+            if obj.type not in scene_io.MESH_LIKE_TYPES:
+                continue
+            measured = measure_item(obj, depsgraph)
+            if measured is None:
+                continue
+            size, centre, hull = measured
+            name = core_library.clean_name(obj.get("clutter_item_name", obj.name))
+            item = core_library.ItemNode(name, tuple(size), tuple(centre), hull, params_of(obj), obj)
+            node.items.append(item)
+            objects[prefix + name] = obj
+        return node
+
+    tree = build(root, "")
+    return tree, objects
+
+
+# --------------------------------------------------------------------------
+# folder import
+
+
+def _operator_exists(idname: str) -> bool:
+    mod, name = idname.split(".")
+    try:
+        getattr(getattr(bpy.ops, mod), name).get_rna_type()
+        return True
+    except (AttributeError, KeyError):
+        return False
+
+
+def _import_file(path: str) -> List["bpy.types.Object"]:
+    """Import one model file; return the objects it created."""
+    ext = os.path.splitext(path)[1].lower()
+    before = set(bpy.data.objects)
+    if ext in (".glb", ".gltf"):
+        scene_io.ensure_numpy_bool_shim()
+        bpy.ops.import_scene.gltf(filepath=path)
+    elif ext == ".obj":
+        if _operator_exists("wm.obj_import"):
+            bpy.ops.wm.obj_import(filepath=path, forward_axis="NEGATIVE_Z", up_axis="Y")
+        else:  # pragma: no cover - Blender < 3.2
+            bpy.ops.import_scene.obj(filepath=path)
+    elif ext == ".ply":
+        if _operator_exists("wm.ply_import"):
+            bpy.ops.wm.ply_import(filepath=path)
+        else:
+            bpy.ops.import_mesh.ply(filepath=path)
+    elif ext == ".stl":
+        if _operator_exists("wm.stl_import"):
+            bpy.ops.wm.stl_import(filepath=path)
+        else:
+            bpy.ops.import_mesh.stl(filepath=path)
+    elif ext in (".wrl", ".x3d"):
+        bpy.ops.import_scene.x3d(filepath=path)
+    elif ext == ".blend":
+        with bpy.data.libraries.load(path, link=False) as (src, dst):
+            dst.objects = list(src.objects)
+        for obj in dst.objects:
+            if obj is not None and obj not in before:
+                bpy.context.scene.collection.objects.link(obj)
+    else:
+        raise ValueError(f"{path}: not a model file ({', '.join(core_library.MODEL_EXTENSIONS)})")
+    return [o for o in bpy.data.objects if o not in before]
+
+
+def _merge_to_item(name: str, new_objects, coll) -> Optional["bpy.types.Object"]:
+    """One mesh object (identity transform, world-space vertices) from an imported file's objects.
+
+    The imported objects and their meshes are removed. Materials are kept per face.
+    """
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    bm = bmesh.new()
+    materials: List = []
+    for obj in new_objects:
+        if obj.type not in scene_io.MESH_LIKE_TYPES:
+            continue
+        obj_eval = obj.evaluated_get(depsgraph)
+        mesh = obj_eval.to_mesh()
+        try:
+            if mesh is None or not len(mesh.polygons):
+                continue
+            mesh = mesh.copy()
+        finally:
+            obj_eval.to_mesh_clear()
+        mesh.transform(obj.matrix_world)
+        if obj.matrix_world.determinant() < 0:
+            mesh.flip_normals()
+        offset = len(materials)
+        for mat in mesh.materials:
+            materials.append(mat)
+        for poly in mesh.polygons:
+            poly.material_index += offset
+        bm.from_mesh(mesh)
+        bpy.data.meshes.remove(mesh)
+    for obj in new_objects:
+        data = obj.data
+        bpy.data.objects.remove(obj)
+        if isinstance(data, bpy.types.Mesh) and data.users == 0:
+            bpy.data.meshes.remove(data)
+    if not len(bm.faces):
+        bm.free()
+        return None
+    mesh = bpy.data.meshes.new(name)
+    bm.to_mesh(mesh)
+    bm.free()
+    for mat in materials:
+        mesh.materials.append(mat)
+    obj = bpy.data.objects.new(name, mesh)
+    obj["clutter_item_name"] = name
+    coll.objects.link(obj)
+    return obj
+
+
+def _set_params(idblock, params: Dict) -> None:
+    for key, value in params.items():
+        if key == "items":
+            continue
+        if key == "patterns":
+            for p, c in value.items():
+                idblock[f"pattern_{p}"] = float(c)
+        else:
+            idblock[key] = value
+
+
+def find_imported(folder: str) -> Optional["bpy.types.Collection"]:
+    folder = os.path.realpath(folder)
+    for coll in bpy.data.collections:
+        if coll.get(LIBRARY_PROP) == folder:
+            return coll
+    return None
+
+
+def import_folder(folder: str, reuse: bool = True, warnings: Optional[List[str]] = None) -> "bpy.types.Collection":
+    """Import a library folder into a hidden collection tree (reused if already imported).
+
+    The collection is linked under the scene collection, hidden in viewport
+    and render, and marked with the folder's real path.
+    """
+    folder = os.path.realpath(folder)
+    if not os.path.isdir(folder):
+        raise ValueError(f"library folder not found: {folder}")
+    if reuse:
+        found = find_imported(folder)
+        if found is not None:
+            return found
+    scene = bpy.context.scene
+    view_layer = bpy.context.view_layer
+    root = bpy.data.collections.new(f"Clutter Library ({os.path.basename(folder) or folder})")
+    root[LIBRARY_PROP] = folder
+    scene.collection.children.link(root)
+    saved_active = view_layer.active_layer_collection
+    try:
+        def walk(path: str, coll) -> int:
+            params = core_params.read_clutter_json(path)
+            _set_params(coll, params)
+            item_params = params.get("items", {})
+            count = 0
+            for entry in sorted(os.listdir(path)):
+                full = os.path.join(path, entry)
+                if os.path.isdir(full):
+                    child = bpy.data.collections.new(entry)
+                    child["clutter_name"] = entry
+                    coll.children.link(child)
+                    n = walk(full, child)
+                    if n == 0:
+                        bpy.data.collections.remove(child)
+                    count += n
+                elif entry.lower().endswith(core_library.MODEL_EXTENSIONS):
+                    name = os.path.splitext(entry)[0]
+                    try:
+                        new = _import_file(full)
+                    except Exception as exc:  # an importer's failure names the file, we keep going
+                        if warnings is not None:
+                            warnings.append(f"{full}: import failed ({exc})")
+                        continue
+                    obj = _merge_to_item(name, new, coll)
+                    if obj is None:
+                        if warnings is not None:
+                            warnings.append(f"{full}: no mesh in the file")
+                        continue
+                    _set_params(obj, item_params.get(name, {}))
+                    count += 1
+            return count
+
+        walk(folder, root)
+    except Exception:
+        remove_collection_tree(root)
+        raise
+    finally:
+        try:
+            view_layer.active_layer_collection = saved_active
+        except Exception:  # pragma: no cover
+            pass
+    root.hide_viewport = True
+    root.hide_render = True
+    return root
+
+
+def remove_collection_tree(coll) -> None:
+    """Delete a collection, its children, their objects and the meshes only they used."""
+    for child in list(coll.children):
+        remove_collection_tree(child)
+    for obj in list(coll.objects):
+        data = obj.data
+        bpy.data.objects.remove(obj)
+        if isinstance(data, bpy.types.Mesh) and data.users == 0:
+            bpy.data.meshes.remove(data)
+    bpy.data.collections.remove(coll)

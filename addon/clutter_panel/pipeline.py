@@ -1,0 +1,358 @@
+"""What Find Regions, Augment and the CLI share: gathering, marshalling, writing.
+
+Everything here runs on the main thread, except :meth:`AugmentJob.run`,
+which only calls the native module on prepared arrays (no bpy).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from typing import Any, Dict, Iterable, List, Optional, Set, Tuple
+
+import bpy
+from mathutils import Matrix
+
+from . import library_io, native, scene_io
+from .core import report as core_report
+from .core import tags as core_tags
+from .core.library import to_native as library_to_native
+from .core.settings import Settings
+
+OUTPUT_NAME = "Clutter"
+PREVIEW_COLLECTION = "Clutter Region Preview"
+ITEM_PROP = "clutter_item"  # marks generated objects; value is the class path of the item
+
+
+# --------------------------------------------------------------------------
+# gathering
+
+
+def library_collection(props, warnings: Optional[List[str]] = None, create: bool = True):
+    """(collection, created) of the library the settings name; folder libraries are imported."""
+    if props.library_source == "FOLDER":
+        folder = bpy.path.abspath(props.library_folder) if props.library_folder else ""
+        if not folder:
+            raise ValueError("no library folder is set")
+        found = library_io.find_imported(folder)
+        if found is not None or not create:
+            return found, False
+        return library_io.import_folder(folder, warnings=warnings), True
+    if props.library_collection is None:
+        raise ValueError("no library collection is set")
+    return props.library_collection, False
+
+
+def _all_objects(coll) -> Set:
+    return set(coll.all_objects) if coll is not None else set()
+
+
+def excluded_objects(scene, props, library=None) -> Set:
+    out = set()
+    out |= _all_objects(library if library is not None else props.library_collection)
+    if props.library_source == "FOLDER" and props.library_folder:
+        out |= _all_objects(library_io.find_imported(bpy.path.abspath(props.library_folder)))
+    out |= _all_objects(output_collection(scene, props, create=False))
+    preview = bpy.data.collections.get(PREVIEW_COLLECTION)
+    out |= _all_objects(preview)
+    out |= {o for o in bpy.data.objects if ITEM_PROP in o.keys()}
+    return out
+
+
+def gather_furniture(scene, view_layer, props, library=None) -> Tuple[List, List]:
+    """(furniture, obstacles): furniture gets regions; obstacles only block rays and items."""
+    skip = excluded_objects(scene, props, library)
+    visible = [o for o in scene.objects if o.type in scene_io.MESH_LIKE_TYPES and o.visible_get(view_layer=view_layer)
+               and o not in skip]
+    if props.furniture_collection is not None:
+        chosen = _all_objects(props.furniture_collection)
+        furniture = [o for o in visible if o in chosen]
+        obstacles = [o for o in visible if o not in chosen]
+    else:
+        furniture, obstacles = visible, []
+    furniture.sort(key=lambda o: o.name)
+    obstacles.sort(key=lambda o: o.name)
+    return furniture, obstacles
+
+
+def _parents(scene) -> Dict:
+    parent = {}
+
+    def walk(coll):
+        for child in coll.children:
+            parent.setdefault(child, coll)
+            walk(child)
+
+    walk(scene.collection)
+    return parent
+
+
+def _tag_dict(tag, where: str, known, warnings) -> Dict[str, Any]:
+    comp = core_tags.normalise_composition(
+        [(r.class_path, r.weight) for r in tag.composition], where, known, warnings)
+    return core_tags.make_tag(comp, tag.attraction, tag.neatness, where)
+
+
+def tag_source(obj, scene, parents=None):
+    """The ClutterTag that applies to ``obj`` (its override, or its nearest tagged collection), or None."""
+    if obj.clutter_tag.use:
+        return obj.clutter_tag, f"object {obj.name!r}"
+    parents = parents if parents is not None else _parents(scene)
+    for coll in obj.users_collection:
+        c = coll
+        while c is not None:
+            if c.clutter_tag.use:
+                return c.clutter_tag, f"collection {c.name!r}"
+            c = parents.get(c)
+    return None, None
+
+
+def gather_tags(scene, props, furniture, known_classes=None, warnings=None) -> Dict[str, Any]:
+    """place_clutter's tags: the global default, each tagged furniture's tag, and region overrides."""
+    parents = _parents(scene)
+    default = _tag_dict_from_rows(props.default_composition, "global composition", known_classes, warnings)
+    objects = {}
+    regions = []
+    for obj in furniture:
+        tag, where = tag_source(obj, scene, parents)
+        if tag is not None:
+            objects[obj.name] = _tag_dict(tag, f"tag of {where}", known_classes, warnings)
+        for o in obj.clutter_regions:
+            comp = None
+            if o.use_composition and len(o.composition):
+                comp = core_tags.normalise_composition(
+                    [(r.class_path, r.weight) for r in o.composition],
+                    f"override of region {core_tags.region_key(obj.name, o.polygon)}", known_classes, warnings)
+            regions.append(core_tags.make_override(obj.name, o.polygon, o.enabled, comp, o.weight_scale))
+    return core_tags.make_tags(default, objects, regions)
+
+
+def _tag_dict_from_rows(rows, where, known, warnings):
+    comp = core_tags.normalise_composition([(r.class_path, r.weight) for r in rows], where, known, warnings)
+    return core_tags.make_tag(comp, 1.0, 1.0, where)
+
+
+def export_scene(furniture, obstacles, depsgraph, tags) -> List[dict]:
+    """Dicts for the native module: furniture with its F_A, obstacles with F_A = 0."""
+    attraction = {name: t["attraction"] for name, t in tags["objects"].items()}
+    data = scene_io.export_objects(furniture, depsgraph, attraction)
+    data += scene_io.export_objects(obstacles, depsgraph, 0.0)
+    return data
+
+
+# --------------------------------------------------------------------------
+# output
+
+
+def output_collection(scene, props, create: bool = True):
+    if props.output_collection is not None:
+        return props.output_collection
+    coll = bpy.data.collections.get(OUTPUT_NAME)
+    if coll is None and create:
+        coll = bpy.data.collections.new(OUTPUT_NAME)
+        scene.collection.children.link(coll)
+    if coll is not None and create:
+        props.output_collection = coll
+    return coll
+
+
+def clear_output(coll) -> int:
+    """Remove the generated objects of a collection; return how many."""
+    if coll is None:
+        return 0
+    n = 0
+    for obj in list(coll.objects):
+        if ITEM_PROP in obj.keys():
+            bpy.data.objects.remove(obj)
+            n += 1
+    return n
+
+
+def write_result(result, coll, item_objects: Dict[str, Any], seed: int) -> List:
+    """Linked duplicates of the library objects, one per placed item, in ``coll``."""
+    clear_output(coll)
+    made = []
+    for i, p in enumerate(result.placed):
+        src = item_objects.get(p.item_path)
+        if src is None:
+            raise ValueError(f"placed item {p.item_path!r} is not in the library")
+        obj = bpy.data.objects.new(f"{src.name}.clutter", src.data)
+        obj.matrix_world = Matrix([list(row) for row in p.matrix]) @ library_io.item_frame(src)
+        obj[ITEM_PROP] = p.item_path
+        obj["clutter_region"] = core_tags.region_key(p.region[0], p.region[1])
+        obj["clutter_batch"] = int(p.batch)
+        obj["clutter_fitness"] = float(p.fitness)
+        obj["clutter_index"] = i
+        obj["clutter_seed"] = int(seed)
+        coll.objects.link(obj)
+        made.append(obj)
+    return made
+
+
+# --------------------------------------------------------------------------
+# the job
+
+
+class AugmentJob:
+    """One Augment run: :meth:`prepare` (main thread), :meth:`run` (any thread), :meth:`finish` (main).
+
+    ``prepare`` reads the scene and, for a folder library not yet imported,
+    imports it; :meth:`discard` undoes exactly that, so a cancel or an error
+    leaves the scene as it was. Only :meth:`finish` writes the result.
+    """
+
+    def __init__(self, context, props=None):
+        self.scene = context.scene
+        self.view_layer = context.view_layer
+        self.props = props if props is not None else self.scene.clutter
+        self.settings: Settings = self.props.to_settings()
+        self.warnings: List[str] = []
+        self.error: Optional[BaseException] = None
+        self.result = None
+        self.cancelled = False
+        self.seconds = 0.0
+        self.thread: Optional[threading.Thread] = None
+        self.ctx = None
+        self._created_library = None
+        self._data_before = None
+
+    # main thread
+    def prepare(self) -> None:
+        self.settings.check()
+        self.cn = native.load()
+        if not hasattr(self.cn, "place_clutter"):
+            raise RuntimeError("the Clutter native module has no place_clutter yet: rebuild it")
+        self._data_before = {k: set(getattr(bpy.data, k)) for k in ("materials", "meshes", "images", "objects")}
+        lib, created = library_collection(self.props, self.warnings)
+        if created:
+            self._created_library = lib
+        depsgraph = bpy.context.evaluated_depsgraph_get()
+        tree, self.item_objects = library_io.from_collection(lib, depsgraph)
+        self.library = library_to_native(tree)
+        known = tree.class_paths()
+        furniture, obstacles = gather_furniture(self.scene, self.view_layer, self.props, lib)
+        if not furniture:
+            raise ValueError("no furniture: no visible mesh outside the library and the output")
+        self.furniture_names = [o.name for o in furniture]
+        self.tags = gather_tags(self.scene, self.props, furniture, known, self.warnings)
+        self.objects = export_scene(furniture, obstacles, depsgraph, self.tags)
+        self.kwargs = self.settings.placement_kwargs()
+        self.ctx = self.cn.Context()
+
+    # worker thread: no bpy here
+    def run(self) -> None:
+        t0 = time.perf_counter()
+        try:
+            self.result = self.cn.place_clutter(self.objects, self.library, self.tags, context=self.ctx, **self.kwargs)
+        except self.cn.Cancelled:
+            self.cancelled = True
+        except BaseException as exc:  # reported on the main thread
+            self.error = exc
+        self.seconds = time.perf_counter() - t0
+
+    def start(self) -> None:
+        self.thread = threading.Thread(target=self.run, name="clutter-augment", daemon=True)
+        self.thread.start()
+
+    def cancel(self) -> None:
+        if self.ctx is not None:
+            self.ctx.cancel()
+
+    @property
+    def done(self) -> bool:
+        return self.thread is not None and not self.thread.is_alive()
+
+    @property
+    def progress(self) -> float:
+        return float(self.ctx.progress) if self.ctx is not None else 0.0
+
+    def wait(self, timeout: Optional[float] = None) -> None:
+        if self.thread is not None:
+            self.thread.join(timeout)
+
+    # main thread
+    def discard(self) -> None:
+        """Undo what prepare did (a folder import), leaving the scene as it was."""
+        if self._created_library is not None:
+            library_io.remove_collection_tree(self._created_library)
+            self._created_library = None
+            if self._data_before is not None:
+                for kind in ("materials", "meshes", "images"):
+                    coll = getattr(bpy.data, kind)
+                    for block in [b for b in coll if b not in self._data_before[kind]]:
+                        if block.users == 0:
+                            coll.remove(block)
+
+    def finish(self) -> List:
+        """Write the result (main thread); returns the new objects."""
+        if self.error is not None:
+            raise self.error
+        if self.result is None:
+            raise RuntimeError("the job has no result")
+        coll = output_collection(self.scene, self.props)
+        made = write_result(self.result, coll, self.item_objects, self.settings.seed)
+        self.warnings += list(self.result.warnings)
+        self.summary = core_report.summary(self.result, self.seconds)
+        self.props.last_summary = self.summary
+        self.object_names = [o.name for o in made]
+        return made
+
+    def report_dict(self) -> Dict[str, Any]:
+        return core_report.result_to_dict(
+            self.result, self.settings.to_dict(), getattr(self, "object_names", None), self.seconds,
+            {"furniture": self.furniture_names, "warnings_addon": list(self.warnings)})
+
+
+# --------------------------------------------------------------------------
+# Find Regions
+
+
+def find_regions(context, props=None, build_preview: bool = True, warnings: Optional[List[str]] = None):
+    """Analyse the furniture, fill the panel's region list and build the preview.
+
+    Returns (analysis, preview object or None). Reads furniture, never writes it.
+    """
+    from . import preview
+
+    scene = context.scene
+    props = props if props is not None else scene.clutter
+    settings = props.to_settings().check()
+    cn = native.load()
+    warnings = warnings if warnings is not None else []
+    lib = None
+    try:
+        lib, _ = library_collection(props, warnings, create=False)
+    except ValueError:
+        pass  # regions need no library
+    furniture, obstacles = gather_furniture(scene, context.view_layer, props, lib)
+    if not furniture:
+        raise ValueError("no furniture: no visible mesh outside the library and the output")
+    tags = gather_tags(scene, props, furniture, None, warnings)
+    depsgraph = context.evaluated_depsgraph_get()
+    exported = export_scene(furniture, obstacles, depsgraph, tags)
+    analysis = cn.analyse_scene(exported, **settings.analysis_kwargs())
+    warnings += list(analysis.warnings)
+    overrides = {(r["object"], r["polygon"]): r for r in tags["regions"]}
+
+    props.regions.clear()
+    rows = []
+    obstacle_names = {o.name for o in obstacles}
+    for r, dropped in [(r, False) for r in analysis.regions] + [(r, True) for r in analysis.dropped]:
+        if dropped and r.object_name in obstacle_names:
+            continue  # floors and walls are not furniture; do not list them
+        o = overrides.get((r.object_name, int(r.first_polygon)))
+        enabled = True if o is None else o["enabled"]
+        scale = 1.0 if o is None else o["weight_scale"]
+        row = props.regions.add()
+        row.object_name = r.object_name
+        row.first_polygon = int(r.first_polygon)
+        row.area = float(r.area)
+        row.visibility = float(r.visibility) if r.visibility == r.visibility else -1.0
+        row.clearance = float(r.clearance) if r.clearance == r.clearance else -1.0
+        row.weight = 0.0 if dropped else float(r.weight) * scale
+        row.dropped = dropped
+        row.drop_reason = r.drop_reason or ""
+        rows.append((r.object_name, int(r.first_polygon), list(r.polygons), row.weight, dropped or not enabled))
+    props.region_index = 0
+    obj = preview.build(scene, exported, rows, preview.LIFT * settings.scene_scale) if build_preview else None
+    return analysis, obj

@@ -1,0 +1,66 @@
+#pragma once
+// The whole clutter job (data flow steps 1 to 7): regions, weights, allocation, draws, and
+// placement of every item in turn, then a final settle that confirms all is at rest.
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "clutter/analysis.h"
+#include "clutter/batches.h"
+#include "clutter/library.h"
+#include "clutter/physics.h"
+#include "clutter/placement.h"
+#include "clutter/tags.h"
+
+namespace clutter {
+
+struct JobSettings {
+  AnalysisSettings analysis;
+  std::optional<std::int64_t> count;  // exactly one of count and volume
+  std::optional<double> volume;
+  Budget minimumBudget{8, 8};
+  Budget maximumBudget{35, 30};
+  PhysicsSettings physics;
+  PlacementSettings placement;
+  int retries = 2;                 // other picks of an item's class before it is rejected
+  double finalSettleSeconds = 1.0;
+  double finalTolerance = 0.01;    // an item moving more in the final settle is reported
+
+  void validate() const;
+};
+
+struct PlacedRecord {
+  int item = -1;
+  std::string itemPath;
+  Pose pose;                              // the box centre's world pose
+  std::array<double, 16> transform{};     // the item origin's world matrix, row-major, with scale
+  std::string regionObject;
+  Index regionPolygon = 0;
+  int batch = 0;
+  Evaluation evaluation;
+  int settleSteps = 0;
+};
+
+struct RejectedRecord {
+  std::string itemPath;
+  std::string regionObject;
+  Index regionPolygon = 0;
+  std::string reason;
+};
+
+struct JobResult {
+  std::vector<PlacedRecord> placed;
+  std::vector<RejectedRecord> rejected;
+  std::vector<std::string> warnings;
+  std::vector<int> unsettled;  // indices into placed that still moved in the final settle
+  std::map<std::string, double> timings;  // seconds per phase
+  std::uint64_t seed = 0;
+  SceneAnalysis analysis;
+};
+
+JobResult placeClutter(std::vector<SceneObject> furniture, const Library& library, const TagSet& tags,
+                       const JobSettings& settings, Context* context = nullptr);
+
+}  // namespace clutter

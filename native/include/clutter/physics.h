@@ -1,0 +1,82 @@
+#pragma once
+// The physical world (ODE, paper 4.1): furniture as static trimeshes, placed clutter frozen into
+// static geometry, and candidates settled as dynamic bodies together with only the placed items
+// near them, so that the cost of a settle does not grow with the clutter already placed.
+#include <memory>
+#include <vector>
+
+#include "clutter/analysis.h"
+#include "clutter/library.h"
+#include "clutter/pose.h"
+
+namespace clutter {
+
+enum class CollisionShape { Box, ConvexHull };
+
+struct PhysicsSettings {
+  double timeStep = 1.0 / 240.0;
+  int maxSteps = 480;           // 2 simulated seconds
+  int contactsPerPair = 16;     // fewer let a box on a fine trimesh spin forever
+  double friction = 0.8;
+  double rollingFriction = 0.002;
+  double density = 400.0;       // kg / m^3; only ratios matter
+  double restLinear = 0.004;    // m/s: below this (and restAngular) for restSteps, a body rests
+  double restAngular = 0.04;    // rad/s
+  int restSteps = 12;
+  double wakeMargin = 0.05;     // placed items this close to a candidate's box join its settle (m)
+  CollisionShape shape = CollisionShape::Box;
+};
+
+// Installs ODE's handlers once per process (its default handlers abort, which would kill the
+// user's Blender) and readies the calling thread to step worlds.
+void initPhysicsForThread();
+
+// One item to settle: its shape scaled to the world, its pose at spawn.
+struct Body {
+  OrientedBox box;                 // world box at spawn (centre, rotation, half extents)
+  std::vector<Vec3> hull;          // local hull points around the box centre, scaled; may be empty
+};
+
+struct SettleResult {
+  Pose pose;                 // the candidate's settled pose (its box centre)
+  int steps = 0;
+  bool rested = false;
+  double penetration = 0;    // deepest contact at the end (m)
+  bool touchedFurniture = false;
+  std::vector<int> woken;    // placed items that took part
+  std::vector<Pose> wokenPoses;  // their poses after the settle
+  std::vector<Movement> moved;   // and how far each moved
+};
+
+class PhysicsWorld {
+ public:
+  PhysicsWorld(const std::vector<SceneObject>& furniture, const PhysicsSettings& settings);
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  // Settles a candidate from `spawn` with the placed items near it; the world is left exactly as
+  // it was, so every candidate starts from the same snapshot.
+  SettleResult settle(const Body& spawn);
+  // Commits a settled candidate: the item is frozen at its settled pose, and the items it woke
+  // take their settled poses. Returns the new item's id.
+  int commit(const Body& spawn, const SettleResult& settled);
+
+  // Height of the first surface (furniture or placed clutter) below (x, y) from `top` down to
+  // `bottom`, or -infinity.
+  double surfaceBelow(double x, double y, double top, double bottom);
+
+  std::size_t itemCount() const;
+  const Pose& itemPose(int id) const;
+  const OrientedBox& itemBox(int id) const;
+
+  // Steps every placed item as a dynamic body for `seconds`; returns the ids of those that moved
+  // more than `tolerance` metres, and leaves all at their final poses.
+  std::vector<int> finalSettle(double seconds, double tolerance);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace clutter

@@ -1,0 +1,100 @@
+#pragma once
+// Placement of one item on one region (paper 4.2): a genetic algorithm over (position in the
+// region, die face up, yaw), screened on a predicted rest pose, with the final choice always made
+// on poses that ODE has settled.
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "clutter/batches.h"
+#include "clutter/patterns.h"
+#include "clutter/physics.h"
+#include "clutter/visibility.h"
+
+namespace clutter {
+
+// What placing on one region needs to know about it.
+struct RegionSite {
+  const Region* region = nullptr;
+  const RegionSampler* sampler = nullptr;
+  RegionShape shape;
+  double clearance = 0;  // free height above the region (+infinity when open)
+};
+RegionShape regionShape(const Region& region);
+
+// An item scaled into the world: its box half extents and, optionally, hull points around the
+// box centre, in its local frame.
+struct ItemBody {
+  Vec3 halfExtents;
+  std::vector<Vec3> hull;
+  ResolvedParams params;
+  double scale = 1;  // world size over library size
+};
+
+struct Genome {
+  double x = 0, y = 0;  // world position of the box centre over the region
+  int face = 0;         // die face up, 0..5 (dieFaceRotation)
+  double yawDegrees = 0;
+};
+
+// The batch an item belongs to: the boxes of its batch-mates already placed.
+struct BatchState {
+  std::vector<OrientedBox> boxes;
+};
+
+struct PlacementSettings {
+  bool screening = true;       // false: settle every candidate (slow; the reference for screening)
+  int settleShare = 10;        // settle at most one candidate in this many (screened search)
+  int minSettles = 3;
+  int maxSettles = 16;
+  double maxPenetration = 0.002;
+  double wallDistance = 0.6;   // vertical surfaces farther than this do not count for facing
+  std::vector<Attractor> attractors;
+};
+
+struct Evaluation {
+  PatternScores scores;
+  double fitness = 0;
+  bool acceptable = false;
+  std::string problem;  // why not acceptable
+};
+
+struct PlacementOutcome {
+  bool placed = false;
+  std::string reason;  // when not placed
+  Genome genome;
+  Body spawn;
+  SettleResult settled;
+  Evaluation evaluation;
+  int candidatesEvaluated = 0;
+  int candidatesSettled = 0;
+};
+
+class Placer {
+ public:
+  Placer(PhysicsWorld& world, const RayScene& rays, const PlacementSettings& settings);
+
+  // The spawn body for a genome: the least height that clears what lies under its footprint;
+  // nullopt when the item cannot fit under what is above the region.
+  std::optional<Body> spawnFor(const ItemBody& item, const RegionSite& site, const Genome& genome);
+  // Scores on the predicted rest pose (no physics): the screening fitness.
+  Evaluation predict(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Body& spawn);
+  // (world snapshot, genome) -> (settled state, score): settles from the spawn, scores the result.
+  Evaluation settleAndScore(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Body& spawn,
+                            SettleResult& settled);
+  // Runs the GA for one item with the given budget and seed. Does not commit.
+  PlacementOutcome place(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Budget& budget,
+                         std::uint64_t seed);
+
+  PhysicsWorld& world() { return world_; }
+
+ private:
+  PatternScores score(const ItemBody& item, const RegionSite& site, const BatchState& batch, const OrientedBox& box,
+                      const std::vector<Movement>& moved);
+  PhysicsWorld& world_;
+  const RayScene& rays_;
+  PlacementSettings settings_;
+};
+
+}  // namespace clutter

@@ -1,0 +1,128 @@
+#include "clutter/batches.h"
+
+#include <cmath>
+#include <string>
+
+#include "clutter/errors.h"
+
+namespace clutter {
+
+namespace {
+
+// A volume this many items cannot reach is a mistake (units, say), not a request to wait forever.
+constexpr std::size_t kMaxDraws = 1000000;
+
+// The draw sequence shared by both entry points: one call per item, in a fixed pattern of random
+// numbers so that a seed fixes the result.
+class Drawer {
+ public:
+  Drawer(const ResolvedComposition& composition, const Library& library, Random& random,
+         const std::function<bool(int)>& eligible)
+      : composition_(composition), library_(library), random_(random), eligible_(eligible),
+        exhausted_(composition.nodes.size(), false) {
+    if (composition.nodes.size() != composition.weights.size())
+      throw InvalidInput("composition has " + std::to_string(composition.nodes.size()) + " classes but " +
+                         std::to_string(composition.weights.size()) + " weights");
+    for (std::size_t i = 0; i < composition.nodes.size(); ++i) {
+      const int node = composition.nodes[i];
+      if (node < 0 || static_cast<std::size_t>(node) >= library.nodeCount())
+        throw InvalidInput("composition class " + std::to_string(node) + " is not a library node");
+      if (!std::isfinite(composition.weights[i]) || composition.weights[i] < 0)
+        throw InvalidInput("composition weight " + std::to_string(i) + " must be finite and >= 0");
+    }
+  }
+
+  // False when no composition class has an eligible item left.
+  bool next(Draw& out) {
+    if (havePrevious_ && random_.uniform() < previousLikelihood_) {
+      const int item = pick(previous_.classNode);
+      if (item >= 0) return finish(item, previous_.classNode, previous_.batch, out);
+    }
+    while (true) {
+      double total = 0;
+      for (std::size_t i = 0; i < exhausted_.size(); ++i)
+        if (!exhausted_[i]) total += composition_.weights[i];
+      if (!(total > 0)) return false;
+      double r = random_.uniform() * total;
+      std::size_t chosen = exhausted_.size();
+      for (std::size_t i = 0; i < exhausted_.size(); ++i) {
+        if (exhausted_[i] || !(composition_.weights[i] > 0)) continue;
+        chosen = i;
+        if ((r -= composition_.weights[i]) < 0) break;
+      }
+      const int classNode = composition_.nodes[chosen];
+      const int item = pick(classNode);
+      if (item >= 0) return finish(item, classNode, havePrevious_ ? previous_.batch + 1 : 0, out);
+      exhausted_[chosen] = true;  // nothing eligible below it: never try it again
+    }
+  }
+
+ private:
+  int pick(int classNode) {
+    return library_.pickItem(classNode, random_, [this](int item) { return !eligible_ || eligible_(item); });
+  }
+
+  bool finish(int item, int classNode, int batch, Draw& out) {
+    out = Draw{item, classNode, batch};
+    previous_ = out;
+    previousLikelihood_ = library_.resolve(item).batchLikelihood;
+    havePrevious_ = true;
+    return true;
+  }
+
+  const ResolvedComposition& composition_;
+  const Library& library_;
+  Random& random_;
+  const std::function<bool(int)>& eligible_;
+  std::vector<bool> exhausted_;
+  bool havePrevious_ = false;
+  Draw previous_;
+  double previousLikelihood_ = 0;
+};
+
+}  // namespace
+
+std::vector<Draw> drawItems(const ResolvedComposition& composition, const Library& library, std::size_t count,
+                            Random& random, const std::function<bool(int)>& eligible) {
+  Drawer drawer(composition, library, random, eligible);
+  std::vector<Draw> out;
+  out.reserve(count);
+  Draw d;
+  while (out.size() < count && drawer.next(d)) out.push_back(d);
+  return out;
+}
+
+std::vector<Draw> drawItemsByVolume(const ResolvedComposition& composition, const Library& library, double volume,
+                                    Random& random, const std::function<bool(int)>& eligible) {
+  if (!std::isfinite(volume) || volume < 0)
+    throw InvalidInput("the clutter volume is " + std::to_string(volume) + "; it must be finite and >= 0");
+  Drawer drawer(composition, library, random, eligible);
+  std::vector<Draw> out;
+  double total = 0;
+  Draw d;
+  while (total < volume && drawer.next(d)) {
+    if (out.size() == kMaxDraws)
+      throw InvalidInput("a volume of " + std::to_string(volume) + " needs more than " + std::to_string(kMaxDraws) +
+                         " items; check the units of the volume and of the library");
+    out.push_back(d);
+    const Vec3& s = library.shape(d.item).size;
+    total += s.x * s.y * s.z;
+  }
+  return out;
+}
+
+Budget budgetFor(double neatness, const Budget& minimum, const Budget& maximum) {
+  if (minimum.population < 1 || minimum.generations < 1 || maximum.population < 1 || maximum.generations < 1)
+    throw InvalidInput("GA budget populations and generations must be at least 1");
+  if (minimum.population > maximum.population || minimum.generations > maximum.generations)
+    throw InvalidInput("the minimum GA budget (population " + std::to_string(minimum.population) + ", generations " +
+                       std::to_string(minimum.generations) + ") exceeds the maximum (population " +
+                       std::to_string(maximum.population) + ", generations " + std::to_string(maximum.generations) +
+                       ")");
+  if (std::isnan(neatness)) throw InvalidInput("the neatness for the GA budget is NaN");
+  const double t = std::fmin(1.0, std::fmax(0.0, neatness));
+  const auto lerp = [t](int lo, int hi) { return static_cast<int>(std::lround(lo + t * (hi - lo))); };
+  return {lerp(minimum.population, maximum.population), lerp(minimum.generations, maximum.generations)};
+}
+
+}  // namespace clutter

@@ -1,0 +1,208 @@
+#include "clutter/job.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "clutter/allocation.h"
+#include "clutter/errors.h"
+
+namespace clutter {
+
+void JobSettings::validate() const {
+  analysis.validate();
+  if (count.has_value() == volume.has_value()) throw InvalidInput("give exactly one of count and volume");
+  if (count && *count < 0) throw InvalidInput("count must be >= 0");
+  if (volume && !(std::isfinite(*volume) && *volume >= 0)) throw InvalidInput("volume must be finite and >= 0");
+  budgetFor(0.5, minimumBudget, maximumBudget);  // throws for bad bounds
+  if (retries < 0) throw InvalidInput("retries must be >= 0");
+  if (!(finalSettleSeconds >= 0) || !(finalTolerance > 0)) throw InvalidInput("final settle settings must be positive");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+std::array<double, 16> originMatrix(const Pose& pose, const Vec3& centreOffset, double scale) {
+  // The box centre is origin + R * (offset * scale), so origin = centre - R * offset * scale.
+  const Vec3 origin = pose.position - pose.rotation.rotate(centreOffset * scale);
+  const Vec3 x = pose.rotation.rotate({scale, 0, 0}), y = pose.rotation.rotate({0, scale, 0}),
+             z = pose.rotation.rotate({0, 0, scale});
+  return {x.x, y.x, z.x, origin.x, x.y, y.y, z.y, origin.y, x.z, y.z, z.z, origin.z, 0, 0, 0, 1};
+}
+
+}  // namespace
+
+JobResult placeClutter(std::vector<SceneObject> furniture, const Library& library, const TagSet& tags,
+                       const JobSettings& settings, Context* context) {
+  settings.validate();
+  JobResult result;
+  result.seed = settings.analysis.seed;
+  tags.validate(library, result.warnings);
+  if (library.itemCount(Library::kRoot) == 0) throw InvalidInput("the clutter library has no items");
+  if (context) context->restartProgress();
+
+  // 1-4: regions and weights; each object's attraction comes from its tag.
+  auto start = Clock::now();
+  for (SceneObject& o : furniture) o.attraction *= tags.tagFor(o.name).attraction;
+  result.analysis = analyseScene(furniture, settings.analysis, nullptr);
+  checkCancelled(context);
+  // Region overrides: turn off or scale.
+  std::vector<AnalysedRegion> kept;
+  for (AnalysedRegion& r : result.analysis.regions) {
+    const std::string& object = furniture[r.region.objectIndex].name;
+    if (const RegionOverride* o = tags.overrideFor(object, r.region.firstPolygon)) {
+      if (!o->enabled) r.score.dropReason = "turned off by a region override";
+      r.score.weight *= o->weightScale;
+      if (r.score.dropReason.empty() && !(r.score.weight > 0)) r.score.dropReason = "weight scaled to 0 by a region override";
+    }
+    if (r.score.dropReason.empty())
+      kept.push_back(std::move(r));
+    else
+      result.analysis.dropped.push_back(std::move(r));
+  }
+  result.analysis.regions = std::move(kept);
+  result.timings["regions"] = seconds(start);
+  setProgress(context, 0.05);
+
+  // 5: allocation, then draws and batches per region.
+  start = Clock::now();
+  std::vector<double> weights;
+  for (const AnalysedRegion& r : result.analysis.regions) weights.push_back(r.score.weight);
+  std::vector<std::int64_t> counts;
+  std::vector<double> volumes;
+  if (weights.empty()) {
+    result.warnings.push_back("no region can take clutter, so nothing was placed");
+  } else if (settings.count) {
+    counts = allocateCounts(weights, *settings.count);
+  } else {
+    volumes = allocateVolume(weights, *settings.volume);
+  }
+  const double sceneScale = settings.analysis.weighting.sceneScale;
+  auto worldScale = [&](int item) { return sceneScale / library.resolve(item).notionalScale; };
+  struct Job {
+    std::size_t region;
+    Draw draw;
+    Budget budget;
+  };
+  std::vector<Job> jobs;
+  for (std::size_t r = 0; r < result.analysis.regions.size(); ++r) {
+    const AnalysedRegion& region = result.analysis.regions[r];
+    const std::string& object = furniture[region.region.objectIndex].name;
+    const Tag& tag = tags.tagFor(object);
+    const RegionOverride* o = tags.overrideFor(object, region.region.firstPolygon);
+    const ResolvedComposition composition =
+        resolveComposition(o && o->composition ? *o->composition : tag.composition,
+                           o && o->composition ? object + ":" + std::to_string(region.region.firstPolygon) : object,
+                           library, result.warnings);
+    const double clearance = region.clearance;
+    auto fits = [&](int item) {
+      const Vec3& s = library.shape(item).size;
+      return std::fmin(s.x, std::fmin(s.y, s.z)) * worldScale(item) < clearance;
+    };
+    Random random(deriveSeed(settings.analysis.seed, 0x5EED0000ull + r));
+    const std::vector<Draw> draws = counts.empty()
+                                        ? drawItemsByVolume(composition, library, volumes[r], random, fits)
+                                        : drawItems(composition, library, static_cast<std::size_t>(counts[r]), random, fits);
+    const std::size_t wanted = counts.empty() ? draws.size() : static_cast<std::size_t>(counts[r]);
+    for (std::size_t k = draws.size(); k < wanted; ++k)
+      result.rejected.push_back({"", object, region.region.firstPolygon, "no item of the composition fits the clearance"});
+    // Budget per batch from its neatness O_N = mean(C_N) * F_N.
+    std::map<int, std::pair<double, int>> neatness;
+    for (const Draw& d : draws) {
+      auto& n = neatness[d.batch];
+      n.first += library.resolve(d.item).neatness;
+      ++n.second;
+    }
+    for (const Draw& d : draws) {
+      const auto& n = neatness[d.batch];
+      jobs.push_back({r, d, budgetFor(n.first / n.second * tag.neatness, settings.minimumBudget, settings.maximumBudget)});
+    }
+  }
+  result.timings["allocation"] = seconds(start);
+
+  // 6: placement, one item at a time.
+  start = Clock::now();
+  RayScene rays;
+  for (const SceneObject& o : furniture)
+    rays.addMesh(o.mesh.vertices, o.mesh.triangles.empty() ? triangulate(o.mesh) : o.mesh.triangles);
+  rays.commit(context);
+  PhysicsWorld world(furniture, settings.physics);
+  Placer placer(world, rays, settings.placement);
+  std::vector<RegionSite> sites;
+  for (const AnalysedRegion& r : result.analysis.regions)
+    sites.push_back({&r.region, r.sampler.get(), regionShape(r.region), r.clearance});
+  std::vector<int> worldIds;              // per placed record
+  std::map<std::pair<std::size_t, int>, std::vector<int>> batchMembers;  // (region, batch) -> world ids
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    checkCancelled(context);
+    const Job& job = jobs[j];
+    const AnalysedRegion& region = result.analysis.regions[job.region];
+    const std::string& object = furniture[region.region.objectIndex].name;
+    Random picks(deriveSeed(settings.analysis.seed, 0xA11C0000ull + j));
+    int item = job.draw.item;
+    std::string lastReason;
+    bool placed = false;
+    for (int attempt = 0; attempt <= settings.retries && item >= 0 && !placed; ++attempt) {
+      const ItemShape& shape = library.shape(item);
+      const double scale = worldScale(item);
+      ItemBody body;
+      body.halfExtents = shape.size * (0.5 * scale);
+      for (const Vec3& p : shape.hull) body.hull.push_back((p - shape.centreOffset) * scale);
+      body.params = library.resolve(item);
+      body.scale = scale;
+      BatchState batch;
+      for (int id : batchMembers[{job.region, job.draw.batch}]) batch.boxes.push_back(world.itemBox(id));
+      const PlacementOutcome outcome =
+          placer.place(body, sites[job.region], batch, job.budget,
+                       deriveSeed(settings.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt)));
+      if (!outcome.placed) {
+        lastReason = outcome.reason;
+        // Retry with another pick of the same class.
+        const double clearance = region.clearance;
+        item = library.pickItem(job.draw.classNode, picks, [&](int candidate) {
+          const Vec3& s = library.shape(candidate).size;
+          return std::fmin(s.x, std::fmin(s.y, s.z)) * worldScale(candidate) < clearance;
+        });
+        continue;
+      }
+      const int id = world.commit(outcome.spawn, outcome.settled);
+      batchMembers[{job.region, job.draw.batch}].push_back(id);
+      PlacedRecord record;
+      record.item = item;
+      record.itemPath = library.path(item);
+      record.regionObject = object;
+      record.regionPolygon = region.region.firstPolygon;
+      record.batch = job.draw.batch;
+      record.evaluation = outcome.evaluation;
+      record.settleSteps = outcome.settled.steps;
+      result.placed.push_back(std::move(record));
+      worldIds.push_back(id);
+      placed = true;
+    }
+    if (!placed)
+      result.rejected.push_back({library.path(job.draw.item), object, region.region.firstPolygon,
+                                 lastReason.empty() ? "no eligible item to retry with" : lastReason});
+    setProgress(context, 0.05 + 0.9 * static_cast<double>(j + 1) / static_cast<double>(jobs.size()));
+  }
+  result.timings["placement"] = seconds(start);
+
+  // 7: a final settle of everything confirms it rests; the output takes its final poses.
+  start = Clock::now();
+  checkCancelled(context);
+  const std::vector<int> moved = world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance);
+  for (std::size_t i = 0; i < result.placed.size(); ++i) {
+    PlacedRecord& record = result.placed[i];
+    record.pose = world.itemPose(worldIds[i]);
+    record.transform = originMatrix(record.pose, library.shape(record.item).centreOffset, worldScale(record.item));
+    if (std::find(moved.begin(), moved.end(), worldIds[i]) != moved.end())
+      result.unsettled.push_back(static_cast<int>(i));
+  }
+  if (!result.unsettled.empty())
+    result.warnings.push_back(std::to_string(result.unsettled.size()) + " items still moved in the final settle");
+  result.timings["final_settle"] = seconds(start);
+  setProgress(context, 1.0);
+  return result;
+}
+
+}  // namespace clutter

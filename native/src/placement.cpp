@@ -1,0 +1,315 @@
+// The only translation unit that includes GAlib: its headers declare a catch-all operator!= that
+// would hijack comparisons anywhere else.
+#include "clutter/placement.h"
+
+#include <ga/GARealGenome.h>
+#include <ga/GASimpleGA.h>
+#include <ga/garandom.h>
+
+#include <ga/GARealGenome.C>  // without it every real gene silently stays at its lower bound
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "clutter/errors.h"
+
+namespace clutter {
+
+RegionShape regionShape(const Region& region) {
+  RegionShape shape;
+  shape.height = region.centroid.z;
+  for (const auto& loop : region.boundaryLoops) {
+    std::vector<std::array<double, 2>> flat;
+    for (const Vec3& p : loop) flat.push_back({p.x, p.y});
+    shape.loops.push_back(std::move(flat));
+  }
+  return shape;
+}
+
+namespace {
+
+constexpr double kSpawnGap = 0.001;  // dropped from 1 mm above its support
+constexpr double kSupportTolerance = 0.002;
+constexpr int kFootprintSamples = 3;  // per side
+
+Quat rotationOf(const Genome& g) {
+  return Quat::fromAxisAngle(kWorldUp, g.yawDegrees * M_PI / 180.0) * dieFaceRotation(g.face);
+}
+
+double verticalHalfExtent(const OrientedBox& b) {
+  double h = 0;
+  for (int i = 0; i < 3; ++i) h += std::fabs(b.axis(i).z) * b.halfExtents[i];
+  return h;
+}
+
+// Points over the box's footprint on a grid in its two most horizontal axes, with grid offsets.
+struct FootprintPoint {
+  double x, y;
+  int u, v;
+};
+std::vector<FootprintPoint> footprint(const OrientedBox& b) {
+  int vertical = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::fabs(b.axis(i).z) > std::fabs(b.axis(vertical).z)) vertical = i;
+  const int a = (vertical + 1) % 3, c = (vertical + 2) % 3;
+  const Vec3 ea = b.axis(a) * (0.95 * b.halfExtents[a]), ec = b.axis(c) * (0.95 * b.halfExtents[c]);
+  std::vector<FootprintPoint> points;
+  const int half = kFootprintSamples / 2;
+  for (int u = -half; u <= half; ++u)
+    for (int v = -half; v <= half; ++v) {
+      const Vec3 p = b.centre + ea * (double(u) / half) + ec * (double(v) / half);
+      points.push_back({p.x, p.y, u, v});
+    }
+  return points;
+}
+
+// Whether the centre (0, 0) lies within the convex hull of the supported grid offsets: no open
+// half-plane through it may hold them all.
+bool centreSupported(const std::vector<std::pair<int, int>>& supported) {
+  for (const auto& s : supported)
+    if (s.first == 0 && s.second == 0) return true;
+  for (int k = 0; k < 16; ++k) {
+    const double t = k * M_PI / 8, dx = std::cos(t), dy = std::sin(t);
+    bool allOnOneSide = true;
+    for (const auto& s : supported)
+      if (s.first * dx + s.second * dy <= 1e-9) {
+        allOnOneSide = false;
+        break;
+      }
+    if (allOnOneSide) return false;
+  }
+  return supported.size() >= 2;
+}
+
+}  // namespace
+
+Placer::Placer(PhysicsWorld& world, const RayScene& rays, const PlacementSettings& settings)
+    : world_(world), rays_(rays), settings_(settings) {}
+
+std::optional<Body> Placer::spawnFor(const ItemBody& item, const RegionSite& site, const Genome& genome) {
+  Body body;
+  body.box = {{genome.x, genome.y, site.shape.height}, rotationOf(genome), item.halfExtents};
+  body.hull = item.hull;
+  const double hz = verticalHalfExtent(body.box);
+  const double base = site.shape.height;
+  const double ceiling = std::isfinite(site.clearance) ? base + site.clearance - 1e-4 : base + 2.0 + 4 * hz;
+  double support = -std::numeric_limits<double>::infinity();
+  for (const FootprintPoint& p : footprint(body.box))
+    support = std::max(support, world_.surfaceBelow(p.x, p.y, ceiling, base - 0.05));
+  if (!std::isfinite(support)) support = base;  // nothing below: it will fall, and scoring says so
+  if (support + 2 * hz > ceiling) return std::nullopt;
+  body.box.centre.z = support + hz + kSpawnGap;
+  return body;
+}
+
+PatternScores Placer::score(const ItemBody& item, const RegionSite& site, const BatchState& batch,
+                            const OrientedBox& box, const std::vector<Movement>& moved) {
+  const PatternWeights& w = item.params.patterns;
+  PatternScores s;
+  s.containment = patterns::containment(box, site.shape);
+  if (w.positional > 0) s.positional = patterns::positionalConformity(box, batch.boxes);
+  s.defaultOrientation = patterns::defaultOrientation(box.rotation);
+  if (w.orientationConformity > 0) {
+    std::vector<Quat> rotations;
+    for (const OrientedBox& b : batch.boxes) rotations.push_back(b.rotation);
+    s.orientationConformity = patterns::orientationConformity(box.rotation, rotations);
+  }
+  if (w.boundaryAlignment > 0) s.boundaryAlignment = patterns::boundaryAlignment(box, site.shape);
+  s.disruption = patterns::disruption(moved, 2.0 * length(item.halfExtents));
+  if (w.attractor > 0) s.attractor = patterns::attraction(box.centre, settings_.attractors);
+  if (w.facing > 0 && item.params.facingAxis >= 0) {
+    // The nearest vertical surface around the item, by horizontal rays at its centre's height.
+    std::optional<Vec3> away;
+    double nearest = settings_.wallDistance;
+    for (int k = 0; k < 16; ++k) {
+      const Vec3 dir{std::cos(k * M_PI / 8), std::sin(k * M_PI / 8), 0};
+      const double d = rays_.firstHit(box.centre, dir);
+      if (d < nearest) {
+        nearest = d;
+        away = dir * -1.0;
+      }
+    }
+    static const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    s.facing = patterns::facing(box.rotation, axes[item.params.facingAxis], away);
+  }
+  return s;
+}
+
+Evaluation Placer::predict(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Body& spawn) {
+  OrientedBox rest = spawn.box;
+  rest.centre.z -= kSpawnGap;
+  Evaluation e;
+  e.scores = score(item, site, batch, rest, {});
+  e.fitness = weightedFitness(e.scores, item.params.patterns);
+  // Tipping: the support under the footprint must surround the centre of mass.
+  const double bottom = rest.centre.z - verticalHalfExtent(rest);
+  std::vector<std::pair<int, int>> supported;
+  for (const FootprintPoint& p : footprint(rest))
+    if (world_.surfaceBelow(p.x, p.y, bottom + kSupportTolerance, bottom - kSupportTolerance) > -INFINITY)
+      supported.push_back({p.u, p.v});
+  e.acceptable = site.shape.contains(rest.centre.x, rest.centre.y) && centreSupported(supported);
+  if (!e.acceptable) e.fitness *= 0.5;  // may tip or fall: keep it, but behind stable poses
+  return e;
+}
+
+Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, const BatchState& batch,
+                                  const Body& spawn, SettleResult& settled) {
+  settled = world_.settle(spawn);
+  OrientedBox box{settled.pose.position, settled.pose.rotation, item.halfExtents};
+  Evaluation e;
+  e.scores = score(item, site, batch, box, settled.moved);
+  e.fitness = weightedFitness(e.scores, item.params.patterns);
+  const double bottom = box.centre.z - verticalHalfExtent(box), top = box.centre.z + verticalHalfExtent(box);
+  if (!settled.rested)
+    e.problem = "did not come to rest";
+  else if (settled.penetration > settings_.maxPenetration)
+    e.problem = "cuts into something";
+  else if (bottom < site.shape.height - 0.01)
+    e.problem = "fell off its region";
+  else if (!site.shape.contains(box.centre.x, box.centre.y))
+    e.problem = "ended off its region";
+  else if (std::isfinite(site.clearance) && top > site.shape.height + site.clearance)
+    e.problem = "does not fit under what is above";
+  e.acceptable = e.problem.empty();
+  return e;
+}
+
+namespace {
+
+// What the GA's callbacks reach through the genome's user data.
+struct Search {
+  Placer* placer;
+  const ItemBody* item;
+  const RegionSite* site;
+  const BatchState* batch;
+  Random* random;
+  Bounds area;
+  bool screening;
+  struct Seen {
+    Genome genome;
+    Body spawn;
+    Evaluation evaluation;
+    SettleResult settled;
+  };
+  std::vector<Seen> seen;
+  int evaluations = 0;
+};
+
+Genome decode(const GARealGenome& g) {
+  Genome out;
+  out.x = g.gene(0);
+  out.y = g.gene(1);
+  out.face = std::clamp(static_cast<int>(std::lround(g.gene(2))), 0, 5);
+  out.yawDegrees = g.gene(3);
+  return out;
+}
+
+float objective(GAGenome& genome) {
+  auto& g = static_cast<GARealGenome&>(genome);
+  auto* s = static_cast<Search*>(g.userData());
+  const Genome decoded = decode(g);
+  ++s->evaluations;
+  const std::optional<Body> spawn = s->placer->spawnFor(*s->item, *s->site, decoded);
+  if (!spawn) return 0.0f;
+  Search::Seen seen{decoded, *spawn, {}, {}};
+  if (s->screening) {
+    seen.evaluation = s->placer->predict(*s->item, *s->site, *s->batch, *spawn);
+  } else {
+    seen.evaluation = s->placer->settleAndScore(*s->item, *s->site, *s->batch, *spawn, seen.settled);
+    if (!seen.evaluation.acceptable) seen.evaluation.fitness = 0;
+  }
+  const float fitness = static_cast<float>(seen.evaluation.fitness);
+  s->seen.push_back(std::move(seen));
+  return fitness;
+}
+
+// Initial genomes: positions uniform in the region (paper figure 5), any face, any yaw.
+void initialise(GAGenome& genome) {
+  auto& g = static_cast<GARealGenome&>(genome);
+  auto* s = static_cast<Search*>(g.userData());
+  const Vec3 p = s->site->sampler->sample(*s->random);
+  g.gene(0, static_cast<float>(p.x));
+  g.gene(1, static_cast<float>(p.y));
+  g.gene(2, static_cast<float>(s->random->below(6)));
+  g.gene(3, static_cast<float>(s->random->uniform(0, 360)));
+}
+
+}  // namespace
+
+PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, const BatchState& batch,
+                               const Budget& budget, std::uint64_t seed) {
+  Random random(seed);
+  Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0};
+  GARealAlleleSetArray alleles;
+  alleles.add(static_cast<float>(search.area.min.x), static_cast<float>(search.area.max.x));
+  alleles.add(static_cast<float>(search.area.min.y), static_cast<float>(search.area.max.y));
+  float faces[6] = {0, 1, 2, 3, 4, 5};
+  alleles.add(6, faces);
+  alleles.add(0.0f, 360.0f, GAAllele::INCLUSIVE, GAAllele::EXCLUSIVE);
+  GARealGenome genome(alleles, objective, &search);
+  genome.initializer(initialise);
+  // GAlib's generator is global: reset it from this item's seed, so every item is reproducible.
+  GAResetRNG(static_cast<unsigned>(seed % 2147483646u) + 1u);
+  GASimpleGA ga(genome);
+  ga.populationSize(std::max(2, budget.population));
+  ga.nGenerations(std::max(1, budget.generations));
+  ga.pMutation(0.15);
+  ga.pCrossover(0.8);
+  ga.elitist(gaTrue);
+  ga.initialize(0);  // 0: keep the generator as just reset
+  while (!ga.done()) ga.step();
+
+  PlacementOutcome out;
+  out.candidatesEvaluated = search.evaluations;
+  std::vector<Search::Seen>& seen = search.seen;
+  if (!settings_.screening) {
+    // Every candidate was settled: take the best acceptable one.
+    out.candidatesSettled = static_cast<int>(seen.size());
+    const Search::Seen* best = nullptr;
+    for (const auto& s : seen)
+      if (s.evaluation.acceptable && (!best || s.evaluation.fitness > best->evaluation.fitness)) best = &s;
+    if (best) {
+      out.placed = true;
+      out.genome = best->genome;
+      out.spawn = best->spawn;
+      out.settled = best->settled;
+      out.evaluation = best->evaluation;
+    }
+  } else {
+    // Settle the most promising predicted candidates, and choose on their settled poses.
+    std::stable_sort(seen.begin(), seen.end(), [](const Search::Seen& a, const Search::Seen& b) {
+      return a.evaluation.fitness > b.evaluation.fitness;
+    });
+    const int share = std::max(1, settings_.settleShare);
+    const int quota = std::clamp(out.candidatesEvaluated / share, std::min(settings_.minSettles, out.candidatesEvaluated),
+                                 settings_.maxSettles);
+    std::vector<Genome> tried;
+    for (const auto& s : seen) {
+      if (out.candidatesSettled >= quota) break;
+      const bool duplicate = std::any_of(tried.begin(), tried.end(), [&](const Genome& t) {
+        return std::fabs(t.x - s.genome.x) < 1e-4 && std::fabs(t.y - s.genome.y) < 1e-4 && t.face == s.genome.face &&
+               std::fabs(t.yawDegrees - s.genome.yawDegrees) < 0.05;
+      });
+      if (duplicate) continue;
+      tried.push_back(s.genome);
+      ++out.candidatesSettled;
+      SettleResult settled;
+      const Evaluation e = settleAndScore(item, site, batch, s.spawn, settled);
+      if (e.acceptable && (!out.placed || e.fitness > out.evaluation.fitness)) {
+        out.placed = true;
+        out.genome = s.genome;
+        out.spawn = s.spawn;
+        out.settled = settled;
+        out.evaluation = e;
+      } else if (!out.placed && out.reason.empty()) {
+        out.reason = e.problem;
+      }
+    }
+  }
+  if (!out.placed && out.reason.empty()) out.reason = seen.empty() ? "no pose fits under what is above" : "no acceptable pose";
+  if (out.placed) out.reason.clear();
+  return out;
+}
+
+}  // namespace clutter

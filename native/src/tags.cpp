@@ -1,0 +1,85 @@
+#include "clutter/tags.h"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "clutter/errors.h"
+
+namespace clutter {
+
+namespace {
+
+constexpr double kSumTolerance = 1e-9;
+
+std::string number(double v) {
+  std::ostringstream out;
+  out.precision(12);
+  out << v;
+  return out.str();
+}
+
+void checkTag(const Tag& tag, const std::string& tagName, const Library& library, std::vector<std::string>& warnings) {
+  if (!std::isfinite(tag.attraction) || tag.attraction < 0)
+    throw InvalidInput("tag '" + tagName + "': attraction is " + number(tag.attraction) + "; it must be finite and >= 0");
+  if (!(tag.neatness >= 0 && tag.neatness <= 1))
+    throw InvalidInput("tag '" + tagName + "': neatness is " + number(tag.neatness) + "; it must be in [0, 1]");
+  resolveComposition(tag.composition, tagName, library, warnings);
+}
+
+}  // namespace
+
+ResolvedComposition resolveComposition(const Composition& composition, const std::string& tagName,
+                                       const Library& library, std::vector<std::string>& warnings) {
+  ResolvedComposition out;
+  if (composition.empty()) {
+    out.nodes.push_back(Library::kRoot);
+    out.weights.push_back(1.0);
+    return out;
+  }
+  double sum = 0;
+  for (const auto& [path, weight] : composition) {
+    if (!std::isfinite(weight) || weight < 0)
+      throw InvalidInput("tag '" + tagName + "': class '" + path + "' has weight " + number(weight) +
+                         "; weights must be finite and >= 0");
+    const int node = library.find(path);
+    if (node < 0) throw InvalidInput("tag '" + tagName + "': unknown class path '" + path + "' in the library");
+    out.nodes.push_back(node);
+    out.weights.push_back(weight);
+    sum += weight;
+  }
+  if (!(sum > 0)) throw InvalidInput("tag '" + tagName + "': every composition weight is 0, so nothing can be drawn");
+  if (std::fabs(sum - 1.0) > kSumTolerance) {
+    for (double& w : out.weights) w /= sum;
+    warnings.push_back("tag '" + tagName + "': composition weights sum to " + number(sum) + ", normalised to 1");
+  }
+  return out;
+}
+
+const Tag& TagSet::tagFor(const std::string& object) const {
+  const auto it = objectTags.find(object);
+  return it == objectTags.end() ? defaultTag : it->second;
+}
+
+const RegionOverride* TagSet::overrideFor(const std::string& object, Index firstPolygon) const {
+  for (const RegionOverride& o : regionOverrides)
+    if (o.object == object && o.firstPolygon == firstPolygon) return &o;
+  return nullptr;
+}
+
+void TagSet::validate(const Library& library, std::vector<std::string>& warnings) const {
+  checkTag(defaultTag, "default", library, warnings);
+  for (const auto& [name, tag] : objectTags) checkTag(tag, name, library, warnings);
+  for (std::size_t i = 0; i < regionOverrides.size(); ++i) {
+    const RegionOverride& o = regionOverrides[i];
+    const std::string id = "region override " + o.object + ":" + std::to_string(o.firstPolygon);
+    if (!std::isfinite(o.weightScale) || o.weightScale < 0)
+      throw InvalidInput(id + ": weight scale is " + number(o.weightScale) + "; it must be finite and >= 0");
+    if (o.composition) resolveComposition(*o.composition, id, library, warnings);
+    // overrideFor returns the first match, so a later duplicate would be silently ignored.
+    if (overrideFor(o.object, o.firstPolygon) != &o)
+      warnings.push_back(id + ": given more than once; only the first is used");
+  }
+}
+
+}  // namespace clutter

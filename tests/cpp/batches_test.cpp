@@ -1,0 +1,163 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "clutter/batches.h"
+#include "clutter/errors.h"
+
+namespace clutter {
+namespace {
+
+// Books (3 items of 0.001 m^3) and pens (2 items of 0.0001 m^3), both with batch likelihood `b`.
+struct Fixture {
+  Library lib;
+  int books, pens;
+  ResolvedComposition composition;
+  explicit Fixture(double b, double booksWeight = 0.5) {
+    ClassParams p;
+    p.batchLikelihood = b;
+    books = lib.addClass(Library::kRoot, "books", p);
+    pens = lib.addClass(Library::kRoot, "pens", p);
+    for (const char* n : {"novel", "atlas", "diary"}) lib.addItem(books, n, {{0.1, 0.1, 0.1}, {}, {}});
+    for (const char* n : {"biro", "pencil"}) lib.addItem(pens, n, {{0.1, 0.01, 0.1}, {}, {}});
+    composition = {{books, pens}, {booksWeight, 1 - booksWeight}};
+  }
+  int classOf(int item) const { return lib.parent(item); }
+};
+
+const std::function<bool(int)> kAll = [](int) { return true; };
+
+TEST(Batches, LikelihoodZeroMakesEveryItemItsOwnBatch) {
+  const Fixture f(0.0);
+  Random r(1);
+  const auto d = drawItems(f.composition, f.lib, 200, r, kAll);
+  ASSERT_EQ(d.size(), 200u);
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    EXPECT_EQ(d[i].batch, static_cast<int>(i));
+    EXPECT_TRUE(f.lib.isItem(d[i].item));
+    EXPECT_EQ(f.classOf(d[i].item), d[i].classNode);
+  }
+}
+
+TEST(Batches, LikelihoodOneMakesOneBatchFromOneClass) {
+  const Fixture f(1.0);
+  Random r(2);
+  const auto d = drawItems(f.composition, f.lib, 100, r, kAll);
+  ASSERT_EQ(d.size(), 100u);
+  std::map<int, int> items;
+  for (const Draw& x : d) {
+    EXPECT_EQ(x.batch, 0);
+    EXPECT_EQ(x.classNode, d[0].classNode);
+    ++items[x.item];
+  }
+  EXPECT_GT(items.size(), 1u);  // the items still vary within the class
+}
+
+TEST(Batches, LikelihoodHalfGivesGeometricBatchesOfMeanTwo) {
+  const Fixture f(0.5, 0.8);
+  Random r(3);
+  const std::size_t n = 20000;
+  const auto d = drawItems(f.composition, f.lib, n, r, kAll);
+  ASSERT_EQ(d.size(), n);
+  const int batches = d.back().batch + 1;
+  EXPECT_NEAR(static_cast<double>(n) / batches, 2.0, 0.1);
+  // Batches number consecutively, share their class, and start with a class picked by weight.
+  int books = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool starts = i == 0 || d[i].batch != d[i - 1].batch;
+    if (starts) {
+      EXPECT_EQ(d[i].batch, i == 0 ? 0 : d[i - 1].batch + 1);
+      books += d[i].classNode == f.books;
+    } else {
+      EXPECT_EQ(d[i].classNode, d[i - 1].classNode);
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(books) / batches, 0.8, 0.02);
+}
+
+TEST(Batches, IneligibleItemsAreNeverDrawnAndEmptyClassesSkipped) {
+  const Fixture f(0.3);
+  Random r(4);
+  const int biro = f.lib.find("pens/biro");
+  const auto noBiro = drawItems(f.composition, f.lib, 500, r, [&](int i) { return i != biro; });
+  ASSERT_EQ(noBiro.size(), 500u);
+  for (const Draw& x : noBiro) EXPECT_NE(x.item, biro);
+  // No pen at all: every batch comes from books.
+  const auto noPens = drawItems(f.composition, f.lib, 300, r, [&](int i) { return f.classOf(i) != f.pens; });
+  ASSERT_EQ(noPens.size(), 300u);
+  for (const Draw& x : noPens) EXPECT_EQ(x.classNode, f.books);
+  EXPECT_TRUE(drawItems(f.composition, f.lib, 10, r, [](int) { return false; }).empty());
+  EXPECT_TRUE(drawItems(f.composition, f.lib, 0, r, kAll).empty());
+  // An empty function accepts everything.
+  EXPECT_EQ(drawItems(f.composition, f.lib, 7, r, nullptr).size(), 7u);
+}
+
+TEST(Batches, ByVolumeStopsOnceTheVolumeIsReached) {
+  const Fixture f(0.5);
+  Random r(5);
+  auto volumeOf = [&](int item) {
+    const Vec3& s = f.lib.shape(item).size;
+    return s.x * s.y * s.z;
+  };
+  for (double target : {0.0005, 0.01, 0.05}) {
+    const auto d = drawItemsByVolume(f.composition, f.lib, target, r, kAll);
+    ASSERT_FALSE(d.empty());
+    double total = 0;
+    for (const Draw& x : d) total += volumeOf(x.item);
+    EXPECT_GE(total, target);
+    EXPECT_LT(total - volumeOf(d.back().item), target);
+  }
+  EXPECT_TRUE(drawItemsByVolume(f.composition, f.lib, 0.0, r, kAll).empty());
+  EXPECT_TRUE(drawItemsByVolume(f.composition, f.lib, 1.0, r, [](int) { return false; }).empty());
+  EXPECT_THROW(drawItemsByVolume(f.composition, f.lib, -1.0, r, kAll), InvalidInput);
+  EXPECT_THROW(drawItemsByVolume(f.composition, f.lib, NAN, r, kAll), InvalidInput);
+  EXPECT_THROW(drawItemsByVolume(f.composition, f.lib, INFINITY, r, kAll), InvalidInput);
+}
+
+TEST(Batches, SameSeedSameDraws) {
+  const Fixture f(0.5);
+  Random a(77), b(77), c(78);
+  const auto da = drawItems(f.composition, f.lib, 300, a, kAll);
+  const auto db = drawItems(f.composition, f.lib, 300, b, kAll);
+  const auto dc = drawItems(f.composition, f.lib, 300, c, kAll);
+  bool differs = false;
+  for (std::size_t i = 0; i < da.size(); ++i) {
+    EXPECT_EQ(da[i].item, db[i].item);
+    EXPECT_EQ(da[i].batch, db[i].batch);
+    EXPECT_EQ(da[i].classNode, db[i].classNode);
+    differs |= da[i].item != dc[i].item;
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(Batches, BadCompositionThrows) {
+  const Fixture f(0.5);
+  Random r(6);
+  EXPECT_THROW(drawItems({{f.books}, {}}, f.lib, 1, r, kAll), InvalidInput);
+  EXPECT_THROW(drawItems({{99}, {1.0}}, f.lib, 1, r, kAll), InvalidInput);
+  EXPECT_THROW(drawItems({{f.books}, {-1.0}}, f.lib, 1, r, kAll), InvalidInput);
+}
+
+TEST(Batches, BudgetInterpolatesByNeatness) {
+  const Budget lo{10, 20}, hi{30, 100};
+  auto expectBudget = [](Budget b, int population, int generations) {
+    EXPECT_EQ(b.population, population);
+    EXPECT_EQ(b.generations, generations);
+  };
+  expectBudget(budgetFor(0, lo, hi), 10, 20);
+  expectBudget(budgetFor(1, lo, hi), 30, 100);
+  expectBudget(budgetFor(0.5, lo, hi), 20, 60);
+  expectBudget(budgetFor(0.33, lo, hi), 17, 46);  // 16.6 and 46.4 round to nearest
+  expectBudget(budgetFor(-3, lo, hi), 10, 20);
+  expectBudget(budgetFor(7, lo, hi), 30, 100);
+  expectBudget(budgetFor(0.5, lo, lo), 10, 20);
+  EXPECT_THROW(budgetFor(0.5, hi, lo), InvalidInput);
+  EXPECT_THROW(budgetFor(0.5, {10, 200}, hi), InvalidInput);
+  EXPECT_THROW(budgetFor(0.5, {0, 20}, hi), InvalidInput);
+  EXPECT_THROW(budgetFor(0.5, {1, 1}, {1, 0}), InvalidInput);
+  EXPECT_THROW(budgetFor(NAN, lo, hi), InvalidInput);
+}
+
+}  // namespace
+}  // namespace clutter

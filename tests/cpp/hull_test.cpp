@@ -1,0 +1,172 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "clutter/errors.h"
+#include "clutter/hull.h"
+#include "clutter/random.h"
+
+namespace clutter {
+namespace {
+
+std::vector<Vec3> cubeCorners(Vec3 lo = {0, 0, 0}, double size = 1) {
+  std::vector<Vec3> c;
+  for (int i = 0; i < 8; ++i)
+    c.push_back(lo + Vec3{(i & 1) ? size : 0.0, (i & 2) ? size : 0.0, (i & 4) ? size : 0.0});
+  return c;
+}
+
+// Checks every triangle faces outward (each contributes positive volume about the hull's
+// centroid) and every point lies inside or on the hull.
+void expectValidHull(const ConvexHull& hull, const std::vector<Vec3>& points, double expectedVolume) {
+  ASSERT_GE(hull.vertices.size(), 4u);
+  Vec3 centroid;
+  for (const Vec3& v : hull.vertices) centroid += v;
+  centroid = centroid / static_cast<double>(hull.vertices.size());
+  double volume = 0;
+  for (const auto& t : hull.triangles) {
+    const Vec3 a = hull.vertices[static_cast<std::size_t>(t[0])] - centroid;
+    const Vec3 b = hull.vertices[static_cast<std::size_t>(t[1])] - centroid;
+    const Vec3 c = hull.vertices[static_cast<std::size_t>(t[2])] - centroid;
+    const double v = dot(a, cross(b, c)) / 6.0;
+    EXPECT_GT(v, 0);
+    volume += v;
+    const Vec3 n = normalized(cross(b - a, c - a));
+    for (const Vec3& p : points) EXPECT_LE(dot(n, p - centroid - a), 1e-9);
+  }
+  EXPECT_NEAR(volume, expectedVolume, 1e-9);
+  // Closed: every directed edge has its reverse.
+  std::size_t unmatched = 0;
+  for (const auto& t : hull.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[static_cast<std::size_t>(k)], b = t[static_cast<std::size_t>((k + 1) % 3)];
+      bool found = false;
+      for (const auto& u : hull.triangles)
+        for (int j = 0; j < 3; ++j)
+          found |= u[static_cast<std::size_t>(j)] == b && u[static_cast<std::size_t>((j + 1) % 3)] == a;
+      unmatched += !found;
+    }
+  EXPECT_EQ(unmatched, 0u);
+}
+
+TEST(Hull, UnitCubeHasVolumeOne) {
+  const auto c = cubeCorners();
+  EXPECT_NEAR(convexHullVolume(c), 1.0, 1e-12);
+  const ConvexHull hull = convexHull(c);
+  EXPECT_EQ(hull.vertices.size(), 8u);
+  EXPECT_EQ(hull.triangles.size(), 12u);
+  expectValidHull(hull, c, 1.0);
+}
+
+TEST(Hull, InteriorPointsDoNotChangeTheCube) {
+  auto c = cubeCorners();
+  Random r(7);
+  for (int i = 0; i < 200; ++i) c.push_back({r.uniform(), r.uniform(), r.uniform()});
+  // Points on faces and edges are coplanar with hull faces: on the hull, but not vertices.
+  c.push_back({0.5, 0.5, 1.0});
+  c.push_back({0.5, 0.0, 0.0});
+  c.insert(c.begin(), Vec3{0.5, 0.5, 0.5});
+  EXPECT_NEAR(convexHullVolume(c), 1.0, 1e-12);
+  const ConvexHull hull = convexHull(c);
+  EXPECT_EQ(hull.vertices.size(), 8u);
+  expectValidHull(hull, c, 1.0);
+}
+
+TEST(Hull, TetrahedronIsOneSixth) {
+  const std::vector<Vec3> t{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  EXPECT_NEAR(convexHullVolume(t), 1.0 / 6.0, 1e-15);
+  const ConvexHull hull = convexHull(t);
+  EXPECT_EQ(hull.triangles.size(), 4u);
+  expectValidHull(hull, t, 1.0 / 6.0);
+}
+
+TEST(Hull, FarFromTheOriginKeepsItsPrecision) {
+  const auto c = cubeCorners({1e6, -2e6, 3e5}, 0.01);
+  EXPECT_NEAR(convexHullVolume(c), 1e-6, 1e-12);
+}
+
+TEST(Hull, RandomBallConvergesToItsVolume) {
+  Random r(42);
+  const double ball = 4.0 / 3.0 * M_PI;
+  double previousError = 1;
+  for (int n : {50, 500, 5000}) {
+    std::vector<Vec3> pts;
+    while (static_cast<int>(pts.size()) < n) {
+      const Vec3 p{r.uniform(-1, 1), r.uniform(-1, 1), r.uniform(-1, 1)};
+      if (dot(p, p) <= 1) pts.push_back(p);
+    }
+    const double v = convexHullVolume(pts);
+    EXPECT_LT(v, ball);
+    const double error = (ball - v) / ball;
+    EXPECT_LT(error, previousError) << n;
+    previousError = error;
+    if (n == 500) expectValidHull(convexHull(pts), pts, v);
+  }
+  EXPECT_LT(previousError, 0.03);
+}
+
+TEST(Hull, PointsOnASphereAllBecomeVertices) {
+  // Every point is extreme, so each insertion replaces faces: the hardest case for the builder.
+  std::vector<Vec3> pts;
+  const int n = 400;
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - (2.0 * i + 1) / n, rho = std::sqrt(1 - z * z), phi = i * 2.399963229728653;
+    pts.push_back({rho * std::cos(phi), rho * std::sin(phi), z});
+  }
+  const ConvexHull hull = convexHull(pts);
+  EXPECT_EQ(hull.vertices.size(), static_cast<std::size_t>(n));
+  EXPECT_EQ(hull.triangles.size(), static_cast<std::size_t>(2 * n - 4));  // Euler, all triangles
+  expectValidHull(hull, pts, convexHullVolume(pts));
+}
+
+TEST(Hull, DegenerateSetsHaveNoVolume) {
+  EXPECT_EQ(convexHullVolume({}), 0.0);
+  EXPECT_EQ(convexHullVolume({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}), 0.0);
+  // Coplanar, in a tilted plane, and collinear, and a single repeated point.
+  std::vector<Vec3> plane, line, same;
+  Random r(3);
+  for (int i = 0; i < 50; ++i) {
+    const double u = r.uniform(), v = r.uniform();
+    plane.push_back(Vec3{1, 2, 3} + Vec3{1, 1, 0} * u + Vec3{0, 1, 1} * v);
+    line.push_back(Vec3{1, 1, 1} * u);
+    same.push_back({0.3, 0.3, 0.3});
+  }
+  for (const auto* set : {&plane, &line, &same}) {
+    EXPECT_EQ(convexHullVolume(*set), 0.0);
+    EXPECT_THROW(convexHull(*set), InvalidInput);
+  }
+  EXPECT_THROW(convexHull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}), InvalidInput);
+}
+
+TEST(Hull, DuplicatesAreHarmless) {
+  std::vector<Vec3> c;
+  for (int k = 0; k < 3; ++k)
+    for (const Vec3& p : cubeCorners()) c.push_back(p);
+  EXPECT_NEAR(convexHullVolume(c), 1.0, 1e-12);
+  const ConvexHull hull = convexHull(c);
+  EXPECT_EQ(hull.vertices.size(), 8u);
+  expectValidHull(hull, c, 1.0);
+}
+
+TEST(Hull, NonFiniteThrows) {
+  auto c = cubeCorners();
+  c.push_back({NAN, 0, 0});
+  EXPECT_THROW(convexHullVolume(c), InvalidInput);
+  EXPECT_THROW(convexHull(c), InvalidInput);
+  EXPECT_THROW(convexHullArea2D({{0, 0}, {1, 0}, {INFINITY, 1}}), InvalidInput);
+}
+
+TEST(Hull, Area2D) {
+  EXPECT_NEAR(convexHullArea2D({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}, {0.5, 0}, {1, 1}}), 1.0, 1e-15);
+  EXPECT_NEAR(convexHullArea2D({{0, 0}, {2, 0}, {0, 2}}), 2.0, 1e-15);
+  EXPECT_EQ(convexHullArea2D({{0, 0}, {1, 1}, {2, 2}, {3, 3}}), 0.0);
+  EXPECT_EQ(convexHullArea2D({{0, 0}, {1, 1}}), 0.0);
+  EXPECT_EQ(convexHullArea2D({}), 0.0);
+  // A regular hexagon of circumradius 1.
+  std::vector<std::array<double, 2>> hex;
+  for (int i = 0; i < 6; ++i) hex.push_back({std::cos(i * M_PI / 3), std::sin(i * M_PI / 3)});
+  EXPECT_NEAR(convexHullArea2D(hex), 1.5 * std::sqrt(3.0), 1e-12);
+}
+
+}  // namespace
+}  // namespace clutter

@@ -1,0 +1,153 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "clutter/errors.h"
+#include "clutter/tags.h"
+
+namespace clutter {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+const ItemShape kShape{{0.1, 0.1, 0.1}, {}, {}};
+
+Library library() {
+  Library lib;
+  const int s = lib.addClass(Library::kRoot, "stationery");
+  lib.addItem(lib.addClass(s, "pens"), "biro", kShape);
+  lib.addItem(lib.addClass(Library::kRoot, "food"), "apple", kShape);
+  return lib;
+}
+
+std::string messageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "no exception";
+}
+
+TEST(Tags, CompositionSummingToOneIsKeptWithoutWarning) {
+  const Library lib = library();
+  std::vector<std::string> warnings;
+  const auto r = resolveComposition({{"stationery/pens", 0.25}, {"food", 0.75}}, "desk", lib, warnings);
+  EXPECT_EQ(r.nodes, (std::vector<int>{lib.find("stationery/pens"), lib.find("food")}));
+  EXPECT_EQ(r.weights, (std::vector<double>{0.25, 0.75}));
+  EXPECT_TRUE(warnings.empty());
+  // Within the tolerance counts as summing to 1.
+  resolveComposition({{"food", 1.0 + 1e-12}}, "desk", lib, warnings);
+  EXPECT_TRUE(warnings.empty());
+}
+
+TEST(Tags, WeightsAreNormalisedWithAWarningNamingTheTag) {
+  const Library lib = library();
+  std::vector<std::string> warnings{"earlier"};
+  const auto r = resolveComposition({{"stationery", 2}, {"food", 6}, {"stationery/pens/biro", 0}}, "kitchen table",
+                                    lib, warnings);
+  ASSERT_EQ(r.weights.size(), 3u);
+  EXPECT_DOUBLE_EQ(r.weights[0], 0.25);
+  EXPECT_DOUBLE_EQ(r.weights[1], 0.75);
+  EXPECT_EQ(r.weights[2], 0.0);
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_EQ(warnings[0], "earlier");
+  EXPECT_NE(warnings[1].find("kitchen table"), std::string::npos) << warnings[1];
+  EXPECT_NE(warnings[1].find("normalised"), std::string::npos) << warnings[1];
+  EXPECT_NE(warnings[1].find("8"), std::string::npos) << warnings[1];
+}
+
+TEST(Tags, EmptyCompositionIsTheWholeLibrary) {
+  const Library lib = library();
+  std::vector<std::string> warnings;
+  const auto r = resolveComposition({}, "shelf", lib, warnings);
+  EXPECT_EQ(r.nodes, (std::vector<int>{Library::kRoot}));
+  EXPECT_EQ(r.weights, (std::vector<double>{1.0}));
+  EXPECT_TRUE(warnings.empty());
+}
+
+TEST(Tags, BadCompositionsThrowNamingTagAndPath) {
+  const Library lib = library();
+  std::vector<std::string> w;
+  std::string m = messageOf([&] { resolveComposition({{"food", 0.5}, {"stationery/rulers", 0.5}}, "desk", lib, w); });
+  EXPECT_NE(m.find("'stationery/rulers'"), std::string::npos) << m;
+  EXPECT_NE(m.find("'desk'"), std::string::npos) << m;
+  EXPECT_NE(m.find("unknown"), std::string::npos) << m;
+  for (double bad : {-0.5, kNaN, kInf}) {
+    m = messageOf([&] { resolveComposition({{"food", bad}, {"stationery", 1}}, "desk", lib, w); });
+    EXPECT_NE(m.find("'food'"), std::string::npos) << m;
+    EXPECT_NE(m.find("'desk'"), std::string::npos) << m;
+    EXPECT_NE(m.find("weight"), std::string::npos) << m;
+  }
+  m = messageOf([&] { resolveComposition({{"food", 0}, {"stationery", 0}}, "desk", lib, w); });
+  EXPECT_NE(m.find("'desk'"), std::string::npos) << m;
+  EXPECT_NE(m.find("0"), std::string::npos) << m;
+  EXPECT_TRUE(w.empty());
+}
+
+TEST(Tags, TagForAndOverrideLookup) {
+  TagSet tags;
+  tags.defaultTag.attraction = 0.5;
+  tags.objectTags["Desk"] = Tag{{{"stationery", 1}}, 2.0, 0.9};
+  tags.regionOverrides.push_back({"Desk", 12, false, std::nullopt, 1.0});
+  tags.regionOverrides.push_back({"Desk", 40, true, Composition{{"food", 1}}, 3.0});
+  tags.regionOverrides.push_back({"Shelf", 12, true, std::nullopt, 0.5});
+  EXPECT_EQ(&tags.tagFor("Desk"), &tags.objectTags["Desk"]);
+  EXPECT_EQ(tags.tagFor("Desk").attraction, 2.0);
+  EXPECT_EQ(&tags.tagFor("Sofa"), &tags.defaultTag);
+  EXPECT_EQ(tags.overrideFor("Desk", 12), &tags.regionOverrides[0]);
+  EXPECT_EQ(tags.overrideFor("Desk", 40), &tags.regionOverrides[1]);
+  EXPECT_EQ(tags.overrideFor("Shelf", 12), &tags.regionOverrides[2]);
+  EXPECT_EQ(tags.overrideFor("Shelf", 40), nullptr);
+  EXPECT_EQ(tags.overrideFor("Sofa", 12), nullptr);
+  std::vector<std::string> warnings;
+  EXPECT_NO_THROW(tags.validate(library(), warnings));
+  EXPECT_TRUE(warnings.empty());
+}
+
+TEST(Tags, ValidateChecksEveryTagAndOverride) {
+  const Library lib = library();
+  auto invalid = [&](const TagSet& t, const char* a, const char* b) {
+    std::vector<std::string> w;
+    const std::string m = messageOf([&] { t.validate(lib, w); });
+    EXPECT_NE(m.find(a), std::string::npos) << m;
+    EXPECT_NE(m.find(b), std::string::npos) << m;
+  };
+  TagSet t;
+  t.defaultTag.neatness = 1.5;
+  invalid(t, "default", "neatness");
+  t.defaultTag.neatness = NAN;
+  invalid(t, "default", "neatness");
+  t = TagSet{};
+  t.objectTags["Desk"].attraction = -1;
+  invalid(t, "Desk", "attraction");
+  t.objectTags["Desk"].attraction = INFINITY;
+  invalid(t, "Desk", "attraction");
+  t = TagSet{};
+  t.objectTags["Desk"].composition = {{"nowhere", 1}};
+  invalid(t, "Desk", "'nowhere'");
+  t = TagSet{};
+  t.regionOverrides.push_back({"Desk", 3, true, std::nullopt, -2});
+  invalid(t, "Desk:3", "weight scale");
+  t.regionOverrides[0].weightScale = NAN;
+  invalid(t, "Desk:3", "weight scale");
+  t.regionOverrides[0].weightScale = 1;
+  t.regionOverrides[0].composition = Composition{{"food", -1}};
+  invalid(t, "Desk:3", "'food'");
+  // Normalisation warnings and duplicate overrides are reported, not fatal.
+  t = TagSet{};
+  t.objectTags["Desk"].composition = {{"food", 3}};
+  t.regionOverrides.push_back({"Desk", 3, true, std::nullopt, 1});
+  t.regionOverrides.push_back({"Desk", 3, false, std::nullopt, 1});
+  std::vector<std::string> w;
+  EXPECT_NO_THROW(t.validate(lib, w));
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_NE(w[0].find("Desk"), std::string::npos);
+  EXPECT_NE(w[1].find("more than once"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace clutter
