@@ -1,3 +1,7 @@
 add_executable(clutter_bench core_bench.cpp)
 target_link_libraries(clutter_bench PRIVATE clutter::core embree benchmark::benchmark clutter_warnings)
 target_include_directories(clutter_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp)  # shapes.h
+
+add_executable(clutter_placement_bench placement_bench.cpp)
+target_link_libraries(clutter_placement_bench PRIVATE clutter::core PkgConfig::ODE clutter_warnings)
+target_include_directories(clutter_placement_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp)

@@ -132,19 +132,19 @@ def build_room(scene):
     _mesh_object("bookcase", bc, colls["Bookcase"], WOOD)
 
     # Coffee table in the middle: top 1.0 x 0.55 at 0.45.
-    x0, y0 = -0.8, -0.3
+    x0, y0 = -1.5, -0.55
     ct = [((x0, y0, 0.42), (x0 + 1.0, y0 + 0.55, 0.45))]
     for dx in (0.03, 0.92):
         for dy in (0.03, 0.47):
             ct.append(((x0 + dx, y0 + dy, 0.0), (x0 + dx + 0.05, y0 + dy + 0.05, 0.42)))
     _mesh_object("coffee_table", ct, colls["Coffee Table"], WOOD)
 
-    # Sofa-like seat facing the table: seat, back, arms.
-    x0, y0 = -1.2, -1.9
-    sofa = [((x0 + 0.15, y0, 0.0), (x0 + 1.65, y0 + 0.8, 0.42)),   # seat block
-            ((x0 + 0.15, y0 - 0.2, 0.0), (x0 + 1.65, y0, 0.85)),  # back
-            ((x0, y0 - 0.2, 0.0), (x0 + 0.15, y0 + 0.8, 0.6)),    # arms
-            ((x0 + 1.65, y0 - 0.2, 0.0), (x0 + 1.8, y0 + 0.8, 0.6))]
+    # Sofa-like seat along the left wall, facing the table: seat, back, arms.
+    x0, y0 = -2.95, -1.1
+    sofa = [((x0 + 0.2, y0 + 0.15, 0.0), (x0 + 1.0, y0 + 1.65, 0.42)),  # seat block
+            ((x0, y0, 0.0), (x0 + 0.2, y0 + 1.8, 0.85)),                # back
+            ((x0 + 0.2, y0, 0.0), (x0 + 1.0, y0 + 0.15, 0.6)),          # arms
+            ((x0 + 0.2, y0 + 1.65, 0.0), (x0 + 1.0, y0 + 1.8, 0.6))]
     _mesh_object("sofa", sofa, colls["Sofa"], FABRIC)
 
     # Chest of drawers against the back wall: carcass 0.9 x 0.45 x 0.95 with three closed drawers.
@@ -255,27 +255,33 @@ def build_library(scene, name="Clutter Library"):
 # camera and render settings
 
 
-def frame_camera(scene, objects, direction=(0.55, -1.0, 0.62), lens=35.0, margin=1.08):
-    """A camera looking along -direction at the objects' bounds, far enough to see all of them."""
+def frame_camera(scene, objects, direction=(0.75, -1.0, 0.8), lens=35.0, margin=1.05):
+    """A camera looking along -direction at the objects, at the least distance that shows them all."""
     pts = [o.matrix_world @ Vector(c) for o in objects for c in o.bound_box]
     lo = Vector((min(p.x for p in pts), min(p.y for p in pts), min(p.z for p in pts)))
     hi = Vector((max(p.x for p in pts), max(p.y for p in pts), max(p.z for p in pts)))
     centre = (lo + hi) / 2
-    radius = (hi - lo).length / 2
     cam_data = bpy.data.cameras.get("Clutter Camera") or bpy.data.cameras.new("Clutter Camera")
     cam_data.lens = lens
+    cam_data.sensor_fit = "AUTO"
     cam = bpy.data.objects.get("Clutter Camera")
     if cam is None:
         cam = bpy.data.objects.new("Clutter Camera", cam_data)
         scene.collection.objects.link(cam)
     d = Vector(direction).normalized()
+    rot = (-d).to_track_quat("-Z", "Y")
+    right, up = rot @ Vector((1, 0, 0)), rot @ Vector((0, 1, 0))
     aspect = scene.render.resolution_x / max(1, scene.render.resolution_y)
-    fov = 2 * math.atan(cam_data.sensor_width / (2 * lens))
-    # Blender's sensor fits the wider side; the narrower field of view decides the distance.
-    fov_small = 2 * math.atan(math.tan(fov / 2) / aspect) if aspect >= 1 else fov
-    distance = radius * margin / math.sin(fov_small / 2)
+    half = math.atan(cam_data.sensor_width / (2 * lens))  # across the wider side
+    tan_x = math.tan(half) if aspect >= 1 else math.tan(half) * aspect
+    tan_y = tan_x / aspect
+    distance = 0.0
+    for p in pts:
+        q = p - centre
+        x, y, z = q.dot(right), q.dot(up), q.dot(d)
+        distance = max(distance, z + abs(x) * margin / tan_x, z + abs(y) * margin / tan_y)
     cam.location = centre + d * distance
-    cam.rotation_euler = (-d).to_track_quat("-Z", "Y").to_euler()
+    cam.rotation_euler = rot.to_euler()
     cam_data.clip_end = max(100.0, distance * 4)
     scene.camera = cam
     return cam
@@ -286,6 +292,9 @@ def render_settings(scene, resolution=(960, 600), engine="BLENDER_WORKBENCH"):
     scene.render.resolution_x, scene.render.resolution_y = resolution
     scene.render.resolution_percentage = 100
     scene.render.image_settings.file_format = "PNG"
+    world = scene.world or bpy.data.worlds.new("Clutter World")
+    scene.world = world
+    world.color = (0.62, 0.64, 0.68)
     if engine == "BLENDER_WORKBENCH":
         shading = scene.display.shading
         shading.light = "STUDIO"
@@ -296,9 +305,6 @@ def render_settings(scene, resolution=(960, 600), engine="BLENDER_WORKBENCH"):
     elif engine == "CYCLES":
         scene.cycles.samples = 32
         scene.cycles.device = "CPU"
-        world = scene.world or bpy.data.worlds.new("Clutter World")
-        scene.world = world
-        world.color = (0.8, 0.8, 0.8)
 
 
 def build(scene=None, with_library=True):

@@ -146,6 +146,28 @@ def _operator_exists(idname: str) -> bool:
         return False
 
 
+def ensure_x3d_open_shim() -> None:
+    """Let Blender 3.4's X3D/VRML importer run on Python 3.11.
+
+    It opens files with mode 'rU', which Python 3.11 removed ("invalid mode:
+    'rU'"). Give that module an ``open`` that drops the 'U'; harmless where the
+    importer is already fixed.
+    """
+    try:
+        from io_scene_x3d import import_x3d
+    except ImportError:  # the add-on is absent (Blender 4.x ships it as an extension)
+        return
+    if getattr(import_x3d, "_clutter_open_shim", False):
+        return
+    import builtins
+
+    def _open(file, mode="r", *args, **kwargs):
+        return builtins.open(file, mode.replace("U", ""), *args, **kwargs)
+
+    import_x3d.open = _open
+    import_x3d._clutter_open_shim = True
+
+
 def _import_file(path: str) -> List["bpy.types.Object"]:
     """Import one model file; return the objects it created."""
     ext = os.path.splitext(path)[1].lower()
@@ -169,6 +191,7 @@ def _import_file(path: str) -> List["bpy.types.Object"]:
         else:
             bpy.ops.import_mesh.stl(filepath=path)
     elif ext in (".wrl", ".x3d"):
+        ensure_x3d_open_shim()
         bpy.ops.import_scene.x3d(filepath=path)
     elif ext == ".blend":
         with bpy.data.libraries.load(path, link=False) as (src, dst):

@@ -18,7 +18,10 @@ class Drawer {
  public:
   Drawer(const ResolvedComposition& composition, const Library& library, Random& random,
          const std::function<bool(int)>& eligible)
-      : composition_(composition), library_(library), random_(random), eligible_(eligible),
+      : composition_(composition),
+        library_(library),
+        random_(random),
+        eligible_(eligible),
         exhausted_(composition.nodes.size(), false) {
     if (composition.nodes.size() != composition.weights.size())
       throw InvalidInput("composition has " + std::to_string(composition.nodes.size()) + " classes but " +

@@ -12,12 +12,23 @@ namespace clutter {
 
 namespace {
 
-// Relative tolerance: a point nearer a face's plane than this times the set's extent counts as on it.
+// A point nearer the hull than this times the set's extent is taken to be on it (and skipped).
 constexpr double kRelativeEpsilon = 1e-10;
+// Points are snapped to an integer grid of 2^40 steps over the widest extent (a relative error of
+// 1e-12), where orientation tests are exact in 128-bit integers: |differences| <= 2^40, so a
+// normal's components stay below 2^82 and an orientation below 2^124.
+constexpr double kGridSteps = 1099511627776.0;  // 2^40
+
+__extension__ using Int128 = __int128;
+
+struct IPoint {
+  std::int64_t x, y, z;
+};
 
 struct Face {
   int v[3];
-  Vec3 normal;  // unit, outward
+  Int128 n[3];  // exact (unnormalised) normal of the snapped corners
+  Vec3 unit;    // the same, rounded and normalised, for distances
   double offset = 0;
   bool alive = true;
 };
@@ -32,43 +43,69 @@ void checkFinite(const std::vector<Vec3>& points) {
       throw InvalidInput("hull point " + std::to_string(i) + " has a NaN or infinite coordinate");
 }
 
-// Incremental hull: a starting tetrahedron from extreme points, then each point outside the
-// current hull replaces the faces it sees (a connected patch, found by flooding from the face it
-// is farthest above) with a fan from their horizon. Works on coordinates centred on the
-// bounding box so that the tolerance is relative to the set, not to its distance from the origin.
+// Beneath-beyond incremental hull. A starting tetrahedron comes from extreme points; then each
+// point strictly beyond some face replaces the faces it sees (found by flooding from one, since
+// they are connected) with a fan from their horizon. With exact orientations, faces the point is
+// coplanar with are kept, which is what makes coplanar and duplicate input safe: every new
+// triangle is then non-degenerate and the surface stays convex. The tolerance only decides which
+// points are close enough to the hull to skip, which always leaves the exact hull of a subset.
 class HullBuilder {
  public:
   explicit HullBuilder(const std::vector<Vec3>& input) {
     Bounds b;
     for (const Vec3& p : input) b.extend(p);
-    const Vec3 centre = b.centre();
-    points_.reserve(input.size());
-    for (const Vec3& p : input) points_.push_back(p - centre);
-    eps_ = kRelativeEpsilon * b.diagonal();
+    const Vec3 e = b.max - b.min;
+    const double widest = std::fmax(e.x, std::fmax(e.y, e.z));
+    if (!(widest > 0)) return;
+    origin_ = b.min;
+    scale_ = kGridSteps / widest;
+    grid_.reserve(input.size());
+    for (const Vec3& p : input)
+      grid_.push_back({std::llround((p.x - b.min.x) * scale_), std::llround((p.y - b.min.y) * scale_),
+                       std::llround((p.z - b.min.z) * scale_)});
+    eps_ = kRelativeEpsilon * b.diagonal() * scale_;
+    // Farthest from the centre first: an endpoint of a segment is never nearer than the points
+    // along it, so points that end up inside a hull edge or face mostly arrive once it is there
+    // and are skipped, rather than becoming vertices that later lie flat.
+    const Vec3 c = b.centre();
+    order_.resize(input.size());
+    for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<int>(i);
+    std::stable_sort(order_.begin(), order_.end(), [&](int i, int j) {
+      return dot(at(input, i) - c, at(input, i) - c) > dot(at(input, j) - c, at(input, j) - c);
+    });
   }
 
   // False when the points span no volume.
   bool build() {
-    if (points_.size() < 4 || !(eps_ > 0)) return false;
+    if (grid_.size() < 4 || !(eps_ > 0)) return false;
     if (!startTetrahedron()) return false;
-    for (int i = 0; i < static_cast<int>(points_.size()); ++i) addPoint(i);
+    for (int i : order_) addPoint(i);
     return true;
   }
 
-  double volume() const {
+  // How far p lies outside the hull (negative inside), in the input's units.
+  double distanceOutside(const Vec3& p) const {
+    const Vec3 q = (p - origin_) * scale_;
+    double best = -INFINITY;
+    for (const Face& f : faces_)
+      if (f.alive) best = std::fmax(best, dot(f.unit, q) - f.offset);
+    return best / scale_;
+  }
+
+  // From the original coordinates, centred for precision.
+  double volume(const std::vector<Vec3>& input) const {
+    Bounds b;
+    for (const Vec3& p : input) b.extend(p);
+    const Vec3 c = b.centre();
     double sixfold = 0;
     for (const Face& f : faces_)
-      if (f.alive) {
-        const Vec3 &a = points_[static_cast<std::size_t>(f.v[0])], &b = points_[static_cast<std::size_t>(f.v[1])],
-                   &c = points_[static_cast<std::size_t>(f.v[2])];
-        sixfold += dot(a, cross(b, c));
-      }
+      if (f.alive) sixfold += dot(at(input, f.v[0]) - c, cross(at(input, f.v[1]) - c, at(input, f.v[2]) - c));
     return std::max(0.0, sixfold / 6.0);
   }
 
   ConvexHull result(const std::vector<Vec3>& input) const {
     ConvexHull hull;
-    std::vector<int> remap(points_.size(), -1);
+    std::vector<int> remap(grid_.size(), -1);
     for (const Face& f : faces_) {
       if (!f.alive) continue;
       std::array<int, 3> t{};
@@ -76,7 +113,7 @@ class HullBuilder {
         int& r = remap[static_cast<std::size_t>(f.v[k])];
         if (r < 0) {
           r = static_cast<int>(hull.vertices.size());
-          hull.vertices.push_back(input[static_cast<std::size_t>(f.v[k])]);
+          hull.vertices.push_back(at(input, f.v[k]));
         }
         t[static_cast<std::size_t>(k)] = r;
       }
@@ -86,43 +123,65 @@ class HullBuilder {
   }
 
  private:
-  const Vec3& p(int i) const { return points_[static_cast<std::size_t>(i)]; }
+  static const Vec3& at(const std::vector<Vec3>& v, int i) { return v[static_cast<std::size_t>(i)]; }
+  const IPoint& g(int i) const { return grid_[static_cast<std::size_t>(i)]; }
+  Vec3 asVec(int i) const {
+    return {static_cast<double>(g(i).x), static_cast<double>(g(i).y), static_cast<double>(g(i).z)};
+  }
+
+  // Exact cross((b - a), (c - a)).
+  void normalOf(int a, int b, int c, Int128 n[3]) const {
+    const Int128 ux = g(b).x - g(a).x, uy = g(b).y - g(a).y, uz = g(b).z - g(a).z;
+    const Int128 vx = g(c).x - g(a).x, vy = g(c).y - g(a).y, vz = g(c).z - g(a).z;
+    n[0] = uy * vz - uz * vy;
+    n[1] = uz * vx - ux * vz;
+    n[2] = ux * vy - uy * vx;
+  }
+  // Sign of the exact orientation of point i against a plane through corner a with normal n.
+  int side(const Int128 n[3], int a, int i) const {
+    const Int128 o = n[0] * (g(i).x - g(a).x) + n[1] * (g(i).y - g(a).y) + n[2] * (g(i).z - g(a).z);
+    return (o > 0) - (o < 0);
+  }
+  int side(const Face& f, int i) const { return side(f.n, f.v[0], i); }
 
   bool startTetrahedron() {
     // The two extremes along the widest axis, then the point farthest from their line, then the
-    // point farthest from that plane.
-    const int n = static_cast<int>(points_.size());
-    int axis = 0;
-    {
-      Bounds b;
-      for (const Vec3& q : points_) b.extend(q);
-      const Vec3 e = b.max - b.min;
-      if (e.y > e[axis]) axis = 1;
-      if (e.z > e[axis]) axis = 2;
+    // point farthest from that plane; each must clear the tolerance, or the set is flat.
+    const int n = static_cast<int>(grid_.size());
+    std::int64_t lo[3] = {g(0).x, g(0).y, g(0).z}, hi[3] = {g(0).x, g(0).y, g(0).z};
+    for (int i = 1; i < n; ++i) {
+      const std::int64_t c[3] = {g(i).x, g(i).y, g(i).z};
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], c[k]), hi[k] = std::max(hi[k], c[k]);
     }
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
+    const auto coord = [&](int i) { return axis == 0 ? g(i).x : (axis == 1 ? g(i).y : g(i).z); };
     int i0 = 0, i1 = 0;
     for (int i = 1; i < n; ++i) {
-      if (p(i)[axis] < p(i0)[axis]) i0 = i;
-      if (p(i)[axis] > p(i1)[axis]) i1 = i;
+      if (coord(i) < coord(i0)) i0 = i;
+      if (coord(i) > coord(i1)) i1 = i;
     }
-    const Vec3 dir = normalized(p(i1) - p(i0));
-    if (!(length(p(i1) - p(i0)) > eps_)) return false;
+    const Vec3 dir = normalized(asVec(i1) - asVec(i0));
     int i2 = -1;
     double best = eps_;
     for (int i = 0; i < n; ++i) {
-      const double d = length(cross(p(i) - p(i0), dir));
+      const double d = length(cross(asVec(i) - asVec(i0), dir));
       if (d > best) best = d, i2 = i;
     }
     if (i2 < 0) return false;
-    const Vec3 normal = normalized(cross(p(i1) - p(i0), p(i2) - p(i0)));
+    Int128 normal[3];
+    normalOf(i0, i1, i2, normal);
+    const Vec3 unit = normalized(
+        Vec3{static_cast<double>(normal[0]), static_cast<double>(normal[1]), static_cast<double>(normal[2])});
     int i3 = -1;
     best = eps_;
     for (int i = 0; i < n; ++i) {
-      const double d = std::fabs(dot(p(i) - p(i0), normal));
-      if (d > best) best = d, i3 = i;
+      const double d = std::fabs(dot(asVec(i) - asVec(i0), unit));
+      if (d > best && side(normal, i0, i) != 0) best = d, i3 = i;
     }
     if (i3 < 0) return false;
-    if (dot(p(i3) - p(i0), normal) > 0) std::swap(i1, i2);  // keep (i0, i1, i2) facing away from i3
+    if (side(normal, i0, i3) > 0) std::swap(i1, i2);  // keep (i0, i1, i2) facing away from i3
     addFace(i0, i1, i2);
     addFace(i0, i3, i1);
     addFace(i1, i3, i2);
@@ -133,31 +192,32 @@ class HullBuilder {
   void addFace(int a, int b, int c) {
     Face f;
     f.v[0] = a, f.v[1] = b, f.v[2] = c;
-    f.normal = normalized(cross(p(b) - p(a), p(c) - p(a)));
-    f.offset = dot(f.normal, p(a));
+    normalOf(a, b, c, f.n);
+    f.unit = normalized(Vec3{static_cast<double>(f.n[0]), static_cast<double>(f.n[1]), static_cast<double>(f.n[2])});
+    f.offset = dot(f.unit, asVec(a));
     const int id = static_cast<int>(faces_.size());
     faces_.push_back(f);
     aliveIds_.push_back(id);
     for (int k = 0; k < 3; ++k) edges_[edgeKey(f.v[k], f.v[(k + 1) % 3])] = id;
   }
 
-  double distance(const Face& f, int i) const { return dot(f.normal, p(i)) - f.offset; }
-
   void addPoint(int i) {
     int start = -1;
     double farthest = eps_;
+    const Vec3 p = asVec(i);
     std::size_t kept = 0;  // drops dead faces from the scan list as it goes
     for (std::size_t j = 0; j < aliveIds_.size(); ++j) {
       const int f = aliveIds_[j];
       const Face& face = faces_[static_cast<std::size_t>(f)];
       if (!face.alive) continue;
       aliveIds_[kept++] = f;
-      const double d = distance(face, i);
-      if (d > farthest) farthest = d, start = f;
+      const double d = dot(face.unit, p) - face.offset;
+      if (d > farthest && side(face, i) > 0) farthest = d, start = f;
     }
     aliveIds_.resize(kept);
-    if (start < 0) return;  // inside, or on the surface within tolerance
-    // Flood the visible patch; `visibleMark_` holds the point index that marked each face.
+    if (start < 0) return;  // inside, or within the tolerance of the surface
+    // Flood the faces strictly beyond which the point lies; `visibleMark_` holds the point that
+    // marked each face.
     visibleMark_.resize(faces_.size(), -1);
     std::vector<int> visible{start}, stack{start};
     visibleMark_[static_cast<std::size_t>(start)] = i;
@@ -167,7 +227,7 @@ class HullBuilder {
       for (int k = 0; k < 3; ++k) {
         const int n = neighbour(f.v[k], f.v[(k + 1) % 3]);
         if (n < 0 || visibleMark_[static_cast<std::size_t>(n)] == i) continue;
-        if (distance(faces_[static_cast<std::size_t>(n)], i) > eps_) {
+        if (side(faces_[static_cast<std::size_t>(n)], i) > 0) {
           visibleMark_[static_cast<std::size_t>(n)] = i;
           visible.push_back(n);
           stack.push_back(n);
@@ -196,13 +256,73 @@ class HullBuilder {
     return it == edges_.end() ? -1 : it->second;
   }
 
-  std::vector<Vec3> points_;
-  double eps_ = 0;
+  std::vector<IPoint> grid_;
+  std::vector<int> order_;  // the order points are added in
+  Vec3 origin_;
+  double scale_ = 0;  // grid steps per input unit
+  double eps_ = 0;    // in grid steps
   std::vector<Face> faces_;
   std::vector<int> visibleMark_;
-  std::vector<int> aliveIds_;  // a superset of the live faces, compacted by each scan
+  std::vector<int> aliveIds_;                     // a superset of the live faces, compacted by each scan
   std::unordered_map<std::uint64_t, int> edges_;  // directed edge -> the face it bounds
 };
+
+// The exact hull of rounded input can keep a vertex a hair outside a straight edge or a flat face
+// (a rotated grid, say), which leaves needless vertices and sliver triangles with meaningless
+// normals: a collision shape must not have those. Vertices where the surface is flat or a sliver
+// within `tolerance` are dropped when they lie within it of the hull of their kept neighbours out
+// to two rings (a subset of the rest, so this never drops a true corner), then the hull is rebuilt.
+ConvexHull withoutFlatVertices(const ConvexHull& hull, double tolerance) {
+  const std::size_t n = hull.vertices.size();
+  const auto vertex = [&](int i) -> const Vec3& { return hull.vertices[static_cast<std::size_t>(i)]; };
+  std::unordered_map<std::uint64_t, int> apexOf;  // directed edge -> the third corner of its triangle
+  for (const auto& t : hull.triangles)
+    for (int k = 0; k < 3; ++k)
+      apexOf[edgeKey(t[static_cast<std::size_t>(k)], t[static_cast<std::size_t>((k + 1) % 3)])] =
+          t[static_cast<std::size_t>((k + 2) % 3)];
+  std::vector<char> suspect(n, 0);
+  std::vector<std::vector<int>> ring(n);
+  for (const auto& t : hull.triangles) {
+    const Vec3 &p0 = vertex(t[0]), &p1 = vertex(t[1]), &p2 = vertex(t[2]);
+    const Vec3 normal = cross(p1 - p0, p2 - p0);
+    const double longest = std::fmax(length(p1 - p0), std::fmax(length(p2 - p1), length(p0 - p2)));
+    bool flat = length(normal) < 10 * tolerance * longest;  // a sliver
+    for (int k = 0; k < 3 && !flat; ++k) {
+      const auto it = apexOf.find(edgeKey(t[static_cast<std::size_t>((k + 1) % 3)], t[static_cast<std::size_t>(k)]));
+      flat = it != apexOf.end() && std::fabs(dot(normalized(normal), vertex(it->second) - p0)) <= tolerance;
+    }
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t v = static_cast<std::size_t>(t[static_cast<std::size_t>(k)]);
+      if (flat) suspect[v] = 1;
+      ring[v].push_back(t[static_cast<std::size_t>((k + 1) % 3)]);
+      ring[v].push_back(t[static_cast<std::size_t>((k + 2) % 3)]);
+    }
+  }
+  std::vector<char> keep(n, 1);
+  bool dropped = false;
+  std::vector<int> mark(n, -1);
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!suspect[v]) continue;
+    std::vector<Vec3> nearby;
+    mark[v] = static_cast<int>(v);
+    for (int u : ring[v])
+      for (int w : ring[static_cast<std::size_t>(u)])
+        for (int x : {u, w})
+          if (keep[static_cast<std::size_t>(x)] && mark[static_cast<std::size_t>(x)] != static_cast<int>(v)) {
+            mark[static_cast<std::size_t>(x)] = static_cast<int>(v);
+            nearby.push_back(vertex(x));
+          }
+    HullBuilder local(nearby);
+    if (local.build() && local.distanceOutside(hull.vertices[v]) <= tolerance) keep[v] = 0, dropped = true;
+  }
+  if (!dropped) return hull;
+  std::vector<Vec3> vertices;
+  for (std::size_t v = 0; v < n; ++v)
+    if (keep[v]) vertices.push_back(hull.vertices[v]);
+  HullBuilder clean(vertices);
+  if (!clean.build()) return hull;  // cannot happen: each drop left a solid hull around it
+  return clean.result(vertices);
+}
 
 double cross2(const std::array<double, 2>& o, const std::array<double, 2>& a, const std::array<double, 2>& b) {
   return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
@@ -213,7 +333,7 @@ double cross2(const std::array<double, 2>& o, const std::array<double, 2>& a, co
 double convexHullVolume(const std::vector<Vec3>& points) {
   checkFinite(points);
   HullBuilder builder(points);
-  return builder.build() ? builder.volume() : 0.0;
+  return builder.build() ? builder.volume(points) : 0.0;
 }
 
 ConvexHull convexHull(const std::vector<Vec3>& points) {
@@ -222,7 +342,10 @@ ConvexHull convexHull(const std::vector<Vec3>& points) {
   if (!builder.build())
     throw InvalidInput("the " + std::to_string(points.size()) +
                        " hull points span no volume (fewer than 4, or all coplanar)");
-  return builder.result(points);
+  ConvexHull hull = builder.result(points);
+  Bounds b;
+  for (const Vec3& p : points) b.extend(p);
+  return withoutFlatVertices(hull, kRelativeEpsilon * b.diagonal());
 }
 
 double convexHullArea2D(const std::vector<std::array<double, 2>>& input) {

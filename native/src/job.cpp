@@ -136,6 +136,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   std::map<std::pair<std::size_t, int>, std::vector<int>> batchMembers;  // (region, batch) -> world ids
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     checkCancelled(context);
+    const auto itemStart = Clock::now();
     const Job& job = jobs[j];
     const AnalysedRegion& region = result.analysis.regions[job.region];
     const std::string& object = furniture[region.region.objectIndex].name;
@@ -167,6 +168,13 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
         continue;
       }
       const int id = world.commit(outcome.spawn, outcome.settled);
+      if (getenv("CLUTTER_DEBUG")) {
+        fprintf(stderr, "commit %d pos (%.3f %.3f %.3f) woken %zu pen %.4f steps %d\n", id, outcome.settled.pose.position.x,
+                outcome.settled.pose.position.y, outcome.settled.pose.position.z, outcome.settled.woken.size(),
+                outcome.settled.penetration, outcome.settled.steps);
+        for (int k = 0; k <= id; ++k)
+          if (world.contactDepth(k, {}) > 0.002) fprintf(stderr, "   item %d penetrates %.4f\n", k, world.contactDepth(k, {}));
+      }
       batchMembers[{job.region, job.draw.batch}].push_back(id);
       PlacedRecord record;
       record.item = item;
@@ -183,6 +191,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
     if (!placed)
       result.rejected.push_back({library.path(job.draw.item), object, region.region.firstPolygon,
                                  lastReason.empty() ? "no eligible item to retry with" : lastReason});
+    result.itemSeconds.push_back(seconds(itemStart));
     setProgress(context, 0.05 + 0.9 * static_cast<double>(j + 1) / static_cast<double>(jobs.size()));
   }
   result.timings["placement"] = seconds(start);
@@ -190,7 +199,19 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   // 7: a final settle of everything confirms it rests; the output takes its final poses.
   start = Clock::now();
   checkCancelled(context);
+  if (getenv("CLUTTER_DEBUG")) {
+    PhysicsWorld fresh(furniture, settings.physics);
+    for (std::size_t i = 0; i < worldIds.size(); ++i) {
+      Body b;
+      b.box = world.itemBox(worldIds[i]);
+      SettleResult at;
+      at.pose = world.itemPose(worldIds[i]);
+      fresh.commit(b, at);
+    }
+    fprintf(stderr, "FRESH moved %zu\n", fresh.finalSettle(settings.finalSettleSeconds, settings.finalTolerance).size());
+  }
   const std::vector<int> moved = world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance);
+  if (getenv("CLUTTER_DEBUG")) fprintf(stderr, "JOB moved %zu\n", moved.size());
   for (std::size_t i = 0; i < result.placed.size(); ++i) {
     PlacedRecord& record = result.placed[i];
     record.pose = world.itemPose(worldIds[i]);

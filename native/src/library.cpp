@@ -29,8 +29,8 @@ void checkParams(const std::string& path, const ClassParams& p) {
   check(p.edgeWeight, "edge weight", finiteAtLeast0(p.edgeWeight), "finite and >= 0");
   check(p.neatness, "neatness", unit(p.neatness), "in [0, 1]");
   check(p.batchLikelihood, "batch likelihood", unit(p.batchLikelihood), "in [0, 1]");
-  check(p.notionalScale, "notional scale",
-        p.notionalScale && std::isfinite(*p.notionalScale) && *p.notionalScale > 0, "finite and > 0");
+  check(p.notionalScale, "notional scale", p.notionalScale && std::isfinite(*p.notionalScale) && *p.notionalScale > 0,
+        "finite and > 0");
   if (p.facingAxis && (*p.facingAxis < 0 || *p.facingAxis > 5))
     fail(path, "facing axis is " + std::to_string(*p.facingAxis) + "; it must be 0..5 (+X, -X, +Y, -Y, +Z, -Z)");
   const ClassParams::Patterns& c = p.patterns;
@@ -166,8 +166,7 @@ bool Library::isItem(int node) const {
 
 const ItemShape& Library::shape(int item) const {
   checkNode(item, nodes_.size());
-  if (!nodes_[static_cast<std::size_t>(item)].item)
-    fail(path(item), "is a class, and only items have a shape");
+  if (!nodes_[static_cast<std::size_t>(item)].item) fail(path(item), "is a class, and only items have a shape");
   return nodes_[static_cast<std::size_t>(item)].shape;
 }
 

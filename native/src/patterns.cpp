@@ -77,10 +77,10 @@ double RegionShape::nearestEdge(double x, double y, std::array<double, 2>* direc
 }
 
 double weightedFitness(const PatternScores& s, const PatternWeights& w) {
-  const double weights[] = {w.containment, w.positional,   w.defaultOrientation, w.orientationConformity,
-                            w.boundaryAlignment, w.disruption, w.attractor, w.facing};
-  const double scores[] = {s.containment, s.positional,   s.defaultOrientation, s.orientationConformity,
-                           s.boundaryAlignment, s.disruption, s.attractor, s.facing};
+  const double weights[] = {w.containment,       w.positional, w.defaultOrientation, w.orientationConformity,
+                            w.boundaryAlignment, w.disruption, w.attractor,          w.facing};
+  const double scores[] = {s.containment,       s.positional, s.defaultOrientation, s.orientationConformity,
+                           s.boundaryAlignment, s.disruption, s.attractor,          s.facing};
   double sum = 0, total = 0;
   for (std::size_t i = 0; i < 8; ++i) {
     if (!std::isfinite(weights[i]) || weights[i] < 0)
@@ -105,9 +105,8 @@ double containment(const OrientedBox& box, const RegionShape& region) {
     const bool flip = a.y < 0 || (a.y == 0 && a.x < 0);
     e[static_cast<std::size_t>(i)] = flip ? std::array<double, 2>{-a.x, -a.y} : std::array<double, 2>{a.x, a.y};
   }
-  std::sort(e.begin(), e.end(), [](const auto& p, const auto& q) {
-    return std::atan2(p[1], p[0]) < std::atan2(q[1], q[0]);
-  });
+  std::sort(e.begin(), e.end(),
+            [](const auto& p, const auto& q) { return std::atan2(p[1], p[0]) < std::atan2(q[1], q[0]); });
   const double ox = box.centre.x - 0.5 * (e[0][0] + e[1][0] + e[2][0]);
   const double oy = box.centre.y - 0.5 * (e[0][1] + e[1][1] + e[2][1]);
   // Tiles (edge pair, offset in edges): with the edges in angular order a, b, c these are
@@ -153,9 +152,7 @@ double positionalConformity(const OrientedBox& box, const std::vector<OrientedBo
 }
 
 // (1 + cos of the angle between the item's local +Z and world up) / 2.
-double defaultOrientation(const Quat& rotation) {
-  return clamp01(0.5 * (1.0 + rotation.rotate(kWorldUp).z));
-}
+double defaultOrientation(const Quat& rotation) { return clamp01(0.5 * (1.0 + rotation.rotate(kWorldUp).z)); }
 
 // Product of two agreements with the batch: world up seen in the item's frame (which face is up,
 // independent of yaw) against the batch's mean, as (1 + cos)/2; and the yaw of the horizontal

@@ -91,13 +91,13 @@ struct PhysicsWorld::Impl {
   std::vector<std::vector<double>> meshVertices;
   std::vector<std::vector<dTriIndex>> meshIndices;
 
-  // A placed item: its geometry lives outside every space until a settle needs it.
+  // A placed item. It has no ODE geometry of its own: every settle makes fresh geoms for the
+  // items it involves and destroys them after, so no stale collision state survives a settle.
   struct Item {
-    dGeomID geom = nullptr;
     OrientedBox box;
     Pose pose;
     Bounds bounds;
-    std::vector<dReal> planes, points;  // convex data must outlive its geom
+    std::vector<dReal> planes, points;  // convex hull data, when the shape is a hull
     std::vector<unsigned> polygons;
   };
   std::vector<Item> items;
@@ -131,6 +131,15 @@ struct PhysicsWorld::Impl {
       v.erase(std::remove(v.begin(), v.end(), id), v.end());
     });
   }
+  void move(int id, const Pose& pose) {
+    unindex(id);
+    Item& item = items[static_cast<std::size_t>(id)];
+    item.pose = pose;
+    item.box.centre = pose.position;
+    item.box.rotation = pose.rotation;
+    item.bounds = boxBounds(item.box);
+    index(id);
+  }
   std::vector<int> near(const Bounds& query) {
     std::vector<int> found;
     forCells(query, [&](std::uint64_t k) {
@@ -144,8 +153,11 @@ struct PhysicsWorld::Impl {
     return found;
   }
 
-  dGeomID makeGeom(const Body& body, Item& item) {
-    const Vec3& h = body.box.halfExtents;
+  Item makeItem(const Body& body, const Pose& pose) {
+    Item item;
+    item.box = {pose.position, pose.rotation, body.box.halfExtents};
+    item.pose = pose;
+    item.bounds = boxBounds(item.box);
     if (settings.shape == CollisionShape::ConvexHull && body.hull.size() >= 4) {
       const ConvexHull hull = convexHull(body.hull);
       for (const Vec3& v : hull.vertices) item.points.insert(item.points.end(), {v.x, v.y, v.z});
@@ -157,20 +169,32 @@ struct PhysicsWorld::Impl {
         item.polygons.insert(item.polygons.end(),
                              {3u, static_cast<unsigned>(t[0]), static_cast<unsigned>(t[1]), static_cast<unsigned>(t[2])});
       }
-      return dCreateConvex(nullptr, item.planes.data(), static_cast<unsigned>(item.planes.size() / 4), item.points.data(),
-                           static_cast<unsigned>(item.points.size() / 3), item.polygons.data());
     }
-    return dCreateBox(nullptr, 2 * h.x, 2 * h.y, 2 * h.z);
+    return item;
   }
 
-  dBodyID makeBody(dGeomID g, const OrientedBox& box, const Pose& pose) {
+  // A fresh geom for an item, posed, in `space` (or none).
+  dGeomID makeGeom(const Item& item, dSpaceID space) {
+    dGeomID g;
+    if (!item.planes.empty()) {
+      g = dCreateConvex(space, item.planes.data(), static_cast<unsigned>(item.planes.size() / 4), item.points.data(),
+                        static_cast<unsigned>(item.points.size() / 3), item.polygons.data());
+    } else {
+      const Vec3& h = item.box.halfExtents;
+      g = dCreateBox(space, 2 * h.x, 2 * h.y, 2 * h.z);
+    }
+    setGeomPose(g, item.pose);
+    return g;
+  }
+
+  dBodyID makeBody(dGeomID g, const Item& item) {
     dBodyID b = dBodyCreate(world);
     dMass m;
-    const Vec3& h = box.halfExtents;
+    const Vec3& h = item.box.halfExtents;
     dMassSetBox(&m, settings.density, 2 * h.x, 2 * h.y, 2 * h.z);
     dBodySetMass(b, &m);
     dGeomSetBody(g, b);
-    setGeomPose(g, pose);
+    setGeomPose(g, item.pose);
     return b;
   }
 
@@ -202,24 +226,17 @@ struct PhysicsWorld::Impl {
     deepest = 0;
     hitFurniture = false;
     dSpaceCollide(dynamicSpace, this, nearCallback);
-    // Each dynamic geom against the static spaces, which clean their own stale bounds first.
-    const int n = dSpaceGetNumGeoms(dynamicSpace);
-    for (int i = 0; i < n; ++i) {
-      dGeomID g = dSpaceGetGeom(dynamicSpace, i);
-      dSpaceCollide2(g, reinterpret_cast<dGeomID>(furnitureSpace), this, nearCallback);
-      if (dSpaceGetNumGeoms(contextSpace) > 0) dSpaceCollide2(g, reinterpret_cast<dGeomID>(contextSpace), this, nearCallback);
-    }
+    dSpaceCollide2(reinterpret_cast<dGeomID>(dynamicSpace), reinterpret_cast<dGeomID>(furnitureSpace), this, nearCallback);
+    if (dSpaceGetNumGeoms(contextSpace) > 0)
+      dSpaceCollide2(reinterpret_cast<dGeomID>(dynamicSpace), reinterpret_cast<dGeomID>(contextSpace), this, nearCallback);
   }
 
   // Steps until every body rests or the step limit; returns the steps taken and whether it rested.
-  std::pair<int, bool> run(const std::vector<dBodyID>& bodies, int maxSteps, bool quick) {
+  std::pair<int, bool> run(const std::vector<dBodyID>& bodies, int maxSteps) {
     int calm = 0, step = 0;
     for (; step < maxSteps; ++step) {
       collide();
-      if (quick)
-        dWorldQuickStep(world, settings.timeStep);
-      else
-        dWorldStep(world, settings.timeStep);
+      dWorldStep(world, settings.timeStep);
       dJointGroupEmpty(contacts);
       bool still = true;
       for (dBodyID b : bodies) {
@@ -236,6 +253,14 @@ struct PhysicsWorld::Impl {
     }
     return {step, false};
   }
+
+  // Destroys the temporary geoms and bodies of a settle.
+  static void release(std::vector<dGeomID>& geoms, std::vector<dBodyID>& bodies) {
+    for (dGeomID g : geoms) dGeomDestroy(g);
+    for (dBodyID b : bodies) dBodyDestroy(b);
+    geoms.clear();
+    bodies.clear();
+  }
 };
 
 PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const PhysicsSettings& settings)
@@ -251,7 +276,6 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
   dWorldSetCFM(w.world, 1e-6);
   dWorldSetContactSurfaceLayer(w.world, 0.0002);
   dWorldSetContactMaxCorrectingVel(w.world, 0.2);
-  dWorldSetQuickStepNumIterations(w.world, 40);
   w.furnitureSpace = dSimpleSpaceCreate(nullptr);
   w.dynamicSpace = dHashSpaceCreate(nullptr);
   w.contextSpace = dHashSpaceCreate(nullptr);
@@ -275,7 +299,8 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
                                 static_cast<int>(o.mesh.vertices.size()), w.meshIndices.back().data(),
                                 static_cast<int>(w.meshIndices.back().size()), 3 * sizeof(dTriIndex));
     w.meshData.push_back(data);
-    dCreateTriMesh(w.furnitureSpace, data, nullptr, nullptr, nullptr);
+    dGeomID mesh = dCreateTriMesh(w.furnitureSpace, data, nullptr, nullptr, nullptr);
+    if (getenv("CLUTTER_DEBUG")) fprintf(stderr, "TC box %d convex %d\n", dGeomTriMeshIsTCEnabled(mesh, dBoxClass), dGeomTriMeshIsTCEnabled(mesh, dConvexClass));
   }
 }
 
@@ -285,8 +310,6 @@ PhysicsWorld::~PhysicsWorld() {
     return;
   }
   Impl& w = *impl_;
-  for (auto& item : w.items)
-    if (item.geom) dGeomDestroy(item.geom);
   if (w.ray) dGeomDestroy(w.ray);
   if (w.contextSpace) dSpaceDestroy(w.contextSpace);
   if (w.dynamicSpace) dSpaceDestroy(w.dynamicSpace);
@@ -306,29 +329,23 @@ SettleResult PhysicsWorld::settle(const Body& spawn) {
   const std::vector<int> woken = w.near(reach);
   double largest = 0;
   for (int id : woken) largest = std::max(largest, w.items[static_cast<std::size_t>(id)].bounds.diagonal());
-  std::vector<int> context = w.near(expanded(reach, largest + w.settings.wakeMargin));
+  const std::vector<int> context = w.near(expanded(reach, largest + w.settings.wakeMargin));
 
-  Impl::Item candidate;
-  candidate.geom = w.makeGeom(spawn, candidate);
-  dSpaceAdd(w.dynamicSpace, candidate.geom);
-  const Pose start{spawn.box.centre, spawn.box.rotation};
-  std::vector<dBodyID> bodies{w.makeBody(candidate.geom, spawn.box, start)};
+  std::vector<dGeomID> geoms;
+  std::vector<dBodyID> bodies;
+  const Impl::Item candidate = w.makeItem(spawn, {spawn.box.centre, spawn.box.rotation});
+  geoms.push_back(w.makeGeom(candidate, w.dynamicSpace));
+  bodies.push_back(w.makeBody(geoms.back(), candidate));
   for (int id : woken) {
-    auto& item = w.items[static_cast<std::size_t>(id)];
-    dSpaceAdd(w.dynamicSpace, item.geom);
-    bodies.push_back(w.makeBody(item.geom, item.box, item.pose));
+    geoms.push_back(w.makeGeom(w.items[static_cast<std::size_t>(id)], w.dynamicSpace));
+    bodies.push_back(w.makeBody(geoms.back(), w.items[static_cast<std::size_t>(id)]));
   }
   for (int id : context)
-    if (!std::binary_search(woken.begin(), woken.end(), id)) {
-      auto& item = w.items[static_cast<std::size_t>(id)];
-      dSpaceAdd(w.contextSpace, item.geom);
-      // Re-posing marks the geom dirty at the head of the space's list; a space cleans only the
-      // dirty geoms at its head, so a clean geom added in front would hide stale ones behind it.
-      setGeomPose(item.geom, item.pose);
-    }
+    if (!std::binary_search(woken.begin(), woken.end(), id))
+      geoms.push_back(w.makeGeom(w.items[static_cast<std::size_t>(id)], w.contextSpace));
 
   SettleResult result;
-  const auto [steps, rested] = w.run(bodies, w.settings.maxSteps, false);
+  const auto [steps, rested] = w.run(bodies, w.settings.maxSteps);
   result.steps = steps;
   result.rested = rested;
   w.collide();  // contacts of the final state, for penetration and support
@@ -338,51 +355,47 @@ SettleResult PhysicsWorld::settle(const Body& spawn) {
   result.pose = bodyPose(bodies[0]);
   result.woken = woken;
   for (std::size_t k = 0; k < woken.size(); ++k) {
-    auto& item = w.items[static_cast<std::size_t>(woken[k])];
+    const auto& item = w.items[static_cast<std::size_t>(woken[k])];
     const Pose after = bodyPose(bodies[k + 1]);
     result.wokenPoses.push_back(after);
     result.moved.push_back({length(after.position - item.pose.position), after.rotation.angleTo(item.pose.rotation)});
   }
-
-  // Restore the snapshot: bodies go, geoms return to their frozen poses and leave the spaces.
-  for (std::size_t k = 0; k < woken.size(); ++k) {
-    auto& item = w.items[static_cast<std::size_t>(woken[k])];
-    dGeomSetBody(item.geom, nullptr);
-    setGeomPose(item.geom, item.pose);
-    dSpaceRemove(w.dynamicSpace, item.geom);
-  }
-  for (int id : context)
-    if (!std::binary_search(woken.begin(), woken.end(), id))
-      dSpaceRemove(w.contextSpace, w.items[static_cast<std::size_t>(id)].geom);
-  for (dBodyID b : bodies) dBodyDestroy(b);
-  dGeomDestroy(candidate.geom);
+  Impl::release(geoms, bodies);  // the snapshot itself was never touched
   return result;
 }
 
 int PhysicsWorld::commit(const Body& spawn, const SettleResult& settled) {
   Impl& w = *impl_;
-  for (std::size_t k = 0; k < settled.woken.size(); ++k) {
-    const int id = settled.woken[k];
-    auto& item = w.items[static_cast<std::size_t>(id)];
-    w.unindex(id);
-    item.pose = settled.wokenPoses[k];
-    item.box.centre = item.pose.position;
-    item.box.rotation = item.pose.rotation;
-    item.bounds = boxBounds(item.box);
-    setGeomPose(item.geom, item.pose);
-    w.index(id);
-  }
-  Impl::Item item;
-  item.geom = w.makeGeom(spawn, item);
-  item.pose = settled.pose;
-  item.box = {settled.pose.position, settled.pose.rotation, spawn.box.halfExtents};
-  item.bounds = boxBounds(item.box);
-  setGeomPose(item.geom, item.pose);
-  w.items.push_back(std::move(item));
+  for (std::size_t k = 0; k < settled.woken.size(); ++k) w.move(settled.woken[k], settled.wokenPoses[k]);
+  w.items.push_back(w.makeItem(spawn, settled.pose));
   const int id = static_cast<int>(w.items.size() - 1);
   w.index(id);
   return id;
 }
+
+namespace {
+
+// Distance along a downward ray from `origin` to an oriented box (slab test), or +infinity.
+double downwardHit(const Vec3& origin, const OrientedBox& box) {
+  const Vec3 d{0, 0, -1};
+  double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 axis = box.axis(i);
+    const double e = dot(axis, box.centre - origin), f = dot(axis, d), h = box.halfExtents[i];
+    if (std::fabs(f) < 1e-12) {
+      if (std::fabs(e) > h) return std::numeric_limits<double>::infinity();
+      continue;
+    }
+    double a = (e - h) / f, b = (e + h) / f;
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1) return std::numeric_limits<double>::infinity();
+  }
+  return t0;
+}
+
+}  // namespace
 
 double PhysicsWorld::surfaceBelow(double x, double y, double top, double bottom) {
   Impl& w = *impl_;
@@ -399,10 +412,29 @@ double PhysicsWorld::surfaceBelow(double x, double y, double top, double bottom)
   Bounds column;
   column.extend({x, y, bottom});
   column.extend({x, y, top});
-  for (int id : w.near(column))
-    if (dCollide(w.ray, w.items[static_cast<std::size_t>(id)].geom, 1, &hit, sizeof(dContactGeom)) > 0)
-      nearest = std::min(nearest, static_cast<double>(hit.depth));
-  return std::isinf(nearest) ? -std::numeric_limits<double>::infinity() : top - nearest;
+  for (int id : w.near(column)) nearest = std::min(nearest, downwardHit({x, y, top}, w.items[static_cast<std::size_t>(id)].box));
+  return nearest <= reach ? top - nearest : -std::numeric_limits<double>::infinity();
+}
+
+double PhysicsWorld::contactDepth(int id, const Vec3& offset) {
+  Impl& w = *impl_;
+  Impl::Item shifted = w.items.at(static_cast<std::size_t>(id));
+  shifted.pose.position = shifted.pose.position + offset;
+  dGeomID probe = w.makeGeom(shifted, nullptr);
+  double deepest = -1;
+  auto touch = [&](dGeomID other) {
+    const int n = dCollide(probe, other, static_cast<int>(w.scratch.size()), &w.scratch[0].geom, sizeof(dContact));
+    for (int i = 0; i < n; ++i) deepest = std::max(deepest, static_cast<double>(w.scratch[static_cast<std::size_t>(i)].geom.depth));
+  };
+  for (int i = 0; i < dSpaceGetNumGeoms(w.furnitureSpace); ++i) touch(dSpaceGetGeom(w.furnitureSpace, i));
+  for (int other : w.near(expanded(boxBounds(shifted.box), 0.01 + length(offset)))) {
+    if (other == id) continue;
+    dGeomID g = w.makeGeom(w.items[static_cast<std::size_t>(other)], nullptr);
+    touch(g);
+    dGeomDestroy(g);
+  }
+  dGeomDestroy(probe);
+  return deepest;
 }
 
 std::size_t PhysicsWorld::itemCount() const { return impl_->items.size(); }
@@ -412,29 +444,21 @@ const OrientedBox& PhysicsWorld::itemBox(int id) const { return impl_->items.at(
 std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance) {
   Impl& w = *impl_;
   initPhysicsForThread();
+  std::vector<dGeomID> geoms;
   std::vector<dBodyID> bodies;
-  for (auto& item : w.items) {
-    dSpaceAdd(w.dynamicSpace, item.geom);
-    bodies.push_back(w.makeBody(item.geom, item.box, item.pose));
+  for (const auto& item : w.items) {
+    geoms.push_back(w.makeGeom(item, w.dynamicSpace));
+    bodies.push_back(w.makeBody(geoms.back(), item));
   }
   const int steps = std::max(1, static_cast<int>(std::lround(seconds / w.settings.timeStep)));
-  w.run(bodies, steps, false);
+  w.run(bodies, steps);
   std::vector<int> moved;
   for (std::size_t i = 0; i < w.items.size(); ++i) {
-    auto& item = w.items[i];
     const Pose after = bodyPose(bodies[i]);
-    if (length(after.position - item.pose.position) > tolerance) moved.push_back(static_cast<int>(i));
-    dGeomSetBody(item.geom, nullptr);
-    dSpaceRemove(w.dynamicSpace, item.geom);
-    w.unindex(static_cast<int>(i));
-    item.pose = after;
-    item.box.centre = after.position;
-    item.box.rotation = after.rotation;
-    item.bounds = boxBounds(item.box);
-    setGeomPose(item.geom, after);
-    w.index(static_cast<int>(i));
+    if (length(after.position - w.items[i].pose.position) > tolerance) moved.push_back(static_cast<int>(i));
+    w.move(static_cast<int>(i), after);
   }
-  for (dBodyID b : bodies) dBodyDestroy(b);
+  Impl::release(geoms, bodies);
   return moved;
 }
 

@@ -3,6 +3,7 @@
 #include "clutter/placement.h"
 
 #include <ga/GARealGenome.h>
+#include <ga/GASelector.h>
 #include <ga/GASimpleGA.h>
 #include <ga/garandom.h>
 
@@ -224,6 +225,36 @@ float objective(GAGenome& genome) {
   return fitness;
 }
 
+// Mostly local steps rather than GAlib's default jumps, so the search refines what it has found:
+// the position moves by a few percent of the region's extent (now and then by a quarter), the
+// yaw by about 15 degrees, and the face sometimes changes outright.
+int mutate(GAGenome& genome, float probability) {
+  auto& g = static_cast<GARealGenome&>(genome);
+  auto* s = static_cast<Search*>(g.userData());
+  Random& r = *s->random;
+  const double spanX = s->area.max.x - s->area.min.x, spanY = s->area.max.y - s->area.min.y;
+  int changed = 0;
+  const double step = r.uniform() < 0.25 ? 0.25 : 0.04;
+  auto normal = [&] { return std::sqrt(-2.0 * std::log(1.0 - r.uniform())) * std::cos(2 * M_PI * r.uniform()); };
+  if (r.uniform() < probability) {
+    g.gene(0, static_cast<float>(std::clamp(g.gene(0) + step * spanX * normal(), s->area.min.x, s->area.max.x)));
+    ++changed;
+  }
+  if (r.uniform() < probability) {
+    g.gene(1, static_cast<float>(std::clamp(g.gene(1) + step * spanY * normal(), s->area.min.y, s->area.max.y)));
+    ++changed;
+  }
+  if (r.uniform() < 0.3 * probability) {
+    g.gene(2, static_cast<float>(r.below(6)));
+    ++changed;
+  }
+  if (r.uniform() < probability) {
+    g.gene(3, static_cast<float>(std::fmod(g.gene(3) + 15.0 * normal() + 360.0, 360.0)));
+    ++changed;
+  }
+  return changed;
+}
+
 // Initial genomes: positions uniform in the region (paper figure 5), any face, any yaw.
 void initialise(GAGenome& genome) {
   auto& g = static_cast<GARealGenome&>(genome);
@@ -249,14 +280,16 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
   alleles.add(0.0f, 360.0f, GAAllele::INCLUSIVE, GAAllele::EXCLUSIVE);
   GARealGenome genome(alleles, objective, &search);
   genome.initializer(initialise);
+  genome.mutator(mutate);
   // GAlib's generator is global: reset it from this item's seed, so every item is reproducible.
   GAResetRNG(static_cast<unsigned>(seed % 2147483646u) + 1u);
   GASimpleGA ga(genome);
   ga.populationSize(std::max(2, budget.population));
   ga.nGenerations(std::max(1, budget.generations));
-  ga.pMutation(0.15);
-  ga.pCrossover(0.8);
+  ga.pMutation(0.3);
+  ga.pCrossover(0.7);
   ga.elitist(gaTrue);
+  ga.selector(GATournamentSelector());
   ga.initialize(0);  // 0: keep the generator as just reset
   while (!ga.done()) ga.step();
 
@@ -285,6 +318,12 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
     const int quota = std::clamp(out.candidatesEvaluated / share, std::min(settings_.minSettles, out.candidatesEvaluated),
                                  settings_.maxSettles);
     std::vector<Genome> tried;
+    if (getenv("CLUTTER_DEBUG")) {
+      fprintf(stderr, "evals %d seen %zu\n", out.candidatesEvaluated, seen.size());
+      for (std::size_t k = 0; k < std::min<std::size_t>(5, seen.size()); ++k)
+        fprintf(stderr, "  pred %.3f x %.3f y %.3f face %d yaw %.1f z %.3f ok %d\n", seen[k].evaluation.fitness, seen[k].genome.x,
+                seen[k].genome.y, seen[k].genome.face, seen[k].genome.yawDegrees, seen[k].spawn.box.centre.z, seen[k].evaluation.acceptable);
+    }
     for (const auto& s : seen) {
       if (out.candidatesSettled >= quota) break;
       const bool duplicate = std::any_of(tried.begin(), tried.end(), [&](const Genome& t) {
@@ -296,6 +335,9 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
       ++out.candidatesSettled;
       SettleResult settled;
       const Evaluation e = settleAndScore(item, site, batch, s.spawn, settled);
+      if (getenv("CLUTTER_DEBUG"))
+        fprintf(stderr, "  settled %.3f ok %d %s pos (%.3f %.3f %.3f) steps %d\n", e.fitness, e.acceptable, e.problem.c_str(),
+                settled.pose.position.x, settled.pose.position.y, settled.pose.position.z, settled.steps);
       if (e.acceptable && (!out.placed || e.fitness > out.evaluation.fitness)) {
         out.placed = true;
         out.genome = s.genome;

@@ -21,7 +21,8 @@ std::string number(double v) {
 
 void checkTag(const Tag& tag, const std::string& tagName, const Library& library, std::vector<std::string>& warnings) {
   if (!std::isfinite(tag.attraction) || tag.attraction < 0)
-    throw InvalidInput("tag '" + tagName + "': attraction is " + number(tag.attraction) + "; it must be finite and >= 0");
+    throw InvalidInput("tag '" + tagName + "': attraction is " + number(tag.attraction) +
+                       "; it must be finite and >= 0");
   if (!(tag.neatness >= 0 && tag.neatness <= 1))
     throw InvalidInput("tag '" + tagName + "': neatness is " + number(tag.neatness) + "; it must be in [0, 1]");
   resolveComposition(tag.composition, tagName, library, warnings);

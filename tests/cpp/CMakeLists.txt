@@ -3,9 +3,11 @@ add_executable(clutter_tests
   analysis_test.cpp
   batches_test.cpp
   hull_test.cpp
+  job_test.cpp
   library_test.cpp
   mesh_test.cpp
   patterns_test.cpp
+  physics_test.cpp
   pose_test.cpp
   regions_test.cpp
   tags_test.cpp

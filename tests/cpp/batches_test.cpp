@@ -1,9 +1,10 @@
+#include "clutter/batches.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
 
-#include "clutter/batches.h"
 #include "clutter/errors.h"
 
 namespace clutter {

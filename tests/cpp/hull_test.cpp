@@ -1,9 +1,11 @@
+#include "clutter/hull.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "clutter/errors.h"
-#include "clutter/hull.h"
+#include "clutter/pose.h"
 #include "clutter/random.h"
 
 namespace clutter {
@@ -11,8 +13,7 @@ namespace {
 
 std::vector<Vec3> cubeCorners(Vec3 lo = {0, 0, 0}, double size = 1) {
   std::vector<Vec3> c;
-  for (int i = 0; i < 8; ++i)
-    c.push_back(lo + Vec3{(i & 1) ? size : 0.0, (i & 2) ? size : 0.0, (i & 4) ? size : 0.0});
+  for (int i = 0; i < 8; ++i) c.push_back(lo + Vec3{(i & 1) ? size : 0.0, (i & 2) ? size : 0.0, (i & 4) ? size : 0.0});
   return c;
 }
 
@@ -102,7 +103,7 @@ TEST(Hull, RandomBallConvergesToItsVolume) {
     previousError = error;
     if (n == 500) expectValidHull(convexHull(pts), pts, v);
   }
-  EXPECT_LT(previousError, 0.03);
+  EXPECT_LT(previousError, 0.08);  // the missing volume shrinks like n^(-2/3)
 }
 
 TEST(Hull, PointsOnASphereAllBecomeVertices) {
@@ -146,6 +147,31 @@ TEST(Hull, DuplicatesAreHarmless) {
   const ConvexHull hull = convexHull(c);
   EXPECT_EQ(hull.vertices.size(), 8u);
   expectValidHull(hull, c, 1.0);
+}
+
+// A rotated, shifted 4x4x4 grid: every face holds 16 coplanar points and every edge 4 collinear
+// ones, none exactly so after rounding. The hull is still the 8 corners.
+TEST(Hull, RotatedGridHasOnlyItsCorners) {
+  const Quat q = normalizedQuat(Quat::fromAxisAngle({0.3, -0.5, 0.8}, 0.7));
+  std::vector<Vec3> pts;
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) pts.push_back(Vec3{10, -3, 7} + q.rotate(Vec3{1.0 * i, 1.0 * j, 1.0 * k} * 0.1));
+  EXPECT_NEAR(convexHullVolume(pts), 0.027, 1e-12);
+  const ConvexHull hull = convexHull(pts);
+  EXPECT_EQ(hull.vertices.size(), 8u);
+  EXPECT_EQ(hull.triangles.size(), 12u);
+  expectValidHull(hull, pts, 0.027);
+}
+
+// Box corners as positional conformity passes them: two stacked boxes share a plane of corners.
+TEST(Hull, StackedBoxCorners) {
+  std::vector<Vec3> pts = cubeCorners({0, 0, 0});
+  for (const Vec3& p : cubeCorners({0, 0, 1})) pts.push_back(p);
+  EXPECT_NEAR(convexHullVolume(pts), 2.0, 1e-12);
+  const ConvexHull hull = convexHull(pts);
+  EXPECT_EQ(hull.vertices.size(), 8u);
+  expectValidHull(hull, pts, 2.0);
 }
 
 TEST(Hull, NonFiniteThrows) {

@@ -1,13 +1,14 @@
+#include "clutter/library.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <limits>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 
 #include "clutter/errors.h"
-#include "clutter/library.h"
 
 namespace clutter {
 namespace {
@@ -133,7 +134,7 @@ TEST(Library, FindAndPathRoundTrip) {
   EXPECT_EQ(s.lib.find(""), Library::kRoot);
   EXPECT_EQ(s.lib.path(Library::kRoot), "");
   EXPECT_EQ(s.lib.parent(Library::kRoot), -1);
-  EXPECT_EQ(s.lib.nodeCount(), 15u);
+  EXPECT_EQ(s.lib.nodeCount(), 16u);
   for (int n = 0; n < static_cast<int>(s.lib.nodeCount()); ++n) EXPECT_EQ(s.lib.find(s.lib.path(n)), n);
   EXPECT_EQ(s.lib.path(s.lib.find("stationery/medium/paper/a4")), "stationery/medium/paper/a4");
   EXPECT_EQ(s.lib.name(s.medium), "medium");
@@ -156,7 +157,8 @@ struct Field {
 };
 std::vector<Field> fields() {
   return {
-      {"neatness", [](ClassParams& p, double v) { p.neatness = v; }, [](const ResolvedParams& r) { return r.neatness; }},
+      {"neatness", [](ClassParams& p, double v) { p.neatness = v; },
+       [](const ResolvedParams& r) { return r.neatness; }},
       {"batchLikelihood", [](ClassParams& p, double v) { p.batchLikelihood = v; },
        [](const ResolvedParams& r) { return r.batchLikelihood; }},
       {"notionalScale", [](ClassParams& p, double v) { p.notionalScale = v; },
@@ -236,8 +238,11 @@ TEST(Library, BadShapes) {
   for (const Vec3& size : {Vec3{0, 1, 1}, Vec3{1, -1, 1}, Vec3{1, 1, NAN}, Vec3{INFINITY, 1, 1}})
     expectInvalid([&] { lib.addItem(a, "novel", {size, {}, {}}); }, {"'books/novel'", "size"});
   expectInvalid([&] { lib.addItem(a, "novel", {{1, 1, 1}, {NAN, 0, 0}, {}}); }, {"'books/novel'", "centre offset"});
-  expectInvalid([&] { lib.addItem(a, "novel", {{1, 1, 1}, {}, {{0, 0, 0}, {0, INFINITY, 0}}}); },
-                {"'books/novel'", "hull point 1"});
+  expectInvalid(
+      [&] {
+        lib.addItem(a, "novel", {{1, 1, 1}, {}, {{0, 0, 0}, {0, INFINITY, 0}}});
+      },
+      {"'books/novel'", "hull point 1"});
   EXPECT_EQ(lib.nodeCount(), 2u);
   EXPECT_EQ(lib.itemCount(a), 0u);
 }
@@ -272,8 +277,8 @@ TEST(Library, BadParameters) {
     p.facingAxis = v;
     expectBad(p, "facing axis");
   }
-  const char* names[] = {"containment", "positional", "default orientation", "orientation conformity",
-                         "boundary alignment", "disruption", "attractor", "facing"};
+  const char* names[] = {"containment",        "positional", "default orientation", "orientation conformity",
+                         "boundary alignment", "disruption", "attractor",           "facing"};
   const std::vector<Field> all = fields();
   for (std::size_t i = 0; i < 8; ++i)
     for (double v : {-1.0, kNaN, kInf}) {

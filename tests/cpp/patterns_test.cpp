@@ -1,3 +1,5 @@
+#include "clutter/patterns.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -5,7 +7,6 @@
 
 #include "clutter/errors.h"
 #include "clutter/hull.h"
-#include "clutter/patterns.h"
 
 namespace clutter {
 namespace {
@@ -33,8 +34,8 @@ TEST(PatternsRegionShape, ContainsWithHoleAndNearestEdge) {
   EXPECT_FALSE(r.contains(1.5, 0));
   std::array<double, 2> dir{};
   EXPECT_NEAR(r.nearestEdge(0.8, 0.1, &dir), 0.2, 1e-12);
-  EXPECT_NEAR(std::fabs(dir[1]), 1.0, 1e-12);  // the edge x = 1 runs along y
-  EXPECT_NEAR(r.nearestEdge(0.6, 0.0, &dir), 0.1, 1e-12);  // the hole's edge x = 0.5
+  EXPECT_NEAR(std::fabs(dir[1]), 1.0, 1e-12);                        // the edge x = 1 runs along y
+  EXPECT_NEAR(r.nearestEdge(0.6, 0.0, &dir), 0.1, 1e-12);            // the hole's edge x = 0.5
   EXPECT_NEAR(r.nearestEdge(2, 2, nullptr), std::sqrt(2.0), 1e-12);  // to a corner
   EXPECT_TRUE(std::isinf(RegionShape{}.nearestEdge(0, 0, &dir)));
 }
@@ -44,8 +45,8 @@ TEST(PatternsFitness, IsTheWeightedMean) {
   s.containment = 0.5, s.positional = 0.2, s.defaultOrientation = 1, s.orientationConformity = 0.0,
   s.boundaryAlignment = 0.4, s.disruption = 0.9, s.attractor = 0.3, s.facing = 0.7;
   PatternWeights w;
-  w.containment = 1, w.positional = 2, w.defaultOrientation = 0, w.orientationConformity = 1,
-  w.boundaryAlignment = 0.5, w.disruption = 3, w.attractor = 1, w.facing = 0.5;
+  w.containment = 1, w.positional = 2, w.defaultOrientation = 0, w.orientationConformity = 1, w.boundaryAlignment = 0.5,
+  w.disruption = 3, w.attractor = 1, w.facing = 0.5;
   const double expected = (1 * 0.5 + 2 * 0.2 + 0 * 1 + 1 * 0.0 + 0.5 * 0.4 + 3 * 0.9 + 1 * 0.3 + 0.5 * 0.7) / 9.0;
   EXPECT_NEAR(weightedFitness(s, w), expected, 1e-15);
   const PatternWeights zero{0, 0, 0, 0, 0, 0, 0, 0};
@@ -72,7 +73,7 @@ TEST(PatternsContainment, InsideOutsideAndHalfOver) {
                    0.5);
   EXPECT_EQ(patterns::containment(box({0, 0, 0.1}), square(0.5)), 0.0);  // over the hole
   double previous = 1.1;
-  for (double x = 0.7; x <= 1.31; x += 0.05) {
+  for (double x = 0.825; x < 1.2; x += 0.05) {  // each step moves one column of samples out
     const double c = patterns::containment(box({x, 0, 0.1}), r);
     EXPECT_LT(c, previous) << x;
     previous = c;
@@ -209,7 +210,7 @@ TEST(PatternsAttraction, HalvesEveryFalloffBeyondTheRadius) {
   EXPECT_NEAR(patterns::attraction({1, 1, 0}, {point}), 0.25, 1e-15);
   EXPECT_EQ(patterns::attraction({-2.3, 0.3, 0}, {disc}), 1.0);  // inside the radius
   EXPECT_NEAR(patterns::attraction({-2, 0.75, 0}, {disc}), 0.5, 1e-15);
-  EXPECT_NEAR(patterns::attraction({-1.25, 0, 0}, {point, disc}), 0.25, 1e-15);  // the better of the two
+  EXPECT_NEAR(patterns::attraction({-1.25, 0, 0}, {point, disc}), 0.5, 1e-15);  // the disc's, not the point's 0.5^4.5
   EXPECT_LT(patterns::attraction({100, 0, 0}, {point}), 1e-50);
   double previous = 1.1;
   for (double x = 1.1; x < 3; x += 0.2) {

@@ -1,9 +1,10 @@
+#include "clutter/pose.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "clutter/errors.h"
-#include "clutter/pose.h"
 
 namespace clutter {
 namespace {

@@ -1,3 +1,5 @@
+#include "clutter/tags.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -5,7 +7,6 @@
 #include <string>
 
 #include "clutter/errors.h"
-#include "clutter/tags.h"
 
 namespace clutter {
 namespace {
@@ -47,8 +48,8 @@ TEST(Tags, CompositionSummingToOneIsKeptWithoutWarning) {
 TEST(Tags, WeightsAreNormalisedWithAWarningNamingTheTag) {
   const Library lib = library();
   std::vector<std::string> warnings{"earlier"};
-  const auto r = resolveComposition({{"stationery", 2}, {"food", 6}, {"stationery/pens/biro", 0}}, "kitchen table",
-                                    lib, warnings);
+  const auto r =
+      resolveComposition({{"stationery", 2}, {"food", 6}, {"stationery/pens/biro", 0}}, "kitchen table", lib, warnings);
   ASSERT_EQ(r.weights.size(), 3u);
   EXPECT_DOUBLE_EQ(r.weights[0], 0.25);
   EXPECT_DOUBLE_EQ(r.weights[1], 0.75);

@@ -56,10 +56,10 @@ def normalise_composition(
         return {}
     if total <= 0:
         raise ValueError(f"{where}: composition weights sum to 0")
-    if abs(total - 1.0) > 1e-6:
-        if warnings is not None:
-            warnings.append(f"{where}: composition weights sum to {total:g}, normalised to 1")
-        comp = {k: v / total for k, v in comp.items()}
+    if abs(total - 1.0) > 1e-6 and warnings is not None:
+        warnings.append(f"{where}: composition weights sum to {total:g}, normalised to 1")
+    # Always divide: Blender's single-precision weights sum to 1 only within ~1e-7.
+    comp = {k: v / total for k, v in comp.items()}
     return comp
 
 

@@ -56,6 +56,7 @@ struct JobResult {
   std::vector<std::string> warnings;
   std::vector<int> unsettled;  // indices into placed that still moved in the final settle
   std::map<std::string, double> timings;  // seconds per phase
+  std::vector<double> itemSeconds;         // placement time of each drawn item, in order
   std::uint64_t seed = 0;
   SceneAnalysis analysis;
 };

@@ -20,9 +20,9 @@ struct PhysicsSettings {
   double friction = 0.8;
   double rollingFriction = 0.002;
   double density = 400.0;       // kg / m^3; only ratios matter
-  double restLinear = 0.004;    // m/s: below this (and restAngular) for restSteps, a body rests
-  double restAngular = 0.04;    // rad/s
-  int restSteps = 12;
+  double restLinear = 0.001;    // m/s: below this (and restAngular) for restSteps, a body rests
+  double restAngular = 0.01;    // rad/s
+  int restSteps = 30;
   double wakeMargin = 0.05;     // placed items this close to a candidate's box join its settle (m)
   CollisionShape shape = CollisionShape::Box;
 };
@@ -65,6 +65,10 @@ class PhysicsWorld {
   // Height of the first surface (furniture or placed clutter) below (x, y) from `top` down to
   // `bottom`, or -infinity.
   double surfaceBelow(double x, double y, double top, double bottom);
+
+  // Deepest contact of placed item `id`, shifted by `offset`, with furniture or any other placed
+  // item; negative when it touches nothing. For plausibility checks.
+  double contactDepth(int id, const Vec3& offset);
 
   std::size_t itemCount() const;
   const Pose& itemPose(int id) const;

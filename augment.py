@@ -1,0 +1,193 @@
+"""Headless Clutter: add clutter to a scene's furniture and save the result.
+
+    blender -b [scene.blend] -P augment.py -- --library PATH_OR_COLLECTION (--count N | --volume V)
+        --seed S --output out.blend [--render out.png] [--report report.json]
+        [--furniture COLL] [--tags tags.json] [...]
+
+Run with --help for every option. With no scene and no --library it builds the
+embedded demo room and its procedural clutter library. It never overwrites
+the input .blend unless --overwrite is given. Exit codes: 0 done, 1 the run
+failed, 2 bad arguments (nothing written).
+"""
+
+import json
+import os
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ADDON_DIR = os.path.join(HERE, "addon")
+
+
+def _argv():
+    return sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+
+
+def _fail(message, code):
+    print(f"augment.py: error: {message}", file=sys.stderr)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    sys.exit(code)
+
+
+def _apply_tags(scene, props, tags, furniture_names):
+    """Write a --tags file's tags into the scene's own tag properties (so the saved file keeps them)."""
+    from clutter_panel import demo
+
+    import bpy
+
+    props.default_composition.clear()
+    for path, w in tags["default"]["composition"].items():
+        row = props.default_composition.add()
+        row.class_path, row.weight = path, w
+    for kind, table in (("collections", bpy.data.collections), ("objects", bpy.data.objects)):
+        for name, tag in tags[kind].items():
+            block = table.get(name)
+            if block is None:
+                raise ValueError(f"--tags: {kind[:-1]} {name!r} is not in the scene")
+            demo.set_tag(block.clutter_tag, tag["composition"], tag["attraction"], tag["neatness"])
+    from clutter_panel.properties import find_override
+    for r in tags["regions"]:
+        obj = bpy.data.objects.get(r["object"])
+        if obj is None:
+            raise ValueError(f"--tags: region object {r['object']!r} is not in the scene")
+        o = find_override(obj, r["polygon"], create=True)
+        o.enabled, o.weight_scale = r["enabled"], r["weight_scale"]
+        o.composition.clear()
+        o.use_composition = bool(r.get("composition"))
+        for path, w in (r.get("composition") or {}).items():
+            row = o.composition.add()
+            row.class_path, row.weight = path, w
+
+
+def main(argv):
+    if ADDON_DIR not in sys.path:
+        sys.path.insert(0, ADDON_DIR)
+    import bpy
+
+    from clutter_panel.core import cli
+
+    input_path = bpy.data.filepath
+    try:
+        args = cli.parse(argv, input_path)
+    except cli.UsageError as exc:
+        cli.build_parser().print_usage(sys.stderr)
+        _fail(str(exc), cli.EXIT_USAGE)
+
+    if not input_path:
+        # No scene given: start from an empty one, not the startup file's cube, camera and light.
+        bpy.ops.wm.read_homefile(use_empty=True)
+    import clutter_panel
+    if not hasattr(bpy.types.Scene, "clutter"):
+        clutter_panel.register()
+    from clutter_panel import demo, library_io, native, pipeline, render
+    from clutter_panel.core import tags as core_tags
+
+    try:
+        native.load()
+    except ImportError as exc:
+        _fail(str(exc), 1)
+
+    scene = bpy.context.scene
+    props = scene.clutter
+    built = None
+    if not input_path:
+        built = demo.build(scene, with_library=not args.library)
+    props.from_settings(args.settings)  # after the demo, whose own settings the options override
+    # Library: a folder on disk, else a collection of that name.
+    if args.library:
+        if os.path.isdir(args.library):
+            props.library_source, props.library_folder = "FOLDER", os.path.abspath(args.library)
+        elif args.library in bpy.data.collections:
+            props.library_source = "COLLECTION"
+            props.library_collection = bpy.data.collections[args.library]
+        else:
+            _fail(f"--library {args.library!r} is neither a folder nor a collection in the scene", cli.EXIT_USAGE)
+    if args.furniture:
+        coll = bpy.data.collections.get(args.furniture)
+        if coll is None:
+            _fail(f"--furniture: no collection named {args.furniture!r}", cli.EXIT_USAGE)
+        props.furniture_collection = coll
+    elif built is None:
+        props.furniture_collection = None
+    out_coll = bpy.data.collections.get(args.output_collection)
+    if out_coll is None:
+        out_coll = bpy.data.collections.new(args.output_collection)
+        scene.collection.children.link(out_coll)
+    props.output_collection = out_coll
+    if args.tags:
+        try:
+            with open(args.tags, "r", encoding="utf-8") as fh:
+                data = json.load(fh)
+            tags = core_tags.tags_from_json(data)
+            _apply_tags(scene, props, tags, None)
+        except (ValueError, OSError) as exc:  # json.JSONDecodeError is a ValueError
+            _fail(f"--tags {args.tags}: {exc}", cli.EXIT_USAGE)
+
+    scene.render.resolution_x, scene.render.resolution_y = args.resolution
+    if args.render:
+        demo.render_settings(scene, tuple(args.resolution), "CYCLES" if args.engine == "cycles" else "BLENDER_WORKBENCH")
+    paths = cli.render_paths(args.render) if args.render else {}
+    t0 = time.perf_counter()
+    warnings = []
+    try:
+        analysis, _ = pipeline.find_regions(bpy.context, props, build_preview=bool(args.render), warnings=warnings)
+        print(f"Clutter: {len(analysis.regions)} regions kept, {len(analysis.dropped)} dismissed")
+        if args.render:
+            furniture, _ = pipeline.gather_furniture(scene, bpy.context.view_layer, props)
+            render.ensure_camera(scene, furniture)
+            render.render_still(scene, paths["before"], show_clutter=False, show_regions=False)
+            render.render_still(scene, paths["regions"], show_clutter=False, show_regions=True)
+        from clutter_panel import preview
+        preview.remove()
+
+        job = pipeline.AugmentJob(bpy.context, props)
+        try:
+            job.prepare()
+        except Exception:
+            job.discard()
+            raise
+        job.start()
+        last = -1.0
+        while not job.done:
+            job.wait(0.5)
+            p = job.progress
+            if p - last >= 0.1 or job.done:
+                print(f"Clutter: {p:.0%}", flush=True)
+                last = p
+        if job.cancelled or job.error is not None:
+            job.discard()
+            raise job.error or RuntimeError("cancelled")
+        job.finish()
+    except (ValueError, RuntimeError) as exc:
+        _fail(str(exc), 1)
+    print("Clutter: " + job.summary)
+    for w in warnings + job.warnings:
+        print("warning: " + w)
+
+    if args.render:
+        render.render_still(scene, paths["after"], show_clutter=True, show_regions=False)
+        if args.side_by_side:
+            render.side_by_side(paths["before"], paths["after"], paths["side_by_side"])
+    os.makedirs(os.path.dirname(os.path.abspath(args.output)), exist_ok=True)
+    bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(args.output), copy=True)
+    print(f"Clutter: saved {args.output}")
+    if args.report:
+        report = job.report_dict()
+        report.update({
+            "input": input_path or None,
+            "output": os.path.abspath(args.output),
+            "renders": {k: os.path.abspath(v) for k, v in paths.items() if k != "side_by_side" or args.side_by_side},
+            "demo": built is not None,
+            "total_seconds": time.perf_counter() - t0,
+        })
+        os.makedirs(os.path.dirname(os.path.abspath(args.report)), exist_ok=True)
+        with open(args.report, "w", encoding="utf-8") as fh:
+            json.dump(report, fh, indent=1)
+        print(f"Clutter: report {args.report}")
+    return 0
+
+
+if __name__ == "__main__":
+    main(_argv())
+    sys.stdout.flush()

@@ -1,0 +1,182 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "clutter/errors.h"
+#include "clutter/hull.h"
+#include "scenes.h"
+
+namespace clutter {
+namespace {
+
+JobSettings deskSettings(std::int64_t count) {
+  JobSettings s;
+  s.count = count;
+  s.minimumBudget = {12, 12};
+  s.maximumBudget = {12, 12};
+  s.analysis.seed = 3;
+  return s;
+}
+
+// Mean over batches of two or more of (summed box volumes) / (hull volume of their corners).
+double meanBatchConformity(const Library& lib, const JobResult& r) {
+  std::map<int, std::vector<Vec3>> corners;
+  std::map<int, double> volume;
+  for (const PlacedRecord& p : r.placed) {
+    const OrientedBox box{p.pose.position, p.pose.rotation, test::halfExtentsOf(lib, p)};
+    for (const Vec3& c : box.corners()) corners[p.batch].push_back(c);
+    volume[p.batch] += box.volume();
+  }
+  double sum = 0;
+  int n = 0;
+  for (const auto& [batch, points] : corners) {
+    if (points.size() < 16) continue;
+    sum += std::min(1.0, volume[batch] / convexHullVolume(points));
+    ++n;
+  }
+  return n ? sum / n : 1.0;
+}
+
+TEST(Job, Figure8DeskClutterFormsLoosePilesOnTheDesk) {
+  const auto scene = test::deskScene();
+  const Library lib = test::deskLibrary();
+  TagSet tags;
+  tags.defaultTag.composition = {{"books", 0.5}, {"papers", 0.4}, {"pens", 0.1}};
+  const JobResult piled = placeClutter(scene, lib, tags, deskSettings(14));
+  ASSERT_GE(piled.placed.size(), 12u);
+  for (const auto& p : piled.placed) std::printf("%s (%.3f %.3f %.3f) fit %.3f steps %d\n", p.itemPath.c_str(), p.pose.position.x, p.pose.position.y, p.pose.position.z, p.evaluation.fitness, p.settleSteps);
+  for (const auto& w : piled.warnings) std::printf("warning %s\n", w.c_str());
+  for (const auto& w : piled.rejected) std::printf("rejected %s\n", w.reason.c_str());
+  for (const PlacedRecord& p : piled.placed) {
+    EXPECT_GE(p.pose.position.x, 0.0);
+    EXPECT_LE(p.pose.position.x, 1.2);
+    EXPECT_GE(p.pose.position.y, 0.0);
+    EXPECT_LE(p.pose.position.y, 0.6);
+    EXPECT_GT(p.pose.position.z, 0.75) << p.itemPath << " is off the desk";
+  }
+  test::expectPlausible(scene, lib, piled);
+
+  // A random scatter of the same items: only containment counts.
+  Library scatter = test::deskLibrary();
+  TagSet same = tags;
+  JobSettings s = deskSettings(14);
+  ClassParams none;
+  none.patterns = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  Library flat;
+  for (const char* cls : {"books", "papers", "pens"}) {
+    ClassParams p = none;
+    p.batchLikelihood = lib.resolve(lib.find(cls)).batchLikelihood;
+    const int c = flat.addClass(Library::kRoot, cls, p);
+    for (int child : lib.children(lib.find(cls))) flat.addItem(c, lib.name(child), lib.shape(child));
+  }
+  const JobResult scattered = placeClutter(scene, flat, same, s);
+  const double ga = meanBatchConformity(lib, piled), random = meanBatchConformity(flat, scattered);
+  std::printf("positional conformity: GA %.3f, random scatter %.3f\n", ga, random);
+  EXPECT_GT(ga, random);
+}
+
+TEST(Job, Figure7BooksStandInARowWithSpinesOut) {
+  const auto scene = test::shelfScene();
+  const Library lib = test::rowLibrary();
+  JobSettings s;
+  s.count = 10;
+  s.minimumBudget = {35, 30};
+  s.maximumBudget = {35, 30};
+  s.analysis.seed = 7;
+  s.placement.attractors = {{{0.0, 0.15, 1.0}, 0.0, 0.15}};
+  const JobResult r = placeClutter(scene, lib, TagSet{}, s);
+  ASSERT_EQ(r.placed.size(), 10u) << (r.rejected.empty() ? "" : r.rejected[0].reason);
+  std::vector<double> xs, yaws;
+  for (const PlacedRecord& p : r.placed) {
+    EXPECT_GE(p.pose.position.x, 0.0);
+    EXPECT_LE(p.pose.position.x, 0.9);
+    EXPECT_GT(p.pose.position.z, 1.0) << "on the shelf";
+    const Vec3 up = p.pose.rotation.rotate({0, 0, 1}), spine = p.pose.rotation.rotate({0, -1, 0});
+    EXPECT_GT(up.z, 0.95) << "standing";
+    EXPECT_LT(spine.y, -0.8) << "spine facing out, away from the back wall";
+    std::printf("book x %.3f y %.3f z %.3f spine (%.2f %.2f %.2f) fit %.3f facing %.2f pos %.2f orient %.2f contain %.2f\n", p.pose.position.x, p.pose.position.y, p.pose.position.z, spine.x, spine.y, spine.z, p.evaluation.fitness, p.evaluation.scores.facing, p.evaluation.scores.positional, p.evaluation.scores.orientationConformity, p.evaluation.scores.containment);
+    xs.push_back(p.pose.position.x);
+    yaws.push_back(std::atan2(spine.y, spine.x));
+  }
+  // A row: yaws agree, and the books stand close together along the shelf.
+  double mean = 0;
+  for (double y : yaws) mean += y / yaws.size();
+  double spread = 0;
+  for (double y : yaws) spread = std::max(spread, std::fabs(y - mean));
+  EXPECT_LT(spread * 180 / M_PI, 20.0);
+  std::sort(xs.begin(), xs.end());
+  double gaps = 0;
+  for (std::size_t i = 1; i < xs.size(); ++i) gaps += xs[i] - xs[i - 1] - 0.03;
+  EXPECT_LT(gaps / (xs.size() - 1), 0.03) << "mean gap between neighbours";
+  test::expectPlausible(scene, lib, r);
+}
+
+TEST(Job, ScreenedSearchIsNearSettlingEveryCandidate) {
+  const auto scene = test::deskScene();
+  const Library lib = test::deskLibrary();
+  TagSet tags;
+  tags.defaultTag.composition = {{"books", 0.5}, {"papers", 0.5}};
+  JobSettings screened = deskSettings(8);
+  JobSettings every = screened;
+  every.placement.screening = false;
+  const JobResult a = placeClutter(scene, lib, tags, screened);
+  const JobResult b = placeClutter(scene, lib, tags, every);
+  auto mean = [](const JobResult& r) {
+    double f = 0;
+    for (const PlacedRecord& p : r.placed) f += p.evaluation.fitness / r.placed.size();
+    return f;
+  };
+  ASSERT_EQ(a.placed.size(), b.placed.size());
+  std::printf("mean final fitness: screened %.4f, settle every candidate %.4f\n", mean(a), mean(b));
+  EXPECT_GE(mean(a), 0.98 * mean(b));
+  test::expectPlausible(scene, lib, a);
+}
+
+TEST(Job, DeterministicForASeed) {
+  const auto scene = test::deskScene();
+  const Library lib = test::deskLibrary();
+  const JobResult a = placeClutter(scene, lib, TagSet{}, deskSettings(6));
+  const JobResult b = placeClutter(scene, lib, TagSet{}, deskSettings(6));
+  ASSERT_EQ(a.placed.size(), b.placed.size());
+  for (std::size_t i = 0; i < a.placed.size(); ++i) {
+    EXPECT_EQ(a.placed[i].itemPath, b.placed[i].itemPath);
+    EXPECT_EQ(std::memcmp(a.placed[i].transform.data(), b.placed[i].transform.data(), sizeof(double) * 16), 0);
+  }
+}
+
+TEST(Job, CancelAndBadSettings) {
+  Context cancelled;
+  cancelled.cancel();
+  EXPECT_THROW(placeClutter(test::deskScene(), test::deskLibrary(), TagSet{}, deskSettings(3), &cancelled), Cancelled);
+  JobSettings both = deskSettings(3);
+  both.volume = 1.0;
+  EXPECT_THROW(placeClutter(test::deskScene(), test::deskLibrary(), TagSet{}, both), InvalidInput);
+  TagSet unknown;
+  unknown.defaultTag.composition = {{"no/such/class", 1.0}};
+  EXPECT_THROW(placeClutter(test::deskScene(), test::deskLibrary(), unknown, deskSettings(3)), InvalidInput);
+}
+
+TEST(Job, ItemsTallerThanTheClearanceAreNeverChosen) {
+  // A cubby 0.1 high: only the pad and the pen fit lying down... and the books lie flat too.
+  PolygonMesh cubby;
+  test::addBox(cubby, {0, 0, 0}, {0.6, 0.4, 0.02});
+  test::addBox(cubby, {0, 0, 0.08}, {0.6, 0.4, 0.1});
+  Library lib;
+  const int c = lib.addClass(Library::kRoot, "things");
+  lib.addItem(c, "tall", {{0.1, 0.1, 0.3}, {0, 0, 0.15}, {}});   // fits nowhere: 0.1 > 0.06
+  lib.addItem(c, "flat", {{0.1, 0.1, 0.02}, {0, 0, 0.01}, {}});
+  JobSettings s = deskSettings(4);
+  s.analysis.weighting.visibilityThreshold = 0.0;
+  const std::vector<SceneObject> scene{{"cubby", cubby, 1.0}};
+  const JobResult r = placeClutter(scene, lib, TagSet{}, s);
+  for (const PlacedRecord& p : r.placed) {
+    if (p.regionObject == "cubby" && p.pose.position.z < 0.08) {
+      EXPECT_EQ(p.itemPath, "things/flat");
+    }
+  }
+}
+
+}  // namespace
+}  // namespace clutter

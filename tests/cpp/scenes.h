@@ -1,0 +1,98 @@
+#pragma once
+// Scenario scenes of the paper's results (figures 7 and 8), and the plausibility checks every
+// scenario test runs on its result.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "clutter/job.h"
+#include "shapes.h"
+
+namespace clutter::test {
+
+// Figure 8: a desk of top 1.2 x 0.6 at 0.75, on four legs.
+inline std::vector<SceneObject> deskScene() {
+  PolygonMesh desk;
+  addBox(desk, {0, 0, 0.72}, {1.2, 0.6, 0.75});
+  for (double x : {0.0, 1.15})
+    for (double y : {0.0, 0.55}) addBox(desk, {x, y, 0}, {x + 0.05, y + 0.05, 0.72});
+  return {{"desk", desk, 1.0}};
+}
+
+// Desk clutter: books and papers that pile, and pens.
+inline Library deskLibrary() {
+  Library lib;
+  ClassParams books;
+  books.batchLikelihood = 0.8;
+  books.neatness = 0.6;
+  books.patterns.positional = 1.0;
+  books.patterns.orientationConformity = 0.6;
+  const int b = lib.addClass(Library::kRoot, "books", books);
+  lib.addItem(b, "novel", {{0.15, 0.22, 0.03}, {0, 0, 0.015}, {}});
+  lib.addItem(b, "atlas", {{0.25, 0.33, 0.04}, {0, 0, 0.02}, {}});
+  ClassParams papers;
+  papers.batchLikelihood = 0.8;
+  papers.patterns.positional = 1.0;
+  papers.patterns.boundaryAlignment = 0.5;
+  const int p = lib.addClass(Library::kRoot, "papers", papers);
+  lib.addItem(p, "pad", {{0.21, 0.297, 0.01}, {0, 0, 0.005}, {}});
+  const int pens = lib.addClass(Library::kRoot, "pens");
+  lib.addItem(pens, "pen", {{0.14, 0.012, 0.012}, {0, 0, 0}, {}});
+  return lib;
+}
+
+// Figure 7: a shelf board against a wall (behind it, at +y).
+inline std::vector<SceneObject> shelfScene() {
+  PolygonMesh shelf;
+  addBox(shelf, {0, 0, 0.98}, {0.9, 0.3, 1.0});     // board, top at 1.0
+  PolygonMesh wall;
+  addBox(wall, {-0.5, 0.3, 0.0}, {1.4, 0.32, 2.0});
+  return {{"shelf", shelf, 1.0}, {"wall", wall, 0.0}};
+}
+
+// Books modelled standing: x is the thickness, y the depth (spine at -y), z the height.
+inline Library rowLibrary() {
+  Library lib;
+  ClassParams books;
+  books.batchLikelihood = 1.0;
+  books.neatness = 1.0;
+  books.facingAxis = 3;  // -y: the spine
+  books.patterns.containment = 1.0;
+  books.patterns.positional = 1.0;
+  books.patterns.defaultOrientation = 1.0;
+  books.patterns.orientationConformity = 1.0;
+  books.patterns.boundaryAlignment = 0.3;
+  books.patterns.disruption = 1.0;
+  books.patterns.attractor = 0.6;
+  books.patterns.facing = 1.0;
+  const int b = lib.addClass(Library::kRoot, "books", books);
+  lib.addItem(b, "book", {{0.03, 0.2, 0.24}, {0, 0, 0.12}, {}});
+  return lib;
+}
+
+inline Vec3 halfExtentsOf(const Library& lib, const PlacedRecord& r, double sceneScale = 1.0) {
+  return lib.shape(r.item).size * (0.5 * sceneScale / lib.resolve(r.item).notionalScale);
+}
+
+// Rebuilds the result in a fresh world and checks it: nothing cuts into anything by more than
+// 2 mm, nothing floats more than 2 mm above its support, and 2 more simulated seconds move no
+// item more than 1 cm.
+inline void expectPlausible(const std::vector<SceneObject>& furniture, const Library& lib, const JobResult& result) {
+  PhysicsWorld world(furniture, PhysicsSettings{});
+  for (const PlacedRecord& r : result.placed) {
+    Body body;
+    body.box = {r.pose.position, r.pose.rotation, halfExtentsOf(lib, r)};
+    SettleResult at;
+    at.pose = r.pose;
+    world.commit(body, at);
+  }
+  for (std::size_t i = 0; i < result.placed.size(); ++i) {
+    const int id = static_cast<int>(i);
+    EXPECT_LE(world.contactDepth(id, {}), 0.002) << result.placed[i].itemPath << " #" << i << " cuts into something";
+    EXPECT_GE(world.contactDepth(id, {0, 0, -0.002}), 0.0) << result.placed[i].itemPath << " #" << i << " floats";
+  }
+  const std::vector<int> moved = world.finalSettle(2.0, 0.01);
+  EXPECT_TRUE(moved.empty()) << moved.size() << " items moved more than 1 cm in 2 more seconds";
+}
+
+}  // namespace clutter::test
