@@ -157,6 +157,8 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
       const PlacementOutcome outcome =
           placer.place(body, sites[job.region], batch, job.budget,
                        deriveSeed(settings.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt)));
+      result.candidatesEvaluated += outcome.candidatesEvaluated;
+      result.candidatesSettled += outcome.candidatesSettled;
       if (!outcome.placed) {
         lastReason = outcome.reason;
         // Retry with another pick of the same class.
@@ -168,13 +170,6 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
         continue;
       }
       const int id = world.commit(outcome.spawn, outcome.settled);
-      if (getenv("CLUTTER_DEBUG")) {
-        fprintf(stderr, "commit %d pos (%.3f %.3f %.3f) woken %zu pen %.4f steps %d\n", id, outcome.settled.pose.position.x,
-                outcome.settled.pose.position.y, outcome.settled.pose.position.z, outcome.settled.woken.size(),
-                outcome.settled.penetration, outcome.settled.steps);
-        for (int k = 0; k <= id; ++k)
-          if (world.contactDepth(k, {}) > 0.002) fprintf(stderr, "   item %d penetrates %.4f\n", k, world.contactDepth(k, {}));
-      }
       batchMembers[{job.region, job.draw.batch}].push_back(id);
       PlacedRecord record;
       record.item = item;
@@ -199,19 +194,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   // 7: a final settle of everything confirms it rests; the output takes its final poses.
   start = Clock::now();
   checkCancelled(context);
-  if (getenv("CLUTTER_DEBUG")) {
-    PhysicsWorld fresh(furniture, settings.physics);
-    for (std::size_t i = 0; i < worldIds.size(); ++i) {
-      Body b;
-      b.box = world.itemBox(worldIds[i]);
-      SettleResult at;
-      at.pose = world.itemPose(worldIds[i]);
-      fresh.commit(b, at);
-    }
-    fprintf(stderr, "FRESH moved %zu\n", fresh.finalSettle(settings.finalSettleSeconds, settings.finalTolerance).size());
-  }
   const std::vector<int> moved = world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance);
-  if (getenv("CLUTTER_DEBUG")) fprintf(stderr, "JOB moved %zu\n", moved.size());
   for (std::size_t i = 0; i < result.placed.size(); ++i) {
     PlacedRecord& record = result.placed[i];
     record.pose = world.itemPose(worldIds[i]);

@@ -31,7 +31,22 @@ std::complex<double> quarterTurnYaw(const Quat& rotation) {
   return sum;
 }
 
-// Score from two angles in 4-theta space: 1 when equal, 0 when half a turn apart there.
+// A box's heading modulo a half turn (a rectangle's symmetry, not a square's), as a phase in
+// 2-theta space: each local axis's horizontal part squared, weighted by a different cube root
+// of unity so that no two perpendicular axes cancel. Equal for equal headings of equal faces.
+std::complex<double> halfTurnYaw(const Quat& rotation) {
+  const std::complex<double> weights[3] = {1.0, std::polar(1.0, 2 * M_PI / 3), std::polar(1.0, 4 * M_PI / 3)};
+  const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  std::complex<double> sum = 0;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 a = rotation.rotate(axes[i]);
+    const std::complex<double> p(a.x, a.y);
+    sum += weights[i] * p * p;
+  }
+  return sum;
+}
+
+// Score from two phases: 1 when equal, 0 when opposite.
 double phaseAgreement(std::complex<double> a, std::complex<double> b) {
   if (std::abs(a) < kTiny || std::abs(b) < kTiny) return 0.5;  // no defined yaw: neither agrees nor disagrees
   return clamp01(0.5 * (1.0 + std::cos(std::arg(a) - std::arg(b))));
@@ -163,12 +178,12 @@ double orientationConformity(const Quat& rotation, const std::vector<Quat>& batc
   std::complex<double> meanYaw = 0;
   for (const Quat& q : batch) {
     meanUp += q.conjugate().rotate(kWorldUp);
-    const std::complex<double> y = quarterTurnYaw(q);
+    const std::complex<double> y = halfTurnYaw(q);
     if (std::abs(y) > kTiny) meanYaw += y / std::abs(y);
   }
   const Vec3 up = rotation.conjugate().rotate(kWorldUp);
   const double upScore = length(meanUp) > kTiny ? clamp01(0.5 * (1.0 + dot(up, normalized(meanUp)))) : 0.5;
-  return clamp01(upScore * phaseAgreement(quarterTurnYaw(rotation), meanYaw));
+  return clamp01(upScore * phaseAgreement(halfTurnYaw(rotation), meanYaw));
 }
 
 // 1 - (angle between the box's horizontal sides and the nearest region edge, folded to [0, 45

@@ -28,7 +28,7 @@ std::atomic<bool> odeBroken{false};
   std::vsnprintf(text, sizeof text, msg ? msg : "", ap);
   throw Error("ODE error " + std::to_string(errnum) + ": " + text);
 }
-void odeMessage(int, const char*, va_list) {}  // LCP chatter from dWorldStep: not for stderr
+void odeMessage(int, const char*, va_list) {}  // solver chatter: not for the user's stderr
 
 }  // namespace
 
@@ -80,6 +80,8 @@ Pose bodyPose(dBodyID b) {
 }
 
 }  // namespace
+
+constexpr int kItemContacts = 4;
 
 struct PhysicsWorld::Impl {
   PhysicsSettings settings;
@@ -208,7 +210,11 @@ struct PhysicsWorld::Impl {
     if (!ba && !bb) return;
     if (ba && bb && dAreConnectedExcluding(ba, bb, dJointTypeContact)) return;
     auto& c = self->scratch;
-    const int n = dCollide(a, b, static_cast<int>(c.size()), &c[0].geom, sizeof(dContact));
+    // Many contacts keep a box still on a fine trimesh; between two items they only make the
+    // LCP ill-conditioned, which lets tall piles sink, so those pairs get a handful.
+    const bool furniture = dGeomGetSpace(a) == self->furnitureSpace || dGeomGetSpace(b) == self->furnitureSpace;
+    const int limit = furniture ? static_cast<int>(c.size()) : std::min<int>(kItemContacts, static_cast<int>(c.size()));
+    const int n = dCollide(a, b, limit, &c[0].geom, sizeof(dContact));
     for (int i = 0; i < n; ++i) {
       dContact& k = c[static_cast<std::size_t>(i)];
       k.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1 | dContactRolling;
@@ -217,7 +223,7 @@ struct PhysicsWorld::Impl {
       k.surface.soft_erp = 0.4;
       k.surface.soft_cfm = 1e-6;
       self->deepest = std::max(self->deepest, static_cast<double>(k.geom.depth));
-      if (dGeomGetSpace(a) == self->furnitureSpace || dGeomGetSpace(b) == self->furnitureSpace) self->hitFurniture = true;
+      if (furniture) self->hitFurniture = true;
       dJointAttach(dJointCreateContact(self->world, self->contacts, &k), ba, bb);
     }
   }
@@ -233,10 +239,15 @@ struct PhysicsWorld::Impl {
 
   // Steps until every body rests or the step limit; returns the steps taken and whether it rested.
   std::pair<int, bool> run(const std::vector<dBodyID>& bodies, int maxSteps) {
+    // QuickStep shuffles constraints with ODE's global generator: reseed it, so that a settle
+    // depends on its inputs alone.
+    dRandSetSeed(1);
     int calm = 0, step = 0;
     for (; step < maxSteps; ++step) {
       collide();
-      dWorldStep(world, settings.timeStep);
+      // QuickStep, not dWorldStep: the exact LCP fails on the redundant contacts of piles
+      // ("LCP internal error") and its garbage lets whole piles sink through furniture.
+      dWorldQuickStep(world, settings.timeStep);
       dJointGroupEmpty(contacts);
       bool still = true;
       for (dBodyID b : bodies) {
@@ -276,6 +287,7 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
   dWorldSetCFM(w.world, 1e-6);
   dWorldSetContactSurfaceLayer(w.world, 0.0002);
   dWorldSetContactMaxCorrectingVel(w.world, 0.2);
+  dWorldSetQuickStepNumIterations(w.world, settings.solverIterations);
   w.furnitureSpace = dSimpleSpaceCreate(nullptr);
   w.dynamicSpace = dHashSpaceCreate(nullptr);
   w.contextSpace = dHashSpaceCreate(nullptr);
@@ -299,8 +311,7 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
                                 static_cast<int>(o.mesh.vertices.size()), w.meshIndices.back().data(),
                                 static_cast<int>(w.meshIndices.back().size()), 3 * sizeof(dTriIndex));
     w.meshData.push_back(data);
-    dGeomID mesh = dCreateTriMesh(w.furnitureSpace, data, nullptr, nullptr, nullptr);
-    if (getenv("CLUTTER_DEBUG")) fprintf(stderr, "TC box %d convex %d\n", dGeomTriMeshIsTCEnabled(mesh, dBoxClass), dGeomTriMeshIsTCEnabled(mesh, dConvexClass));
+    dCreateTriMesh(w.furnitureSpace, data, nullptr, nullptr, nullptr);
   }
 }
 
@@ -414,6 +425,69 @@ double PhysicsWorld::surfaceBelow(double x, double y, double top, double bottom)
   column.extend({x, y, top});
   for (int id : w.near(column)) nearest = std::min(nearest, downwardHit({x, y, top}, w.items[static_cast<std::size_t>(id)].box));
   return nearest <= reach ? top - nearest : -std::numeric_limits<double>::infinity();
+}
+
+namespace {
+
+// The XY convex hull of a box's corners, counter-clockwise (monotone chain).
+std::vector<std::array<double, 2>> footprintHull(const OrientedBox& box) {
+  std::vector<std::array<double, 2>> p;
+  for (const Vec3& c : box.corners()) p.push_back({c.x, c.y});
+  std::sort(p.begin(), p.end());
+  auto turn = [](const std::array<double, 2>& o, const std::array<double, 2>& a, const std::array<double, 2>& b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  };
+  std::vector<std::array<double, 2>> hull(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && turn(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
+    hull[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && turn(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
+    hull[k++] = p[i];
+  }
+  hull.resize(k > 1 ? k - 1 : k);
+  return hull;
+}
+
+// Separating-axis test of two convex polygons.
+bool polygonsOverlap(const std::vector<std::array<double, 2>>& a, const std::vector<std::array<double, 2>>& b) {
+  for (const auto* poly : {&a, &b}) {
+    for (std::size_t i = 0; i < poly->size(); ++i) {
+      const auto& p = (*poly)[i];
+      const auto& q = (*poly)[(i + 1) % poly->size()];
+      const double nx = q[1] - p[1], ny = p[0] - q[0];
+      double minA = INFINITY, maxA = -INFINITY, minB = INFINITY, maxB = -INFINITY;
+      for (const auto& v : a) {
+        minA = std::min(minA, nx * v[0] + ny * v[1]);
+        maxA = std::max(maxA, nx * v[0] + ny * v[1]);
+      }
+      for (const auto& v : b) {
+        minB = std::min(minB, nx * v[0] + ny * v[1]);
+        maxB = std::max(maxB, nx * v[0] + ny * v[1]);
+      }
+      if (maxA <= minB || maxB <= minA) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+double PhysicsWorld::highestItemUnder(const OrientedBox& box, double ceiling) {
+  Impl& w = *impl_;
+  Bounds column = boxBounds(box);
+  column.min.z = -INFINITY;
+  column.max.z = ceiling;
+  const auto mine = footprintHull(box);
+  double top = -INFINITY;
+  for (int id : w.near(column)) {
+    const auto& item = w.items[static_cast<std::size_t>(id)];
+    if (item.bounds.max.z > ceiling || item.bounds.max.z <= top) continue;
+    if (polygonsOverlap(mine, footprintHull(item.box))) top = item.bounds.max.z;
+  }
+  return top;
 }
 
 double PhysicsWorld::contactDepth(int id, const Vec3& offset) {

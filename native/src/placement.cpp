@@ -32,7 +32,7 @@ namespace {
 
 constexpr double kSpawnGap = 0.001;  // dropped from 1 mm above its support
 constexpr double kSupportTolerance = 0.002;
-constexpr int kFootprintSamples = 3;  // per side
+constexpr int kFootprintSamples = 5;  // per side
 
 Quat rotationOf(const Genome& g) {
   return Quat::fromAxisAngle(kWorldUp, g.yawDegrees * M_PI / 180.0) * dieFaceRotation(g.face);
@@ -98,6 +98,7 @@ std::optional<Body> Placer::spawnFor(const ItemBody& item, const RegionSite& sit
   double support = -std::numeric_limits<double>::infinity();
   for (const FootprintPoint& p : footprint(body.box))
     support = std::max(support, world_.surfaceBelow(p.x, p.y, ceiling, base - 0.05));
+  support = std::max(support, world_.highestItemUnder(body.box, ceiling));
   if (!std::isfinite(support)) support = base;  // nothing below: it will fall, and scoring says so
   if (support + 2 * hz > ceiling) return std::nullopt;
   body.box.centre.z = support + hz + kSpawnGap;
@@ -314,38 +315,37 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
     std::stable_sort(seen.begin(), seen.end(), [](const Search::Seen& a, const Search::Seen& b) {
       return a.evaluation.fitness > b.evaluation.fitness;
     });
+    // A first round of the best predictions; when none of them settles acceptably, one more
+    // round from further down the list before the item is given up.
     const int share = std::max(1, settings_.settleShare);
     const int quota = std::clamp(out.candidatesEvaluated / share, std::min(settings_.minSettles, out.candidatesEvaluated),
                                  settings_.maxSettles);
     std::vector<Genome> tried;
-    if (getenv("CLUTTER_DEBUG")) {
-      fprintf(stderr, "evals %d seen %zu\n", out.candidatesEvaluated, seen.size());
-      for (std::size_t k = 0; k < std::min<std::size_t>(5, seen.size()); ++k)
-        fprintf(stderr, "  pred %.3f x %.3f y %.3f face %d yaw %.1f z %.3f ok %d\n", seen[k].evaluation.fitness, seen[k].genome.x,
-                seen[k].genome.y, seen[k].genome.face, seen[k].genome.yawDegrees, seen[k].spawn.box.centre.z, seen[k].evaluation.acceptable);
-    }
-    for (const auto& s : seen) {
-      if (out.candidatesSettled >= quota) break;
-      const bool duplicate = std::any_of(tried.begin(), tried.end(), [&](const Genome& t) {
-        return std::fabs(t.x - s.genome.x) < 1e-4 && std::fabs(t.y - s.genome.y) < 1e-4 && t.face == s.genome.face &&
-               std::fabs(t.yawDegrees - s.genome.yawDegrees) < 0.05;
-      });
-      if (duplicate) continue;
-      tried.push_back(s.genome);
-      ++out.candidatesSettled;
-      SettleResult settled;
-      const Evaluation e = settleAndScore(item, site, batch, s.spawn, settled);
-      if (getenv("CLUTTER_DEBUG"))
-        fprintf(stderr, "  settled %.3f ok %d %s pos (%.3f %.3f %.3f) steps %d\n", e.fitness, e.acceptable, e.problem.c_str(),
-                settled.pose.position.x, settled.pose.position.y, settled.pose.position.z, settled.steps);
-      if (e.acceptable && (!out.placed || e.fitness > out.evaluation.fitness)) {
-        out.placed = true;
-        out.genome = s.genome;
-        out.spawn = s.spawn;
-        out.settled = settled;
-        out.evaluation = e;
-      } else if (!out.placed && out.reason.empty()) {
-        out.reason = e.problem;
+    std::size_t next = 0;
+    for (int round = 0; round < 2 && !out.placed; ++round) {
+      for (int settledThisRound = 0; next < seen.size() && settledThisRound < quota; ++next) {
+        const auto& s = seen[next];
+        // Near-copies of a pose already settled would settle alike: spend the settles on variety.
+        const double near = 0.1 * std::min(item.halfExtents.x, std::min(item.halfExtents.y, item.halfExtents.z)) + 0.002;
+        const bool duplicate = std::any_of(tried.begin(), tried.end(), [&](const Genome& t) {
+          const double turn = std::fabs(std::remainder(t.yawDegrees - s.genome.yawDegrees, 360.0));
+          return std::hypot(t.x - s.genome.x, t.y - s.genome.y) < near && t.face == s.genome.face && turn < 3.0;
+        });
+        if (duplicate) continue;
+        tried.push_back(s.genome);
+        ++settledThisRound;
+        ++out.candidatesSettled;
+        SettleResult settled;
+        const Evaluation e = settleAndScore(item, site, batch, s.spawn, settled);
+        if (e.acceptable && (!out.placed || e.fitness > out.evaluation.fitness)) {
+          out.placed = true;
+          out.genome = s.genome;
+          out.spawn = s.spawn;
+          out.settled = settled;
+          out.evaluation = e;
+        } else if (!out.placed && out.reason.empty()) {
+          out.reason = e.problem;
+        }
       }
     }
   }

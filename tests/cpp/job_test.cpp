@@ -46,9 +46,6 @@ TEST(Job, Figure8DeskClutterFormsLoosePilesOnTheDesk) {
   tags.defaultTag.composition = {{"books", 0.5}, {"papers", 0.4}, {"pens", 0.1}};
   const JobResult piled = placeClutter(scene, lib, tags, deskSettings(14));
   ASSERT_GE(piled.placed.size(), 12u);
-  for (const auto& p : piled.placed) std::printf("%s (%.3f %.3f %.3f) fit %.3f steps %d\n", p.itemPath.c_str(), p.pose.position.x, p.pose.position.y, p.pose.position.z, p.evaluation.fitness, p.settleSteps);
-  for (const auto& w : piled.warnings) std::printf("warning %s\n", w.c_str());
-  for (const auto& w : piled.rejected) std::printf("rejected %s\n", w.reason.c_str());
   for (const PlacedRecord& p : piled.placed) {
     EXPECT_GE(p.pose.position.x, 0.0);
     EXPECT_LE(p.pose.position.x, 1.2);
@@ -96,7 +93,6 @@ TEST(Job, Figure7BooksStandInARowWithSpinesOut) {
     const Vec3 up = p.pose.rotation.rotate({0, 0, 1}), spine = p.pose.rotation.rotate({0, -1, 0});
     EXPECT_GT(up.z, 0.95) << "standing";
     EXPECT_LT(spine.y, -0.8) << "spine facing out, away from the back wall";
-    std::printf("book x %.3f y %.3f z %.3f spine (%.2f %.2f %.2f) fit %.3f facing %.2f pos %.2f orient %.2f contain %.2f\n", p.pose.position.x, p.pose.position.y, p.pose.position.z, spine.x, spine.y, spine.z, p.evaluation.fitness, p.evaluation.scores.facing, p.evaluation.scores.positional, p.evaluation.scores.orientationConformity, p.evaluation.scores.containment);
     xs.push_back(p.pose.position.x);
     yaws.push_back(std::atan2(spine.y, spine.x));
   }
@@ -123,14 +119,17 @@ TEST(Job, ScreenedSearchIsNearSettlingEveryCandidate) {
   every.placement.screening = false;
   const JobResult a = placeClutter(scene, lib, tags, screened);
   const JobResult b = placeClutter(scene, lib, tags, every);
+  // A rejected item counts as fitness 0.
   auto mean = [](const JobResult& r) {
     double f = 0;
-    for (const PlacedRecord& p : r.placed) f += p.evaluation.fitness / r.placed.size();
-    return f;
+    for (const PlacedRecord& p : r.placed) f += p.evaluation.fitness;
+    return f / static_cast<double>(r.placed.size() + r.rejected.size());
   };
-  ASSERT_EQ(a.placed.size(), b.placed.size());
-  std::printf("mean final fitness: screened %.4f, settle every candidate %.4f\n", mean(a), mean(b));
+  std::printf("mean final fitness: screened %.4f, settle every candidate %.4f; screened settled %lld of %lld\n",
+              mean(a), mean(b), static_cast<long long>(a.candidatesSettled), static_cast<long long>(a.candidatesEvaluated));
   EXPECT_GE(mean(a), 0.98 * mean(b));
+  EXPECT_LE(10 * a.candidatesSettled, a.candidatesEvaluated);
+  EXPECT_EQ(b.candidatesSettled, b.candidatesEvaluated);
   test::expectPlausible(scene, lib, a);
 }
 

@@ -137,17 +137,20 @@ TEST(PatternsDefaultOrientation, UprightSidewaysUpsideDown) {
   }
 }
 
-TEST(PatternsOrientationConformity, QuarterTurnsMatchAndFortyFiveDegreesDoNot) {
+TEST(PatternsOrientationConformity, HalfTurnsMatchAndQuarterTurnsDoNot) {
   EXPECT_EQ(patterns::orientationConformity(yawFace(13), {}), 1.0);
   const std::vector<Quat> batch{yawFace(10)};
   EXPECT_NEAR(patterns::orientationConformity(yawFace(10), batch), 1.0, 1e-12);
-  EXPECT_NEAR(patterns::orientationConformity(yawFace(100), batch), 1.0, 1e-12);
-  EXPECT_NEAR(patterns::orientationConformity(yawFace(-80), batch), 1.0, 1e-12);
-  EXPECT_NEAR(patterns::orientationConformity(yawFace(55), batch), 0.0, 1e-12);
+  EXPECT_NEAR(patterns::orientationConformity(yawFace(190), batch), 1.0, 1e-12);
+  EXPECT_NEAR(patterns::orientationConformity(yawFace(-170), batch), 1.0, 1e-12);
+  EXPECT_NEAR(patterns::orientationConformity(yawFace(100), batch), 0.0, 1e-12);
+  EXPECT_NEAR(patterns::orientationConformity(yawFace(55), batch), 0.5, 1e-12);
   EXPECT_NEAR(patterns::orientationConformity(yawFace(10, 1), batch), 0.0, 1e-12);  // upside down
-  EXPECT_NEAR(patterns::orientationConformity(yawFace(10, 2), batch), 0.5, 1e-12);  // on its side
+  // On its side: the up axes half agree, which caps the score at one half.
+  EXPECT_GT(patterns::orientationConformity(yawFace(10, 2), batch), 0.0);
+  EXPECT_LE(patterns::orientationConformity(yawFace(10, 2), batch), 0.5);
   double previous = 1.1;
-  for (double d = 0; d <= 45; d += 5) {
+  for (double d = 0; d <= 90; d += 5) {
     const double s = patterns::orientationConformity(yawFace(10 + d), batch);
     EXPECT_LT(s, previous);
     previous = s;
@@ -155,10 +158,12 @@ TEST(PatternsOrientationConformity, QuarterTurnsMatchAndFortyFiveDegreesDoNot) {
   // The same holds for items lying on another face.
   const std::vector<Quat> sideways{yawFace(10, 2), yawFace(10, 2)};
   EXPECT_NEAR(patterns::orientationConformity(yawFace(190, 2), sideways), 1.0, 1e-12);
-  EXPECT_NEAR(patterns::orientationConformity(yawFace(55, 2), sideways), 0.0, 1e-12);
-  // The circular mean: 0 and 20 degrees average to 10; 0 and 90 are the same modulo a quarter turn.
+  EXPECT_NEAR(patterns::orientationConformity(yawFace(100, 2), sideways), 0.0, 1e-12);
+  for (int face = 0; face < 6; ++face)
+    EXPECT_NEAR(patterns::orientationConformity(yawFace(100, face), {yawFace(10, face)}), 0.0, 1e-12) << face;
+  // The circular mean: 0 and 20 degrees average to 10; 0 and 180 are the same modulo a half turn.
   EXPECT_NEAR(patterns::orientationConformity(yawFace(10), {yawFace(0), yawFace(20)}), 1.0, 1e-12);
-  EXPECT_NEAR(patterns::orientationConformity(yawFace(0), {yawFace(0), yawFace(90)}), 1.0, 1e-12);
+  EXPECT_NEAR(patterns::orientationConformity(yawFace(0), {yawFace(0), yawFace(180)}), 1.0, 1e-12);
 }
 
 TEST(PatternsBoundaryAlignment, ParallelIsOneAndFortyFiveIsZero) {

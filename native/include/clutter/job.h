@@ -57,6 +57,8 @@ struct JobResult {
   std::vector<int> unsettled;  // indices into placed that still moved in the final settle
   std::map<std::string, double> timings;  // seconds per phase
   std::vector<double> itemSeconds;         // placement time of each drawn item, in order
+  std::int64_t candidatesEvaluated = 0;    // GA candidates scored, over all items
+  std::int64_t candidatesSettled = 0;      // of which ODE settled
   std::uint64_t seed = 0;
   SceneAnalysis analysis;
 };

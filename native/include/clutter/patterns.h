@@ -58,8 +58,8 @@ double containment(const OrientedBox& box, const RegionShape& region);
 double positionalConformity(const OrientedBox& box, const std::vector<OrientedBox>& batch);
 // 1 when the item stands as modelled (local +Z up), falling to 0 upside down.
 double defaultOrientation(const Quat& rotation);
-// 1 when the item's rotation matches the batch's mean orientation, modulo the box's symmetry
-// (quarter turns about its up axis), falling to 0 at the largest difference.
+// 1 when the item's rotation matches the batch's mean orientation, modulo a box's symmetry (a
+// half turn about its up axis: a book turned a quarter turn is not in line), 0 at a quarter turn.
 double orientationConformity(const Quat& rotation, const std::vector<Quat>& batch);
 // 1 when the side of the box nearest the region's edge is parallel to that edge, 0 at 45 degrees.
 double boundaryAlignment(const OrientedBox& box, const RegionShape& region);

@@ -16,7 +16,8 @@ enum class CollisionShape { Box, ConvexHull };
 struct PhysicsSettings {
   double timeStep = 1.0 / 240.0;
   int maxSteps = 480;           // 2 simulated seconds
-  int contactsPerPair = 16;     // fewer let a box on a fine trimesh spin forever
+  int contactsPerPair = 16;     // with furniture; fewer let a box on a fine trimesh spin forever
+  int solverIterations = 60;    // of dWorldQuickStep
   double friction = 0.8;
   double rollingFriction = 0.002;
   double density = 400.0;       // kg / m^3; only ratios matter
@@ -65,6 +66,10 @@ class PhysicsWorld {
   // Height of the first surface (furniture or placed clutter) below (x, y) from `top` down to
   // `bottom`, or -infinity.
   double surfaceBelow(double x, double y, double top, double bottom);
+
+  // The highest top, below `ceiling`, of the placed items whose XY footprint overlaps that of
+  // `box`; -infinity when none does. Rays alone miss an item that only a footprint's corner covers.
+  double highestItemUnder(const OrientedBox& box, double ceiling);
 
   // Deepest contact of placed item `id`, shifted by `offset`, with furniture or any other placed
   // item; negative when it touches nothing. For plausibility checks.
