@@ -32,6 +32,7 @@ namespace {
 
 constexpr double kSpawnGap = 0.001;  // dropped from 1 mm above its support
 constexpr double kSupportTolerance = 0.002;
+constexpr double kCornerAllowance = 0.005;
 constexpr int kFootprintSamples = 5;  // per side
 
 Quat rotationOf(const Genome& g) {
@@ -98,7 +99,9 @@ std::optional<Body> Placer::spawnFor(const ItemBody& item, const RegionSite& sit
   double support = -std::numeric_limits<double>::infinity();
   for (const FootprintPoint& p : footprint(body.box))
     support = std::max(support, world_.surfaceBelow(p.x, p.y, ceiling, base - 0.05));
-  support = std::max(support, world_.highestItemUnder(body.box, ceiling));
+  // An item the rays missed (under a corner between samples) still bars the way down.
+  const double cornered = world_.highestItemUnder(body.box, ceiling);
+  if (cornered > support + kCornerAllowance) support = cornered;
   if (!std::isfinite(support)) support = base;  // nothing below: it will fall, and scoring says so
   if (support + 2 * hz > ceiling) return std::nullopt;
   body.box.centre.z = support + hz + kSpawnGap;
@@ -292,9 +295,50 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
   ga.elitist(gaTrue);
   ga.selector(GATournamentSelector());
   ga.initialize(0);  // 0: keep the generator as just reset
-  while (!ga.done()) ga.step();
 
   PlacementOutcome out;
+  std::vector<Genome> tried;
+  // Settles a candidate once, keeping the best acceptable result; returns its settled fitness.
+  auto settleCandidate = [&](const Genome& candidate, const Body& spawn) {
+    tried.push_back(candidate);
+    ++out.candidatesSettled;
+    SettleResult settled;
+    const Evaluation e = settleAndScore(item, site, batch, spawn, settled);
+    if (e.acceptable && (!out.placed || e.fitness > out.evaluation.fitness)) {
+      out.placed = true;
+      out.genome = candidate;
+      out.spawn = spawn;
+      out.settled = settled;
+      out.evaluation = e;
+    } else if (!out.placed && out.reason.empty()) {
+      out.reason = e.problem;
+    }
+    return e.acceptable ? e.fitness : 0.0;
+  };
+  // Near-copies of a pose already settled would settle alike: spend the settles on variety.
+  const double near = 0.3 * std::min(item.halfExtents.x, item.halfExtents.y) + 0.002;
+  auto alreadyTried = [&](const Genome& g) {
+    return std::any_of(tried.begin(), tried.end(), [&](const Genome& t) {
+      const double turn = std::fabs(std::remainder(t.yawDegrees - g.yawDegrees, 360.0));
+      return std::hypot(t.x - g.x, t.y - g.y) < near && t.face == g.face && turn < 10.0;
+    });
+  };
+  const int share = std::max(1, settings_.settleShare);
+  const int expected = std::max(2, budget.population) * std::max(1, budget.generations);
+  const int quota = std::clamp(expected / share, settings_.minSettles, settings_.maxSettles);
+  while (!ga.done()) {
+    ga.step();
+    // Surrogate correction: each generation's best prediction is settled and scored for real,
+    // so the search cannot keep chasing a score that only the prediction believes.
+    if (!settings_.screening || out.candidatesSettled >= quota - 2) continue;
+    auto& best = static_cast<GARealGenome&>(ga.population().best());
+    const Genome g = decode(best);
+    if (alreadyTried(g)) continue;
+    const std::optional<Body> spawn = spawnFor(item, site, g);
+    if (!spawn) continue;
+    best.score(static_cast<float>(settleCandidate(g, *spawn)));
+    const_cast<GAPopulation&>(ga.population()).touch();
+  }
   out.candidatesEvaluated = search.evaluations;
   std::vector<Search::Seen>& seen = search.seen;
   if (!settings_.screening) {
@@ -311,42 +355,16 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
       out.evaluation = best->evaluation;
     }
   } else {
-    // Settle the most promising predicted candidates, and choose on their settled poses.
+    // Fill the quota with the best predictions not yet settled; when nothing settled acceptably,
+    // one more quota from further down the list before the item is given up.
     std::stable_sort(seen.begin(), seen.end(), [](const Search::Seen& a, const Search::Seen& b) {
       return a.evaluation.fitness > b.evaluation.fitness;
     });
-    // A first round of the best predictions; when none of them settles acceptably, one more
-    // round from further down the list before the item is given up.
-    const int share = std::max(1, settings_.settleShare);
-    const int quota = std::clamp(out.candidatesEvaluated / share, std::min(settings_.minSettles, out.candidatesEvaluated),
-                                 settings_.maxSettles);
-    std::vector<Genome> tried;
     std::size_t next = 0;
-    for (int round = 0; round < 2 && !out.placed; ++round) {
-      for (int settledThisRound = 0; next < seen.size() && settledThisRound < quota; ++next) {
-        const auto& s = seen[next];
-        // Near-copies of a pose already settled would settle alike: spend the settles on variety.
-        const double near = 0.1 * std::min(item.halfExtents.x, std::min(item.halfExtents.y, item.halfExtents.z)) + 0.002;
-        const bool duplicate = std::any_of(tried.begin(), tried.end(), [&](const Genome& t) {
-          const double turn = std::fabs(std::remainder(t.yawDegrees - s.genome.yawDegrees, 360.0));
-          return std::hypot(t.x - s.genome.x, t.y - s.genome.y) < near && t.face == s.genome.face && turn < 3.0;
-        });
-        if (duplicate) continue;
-        tried.push_back(s.genome);
-        ++settledThisRound;
-        ++out.candidatesSettled;
-        SettleResult settled;
-        const Evaluation e = settleAndScore(item, site, batch, s.spawn, settled);
-        if (e.acceptable && (!out.placed || e.fitness > out.evaluation.fitness)) {
-          out.placed = true;
-          out.genome = s.genome;
-          out.spawn = s.spawn;
-          out.settled = settled;
-          out.evaluation = e;
-        } else if (!out.placed && out.reason.empty()) {
-          out.reason = e.problem;
-        }
-      }
+    for (int limit = quota; out.candidatesSettled < limit && next < seen.size(); ++next) {
+      if (alreadyTried(seen[next].genome)) continue;
+      settleCandidate(seen[next].genome, seen[next].spawn);
+      if (out.candidatesSettled == limit && !out.placed && limit == quota) limit += quota;
     }
   }
   if (!out.placed && out.reason.empty()) out.reason = seen.empty() ? "no pose fits under what is above" : "no acceptable pose";
