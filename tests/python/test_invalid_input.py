@@ -213,10 +213,22 @@ def test_bad_settings_raise_value_error(settings, pattern):
 
 
 @pytest.mark.parametrize(
-    "settings",
-    [dict(seed=-1), dict(visibility_use=None), dict(phi_degrees="10"), dict(context="ctx"), dict(visibility_rays=1.5)],
+    "settings, pattern",
+    [
+        (dict(visibility_use=None), "visibility_use"),
+        (dict(phi_degrees="10"), "phi_degrees must be a number"),
+        (dict(visibility_rays=1.5), "visibility_rays must be a whole number"),
+        (dict(hemisphere=3), "hemisphere"),
+        (dict(no_such_setting=1), "unknown setting 'no_such_setting'"),
+    ],
     ids=repr,
 )
+def test_wrongly_typed_settings_raise_value_error(settings, pattern):
+    with pytest.raises(ValueError, match=pattern):
+        cn.analyse_scene([box(name=NAME)], **settings)
+
+
+@pytest.mark.parametrize("settings", [dict(seed=-1), dict(context="ctx")], ids=repr)
 def test_wrongly_typed_keywords_raise_type_error(settings):
     # pybind11's own argument conversion: a TypeError naming the call, never a crash.
     with pytest.raises(TypeError, match="analyse_scene"):
