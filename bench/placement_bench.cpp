@@ -37,7 +37,8 @@ std::vector<SceneObject> desks(int rows, int columns) {
   return out;
 }
 
-// ODE alone: one box dropped onto the desk trimesh, stepped like our settles until it rests.
+// ODE alone: one box dropped onto the desk trimesh, with the same stepper, contacts and rest test
+// as our settles, and nothing else.
 double rawSettleMs(const std::vector<SceneObject>& desk, const PhysicsSettings& p, int repeats) {
   dWorldID world = dWorldCreate();
   dWorldSetGravity(world, 0, 0, -9.81);
@@ -45,6 +46,8 @@ double rawSettleMs(const std::vector<SceneObject>& desk, const PhysicsSettings& 
   dWorldSetCFM(world, 1e-6);
   dWorldSetContactSurfaceLayer(world, 0.0002);
   dWorldSetContactMaxCorrectingVel(world, 0.2);
+  dWorldSetQuickStepNumIterations(world, p.solverIterations);
+  dRandSetSeed(1);
   dSpaceID space = dSimpleSpaceCreate(nullptr);
   const auto tris = triangulate(desk[0].mesh);
   std::vector<double> v;
@@ -81,7 +84,7 @@ double rawSettleMs(const std::vector<SceneObject>& desk, const PhysicsSettings& 
         c[i].surface.soft_cfm = 1e-6;
         dJointAttach(dJointCreateContact(world, group, &c[i]), body, nullptr);
       }
-      dWorldStep(world, p.timeStep);
+      dWorldQuickStep(world, p.timeStep);
       dJointGroupEmpty(group);
       const dReal* lv = dBodyGetLinearVel(body);
       const dReal* av = dBodyGetAngularVel(body);

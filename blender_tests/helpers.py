@@ -228,4 +228,10 @@ def rigid_body_motion(clutter, furniture, seconds=2.0, margin=0.001):
         scene.frame_set(f)
     dg = bpy.context.evaluated_depsgraph_get()
     moved = {o.name: (Vector(o.evaluated_get(dg).matrix_world.translation) - start[o.name]).length for o in clutter}
+    import os
+    if os.environ.get("CLUTTER_DEBUG"):
+        for o in clutter:
+            d = Vector(o.evaluated_get(dg).matrix_world.translation) - start[o.name]
+            if d.length > 0.004:
+                print("MOVE", o.name, tuple(round(x, 4) for x in start[o.name]), tuple(round(x, 4) for x in d), o.get("clutter_region", ""))
     return moved

@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# The README's demo command: set up, build, then find and weigh the regions of a procedural
-# example scene and print them.
+# The README's demo command: set up, build, then run the embedded demo headless in Blender. It
+# builds a procedural room and clutter library, places the clutter and writes out/demo.blend,
+# out/demo_before.png, out/demo_regions.png, out/demo_after.png and out/demo_report.json.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
-/usr/bin/python3 examples/region_demo.py "$@"
+mkdir -p out
+blender -b --factory-startup --python-exit-code 1 -P augment.py -- \
+  --output out/demo.blend --render out/demo.png --report out/demo_report.json --overwrite "$@"
+echo "demo: wrote out/demo.blend, out/demo_before.png, out/demo_regions.png, out/demo_after.png, out/demo_report.json"

@@ -310,6 +310,8 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
     dGeomTriMeshDataBuildDouble(data, w.meshVertices.back().data(), 3 * sizeof(double),
                                 static_cast<int>(o.mesh.vertices.size()), w.meshIndices.back().data(),
                                 static_cast<int>(w.meshIndices.back().size()), 3 * sizeof(dTriIndex));
+    // Convex-trimesh collision (libccd) needs the face angles.
+    dGeomTriMeshDataPreprocess2(data, 1u << dTRIDATAPREPROCESS_BUILD_FACE_ANGLES, nullptr);
     w.meshData.push_back(data);
     dCreateTriMesh(w.furnitureSpace, data, nullptr, nullptr, nullptr);
   }
