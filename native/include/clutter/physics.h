@@ -17,13 +17,13 @@ struct PhysicsSettings {
   double timeStep = 1.0 / 240.0;
   int maxSteps = 480;           // 2 simulated seconds
   int contactsPerPair = 16;     // with furniture; fewer let a box on a fine trimesh spin forever
-  int solverIterations = 60;    // of dWorldQuickStep
+  int solverIterations = 40;    // of dWorldQuickStep
   double friction = 0.5;         // below Bullet's checks (0.8), so what rests here rests there
   double rollingFriction = 0.002;
   double density = 400.0;       // kg / m^3; only ratios matter
   double restLinear = 0.001;    // m/s: below this (and restAngular) for restSteps, a body rests
   double restAngular = 0.01;    // rad/s
-  int restSteps = 30;
+  int restSteps = 20;
   double wakeMargin = 0.05;     // placed items this close to a candidate's box join its settle (m)
   CollisionShape shape = CollisionShape::Box;
 };
