@@ -194,8 +194,10 @@ void bindPlacement(py::module_& m) {
           settings.physics.shape = CollisionShape::Box;
         else if (shape == "hull")
           settings.physics.shape = CollisionShape::ConvexHull;
+        else if (shape == "auto")
+          settings.physics.shape = CollisionShape::Auto;
         else
-          throw InvalidInput("collision_shape must be 'box' or 'hull', got '" + shape + "'");
+          throw InvalidInput("collision_shape must be 'auto', 'box' or 'hull', got '" + shape + "'");
         if (!py::isinstance<py::sequence>(attractorsArg) || py::isinstance<py::str>(attractorsArg))
           throw InvalidInput("attractors must be a sequence of mappings");
         for (const py::handle& a : py::reinterpret_borrow<py::sequence>(attractorsArg)) {

@@ -179,7 +179,9 @@ def place_clutter(
                    "composition": {...}, "weight_scale": float}
     Exactly one of count and volume. population and generations are the
     (minimum, maximum) budget, interpolated by each batch's neatness.
-    collision_shape: "box" or "hull".
+    collision_shape: "box" (default), "auto" (the hull where it fills less than 80% of
+    the box, as for pens and mugs, else the box) or "hull"; items
+    without hull points always use their box.
     attractors: [{"centre": (3,), "radius": float, "falloff": float}].
     analysis_settings: any keyword of analyse_scene.
     Raises ValueError for bad input and Cancelled when cancelled; a cancelled

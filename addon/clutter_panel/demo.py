@@ -54,7 +54,7 @@ def _box(bm, lo, hi):
     bmesh.ops.transform(bm, matrix=Matrix.Translation(c) @ Matrix.Diagonal((*s, 1.0)), verts=verts)
 
 
-def _cylinder(bm, radius, depth, segments=16, centre=(0, 0, 0), axis="Z"):
+def _cylinder(bm, radius, depth, segments=16, centre=(0, 0, 0), axis="Z", twist=0.0):
     geom = bmesh.ops.create_cone(bm, cap_ends=True, cap_tris=False, segments=segments,
                                  radius1=radius, radius2=radius, depth=depth)
     m = Matrix.Translation(centre)
@@ -62,7 +62,7 @@ def _cylinder(bm, radius, depth, segments=16, centre=(0, 0, 0), axis="Z"):
         m = m @ Matrix.Rotation(math.pi / 2, 4, "Y")
     elif axis == "Y":
         m = m @ Matrix.Rotation(math.pi / 2, 4, "X")
-    bmesh.ops.transform(bm, matrix=m, verts=geom["verts"])
+    bmesh.ops.transform(bm, matrix=m @ Matrix.Rotation(twist, 4, "Z"), verts=geom["verts"])
 
 
 def _material(name, rgba):
@@ -195,7 +195,11 @@ def _paper(bm, w, d, t):
 
 
 def _pen(bm, r, length, sides):
-    _cylinder(bm, r, length, segments=sides, axis="X")
+    # Turned so that a flat, not an edge, faces each side of the bounding box: the physics
+    # settles items as boxes, and a pen lying on an edge rolls once its real shape is simulated.
+    pitch = 2 * math.pi / sides
+    twist = (1.5 * math.pi - pitch / 2) % pitch
+    _cylinder(bm, r, length, segments=sides, axis="X", twist=twist)
 
 
 def _mug(bm, r, h):

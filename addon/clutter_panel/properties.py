@@ -170,7 +170,8 @@ class ClutterSettings(bpy.types.PropertyGroup):
                                  default=_D.generations_max, min=1)
     collision_shape: EnumProperty(
         name="Collision", description=HELP["collision_shape"],
-        items=[("box", "Box", "Bounding box"), ("hull", "Convex Hull", "Convex hull of the item's mesh")],
+        items=[("auto", "Auto", "Convex hull for round items, bounding box for the rest"),
+               ("box", "Box", "Bounding box"), ("hull", "Convex Hull", "Convex hull of the item's mesh")],
         default=_D.collision_shape,
     )
 

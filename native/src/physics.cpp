@@ -111,6 +111,8 @@ struct PhysicsWorld::Impl {
   std::vector<dContact> scratch;
   double deepest = 0;
   bool hitFurniture = false;
+  dBodyID watched = nullptr;  // the body whose supporting contacts are recorded
+  std::vector<std::array<double, 2>> support;
 
   static std::uint64_t cellKey(std::int64_t x, std::int64_t y) {
     return (static_cast<std::uint64_t>(x) << 32) ^ static_cast<std::uint64_t>(y & 0xFFFFFFFF);
@@ -160,7 +162,11 @@ struct PhysicsWorld::Impl {
     item.box = {pose.position, pose.rotation, body.box.halfExtents};
     item.pose = pose;
     item.bounds = boxBounds(item.box);
-    if (settings.shape == CollisionShape::ConvexHull && body.hull.size() >= 4) {
+    const bool hulled = body.hull.size() >= 4 &&
+                        (settings.shape == CollisionShape::ConvexHull ||
+                         (settings.shape == CollisionShape::Auto &&
+                          convexHullVolume(body.hull) < kRoundHullShare * body.box.volume()));
+    if (hulled) {
       const ConvexHull hull = convexHull(body.hull);
       for (const Vec3& v : hull.vertices) item.points.insert(item.points.end(), {v.x, v.y, v.z});
       for (const auto& t : hull.triangles) {
@@ -223,6 +229,11 @@ struct PhysicsWorld::Impl {
       k.surface.soft_erp = 0.4;
       k.surface.soft_cfm = 1e-6;
       self->deepest = std::max(self->deepest, static_cast<double>(k.geom.depth));
+      if (self->watched && (ba == self->watched || bb == self->watched)) {
+        // Contacts that hold the watched body up: their normal, oriented towards it, points up.
+        const double nz = (ba == self->watched ? 1.0 : -1.0) * k.geom.normal[2];
+        if (nz > 0.3) self->support.push_back({k.geom.pos[0], k.geom.pos[1]});
+      }
       if (furniture) self->hitFurniture = true;
       dJointAttach(dJointCreateContact(self->world, self->contacts, &k), ba, bb);
     }
@@ -332,6 +343,42 @@ PhysicsWorld::~PhysicsWorld() {
   if (w.world) dWorldDestroy(w.world);
 }
 
+namespace {
+
+// Signed distance from p to the boundary of the convex hull of `points`, positive inside; 0 for
+// a hull of no area.
+double insideMargin(std::vector<std::array<double, 2>> points, const std::array<double, 2>& p) {
+  std::sort(points.begin(), points.end());
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) return 0;
+  auto turn = [](const std::array<double, 2>& o, const std::array<double, 2>& a, const std::array<double, 2>& b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  };
+  std::vector<std::array<double, 2>> hull(2 * points.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    while (k >= 2 && turn(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  for (std::size_t i = points.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && turn(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+  if (hull.size() < 3) return 0;
+  double margin = INFINITY;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const auto& a = hull[i];
+    const auto& b = hull[(i + 1) % hull.size()];
+    const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+    if (len <= 0) continue;
+    margin = std::min(margin, turn(a, b, p) / len);  // counter-clockwise hull: inside is left
+  }
+  return std::isfinite(margin) ? margin : 0;
+}
+
+}  // namespace
+
 SettleResult PhysicsWorld::settle(const Body& spawn) {
   Impl& w = *impl_;
   initPhysicsForThread();
@@ -361,8 +408,15 @@ SettleResult PhysicsWorld::settle(const Body& spawn) {
   const auto [steps, rested] = w.run(bodies, w.settings.maxSteps);
   result.steps = steps;
   result.rested = rested;
+  w.watched = bodies[0];
+  w.support.clear();
   w.collide();  // contacts of the final state, for penetration and support
+  w.watched = nullptr;
   dJointGroupEmpty(w.contacts);
+  {
+    const dReal* c = dBodyGetPosition(bodies[0]);
+    result.supportMargin = insideMargin(w.support, {c[0], c[1]});
+  }
   result.penetration = w.deepest;
   result.touchedFurniture = w.hitFurniture;
   result.pose = bodyPose(bodies[0]);

@@ -170,6 +170,8 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "did not come to rest";
   else if (settled.penetration > settings_.maxPenetration)
     e.problem = "cuts into something";
+  else if (settled.supportMargin < settings_.minSupportMargin)
+    e.problem = "balances on an edge or a line";
   else if (bottom < site.shape.height - 0.01)
     e.problem = "fell off its region";
   else if (!site.shape.contains(box.centre.x, box.centre.y))

@@ -15,7 +15,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 VISIBILITY_USES = ("auto", "dismiss", "weight")
 HEMISPHERES = ("local", "furniture", "scene")
-COLLISION_SHAPES = ("box", "hull")
+COLLISION_SHAPES = ("auto", "box", "hull")
 AMOUNT_MODES = ("count", "volume")
 
 

@@ -11,7 +11,10 @@
 
 namespace clutter {
 
-enum class CollisionShape { Box, ConvexHull };
+// Auto uses an item's convex hull where its box would misstate it (the hull fills less than
+// kRoundHullShare of the box: a pen, a mug), and the box elsewhere.
+enum class CollisionShape { Box, ConvexHull, Auto };
+constexpr double kRoundHullShare = 0.8;
 
 struct PhysicsSettings {
   double timeStep = 1.0 / 240.0;
@@ -25,6 +28,10 @@ struct PhysicsSettings {
   double restAngular = 0.01;    // rad/s
   int restSteps = 20;
   double wakeMargin = 0.05;     // placed items this close to a candidate's box join its settle (m)
+  // Boxes by default (the paper's choice). Measured on the demo and the real models: as hulls,
+  // items jitter on trimeshes (ODE's libccd path gives one contact a pair), so mugs and cups
+  // never came to rest and were rejected, at half as much cost again. Boxes misstate round
+  // items, which then roll under Bullet; Auto and Hull remain for those who need them.
   CollisionShape shape = CollisionShape::Box;
 };
 
@@ -44,6 +51,10 @@ struct SettleResult {
   bool rested = false;
   double penetration = 0;    // deepest contact at the end (m)
   bool touchedFurniture = false;
+  // How far the centre of mass lies inside the horizontal hull of the candidate's supporting
+  // contacts (m); 0 or less when it rests on a line or a point, as a cylinder on its side does,
+  // which only friction holds and the slightest push rolls.
+  double supportMargin = 0;
   std::vector<int> woken;    // placed items that took part
   std::vector<Pose> wokenPoses;  // their poses after the settle
   std::vector<Movement> moved;   // and how far each moved

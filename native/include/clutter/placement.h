@@ -49,6 +49,7 @@ struct PlacementSettings {
   int minSettles = 3;
   int maxSettles = 16;
   double maxPenetration = 0.002;
+  double minSupportMargin = 0.003;  // the centre of mass this far inside the support (m)
   double wallDistance = 0.6;   // vertical surfaces farther than this do not count for facing
   std::vector<Attractor> attractors;
 };
