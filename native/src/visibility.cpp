@@ -113,32 +113,6 @@ const Bounds& RayScene::bounds() const { return impl_->bounds; }
 
 void* RayScene::embreeScene() const { return impl_->scene; }
 
-void RayScene::unoccluded(const Vec3* from, const Vec3* to, std::size_t count, char* out) const {
-  thread_local std::vector<RTCRay> stream;
-  stream.resize(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    RTCRay& r = stream[i];
-    const Vec3 d = to[i] - from[i];
-    r.org_x = static_cast<float>(from[i].x);
-    r.org_y = static_cast<float>(from[i].y);
-    r.org_z = static_cast<float>(from[i].z);
-    r.dir_x = static_cast<float>(d.x);
-    r.dir_y = static_cast<float>(d.y);
-    r.dir_z = static_cast<float>(d.z);
-    r.tnear = 0.0f;
-    r.tfar = 1.0f;
-    r.time = 0.0f;
-    r.mask = 0xFFFFFFFFu;
-    r.id = static_cast<unsigned>(i);
-    r.flags = 0;
-  }
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  rtcOccluded1M(impl_->scene, &context, stream.data(), static_cast<unsigned>(count), sizeof(RTCRay));
-  for (std::size_t i = 0; i < count; ++i) out[i] = stream[i].tfar >= 0.0f;
-}
-
 double RayScene::firstHit(const Vec3& origin, const Vec3& direction) const {
   RTCRayHit hit{};
   hit.ray.org_x = static_cast<float>(origin.x);
@@ -162,19 +136,32 @@ double regionVisibility(const RayScene& scene, const RegionSampler& sampler, con
                         const VisibilityQuery& query, const std::vector<Vec3>& spiral, Random& random) {
   const std::size_t rays = static_cast<std::size_t>(std::clamp<int>(query.rays, 0, static_cast<int>(spiral.size())));
   if (rays == 0) return 1.0;
-  thread_local std::vector<Vec3> origins, targets;
-  thread_local std::vector<char> clear;
-  origins.resize(rays);
-  targets.resize(rays);
-  clear.resize(rays);
+  thread_local std::vector<RTCRay> stream;
+  stream.resize(rays);
   const Vec3 lift = normal * query.surfaceOffset;
   for (std::size_t i = 0; i < rays; ++i) {
-    origins[i] = query.centre + spiral[i] * query.radius;
-    targets[i] = sampler.sample(random) + lift;
+    const Vec3 from = query.centre + spiral[i] * query.radius;
+    const Vec3 d = sampler.sample(random) + lift - from;
+    RTCRay& r = stream[i];
+    r.org_x = static_cast<float>(from.x);
+    r.org_y = static_cast<float>(from.y);
+    r.org_z = static_cast<float>(from.z);
+    r.dir_x = static_cast<float>(d.x);
+    r.dir_y = static_cast<float>(d.y);
+    r.dir_z = static_cast<float>(d.z);
+    r.tnear = 0.0f;
+    r.tfar = 1.0f;
+    r.time = 0.0f;
+    r.mask = 0xFFFFFFFFu;
+    r.id = static_cast<unsigned>(i);
+    r.flags = 0;
   }
-  scene.unoccluded(origins.data(), targets.data(), rays, clear.data());
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcOccluded1M(scene.impl_->scene, &context, stream.data(), static_cast<unsigned>(rays), sizeof(RTCRay));
   std::size_t visible = 0;
-  for (char c : clear) visible += static_cast<std::size_t>(c);
+  for (const RTCRay& r : stream) visible += r.tfar >= 0.0f;
   return static_cast<double>(visible) / static_cast<double>(rays);
 }
 

@@ -16,6 +16,8 @@ namespace clutter {
 // the band's radius, N being the point count of the whole sphere.
 std::vector<Vec3> hemisphereSpiral(int count);
 
+struct VisibilityQuery;
+
 // One Embree scene holding every object's triangles. Queries are thread-safe once committed.
 class RayScene {
  public:
@@ -30,14 +32,15 @@ class RayScene {
   void commit(const Context* context = nullptr);
   const Bounds& bounds() const;
 
-  // For each segment from[i] -> to[i], whether it is free of geometry; traced as one stream.
-  void unoccluded(const Vec3* from, const Vec3* to, std::size_t count, char* out) const;
   // Distance to the first hit, or +infinity.
   double firstHit(const Vec3& origin, const Vec3& direction) const;
   // The Embree scene, for benchmarks that measure Embree alone on the same geometry.
   void* embreeScene() const;
 
  private:
+  // Builds its ray stream straight into Embree's layout, with no intermediate copy.
+  friend double regionVisibility(const RayScene&, const RegionSampler&, const Vec3&, const VisibilityQuery&,
+                                 const std::vector<Vec3>&, Random&);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
