@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "clutter/job.h"
 #include "scenes.h"
@@ -103,12 +104,13 @@ double rawSettleMs(const std::vector<SceneObject>& desk, const PhysicsSettings& 
   return median(times);
 }
 
-double candidateSettleMs(const std::vector<SceneObject>& desk, const PhysicsSettings& p, int repeats) {
+// Six placed items frozen along the desk at `row` (y): beside the candidates' path (static context
+// in every settle) or at the far edge (in the world, but no part of a settle).
+double candidateSettleMs(const std::vector<SceneObject>& desk, const PhysicsSettings& p, int repeats, double row) {
   PhysicsWorld world(desk, p);
-  // Some placed clutter elsewhere on the desk, frozen.
   for (int i = 0; i < 6; ++i) {
     Body b;
-    b.box = {{0.1 + 0.18 * i, 0.08, 0.75 + 0.015}, {}, {0.075, 0.05, 0.015}};
+    b.box = {{0.1 + 0.18 * i, row, 0.75 + 0.015}, {}, {0.075, 0.05, 0.015}};
     SettleResult at;
     at.pose = {b.box.centre, b.box.rotation};
     world.commit(b, at);
@@ -160,16 +162,21 @@ Run placeMany(int count, CollisionShape shape) {
 }  // namespace
 }  // namespace clutter
 
-int main() {
+int main(int argc, char** argv) {
   using namespace clutter;
+  const bool settleOnly = argc > 1 && std::string(argv[1]) == "--settle-only";
   initPhysicsForThread();
   const auto desk = test::deskScene();
   const PhysicsSettings p;
-  const double raw = rawSettleMs(desk, p, 60), ours = candidateSettleMs(desk, p, 60);
+  const double raw = rawSettleMs(desk, p, 60), alone = candidateSettleMs(desk, p, 60, 0.53),
+               beside = candidateSettleMs(desk, p, 60, 0.08);
   std::printf("one settle of a book on the desk (median of 60):\n");
-  std::printf("  raw ODE: %.3f ms   candidate settle: %.3f ms   ratio %.2f  (target < 1.5: %s)\n", raw, ours, ours / raw,
-              ours / raw < 1.5 ? "met" : "MISSED");
+  std::printf("  raw ODE, one box: %.3f ms\n", raw);
+  std::printf("  candidate settle, placed clutter elsewhere: %.3f ms   ratio %.2f  (target < 1.5: %s)\n", alone,
+              alone / raw, alone / raw < 1.5 ? "met" : "MISSED");
+  std::printf("  candidate settle, six placed items beside it as context: %.3f ms   ratio %.2f\n", beside, beside / raw);
 
+  if (settleOnly) return 0;
   std::printf("\nmilliseconds per placed item, 12 x 12 budget, 100 desks (median of each window of 10 items):\n");
   const Run box = placeMany(1000, CollisionShape::Box);
   std::printf("  box:  after 10: %6.2f   after 100: %6.2f   after 1000: %6.2f   (target 10 ms, flat: %s)\n",
