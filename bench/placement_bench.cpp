@@ -136,7 +136,7 @@ struct Run {
 
 Run placeMany(int count, CollisionShape shape) {
   const auto scene = desks(10, 10);
-  const Library lib = test::deskLibrary();
+  const Library lib = test::deskLibrary(shape != CollisionShape::Box);
   JobSettings s;
   s.count = count;
   s.minimumBudget = {12, 12};
@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
               box.unsettled, box.finalSettleS);
   const Run hull = placeMany(100, CollisionShape::ConvexHull);
   const Run box100 = placeMany(100, CollisionShape::Box);
-  std::printf("\nbox against convex hull (100 items):\n");
+  std::printf("\nbox against convex hull (100 items with chamfered-box hulls):\n");
   std::printf("  box:  %.2f ms an item, unsettled %zu, rejected %zu\n", box100.perItemMs[1], box100.unsettled, box100.rejected);
   std::printf("  hull: %.2f ms an item, unsettled %zu, rejected %zu\n", hull.perItemMs[1], hull.unsettled, hull.rejected);
   return 0;

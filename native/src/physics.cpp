@@ -88,7 +88,6 @@ struct PhysicsWorld::Impl {
   dWorldID world = nullptr;
   dSpaceID furnitureSpace = nullptr, dynamicSpace = nullptr, contextSpace = nullptr;
   dJointGroupID contacts = nullptr;
-  dGeomID ray = nullptr;
   std::vector<dTriMeshDataID> meshData;
   std::vector<std::vector<double>> meshVertices;
   std::vector<std::vector<dTriIndex>> meshIndices;
@@ -304,8 +303,6 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
   w.contextSpace = dHashSpaceCreate(nullptr);
   w.contacts = dJointGroupCreate(0);
   w.scratch.resize(static_cast<std::size_t>(settings.contactsPerPair));
-  w.ray = dCreateRay(nullptr, 1.0);
-  dGeomRaySetClosestHit(w.ray, 1);
   for (const SceneObject& o : furniture) {
     const std::vector<Triangle> tris = o.mesh.triangles.empty() ? triangulate(o.mesh) : o.mesh.triangles;
     if (tris.empty()) continue;
@@ -334,7 +331,6 @@ PhysicsWorld::~PhysicsWorld() {
     return;
   }
   Impl& w = *impl_;
-  if (w.ray) dGeomDestroy(w.ray);
   if (w.contextSpace) dSpaceDestroy(w.contextSpace);
   if (w.dynamicSpace) dSpaceDestroy(w.dynamicSpace);
   if (w.furnitureSpace) dSpaceDestroy(w.furnitureSpace);  // destroys the trimesh geoms it holds
@@ -464,21 +460,14 @@ double downwardHit(const Vec3& origin, const OrientedBox& box) {
 
 }  // namespace
 
-double PhysicsWorld::surfaceBelow(double x, double y, double top, double bottom) {
+double PhysicsWorld::placedSurfaceBelow(double x, double y, double top, double bottom) {
   Impl& w = *impl_;
   const double reach = top - bottom;
   if (!(reach > 0)) return -std::numeric_limits<double>::infinity();
-  dGeomRaySetLength(w.ray, reach);
-  dGeomRaySet(w.ray, x, y, top, 0, 0, -1);
-  double nearest = std::numeric_limits<double>::infinity();
-  dContactGeom hit;
-  const int count = dSpaceGetNumGeoms(w.furnitureSpace);
-  for (int i = 0; i < count; ++i)
-    if (dCollide(w.ray, dSpaceGetGeom(w.furnitureSpace, i), 1, &hit, sizeof(dContactGeom)) > 0)
-      nearest = std::min(nearest, static_cast<double>(hit.depth));
   Bounds column;
   column.extend({x, y, bottom});
   column.extend({x, y, top});
+  double nearest = std::numeric_limits<double>::infinity();
   for (int id : w.near(column)) nearest = std::min(nearest, downwardHit({x, y, top}, w.items[static_cast<std::size_t>(id)].box));
   return nearest <= reach ? top - nearest : -std::numeric_limits<double>::infinity();
 }

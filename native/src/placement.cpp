@@ -89,6 +89,13 @@ bool centreSupported(const std::vector<std::pair<int, int>>& supported) {
 Placer::Placer(PhysicsWorld& world, const RayScene& rays, const PlacementSettings& settings)
     : world_(world), rays_(rays), settings_(settings) {}
 
+double Placer::surfaceBelow(double x, double y, double top, double bottom) {
+  const double reach = top - bottom;
+  const double d = rays_.firstHit({x, y, top}, {0, 0, -1});
+  const double furniture = d <= reach ? top - d : -INFINITY;
+  return std::max(furniture, world_.placedSurfaceBelow(x, y, top, bottom));
+}
+
 std::optional<Body> Placer::spawnFor(const ItemBody& item, const RegionSite& site, const Genome& genome) {
   Body body;
   body.box = {{genome.x, genome.y, site.shape.height}, rotationOf(genome), item.halfExtents};
@@ -98,7 +105,7 @@ std::optional<Body> Placer::spawnFor(const ItemBody& item, const RegionSite& sit
   const double ceiling = std::isfinite(site.clearance) ? base + site.clearance - 1e-4 : base + 2.0 + 4 * hz;
   double support = -std::numeric_limits<double>::infinity();
   for (const FootprintPoint& p : footprint(body.box))
-    support = std::max(support, world_.surfaceBelow(p.x, p.y, ceiling, base - 0.05));
+    support = std::max(support, surfaceBelow(p.x, p.y, ceiling, base - 0.05));
   // An item the rays missed (under a corner between samples) still bars the way down.
   const double cornered = world_.highestItemUnder(body.box, ceiling);
   if (cornered > support + kCornerAllowance) support = cornered;
@@ -151,7 +158,7 @@ Evaluation Placer::predict(const ItemBody& item, const RegionSite& site, const B
   const double bottom = rest.centre.z - verticalHalfExtent(rest);
   std::vector<std::pair<int, int>> supported;
   for (const FootprintPoint& p : footprint(rest))
-    if (world_.surfaceBelow(p.x, p.y, bottom + kSupportTolerance, bottom - kSupportTolerance) > -INFINITY)
+    if (surfaceBelow(p.x, p.y, bottom + kSupportTolerance, bottom - kSupportTolerance) > -INFINITY)
       supported.push_back({p.u, p.v});
   e.acceptable = site.shape.contains(rest.centre.x, rest.centre.y) && centreSupported(supported);
   if (!e.acceptable) e.fitness *= 0.5;  // may tip or fall: keep it, but behind stable poses

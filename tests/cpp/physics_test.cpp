@@ -86,12 +86,14 @@ TEST(Physics, PileOfTurnedPadsOnABookDoesNotSinkThroughTheDesk) {
     EXPECT_GT(world.itemPose(static_cast<int>(i)).position.z, 0.78) << "pad " << i << " sank";
 }
 
-TEST(Physics, SurfaceBelowSeesFurnitureAndPlacedItems) {
+TEST(Physics, PlacedSurfaceBelowSeesTurnedItems) {
   PhysicsWorld world(test::deskScene(), PhysicsSettings{});
-  EXPECT_NEAR(world.surfaceBelow(0.6, 0.3, 2.0, 0.5), 0.75, 1e-9);
+  EXPECT_TRUE(std::isinf(world.placedSurfaceBelow(0.6, 0.3, 2.0, 0.5)));
   freeze(world, flatBox({0.6, 0.3, 0.765}, {0.075, 0.11, 0.015}, 0.4));
-  EXPECT_NEAR(world.surfaceBelow(0.6, 0.3, 2.0, 0.5), 0.78, 1e-9);
-  EXPECT_TRUE(std::isinf(world.surfaceBelow(5.0, 5.0, 2.0, 0.5)));
+  EXPECT_NEAR(world.placedSurfaceBelow(0.6, 0.3, 2.0, 0.5), 0.78, 1e-9);
+  EXPECT_TRUE(std::isinf(world.placedSurfaceBelow(0.6, 0.3, 2.0, 0.9))) << "its top lies below the reach";
+  EXPECT_TRUE(std::isinf(world.placedSurfaceBelow(0.75, 0.3, 2.0, 0.5))) << "beside the turned box";
+  EXPECT_NEAR(world.highestItemUnder({{0.7, 0.3, 0.9}, {}, {0.05, 0.05, 0.01}}, 2.0), 0.78, 1e-3);
 }
 
 }  // namespace

@@ -19,8 +19,27 @@ inline std::vector<SceneObject> deskScene() {
   return {{"desk", desk, 1.0}};
 }
 
-// Desk clutter: books and papers that pile, and pens.
-inline Library deskLibrary() {
+// Hull points of a box with its corners cut off by a tenth of each side, in the local frame.
+inline std::vector<Vec3> chamferedBox(const Vec3& size, const Vec3& centre) {
+  std::vector<Vec3> points;
+  for (int corner = 0; corner < 8; ++corner)
+    for (int cut = 0; cut < 3; ++cut) {
+      Vec3 p;
+      for (int k = 0; k < 3; ++k) {
+        const double side = (corner >> k & 1) ? 0.5 : -0.5;
+        const double inset = k == cut ? 0.4 : 0.5;
+        (k == 0 ? p.x : k == 1 ? p.y : p.z) = side / 0.5 * inset * size[k];
+      }
+      points.push_back(centre + p);
+    }
+  return points;
+}
+
+// Desk clutter: books and papers that pile, and pens; with hull points when `hulls` is set.
+inline Library deskLibrary(bool hulls = false) {
+  auto shape = [&](Vec3 size, Vec3 centre) {
+    return ItemShape{size, centre, hulls ? chamferedBox(size, centre) : std::vector<Vec3>{}};
+  };
   Library lib;
   ClassParams books;
   books.batchLikelihood = 0.8;
@@ -28,16 +47,16 @@ inline Library deskLibrary() {
   books.patterns.positional = 1.0;
   books.patterns.orientationConformity = 0.6;
   const int b = lib.addClass(Library::kRoot, "books", books);
-  lib.addItem(b, "novel", {{0.15, 0.22, 0.03}, {0, 0, 0.015}, {}});
-  lib.addItem(b, "atlas", {{0.25, 0.33, 0.04}, {0, 0, 0.02}, {}});
+  lib.addItem(b, "novel", shape({0.15, 0.22, 0.03}, {0, 0, 0.015}));
+  lib.addItem(b, "atlas", shape({0.25, 0.33, 0.04}, {0, 0, 0.02}));
   ClassParams papers;
   papers.batchLikelihood = 0.8;
   papers.patterns.positional = 1.0;
   papers.patterns.boundaryAlignment = 0.5;
   const int p = lib.addClass(Library::kRoot, "papers", papers);
-  lib.addItem(p, "pad", {{0.21, 0.297, 0.01}, {0, 0, 0.005}, {}});
+  lib.addItem(p, "pad", shape({0.21, 0.297, 0.01}, {0, 0, 0.005}));
   const int pens = lib.addClass(Library::kRoot, "pens");
-  lib.addItem(pens, "pen", {{0.14, 0.012, 0.012}, {0, 0, 0}, {}});
+  lib.addItem(pens, "pen", shape({0.14, 0.012, 0.012}, {0, 0, 0}));
   return lib;
 }
 

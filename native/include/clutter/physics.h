@@ -74,9 +74,9 @@ class PhysicsWorld {
   // take their settled poses. Returns the new item's id.
   int commit(const Body& spawn, const SettleResult& settled);
 
-  // Height of the first surface (furniture or placed clutter) below (x, y) from `top` down to
-  // `bottom`, or -infinity.
-  double surfaceBelow(double x, double y, double top, double bottom);
+  // Height of the first placed item's surface below (x, y) from `top` down to `bottom`, or
+  // -infinity. (Furniture is the ray tracer's to answer: it is much faster at it.)
+  double placedSurfaceBelow(double x, double y, double top, double bottom);
 
   // The highest top, below `ceiling`, of the placed items whose XY footprint overlaps that of
   // `box`; -infinity when none does. Rays alone miss an item that only a footprint's corner covers.

@@ -91,6 +91,8 @@ class Placer {
   PhysicsWorld& world() { return world_; }
 
  private:
+  // The first surface, furniture or placed clutter, below (x, y) between top and bottom.
+  double surfaceBelow(double x, double y, double top, double bottom);
   PatternScores score(const ItemBody& item, const RegionSite& site, const BatchState& batch, const OrientedBox& box,
                       const std::vector<Movement>& moved);
   PhysicsWorld& world_;
