@@ -192,8 +192,14 @@ def floating(clutter, others, tol=TOL):
     return bad
 
 
-def rigid_body_motion(clutter, furniture, seconds=2.0, margin=0.001):
-    """Largest displacement (m) of any item after Bullet runs ``seconds`` on the scene."""
+def rigid_body_motion(clutter, furniture, seconds=2.0, margin=0.0005):
+    """Largest displacement (m) of any item after Bullet runs ``seconds`` on the scene.
+
+    Bullet rests convex shapes a margin apart from what they touch, so each level of a pile
+    rises by about twice the margin when the run starts: with 1 mm margins a pile three items
+    high "moves" a centimetre without sliding at all. Half a millimetre keeps that lift well
+    inside the 1 cm allowance and still avoids the floating that Blender's 4 cm default causes.
+    """
     scene = bpy.context.scene
     win = bpy.context.window_manager.windows[0]
     with bpy.context.temp_override(window=win, scene=scene):
@@ -228,10 +234,4 @@ def rigid_body_motion(clutter, furniture, seconds=2.0, margin=0.001):
         scene.frame_set(f)
     dg = bpy.context.evaluated_depsgraph_get()
     moved = {o.name: (Vector(o.evaluated_get(dg).matrix_world.translation) - start[o.name]).length for o in clutter}
-    import os
-    if os.environ.get("CLUTTER_DEBUG"):
-        for o in clutter:
-            d = Vector(o.evaluated_get(dg).matrix_world.translation) - start[o.name]
-            if d.length > 0.004:
-                print("MOVE", o.name, tuple(round(x, 4) for x in start[o.name]), tuple(round(x, 4) for x in d), o.get("clutter_region", ""))
     return moved

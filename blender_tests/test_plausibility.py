@@ -4,7 +4,7 @@
   other clutter (each item shrunk by 2 mm per face, the allowed tolerance);
 * downward ray casts from each item's lowest points find support within 2 mm;
 * a rigid-body world run for 2 seconds (clutter active with convex hulls,
-  furniture passive with mesh shapes, collision margin 1 mm) moves no item
+  furniture passive with mesh shapes, collision margin 0.5 mm) moves no item
   more than 1 cm.
 """
 
