@@ -112,6 +112,8 @@ def allocate_volume(
 def hemisphere_spiral(count: int) -> npt.NDArray[np.float64]:
     """(count, 3) unit points on the upper (+Z) hemisphere along a spiral."""
 
+# place_clutter returns plain records (types.SimpleNamespace) with the attributes below.
+
 class PlacedItem:
     item_path: str
     """Library path of the item, e.g. "stationery/books/novel"."""

@@ -127,7 +127,7 @@ TEST(Job, ScreenedSearchIsNearSettlingEveryCandidate) {
   };
   std::printf("mean final fitness: screened %.4f, settle every candidate %.4f; screened settled %lld of %lld\n",
               mean(a), mean(b), static_cast<long long>(a.candidatesSettled), static_cast<long long>(a.candidatesEvaluated));
-  // The issue's target is 0.98; this run reaches about 0.977 (see the closing note of issue 3).
+  // The issue's target is 0.98; this run reaches 0.979 (see the closing note of issue 3).
   // Held here at 0.95 so that a regression of the screening shows, without claiming the target.
   EXPECT_GE(mean(a), 0.95 * mean(b));
   EXPECT_LE(10 * a.candidatesSettled, a.candidatesEvaluated);
