@@ -9,6 +9,7 @@ import pytest
 
 import clutter_native as cn
 from clutter_meshes import BOX_TOP, box, grid
+from gil_check import assert_releases_gil
 
 # Upper bound on the time from Context.cancel() to Cancelled reaching the caller. A UI cancel
 # button should take effect well within this even on a loaded two-core machine.
@@ -120,33 +121,8 @@ def test_cancel_from_another_thread_during_a_long_call(big_grid, when):
 @pytest.mark.threads
 def test_gil_is_released_during_analyse_scene():
     scene = [grid(300, name="floor")]
-    ticks = []
-    stop = threading.Event()
-
-    def ticker():
-        while not stop.is_set():
-            ticks.append(time.perf_counter())
-            sum(range(200))  # pure Python work: needs the GIL
-
-    thread = threading.Thread(target=ticker, daemon=True)
-    thread.start()
-    time.sleep(0.05)
-    start = time.perf_counter()
-    result = cn.analyse_scene(scene, visibility_rays=64)
-    end = time.perf_counter()
-    stop.set()
-    thread.join(5)
-
+    result = assert_releases_gil(lambda: cn.analyse_scene(scene, visibility_rays=64))
     assert len(result.regions) == 1
-    duration = end - start
-    assert duration > 0.05, "the call was too short to tell"
-    # The other thread keeps running through the middle of the call, not just at its edges
-    # (where the interpreter may switch threads before the native code takes over).
-    middle = [t for t in ticks if start + 0.25 * duration < t < end - 0.25 * duration]
-    assert len(middle) > 20, f"only {len(middle)} ticks of another thread mid-way through a {duration:.2f} s call"
-    inside = [start] + [t for t in ticks if start < t < end] + [end]
-    largest_gap = max(b - a for a, b in zip(inside, inside[1:]))
-    assert largest_gap < 0.5 * duration, f"another thread stalled {largest_gap:.2f} s of a {duration:.2f} s call"
 
 
 @pytest.mark.threads

@@ -13,6 +13,7 @@ import pytest
 
 import clutter_native as cn
 from clutter_meshes import BOX_TOP, box
+from gil_check import assert_releases_gil
 
 # Small GA budgets keep each call well under a second.
 FAST = dict(population=(6, 6), generations=(6, 6))
@@ -509,31 +510,11 @@ def test_cancel_from_another_thread_during_a_long_placement():
 
 @pytest.mark.threads
 def test_gil_is_released_during_place_clutter():
-    ticks = []
-    stop = threading.Event()
-
-    def ticker():
-        while not stop.is_set():
-            ticks.append(time.perf_counter())
-            sum(range(200))  # pure Python work: needs the GIL
-
-    thread = threading.Thread(target=ticker, daemon=True)
-    thread.start()
-    time.sleep(0.05)
-    start = time.perf_counter()
-    result = cn.place_clutter([desk()], library(), count=10, population=(12, 12), generations=(12, 12))
-    end = time.perf_counter()
-    stop.set()
-    thread.join(5)
-
+    result = assert_releases_gil(
+        lambda: cn.place_clutter([desk()], library(), count=10, population=(12, 12), generations=(12, 12)),
+        shortest=0.1,
+    )
     assert result.placed
-    duration = end - start
-    assert duration > 0.1, "the call was too short to tell"
-    middle = [t for t in ticks if start + 0.25 * duration < t < end - 0.25 * duration]
-    assert len(middle) > 20, f"only {len(middle)} ticks of another thread mid-way through a {duration:.2f} s call"
-    inside = [start] + [t for t in ticks if start < t < end] + [end]
-    largest_gap = max(b - a for a, b in zip(inside, inside[1:]))
-    assert largest_gap < 0.5 * duration, f"another thread stalled {largest_gap:.2f} s of a {duration:.2f} s call"
 
 
 # --------------------------------------------------------------------------------------------
