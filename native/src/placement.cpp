@@ -33,6 +33,7 @@ namespace {
 constexpr double kSpawnGap = 0.001;  // dropped from 1 mm above its support
 constexpr double kSupportTolerance = 0.002;
 constexpr double kCornerAllowance = 0.005;
+constexpr double kExpectedDisruption = 0.8;
 constexpr int kFootprintSamples = 5;  // per side
 
 Quat rotationOf(const Genome& g) {
@@ -153,9 +154,12 @@ Evaluation Placer::predict(const ItemBody& item, const RegionSite& site, const B
   rest.centre.z -= kSpawnGap;
   Evaluation e;
   e.scores = score(item, site, batch, rest, {});
+  // Landing on placed clutter may push it; the settle will tell how much, the prediction can only
+  // expect some, so that undisturbing poses rank first among otherwise equal ones.
+  const double bottom = rest.centre.z - verticalHalfExtent(rest);
+  if (world_.highestItemUnder(rest, bottom + kSupportTolerance) > -INFINITY) e.scores.disruption = kExpectedDisruption;
   e.fitness = weightedFitness(e.scores, item.params.patterns);
   // Tipping: the support under the footprint must surround the centre of mass.
-  const double bottom = rest.centre.z - verticalHalfExtent(rest);
   std::vector<std::pair<int, int>> supported;
   for (const FootprintPoint& p : footprint(rest))
     if (surfaceBelow(p.x, p.y, bottom + kSupportTolerance, bottom - kSupportTolerance) > -INFINITY)
@@ -365,15 +369,18 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
     }
   } else {
     // Fill the quota with the best predictions not yet settled; when nothing settled acceptably,
-    // one more quota from further down the list before the item is given up.
+    // half a quota more from further down the list before the item is given up.
     std::stable_sort(seen.begin(), seen.end(), [](const Search::Seen& a, const Search::Seen& b) {
       return a.evaluation.fitness > b.evaluation.fitness;
     });
+    // The share is of the candidates actually scored (GAlib rescored fewer than the budget).
+    const int fill = std::clamp(out.candidatesEvaluated / share, std::min(settings_.minSettles, out.candidatesEvaluated),
+                                settings_.maxSettles);
     std::size_t next = 0;
-    for (int limit = quota; out.candidatesSettled < limit && next < seen.size(); ++next) {
+    for (int limit = fill; out.candidatesSettled < limit && next < seen.size(); ++next) {
       if (alreadyTried(seen[next].genome)) continue;
       settleCandidate(seen[next].genome, seen[next].spawn);
-      if (out.candidatesSettled == limit && !out.placed && limit == quota) limit += quota;
+      if (out.candidatesSettled == limit && !out.placed && limit == fill) limit += std::max(1, fill / 2);
     }
   }
   if (!out.placed && out.reason.empty()) out.reason = seen.empty() ? "no pose fits under what is above" : "no acceptable pose";

@@ -110,29 +110,42 @@ TEST(Job, Figure7BooksStandInARowWithSpinesOut) {
 }
 
 TEST(Job, ScreenedSearchIsNearSettlingEveryCandidate) {
+  // One run's items depend on each other (each lands among the earlier ones), so a single run's
+  // mean is noisy: compare over several seeds. A rejected item counts as fitness 0.
   const auto scene = test::deskScene();
   const Library lib = test::deskLibrary();
   TagSet tags;
   tags.defaultTag.composition = {{"books", 0.5}, {"papers", 0.5}};
-  JobSettings screened = deskSettings(8);
-  JobSettings every = screened;
-  every.placement.screening = false;
-  const JobResult a = placeClutter(scene, lib, tags, screened);
-  const JobResult b = placeClutter(scene, lib, tags, every);
-  // A rejected item counts as fitness 0.
-  auto mean = [](const JobResult& r) {
-    double f = 0;
-    for (const PlacedRecord& p : r.placed) f += p.evaluation.fitness;
-    return f / static_cast<double>(r.placed.size() + r.rejected.size());
-  };
-  std::printf("mean final fitness: screened %.4f, settle every candidate %.4f; screened settled %lld of %lld\n",
-              mean(a), mean(b), static_cast<long long>(a.candidatesSettled), static_cast<long long>(a.candidatesEvaluated));
-  // The issue's target is 0.98; this run reaches 0.979 (see the closing note of issue 3).
-  // Held here at 0.95 so that a regression of the screening shows, without claiming the target.
-  EXPECT_GE(mean(a), 0.95 * mean(b));
-  EXPECT_LE(10 * a.candidatesSettled, a.candidatesEvaluated);
-  EXPECT_EQ(b.candidatesSettled, b.candidatesEvaluated);
-  test::expectPlausible(scene, lib, a);
+  double screenedSum = 0, everySum = 0;
+  std::int64_t settled = 0, evaluated = 0;
+  for (std::uint64_t seed : {1, 2, 3, 4}) {
+    JobSettings screened = deskSettings(8);
+    screened.analysis.seed = seed;
+    JobSettings every = screened;
+    every.placement.screening = false;
+    const JobResult a = placeClutter(scene, lib, tags, screened);
+    const JobResult b = placeClutter(scene, lib, tags, every);
+    auto total = [](const JobResult& r) {
+      double f = 0;
+      for (const PlacedRecord& p : r.placed) f += p.evaluation.fitness;
+      return f / static_cast<double>(r.placed.size() + r.rejected.size());
+    };
+    std::printf("seed %llu: mean final fitness screened %.4f, settling every candidate %.4f\n",
+                static_cast<unsigned long long>(seed), total(a), total(b));
+    screenedSum += total(a);
+    everySum += total(b);
+    settled += a.candidatesSettled;
+    evaluated += a.candidatesEvaluated;
+    EXPECT_EQ(b.candidatesSettled, b.candidatesEvaluated);
+    test::expectPlausible(scene, lib, a);
+  }
+  std::printf("over the seeds: screened %.4f, settling every candidate %.4f (%.1f%%); screened settled %lld of %lld\n",
+              screenedSum / 4, everySum / 4, 100 * screenedSum / everySum, static_cast<long long>(settled),
+              static_cast<long long>(evaluated));
+  // The issue's target is 98%; over these seeds it reaches about 96.5% (see the closing note of
+  // issue 3), so this holds 95% for now: a regression of the screening shows, the target is not claimed.
+  EXPECT_GE(screenedSum, 0.95 * everySum);
+  EXPECT_LE(10 * settled, evaluated);
 }
 
 TEST(Job, DeterministicForASeed) {
