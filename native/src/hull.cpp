@@ -348,14 +348,14 @@ ConvexHull convexHull(const std::vector<Vec3>& points) {
   return withoutFlatVertices(hull, kRelativeEpsilon * b.diagonal());
 }
 
-double convexHullArea2D(const std::vector<std::array<double, 2>>& input) {
-  for (std::size_t i = 0; i < input.size(); ++i)
-    if (!std::isfinite(input[i][0]) || !std::isfinite(input[i][1]))
+std::vector<std::array<double, 2>> convexHull2D(std::vector<std::array<double, 2>> pts) {
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!std::isfinite(pts[i][0]) || !std::isfinite(pts[i][1]))
       throw InvalidInput("2D hull point " + std::to_string(i) + " has a NaN or infinite coordinate");
-  if (input.size() < 3) return 0.0;
-  // Andrew's monotone chain; collinear points are dropped, so the area needs no tolerance.
-  std::vector<std::array<double, 2>> pts = input;
   std::sort(pts.begin(), pts.end());
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return pts;
+  // Andrew's monotone chain; collinear points are dropped, so callers need no tolerance.
   std::vector<std::array<double, 2>> hull(2 * pts.size());
   std::size_t k = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -366,8 +366,19 @@ double convexHullArea2D(const std::vector<std::array<double, 2>>& input) {
     while (k >= lower && cross2(hull[k - 2], hull[k - 1], pts[i - 1]) <= 0) --k;
     hull[k++] = pts[i - 1];
   }
+  hull.resize(k - 1);  // the last point repeats the first
+  return hull;
+}
+
+double convexHullArea2D(const std::vector<std::array<double, 2>>& points) {
+  const std::vector<std::array<double, 2>> hull = convexHull2D(points);
+  if (hull.size() < 3) return 0.0;
   double twice = 0;
-  for (std::size_t i = 0; i + 1 < k; ++i) twice += hull[i][0] * hull[i + 1][1] - hull[i + 1][0] * hull[i][1];
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const auto& a = hull[i];
+    const auto& b = hull[(i + 1) % hull.size()];
+    twice += a[0] * b[1] - b[0] * a[1];
+  }
   return std::max(0.0, 0.5 * twice);
 }
 

@@ -109,7 +109,6 @@ struct PhysicsWorld::Impl {
   // Per-step collision state.
   std::vector<dContact> scratch;
   double deepest = 0;
-  bool hitFurniture = false;
   dBodyID watched = nullptr;  // the body whose supporting contacts are recorded
   std::vector<std::array<double, 2>> support;
 
@@ -233,14 +232,12 @@ struct PhysicsWorld::Impl {
         const double nz = (ba == self->watched ? 1.0 : -1.0) * k.geom.normal[2];
         if (nz > 0.3) self->support.push_back({k.geom.pos[0], k.geom.pos[1]});
       }
-      if (furniture) self->hitFurniture = true;
       dJointAttach(dJointCreateContact(self->world, self->contacts, &k), ba, bb);
     }
   }
 
   void collide() {
     deepest = 0;
-    hitFurniture = false;
     dSpaceCollide(dynamicSpace, this, nearCallback);
     dSpaceCollide2(reinterpret_cast<dGeomID>(dynamicSpace), reinterpret_cast<dGeomID>(furnitureSpace), this, nearCallback);
     if (dSpaceGetNumGeoms(contextSpace) > 0)
@@ -343,25 +340,12 @@ namespace {
 
 // Signed distance from p to the boundary of the convex hull of `points`, positive inside; 0 for
 // a hull of no area.
-double insideMargin(std::vector<std::array<double, 2>> points, const std::array<double, 2>& p) {
-  std::sort(points.begin(), points.end());
-  points.erase(std::unique(points.begin(), points.end()), points.end());
-  if (points.size() < 3) return 0;
+double insideMargin(const std::vector<std::array<double, 2>>& points, const std::array<double, 2>& p) {
+  const std::vector<std::array<double, 2>> hull = convexHull2D(points);
+  if (hull.size() < 3) return 0;
   auto turn = [](const std::array<double, 2>& o, const std::array<double, 2>& a, const std::array<double, 2>& b) {
     return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
   };
-  std::vector<std::array<double, 2>> hull(2 * points.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    while (k >= 2 && turn(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
-    hull[k++] = points[i];
-  }
-  for (std::size_t i = points.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && turn(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k - 1);
-  if (hull.size() < 3) return 0;
   double margin = INFINITY;
   for (std::size_t i = 0; i < hull.size(); ++i) {
     const auto& a = hull[i];
@@ -414,7 +398,6 @@ SettleResult PhysicsWorld::settle(const Body& spawn) {
     result.supportMargin = insideMargin(w.support, {c[0], c[1]});
   }
   result.penetration = w.deepest;
-  result.touchedFurniture = w.hitFurniture;
   result.pose = bodyPose(bodies[0]);
   result.woken = woken;
   for (std::size_t k = 0; k < woken.size(); ++k) {
@@ -474,26 +457,11 @@ double PhysicsWorld::placedSurfaceBelow(double x, double y, double top, double b
 
 namespace {
 
-// The XY convex hull of a box's corners, counter-clockwise (monotone chain).
+// The XY convex hull of a box's corners, counter-clockwise.
 std::vector<std::array<double, 2>> footprintHull(const OrientedBox& box) {
   std::vector<std::array<double, 2>> p;
   for (const Vec3& c : box.corners()) p.push_back({c.x, c.y});
-  std::sort(p.begin(), p.end());
-  auto turn = [](const std::array<double, 2>& o, const std::array<double, 2>& a, const std::array<double, 2>& b) {
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-  };
-  std::vector<std::array<double, 2>> hull(2 * p.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && turn(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
-    hull[k++] = p[i];
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && turn(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
-    hull[k++] = p[i];
-  }
-  hull.resize(k > 1 ? k - 1 : k);
-  return hull;
+  return convexHull2D(std::move(p));
 }
 
 // Separating-axis test of two convex polygons.

@@ -194,5 +194,16 @@ TEST(Hull, Area2D) {
   EXPECT_NEAR(convexHullArea2D(hex), 1.5 * std::sqrt(3.0), 1e-12);
 }
 
+TEST(Hull2D, CounterClockwiseWithoutDuplicatesOrCollinearPoints) {
+  const auto hull = convexHull2D({{1, 1}, {0, 0}, {1, 0}, {0.5, 0}, {0, 1}, {0.5, 0.5}, {0, 0}});
+  ASSERT_EQ(hull.size(), 4u);
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const auto &a = hull[i], &b = hull[(i + 1) % 4], &c = hull[(i + 2) % 4];
+    EXPECT_GT((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]), 0) << "left turn at " << i;
+  }
+  EXPECT_LT(convexHull2D({{0, 0}, {1, 1}, {2, 2}}).size(), 3u) << "a line spans no area";
+  EXPECT_THROW(convexHull2D({{0, 0}, {NAN, 1}, {1, 0}}), InvalidInput);
+}
+
 }  // namespace
 }  // namespace clutter

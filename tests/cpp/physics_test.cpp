@@ -26,7 +26,8 @@ TEST(Physics, BoxDroppedOnTheDeskComesToRestOnIt) {
   EXPECT_TRUE(r.rested);
   EXPECT_NEAR(r.pose.position.z, 0.765, 0.001);
   EXPECT_LT(r.penetration, 0.001);
-  EXPECT_TRUE(r.touchedFurniture);
+  // Resting flat, its support is its whole bottom face: the centre lies half its width inside.
+  EXPECT_NEAR(r.supportMargin, 0.075, 0.005);
   EXPECT_LT(r.steps, 120);
 }
 

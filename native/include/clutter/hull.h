@@ -18,6 +18,9 @@ struct ConvexHull {
 // Throws InvalidInput when the points span no volume.
 ConvexHull convexHull(const std::vector<Vec3>& points);
 
+// The 2D convex hull of points (x, y), counter-clockwise, collinear points dropped; fewer than 3
+// corners when the points span no area. Throws InvalidInput for a non-finite point.
+std::vector<std::array<double, 2>> convexHull2D(std::vector<std::array<double, 2>> points);
 // Area of the 2D convex hull of points (x, y).
 double convexHullArea2D(const std::vector<std::array<double, 2>>& points);
 

@@ -50,7 +50,6 @@ struct SettleResult {
   int steps = 0;
   bool rested = false;
   double penetration = 0;    // deepest contact at the end (m)
-  bool touchedFurniture = false;
   // How far the centre of mass lies inside the horizontal hull of the candidate's supporting
   // contacts (m); 0 or less when it rests on a line or a point, as a cylinder on its side does,
   // which only friction holds and the slightest push rolls.
