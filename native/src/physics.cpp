@@ -73,6 +73,8 @@ void setGeomPose(dGeomID g, const Pose& p) {
   dGeomSetQuaternion(g, q);
 }
 
+Pose poseOf(const OrientedBox& b) { return {b.centre, b.rotation}; }
+
 Pose bodyPose(dBodyID b) {
   const dReal* p = dBodyGetPosition(b);
   const dReal* q = dBodyGetQuaternion(b);
@@ -95,8 +97,7 @@ struct PhysicsWorld::Impl {
   // A placed item. It has no ODE geometry of its own: every settle makes fresh geoms for the
   // items it involves and destroys them after, so no stale collision state survives a settle.
   struct Item {
-    OrientedBox box;
-    Pose pose;
+    OrientedBox box;  // its pose is the box's centre and rotation
     Bounds bounds;
     std::vector<dReal> planes, points;  // convex hull data, when the shape is a hull
     std::vector<unsigned> polygons;
@@ -136,7 +137,6 @@ struct PhysicsWorld::Impl {
   void move(int id, const Pose& pose) {
     unindex(id);
     Item& item = items[static_cast<std::size_t>(id)];
-    item.pose = pose;
     item.box.centre = pose.position;
     item.box.rotation = pose.rotation;
     item.bounds = boxBounds(item.box);
@@ -158,7 +158,6 @@ struct PhysicsWorld::Impl {
   Item makeItem(const Body& body, const Pose& pose) {
     Item item;
     item.box = {pose.position, pose.rotation, body.box.halfExtents};
-    item.pose = pose;
     item.bounds = boxBounds(item.box);
     const bool hulled = body.hull.size() >= 4 &&
                         (settings.shape == CollisionShape::ConvexHull ||
@@ -189,7 +188,7 @@ struct PhysicsWorld::Impl {
       const Vec3& h = item.box.halfExtents;
       g = dCreateBox(space, 2 * h.x, 2 * h.y, 2 * h.z);
     }
-    setGeomPose(g, item.pose);
+    setGeomPose(g, poseOf(item.box));
     return g;
   }
 
@@ -200,7 +199,7 @@ struct PhysicsWorld::Impl {
     dMassSetBox(&m, settings.density, 2 * h.x, 2 * h.y, 2 * h.z);
     dBodySetMass(b, &m);
     dGeomSetBody(g, b);
-    setGeomPose(g, item.pose);
+    setGeomPose(g, poseOf(item.box));
     return b;
   }
 
@@ -404,7 +403,7 @@ SettleResult PhysicsWorld::settle(const Body& spawn) {
     const auto& item = w.items[static_cast<std::size_t>(woken[k])];
     const Pose after = bodyPose(bodies[k + 1]);
     result.wokenPoses.push_back(after);
-    result.moved.push_back({length(after.position - item.pose.position), after.rotation.angleTo(item.pose.rotation)});
+    result.moved.push_back({length(after.position - item.box.centre), after.rotation.angleTo(item.box.rotation)});
   }
   Impl::release(geoms, bodies);  // the snapshot itself was never touched
   return result;
@@ -506,7 +505,7 @@ double PhysicsWorld::highestItemUnder(const OrientedBox& box, double ceiling) {
 double PhysicsWorld::contactDepth(int id, const Vec3& offset) {
   Impl& w = *impl_;
   Impl::Item shifted = w.items.at(static_cast<std::size_t>(id));
-  shifted.pose.position = shifted.pose.position + offset;
+  shifted.box.centre = shifted.box.centre + offset;
   dGeomID probe = w.makeGeom(shifted, nullptr);
   double deepest = -1;
   auto touch = [&](dGeomID other) {
@@ -514,7 +513,7 @@ double PhysicsWorld::contactDepth(int id, const Vec3& offset) {
     for (int i = 0; i < n; ++i) deepest = std::max(deepest, static_cast<double>(w.scratch[static_cast<std::size_t>(i)].geom.depth));
   };
   for (int i = 0; i < dSpaceGetNumGeoms(w.furnitureSpace); ++i) touch(dSpaceGetGeom(w.furnitureSpace, i));
-  for (int other : w.near(expanded(boxBounds(shifted.box), 0.01 + length(offset)))) {
+  for (int other : w.near(expanded(boxBounds(shifted.box), 0.01))) {
     if (other == id) continue;
     dGeomID g = w.makeGeom(w.items[static_cast<std::size_t>(other)], nullptr);
     touch(g);
@@ -525,7 +524,7 @@ double PhysicsWorld::contactDepth(int id, const Vec3& offset) {
 }
 
 std::size_t PhysicsWorld::itemCount() const { return impl_->items.size(); }
-const Pose& PhysicsWorld::itemPose(int id) const { return impl_->items.at(static_cast<std::size_t>(id)).pose; }
+Pose PhysicsWorld::itemPose(int id) const { return poseOf(impl_->items.at(static_cast<std::size_t>(id)).box); }
 const OrientedBox& PhysicsWorld::itemBox(int id) const { return impl_->items.at(static_cast<std::size_t>(id)).box; }
 
 std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance) {
@@ -542,7 +541,7 @@ std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance) {
   std::vector<int> moved;
   for (std::size_t i = 0; i < w.items.size(); ++i) {
     const Pose after = bodyPose(bodies[i]);
-    if (length(after.position - w.items[i].pose.position) > tolerance) moved.push_back(static_cast<int>(i));
+    if (length(after.position - w.items[i].box.centre) > tolerance) moved.push_back(static_cast<int>(i));
     w.move(static_cast<int>(i), after);
   }
   Impl::release(geoms, bodies);

@@ -86,7 +86,7 @@ class PhysicsWorld {
   double contactDepth(int id, const Vec3& offset);
 
   std::size_t itemCount() const;
-  const Pose& itemPose(int id) const;
+  Pose itemPose(int id) const;
   const OrientedBox& itemBox(int id) const;
 
   // Steps every placed item as a dynamic body for `seconds`; returns the ids of those that moved
