@@ -97,23 +97,29 @@ double Placer::surfaceBelow(double x, double y, double top, double bottom) {
   return std::max(furniture, world_.placedSurfaceBelow(x, y, top, bottom));
 }
 
-std::optional<Body> Placer::spawnFor(const ItemBody& item, const RegionSite& site, const Genome& genome) {
-  Body body;
+std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSite& site, const Genome& genome) {
+  Landing landing;
+  Body& body = landing.body;
   body.box = {{genome.x, genome.y, site.shape.height}, rotationOf(genome), item.halfExtents};
   body.hull = item.hull;
   const double hz = verticalHalfExtent(body.box);
   const double base = site.shape.height;
   const double ceiling = std::isfinite(site.clearance) ? base + site.clearance - 1e-4 : base + 2.0 + 4 * hz;
+  const std::vector<FootprintPoint> points = footprint(body.box);
+  std::vector<double> heights(points.size());
   double support = -std::numeric_limits<double>::infinity();
-  for (const FootprintPoint& p : footprint(body.box))
-    support = std::max(support, surfaceBelow(p.x, p.y, ceiling, base - 0.05));
+  for (std::size_t i = 0; i < points.size(); ++i)
+    support = std::max(support, heights[i] = surfaceBelow(points[i].x, points[i].y, ceiling, base - 0.05));
   // An item the rays missed (under a corner between samples) still bars the way down.
   const double cornered = world_.highestItemUnder(body.box, ceiling);
+  landing.onClutter = cornered > -INFINITY;
   if (cornered > support + kCornerAllowance) support = cornered;
   if (!std::isfinite(support)) support = base;  // nothing below: it will fall, and scoring says so
   if (support + 2 * hz > ceiling) return std::nullopt;
   body.box.centre.z = support + hz + kSpawnGap;
-  return body;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (heights[i] >= support - kSupportTolerance) landing.supported.push_back({points[i].u, points[i].v});
+  return landing;
 }
 
 PatternScores Placer::score(const ItemBody& item, const RegionSite& site, const BatchState& batch,
@@ -149,22 +155,18 @@ PatternScores Placer::score(const ItemBody& item, const RegionSite& site, const 
   return s;
 }
 
-Evaluation Placer::predict(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Body& spawn) {
-  OrientedBox rest = spawn.box;
+Evaluation Placer::predict(const ItemBody& item, const RegionSite& site, const BatchState& batch,
+                           const Landing& landing) {
+  OrientedBox rest = landing.body.box;
   rest.centre.z -= kSpawnGap;
   Evaluation e;
   e.scores = score(item, site, batch, rest, {});
   // Landing on placed clutter may push it; the settle will tell how much, the prediction can only
   // expect some, so that undisturbing poses rank first among otherwise equal ones.
-  const double bottom = rest.centre.z - verticalHalfExtent(rest);
-  if (world_.highestItemUnder(rest, bottom + kSupportTolerance) > -INFINITY) e.scores.disruption = kExpectedDisruption;
+  if (landing.onClutter) e.scores.disruption = kExpectedDisruption;
   e.fitness = weightedFitness(e.scores, item.params.patterns);
   // Tipping: the support under the footprint must surround the centre of mass.
-  std::vector<std::pair<int, int>> supported;
-  for (const FootprintPoint& p : footprint(rest))
-    if (surfaceBelow(p.x, p.y, bottom + kSupportTolerance, bottom - kSupportTolerance) > -INFINITY)
-      supported.push_back({p.u, p.v});
-  e.acceptable = site.shape.contains(rest.centre.x, rest.centre.y) && centreSupported(supported);
+  e.acceptable = site.shape.contains(rest.centre.x, rest.centre.y) && centreSupported(landing.supported);
   if (!e.acceptable) e.fitness *= 0.5;  // may tip or fall: keep it, but behind stable poses
   return e;
 }
@@ -228,13 +230,13 @@ float objective(GAGenome& genome) {
   auto* s = static_cast<Search*>(g.userData());
   const Genome decoded = decode(g);
   ++s->evaluations;
-  const std::optional<Body> spawn = s->placer->spawnFor(*s->item, *s->site, decoded);
-  if (!spawn) return 0.0f;
-  Search::Seen seen{decoded, *spawn, {}, {}};
+  const std::optional<Placer::Landing> landing = s->placer->land(*s->item, *s->site, decoded);
+  if (!landing) return 0.0f;
+  Search::Seen seen{decoded, landing->body, {}, {}};
   if (s->screening) {
-    seen.evaluation = s->placer->predict(*s->item, *s->site, *s->batch, *spawn);
+    seen.evaluation = s->placer->predict(*s->item, *s->site, *s->batch, *landing);
   } else {
-    seen.evaluation = s->placer->settleAndScore(*s->item, *s->site, *s->batch, *spawn, seen.settled);
+    seen.evaluation = s->placer->settleAndScore(*s->item, *s->site, *s->batch, landing->body, seen.settled);
     if (!seen.evaluation.acceptable) seen.evaluation.fitness = 0;
   }
   const float fitness = static_cast<float>(seen.evaluation.fitness);
@@ -347,9 +349,9 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
     auto& best = static_cast<GARealGenome&>(ga.population().best());
     const Genome g = decode(best);
     if (alreadyTried(g)) continue;
-    const std::optional<Body> spawn = spawnFor(item, site, g);
-    if (!spawn) continue;
-    best.score(static_cast<float>(settleCandidate(g, *spawn)));
+    const std::optional<Landing> landing = land(item, site, g);
+    if (!landing) continue;
+    best.score(static_cast<float>(settleCandidate(g, landing->body)));
     const_cast<GAPopulation&>(ga.population()).touch();
   }
   out.candidatesEvaluated = search.evaluations;

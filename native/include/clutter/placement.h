@@ -76,11 +76,18 @@ class Placer {
  public:
   Placer(PhysicsWorld& world, const RayScene& rays, const PlacementSettings& settings);
 
-  // The spawn body for a genome: the least height that clears what lies under its footprint;
-  // nullopt when the item cannot fit under what is above the region.
-  std::optional<Body> spawnFor(const ItemBody& item, const RegionSite& site, const Genome& genome);
+  // A spawn and what lies under its footprint: the grid offsets of the footprint samples that
+  // touch the support, and whether placed clutter lies under it.
+  struct Landing {
+    Body body;
+    std::vector<std::pair<int, int>> supported;
+    bool onClutter = false;
+  };
+  // The spawn for a genome: the least height that clears what lies under its footprint; nullopt
+  // when the item cannot fit under what is above the region.
+  std::optional<Landing> land(const ItemBody& item, const RegionSite& site, const Genome& genome);
   // Scores on the predicted rest pose (no physics): the screening fitness.
-  Evaluation predict(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Body& spawn);
+  Evaluation predict(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Landing& landing);
   // (world snapshot, genome) -> (settled state, score): settles from the spawn, scores the result.
   Evaluation settleAndScore(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Body& spawn,
                             SettleResult& settled);
