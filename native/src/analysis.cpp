@@ -110,7 +110,8 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
   dropSmallRegions(scores, settings.weighting);
 
   // One ray scene of ALL geometry, so that one object can hide another's regions.
-  RayScene rays;
+  auto scene = std::make_shared<RayScene>();
+  RayScene& rays = *scene;
   for (const SceneObject& o : objects)
     rays.addMesh(o.mesh.vertices, o.mesh.triangles.empty() ? triangulate(o.mesh) : o.mesh.triangles);
   rays.commit(context);
@@ -149,6 +150,7 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
   weighRegions(scores, settings.weighting);
 
   SceneAnalysis result;
+  result.rays = std::move(scene);
   for (std::size_t i = 0; i < all.size(); ++i) {
     all[i].score = scores[i];
     if (scores[i].dropReason.empty()) {

@@ -80,6 +80,11 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   }
   const double sceneScale = settings.analysis.weighting.sceneScale;
   auto worldScale = [&](int item) { return sceneScale / library.resolve(item).notionalScale; };
+  // An item fits under a clearance when it can lie on its thinnest side there.
+  auto fitsUnder = [&](int item, double clearance) {
+    const Vec3& s = library.shape(item).size;
+    return std::fmin(s.x, std::fmin(s.y, s.z)) * worldScale(item) < clearance;
+  };
   struct Job {
     std::size_t region;
     Draw draw;
@@ -95,11 +100,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
         resolveComposition(o && o->composition ? *o->composition : tag.composition,
                            o && o->composition ? object + ":" + std::to_string(region.region.firstPolygon) : object,
                            library, result.warnings);
-    const double clearance = region.clearance;
-    auto fits = [&](int item) {
-      const Vec3& s = library.shape(item).size;
-      return std::fmin(s.x, std::fmin(s.y, s.z)) * worldScale(item) < clearance;
-    };
+    auto fits = [&](int item) { return fitsUnder(item, region.clearance); };
     Random random(deriveSeed(settings.analysis.seed, 0x5EED0000ull + r));
     const std::vector<Draw> draws = counts.empty()
                                         ? drawItemsByVolume(composition, library, volumes[r], random, fits)
@@ -123,10 +124,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
 
   // 6: placement, one item at a time.
   start = Clock::now();
-  RayScene rays;
-  for (const SceneObject& o : furniture)
-    rays.addMesh(o.mesh.vertices, o.mesh.triangles.empty() ? triangulate(o.mesh) : o.mesh.triangles);
-  rays.commit(context);
+  const RayScene& rays = *result.analysis.rays;  // the analysis's, of the same geometry
   PhysicsWorld world(furniture, settings.physics);
   Placer placer(world, rays, settings.placement);
   std::vector<RegionSite> sites;
@@ -162,11 +160,8 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
       if (!outcome.placed) {
         lastReason = outcome.reason;
         // Retry with another pick of the same class.
-        const double clearance = region.clearance;
-        item = library.pickItem(job.draw.classNode, picks, [&](int candidate) {
-          const Vec3& s = library.shape(candidate).size;
-          return std::fmin(s.x, std::fmin(s.y, s.z)) * worldScale(candidate) < clearance;
-        });
+        item = library.pickItem(job.draw.classNode, picks,
+                                [&](int candidate) { return fitsUnder(candidate, region.clearance); });
         continue;
       }
       const int id = world.commit(outcome.spawn, outcome.settled);

@@ -9,6 +9,7 @@
 #include "clutter/context.h"
 #include "clutter/mesh.h"
 #include "clutter/regions.h"
+#include "clutter/visibility.h"
 #include "clutter/weighting.h"
 
 namespace clutter {
@@ -50,6 +51,7 @@ struct SceneAnalysis {
   std::vector<AnalysedRegion> regions;  // kept, by object then first polygon
   std::vector<AnalysedRegion> dropped;  // with score.dropReason
   std::vector<std::string> warnings;
+  std::shared_ptr<const RayScene> rays;  // all the scene's geometry, for later ray queries
 };
 
 // Regions of every object (welded, flood-filled), objects in parallel; result per object.
