@@ -53,14 +53,7 @@ SceneObject toObject(const py::handle& item, std::size_t index) {
       o.mesh.triangles[t] = {flat[3 * t], flat[3 * t + 1], flat[3 * t + 2]};
   }
   if (d.contains("attraction")) {
-    // Any real scalar, numpy's included; not bools, strings or arrays.
-    const py::handle a = d["attraction"];
-    const bool real = !PyBool_Check(a.ptr()) && (PyFloat_Check(a.ptr()) || PyLong_Check(a.ptr()) ||
-                                                 (PyObject_HasAttrString(a.ptr(), "__float__") &&
-                                                  PyObject_HasAttrString(a.ptr(), "dtype") &&
-                                                  py::getattr(a, "ndim").cast<int>() == 0));
-    if (!real) throw InvalidInput(prefix + "attraction must be a number");
-    o.attraction = py::float_(py::reinterpret_borrow<py::object>(a)).cast<double>();
+    o.attraction = toReal(d["attraction"], prefix + "attraction");
   }
   return o;
 }
@@ -102,11 +95,7 @@ AnalysisSettings toAnalysisSettings(const py::kwargs& kwargs) {
   for (const auto& kv : kwargs) {
     const std::string key = py::str(kv.first).cast<std::string>();
     const py::handle v = kv.second;
-    auto real = [&] {
-      if (PyBool_Check(v.ptr()) || py::isinstance<py::str>(v) || !PyNumber_Check(v.ptr()))
-        throw InvalidInput(key + " must be a number");
-      return py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
-    };
+    auto real = [&] { return toReal(v, key); };
     auto whole = [&] {
       const double d = real();
       if (d != std::floor(d) || std::fabs(d) > 1e9) throw InvalidInput(key + " must be a whole number");

@@ -13,11 +13,8 @@ namespace clutter::bindings {
 
 namespace {
 
-double toReal(const py::handle& v, const std::string& what) {
-  if (PyBool_Check(v.ptr()) || !(PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr()) || PyObject_HasAttrString(v.ptr(), "__float__")) ||
-      py::isinstance<py::str>(v))
-    throw InvalidInput(what + " must be a number");
-  const double d = py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
+double toFinite(const py::handle& v, const std::string& what) {
+  const double d = toReal(v, what);
   if (!std::isfinite(d)) throw InvalidInput(what + " must be finite");
   return d;
 }
@@ -72,10 +69,10 @@ Library toLibrary(const py::handle& value) {
     const int parent = library.find(parentPath);
     if (parent < 0) throw InvalidInput(what + ": its parent class '" + parentPath + "' comes later or is missing");
     ClassParams params;
-    if (d.contains("edge_weight")) params.edgeWeight = toReal(d["edge_weight"], what + " edge_weight");
-    if (d.contains("neatness")) params.neatness = toReal(d["neatness"], what + " neatness");
-    if (d.contains("batch_likelihood")) params.batchLikelihood = toReal(d["batch_likelihood"], what + " batch_likelihood");
-    if (d.contains("notional_scale")) params.notionalScale = toReal(d["notional_scale"], what + " notional_scale");
+    if (d.contains("edge_weight")) params.edgeWeight = toFinite(d["edge_weight"], what + " edge_weight");
+    if (d.contains("neatness")) params.neatness = toFinite(d["neatness"], what + " neatness");
+    if (d.contains("batch_likelihood")) params.batchLikelihood = toFinite(d["batch_likelihood"], what + " batch_likelihood");
+    if (d.contains("notional_scale")) params.notionalScale = toFinite(d["notional_scale"], what + " notional_scale");
     if (d.contains("facing_axis")) {
       const std::string axis = py::str(d["facing_axis"]).cast<std::string>();
       if (!kAxes.count(axis)) throw InvalidInput(what + ": facing_axis must be one of +x -x +y -y +z -z");
@@ -87,7 +84,7 @@ Library toLibrary(const py::handle& value) {
         const std::string key = py::str(kv.first).cast<std::string>();
         auto it = kPatternNames.find(key);
         if (it == kPatternNames.end()) throw InvalidInput(what + ": unknown pattern '" + key + "'");
-        params.patterns.*(it->second) = toReal(kv.second, what + " pattern " + key);
+        params.patterns.*(it->second) = toFinite(kv.second, what + " pattern " + key);
       }
     }
     const bool item = d.contains("item") && py::bool_(d["item"]);
@@ -109,7 +106,7 @@ Composition toComposition(const py::handle& v, const std::string& what) {
   Composition out;
   for (const auto& kv : asDict(v, what)) {
     if (!py::isinstance<py::str>(kv.first)) throw InvalidInput(what + ": class paths must be strings");
-    out.emplace_back(kv.first.cast<std::string>(), toReal(kv.second, what + " weight of '" + kv.first.cast<std::string>() + "'"));
+    out.emplace_back(kv.first.cast<std::string>(), toFinite(kv.second, what + " weight of '" + kv.first.cast<std::string>() + "'"));
   }
   return out;
 }
@@ -119,8 +116,8 @@ Tag toTag(const py::handle& v, const std::string& what) {
   checkKeys(d, {"composition", "attraction", "neatness"}, what);
   Tag tag;
   if (d.contains("composition")) tag.composition = toComposition(d["composition"], what + " composition");
-  if (d.contains("attraction")) tag.attraction = toReal(d["attraction"], what + " attraction");
-  if (d.contains("neatness")) tag.neatness = toReal(d["neatness"], what + " neatness");
+  if (d.contains("attraction")) tag.attraction = toFinite(d["attraction"], what + " attraction");
+  if (d.contains("neatness")) tag.neatness = toFinite(d["neatness"], what + " neatness");
   return tag;
 }
 
@@ -143,14 +140,14 @@ TagSet toTags(const py::handle& v) {
       if (!o.contains("object") || !o.contains("polygon")) throw InvalidInput("a region override needs 'object' and 'polygon'");
       RegionOverride r;
       r.object = py::str(o["object"]).cast<std::string>();
-      const double polygon = toReal(o["polygon"], "a region override's polygon");
+      const double polygon = toFinite(o["polygon"], "a region override's polygon");
       if (polygon < 0 || polygon != std::floor(polygon) || polygon >= kNoIndex)
         throw InvalidInput("a region override's polygon must be a polygon index");
       r.firstPolygon = static_cast<Index>(polygon);
       const std::string what = "the override of region " + r.object + ":" + std::to_string(r.firstPolygon);
       if (o.contains("enabled")) r.enabled = py::bool_(o["enabled"]);
       if (o.contains("composition")) r.composition = toComposition(o["composition"], what + " composition");
-      if (o.contains("weight_scale")) r.weightScale = toReal(o["weight_scale"], what + " weight_scale");
+      if (o.contains("weight_scale")) r.weightScale = toFinite(o["weight_scale"], what + " weight_scale");
       tags.regionOverrides.push_back(std::move(r));
     }
   }
@@ -206,8 +203,8 @@ void bindPlacement(py::module_& m) {
           if (!d.contains("centre")) throw InvalidInput("an attractor needs a centre");
           Attractor at;
           at.centre = toVec3(d["centre"], "an attractor's centre");
-          if (d.contains("radius")) at.radius = toReal(d["radius"], "an attractor's radius");
-          if (d.contains("falloff")) at.falloff = toReal(d["falloff"], "an attractor's falloff");
+          if (d.contains("radius")) at.radius = toFinite(d["radius"], "an attractor's radius");
+          if (d.contains("falloff")) at.falloff = toFinite(d["falloff"], "an attractor's falloff");
           if (at.radius < 0 || !(at.falloff > 0)) throw InvalidInput("an attractor needs radius >= 0 and falloff > 0");
           settings.placement.attractors.push_back(at);
         }

@@ -18,6 +18,8 @@ std::vector<Vec3> toPoints(const py::handle& value, const std::string& what);
 // Any array-like of an integer dtype, of `ndim` dimensions (and `columns` columns when 2-D), to
 // indices in [0, 2^32 - 1).
 std::vector<Index> toIndices(const py::handle& value, const std::string& what, int ndim, int columns = 0);
+// A real scalar, Python's or numpy's (0-d); not a bool, a string or an array.
+double toReal(const py::handle& value, const std::string& what);
 // Any array-like of a real dtype, 1-D.
 std::vector<double> toDoubles(const py::handle& value, const std::string& what);
 

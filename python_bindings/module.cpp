@@ -70,6 +70,15 @@ std::vector<Index> toIndices(const py::handle& value, const std::string& what, i
   return out;
 }
 
+double toReal(const py::handle& value, const std::string& what) {
+  PyObject* v = value.ptr();
+  const bool scalar = PyFloat_Check(v) || PyLong_Check(v) ||
+                      (PyObject_HasAttrString(v, "__float__") &&
+                       (!PyObject_HasAttrString(v, "ndim") || py::getattr(value, "ndim").cast<int>() == 0));
+  if (PyBool_Check(v) || PyUnicode_Check(v) || !scalar) throw InvalidInput(what + " must be a number");
+  return py::float_(py::reinterpret_borrow<py::object>(value)).cast<double>();
+}
+
 std::vector<double> toDoubles(const py::handle& value, const std::string& what) {
   const py::array raw = toNumeric(value, what, "fiu", "real numbers");
   if (raw.ndim() != 1) throw InvalidInput(what + " must be 1-dimensional, got shape " + shapeOf(raw));
