@@ -41,3 +41,13 @@ def clutter_native():
         return native.load()
     except ImportError as exc:
         pytest.fail(f"clutter_native is not importable: {exc}")
+
+
+@pytest.fixture
+def addon_enabled(clutter_native):
+    """The add-on registered (with its module loaded) for one test."""
+    import helpers
+
+    helpers.setup_addon()
+    yield
+    helpers.teardown_addon()

@@ -30,6 +30,20 @@ def teardown_addon():
         clutter_panel.unregister()
 
 
+def import_furniture(assets_dir, offsets):
+    """Imports real models (name -> location) into a new "Furniture" collection, and returns it."""
+    furniture = bpy.data.collections.new("Furniture")
+    bpy.context.scene.collection.children.link(furniture)
+    for name, offset in offsets.items():
+        for o in scene_io.import_gltf(os.path.join(assets_dir, name, name + ".glb")):
+            for c in list(o.users_collection):
+                c.objects.unlink(o)
+            furniture.objects.link(o)
+            if o.parent is None:
+                o.location = offset
+    return furniture
+
+
 def scene_hash(include=None):
     """A hash of every object's name, transform, parent and mesh, and of the collection tree."""
     h = hashlib.sha256()

@@ -12,13 +12,7 @@ from clutter_panel import library_io, operators, pipeline  # noqa: E402
 from test_library_io import real_library_folder  # noqa: E402
 
 
-@pytest.fixture(autouse=True)
-def addon(clutter_native):
-    if not hasattr(clutter_native, "place_clutter"):
-        pytest.skip("the built module has no place_clutter yet")
-    helpers.setup_addon()
-    yield
-    helpers.teardown_addon()
+pytestmark = pytest.mark.usefixtures("addon_enabled")
 
 
 def test_augment_demo_writes_linked_duplicates():
@@ -158,19 +152,9 @@ def test_error_leaves_scene_unchanged():
 
 def real_scene(assets_dir, tmp_path, count=12):
     """Desk, bookcase and chest of drawers as furniture; book, paper pad, pen, mug and stapler as a folder."""
-    import os
-    from clutter_panel import scene_io
     helpers.setup_addon()
-    furniture = bpy.data.collections.new("Furniture")
-    bpy.context.scene.collection.children.link(furniture)
-    for name, off in (("office_desk", (0, 0, 0)), ("medieval_bookcase", (1.6, 0, 0)),
-                      ("chest_of_drawers_01", (3.0, 0, 0))):
-        for o in scene_io.import_gltf(os.path.join(assets_dir, name, name + ".glb")):
-            for c in list(o.users_collection):
-                c.objects.unlink(o)
-            furniture.objects.link(o)
-            if o.parent is None:
-                o.location = off
+    furniture = helpers.import_furniture(
+        assets_dir, {"office_desk": (0, 0, 0), "medieval_bookcase": (1.6, 0, 0), "chest_of_drawers_01": (3.0, 0, 0)})
     props = bpy.context.scene.clutter
     props.furniture_collection = furniture
     props.library_source = "FOLDER"

@@ -11,11 +11,7 @@ from clutter_panel.core import colors  # noqa: E402
 from clutter_panel.properties import find_override  # noqa: E402
 
 
-@pytest.fixture(autouse=True)
-def addon(clutter_native):
-    helpers.setup_addon()
-    yield
-    helpers.teardown_addon()
+pytestmark = pytest.mark.usefixtures("addon_enabled")
 
 
 def rows_by(props, name):
@@ -118,19 +114,8 @@ def test_find_regions_reports_missing_furniture():
 
 
 def test_find_regions_on_real_furniture(assets_dir):
-    from clutter_panel import scene_io
-    import os
-    furniture = bpy.data.collections.new("Furniture")
-    bpy.context.scene.collection.children.link(furniture)
-    offsets = {"office_desk": (0, 0, 0), "medieval_bookcase": (2.0, 0, 0), "chest_of_drawers_01": (4.0, 0, 0)}
-    for name, off in offsets.items():
-        objs = scene_io.import_gltf(os.path.join(assets_dir, name, name + ".glb"))
-        for o in objs:
-            for c in list(o.users_collection):
-                c.objects.unlink(o)
-            furniture.objects.link(o)
-            if o.parent is None:
-                o.location = off
+    furniture = helpers.import_furniture(
+        assets_dir, {"office_desk": (0, 0, 0), "medieval_bookcase": (2.0, 0, 0), "chest_of_drawers_01": (4.0, 0, 0)})
     props = bpy.context.scene.clutter
     props.furniture_collection = furniture
     props.visibility_rays = 64

@@ -56,11 +56,7 @@ def write_x3d(path, lo, hi):
                  '<Coordinate point="%s"/></IndexedFaceSet></Shape></Scene></X3D>\n' % (idx, pts))
 
 
-@pytest.fixture(autouse=True)
-def addon():
-    helpers.setup_addon()
-    yield
-    helpers.teardown_addon()
+pytestmark = pytest.mark.usefixtures("addon_enabled")
 
 
 def test_collection_tree_classes_items_and_params():

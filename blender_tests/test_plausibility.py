@@ -16,13 +16,7 @@ import helpers  # noqa: E402
 from test_augment import real_scene  # noqa: E402
 
 
-@pytest.fixture(autouse=True)
-def addon(clutter_native):
-    if not hasattr(clutter_native, "place_clutter"):
-        pytest.skip("the built module has no place_clutter yet")
-    helpers.setup_addon()
-    yield
-    helpers.teardown_addon()
+pytestmark = pytest.mark.usefixtures("addon_enabled")
 
 
 def check_all(furniture, others):
