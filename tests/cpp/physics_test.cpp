@@ -44,6 +44,21 @@ TEST(Physics, SettleLeavesTheWorldAsItWas) {
   EXPECT_EQ(before.rotation.w, after.rotation.w);
 }
 
+TEST(Physics, CommitTakesTheDisturbanceToEarlierItems) {
+  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
+  const int under = freeze(world, flatBox({0.6, 0.3, 0.765}, {0.075, 0.11, 0.015}));
+  // Dropped half over the book below, it pushes it: the commit must keep where the book went.
+  const Body drop = flatBox({0.68, 0.3, 0.80}, {0.075, 0.11, 0.015});
+  const SettleResult r = world.settle(drop);
+  ASSERT_EQ(r.woken, std::vector<int>{under});
+  ASSERT_GT(r.moved[0].translation + r.moved[0].rotation, 1e-4) << "the drop should disturb the book";
+  const int id = world.commit(drop, r);
+  EXPECT_EQ(world.itemPose(under).position.x, r.wokenPoses[0].position.x);
+  EXPECT_EQ(world.itemPose(under).rotation.w, r.wokenPoses[0].rotation.w);
+  EXPECT_EQ(world.itemPose(id).position.z, r.pose.position.z);
+  EXPECT_EQ(world.itemCount(), 2u);
+}
+
 TEST(Physics, TallPileStaysPutWhenEverythingIsDynamic) {
   PhysicsWorld world(test::deskScene(), PhysicsSettings{});
   double z = 0.75;
