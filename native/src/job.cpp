@@ -157,6 +157,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
                        deriveSeed(settings.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt)));
       result.candidatesEvaluated += outcome.candidatesEvaluated;
       result.candidatesSettled += outcome.candidatesSettled;
+      result.posesPredicted += outcome.posesPredicted;
       if (!outcome.placed) {
         lastReason = outcome.reason;
         // Retry with another pick of the same class.

@@ -243,11 +243,18 @@ struct PhysicsWorld::Impl {
       dSpaceCollide2(reinterpret_cast<dGeomID>(dynamicSpace), reinterpret_cast<dGeomID>(contextSpace), this, nearCallback);
   }
 
-  // Steps until every body rests or the step limit; returns the steps taken and whether it rested.
-  std::pair<int, bool> run(const std::vector<dBodyID>& bodies, int maxSteps) {
+  // Steps until every body rests, the first body falls below `giveUpBelow`, or the step limit;
+  // returns the steps taken and whether it rested. Rest is judged by drift, not speed: every body
+  // stays within restLinear and restAngular times the window of where the window began, for
+  // restSteps steps. A thin item's few contacts make its speed flicker about zero while it goes
+  // nowhere, and a speed test then never sees it rest.
+  std::pair<int, bool> run(const std::vector<dBodyID>& bodies, int maxSteps, double giveUpBelow = -INFINITY) {
     // QuickStep shuffles constraints with ODE's global generator: reseed it, so that a settle
     // depends on its inputs alone.
     dRandSetSeed(1);
+    const double window = settings.restSteps * settings.timeStep;
+    const double drift = settings.restLinear * window, turn = settings.restAngular * window;
+    std::vector<Pose> anchors(bodies.size());
     int calm = 0, step = 0;
     for (; step < maxSteps; ++step) {
       collide();
@@ -255,18 +262,17 @@ struct PhysicsWorld::Impl {
       // ("LCP internal error") and its garbage lets whole piles sink through furniture.
       dWorldQuickStep(world, settings.timeStep);
       dJointGroupEmpty(contacts);
-      bool still = true;
-      for (dBodyID b : bodies) {
-        const dReal* v = dBodyGetLinearVel(b);
-        const dReal* w = dBodyGetAngularVel(b);
-        if (std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) > settings.restLinear ||
-            std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) > settings.restAngular) {
-          still = false;
-          break;
-        }
+      if (!bodies.empty() && dBodyGetPosition(bodies[0])[2] < giveUpBelow) return {step + 1, false};
+      bool still = calm > 0;
+      for (std::size_t k = 0; still && k < bodies.size(); ++k) {
+        const Pose now = bodyPose(bodies[k]);
+        still = length(now.position - anchors[k].position) <= drift && now.rotation.angleTo(anchors[k].rotation) <= turn;
       }
-      calm = still ? calm + 1 : 0;
-      if (calm >= settings.restSteps) return {step + 1, true};
+      if (!still) {
+        for (std::size_t k = 0; k < bodies.size(); ++k) anchors[k] = bodyPose(bodies[k]);
+        calm = 0;
+      }
+      if (++calm > settings.restSteps) return {step + 1, true};
     }
     return {step, false};
   }
@@ -358,14 +364,21 @@ double insideMargin(const std::vector<std::array<double, 2>>& points, const std:
 
 }  // namespace
 
-SettleResult PhysicsWorld::settle(const Body& spawn) {
+SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
   Impl& w = *impl_;
   initPhysicsForThread();
   const Bounds spawnBounds = boxBounds(spawn.box);
   // Items the candidate may touch take part; those just beyond hold them up as static context.
   Bounds reach = expanded(spawnBounds, w.settings.wakeMargin);
   reach.min.z -= spawn.box.halfExtents.x + spawn.box.halfExtents.y + spawn.box.halfExtents.z;
-  const std::vector<int> woken = w.near(reach);
+  std::vector<int> woken = w.near(reach);
+  // Deep in a pile, items are held by those above them: they are context, not part of the settle.
+  woken.erase(std::remove_if(woken.begin(), woken.end(),
+                             [&](int id) {
+                               return w.items[static_cast<std::size_t>(id)].bounds.max.z <
+                                      spawnBounds.min.z - w.settings.wakeDepth;
+                             }),
+              woken.end());
   double largest = 0;
   for (int id : woken) largest = std::max(largest, w.items[static_cast<std::size_t>(id)].bounds.diagonal());
   const std::vector<int> context = w.near(expanded(reach, largest + w.settings.wakeMargin));
@@ -384,7 +397,7 @@ SettleResult PhysicsWorld::settle(const Body& spawn) {
       geoms.push_back(w.makeGeom(w.items[static_cast<std::size_t>(id)], w.contextSpace));
 
   SettleResult result;
-  const auto [steps, rested] = w.run(bodies, w.settings.maxSteps);
+  const auto [steps, rested] = w.run(bodies, w.settings.maxSteps, giveUpBelow);
   result.steps = steps;
   result.rested = rested;
   w.watched = bodies[0];

@@ -34,6 +34,11 @@ constexpr double kSpawnGap = 0.001;  // dropped from 1 mm above its support
 constexpr double kSupportTolerance = 0.002;
 constexpr double kCornerAllowance = 0.005;
 constexpr double kExpectedDisruption = 0.8;
+constexpr double kFallAllowance = 0.01;  // an item this far below its region has fallen off it
+// Footprint samples this much lower per metre from the centre still support: an item over a
+// small step (a pile's edge) comes to rest tilted, not tipped. tan(7 degrees); measured on the
+// desk piles, the fixed 2 mm alone predicted 69% of the landings on clutter that settled well to tip.
+constexpr double kRestingTilt = 0.12;
 constexpr int kFootprintSamples = 5;  // per side
 
 Quat rotationOf(const Genome& g) {
@@ -117,8 +122,11 @@ std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSi
   if (!std::isfinite(support)) support = base;  // nothing below: it will fall, and scoring says so
   if (support + 2 * hz > ceiling) return std::nullopt;
   body.box.centre.z = support + hz + kSpawnGap;
+  double radius = 0;
+  for (const FootprintPoint& p : points) radius = std::max(radius, std::hypot(p.x - genome.x, p.y - genome.y));
+  const double tolerance = std::max(kSupportTolerance, kRestingTilt * radius);
   for (std::size_t i = 0; i < points.size(); ++i)
-    if (heights[i] >= support - kSupportTolerance) landing.supported.push_back({points[i].u, points[i].v});
+    if (heights[i] >= support - tolerance) landing.supported.push_back({points[i].u, points[i].v});
   return landing;
 }
 
@@ -173,20 +181,22 @@ Evaluation Placer::predict(const ItemBody& item, const RegionSite& site, const B
 
 Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, const BatchState& batch,
                                   const Body& spawn, SettleResult& settled) {
-  settled = world_.settle(spawn);
+  // Below this its bottom is surely more than the allowance under the region: it fell off.
+  const double fallen = site.shape.height - kFallAllowance;
+  settled = world_.settle(spawn, fallen);
   OrientedBox box{settled.pose.position, settled.pose.rotation, item.halfExtents};
   Evaluation e;
   e.scores = score(item, site, batch, box, settled.moved);
   e.fitness = weightedFitness(e.scores, item.params.patterns);
   const double bottom = box.centre.z - verticalHalfExtent(box), top = box.centre.z + verticalHalfExtent(box);
-  if (!settled.rested)
+  if (bottom < fallen)
+    e.problem = "fell off its region";
+  else if (!settled.rested)
     e.problem = "did not come to rest";
   else if (settled.penetration > settings_.maxPenetration)
     e.problem = "cuts into something";
   else if (settled.supportMargin < settings_.minSupportMargin)
     e.problem = "balances on an edge or a line";
-  else if (bottom < site.shape.height - 0.01)
-    e.problem = "fell off its region";
   else if (!site.shape.contains(box.centre.x, box.centre.y))
     e.problem = "ended off its region";
   else if (std::isfinite(site.clearance) && top > site.shape.height + site.clearance)
@@ -213,7 +223,8 @@ struct Search {
     SettleResult settled;
   };
   std::vector<Seen> seen;
-  int evaluations = 0;
+  int evaluations = 0;  // genomes scored
+  int predictions = 0;  // predicted poses (screening: up to six a genome, one per face)
 };
 
 Genome decode(const GARealGenome& g) {
@@ -228,17 +239,33 @@ Genome decode(const GARealGenome& g) {
 float objective(GAGenome& genome) {
   auto& g = static_cast<GARealGenome&>(genome);
   auto* s = static_cast<Search*>(g.userData());
-  const Genome decoded = decode(g);
+  Genome decoded = decode(g);
   ++s->evaluations;
+  if (s->screening) {
+    // The face is a gene of six values and a prediction is cheap, so every face is predicted and
+    // the best is written back into the genome (a Lamarckian step). Drawn at random, one face in
+    // six rarely meets the right position in a small population; settling every candidate hides
+    // that, as items dropped on a poor face often fall onto a good one.
+    std::optional<Search::Seen> best;
+    for (int face = 0; face < 6; ++face) {
+      decoded.face = face;
+      const std::optional<Placer::Landing> landing = s->placer->land(*s->item, *s->site, decoded);
+      if (!landing) continue;
+      ++s->predictions;
+      const Evaluation e = s->placer->predict(*s->item, *s->site, *s->batch, *landing);
+      if (!best || e.fitness > best->evaluation.fitness) best = Search::Seen{decoded, landing->body, e, {}};
+    }
+    if (!best) return 0.0f;
+    g.gene(2, static_cast<float>(best->genome.face));
+    const float fitness = static_cast<float>(best->evaluation.fitness);
+    s->seen.push_back(std::move(*best));
+    return fitness;
+  }
   const std::optional<Placer::Landing> landing = s->placer->land(*s->item, *s->site, decoded);
   if (!landing) return 0.0f;
   Search::Seen seen{decoded, landing->body, {}, {}};
-  if (s->screening) {
-    seen.evaluation = s->placer->predict(*s->item, *s->site, *s->batch, *landing);
-  } else {
-    seen.evaluation = s->placer->settleAndScore(*s->item, *s->site, *s->batch, landing->body, seen.settled);
-    if (!seen.evaluation.acceptable) seen.evaluation.fitness = 0;
-  }
+  seen.evaluation = s->placer->settleAndScore(*s->item, *s->site, *s->batch, landing->body, seen.settled);
+  if (!seen.evaluation.acceptable) seen.evaluation.fitness = 0;
   const float fitness = static_cast<float>(seen.evaluation.fitness);
   s->seen.push_back(std::move(seen));
   return fitness;
@@ -246,7 +273,7 @@ float objective(GAGenome& genome) {
 
 // Mostly local steps rather than GAlib's default jumps, so the search refines what it has found:
 // the position moves by a few percent of the region's extent (now and then by a quarter), the
-// yaw by about 15 degrees, and the face sometimes changes outright.
+// yaw by about 15 degrees (now and then by quarter turns), and the face sometimes changes outright.
 int mutate(GAGenome& genome, float probability) {
   auto& g = static_cast<GARealGenome&>(genome);
   auto* s = static_cast<Search*>(g.userData());
@@ -268,7 +295,10 @@ int mutate(GAGenome& genome, float probability) {
     ++changed;
   }
   if (r.uniform() < probability) {
-    g.gene(3, static_cast<float>(std::fmod(g.gene(3) + 15.0 * normal() + 360.0, 360.0)));
+    // Now and then a quarter or half turn: a box's sides then line up as before, but a spine or
+    // a handle faces the other way, which small steps would have to climb a valley to reach.
+    const double turn = r.uniform() < 0.2 ? 90.0 * static_cast<double>(1 + r.below(3)) : 15.0 * normal();
+    g.gene(3, static_cast<float>(std::fmod(g.gene(3) + turn + 360.0, 360.0)));
     ++changed;
   }
   return changed;
@@ -290,7 +320,7 @@ void initialise(GAGenome& genome) {
 PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, const BatchState& batch,
                                const Budget& budget, std::uint64_t seed) {
   Random random(seed);
-  Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0};
+  Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0, 0};
   GARealAlleleSetArray alleles;
   alleles.add(static_cast<float>(search.area.min.x), static_cast<float>(search.area.max.x));
   alleles.add(static_cast<float>(search.area.min.y), static_cast<float>(search.area.max.y));
@@ -355,6 +385,7 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
     const_cast<GAPopulation&>(ga.population()).touch();
   }
   out.candidatesEvaluated = search.evaluations;
+  out.posesPredicted = search.predictions;
   std::vector<Search::Seen>& seen = search.seen;
   if (!settings_.screening) {
     // Every candidate was settled: take the best acceptable one.

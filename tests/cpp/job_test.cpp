@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 
 #include "clutter/errors.h"
 #include "clutter/hull.h"
@@ -142,9 +143,63 @@ TEST(Job, ScreenedSearchIsNearSettlingEveryCandidate) {
   std::printf("over the seeds: screened %.4f, settling every candidate %.4f (%.1f%%); screened settled %lld of %lld\n",
               screenedSum / 4, everySum / 4, 100 * screenedSum / everySum, static_cast<long long>(settled),
               static_cast<long long>(evaluated));
-  // The issue's target is 98%; over these seeds it reaches about 96.5% (see the closing note of
-  // issue 3), so this holds 95% for now: a regression of the screening shows, the target is not claimed.
-  EXPECT_GE(screenedSum, 0.95 * everySum);
+  EXPECT_GE(screenedSum, 0.98 * everySum);
+  EXPECT_LE(10 * settled, evaluated);
+}
+
+TEST(Job, ScreenedSearchMatchesSettlingEveryCandidateItemByItem) {
+  // Whole runs drift apart after their first different choice, so here both searches place each
+  // item on the same world, and the screened winner is committed: a paired comparison.
+  const auto scene = test::deskScene();
+  const Library lib = test::deskLibrary();
+  std::vector<std::string> warnings;
+  const ResolvedComposition composition = resolveComposition({{"books", 0.5}, {"papers", 0.5}}, "desk", lib, warnings);
+  double screenedSum = 0, everySum = 0;
+  std::int64_t settled = 0, evaluated = 0;
+  int worse = 0, better = 0;
+  for (std::uint64_t seed : {1, 2, 3, 4, 5}) {
+    AnalysisSettings analysisSettings;
+    analysisSettings.seed = seed;
+    const SceneAnalysis analysis = analyseScene(scene, analysisSettings, nullptr);
+    const auto deskTop = std::max_element(analysis.regions.begin(), analysis.regions.end(),
+                                       [](const auto& a, const auto& b) { return a.region.area < b.region.area; });
+    ASSERT_NE(deskTop, analysis.regions.end());
+    const AnalysedRegion& top = *deskTop;
+    ASSERT_NEAR(top.region.area, 1.2 * 0.6, 1e-6) << "the desk top";
+    const RegionSite site{&top.region, top.sampler.get(), regionShape(top.region), top.clearance};
+    PhysicsWorld world(scene, PhysicsSettings{});
+    PlacementSettings every;
+    every.screening = false;
+    Placer screenedPlacer(world, *analysis.rays, PlacementSettings{}), everyPlacer(world, *analysis.rays, every);
+    Random random(seed);
+    const std::vector<Draw> draws = drawItems(composition, lib, 8, random, [](int) { return true; });
+    std::map<int, std::vector<int>> batches;
+    for (std::size_t j = 0; j < draws.size(); ++j) {
+      const ItemShape& shape = lib.shape(draws[j].item);
+      ItemBody body;
+      body.halfExtents = shape.size * 0.5;
+      body.params = lib.resolve(draws[j].item);
+      BatchState batch;
+      for (int id : batches[draws[j].batch]) batch.boxes.push_back(world.itemBox(id));
+      const std::uint64_t itemSeed = seed * 100 + j;
+      const PlacementOutcome a = screenedPlacer.place(body, site, batch, {12, 12}, itemSeed);
+      const PlacementOutcome b = everyPlacer.place(body, site, batch, {12, 12}, itemSeed);
+      const double fa = a.placed ? a.evaluation.fitness : 0, fb = b.placed ? b.evaluation.fitness : 0;
+      screenedSum += fa;
+      everySum += fb;
+      worse += fa < fb - 0.02;
+      better += fa > fb + 0.02;
+      settled += a.candidatesSettled;
+      evaluated += a.candidatesEvaluated;
+      EXPECT_EQ(b.candidatesSettled, b.candidatesEvaluated);
+      if (a.placed) batches[draws[j].batch].push_back(world.commit(a.spawn, a.settled));
+    }
+  }
+  std::printf("item by item: screened %.4f, settling every candidate %.4f (%.1f%%); screened worse by > 0.02 on %d "
+              "items, better on %d; settled %lld of %lld\n",
+              screenedSum, everySum, 100 * screenedSum / everySum, worse, better, static_cast<long long>(settled),
+              static_cast<long long>(evaluated));
+  EXPECT_GE(screenedSum, 0.98 * everySum);
   EXPECT_LE(10 * settled, evaluated);
 }
 

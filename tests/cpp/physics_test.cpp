@@ -102,6 +102,36 @@ TEST(Physics, PileOfTurnedPadsOnABookDoesNotSinkThroughTheDesk) {
     EXPECT_GT(world.itemPose(static_cast<int>(i)).position.z, 0.78) << "pad " << i << " sank";
 }
 
+TEST(Physics, BookDroppedOnAPileOfPadsComesToRest) {
+  // Thin pads touch each other at a few points, so their speeds flicker about zero while they go
+  // nowhere: a speed test never saw this pile rest, and every landing on it was rejected.
+  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
+  double z = 0.75;
+  for (int i = 0; i < 6; ++i) {
+    freeze(world, flatBox({0.5 + 0.012 * (i % 3), 0.2 - 0.008 * (i % 2), z + 0.005}, {0.105, 0.1485, 0.005}, 0.04 * i));
+    z += 0.01;
+  }
+  const SettleResult r = world.settle(flatBox({0.52, 0.2, z + 0.02 + 0.001}, {0.125, 0.165, 0.02}, 0.1));
+  EXPECT_TRUE(r.rested) << r.steps << " steps";
+  EXPECT_LT(r.steps, 200);
+  EXPECT_NEAR(r.pose.position.z, z + 0.02, 0.003);
+  // The pads deep in the pile are held by those above: only the top ones take part.
+  EXPECT_EQ(r.woken.size(), 2u);
+}
+
+TEST(Physics, SettleGivesUpOnAnItemThatFallsOffTheDesk) {
+  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
+  const SettleResult r = world.settle(flatBox({1.3, 0.3, 0.8}, {0.05, 0.05, 0.02}), 0.74);
+  EXPECT_FALSE(r.rested);
+  EXPECT_LT(r.pose.position.z, 0.74);
+  EXPECT_LT(r.steps, 60) << "stopped as soon as it fell below, not after the step limit";
+}
+
+TEST(Physics, FinalSettleOfAnEmptyWorldMovesNothing) {
+  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
+  EXPECT_TRUE(world.finalSettle(0.5, 0.01).empty());
+}
+
 TEST(Physics, PlacedSurfaceBelowSeesTurnedItems) {
   PhysicsWorld world(test::deskScene(), PhysicsSettings{});
   EXPECT_TRUE(std::isinf(world.placedSurfaceBelow(0.6, 0.3, 2.0, 0.5)));

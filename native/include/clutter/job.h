@@ -59,6 +59,7 @@ struct JobResult {
   std::vector<double> itemSeconds;         // placement time of each drawn item, in order
   std::int64_t candidatesEvaluated = 0;    // GA candidates scored, over all items
   std::int64_t candidatesSettled = 0;      // of which ODE settled
+  std::int64_t posesPredicted = 0;         // poses the screening scored by prediction
   std::uint64_t seed = 0;
   SceneAnalysis analysis;
 };

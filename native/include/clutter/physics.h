@@ -24,10 +24,12 @@ struct PhysicsSettings {
   double friction = 0.5;         // below Bullet's checks (0.8), so what rests here rests there
   double rollingFriction = 0.002;
   double density = 400.0;       // kg / m^3; only ratios matter
-  double restLinear = 0.001;    // m/s: below this (and restAngular) for restSteps, a body rests
+  double restLinear = 0.001;    // m/s: drifting slower (and turning slower than restAngular)
+                                // over restSteps, a body rests
   double restAngular = 0.01;    // rad/s
   int restSteps = 20;
   double wakeMargin = 0.05;     // placed items this close to a candidate's box join its settle (m)
+  double wakeDepth = 0.02;      // unless their tops lie this far below its spawn (m)
   // Boxes by default (the paper's choice). Measured on the demo and the real models: as hulls,
   // items jitter on trimeshes (ODE's libccd path gives one contact a pair), so mugs and cups
   // never came to rest and were rejected, at half as much cost again. Boxes misstate round
@@ -67,8 +69,9 @@ class PhysicsWorld {
   PhysicsWorld& operator=(const PhysicsWorld&) = delete;
 
   // Settles a candidate from `spawn` with the placed items near it; the world is left exactly as
-  // it was, so every candidate starts from the same snapshot.
-  SettleResult settle(const Body& spawn);
+  // it was, so every candidate starts from the same snapshot. A candidate whose centre falls
+  // below `giveUpBelow` is stopped there, not at rest.
+  SettleResult settle(const Body& spawn, double giveUpBelow = -INFINITY);
   // Commits a settled candidate: the item is frozen at its settled pose, and the items it woke
   // take their settled poses. Returns the new item's id.
   int commit(const Body& spawn, const SettleResult& settled);

@@ -68,8 +68,9 @@ struct PlacementOutcome {
   Body spawn;
   SettleResult settled;
   Evaluation evaluation;
-  int candidatesEvaluated = 0;
-  int candidatesSettled = 0;
+  int candidatesEvaluated = 0;  // genomes the GA scored
+  int candidatesSettled = 0;    // of which ODE settled
+  int posesPredicted = 0;       // poses scored by prediction (screening tries every face of a genome)
 };
 
 class Placer {
