@@ -150,8 +150,9 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
       for (const Vec3& p : shape.hull) body.hull.push_back((p - shape.centreOffset) * scale);
       body.params = library.resolve(item);
       body.scale = scale;
-      BatchState batch;
-      for (int id : batchMembers[{job.region, job.draw.batch}]) batch.boxes.push_back(world.itemBox(id));
+      std::vector<OrientedBox> mates;
+      for (int id : batchMembers[{job.region, job.draw.batch}]) mates.push_back(world.itemBox(id));
+      const BatchState batch(std::move(mates));
       const PlacementOutcome outcome =
           placer.place(body, sites[job.region], batch, job.budget,
                        deriveSeed(settings.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt)));

@@ -151,19 +151,28 @@ double containment(const OrientedBox& box, const RegionShape& region) {
 }
 
 // Summed box volumes over the volume of the convex hull of every corner, clamped to [0, 1].
-double positionalConformity(const OrientedBox& box, const std::vector<OrientedBox>& batch) {
-  if (batch.empty()) return 1.0;
-  std::vector<Vec3> corners;
-  corners.reserve(8 * (batch.size() + 1));
-  double volumes = box.volume();
-  for (const Vec3& c : box.corners()) corners.push_back(c);
+BatchHull batchHull(const std::vector<OrientedBox>& batch) {
+  BatchHull out;
+  out.boxes = batch.size();
   for (const OrientedBox& b : batch) {
-    volumes += b.volume();
-    for (const Vec3& c : b.corners()) corners.push_back(c);
+    out.volume += b.volume();
+    for (const Vec3& c : b.corners()) out.vertices.push_back(c);
   }
+  if (convexHullVolume(out.vertices) > 0) out.vertices = convexHull(out.vertices).vertices;
+  return out;
+}
+
+double positionalConformity(const OrientedBox& box, const BatchHull& batch) {
+  if (batch.boxes == 0) return 1.0;
+  std::vector<Vec3> corners = batch.vertices;
+  for (const Vec3& c : box.corners()) corners.push_back(c);
   const double hull = convexHullVolume(corners);
   if (!(hull > 0)) return 1.0;  // flat boxes all in one plane: nothing is spread out
-  return clamp01(volumes / hull);
+  return clamp01((batch.volume + box.volume()) / hull);
+}
+
+double positionalConformity(const OrientedBox& box, const std::vector<OrientedBox>& batch) {
+  return positionalConformity(box, batchHull(batch));
 }
 
 // (1 + cos of the angle between the item's local +Z and world up) / 2.

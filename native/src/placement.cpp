@@ -92,6 +92,10 @@ bool centreSupported(const std::vector<std::pair<int, int>>& supported) {
 
 }  // namespace
 
+BatchState::BatchState(std::vector<OrientedBox> boxes) : boxes_(std::move(boxes)), hull_(patterns::batchHull(boxes_)) {
+  for (const OrientedBox& b : boxes_) rotations_.push_back(b.rotation);
+}
+
 Placer::Placer(PhysicsWorld& world, const RayScene& rays, const PlacementSettings& settings)
     : world_(world), rays_(rays), settings_(settings) {}
 
@@ -130,24 +134,18 @@ std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSi
   return landing;
 }
 
-PatternScores Placer::score(const ItemBody& item, const RegionSite& site, const BatchState& batch,
-                            const OrientedBox& box, const std::vector<Movement>& moved) {
+PatternScores Placer::scoreWhere(const ItemBody& item, const RegionSite& site, const BatchState& batch,
+                                 const OrientedBox& box, const std::vector<Movement>& moved, std::optional<Vec3>& away) {
   const PatternWeights& w = item.params.patterns;
   PatternScores s;
   s.containment = patterns::containment(box, site.shape);
-  if (w.positional > 0) s.positional = patterns::positionalConformity(box, batch.boxes);
-  s.defaultOrientation = patterns::defaultOrientation(box.rotation);
-  if (w.orientationConformity > 0) {
-    std::vector<Quat> rotations;
-    for (const OrientedBox& b : batch.boxes) rotations.push_back(b.rotation);
-    s.orientationConformity = patterns::orientationConformity(box.rotation, rotations);
-  }
+  if (w.positional > 0) s.positional = patterns::positionalConformity(box, batch.hull());
   if (w.boundaryAlignment > 0) s.boundaryAlignment = patterns::boundaryAlignment(box, site.shape);
   s.disruption = patterns::disruption(moved, 2.0 * length(item.halfExtents));
   if (w.attractor > 0) s.attractor = patterns::attraction(box.centre, settings_.attractors);
+  away.reset();
   if (w.facing > 0 && item.params.facingAxis >= 0) {
     // The nearest vertical surface around the item, by horizontal rays at its centre's height.
-    std::optional<Vec3> away;
     double nearest = settings_.wallDistance;
     for (int k = 0; k < 16; ++k) {
       const Vec3 dir{std::cos(k * M_PI / 8), std::sin(k * M_PI / 8), 0};
@@ -157,26 +155,56 @@ PatternScores Placer::score(const ItemBody& item, const RegionSite& site, const 
         away = dir * -1.0;
       }
     }
-    static const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-    s.facing = patterns::facing(box.rotation, axes[item.params.facingAxis], away);
   }
   return s;
 }
 
-Evaluation Placer::predict(const ItemBody& item, const RegionSite& site, const BatchState& batch,
-                           const Landing& landing) {
-  OrientedBox rest = landing.body.box;
-  rest.centre.z -= kSpawnGap;
-  Evaluation e;
-  e.scores = score(item, site, batch, rest, {});
-  // Landing on placed clutter may push it; the settle will tell how much, the prediction can only
-  // expect some, so that undisturbing poses rank first among otherwise equal ones.
-  if (landing.onClutter) e.scores.disruption = kExpectedDisruption;
-  e.fitness = weightedFitness(e.scores, item.params.patterns);
-  // Tipping: the support under the footprint must surround the centre of mass.
-  e.acceptable = site.shape.contains(rest.centre.x, rest.centre.y) && centreSupported(landing.supported);
-  if (!e.acceptable) e.fitness *= 0.5;  // may tip or fall: keep it, but behind stable poses
-  return e;
+void Placer::scoreHow(const ItemBody& item, const BatchState& batch, const Quat& rotation,
+                      const std::optional<Vec3>& away, PatternScores& s) {
+  const PatternWeights& w = item.params.patterns;
+  s.defaultOrientation = patterns::defaultOrientation(rotation);
+  if (w.orientationConformity > 0) s.orientationConformity = patterns::orientationConformity(rotation, batch.rotations());
+  if (w.facing > 0 && item.params.facingAxis >= 0) {
+    static const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    s.facing = patterns::facing(rotation, axes[item.params.facingAxis], away);
+  }
+}
+
+std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, const RegionSite& site,
+                                                          const BatchState& batch, const Genome& genome) {
+  std::optional<Prediction> best;
+  // Opposite faces (0-1, 2-3, 4-5) differ by a half turn about a box axis: the same box in the
+  // world, so one landing and one set of where-scores serve both.
+  for (int pair = 0; pair < 6; pair += 2) {
+    Genome g = genome;
+    g.face = pair;
+    const std::optional<Landing> landing = land(item, site, g);
+    if (!landing) continue;
+    OrientedBox rest = landing->body.box;
+    rest.centre.z -= kSpawnGap;
+    std::optional<Vec3> away;
+    PatternScores where = scoreWhere(item, site, batch, rest, {}, away);
+    // Landing on placed clutter may push it; the settle will tell how much, the prediction can
+    // only expect some, so that undisturbing poses rank first among otherwise equal ones.
+    if (landing->onClutter) where.disruption = kExpectedDisruption;
+    // Tipping: the support under the footprint must surround the centre of mass.
+    const bool stable = site.shape.contains(rest.centre.x, rest.centre.y) && centreSupported(landing->supported);
+    for (int face = pair; face < pair + 2; ++face) {
+      g.face = face;
+      Evaluation e;
+      e.scores = where;
+      const Quat rotation = rotationOf(g);
+      scoreHow(item, batch, rotation, away, e.scores);
+      e.fitness = weightedFitness(e.scores, item.params.patterns);
+      e.acceptable = stable;
+      if (!stable) e.fitness *= 0.5;  // may tip or fall: keep it, but behind stable poses
+      ++predictions_;
+      if (best && !(e.fitness > best->evaluation.fitness)) continue;
+      best = Prediction{g, landing->body, e};
+      best->spawn.box.rotation = rotation;
+    }
+  }
+  return best;
 }
 
 Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, const BatchState& batch,
@@ -186,7 +214,9 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
   settled = world_.settle(spawn, fallen);
   OrientedBox box{settled.pose.position, settled.pose.rotation, item.halfExtents};
   Evaluation e;
-  e.scores = score(item, site, batch, box, settled.moved);
+  std::optional<Vec3> away;
+  e.scores = scoreWhere(item, site, batch, box, settled.moved, away);
+  scoreHow(item, batch, box.rotation, away, e.scores);
   e.fitness = weightedFitness(e.scores, item.params.patterns);
   const double bottom = box.centre.z - verticalHalfExtent(box), top = box.centre.z + verticalHalfExtent(box);
   if (bottom < fallen)
@@ -224,7 +254,6 @@ struct Search {
   };
   std::vector<Seen> seen;
   int evaluations = 0;  // genomes scored
-  int predictions = 0;  // predicted poses (screening: up to six a genome, one per face)
 };
 
 Genome decode(const GARealGenome& g) {
@@ -246,19 +275,11 @@ float objective(GAGenome& genome) {
     // the best is written back into the genome (a Lamarckian step). Drawn at random, one face in
     // six rarely meets the right position in a small population; settling every candidate hides
     // that, as items dropped on a poor face often fall onto a good one.
-    std::optional<Search::Seen> best;
-    for (int face = 0; face < 6; ++face) {
-      decoded.face = face;
-      const std::optional<Placer::Landing> landing = s->placer->land(*s->item, *s->site, decoded);
-      if (!landing) continue;
-      ++s->predictions;
-      const Evaluation e = s->placer->predict(*s->item, *s->site, *s->batch, *landing);
-      if (!best || e.fitness > best->evaluation.fitness) best = Search::Seen{decoded, landing->body, e, {}};
-    }
+    std::optional<Placer::Prediction> best = s->placer->predictBestFace(*s->item, *s->site, *s->batch, decoded);
     if (!best) return 0.0f;
     g.gene(2, static_cast<float>(best->genome.face));
     const float fitness = static_cast<float>(best->evaluation.fitness);
-    s->seen.push_back(std::move(*best));
+    s->seen.push_back({best->genome, best->spawn, best->evaluation, {}});
     return fitness;
   }
   const std::optional<Placer::Landing> landing = s->placer->land(*s->item, *s->site, decoded);
@@ -320,7 +341,8 @@ void initialise(GAGenome& genome) {
 PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, const BatchState& batch,
                                const Budget& budget, std::uint64_t seed) {
   Random random(seed);
-  Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0, 0};
+  predictions_ = 0;
+  Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0};
   GARealAlleleSetArray alleles;
   alleles.add(static_cast<float>(search.area.min.x), static_cast<float>(search.area.max.x));
   alleles.add(static_cast<float>(search.area.min.y), static_cast<float>(search.area.max.y));
@@ -385,7 +407,7 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
     const_cast<GAPopulation&>(ga.population()).touch();
   }
   out.candidatesEvaluated = search.evaluations;
-  out.posesPredicted = search.predictions;
+  out.posesPredicted = predictions_;
   std::vector<Search::Seen>& seen = search.seen;
   if (!settings_.screening) {
     // Every candidate was settled: take the best acceptable one.

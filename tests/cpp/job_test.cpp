@@ -179,8 +179,9 @@ TEST(Job, ScreenedSearchMatchesSettlingEveryCandidateItemByItem) {
       ItemBody body;
       body.halfExtents = shape.size * 0.5;
       body.params = lib.resolve(draws[j].item);
-      BatchState batch;
-      for (int id : batches[draws[j].batch]) batch.boxes.push_back(world.itemBox(id));
+      std::vector<OrientedBox> mates;
+      for (int id : batches[draws[j].batch]) mates.push_back(world.itemBox(id));
+      const BatchState batch(std::move(mates));
       const std::uint64_t itemSeed = seed * 100 + j;
       const PlacementOutcome a = screenedPlacer.place(body, site, batch, {12, 12}, itemSeed);
       const PlacementOutcome b = everyPlacer.place(body, site, batch, {12, 12}, itemSeed);

@@ -7,6 +7,7 @@
 
 #include "clutter/errors.h"
 #include "clutter/hull.h"
+#include "clutter/random.h"
 
 namespace clutter {
 namespace {
@@ -104,9 +105,33 @@ TEST(PatternsContainment, TumbledBoxMatchesTheClippedFootprintArea) {
   }
 }
 
+TEST(PatternsPositional, BatchHullGivesTheSameScoreAsAllCorners) {
+  // The hull kept for a batch is the hull of its boxes' corners: scoring a box against it must
+  // equal the score from every corner.
+  Random random(5);
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<OrientedBox> batch;
+    std::vector<Vec3> corners;
+    double volume = 0;
+    for (std::size_t k = 0; k <= random.below(6); ++k) {
+      batch.push_back(box({random.uniform(0, 0.5), random.uniform(0, 0.5), random.uniform(0, 0.2)},
+                          {random.uniform(0.05, 0.3), random.uniform(0.05, 0.3), random.uniform(0.01, 0.1)},
+                          yawFace(random.uniform(0, 360), static_cast<int>(random.below(6)))));
+      for (const Vec3& c : batch.back().corners()) corners.push_back(c);
+      volume += batch.back().volume();
+    }
+    const OrientedBox candidate = box({random.uniform(0, 0.5), random.uniform(0, 0.5), 0.1}, {0.2, 0.1, 0.05});
+    for (const Vec3& c : candidate.corners()) corners.push_back(c);
+    const double expected = std::min(1.0, (volume + candidate.volume()) / convexHullVolume(corners));
+    const patterns::BatchHull hull = patterns::batchHull(batch);
+    EXPECT_LE(hull.vertices.size(), 8 * batch.size());
+    EXPECT_NEAR(patterns::positionalConformity(candidate, hull), expected, 1e-9);
+  }
+}
+
 TEST(PatternsPositional, PilesBeatScatter) {
   const OrientedBox a = box({0, 0, 0.1});
-  EXPECT_EQ(patterns::positionalConformity(a, {}), 1.0);
+  EXPECT_EQ(patterns::positionalConformity(a, std::vector<OrientedBox>{}), 1.0);
   EXPECT_NEAR(patterns::positionalConformity(box({0, 0, 0.3}), {a}), 1.0, 1e-12);  // a neat stack
   EXPECT_NEAR(patterns::positionalConformity(a, {a}), 1.0, 1e-12);                 // overlap clamps
   const double apart = patterns::positionalConformity(box({1, 0, 0.1}), {a});

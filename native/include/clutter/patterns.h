@@ -56,6 +56,16 @@ double containment(const OrientedBox& box, const RegionShape& region);
 // Sum of the volumes of the box and the batch's boxes over the volume of their joint convex hull
 // (1 when the batch is empty): tight piles score high, scatter low.
 double positionalConformity(const OrientedBox& box, const std::vector<OrientedBox>& batch);
+// What positional conformity needs of a batch, computed once for the many candidates of an item:
+// the summed volume, and the vertices of the boxes' joint hull (the hull of those and a box's
+// corners is the hull of all the corners).
+struct BatchHull {
+  std::vector<Vec3> vertices;
+  double volume = 0;
+  std::size_t boxes = 0;
+};
+BatchHull batchHull(const std::vector<OrientedBox>& batch);
+double positionalConformity(const OrientedBox& box, const BatchHull& batch);
 // 1 when the item stands as modelled (local +Z up), falling to 0 upside down.
 double defaultOrientation(const Quat& rotation);
 // 1 when the item's rotation matches the batch's mean orientation, modulo a box's symmetry (a

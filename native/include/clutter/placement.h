@@ -38,9 +38,18 @@ struct Genome {
   double yawDegrees = 0;
 };
 
-// The batch an item belongs to: the boxes of its batch-mates already placed.
-struct BatchState {
-  std::vector<OrientedBox> boxes;
+// The batch an item belongs to: the boxes of its batch-mates already placed, and their hull.
+class BatchState {
+ public:
+  explicit BatchState(std::vector<OrientedBox> boxes = {});
+  const std::vector<OrientedBox>& boxes() const { return boxes_; }
+  const patterns::BatchHull& hull() const { return hull_; }
+  const std::vector<Quat>& rotations() const { return rotations_; }
+
+ private:
+  std::vector<OrientedBox> boxes_;
+  patterns::BatchHull hull_;
+  std::vector<Quat> rotations_;
 };
 
 struct PlacementSettings {
@@ -87,8 +96,15 @@ class Placer {
   // The spawn for a genome: the least height that clears what lies under its footprint; nullopt
   // when the item cannot fit under what is above the region.
   std::optional<Landing> land(const ItemBody& item, const RegionSite& site, const Genome& genome);
-  // Scores on the predicted rest pose (no physics): the screening fitness.
-  Evaluation predict(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Landing& landing);
+  // The screening fitness: the genome's position and yaw scored on the predicted rest pose (no
+  // physics) of every die face; the best face, with its spawn and scores. nullopt when no face fits.
+  struct Prediction {
+    Genome genome;
+    Body spawn;
+    Evaluation evaluation;
+  };
+  std::optional<Prediction> predictBestFace(const ItemBody& item, const RegionSite& site, const BatchState& batch,
+                                            const Genome& genome);
   // (world snapshot, genome) -> (settled state, score): settles from the spawn, scores the result.
   Evaluation settleAndScore(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Body& spawn,
                             SettleResult& settled);
@@ -101,11 +117,16 @@ class Placer {
  private:
   // The first surface, furniture or placed clutter, below (x, y) between top and bottom.
   double surfaceBelow(double x, double y, double top, double bottom);
-  PatternScores score(const ItemBody& item, const RegionSite& site, const BatchState& batch, const OrientedBox& box,
-                      const std::vector<Movement>& moved);
+  // The scores that depend on where the box lies (and the direction away from the nearest wall,
+  // for facing), then those that depend on which way it is turned.
+  PatternScores scoreWhere(const ItemBody& item, const RegionSite& site, const BatchState& batch,
+                           const OrientedBox& box, const std::vector<Movement>& moved, std::optional<Vec3>& away);
+  void scoreHow(const ItemBody& item, const BatchState& batch, const Quat& rotation, const std::optional<Vec3>& away,
+                PatternScores& scores);
   PhysicsWorld& world_;
   const RayScene& rays_;
   PlacementSettings settings_;
+  int predictions_ = 0;  // poses predicted in the current place()
 };
 
 }  // namespace clutter
