@@ -73,8 +73,12 @@ double rawSettleMs(const std::vector<SceneObject>& desk, const PhysicsSettings& 
     dMatrix3 R;
     dRFromAxisAndAngle(R, 0, 0, 1, 0.1 * k);
     dBodySetRotation(body, R);
+    // The same rest test as ours: drift over restSteps steps within the rest speeds' reach.
+    const double window = p.restSteps * p.timeStep;
+    dVector3 anchor{0, 0, 0};
+    dQuaternion anchorTurn{1, 0, 0, 0};
     int calm = 0;
-    for (int step = 0; step < p.maxSteps && calm < p.restSteps; ++step) {
+    for (int step = 0; step < p.maxSteps && calm <= p.restSteps; ++step) {
       dContact c[16];
       const int n = dCollide(box, mesh, 16, &c[0].geom, sizeof(dContact));
       for (int i = 0; i < n; ++i) {
@@ -87,11 +91,18 @@ double rawSettleMs(const std::vector<SceneObject>& desk, const PhysicsSettings& 
       }
       dWorldQuickStep(world, p.timeStep);
       dJointGroupEmpty(group);
-      const dReal* lv = dBodyGetLinearVel(body);
-      const dReal* av = dBodyGetAngularVel(body);
-      const bool still = std::sqrt(lv[0] * lv[0] + lv[1] * lv[1] + lv[2] * lv[2]) <= p.restLinear &&
-                         std::sqrt(av[0] * av[0] + av[1] * av[1] + av[2] * av[2]) <= p.restAngular;
-      calm = still ? calm + 1 : 0;
+      const dReal* x = dBodyGetPosition(body);
+      const dReal* q = dBodyGetQuaternion(body);
+      const double dot = std::fabs(q[0] * anchorTurn[0] + q[1] * anchorTurn[1] + q[2] * anchorTurn[2] + q[3] * anchorTurn[3]);
+      const bool still = calm > 0 &&
+                         std::hypot(x[0] - anchor[0], x[1] - anchor[1], x[2] - anchor[2]) <= p.restLinear * window &&
+                         2 * std::acos(std::min(1.0, dot)) <= p.restAngular * window;
+      if (!still) {
+        std::copy(x, x + 3, anchor);
+        std::copy(q, q + 4, anchorTurn);
+        calm = 0;
+      }
+      ++calm;
     }
     dGeomDestroy(box);
     dBodyDestroy(body);

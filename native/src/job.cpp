@@ -191,7 +191,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   // 7: a final settle of everything confirms it rests; the output takes its final poses.
   start = Clock::now();
   checkCancelled(context);
-  const std::vector<int> moved = world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance);
+  const std::vector<int> moved = world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance, context);
   for (std::size_t i = 0; i < result.placed.size(); ++i) {
     PlacedRecord& record = result.placed[i];
     record.pose = world.itemPose(worldIds[i]);

@@ -197,6 +197,7 @@ struct PhysicsWorld::Impl {
     dMass m;
     const Vec3& h = item.box.halfExtents;
     dMassSetBox(&m, settings.density, 2 * h.x, 2 * h.y, 2 * h.z);
+    if (m.mass < settings.minimumMass) dMassAdjust(&m, settings.minimumMass);
     dBodySetMass(b, &m);
     dGeomSetBody(g, b);
     setGeomPose(g, poseOf(item.box));
@@ -248,7 +249,8 @@ struct PhysicsWorld::Impl {
   // stays within restLinear and restAngular times the window of where the window began, for
   // restSteps steps. A thin item's few contacts make its speed flicker about zero while it goes
   // nowhere, and a speed test then never sees it rest.
-  std::pair<int, bool> run(const std::vector<dBodyID>& bodies, int maxSteps, double giveUpBelow = -INFINITY) {
+  std::pair<int, bool> run(const std::vector<dBodyID>& bodies, int maxSteps, double giveUpBelow = -INFINITY,
+                           const Context* context = nullptr) {
     // QuickStep shuffles constraints with ODE's global generator: reseed it, so that a settle
     // depends on its inputs alone.
     dRandSetSeed(1);
@@ -257,6 +259,7 @@ struct PhysicsWorld::Impl {
     std::vector<Pose> anchors(bodies.size());
     int calm = 0, step = 0;
     for (; step < maxSteps; ++step) {
+      if (step % 16 == 0) checkCancelled(context);
       collide();
       // QuickStep, not dWorldStep: the exact LCP fails on the redundant contacts of piles
       // ("LCP internal error") and its garbage lets whole piles sink through furniture.
@@ -540,7 +543,7 @@ std::size_t PhysicsWorld::itemCount() const { return impl_->items.size(); }
 Pose PhysicsWorld::itemPose(int id) const { return poseOf(impl_->items.at(static_cast<std::size_t>(id)).box); }
 const OrientedBox& PhysicsWorld::itemBox(int id) const { return impl_->items.at(static_cast<std::size_t>(id)).box; }
 
-std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance) {
+std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, const Context* context) {
   Impl& w = *impl_;
   initPhysicsForThread();
   std::vector<dGeomID> geoms;
@@ -550,7 +553,13 @@ std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance) {
     bodies.push_back(w.makeBody(geoms.back(), item));
   }
   const int steps = std::max(1, static_cast<int>(std::lround(seconds / w.settings.timeStep)));
-  w.run(bodies, steps);
+  try {
+    w.run(bodies, steps, -INFINITY, context);
+  } catch (const Cancelled&) {
+    dJointGroupEmpty(w.contacts);
+    Impl::release(geoms, bodies);  // the placed items keep their poses from before the settle
+    throw;
+  }
   std::vector<int> moved;
   for (std::size_t i = 0; i < w.items.size(); ++i) {
     const Pose after = bodyPose(bodies[i]);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "clutter/errors.h"
 #include "clutter/physics.h"
 #include "scenes.h"
 
@@ -125,6 +126,16 @@ TEST(Physics, SettleGivesUpOnAnItemThatFallsOffTheDesk) {
   EXPECT_FALSE(r.rested);
   EXPECT_LT(r.pose.position.z, 0.74);
   EXPECT_LT(r.steps, 60) << "stopped as soon as it fell below, not after the step limit";
+}
+
+TEST(Physics, CancelledFinalSettleLeavesTheItemsWhereTheyWere) {
+  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
+  const int hanging = freeze(world, flatBox({1.24, 0.3, 0.765}, {0.075, 0.11, 0.015}));  // mostly off the edge
+  Context cancelled;
+  cancelled.cancel();
+  EXPECT_THROW(world.finalSettle(1.0, 0.01, &cancelled), Cancelled);
+  EXPECT_NEAR(world.itemPose(hanging).position.x, 1.24, 1e-12);
+  EXPECT_EQ(world.finalSettle(1.0, 0.01), std::vector<int>{hanging}) << "it falls once the settle runs";
 }
 
 TEST(Physics, FinalSettleOfAnEmptyWorldMovesNothing) {

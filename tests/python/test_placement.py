@@ -471,7 +471,7 @@ def test_progress_is_one_after_a_successful_call():
 # Upper bound from Context.cancel() to Cancelled reaching the caller.
 CANCEL_LATENCY = 1.0
 # The uncancelled call below takes well over 10 s (about 17 s on the reference machine).
-LONG = dict(count=40, population=(12, 12), generations=(12, 12))
+LONG = dict(count=200, population=(12, 12), generations=(12, 12))
 
 
 @pytest.mark.threads
@@ -511,7 +511,7 @@ def test_cancel_from_another_thread_during_a_long_placement():
 @pytest.mark.threads
 def test_gil_is_released_during_place_clutter():
     result = assert_releases_gil(
-        lambda: cn.place_clutter([desk()], library(), count=10, population=(12, 12), generations=(12, 12)),
+        lambda: cn.place_clutter([desk()], library(), count=40, population=(12, 12), generations=(12, 12)),
         shortest=0.1,
     )
     assert result.placed

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "clutter/analysis.h"
+#include "clutter/context.h"
 #include "clutter/library.h"
 #include "clutter/pose.h"
 
@@ -18,16 +19,20 @@ constexpr double kRoundHullShare = 0.8;
 
 struct PhysicsSettings {
   double timeStep = 1.0 / 240.0;
-  int maxSteps = 480;           // 2 simulated seconds
+  int maxSteps = 240;           // 1 simulated second: a candidate still moving then slides or rocks
   int contactsPerPair = 16;     // with furniture; fewer let a box on a fine trimesh spin forever
   int solverIterations = 40;    // of dWorldQuickStep
   double friction = 0.5;         // below Bullet's checks (0.8), so what rests here rests there
   double rollingFriction = 0.002;
   double density = 400.0;       // kg / m^3; only ratios matter
+  // Lighter items weigh this much (kg). A pen under a book is 1/50 of its mass, and QuickStep then
+  // spun it about its long axis until the step limit; at 1/9 it rests. Measured on ten items a
+  // desk: settles that never came to rest fell from 34 in 691 to 5.
+  double minimumMass = 0.15;
   double restLinear = 0.001;    // m/s: drifting slower (and turning slower than restAngular)
                                 // over restSteps, a body rests
   double restAngular = 0.01;    // rad/s
-  int restSteps = 20;
+  int restSteps = 20;           // judged by drift, not speed: over 10, a slow tip read as rest
   double wakeMargin = 0.05;     // placed items this close to a candidate's box join its settle (m)
   double wakeDepth = 0.02;      // unless their tops lie this far below its spawn (m)
   // Boxes by default (the paper's choice). Measured on the demo and the real models: as hulls,
@@ -93,8 +98,9 @@ class PhysicsWorld {
   const OrientedBox& itemBox(int id) const;
 
   // Steps every placed item as a dynamic body for `seconds`; returns the ids of those that moved
-  // more than `tolerance` metres, and leaves all at their final poses.
-  std::vector<int> finalSettle(double seconds, double tolerance);
+  // more than `tolerance` metres, and leaves all at their final poses. Polls `context` and throws
+  // Cancelled, leaving the items where they were.
+  std::vector<int> finalSettle(double seconds, double tolerance, const Context* context = nullptr);
 
  private:
   struct Impl;

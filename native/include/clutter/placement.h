@@ -54,7 +54,9 @@ class BatchState {
 
 struct PlacementSettings {
   bool screening = true;       // false: settle every candidate (slow; the reference for screening)
-  int settleShare = 10;        // settle at most one candidate in this many (screened search)
+  // Settle at most one candidate in this many (screened search). The predictions are close
+  // enough that 1 in 30 placed as well as 1 in 10 on the figure 8 desk, at half the cost.
+  int settleShare = 30;
   int minSettles = 3;
   int maxSettles = 16;
   double maxPenetration = 0.002;
