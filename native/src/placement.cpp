@@ -10,6 +10,7 @@
 #include <ga/GARealGenome.C>  // without it every real gene silently stays at its lower bound
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -174,8 +175,22 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
                                                           const BatchState& batch, const Genome& genome) {
   std::optional<Prediction> best;
   // Opposite faces (0-1, 2-3, 4-5) differ by a half turn about a box axis: the same box in the
-  // world, so one landing and one set of where-scores serve both.
-  for (int pair = 0; pair < 6; pair += 2) {
+  // world, so one landing and one set of where-scores serve both. A pair's fitness cannot exceed
+  // its bound (where-scores and facing at 1), so pairs are tried best bound first, and a pair
+  // whose bound is below the best face found is not landed at all: same result, fewer rays.
+  std::array<std::pair<double, int>, 3> pairs;
+  for (int k = 0; k < 3; ++k) {
+    double bound = 0;
+    for (int face = 2 * k; face < 2 * k + 2; ++face) {
+      PatternScores s;
+      scoreHow(item, batch, rotationOf({genome.x, genome.y, face, genome.yawDegrees}), std::nullopt, s);
+      bound = std::max(bound, weightedFitness(s, item.params.patterns));
+    }
+    pairs[static_cast<std::size_t>(k)] = {-bound, 2 * k};
+  }
+  std::sort(pairs.begin(), pairs.end());
+  for (const auto& [negativeBound, pair] : pairs) {
+    if (best && -negativeBound < best->evaluation.fitness) break;
     Genome g = genome;
     g.face = pair;
     const std::optional<Landing> landing = land(item, site, g);
@@ -199,7 +214,10 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
       e.acceptable = stable;
       if (!stable) e.fitness *= 0.5;  // may tip or fall: keep it, but behind stable poses
       ++predictions_;
-      if (best && !(e.fitness > best->evaluation.fitness)) continue;
+      // Ties go to the lower face, as if the faces were tried in order.
+      if (best && !(e.fitness > best->evaluation.fitness ||
+                    (e.fitness == best->evaluation.fitness && face < best->genome.face)))
+        continue;
       best = Prediction{g, landing->body, e};
       best->spawn.box.rotation = rotation;
     }
