@@ -15,6 +15,7 @@
 #include <limits>
 
 #include "clutter/errors.h"
+#include "detail/parallel.h"
 
 namespace clutter {
 
@@ -272,6 +273,9 @@ struct Search {
   };
   std::vector<Seen> seen;
   int evaluations = 0;  // genomes scored
+  int threads = 0;
+  bool queueing = false;
+  std::vector<GARealGenome*> queued;  // genomes waiting for their prediction
 };
 
 Genome decode(const GARealGenome& g) {
@@ -283,23 +287,30 @@ Genome decode(const GARealGenome& g) {
   return out;
 }
 
+// Takes a genome's prediction into the search: the best face is written back into the genome
+// (see evaluatePopulation) and the pose kept for the settles; returns its fitness.
+float takePrediction(Search& s, GARealGenome& g, const std::optional<Placer::Prediction>& best) {
+  ++s.evaluations;
+  if (!best) return 0.0f;
+  g.gene(2, static_cast<float>(best->genome.face));
+  s.seen.push_back({best->genome, best->spawn, best->evaluation, {}});
+  return static_cast<float>(best->evaluation.fitness);
+}
+
+// The genome's objective. While a population is evaluated, screening only queues the genome
+// with a placeholder score (see evaluatePopulation); settling every candidate settles it here.
 float objective(GAGenome& genome) {
   auto& g = static_cast<GARealGenome&>(genome);
   auto* s = static_cast<Search*>(g.userData());
-  Genome decoded = decode(g);
-  ++s->evaluations;
+  const Genome decoded = decode(g);
   if (s->screening) {
-    // The face is a gene of six values and a prediction is cheap, so every face is predicted and
-    // the best is written back into the genome (a Lamarckian step). Drawn at random, one face in
-    // six rarely meets the right position in a small population; settling every candidate hides
-    // that, as items dropped on a poor face often fall onto a good one.
-    std::optional<Placer::Prediction> best = s->placer->predictBestFace(*s->item, *s->site, *s->batch, decoded);
-    if (!best) return 0.0f;
-    g.gene(2, static_cast<float>(best->genome.face));
-    const float fitness = static_cast<float>(best->evaluation.fitness);
-    s->seen.push_back({best->genome, best->spawn, best->evaluation, {}});
-    return fitness;
+    if (s->queueing) {
+      s->queued.push_back(&g);
+      return 0.0f;
+    }
+    return takePrediction(*s, g, s->placer->predictBestFace(*s->item, *s->site, *s->batch, decoded));
   }
+  ++s->evaluations;
   const std::optional<Placer::Landing> landing = s->placer->land(*s->item, *s->site, decoded);
   if (!landing) return 0.0f;
   Search::Seen seen{decoded, landing->body, {}, {}};
@@ -308,6 +319,30 @@ float objective(GAGenome& genome) {
   const float fitness = static_cast<float>(seen.evaluation.fitness);
   s->seen.push_back(std::move(seen));
   return fitness;
+}
+
+// GAlib's population evaluation. Predictions are pure functions of the genome and the world
+// snapshot, so those of a generation run on several threads; they are taken in population
+// order, which keeps the result the same whatever the thread count. The face is a gene of six
+// values and a prediction is cheap, so every face is predicted and the best is written back into
+// the genome (a Lamarckian step): drawn at random, one face in six rarely meets the right
+// position in a small population, which settling every candidate hides, as items dropped on a
+// poor face often fall onto a good one.
+void evaluatePopulation(GAPopulation& population) {
+  auto* s = static_cast<Search*>(population.individual(0).userData());
+  s->queueing = s->screening;
+  for (int i = 0; i < population.size(); ++i) population.individual(i).evaluate();  // queues the stale
+  s->queueing = false;
+  if (s->queued.empty()) return;
+  std::vector<std::optional<Placer::Prediction>> predictions(s->queued.size());
+  detail::parallelFor(s->queued.size(), s->threads, [&](std::size_t i) {
+    predictions[i] = s->placer->predictBestFace(*s->item, *s->site, *s->batch, decode(*s->queued[i]));
+  });
+  for (std::size_t i = 0; i < predictions.size(); ++i) {
+    GARealGenome& g = *s->queued[i];
+    g.score(takePrediction(*s, g, predictions[i]));  // after the face is written, which marks it stale
+  }
+  s->queued.clear();
 }
 
 // Mostly local steps rather than GAlib's default jumps, so the search refines what it has found:
@@ -360,7 +395,7 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
                                const Budget& budget, std::uint64_t seed) {
   Random random(seed);
   predictions_ = 0;
-  Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0};
+  Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0, settings_.threads, false, {}};
   GARealAlleleSetArray alleles;
   alleles.add(static_cast<float>(search.area.min.x), static_cast<float>(search.area.max.x));
   alleles.add(static_cast<float>(search.area.min.y), static_cast<float>(search.area.max.y));
@@ -372,8 +407,9 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
   genome.mutator(mutate);
   // GAlib's generator is global: reset it from this item's seed, so every item is reproducible.
   GAResetRNG(static_cast<unsigned>(seed % 2147483646u) + 1u);
-  GASimpleGA ga(genome);
-  ga.populationSize(std::max(2, budget.population));
+  GAPopulation population(genome, static_cast<unsigned>(std::max(2, budget.population)));
+  population.evaluator(evaluatePopulation);
+  GASimpleGA ga(population);
   ga.nGenerations(std::max(1, budget.generations));
   ga.pMutation(0.3);
   ga.pCrossover(0.7);

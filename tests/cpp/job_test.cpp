@@ -216,6 +216,21 @@ TEST(Job, DeterministicForASeed) {
   }
 }
 
+TEST(Job, SameResultWhateverTheThreadCount) {
+  // The screening's predictions run on several threads and are taken in population order.
+  JobSettings one = deskSettings(6), two = deskSettings(6);
+  one.placement.threads = 1;
+  two.placement.threads = 2;
+  TagSet tags;
+  tags.defaultTag.composition = {{"books", 0.5}, {"papers", 0.5}};
+  const JobResult a = placeClutter(test::deskScene(), test::deskLibrary(), tags, one);
+  const JobResult b = placeClutter(test::deskScene(), test::deskLibrary(), tags, two);
+  ASSERT_EQ(a.placed.size(), b.placed.size());
+  EXPECT_EQ(a.posesPredicted, b.posesPredicted);
+  for (std::size_t i = 0; i < a.placed.size(); ++i)
+    EXPECT_EQ(std::memcmp(a.placed[i].transform.data(), b.placed[i].transform.data(), sizeof(double) * 16), 0) << i;
+}
+
 TEST(Job, CancelAndBadSettings) {
   Context cancelled;
   cancelled.cancel();

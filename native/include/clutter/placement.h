@@ -2,6 +2,7 @@
 // Placement of one item on one region (paper 4.2): a genetic algorithm over (position in the
 // region, die face up, yaw), screened on a predicted rest pose, with the final choice always made
 // on poses that ODE has settled.
+#include <atomic>
 #include <optional>
 #include <random>
 #include <string>
@@ -59,6 +60,7 @@ struct PlacementSettings {
   int settleShare = 30;
   int minSettles = 3;
   int maxSettles = 16;
+  int threads = 0;             // for the screening's predictions; 0: one per core
   double maxPenetration = 0.002;
   double minSupportMargin = 0.003;  // the centre of mass this far inside the support (m)
   double wallDistance = 0.6;   // vertical surfaces farther than this do not count for facing
@@ -128,7 +130,7 @@ class Placer {
   PhysicsWorld& world_;
   const RayScene& rays_;
   PlacementSettings settings_;
-  int predictions_ = 0;  // poses predicted in the current place()
+  std::atomic<int> predictions_{0};  // poses predicted in the current place()
 };
 
 }  // namespace clutter
