@@ -37,6 +37,63 @@ std::uint64_t edgeKey(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
 }
 
+// Directed edge -> the face it bounds: open addressing with linear probing. The hull of a few
+// dozen points adds and drops edges many thousands of times a second; a node-based map spent
+// most of that in the allocator.
+class EdgeTable {
+ public:
+  void set(std::uint64_t key, int face) {
+    if (2 * (used_ + 1) > keys_.size()) grow();
+    std::size_t i = slot(key);
+    for (; keys_[i] != kEmpty; i = (i + 1) & mask_)
+      if (keys_[i] == key) {
+        faces_[i] = face;
+        return;
+      }
+    keys_[i] = key;
+    faces_[i] = face;
+    ++used_;
+  }
+  // The face, or -1.
+  int find(std::uint64_t key) const {
+    if (keys_.empty()) return -1;
+    for (std::size_t i = slot(key); keys_[i] != kEmpty; i = (i + 1) & mask_)
+      if (keys_[i] == key) return faces_[i];
+    return -1;
+  }
+  // Erased edges keep their slot, marked by face -1, so that probes pass over them.
+  void erase(std::uint64_t key) {
+    if (keys_.empty()) return;
+    for (std::size_t i = slot(key); keys_[i] != kEmpty; i = (i + 1) & mask_)
+      if (keys_[i] == key) {
+        faces_[i] = -1;
+        return;
+      }
+  }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  std::size_t slot(std::uint64_t key) const { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 32) & mask_; }
+  void grow() {
+    std::vector<std::uint64_t> keys;
+    std::vector<int> faces;
+    keys.swap(keys_);
+    faces.swap(faces_);
+    std::size_t live = 0;
+    for (int f : faces) live += f >= 0;
+    const std::size_t size = std::max<std::size_t>(64, 4 * (live + 1) <= keys.size() ? keys.size() : 2 * keys.size());
+    keys_.assign(size, kEmpty);
+    faces_.assign(size, -1);
+    mask_ = size - 1;
+    used_ = 0;
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      if (keys[i] != kEmpty && faces[i] >= 0) set(keys[i], faces[i]);
+  }
+  std::vector<std::uint64_t> keys_;
+  std::vector<int> faces_;
+  std::size_t mask_ = 0, used_ = 0;  // used_ counts erased slots too: they still end probes late
+};
+
 void checkFinite(const std::vector<Vec3>& points) {
   for (std::size_t i = 0; i < points.size(); ++i)
     if (!std::isfinite(points[i].x) || !std::isfinite(points[i].y) || !std::isfinite(points[i].z))
@@ -198,7 +255,7 @@ class HullBuilder {
     const int id = static_cast<int>(faces_.size());
     faces_.push_back(f);
     aliveIds_.push_back(id);
-    for (int k = 0; k < 3; ++k) edges_[edgeKey(f.v[k], f.v[(k + 1) % 3])] = id;
+    for (int k = 0; k < 3; ++k) edges_.set(edgeKey(f.v[k], f.v[(k + 1) % 3]), id);
   }
 
   void addPoint(int i) {
@@ -219,7 +276,10 @@ class HullBuilder {
     // Flood the faces strictly beyond which the point lies; `visibleMark_` holds the point that
     // marked each face.
     visibleMark_.resize(faces_.size(), -1);
-    std::vector<int> visible{start}, stack{start};
+    std::vector<int>& visible = visible_;
+    std::vector<int>& stack = stack_;
+    visible.assign(1, start);
+    stack.assign(1, start);
     visibleMark_[static_cast<std::size_t>(start)] = i;
     while (!stack.empty()) {
       const Face& f = faces_[static_cast<std::size_t>(stack.back())];
@@ -234,7 +294,8 @@ class HullBuilder {
         }
       }
     }
-    std::vector<std::array<int, 2>> horizon;
+    std::vector<std::array<int, 2>>& horizon = horizon_;
+    horizon.clear();
     for (int v : visible) {
       const Face& f = faces_[static_cast<std::size_t>(v)];
       for (int k = 0; k < 3; ++k) {
@@ -251,10 +312,7 @@ class HullBuilder {
     for (const auto& e : horizon) addFace(e[0], e[1], i);
   }
 
-  int neighbour(int a, int b) const {
-    const auto it = edges_.find(edgeKey(b, a));
-    return it == edges_.end() ? -1 : it->second;
-  }
+  int neighbour(int a, int b) const { return edges_.find(edgeKey(b, a)); }
 
   std::vector<IPoint> grid_;
   std::vector<int> order_;  // the order points are added in
@@ -264,7 +322,9 @@ class HullBuilder {
   std::vector<Face> faces_;
   std::vector<int> visibleMark_;
   std::vector<int> aliveIds_;                     // a superset of the live faces, compacted by each scan
-  std::unordered_map<std::uint64_t, int> edges_;  // directed edge -> the face it bounds
+  EdgeTable edges_;                               // directed edge -> the face it bounds
+  std::vector<int> visible_, stack_;               // scratch of addPoint, kept for its capacity
+  std::vector<std::array<int, 2>> horizon_;
 };
 
 // The exact hull of rounded input can keep a vertex a hair outside a straight edge or a flat face
