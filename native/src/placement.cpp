@@ -99,7 +99,9 @@ BatchState::BatchState(std::vector<OrientedBox> boxes) : boxes_(std::move(boxes)
 }
 
 Placer::Placer(PhysicsWorld& world, const RayScene& rays, const PlacementSettings& settings)
-    : world_(world), rays_(rays), settings_(settings) {}
+    : world_(world), rays_(rays), settings_(settings), pool_(std::make_unique<detail::WorkerPool>(settings.threads)) {}
+
+Placer::~Placer() = default;
 
 double Placer::surfaceBelow(double x, double y, double top, double bottom) {
   const double reach = top - bottom;
@@ -273,7 +275,7 @@ struct Search {
   };
   std::vector<Seen> seen;
   int evaluations = 0;  // genomes scored
-  int threads = 0;
+  detail::WorkerPool* pool;
   bool queueing = false;
   std::vector<GARealGenome*> queued;  // genomes waiting for their prediction
 };
@@ -335,7 +337,7 @@ void evaluatePopulation(GAPopulation& population) {
   s->queueing = false;
   if (s->queued.empty()) return;
   std::vector<std::optional<Placer::Prediction>> predictions(s->queued.size());
-  detail::parallelFor(s->queued.size(), s->threads, [&](std::size_t i) {
+  s->pool->run(s->queued.size(), [&](std::size_t i) {
     predictions[i] = s->placer->predictBestFace(*s->item, *s->site, *s->batch, decode(*s->queued[i]));
   });
   for (std::size_t i = 0; i < predictions.size(); ++i) {
@@ -395,7 +397,7 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
                                const Budget& budget, std::uint64_t seed) {
   Random random(seed);
   predictions_ = 0;
-  Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0, settings_.threads, false, {}};
+  Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0, pool_.get(), false, {}};
   GARealAlleleSetArray alleles;
   alleles.add(static_cast<float>(search.area.min.x), static_cast<float>(search.area.max.x));
   alleles.add(static_cast<float>(search.area.min.y), static_cast<float>(search.area.max.y));

@@ -6,6 +6,7 @@ add_executable(clutter_tests
   job_test.cpp
   library_test.cpp
   mesh_test.cpp
+  parallel_test.cpp
   patterns_test.cpp
   physics_test.cpp
   pose_test.cpp
@@ -14,5 +15,7 @@ add_executable(clutter_tests
   visibility_test.cpp
   weighting_test.cpp)
 target_link_libraries(clutter_tests PRIVATE clutter::core GTest::gtest_main clutter_warnings)
+# The parallel helpers are internal to the core; their test reaches them there.
+target_include_directories(clutter_tests PRIVATE ${PROJECT_SOURCE_DIR}/native/src)
 include(GoogleTest)
 gtest_discover_tests(clutter_tests DISCOVERY_TIMEOUT 60)

@@ -3,6 +3,7 @@
 // region, die face up, yaw), screened on a predicted rest pose, with the final choice always made
 // on poses that ODE has settled.
 #include <atomic>
+#include <memory>
 #include <optional>
 #include <random>
 #include <string>
@@ -14,6 +15,9 @@
 #include "clutter/visibility.h"
 
 namespace clutter {
+namespace detail {
+class WorkerPool;
+}
 
 // What placing on one region needs to know about it.
 struct RegionSite {
@@ -89,6 +93,9 @@ struct PlacementOutcome {
 class Placer {
  public:
   Placer(PhysicsWorld& world, const RayScene& rays, const PlacementSettings& settings);
+  ~Placer();
+  Placer(const Placer&) = delete;
+  Placer& operator=(const Placer&) = delete;
 
   // A spawn and what lies under its footprint: the grid offsets of the footprint samples that
   // touch the support, and whether placed clutter lies under it.
@@ -131,6 +138,7 @@ class Placer {
   const RayScene& rays_;
   PlacementSettings settings_;
   std::atomic<int> predictions_{0};  // poses predicted in the current place()
+  std::unique_ptr<detail::WorkerPool> pool_;  // for the screening's predictions
 };
 
 }  // namespace clutter
