@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -141,8 +142,11 @@ double candidateSettleMs(const std::vector<SceneObject>& desk, const PhysicsSett
 
 struct Run {
   double perItemMs[3];  // median over items 1-10, 91-100, 991-1000 of the run
+  double meanMs;        // over every item of the run
+  double placementS;    // the whole placement phase
   std::size_t placed, rejected, unsettled;
   double finalSettleS;
+  std::int64_t settled, evaluated;
 };
 
 Run placeMany(int count, CollisionShape shape) {
@@ -163,6 +167,12 @@ Run placeMany(int count, CollisionShape shape) {
       ms.push_back(1000 * r.itemSeconds[static_cast<std::size_t>(i)]);
     out.perItemMs[w] = ms.empty() ? NAN : median(ms);
   }
+  double total = 0;
+  for (double t : r.itemSeconds) total += 1000 * t;
+  out.meanMs = r.itemSeconds.empty() ? NAN : total / static_cast<double>(r.itemSeconds.size());
+  out.placementS = r.timings.at("placement");
+  out.settled = r.candidatesSettled;
+  out.evaluated = r.candidatesEvaluated;
   out.placed = r.placed.size();
   out.rejected = r.rejected.size();
   out.unsettled = r.unsettled.size();
@@ -188,13 +198,15 @@ int main(int argc, char** argv) {
   std::printf("  candidate settle, six placed items beside it as context: %.3f ms   ratio %.2f\n", beside, beside / raw);
 
   if (settleOnly) return 0;
-  std::printf("\nmilliseconds per placed item, 12 x 12 budget, 100 desks (median of each window of 10 items):\n");
+  std::printf("\nmilliseconds per placed item, 12 x 12 budget, 100 desks of about ten items each (median of each window of 10 items):\n");
   const Run box = placeMany(1000, CollisionShape::Box);
   std::printf("  box:  after 10: %6.2f   after 100: %6.2f   after 1000: %6.2f   (target 10 ms, flat: %s)\n",
               box.perItemMs[0], box.perItemMs[1], box.perItemMs[2],
               box.perItemMs[2] < 1.5 * box.perItemMs[0] ? "flat" : "GROWS");
-  std::printf("        placed %zu, rejected %zu, unsettled %zu, final settle %.2f s\n", box.placed, box.rejected,
-              box.unsettled, box.finalSettleS);
+  std::printf("        mean over all 1000: %.2f ms; placement %.2f s (target 10 s), then the final settle of all: %.2f s\n",
+              box.meanMs, box.placementS, box.finalSettleS);
+  std::printf("        placed %zu, rejected %zu, unsettled %zu; settled %lld of %lld candidates\n", box.placed,
+              box.rejected, box.unsettled, static_cast<long long>(box.settled), static_cast<long long>(box.evaluated));
   const Run hull = placeMany(100, CollisionShape::ConvexHull);
   const Run box100 = placeMany(100, CollisionShape::Box);
   std::printf("\nbox against convex hull (100 items with chamfered-box hulls):\n");

@@ -211,7 +211,7 @@ struct PhysicsWorld::Impl {
       return;
     }
     dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
-    if (!ba && !bb) return;
+    if ((!ba || !dBodyIsEnabled(ba)) && (!bb || !dBodyIsEnabled(bb))) return;  // nothing awake
     if (ba && bb && dAreConnectedExcluding(ba, bb, dJointTypeContact)) return;
     auto& c = self->scratch;
     // Many contacts keep a box still on a fine trimesh; between two items they only make the
@@ -551,6 +551,15 @@ std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, con
   for (const auto& item : w.items) {
     geoms.push_back(w.makeGeom(item, w.dynamicSpace));
     bodies.push_back(w.makeBody(geoms.back(), item));
+    // Items at rest are put to sleep (ODE's auto-disable, on the speed averaged over the rest
+    // window) and cost nothing until something moving touches them and ODE wakes them.
+    dBodyID b = bodies.back();
+    dBodySetAutoDisableFlag(b, 1);
+    dBodySetAutoDisableLinearThreshold(b, w.settings.restLinear);
+    dBodySetAutoDisableAngularThreshold(b, w.settings.restAngular);
+    dBodySetAutoDisableAverageSamplesCount(b, static_cast<unsigned>(w.settings.restSteps));
+    dBodySetAutoDisableSteps(b, w.settings.restSteps);
+    dBodySetAutoDisableTime(b, 0);
   }
   const int steps = std::max(1, static_cast<int>(std::lround(seconds / w.settings.timeStep)));
   try {
