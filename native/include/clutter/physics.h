@@ -26,8 +26,8 @@ struct PhysicsSettings {
   double rollingFriction = 0.002;
   double density = 400.0;       // kg / m^3; only ratios matter
   // Lighter items weigh this much (kg). A pen under a book is 1/50 of its mass, and QuickStep then
-  // spun it about its long axis until the step limit; at 1/9 it rests. Measured on ten items a
-  // desk: settles that never came to rest fell from 34 in 691 to 5.
+  // spun it about its long axis until the step limit; at 0.15 kg (a ninth of the atlas) it rests.
+  // Measured on ten items a desk: settles that never came to rest fell from 34 in 691 to 5.
   double minimumMass = 0.15;
   double restLinear = 0.001;    // m/s: drifting slower (and turning slower than restAngular)
                                 // over restSteps, a body rests
