@@ -45,7 +45,10 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   // 1-4: regions and weights; each object's attraction comes from its tag.
   auto start = Clock::now();
   for (SceneObject& o : furniture) o.attraction *= tags.tagFor(o.name).attraction;
-  result.analysis = analyseScene(furniture, settings.analysis, nullptr);
+  {
+    const ProgressSpan first(context, 0.0, 0.05);  // the analysis reports its own 0 to 1
+    result.analysis = analyseScene(furniture, settings.analysis, context);
+  }
   checkCancelled(context);
   // Region overrides: turn off or scale.
   std::vector<AnalysedRegion> kept;

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import clutter_native as cn
-from clutter_meshes import BOX_TOP, box
+from clutter_meshes import BOX_TOP, box, grid
 from gil_check import assert_releases_gil
 
 # Small GA budgets keep each call well under a second.
@@ -506,6 +506,39 @@ def test_cancel_from_another_thread_during_a_long_placement():
     assert 0.0 < progress_at_cancel[0] < 1.0, progress_at_cancel
     latency = raised_at - cancelled_at[0]
     assert latency < CANCEL_LATENCY, f"Cancelled arrived {latency:.2f} s after cancel()"
+
+
+@pytest.mark.threads
+def test_cancel_reaches_the_scene_analysis_of_place_clutter():
+    """A huge furniture mesh: the cancel lands while its regions are found, and its progress stays
+    within the analysis's share of the whole call."""
+    floor = grid(1000, name="floor")
+    ctx = cn.Context()
+    cancelled_at, progress_at_cancel = [], []
+    finished = threading.Event()
+
+    def canceller():
+        finished.wait(0.3)
+        if not finished.is_set():
+            progress_at_cancel.append(ctx.progress)
+            cancelled_at.append(time.perf_counter())
+            ctx.cancel()
+
+    thread = threading.Thread(target=canceller, daemon=True)
+    thread.start()
+    outcome = None
+    try:
+        cn.place_clutter([floor], library(), count=5, seed=0, context=ctx)
+        outcome = "returned normally"
+    except cn.Cancelled:
+        outcome = "cancelled"
+    finally:
+        raised_at = time.perf_counter()
+        finished.set()
+        thread.join(10)
+    assert cancelled_at and outcome == "cancelled", outcome
+    assert 0.0 <= progress_at_cancel[0] <= 0.05, progress_at_cancel
+    assert raised_at - cancelled_at[0] < CANCEL_LATENCY
 
 
 @pytest.mark.threads
