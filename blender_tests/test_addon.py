@@ -111,7 +111,8 @@ def test_panels_draw(addon):
     drawn = {x[1] for x in log if x[0] == "prop"}
     for name in ("library_collection", "furniture_collection", "output_collection", "amount_mode", "count", "seed",
                  "phi_degrees", "min_area", "scene_scale", "visibility_rays", "visibility_use", "hemisphere",
-                 "population_min", "population_max", "generations_min", "generations_max", "collision_shape"):
+                 "population_min", "population_max", "generations_min", "generations_max", "collision_shape",
+                 "threads"):
         assert name in drawn, name
     assert ("list", "default_composition") in log
     assert ("list", "regions") in log

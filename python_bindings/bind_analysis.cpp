@@ -119,6 +119,8 @@ AnalysisSettings toAnalysisSettings(const py::kwargs& kwargs) {
       s.clearanceRays = whole();
     else if (key == "weld_tolerance")
       s.weldTolerance = real();
+    else if (key == "threads")
+      s.threads = whole();
     else
       throw InvalidInput("unknown setting '" + key + "'");
   }
@@ -234,7 +236,7 @@ triangles ((T, 3) int) and optional attraction (float >= 0, the furniture's F_A)
 Regions are found per object; visibility and clearance are traced against all objects.
 Settings (keywords, defaults): phi_degrees=10, min_area=0.01, scene_scale=1, visibility_rays=16,
 visibility_threshold=0.1, visibility_use='auto', hemisphere='furniture', clearance_rays=16,
-weld_tolerance=1e-6.
+weld_tolerance=1e-6, threads=0 (0: one per core; results do not depend on it).
 Raises ValueError for bad input and Cancelled when the context is cancelled.)doc");
 }
 

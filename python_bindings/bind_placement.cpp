@@ -181,6 +181,7 @@ void bindPlacement(py::module_& m) {
         JobSettings settings;
         settings.analysis = toAnalysisSettings(kwargs);
         settings.analysis.seed = seed;
+        settings.placement.threads = settings.analysis.threads;  // one knob for the whole call
         settings.count = count;
         settings.volume = volume;
         const auto [pMin, pMax] = toRange(population, "population");

@@ -73,6 +73,7 @@ def analyse_scene(
     hemisphere: str = "furniture",
     clearance_rays: int = 16,
     weld_tolerance: float = 1e-6,
+    threads: int = 0,
     seed: int = 0,
     context: Optional[Context] = None,
 ) -> SceneAnalysis:
@@ -185,7 +186,9 @@ def place_clutter(
     the box, as for pens and mugs, else the box) or "hull"; items
     without hull points always use their box.
     attractors: [{"centre": (3,), "radius": float, "falloff": float}].
-    analysis_settings: any keyword of analyse_scene.
+    analysis_settings: any keyword of analyse_scene; threads also sets the threads that
+      predict the GA's candidates (settles stay on one: ODE's solver draws from a process-wide
+      generator). Results do not depend on it.
     Raises ValueError for bad input and Cancelled when cancelled; a cancelled
     call returns nothing.
     """

@@ -178,6 +178,7 @@ class CLUTTER_PT_placement(ClutterPanelMixin, bpy.types.Panel):
         row.prop(props, "generations_min", text="Gen Min")
         row.prop(props, "generations_max", text="Max")
         layout.prop(props, "collision_shape")
+        layout.prop(props, "threads")
         layout.operator("clutter.build_demo", icon="HOME")
 
 

@@ -174,6 +174,7 @@ class ClutterSettings(bpy.types.PropertyGroup):
                ("box", "Box", "Bounding box"), ("hull", "Convex Hull", "Convex hull of the item's mesh")],
         default=_D.collision_shape,
     )
+    threads: IntProperty(name="Threads", description=HELP["threads"], default=_D.threads, min=0, max=1024, soft_max=64)
 
     default_composition: CollectionProperty(type=ClutterCompositionRow)
     default_composition_index: IntProperty(default=0)
@@ -206,6 +207,7 @@ class ClutterSettings(bpy.types.PropertyGroup):
             generations_min=int(self.generations_min),
             generations_max=int(self.generations_max),
             collision_shape=self.collision_shape,
+            threads=int(self.threads),
         )
 
     def from_settings(self, s: Settings) -> None:

@@ -21,6 +21,7 @@ void AnalysisSettings::validate() const {
   if (weighting.visibilityRays < 0 || weighting.visibilityRays > 100000)
     throw InvalidInput("visibility_rays must lie in [0, 100000]");
   if (clearanceRays < 0 || clearanceRays > 100000) throw InvalidInput("clearance_rays must lie in [0, 100000]");
+  if (threads < 0 || threads > 1024) throw InvalidInput("threads must lie in [0, 1024] (0: one per core)");
   if (!(weldTolerance >= 0 && weldTolerance < 0.1)) throw InvalidInput("weld_tolerance must lie in [0, 0.1)");
 }
 

@@ -203,6 +203,8 @@ BAD_SETTINGS = [
     (dict(weld_tolerance=-1e-6), r"weld_tolerance"),
     (dict(weld_tolerance=math.nan), r"weld_tolerance"),
     (dict(weld_tolerance=0.5), r"weld_tolerance"),
+    (dict(threads=-1), r"threads"),
+    (dict(threads=5000), r"threads"),
 ]
 
 
@@ -218,6 +220,7 @@ def test_bad_settings_raise_value_error(settings, pattern):
         (dict(visibility_use=None), "visibility_use"),
         (dict(phi_degrees="10"), "phi_degrees must be a number"),
         (dict(visibility_rays=1.5), "visibility_rays must be a whole number"),
+        (dict(threads=1.5), "threads must be a whole number"),
         (dict(hemisphere=3), "hemisphere"),
         (dict(no_such_setting=1), "unknown setting 'no_such_setting'"),
     ],

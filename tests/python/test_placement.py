@@ -225,6 +225,14 @@ def test_crowded_small_table_neither_interpenetrates_nor_floats():
 # 3. Determinism
 
 
+def test_same_result_with_one_thread_or_two():
+    a = place(count=6, seed=5, threads=1)
+    b = place(count=6, seed=5, threads=2)
+    assert [p.item_path for p in a.placed] == [p.item_path for p in b.placed]
+    for p, q in zip(a.placed, b.placed):
+        assert np.array_equal(p.matrix, q.matrix)
+
+
 def test_same_seed_same_result_other_seed_different():
     a = place(count=5, seed=11)
     b = place(count=5, seed=11)

@@ -79,6 +79,7 @@ def build_parser() -> argparse.ArgumentParser:
                    default=(d.generations_min, d.generations_max), help="GA generation bounds")
     g.add_argument("--collision-shape", choices=COLLISION_SHAPES, default=d.collision_shape,
                    help=h["collision_shape"])
+    g.add_argument("--threads", type=int, default=d.threads, metavar="N", help=f"{h['threads']} (default {d.threads})")
     return p
 
 
@@ -101,6 +102,7 @@ def settings_from(args) -> Settings:
         generations_min=args.generations[0],
         generations_max=args.generations[1],
         collision_shape=args.collision_shape,
+        threads=args.threads,
     )
     errors = s.validate()
     if errors:

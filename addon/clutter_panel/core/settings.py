@@ -38,6 +38,7 @@ class Settings:
     generations_min: int = 8
     generations_max: int = 30
     collision_shape: str = "box"
+    threads: int = 0  # 0: one per core
 
     # Help text per setting, used by the panel's tooltips, the CLI and the README table.
     HELP = {
@@ -58,6 +59,7 @@ class Settings:
         "generations_min": "GA generations for the least neat batches",
         "generations_max": "GA generations for the neatest batches",
         "collision_shape": "shape of each item in the physics settle: its bounding box, or its convex hull",
+        "threads": "threads for the analysis and the GA's predictions (0: one per core); the result does not depend on it",
     }
 
     def validate(self) -> List[str]:
@@ -94,6 +96,8 @@ class Settings:
             check(ok, f"{name} bounds must be whole numbers with 1 <= minimum <= maximum, not ({lo!r}, {hi!r})")
         check(self.collision_shape in COLLISION_SHAPES,
               f"collision_shape must be one of {COLLISION_SHAPES}, not {self.collision_shape!r}")
+        check(isinstance(self.threads, int) and not isinstance(self.threads, bool) and 0 <= self.threads <= 1024,
+              f"threads must be a whole number in [0, 1024], not {self.threads!r}")
         return errors
 
     def check(self) -> "Settings":
@@ -112,6 +116,7 @@ class Settings:
             "visibility_use": self.visibility_use,
             "hemisphere": self.hemisphere,
             "clearance_rays": int(self.clearance_rays),
+            "threads": int(self.threads),
             "seed": int(self.seed),
         }
 
