@@ -84,6 +84,12 @@ Pose bodyPose(dBodyID b) {
 }  // namespace
 
 constexpr int kItemContacts = 4;
+// The hull manifold (hullManifold): how far the direction tilts to pick a side's corner, how near
+// the contact plane a corner must come, how far apart contacts are, and the probing ray's lead-in.
+constexpr double kManifoldTilt = 0.1;
+constexpr double kManifoldSlack = 0.0005;   // m
+constexpr double kManifoldSpacing = 0.005;  // m
+constexpr double kManifoldProbe = 0.01;     // m
 
 struct PhysicsWorld::Impl {
   PhysicsSettings settings;
@@ -184,6 +190,7 @@ struct PhysicsWorld::Impl {
     if (!item.planes.empty()) {
       g = dCreateConvex(space, item.planes.data(), static_cast<unsigned>(item.planes.size() / 4), item.points.data(),
                         static_cast<unsigned>(item.points.size() / 3), item.polygons.data());
+      dGeomSetData(g, const_cast<Item*>(&item));  // for hullManifold; the item outlives the geom
     } else {
       const Vec3& h = item.box.halfExtents;
       g = dCreateBox(space, 2 * h.x, 2 * h.y, 2 * h.z);
@@ -204,6 +211,65 @@ struct PhysicsWorld::Impl {
     return b;
   }
 
+  // libccd gives a hull one contact a pair (one a triangle against a trimesh), on which a resting
+  // hull rocks from corner to corner. The rest of the manifold comes from the hull's own corners:
+  // the vertices farthest along the contact direction tilted four ways across it, each kept when it
+  // reaches the deepest contact's plane and a short ray finds the other surface under it.
+  static int hullManifold(dGeomID a, dGeomID b, int n, int limit, std::vector<dContact>& c) {
+    const auto hullWithBody = [](dGeomID g) { return dGeomGetClass(g) == dConvexClass && dGeomGetBody(g); };
+    dGeomID hull = hullWithBody(a) ? a : (hullWithBody(b) ? b : nullptr);
+    if (n < 1 || n > 2 || limit <= n || !hull) return n;
+    dGeomID other = hull == a ? b : a;
+    int deepest = 0;
+    for (int i = 1; i < n; ++i)
+      if (c[static_cast<std::size_t>(i)].geom.depth > c[static_cast<std::size_t>(deepest)].geom.depth) deepest = i;
+    const dContactGeom base = c[static_cast<std::size_t>(deepest)].geom;
+    // Into the other geom: ODE pushes geom a along the normal and b against it.
+    const Vec3 normal{base.normal[0], base.normal[1], base.normal[2]};
+    const Vec3 into = normal * (hull == a ? -1.0 : 1.0);
+    const Item& item = *static_cast<const Item*>(dGeomGetData(hull));
+    const dReal* p = dGeomGetPosition(hull);
+    dQuaternion q;
+    dGeomGetQuaternion(hull, q);
+    const Vec3 position{p[0], p[1], p[2]};
+    const Quat rotation = normalizedQuat({q[0], q[1], q[2], q[3]});
+    std::vector<Vec3> corners;
+    double reach = -INFINITY;
+    for (std::size_t i = 0; i + 2 < item.points.size(); i += 3) {
+      corners.push_back(position + rotation.rotate({item.points[i], item.points[i + 1], item.points[i + 2]}));
+      reach = std::max(reach, dot(corners.back(), into));
+    }
+    const Vec3 t1 = normalized(cross(normal, std::fabs(normal.z) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0}));
+    const Vec3 t2 = cross(normal, t1);
+    dGeomID ray = dCreateRay(nullptr, 1.0);
+    for (const Vec3& tilt : {t1, t1 * -1.0, t2, t2 * -1.0}) {
+      if (n >= limit) break;
+      const Vec3 direction = normalized(into + tilt * kManifoldTilt);
+      const Vec3* far = &corners.front();
+      for (const Vec3& v : corners)
+        if (dot(v, direction) > dot(*far, direction)) far = &v;
+      const double depth = base.depth - (reach - dot(*far, into));
+      if (depth < -kManifoldSlack) continue;  // that side does not touch
+      bool fresh = true;
+      for (int i = 0; i < n && fresh; ++i)
+        fresh = length(*far - Vec3{c[i].geom.pos[0], c[i].geom.pos[1], c[i].geom.pos[2]}) > kManifoldSpacing;
+      if (!fresh) continue;
+      const Vec3 start = *far - into * kManifoldProbe;
+      dGeomRaySetLength(ray, kManifoldProbe + std::max(0.0, depth) + kManifoldSlack);
+      dGeomRaySet(ray, start.x, start.y, start.z, into.x, into.y, into.z);
+      dContactGeom hit;
+      if (dCollide(ray, other, 1, &hit, sizeof(dContactGeom)) < 1) continue;  // nothing under it: an edge
+      dContactGeom& k = c[static_cast<std::size_t>(n++)].geom;
+      k = base;
+      k.pos[0] = far->x;
+      k.pos[1] = far->y;
+      k.pos[2] = far->z;
+      k.depth = std::max(0.0, depth);
+    }
+    dGeomDestroy(ray);
+    return n;
+  }
+
   static void nearCallback(void* data, dGeomID a, dGeomID b) {
     auto* self = static_cast<Impl*>(data);
     if (dGeomIsSpace(a) || dGeomIsSpace(b)) {
@@ -218,7 +284,7 @@ struct PhysicsWorld::Impl {
     // LCP ill-conditioned, which lets tall piles sink, so those pairs get a handful.
     const bool furniture = dGeomGetSpace(a) == self->furnitureSpace || dGeomGetSpace(b) == self->furnitureSpace;
     const int limit = furniture ? static_cast<int>(c.size()) : std::min<int>(kItemContacts, static_cast<int>(c.size()));
-    const int n = dCollide(a, b, limit, &c[0].geom, sizeof(dContact));
+    const int n = hullManifold(a, b, dCollide(a, b, limit, &c[0].geom, sizeof(dContact)), limit, c);
     for (int i = 0; i < n; ++i) {
       dContact& k = c[static_cast<std::size_t>(i)];
       k.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1 | dContactRolling;

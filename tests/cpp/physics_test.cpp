@@ -138,6 +138,21 @@ TEST(Physics, CancelledFinalSettleLeavesTheItemsWhereTheyWere) {
   EXPECT_EQ(world.finalSettle(1.0, 0.01), std::vector<int>{hanging}) << "it falls once the settle runs";
 }
 
+TEST(Physics, HullOnTheDeskRestsOnItsFaceNotOnAPoint) {
+  // libccd alone gives a hull one contact per desk triangle: it rocked, and its support was a
+  // point or a line. The manifold's corners make it rest on its face.
+  PhysicsSettings hulls;
+  hulls.shape = CollisionShape::ConvexHull;
+  PhysicsWorld world(test::deskScene(), hulls);
+  Body b = flatBox({0.6, 0.3, 0.75 + 0.015 + 0.001}, {0.075, 0.11, 0.015}, 0.3);
+  b.hull = test::chamferedBox({0.15, 0.22, 0.03}, {0, 0, 0});
+  const SettleResult r = world.settle(b);
+  EXPECT_TRUE(r.rested) << r.steps << " steps";
+  EXPECT_NEAR(r.pose.position.z, 0.765, 0.002);
+  EXPECT_GT(r.supportMargin, 0.04) << "resting on its bottom face, the centre lies well inside its support";
+  EXPECT_LT(r.penetration, 0.002);
+}
+
 TEST(Physics, FinalSettleOfAnEmptyWorldMovesNothing) {
   PhysicsWorld world(test::deskScene(), PhysicsSettings{});
   EXPECT_TRUE(world.finalSettle(0.5, 0.01).empty());
