@@ -35,10 +35,11 @@ struct PhysicsSettings {
   int restSteps = 20;           // judged by drift, not speed: over 10, a slow tip read as rest
   double wakeMargin = 0.05;     // placed items this close to a candidate's box join its settle (m)
   double wakeDepth = 0.02;      // unless their tops lie this far below its spawn (m)
-  // Boxes by default (the paper's choice). Measured on the demo and the real models: as hulls,
-  // items jitter on trimeshes (ODE's libccd path gives one contact a pair), so mugs and cups
-  // never came to rest and were rejected, at half as much cost again. Boxes misstate round
-  // items, which then roll under Bullet; Auto and Hull remain for those who need them.
+  // Boxes by default (the paper's choice). Measured with the hull manifold, on the Blender demo
+  // (30 items) and the real models (15): box placed 30 and 15 with none rejected, Bullet's
+  // largest motion 4.7 and 1.4 mm; hull placed 28 and 15 (two "balance on an edge"), 2.1
+  // and 1.1 mm, at three times the time on the demo; auto placed 29 and 15. Hulls follow round
+  // items more truly, boxes place more; Auto and Hull remain for those who need them.
   CollisionShape shape = CollisionShape::Box;
 };
 
