@@ -318,7 +318,10 @@ struct PhysicsWorld::Impl {
   std::pair<int, bool> run(const std::vector<dBodyID>& bodies, int maxSteps, double giveUpBelow = -INFINITY,
                            const Context* context = nullptr) {
     // QuickStep shuffles constraints with ODE's global generator: reseed it, so that a settle
-    // depends on its inputs alone.
+    // depends on its inputs alone, and hold it for the whole settle, so that one running at the
+    // same time in another world (another call, another thread) cannot draw from it meanwhile.
+    static std::mutex generator;
+    const std::lock_guard<std::mutex> hold(generator);
     dRandSetSeed(1);
     const double window = settings.restSteps * settings.timeStep;
     const double drift = settings.restLinear * window, turn = settings.restAngular * window;

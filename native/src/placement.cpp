@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <mutex>
 
 #include "clutter/errors.h"
 #include "detail/parallel.h"
@@ -407,7 +408,10 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
   GARealGenome genome(alleles, objective, &search);
   genome.initializer(initialise);
   genome.mutator(mutate);
-  // GAlib's generator is global: reset it from this item's seed, so every item is reproducible.
+  // GAlib's generator is global: reset it from this item's seed, so every item is reproducible,
+  // and hold it while the GA runs, so that a search in another call cannot draw from it meanwhile.
+  static std::mutex generator;
+  const std::lock_guard<std::mutex> hold(generator);
   GAResetRNG(static_cast<unsigned>(seed % 2147483646u) + 1u);
   GAPopulation population(genome, static_cast<unsigned>(std::max(2, budget.population)));
   population.evaluator(evaluatePopulation);

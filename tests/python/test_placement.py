@@ -233,6 +233,28 @@ def test_same_result_with_one_thread_or_two():
         assert np.array_equal(p.matrix, q.matrix)
 
 
+@pytest.mark.threads
+def test_calls_running_at_once_give_what_each_gives_alone():
+    # ODE's solver draws from one process-wide generator; two calls settling at the same moment
+    # must not take each other's numbers.
+    solo = place(count=15, seed=8)
+    results = [None, None]
+
+    def run(k):
+        results[k] = place(count=15, seed=8)
+
+    threads = [threading.Thread(target=run, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(120)
+    for r in results:
+        assert r is not None
+        assert [p.item_path for p in r.placed] == [p.item_path for p in solo.placed]
+        for p, q in zip(r.placed, solo.placed):
+            assert np.array_equal(p.matrix, q.matrix)
+
+
 def test_same_seed_same_result_other_seed_different():
     a = place(count=5, seed=11)
     b = place(count=5, seed=11)
