@@ -451,7 +451,8 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
                                       spawnBounds.min.z - w.settings.wakeDepth;
                              }),
               woken.end());
-  double largest = 0;
+  // Context reaches as far as anything moving can: a woken item, or the candidate tipping over.
+  double largest = 2.0 * length(spawn.box.halfExtents);
   for (int id : woken) largest = std::max(largest, w.items[static_cast<std::size_t>(id)].bounds.diagonal());
   const std::vector<int> context = w.near(expanded(reach, largest + w.settings.wakeMargin));
 
