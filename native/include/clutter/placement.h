@@ -60,8 +60,9 @@ class BatchState {
 struct PlacementSettings {
   bool screening = true;       // false: settle every candidate (slow; the reference for screening)
   // Settle at most one candidate in this many (screened search). The predictions are close
-  // enough that 1 in 30 placed as well as 1 in 10 on the figure 8 desk, at half the cost.
-  int settleShare = 30;
+  // enough that 1 in 40 placed as well as 1 in 10 on the figure 8 desk (paired over 30 seeds:
+  // 101.2% and 102.0% of settling every candidate), at about half the cost.
+  int settleShare = 40;
   int minSettles = 3;
   int maxSettles = 16;
   int threads = 0;             // for the screening's predictions; 0: one per core
