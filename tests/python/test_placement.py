@@ -504,15 +504,15 @@ CANCEL_LATENCY = 1.0
 LONG = dict(count=200, population=(12, 12), generations=(12, 12))
 
 
-@pytest.mark.threads
-def test_cancel_from_another_thread_during_a_long_placement():
+def cancel_during(call, after):
+    """Runs call(ctx) and cancels ctx from another thread `after` seconds in; returns how the call
+    ended, the progress when cancel() came (None when the call ended first) and the latency."""
     ctx = cn.Context()
-    cancelled_at = []
-    progress_at_cancel = []
+    cancelled_at, progress_at_cancel = [], []
     finished = threading.Event()
 
     def canceller():
-        finished.wait(0.4)
+        finished.wait(after)
         if not finished.is_set():
             progress_at_cancel.append(ctx.progress)
             cancelled_at.append(time.perf_counter())
@@ -523,7 +523,7 @@ def test_cancel_from_another_thread_during_a_long_placement():
     thread.start()
     outcome = None
     try:
-        cn.place_clutter([desk()], library(), seed=0, context=ctx, **LONG)
+        call(ctx)
         outcome = "returned normally"
     except cn.Cancelled:
         outcome = "cancelled"
@@ -532,43 +532,30 @@ def test_cancel_from_another_thread_during_a_long_placement():
         finished.set()
         thread.join(10)
     assert cancelled_at, f"the call ended ({outcome}) after {raised_at - start:.2f} s, before the cancel"
+    return outcome, progress_at_cancel[0], raised_at - cancelled_at[0]
+
+
+@pytest.mark.threads
+def test_cancel_from_another_thread_during_a_long_placement():
+    outcome, progress, latency = cancel_during(
+        lambda ctx: cn.place_clutter([desk()], library(), seed=0, context=ctx, **LONG), after=0.4
+    )
     assert outcome == "cancelled"
-    assert 0.0 < progress_at_cancel[0] < 1.0, progress_at_cancel
-    latency = raised_at - cancelled_at[0]
+    assert 0.0 < progress < 1.0, progress
     assert latency < CANCEL_LATENCY, f"Cancelled arrived {latency:.2f} s after cancel()"
 
 
 @pytest.mark.threads
 def test_cancel_reaches_the_scene_analysis_of_place_clutter():
-    """A huge furniture mesh: the cancel lands while its regions are found, and its progress stays
-    within the analysis's share of the whole call."""
+    """A huge furniture mesh: the cancel lands while its regions are found (about 3 s here), and
+    its progress stays within the analysis's share of the whole call."""
     floor = grid(1000, name="floor")
-    ctx = cn.Context()
-    cancelled_at, progress_at_cancel = [], []
-    finished = threading.Event()
-
-    def canceller():
-        finished.wait(0.3)
-        if not finished.is_set():
-            progress_at_cancel.append(ctx.progress)
-            cancelled_at.append(time.perf_counter())
-            ctx.cancel()
-
-    thread = threading.Thread(target=canceller, daemon=True)
-    thread.start()
-    outcome = None
-    try:
-        cn.place_clutter([floor], library(), count=5, seed=0, context=ctx)
-        outcome = "returned normally"
-    except cn.Cancelled:
-        outcome = "cancelled"
-    finally:
-        raised_at = time.perf_counter()
-        finished.set()
-        thread.join(10)
-    assert cancelled_at and outcome == "cancelled", outcome
-    assert 0.0 <= progress_at_cancel[0] <= 0.05, progress_at_cancel
-    assert raised_at - cancelled_at[0] < CANCEL_LATENCY
+    outcome, progress, latency = cancel_during(
+        lambda ctx: cn.place_clutter([floor], library(), count=5, seed=0, context=ctx), after=0.3
+    )
+    assert outcome == "cancelled"
+    assert 0.0 <= progress <= 0.05, progress
+    assert latency < CANCEL_LATENCY, f"Cancelled arrived {latency:.2f} s after cancel()"
 
 
 @pytest.mark.threads
