@@ -146,13 +146,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
     std::string lastReason;
     bool placed = false;
     for (int attempt = 0; attempt <= settings.retries && item >= 0 && !placed; ++attempt) {
-      const ItemShape& shape = library.shape(item);
-      const double scale = worldScale(item);
-      ItemBody body;
-      body.halfExtents = shape.size * (0.5 * scale);
-      for (const Vec3& p : shape.hull) body.hull.push_back((p - shape.centreOffset) * scale);
-      body.params = library.resolve(item);
-      body.scale = scale;
+      const ItemBody body = itemBody(library, item, worldScale(item));
       std::vector<OrientedBox> mates;
       for (int id : batchMembers[{job.region, job.draw.batch}]) mates.push_back(world.itemBox(id));
       const BatchState batch(std::move(mates));

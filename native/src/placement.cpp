@@ -95,6 +95,16 @@ bool centreSupported(const std::vector<std::pair<int, int>>& supported) {
 
 }  // namespace
 
+ItemBody itemBody(const Library& library, int item, double scale) {
+  const ItemShape& shape = library.shape(item);
+  ItemBody body;
+  body.halfExtents = shape.size * (0.5 * scale);
+  for (const Vec3& p : shape.hull) body.hull.push_back((p - shape.centreOffset) * scale);
+  body.params = library.resolve(item);
+  body.scale = scale;
+  return body;
+}
+
 BatchState::BatchState(std::vector<OrientedBox> boxes) : boxes_(std::move(boxes)), hull_(patterns::batchHull(boxes_)) {
   for (const OrientedBox& b : boxes_) rotations_.push_back(b.rotation);
 }

@@ -175,10 +175,7 @@ TEST(Job, ScreenedSearchMatchesSettlingEveryCandidateItemByItem) {
     const std::vector<Draw> draws = drawItems(composition, lib, 8, random, [](int) { return true; });
     std::map<int, std::vector<int>> batches;
     for (std::size_t j = 0; j < draws.size(); ++j) {
-      const ItemShape& shape = lib.shape(draws[j].item);
-      ItemBody body;
-      body.halfExtents = shape.size * 0.5;
-      body.params = lib.resolve(draws[j].item);
+      const ItemBody body = itemBody(lib, draws[j].item, 1.0);
       std::vector<OrientedBox> mates;
       for (int id : batches[draws[j].batch]) mates.push_back(world.itemBox(id));
       const BatchState batch(std::move(mates));

@@ -36,6 +36,8 @@ struct ItemBody {
   ResolvedParams params;
   double scale = 1;  // world size over library size
 };
+// Library item `item` at `scale` times its library size.
+ItemBody itemBody(const Library& library, int item, double scale);
 
 struct Genome {
   double x = 0, y = 0;  // world position of the box centre over the region
