@@ -35,7 +35,7 @@ std::complex<double> quarterTurnYaw(const Quat& rotation) {
 // 2-theta space: each local axis's horizontal part squared, weighted by a different cube root
 // of unity so that no two perpendicular axes cancel. Equal for equal headings of equal faces.
 std::complex<double> halfTurnYaw(const Quat& rotation) {
-  const std::complex<double> weights[3] = {1.0, std::polar(1.0, 2 * M_PI / 3), std::polar(1.0, 4 * M_PI / 3)};
+  static const std::complex<double> weights[3] = {1.0, std::polar(1.0, 2 * M_PI / 3), std::polar(1.0, 4 * M_PI / 3)};
   const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   std::complex<double> sum = 0;
   for (int i = 0; i < 3; ++i) {
@@ -178,21 +178,30 @@ double positionalConformity(const OrientedBox& box, const std::vector<OrientedBo
 // (1 + cos of the angle between the item's local +Z and world up) / 2.
 double defaultOrientation(const Quat& rotation) { return clamp01(0.5 * (1.0 + rotation.rotate(kWorldUp).z)); }
 
-// Product of two agreements with the batch: world up seen in the item's frame (which face is up,
-// independent of yaw) against the batch's mean, as (1 + cos)/2; and the yaw of the horizontal
-// sides modulo 90 degrees against the batch's circular mean, as (1 + cos 4*dtheta)/2.
-double orientationConformity(const Quat& rotation, const std::vector<Quat>& batch) {
-  if (batch.empty()) return 1.0;
-  Vec3 meanUp;
-  std::complex<double> meanYaw = 0;
+BatchOrientation batchOrientation(const std::vector<Quat>& batch) {
+  BatchOrientation out;
+  out.items = batch.size();
   for (const Quat& q : batch) {
-    meanUp += q.conjugate().rotate(kWorldUp);
+    out.meanUp += q.conjugate().rotate(kWorldUp);
     const std::complex<double> y = halfTurnYaw(q);
-    if (std::abs(y) > kTiny) meanYaw += y / std::abs(y);
+    if (std::abs(y) > kTiny) out.meanYaw += y / std::abs(y);
   }
+  return out;
+}
+
+// Product of two agreements with the batch: world up seen in the item's frame (which face is up,
+// independent of yaw) against the batch's mean, as (1 + cos)/2; and the heading modulo a half
+// turn against the batch's circular mean (see halfTurnYaw), 0 at a quarter turn.
+double orientationConformity(const Quat& rotation, const BatchOrientation& batch) {
+  if (batch.items == 0) return 1.0;
   const Vec3 up = rotation.conjugate().rotate(kWorldUp);
-  const double upScore = length(meanUp) > kTiny ? clamp01(0.5 * (1.0 + dot(up, normalized(meanUp)))) : 0.5;
-  return clamp01(upScore * phaseAgreement(halfTurnYaw(rotation), meanYaw));
+  const double upScore =
+      length(batch.meanUp) > kTiny ? clamp01(0.5 * (1.0 + dot(up, normalized(batch.meanUp)))) : 0.5;
+  return clamp01(upScore * phaseAgreement(halfTurnYaw(rotation), batch.meanYaw));
+}
+
+double orientationConformity(const Quat& rotation, const std::vector<Quat>& batch) {
+  return orientationConformity(rotation, batchOrientation(batch));
 }
 
 // 1 - (angle between the box's horizontal sides and the nearest region edge, folded to [0, 45

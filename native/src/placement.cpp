@@ -106,7 +106,9 @@ ItemBody itemBody(const Library& library, int item, double scale) {
 }
 
 BatchState::BatchState(std::vector<OrientedBox> boxes) : boxes_(std::move(boxes)), hull_(patterns::batchHull(boxes_)) {
-  for (const OrientedBox& b : boxes_) rotations_.push_back(b.rotation);
+  std::vector<Quat> rotations;
+  for (const OrientedBox& b : boxes_) rotations.push_back(b.rotation);
+  orientation_ = patterns::batchOrientation(rotations);
 }
 
 Placer::Placer(PhysicsWorld& world, const RayScene& rays, const PlacementSettings& settings)
@@ -178,7 +180,7 @@ void Placer::scoreHow(const ItemBody& item, const BatchState& batch, const Quat&
                       const std::optional<Vec3>& away, PatternScores& s) {
   const PatternWeights& w = item.params.patterns;
   s.defaultOrientation = patterns::defaultOrientation(rotation);
-  if (w.orientationConformity > 0) s.orientationConformity = patterns::orientationConformity(rotation, batch.rotations());
+  if (w.orientationConformity > 0) s.orientationConformity = patterns::orientationConformity(rotation, batch.orientation());
   if (w.facing > 0 && item.params.facingAxis >= 0) {
     static const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     s.facing = patterns::facing(rotation, axes[item.params.facingAxis], away);

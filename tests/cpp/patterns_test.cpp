@@ -163,7 +163,7 @@ TEST(PatternsDefaultOrientation, UprightSidewaysUpsideDown) {
 }
 
 TEST(PatternsOrientationConformity, HalfTurnsMatchAndQuarterTurnsDoNot) {
-  EXPECT_EQ(patterns::orientationConformity(yawFace(13), {}), 1.0);
+  EXPECT_EQ(patterns::orientationConformity(yawFace(13), std::vector<Quat>{}), 1.0);
   const std::vector<Quat> batch{yawFace(10)};
   EXPECT_NEAR(patterns::orientationConformity(yawFace(10), batch), 1.0, 1e-12);
   EXPECT_NEAR(patterns::orientationConformity(yawFace(190), batch), 1.0, 1e-12);

@@ -2,6 +2,7 @@
 // The pattern evaluation functions of paper 4.2.1, each returning a value in [0, 1], and the
 // weighted mean that makes a candidate's fitness. All are pure functions of their arguments.
 #include <array>
+#include <complex>
 #include <optional>
 #include <vector>
 
@@ -71,6 +72,15 @@ double defaultOrientation(const Quat& rotation);
 // 1 when the item's rotation matches the batch's mean orientation, modulo a box's symmetry (a
 // half turn about its up axis: a book turned a quarter turn is not in line), 0 at a quarter turn.
 double orientationConformity(const Quat& rotation, const std::vector<Quat>& batch);
+// What orientation conformity needs of a batch, computed once for the many candidates of an item:
+// the sum of world up seen in each item's frame, and of their unit half-turn headings.
+struct BatchOrientation {
+  Vec3 meanUp;
+  std::complex<double> meanYaw = 0;
+  std::size_t items = 0;
+};
+BatchOrientation batchOrientation(const std::vector<Quat>& batch);
+double orientationConformity(const Quat& rotation, const BatchOrientation& batch);
 // 1 when the side of the box nearest the region's edge is parallel to that edge, 0 at 45 degrees.
 double boundaryAlignment(const OrientedBox& box, const RegionShape& region);
 // 1 when nothing moved, falling as earlier items are pushed (translation relative to the item's

@@ -51,12 +51,12 @@ class BatchState {
   explicit BatchState(std::vector<OrientedBox> boxes = {});
   const std::vector<OrientedBox>& boxes() const { return boxes_; }
   const patterns::BatchHull& hull() const { return hull_; }
-  const std::vector<Quat>& rotations() const { return rotations_; }
+  const patterns::BatchOrientation& orientation() const { return orientation_; }
 
  private:
   std::vector<OrientedBox> boxes_;
   patterns::BatchHull hull_;
-  std::vector<Quat> rotations_;
+  patterns::BatchOrientation orientation_;
 };
 
 struct PlacementSettings {
