@@ -113,8 +113,12 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
   // One ray scene of ALL geometry, so that one object can hide another's regions.
   auto scene = std::make_shared<RayScene>();
   RayScene& rays = *scene;
-  for (const SceneObject& o : objects)
-    rays.addMesh(o.mesh.vertices, o.mesh.triangles.empty() ? triangulate(o.mesh) : o.mesh.triangles);
+  for (const SceneObject& o : objects) {
+    if (o.mesh.triangles.empty())
+      rays.addMesh(o.mesh.vertices, triangulate(o.mesh));
+    else
+      rays.addMesh(o.mesh.vertices, o.mesh.triangles);  // not through ?:, which would copy them
+  }
   rays.commit(context);
   checkCancelled(context);
   setProgress(context, 0.5);

@@ -34,8 +34,11 @@ void weighRegions(std::vector<RegionScore>& regions, const WeightingSettings& se
   for (const RegionScore& r : regions)
     if (r.dropReason.empty()) largest = std::max(largest, r.area);
   const bool byVisibility = settings.visibilityWeights();
-  for (RegionScore& r : regions)
-    r.weight = r.dropReason.empty() ? (r.area / largest) * (byVisibility ? r.visibility : 1.0) * r.attraction : 0.0;
+  for (RegionScore& r : regions) {
+    // largest is 0 only when every kept region has no area (min_area 0 allows it): weight 0, not NaN.
+    const double share = largest > 0 ? r.area / largest : 0.0;
+    r.weight = r.dropReason.empty() ? share * (byVisibility ? r.visibility : 1.0) * r.attraction : 0.0;
+  }
 }
 
 }  // namespace clutter

@@ -25,6 +25,17 @@ TEST(Weighting, DismissModeIgnoresVisibilityInWeight) {
   EXPECT_NE(r[5].dropReason.find("attraction"), std::string::npos);
 }
 
+TEST(Weighting, RegionsWithNoAreaWeighNothingRatherThanNaN) {
+  // min_area 0 and visibility_threshold 0 keep a region of no area; alone, it must weigh 0.
+  WeightingSettings s;
+  s.notionalMinArea = 0;
+  s.visibilityThreshold = 0;
+  std::vector<RegionScore> r = {{0.0, 0.0, 1.0, 0, ""}};
+  dropSmallRegions(r, s);
+  weighRegions(r, s);
+  EXPECT_EQ(r[0].weight, 0.0);
+}
+
 TEST(Weighting, WeightModeScalesByVisibility) {
   WeightingSettings s;
   s.use = VisibilityUse::Weight;
