@@ -57,7 +57,6 @@ TEST(Job, Figure8DeskClutterFormsLoosePilesOnTheDesk) {
   test::expectPlausible(scene, lib, piled);
 
   // A random scatter of the same items: only containment counts.
-  Library scatter = test::deskLibrary();
   TagSet same = tags;
   JobSettings s = deskSettings(14);
   ClassParams none;
@@ -206,6 +205,7 @@ TEST(Job, DeterministicForASeed) {
   const Library lib = test::deskLibrary();
   const JobResult a = placeClutter(scene, lib, TagSet{}, deskSettings(6));
   const JobResult b = placeClutter(scene, lib, TagSet{}, deskSettings(6));
+  ASSERT_GT(a.placed.size(), 0u);
   ASSERT_EQ(a.placed.size(), b.placed.size());
   for (std::size_t i = 0; i < a.placed.size(); ++i) {
     EXPECT_EQ(a.placed[i].itemPath, b.placed[i].itemPath);
@@ -222,6 +222,7 @@ TEST(Job, SameResultWhateverTheThreadCount) {
   tags.defaultTag.composition = {{"books", 0.5}, {"papers", 0.5}};
   const JobResult a = placeClutter(test::deskScene(), test::deskLibrary(), tags, one);
   const JobResult b = placeClutter(test::deskScene(), test::deskLibrary(), tags, two);
+  ASSERT_GT(a.placed.size(), 0u);
   ASSERT_EQ(a.placed.size(), b.placed.size());
   EXPECT_EQ(a.posesPredicted, b.posesPredicted);
   for (std::size_t i = 0; i < a.placed.size(); ++i)
@@ -253,11 +254,14 @@ TEST(Job, ItemsTallerThanTheClearanceAreNeverChosen) {
   s.analysis.weighting.visibilityThreshold = 0.0;
   const std::vector<SceneObject> scene{{"cubby", cubby, 1.0}};
   const JobResult r = placeClutter(scene, lib, TagSet{}, s);
+  int under = 0;
   for (const PlacedRecord& p : r.placed) {
     if (p.regionObject == "cubby" && p.pose.position.z < 0.08) {
       EXPECT_EQ(p.itemPath, "things/flat");
+      ++under;
     }
   }
+  EXPECT_GT(under, 0) << "something must be placed under the lid for the test to say anything";
 }
 
 }  // namespace

@@ -53,15 +53,9 @@ def test_context_may_be_passed_as_none():
 def test_context_cancelled_before_the_call_raises_cancelled():
     ctx = cn.Context()
     ctx.cancel()
-    with pytest.raises(cn.Cancelled):
+    # Cancelled, which an `except ValueError` around bad input would not swallow.
+    with pytest.raises(cn.Cancelled, match="cancel"):
         cn.analyse_scene([box(name="cube")], context=ctx)
-    # Not something a `except ValueError` around bad input would swallow.
-    try:
-        cn.analyse_scene([box(name="cube")], context=ctx)
-    except ValueError:  # pragma: no cover - a failure path
-        pytest.fail("Cancelled was caught as ValueError")
-    except cn.Cancelled as exc:
-        assert "cancel" in str(exc)
     # A new context works normally afterwards.
     fresh = cn.Context()
     assert len(cn.analyse_scene([box(name="cube")], context=fresh).regions) == 1

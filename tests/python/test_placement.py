@@ -228,6 +228,7 @@ def test_crowded_small_table_neither_interpenetrates_nor_floats():
 def test_same_result_with_one_thread_or_two():
     a = place(count=6, seed=5, threads=1)
     b = place(count=6, seed=5, threads=2)
+    assert a.placed
     assert [p.item_path for p in a.placed] == [p.item_path for p in b.placed]
     for p, q in zip(a.placed, b.placed):
         assert np.array_equal(p.matrix, q.matrix)
@@ -238,6 +239,7 @@ def test_calls_running_at_once_give_what_each_gives_alone():
     # ODE's solver draws from one process-wide generator; two calls settling at the same moment
     # must not take each other's numbers.
     solo = place(count=15, seed=8)
+    assert solo.placed
     results = [None, None]
 
     def run(k):
@@ -493,8 +495,17 @@ def test_progress_is_one_after_a_successful_call():
     assert result.placed
     assert ctx.progress == 1.0
     assert ctx.cancelled is False
-    # Reused for a second call: it restarts and again ends at 1.
-    place(count=2, context=ctx)
+    # Reused for a second call: it restarts (seen from inside the call) and again ends at 1.
+    seen = []
+    thread = threading.Thread(target=lambda: seen.append(place(count=40, context=ctx)))
+    thread.start()
+    lowest = 1.0
+    while thread.is_alive():
+        lowest = min(lowest, ctx.progress)
+        time.sleep(0.001)
+    thread.join()
+    assert seen and seen[0].placed
+    assert lowest < 1.0, "progress did not restart"
     assert ctx.progress == 1.0
 
 

@@ -57,7 +57,7 @@ def test_region_arrays_have_documented_dtypes_and_shapes():
     for name in ("area", "plane_offset", "visibility", "clearance", "weight"):
         assert isinstance(getattr(region, name), float), name
     loops = region.boundary_loops
-    assert isinstance(loops, list)
+    assert isinstance(loops, list) and len(loops) == 1
     for loop in loops:
         assert isinstance(loop, np.ndarray)
         assert loop.dtype == np.float64 and loop.ndim == 2 and loop.shape[1] == 3
