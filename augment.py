@@ -159,8 +159,8 @@ def main(argv):
             job.discard()
             raise job.error or RuntimeError("cancelled")
         job.finish()
-    except (ValueError, RuntimeError) as exc:
-        _fail(str(exc), 1)
+    except Exception as exc:  # any failure of the run exits 1, never 0 with a traceback
+        _fail(str(exc) if isinstance(exc, (ValueError, RuntimeError)) else f"{type(exc).__name__}: {exc}", 1)
     print("Clutter: " + job.summary)
     for w in warnings + job.warnings:
         print("warning: " + w)
