@@ -127,7 +127,6 @@ std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSi
   Landing landing;
   Body& body = landing.body;
   body.box = {{genome.x, genome.y, site.shape.height}, rotationOf(genome), item.halfExtents};
-  body.hull = item.hull;
   const double hz = verticalHalfExtent(body.box);
   const double base = site.shape.height;
   const double ceiling = std::isfinite(site.clearance) ? base + site.clearance - 1e-4 : base + 2.0 + 4 * hz;
@@ -245,7 +244,9 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
                                   const Body& spawn, SettleResult& settled) {
   // Below this its bottom is surely more than the allowance under the region: it fell off.
   const double fallen = site.shape.height - kFallAllowance;
-  settled = world_.settle(spawn, fallen);
+  Body body = spawn;
+  body.hull = item.hull;  // landings leave it out: only a settle needs it
+  settled = world_.settle(body, fallen);
   OrientedBox box{settled.pose.position, settled.pose.rotation, item.halfExtents};
   Evaluation e;
   std::optional<Vec3> away;
@@ -511,6 +512,7 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
     }
   }
   if (!out.placed && out.reason.empty()) out.reason = seen.empty() ? "no pose fits under what is above" : "no acceptable pose";
+  if (out.placed) out.spawn.hull = item.hull;  // for the commit
   if (out.placed) out.reason.clear();
   return out;
 }
