@@ -430,6 +430,21 @@ std::vector<std::array<double, 2>> convexHull2D(std::vector<std::array<double, 2
   return hull;
 }
 
+bool convexHullContains2D(std::vector<std::array<double, 2>> points, const std::array<double, 2>& p) {
+  const std::vector<std::array<double, 2>> hull = convexHull2D(std::move(points));  // counter-clockwise
+  if (hull.size() >= 3) {
+    for (std::size_t i = 0; i < hull.size(); ++i)
+      if (cross2(hull[i], hull[(i + 1) % hull.size()], p) < 0) return false;
+    return true;
+  }
+  if (hull.size() == 2) {  // collinear: p on the segment
+    const auto& a = hull[0];
+    const auto& b = hull[1];
+    return cross2(a, b, p) == 0 && (p[0] - a[0]) * (p[0] - b[0]) + (p[1] - a[1]) * (p[1] - b[1]) <= 0;
+  }
+  return hull.size() == 1 && hull[0] == p;
+}
+
 double convexHullArea2D(const std::vector<std::array<double, 2>>& points) {
   const std::vector<std::array<double, 2>> hull = convexHull2D(points);
   if (hull.size() < 3) return 0.0;

@@ -16,6 +16,7 @@
 #include <mutex>
 
 #include "clutter/errors.h"
+#include "clutter/hull.h"
 #include "detail/parallel.h"
 
 namespace clutter {
@@ -75,22 +76,12 @@ std::vector<FootprintPoint> footprint(const OrientedBox& b) {
   return points;
 }
 
-// Whether the centre (0, 0) lies within the convex hull of the supported grid offsets: no open
-// half-plane through it may hold them all.
+// Whether the centre (0, 0) lies in the closed convex hull of the supported grid offsets (on its
+// boundary too: over a line of support the item may rest, and its settle judges that).
 bool centreSupported(const std::vector<std::pair<int, int>>& supported) {
-  for (const auto& s : supported)
-    if (s.first == 0 && s.second == 0) return true;
-  for (int k = 0; k < 16; ++k) {
-    const double t = k * M_PI / 8, dx = std::cos(t), dy = std::sin(t);
-    bool allOnOneSide = true;
-    for (const auto& s : supported)
-      if (s.first * dx + s.second * dy <= 1e-9) {
-        allOnOneSide = false;
-        break;
-      }
-    if (allOnOneSide) return false;
-  }
-  return supported.size() >= 2;
+  std::vector<std::array<double, 2>> points;
+  for (const auto& s : supported) points.push_back({static_cast<double>(s.first), static_cast<double>(s.second)});
+  return convexHullContains2D(std::move(points), {0.0, 0.0});
 }
 
 }  // namespace

@@ -194,6 +194,20 @@ TEST(Hull, Area2D) {
   EXPECT_NEAR(convexHullArea2D(hex), 1.5 * std::sqrt(3.0), 1e-12);
 }
 
+TEST(Hull2D, ContainsIsExactForGridPoints) {
+  // A narrow triangle that sixteen probing directions (the old support test) could not separate
+  // from the centre, though the centre lies outside it.
+  EXPECT_FALSE(convexHullContains2D({{2, 1}, {-1, -1}, {2, 0}}, {0, 0}));
+  EXPECT_TRUE(convexHullContains2D({{2, 1}, {-1, -1}, {-2, 1}}, {0, 0}));
+  EXPECT_TRUE(convexHullContains2D({{-1, 0}, {1, 0}, {1, 1}}, {0, 0})) << "on an edge";
+  EXPECT_TRUE(convexHullContains2D({{-2, 0}, {1, 0}, {2, 0}}, {0, 0})) << "on a segment of collinear points";
+  EXPECT_FALSE(convexHullContains2D({{1, 0}, {2, 0}}, {0, 0})) << "on the segment's line, beyond it";
+  EXPECT_FALSE(convexHullContains2D({{0, 1}, {1, 1}}, {0, 0}));
+  EXPECT_TRUE(convexHullContains2D({{0, 0}}, {0, 0}));
+  EXPECT_FALSE(convexHullContains2D({{1, 1}}, {0, 0}));
+  EXPECT_FALSE(convexHullContains2D({}, {0, 0}));
+}
+
 TEST(Hull2D, CounterClockwiseWithoutDuplicatesOrCollinearPoints) {
   const auto hull = convexHull2D({{1, 1}, {0, 0}, {1, 0}, {0.5, 0}, {0, 1}, {0.5, 0.5}, {0, 0}});
   ASSERT_EQ(hull.size(), 4u);

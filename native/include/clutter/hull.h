@@ -21,6 +21,9 @@ ConvexHull convexHull(const std::vector<Vec3>& points);
 // The 2D convex hull of points (x, y), counter-clockwise, collinear points dropped; fewer than 3
 // corners when the points span no area. Throws InvalidInput for a non-finite point.
 std::vector<std::array<double, 2>> convexHull2D(std::vector<std::array<double, 2>> points);
+// Whether p lies in the closed convex hull of points (x, y): inside or on its boundary, which
+// for points on one line is the segment between the outermost. Exact for small integers.
+bool convexHullContains2D(std::vector<std::array<double, 2>> points, const std::array<double, 2>& p);
 // Area of the 2D convex hull of points (x, y).
 double convexHullArea2D(const std::vector<std::array<double, 2>>& points);
 
