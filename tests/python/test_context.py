@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import threading
-import time
 
 import pytest
 
 import clutter_native as cn
+from cancel_check import cancel_during
 from clutter_meshes import BOX_TOP, box, grid
 from gil_check import assert_releases_gil
 
@@ -72,43 +72,14 @@ def test_bad_input_wins_over_a_cancelled_context():
 @pytest.mark.threads
 @pytest.mark.parametrize("when", ["after 0.3 s", "at progress 0.3", "at progress 0.5"])
 def test_cancel_from_another_thread_during_a_long_call(big_grid, when):
-    ctx = cn.Context()
-    cancelled_at = []
-    progress_at_cancel = []
-    finished = threading.Event()
-
-    def canceller():
-        if when == "after 0.3 s":
-            finished.wait(0.3)
-        else:
-            level = float(when.split()[-1])
-            while not finished.is_set() and ctx.progress < level:
-                time.sleep(0.001)
-        if not finished.is_set():
-            cancelled_at.append(time.perf_counter())
-            progress_at_cancel.append(ctx.progress)
-            ctx.cancel()
-
-    thread = threading.Thread(target=canceller, daemon=True)
-    thread.start()
-    start = time.perf_counter()
-    outcome = None
-    try:
-        cn.analyse_scene([big_grid], visibility_rays=256, context=ctx)
-        outcome = "returned normally"
-    except cn.Cancelled:
-        outcome = "cancelled"
-    finally:
-        raised_at = time.perf_counter()
-        finished.set()
-        thread.join(10)
-    assert cancelled_at, f"the call ended ({outcome}) after {raised_at - start:.2f} s, before the cancel"
-    assert outcome == "cancelled"
-    assert ctx.cancelled
-    latency = raised_at - cancelled_at[0]
-    assert latency < CANCEL_LATENCY, (
-        f"Cancelled arrived {latency:.2f} s after cancel() (cancelled {when}, "
-        f"{cancelled_at[0] - start:.2f} s into the call, progress then {progress_at_cancel[0]})"
+    level = None if when == "after 0.3 s" else float(when.split()[-1])
+    run = cancel_during(lambda ctx: cn.analyse_scene([big_grid], visibility_rays=256, context=ctx),
+                        after=0.3, at_progress=level)
+    assert run.outcome == "cancelled"
+    assert run.cancelled
+    assert run.latency < CANCEL_LATENCY, (
+        f"Cancelled arrived {run.latency:.2f} s after cancel() (cancelled {when}, "
+        f"{run.into:.2f} s into the call, progress then {run.progress})"
     )
 
 

@@ -13,6 +13,7 @@ import pytest
 
 import clutter_native as cn
 from clutter_meshes import BOX_TOP, box, grid
+from cancel_check import cancel_during
 from gil_check import assert_releases_gil
 
 # Small GA budgets keep each call well under a second.
@@ -515,45 +516,12 @@ CANCEL_LATENCY = 1.0
 LONG = dict(count=200, population=(12, 12), generations=(12, 12))
 
 
-def cancel_during(call, after):
-    """Runs call(ctx) and cancels ctx from another thread `after` seconds in; returns how the call
-    ended, the progress when cancel() came (None when the call ended first) and the latency."""
-    ctx = cn.Context()
-    cancelled_at, progress_at_cancel = [], []
-    finished = threading.Event()
-
-    def canceller():
-        finished.wait(after)
-        if not finished.is_set():
-            progress_at_cancel.append(ctx.progress)
-            cancelled_at.append(time.perf_counter())
-            ctx.cancel()
-
-    thread = threading.Thread(target=canceller, daemon=True)
-    start = time.perf_counter()
-    thread.start()
-    outcome = None
-    try:
-        call(ctx)
-        outcome = "returned normally"
-    except cn.Cancelled:
-        outcome = "cancelled"
-    finally:
-        raised_at = time.perf_counter()
-        finished.set()
-        thread.join(10)
-    assert cancelled_at, f"the call ended ({outcome}) after {raised_at - start:.2f} s, before the cancel"
-    return outcome, progress_at_cancel[0], raised_at - cancelled_at[0]
-
-
 @pytest.mark.threads
 def test_cancel_from_another_thread_during_a_long_placement():
-    outcome, progress, latency = cancel_during(
-        lambda ctx: cn.place_clutter([desk()], library(), seed=0, context=ctx, **LONG), after=0.4
-    )
-    assert outcome == "cancelled"
-    assert 0.0 < progress < 1.0, progress
-    assert latency < CANCEL_LATENCY, f"Cancelled arrived {latency:.2f} s after cancel()"
+    run = cancel_during(lambda ctx: cn.place_clutter([desk()], library(), seed=0, context=ctx, **LONG), after=0.4)
+    assert run.outcome == "cancelled"
+    assert 0.0 < run.progress < 1.0, run.progress
+    assert run.latency < CANCEL_LATENCY, f"Cancelled arrived {run.latency:.2f} s after cancel()"
 
 
 @pytest.mark.threads
@@ -561,12 +529,10 @@ def test_cancel_reaches_the_scene_analysis_of_place_clutter():
     """A huge furniture mesh: the cancel lands while its regions are found (about 3 s here), and
     its progress stays within the analysis's share of the whole call."""
     floor = grid(1000, name="floor")
-    outcome, progress, latency = cancel_during(
-        lambda ctx: cn.place_clutter([floor], library(), count=5, seed=0, context=ctx), after=0.3
-    )
-    assert outcome == "cancelled"
-    assert 0.0 <= progress <= 0.05, progress
-    assert latency < CANCEL_LATENCY, f"Cancelled arrived {latency:.2f} s after cancel()"
+    run = cancel_during(lambda ctx: cn.place_clutter([floor], library(), count=5, seed=0, context=ctx), after=0.3)
+    assert run.outcome == "cancelled"
+    assert 0.0 <= run.progress <= 0.05, run.progress
+    assert run.latency < CANCEL_LATENCY, f"Cancelled arrived {run.latency:.2f} s after cancel()"
 
 
 @pytest.mark.threads
