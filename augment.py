@@ -80,7 +80,7 @@ def main(argv):
     import clutter_panel
     if not hasattr(bpy.types.Scene, "clutter"):
         clutter_panel.register()
-    from clutter_panel import demo, library_io, native, pipeline, render
+    from clutter_panel import demo, native, pipeline, render
     from clutter_panel.core import tags as core_tags
 
     try:

@@ -8,7 +8,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
-from clutter_panel import library_io, operators, pipeline  # noqa: E402
+from clutter_panel import library_io, operators  # noqa: E402
 from test_library_io import real_library_folder  # noqa: E402
 
 

@@ -4,7 +4,6 @@ overwrite the input, the demo run with report and renders, and the same seed giv
 import json
 import os
 import subprocess
-import sys
 
 import pytest
 

@@ -1,7 +1,6 @@
 """The bpy-free core of the add-on (clutter_panel.core). Runs inside Blender or under plain pytest."""
 
 import json
-import math
 import types
 
 import pytest

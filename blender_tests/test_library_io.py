@@ -32,7 +32,6 @@ def write_ply(path, lo, hi):
 
 
 def write_stl(path, lo, hi):
-    import itertools
     v = np.array([(x, y, z) for z in (lo[2], hi[2]) for y in (lo[1], hi[1]) for x in (lo[0], hi[0])])
     quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (1, 3, 7, 5), (3, 2, 6, 7), (2, 0, 4, 6)]
     with open(path, "w") as fh:

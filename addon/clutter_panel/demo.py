@@ -15,7 +15,7 @@ demo can be committed and run anywhere. :func:`build` makes, in the scene:
 from __future__ import annotations
 
 import math
-from typing import Dict, Iterable, List, Sequence, Tuple
+from typing import Dict, Iterable, Tuple
 
 import bmesh
 import bpy

@@ -10,9 +10,9 @@ the scene as it was.
 from __future__ import annotations
 
 import bpy
-from bpy.props import EnumProperty, IntProperty
+from bpy.props import EnumProperty
 
-from . import native, pipeline, preview
+from . import pipeline, preview
 
 
 def _props(context):

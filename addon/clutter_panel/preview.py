@@ -15,7 +15,7 @@ The mesh lives in its own collection, which Find Regions replaces and
 
 from __future__ import annotations
 
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, List, Sequence, Tuple
 
 import bpy
 import numpy as np
@@ -87,7 +87,6 @@ def build(scene, exported: Sequence[dict], rows: Sequence[Tuple[str, int, Sequen
     face_colour: List[Tuple[float, ...]] = []
     face_material: List[int] = []
     n_verts = 0
-    loop_starts: List[np.ndarray] = []
     bucket_of_material: Dict[str, int] = {}
     materials: List = []
     for row, (name, _first, polys, weight, dismissed) in enumerate(rows):

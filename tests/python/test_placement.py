@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 import clutter_native as cn
-from clutter_meshes import BOX_TOP, box, grid
 from cancel_check import cancel_during
+from clutter_meshes import BOX_TOP, box, grid
 from gil_check import assert_releases_gil
 
 # Small GA budgets keep each call well under a second.

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 import os
-from typing import List, Optional, Sequence
+from typing import Sequence
 
 from .settings import COLLISION_SHAPES, HEMISPHERES, VISIBILITY_USES, Settings
 

@@ -23,7 +23,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from typing import Any, Dict, Iterable, List, Mapping, Optional
+from typing import Any, Dict, Iterable, List, Mapping
 
 FLOAT_KEYS = ("edge_weight", "neatness", "batch_likelihood", "notional_scale")
 PATTERN_NAMES = (

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, fields
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Tuple
 
 VISIBILITY_USES = ("auto", "dismiss", "weight")
 HEMISPHERES = ("local", "furniture", "scene")
