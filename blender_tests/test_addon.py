@@ -46,11 +46,14 @@ def test_bl_info_and_manifest_agree():
 
 
 def test_no_bgl_anywhere():
-    for name in os.listdir(ADDON):
-        if name.endswith(".py"):
-            with open(os.path.join(ADDON, name)) as fh:
-                src = fh.read()
-            assert "import bgl" not in src, name
+    checked = 0
+    for folder, _dirs, names in os.walk(ADDON):
+        for name in names:
+            if name.endswith(".py"):
+                with open(os.path.join(folder, name)) as fh:
+                    assert "import bgl" not in fh.read(), name
+                checked += 1
+    assert checked > 10, "the add-on's modules, core/ included"
 
 
 class FakeLayout:

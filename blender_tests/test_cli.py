@@ -3,6 +3,7 @@ overwrite the input, the demo run with report and renders, and the same seed giv
 
 import json
 import os
+import re
 import subprocess
 
 import pytest
@@ -13,13 +14,13 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 AUGMENT = os.path.join(REPO, "augment.py")
 
 
-def run(*args, scene=None, timeout=240):
+def run(*args, scene=None, timeout=240, cwd=None):
     cmd = [bpy.app.binary_path, "-b", "--factory-startup"]
     if scene:
         cmd.append(str(scene))
     cmd += ["-P", AUGMENT, "--"] + [str(a) for a in args]
     env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env, cwd=cwd)
     return p.returncode, p.stdout, p.stderr
 
 
@@ -40,7 +41,7 @@ def test_help():
     (("--output", "x.blend", "--furniture", "NoSuchCollection"), "no collection named"),
 ])
 def test_bad_arguments_exit_2(tmp_path, args, message):
-    code, out, err = run(*args)
+    code, out, err = run(*args, cwd=tmp_path)  # so that a relative x.blend would land in tmp_path
     assert code == 2, (out, err)
     assert message in err
     assert not (tmp_path / "x.blend").exists()
@@ -68,7 +69,7 @@ def test_demo_end_to_end_and_deterministic(tmp_path):
     assert report["settings"]["seed"] == 3 and report["summary"].startswith("placed ")
     assert report["analysis"]["regions"] and "timings" in report
     for p in report["placed"]:
-        assert len(p["matrix"]) == 4 and p["object"].endswith(tuple("clutter0123456789"))
+        assert len(p["matrix"]) == 4 and re.fullmatch(r".+\.clutter(\.\d+)?", p["object"]), p["object"]
     # A second fresh process with the same seed gives the same result.
     code, out, err = run(*base, "--output", tmp_path / "b.blend", "--report", tmp_path / "b.json")
     assert code == 0, out + err

@@ -163,7 +163,7 @@ def test_install_enable_run_remove_zip(tmp_path, isolated, clutter_native):
     assert bpy.types.CLUTTER_OT_find_regions is ops_mod.CLUTTER_OT_find_regions
     assert bpy.types.CLUTTER_PT_main is panels_mod.CLUTTER_PT_main
     scene = bpy.context.scene
-    assert scene.clutter.count >= 0 and len(scene.clutter.regions) == 0
+    assert scene.clutter.count == 30 and len(scene.clutter.regions) == 0  # the installed defaults
 
     # The installed loader finds the installed build; in this process it shares the loaded module (see top).
     inst_native = sys.modules[f"{NAME}.native"]
