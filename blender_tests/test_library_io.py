@@ -89,7 +89,7 @@ def test_item_frame_includes_object_scale_and_rotation():
     obj.scale = (0.1, 0.2, 0.3)
     obj.rotation_euler = (0, 0, math.pi / 2)
     bpy.context.view_layer.update()
-    size, centre, hull = library_io.measure_item(obj, bpy.context.evaluated_depsgraph_get())
+    size, centre, hull, _ = library_io.measure_item(obj, bpy.context.evaluated_depsgraph_get())
     assert size == pytest.approx((0.2, 0.1, 0.3), abs=1e-5)  # rotated 90 degrees about z
     assert centre == pytest.approx((0, 0, 0), abs=1e-6)  # the location is not part of the item frame
     assert len(hull) == 8

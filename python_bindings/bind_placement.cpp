@@ -60,8 +60,8 @@ Library toLibrary(const py::handle& value) {
     if (!d.contains("path") || !py::isinstance<py::str>(d["path"])) throw InvalidInput("each library entry needs a 'path' string");
     const std::string path = d["path"].cast<std::string>();
     const std::string what = "library entry '" + path + "'";
-    checkKeys(d, {"path", "item", "size", "centre_offset", "hull", "edge_weight", "neatness", "batch_likelihood",
-                  "notional_scale", "facing_axis", "patterns", "name"},
+    checkKeys(d, {"path", "item", "size", "centre_offset", "hull", "mesh_vertices", "mesh_triangles", "edge_weight",
+                  "neatness", "batch_likelihood", "notional_scale", "facing_axis", "carries", "patterns", "name"},
               what);
     const auto slash = path.rfind('/');
     const std::string parentPath = slash == std::string::npos ? "" : path.substr(0, slash);
@@ -77,6 +77,11 @@ Library toLibrary(const py::handle& value) {
       const std::string axis = py::str(d["facing_axis"]).cast<std::string>();
       if (!kAxes.count(axis)) throw InvalidInput(what + ": facing_axis must be one of +x -x +y -y +z -z");
       params.facingAxis = kAxes.at(axis);
+    }
+    if (d.contains("carries") && !d["carries"].is_none()) {
+      if (!py::isinstance<py::bool_>(d["carries"]) && !py::isinstance(d["carries"], py::module_::import("numpy").attr("bool_")))
+        throw InvalidInput(what + ": carries must be True, False or None (inferred from the mesh)");
+      params.carries = py::bool_(d["carries"]).cast<bool>();
     }
     if (d.contains("patterns")) {
       const py::dict p = asDict(d["patterns"], what + " patterns");
@@ -94,7 +99,15 @@ Library toLibrary(const py::handle& value) {
       shape.size = toVec3(d["size"], what + " size");
       if (d.contains("centre_offset")) shape.centreOffset = toVec3(d["centre_offset"], what + " centre_offset");
       if (d.contains("hull") && !d["hull"].is_none()) shape.hull = toPoints(d["hull"], what + " hull");
-      library.addItem(parent, name, shape, params);
+      if (d.contains("mesh_vertices") != d.contains("mesh_triangles"))
+        throw InvalidInput(what + ": give mesh_vertices and mesh_triangles together");
+      ItemMesh mesh;
+      if (d.contains("mesh_vertices")) {
+        mesh.vertices = toPoints(d["mesh_vertices"], what + " mesh_vertices");
+        const std::vector<Index> flat = toIndices(d["mesh_triangles"], what + " mesh_triangles", 2, 3);
+        for (std::size_t t = 0; t + 2 < flat.size(); t += 3) mesh.triangles.push_back({flat[t], flat[t + 1], flat[t + 2]});
+      }
+      library.addItem(parent, name, shape, params, mesh);
     } else {
       library.addClass(parent, name, params);
     }
@@ -169,6 +182,37 @@ AnalysisSettings toAnalysisSettings(const py::kwargs& kwargs);
 py::object wrapAnalysis(SceneAnalysis analysis, const std::vector<SceneObject>& objects, std::uint64_t seed);
 
 void bindPlacement(py::module_& m) {
+  m.def(
+      "item_shapes",
+      [](const py::object& libraryArg) {
+        const Library library = toLibrary(libraryArg);
+        py::dict out;
+        static const char* kinds[] = {"box", "cylinder", "hull"};
+        for (std::size_t node = 0; node < library.nodeCount(); ++node) {
+          const int n = static_cast<int>(node);
+          if (!library.isItem(n)) continue;
+          const ShapeFacts& f = library.facts(n);
+          const std::optional<bool> carries = library.resolve(n).carries;
+          py::list carry;
+          for (std::size_t face = 0; face < 6; ++face) carry.append(carries.value_or(carriesWithFaceUp(f, static_cast<int>(face))));
+          py::dict d;
+          d["collider"] = kinds[static_cast<int>(f.collider.kind)];
+          d["axis"] = f.collider.axis;
+          d["radius"] = f.collider.radius;
+          d["may_lie"] = f.collider.mayLie;
+          d["mass_centre"] = vectorArray(f.collider.massCentre);
+          d["hull_fill"] = f.hullFill;
+          d["top_cover"] = py::cast(std::vector<double>(f.topCover.begin(), f.topCover.end()));
+          d["carries"] = carry;
+          out[py::str(library.path(n))] = d;
+        }
+        return out;
+      },
+      py::arg("library"),
+      R"doc(What each item's mesh says, as place_clutter measures it: {item path: {collider ("box",
+"cylinder" or "hull"), axis, radius, may_lie, mass_centre (about the box centre), hull_fill,
+top_cover (per die face up: +z, -z, +x, -x, +y, -y), carries (per die face, after the class's
+carries parameter)}}.)doc");
   m.def(
       "place_clutter",
       [](const py::object& objectsArg, const py::object& libraryArg, const py::object& tagsArg,
@@ -257,7 +301,7 @@ void bindPlacement(py::module_& m) {
       },
       py::arg("objects"), py::arg("library"), py::arg("tags") = py::none(), py::kw_only(), py::arg("count") = py::none(),
       py::arg("volume") = py::none(), py::arg("seed") = 0, py::arg("population") = py::make_tuple(8, 35),
-      py::arg("generations") = py::make_tuple(8, 30), py::arg("collision_shape") = "box",
+      py::arg("generations") = py::make_tuple(8, 30), py::arg("collision_shape") = "auto",
       py::arg("attractors") = py::tuple(), py::arg("context") = nullptr,
       R"doc(Place clutter on the scene's regions; see clutter_native.pyi for the input formats.
 

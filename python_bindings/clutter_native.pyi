@@ -4,7 +4,7 @@ Every call validates its input and raises ValueError naming the object and
 field at fault; long calls release the GIL.
 """
 
-from typing import Mapping, Optional, Sequence, Tuple
+from typing import Dict, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -147,6 +147,14 @@ class PlacementResult:
     seed: int
     analysis: SceneAnalysis
 
+def item_shapes(library: Sequence[Mapping[str, object]]) -> Dict[str, Dict[str, object]]:
+    """What each item's mesh says, as place_clutter measures it: {item path: {"collider": "box" |
+    "cylinder" | "hull", "axis": int, "radius": float, "may_lie": bool, "mass_centre": (3,)
+    about the box centre, "hull_fill": float, "top_cover": 6 floats, "carries": 6 bools}}, per
+    die face up (+z, -z, +x, -x, +y, -y). library: as for place_clutter."""
+    ...
+
+
 def place_clutter(
     objects: Sequence[Mapping[str, object]],
     library: Sequence[Mapping[str, object]],
@@ -157,7 +165,7 @@ def place_clutter(
     seed: int = 0,
     population: Tuple[int, int] = (8, 35),
     generations: Tuple[int, int] = (8, 30),
-    collision_shape: str = "box",
+    collision_shape: str = "auto",
     attractors: Sequence[Mapping[str, object]] = (),
     context: Optional[Context] = None,
     **analysis_settings: object,
@@ -168,7 +176,11 @@ def place_clutter(
     library: one mapping per node, parents before children:
       path        "class/sub/item" (str)
       item        bool; items also need size (3,), centre_offset (3,), and
-                  optionally hull (n, 3) points, all in the item's local frame
+                  optionally hull (n, 3) points and mesh_vertices (n, 3) with
+                  mesh_triangles (m, 3), all in the item's local frame; the
+                  mesh tells which sides are flat faces that can carry
+      carries     optional bool: whether items may rest on it; None or absent:
+                  a side up carries where a flat face covers half its footprint
       edge_weight, neatness, batch_likelihood, notional_scale: optional floats
       facing_axis optional "+x" | "-x" | "+y" | "-y" | "+z" | "-z"
       patterns    optional mapping of pattern name -> coefficient; names are
@@ -182,9 +194,10 @@ def place_clutter(
                    "composition": {...}, "weight_scale": float}
     Exactly one of count and volume. population and generations are the
     (minimum, maximum) budget, interpolated by each batch's neatness.
-    collision_shape: "box" (default), "auto" (the hull where it fills less than 80% of
-    the box, as for pens and mugs, else the box) or "hull"; items
-    without hull points always use their box.
+    collision_shape: "auto" (default: each item's own shape, a box where its hull fills 88%
+    of its box, ODE's cylinder where it is round, its hull otherwise), "box" or "hull"; items
+    without hull points always use their box. An item rests at its volume centre, never on an
+    item that carries nothing, and never with its base mostly over air on other clutter.
     attractors: [{"centre": (3,), "radius": float, "falloff": float}].
     analysis_settings: any keyword of analyse_scene; threads also sets the threads that
       predict the GA's candidates (settles stay on one: ODE's solver draws from a process-wide

@@ -40,7 +40,8 @@ def item_frame(obj) -> Matrix:
     return m
 
 
-def _vertices_in_item_frame(obj, depsgraph) -> Optional[np.ndarray]:
+def _mesh_in_item_frame(obj, depsgraph) -> Optional[Tuple[np.ndarray, np.ndarray]]:
+    """(vertices (n, 3), loop triangles (m, 3)) of the evaluated mesh in the item frame, or None."""
     obj_eval = obj.evaluated_get(depsgraph) if depsgraph is not None else obj
     mesh = obj_eval.to_mesh()
     try:
@@ -49,10 +50,13 @@ def _vertices_in_item_frame(obj, depsgraph) -> Optional[np.ndarray]:
             return None
         co = np.empty(n * 3, dtype=np.float64)
         mesh.vertices.foreach_get("co", co)
+        mesh.calc_loop_triangles()
+        tris = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int64)
+        mesh.loop_triangles.foreach_get("vertices", tris)
     finally:
         obj_eval.to_mesh_clear()
     m = np.array(item_frame(obj), dtype=np.float64)
-    return co.reshape(n, 3) @ m[:3, :3].T
+    return co.reshape(n, 3) @ m[:3, :3].T, tris.reshape(-1, 3)
 
 
 def convex_hull_points(points: np.ndarray) -> np.ndarray:
@@ -70,16 +74,18 @@ def convex_hull_points(points: np.ndarray) -> np.ndarray:
     return np.array(hull, dtype=np.float64).reshape(-1, 3)
 
 
-def measure_item(obj, depsgraph=None) -> Optional[Tuple[List[float], List[float], np.ndarray]]:
-    """(size, centre_offset, hull points) of ``obj`` in its item frame, or None if it has no vertices."""
-    v = _vertices_in_item_frame(obj, depsgraph)
-    if v is None:
+def measure_item(obj, depsgraph=None):
+    """(size, centre_offset, hull points, (vertices, triangles)) of ``obj`` in its item frame, or
+    None if it has no vertices."""
+    measured = _mesh_in_item_frame(obj, depsgraph)
+    if measured is None:
         return None
+    v, tris = measured
     lo, hi = v.min(axis=0), v.max(axis=0)
     size = np.maximum(hi - lo, 1e-6)
     centre = (lo + hi) / 2.0
     hull = convex_hull_points(v) if len(v) >= 4 else v
-    return size.tolist(), centre.tolist(), hull
+    return size.tolist(), centre.tolist(), hull, (v, tris)
 
 
 def _idprops(idblock) -> Dict:
@@ -122,9 +128,9 @@ def from_collection(root, depsgraph=None) -> Tuple[core_library.ClassNode, Dict[
             measured = measure_item(obj, depsgraph)
             if measured is None:
                 continue
-            size, centre, hull = measured
+            size, centre, hull, mesh = measured
             name = core_library.clean_name(obj.get("clutter_item_name", obj.name))
-            item = core_library.ItemNode(name, tuple(size), tuple(centre), hull, params_of(obj), obj)
+            item = core_library.ItemNode(name, tuple(size), tuple(centre), hull, params_of(obj), obj, mesh)
             node.items.append(item)
             objects[prefix + name] = obj
         return node

@@ -170,7 +170,8 @@ class ClutterSettings(bpy.types.PropertyGroup):
                                  default=_D.generations_max, min=1)
     collision_shape: EnumProperty(
         name="Collision", description=HELP["collision_shape"],
-        items=[("auto", "Auto", "Convex hull for round items, bounding box for the rest"),
+        items=[("auto", "Auto", "Follows each item: a box where it fills its box, a cylinder where it is round, "
+                         "its convex hull otherwise"),
                ("box", "Box", "Bounding box"), ("hull", "Convex Hull", "Convex hull of the item's mesh")],
         default=_D.collision_shape,
     )

@@ -21,6 +21,8 @@ void JobSettings::validate() const {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr int kFullAfter = 3;     // items in a row with no pose before a region counts as full
+constexpr int kFinalPasses = 2;   // settles after the first final settle
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 std::array<double, 16> originMatrix(const Pose& pose, const Vec3& centreOffset, double scale) {
@@ -129,18 +131,28 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   start = Clock::now();
   const RayScene& rays = *result.analysis.rays;  // the analysis's, of the same geometry
   PhysicsWorld world(furniture, settings.physics);
-  Placer placer(world, rays, settings.placement);
+  PlacementSettings placement = settings.placement;
+  placement.maxPileHeight *= sceneScale;
+  Placer placer(world, rays, placement);
   std::vector<RegionSite> sites;
   for (const AnalysedRegion& r : result.analysis.regions)
     sites.push_back({&r.region, r.sampler.get(), regionShape(r.region), r.clearance});
   std::vector<int> worldIds;              // per placed record
   std::map<std::pair<std::size_t, int>, std::vector<int>> batchMembers;  // (region, batch) -> world ids
+  // Items in a row that found no pose, per region: at kFullAfter the region is full, and the rest
+  // of its items are rejected at once instead of each spending a search on it.
+  std::vector<int> misses(result.analysis.regions.size(), 0);
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     checkCancelled(context);
     const auto itemStart = Clock::now();
     const Job& job = jobs[j];
     const AnalysedRegion& region = result.analysis.regions[job.region];
     const std::string& object = furniture[region.region.objectIndex].name;
+    if (misses[job.region] >= kFullAfter) {
+      result.rejected.push_back({library.path(job.draw.item), object, region.region.firstPolygon, "region full"});
+      result.itemSeconds.push_back(seconds(itemStart));
+      continue;
+    }
     Random picks(deriveSeed(settings.analysis.seed, 0xA11C0000ull + j));
     int item = job.draw.item;
     std::string lastReason;
@@ -177,6 +189,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
       worldIds.push_back(id);
       placed = true;
     }
+    misses[job.region] = placed ? 0 : misses[job.region] + 1;
     if (!placed)
       result.rejected.push_back({library.path(job.draw.item), object, region.region.firstPolygon,
                                  lastReason.empty() ? "no eligible item to retry with" : lastReason});
@@ -185,19 +198,42 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   }
   result.timings["placement"] = seconds(start);
 
-  // 7: a final settle of everything confirms it rests; the output takes its final poses.
+  // 7: a final settle of everything confirms it rests; the output takes its final poses. What
+  // moved is settled again where it came to; what still moves then is taken out and reported,
+  // and the rest settled once more, so no item is written that is not at rest.
   start = Clock::now();
   checkCancelled(context);
-  const std::vector<int> moved = world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance, context);
+  std::vector<int> moved = world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance, context);
+  const std::vector<int> unsettledIds = moved;
+  std::vector<char> removed(world.itemCount(), 0);
+  for (int pass = 0; pass < kFinalPasses && !moved.empty(); ++pass) {
+    moved = world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance, context);
+    for (int id : moved) {
+      world.remove(id);
+      removed[static_cast<std::size_t>(id)] = 1;
+    }
+  }
+  std::vector<PlacedRecord> written;
   for (std::size_t i = 0; i < result.placed.size(); ++i) {
     PlacedRecord& record = result.placed[i];
+    if (removed[static_cast<std::size_t>(worldIds[i])]) {
+      result.rejected.push_back({record.itemPath, record.regionObject, record.regionPolygon,
+                                 "did not come to rest in the final settle"});
+      continue;
+    }
     record.pose = world.itemPose(worldIds[i]);
     record.transform = originMatrix(record.pose, library.shape(record.item).centreOffset, worldScale(record.item));
-    if (std::find(moved.begin(), moved.end(), worldIds[i]) != moved.end())
-      result.unsettled.push_back(static_cast<int>(i));
+    if (std::find(unsettledIds.begin(), unsettledIds.end(), worldIds[i]) != unsettledIds.end())
+      result.unsettled.push_back(static_cast<int>(written.size()));
+    written.push_back(std::move(record));
   }
+  result.placed = std::move(written);
   if (!result.unsettled.empty())
-    result.warnings.push_back(std::to_string(result.unsettled.size()) + " items still moved in the final settle");
+    result.warnings.push_back(std::to_string(result.unsettled.size()) +
+                              " items moved in the final settle, and came to rest where they are written");
+  const std::size_t dropped = std::count(removed.begin(), removed.end(), 1);
+  if (dropped)
+    result.warnings.push_back(std::to_string(dropped) + " items did not come to rest in the final settle and were removed");
   result.timings["final_settle"] = seconds(start);
   setProgress(context, 1.0);
   return result;

@@ -56,6 +56,7 @@ void apply(const ClassParams& p, ResolvedParams& r) {
   if (p.batchLikelihood) r.batchLikelihood = *p.batchLikelihood;
   if (p.notionalScale) r.notionalScale = *p.notionalScale;
   if (p.facingAxis) r.facingAxis = *p.facingAxis;
+  if (p.carries) r.carries = p.carries;
   const ClassParams::Patterns& c = p.patterns;
   PatternWeights& w = r.patterns;
   if (c.containment) w.containment = *c.containment;
@@ -97,7 +98,8 @@ int Library::addClass(int parent, const std::string& name, const ClassParams& pa
   return add(parent, name, params);
 }
 
-int Library::addItem(int parent, const std::string& name, const ItemShape& shape, const ClassParams& params) {
+int Library::addItem(int parent, const std::string& name, const ItemShape& shape, const ClassParams& params,
+                     const ItemMesh& mesh) {
   // Checked before adding, so that a rejected item leaves the library as it was.
   if (parent >= 0 && static_cast<std::size_t>(parent) < nodes_.size()) {
     const std::string parentPath = path(parent);
@@ -107,11 +109,23 @@ int Library::addItem(int parent, const std::string& name, const ItemShape& shape
     checkFinite(full, "centre offset", shape.centreOffset);
     for (std::size_t i = 0; i < shape.hull.size(); ++i)
       checkFinite(full, ("hull point " + std::to_string(i)).c_str(), shape.hull[i]);
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+      checkFinite(full, ("mesh vertex " + std::to_string(i)).c_str(), mesh.vertices[i]);
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
+      for (Index k : mesh.triangles[i])
+        if (k >= mesh.vertices.size())
+          fail(full, "mesh triangle " + std::to_string(i) + " names vertex " + std::to_string(k) + " of " +
+                         std::to_string(mesh.vertices.size()));
   }
   const int id = add(parent, name, params);
   Node& node = nodes_[static_cast<std::size_t>(id)];
   node.item = true;
   node.shape = shape;
+  // Measured about the box's centre, once per item: settles reuse it.
+  std::vector<Vec3> hull, vertices;
+  for (const Vec3& p : shape.hull) hull.push_back(p - shape.centreOffset);
+  for (const Vec3& p : mesh.vertices) vertices.push_back(p - shape.centreOffset);
+  node.facts = measureShape(shape.size, hull, vertices, mesh.triangles);
   for (int n = id; n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) ++nodes_[static_cast<std::size_t>(n)].items;
   return id;
 }
@@ -168,6 +182,11 @@ const ItemShape& Library::shape(int item) const {
   checkNode(item, nodes_.size());
   if (!nodes_[static_cast<std::size_t>(item)].item) fail(path(item), "is a class, and only items have a shape");
   return nodes_[static_cast<std::size_t>(item)].shape;
+}
+
+const ShapeFacts& Library::facts(int item) const {
+  shape(item);  // checks that it is an item
+  return nodes_[static_cast<std::size_t>(item)].facts;
 }
 
 std::size_t Library::nodeCount() const { return nodes_.size(); }

@@ -105,8 +105,13 @@ struct PhysicsWorld::Impl {
   struct Item {
     OrientedBox box;  // its pose is the box's centre and rotation
     Bounds bounds;
+    ColliderKind kind = ColliderKind::Box;
+    Collider collider;
     std::vector<dReal> planes, points;  // convex hull data, when the shape is a hull
     std::vector<unsigned> polygons;
+    std::array<bool, 6> carriesByFace{true, true, true, true, true, true};
+    bool carries = true;  // in its pose: whether its side up carries
+    bool removed = false;
   };
   std::vector<Item> items;
   // Placed items by XY cell, for neighbourhood queries that do not scan every item.
@@ -118,6 +123,7 @@ struct PhysicsWorld::Impl {
   double deepest = 0;
   dBodyID watched = nullptr;  // the body whose supporting contacts are recorded
   std::vector<std::array<double, 2>> support;
+  bool supportOnClutter = false, supportOnNonCarrier = false;
 
   static std::uint64_t cellKey(std::int64_t x, std::int64_t y) {
     return (static_cast<std::uint64_t>(x) << 32) ^ static_cast<std::uint64_t>(y & 0xFFFFFFFF);
@@ -140,12 +146,9 @@ struct PhysicsWorld::Impl {
       v.erase(std::remove(v.begin(), v.end(), id), v.end());
     });
   }
-  void move(int id, const Pose& pose) {
+  void move(int id, const Pose& to) {
     unindex(id);
-    Item& item = items[static_cast<std::size_t>(id)];
-    item.box.centre = pose.position;
-    item.box.rotation = pose.rotation;
-    item.bounds = boxBounds(item.box);
+    pose(items[static_cast<std::size_t>(id)], to);
     index(id);
   }
   std::vector<int> near(const Bounds& query) {
@@ -161,15 +164,27 @@ struct PhysicsWorld::Impl {
     return found;
   }
 
-  Item makeItem(const Body& body, const Pose& pose) {
-    Item item;
-    item.box = {pose.position, pose.rotation, body.box.halfExtents};
+  // Which side is up decides whether an item carries.
+  static void pose(Item& item, const Pose& pose) {
+    item.box.centre = pose.position;
+    item.box.rotation = pose.rotation;
     item.bounds = boxBounds(item.box);
-    const bool hulled = body.hull.size() >= 4 &&
-                        (settings.shape == CollisionShape::ConvexHull ||
-                         (settings.shape == CollisionShape::Auto &&
-                          convexHullVolume(body.hull) < kRoundHullShare * body.box.volume()));
-    if (hulled) {
+    item.carries = item.carriesByFace[static_cast<std::size_t>(faceUp(pose.rotation.conjugate().rotate(kWorldUp)))];
+  }
+
+  Item makeItem(const Body& body, const Pose& at) {
+    Item item;
+    item.box.halfExtents = body.box.halfExtents;
+    item.carriesByFace = body.carries;
+    pose(item, at);
+    item.collider = body.collider;
+    switch (settings.shape) {
+      case CollisionShape::Box: item.kind = ColliderKind::Box; break;
+      case CollisionShape::ConvexHull: item.kind = ColliderKind::Hull; break;
+      case CollisionShape::Auto: item.kind = body.collider.kind; break;
+    }
+    if (item.kind == ColliderKind::Hull && body.hull.size() < 4) item.kind = ColliderKind::Box;
+    if (item.kind == ColliderKind::Hull) {
       const ConvexHull hull = convexHull(body.hull);
       for (const Vec3& v : hull.vertices) item.points.insert(item.points.end(), {v.x, v.y, v.z});
       for (const auto& t : hull.triangles) {
@@ -184,21 +199,32 @@ struct PhysicsWorld::Impl {
     return item;
   }
 
-  // A fresh geom for an item, posed, in `space` (or none).
+  // ODE's cylinder lies along its local Z: this turns Z onto the item's round axis.
+  static Quat cylinderTurn(const Item& item) {
+    if (item.kind != ColliderKind::Cylinder || item.collider.axis == 2) return {};
+    return item.collider.axis == 0 ? Quat::fromAxisAngle({0, 1, 0}, M_PI / 2) : Quat::fromAxisAngle({1, 0, 0}, -M_PI / 2);
+  }
+
+  // A fresh geom for an item, posed, in `space` (or none). Its data points at the item, which
+  // outlives the geom, for hullManifold and for what supports a candidate.
   dGeomID makeGeom(const Item& item, dSpaceID space) {
     dGeomID g;
-    if (!item.planes.empty()) {
+    if (item.kind == ColliderKind::Hull) {
       g = dCreateConvex(space, item.planes.data(), static_cast<unsigned>(item.planes.size() / 4), item.points.data(),
                         static_cast<unsigned>(item.points.size() / 3), item.polygons.data());
-      dGeomSetData(g, const_cast<Item*>(&item));  // for hullManifold; the item outlives the geom
+    } else if (item.kind == ColliderKind::Cylinder) {
+      g = dCreateCylinder(space, item.collider.radius, 2 * item.box.halfExtents[item.collider.axis]);
     } else {
       const Vec3& h = item.box.halfExtents;
       g = dCreateBox(space, 2 * h.x, 2 * h.y, 2 * h.z);
     }
-    setGeomPose(g, poseOf(item.box));
+    dGeomSetData(g, const_cast<Item*>(&item));
+    setGeomPose(g, {item.box.centre, item.box.rotation * cylinderTurn(item)});
     return g;
   }
 
+  // A body whose centre of mass is the item's volume centre; its geom is offset from it so that
+  // the geom's pose stays the box's (see boxPose).
   dBodyID makeBody(dGeomID g, const Item& item) {
     dBodyID b = dBodyCreate(world);
     dMass m;
@@ -207,8 +233,19 @@ struct PhysicsWorld::Impl {
     if (m.mass < settings.minimumMass) dMassAdjust(&m, settings.minimumMass);
     dBodySetMass(b, &m);
     dGeomSetBody(g, b);
-    setGeomPose(g, poseOf(item.box));
+    setGeomPose(g, {item.box.centre + item.box.rotation.rotate(item.collider.massCentre), item.box.rotation});
+    const Quat turn = cylinderTurn(item);
+    dQuaternion q{turn.w, turn.x, turn.y, turn.z};
+    dGeomSetOffsetQuaternion(g, q);
+    const Vec3 back = item.collider.massCentre * -1.0;
+    dGeomSetOffsetPosition(g, back.x, back.y, back.z);
     return b;
+  }
+
+  // The item's box pose from its body's (see makeBody).
+  static Pose boxPose(dBodyID b, const Item& item) {
+    const Pose p = bodyPose(b);
+    return {p.position - p.rotation.rotate(item.collider.massCentre), p.rotation};
   }
 
   // libccd gives a hull one contact a pair (one a triangle against a trimesh), on which a resting
@@ -296,7 +333,13 @@ struct PhysicsWorld::Impl {
       if (self->watched && (ba == self->watched || bb == self->watched)) {
         // Contacts that hold the watched body up: their normal, oriented towards it, points up.
         const double nz = (ba == self->watched ? 1.0 : -1.0) * k.geom.normal[2];
-        if (nz > 0.3) self->support.push_back({k.geom.pos[0], k.geom.pos[1]});
+        if (nz > 0.3) {
+          self->support.push_back({k.geom.pos[0], k.geom.pos[1]});
+          if (const auto* under = static_cast<const Item*>(dGeomGetData(ba == self->watched ? b : a))) {
+            self->supportOnClutter = true;
+            self->supportOnNonCarrier |= !under->carries;
+          }
+        }
       }
       dJointAttach(dJointCreateContact(self->world, self->contacts, &k), ba, bb);
     }
@@ -434,6 +477,24 @@ double insideMargin(const std::vector<std::array<double, 2>>& points, const std:
   return std::isfinite(margin) ? margin : 0;
 }
 
+Vec3 unitAxis(int axis) { return axis == 0 ? Vec3{1, 0, 0} : (axis == 1 ? Vec3{0, 1, 0} : Vec3{0, 0, 1}); }
+
+// How far p lies inside the span of the support points along a lying cylinder's axis (its
+// horizontal part): a round item resting on a line rests when its centre is well within it.
+// 0 when the axis stands up.
+double lineMargin(const std::vector<std::array<double, 2>>& points, const std::array<double, 2>& p, const Vec3& axis) {
+  const double h = std::hypot(axis.x, axis.y);
+  if (points.size() < 2 || h < 0.98) return 0;  // tilted more than about 11 degrees
+  const double ux = axis.x / h, uy = axis.y / h;
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& q : points) {
+    const double t = (q[0] - p[0]) * ux + (q[1] - p[1]) * uy;
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+  return std::min(-lo, hi);
+}
+
 }  // namespace
 
 SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
@@ -475,24 +536,39 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
   result.rested = rested;
   w.watched = bodies[0];
   w.support.clear();
+  w.supportOnClutter = w.supportOnNonCarrier = false;
   w.collide();  // contacts of the final state, for penetration and support
   w.watched = nullptr;
   dJointGroupEmpty(w.contacts);
+  result.pose = Impl::boxPose(bodies[0], candidate);
   {
     const dReal* c = dBodyGetPosition(bodies[0]);
     result.supportMargin = insideMargin(w.support, {c[0], c[1]});
+    if (candidate.kind == ColliderKind::Cylinder && candidate.collider.mayLie)
+      result.supportMargin =
+          std::max(result.supportMargin, lineMargin(w.support, {c[0], c[1]},
+                                                    result.pose.rotation.rotate(unitAxis(candidate.collider.axis))));
   }
+  result.onClutter = w.supportOnClutter;
+  result.onNonCarrier = w.supportOnNonCarrier;
   result.penetration = w.deepest;
-  result.pose = bodyPose(bodies[0]);
   result.woken = woken;
   for (std::size_t k = 0; k < woken.size(); ++k) {
     const auto& item = w.items[static_cast<std::size_t>(woken[k])];
-    const Pose after = bodyPose(bodies[k + 1]);
+    const Pose after = Impl::boxPose(bodies[k + 1], item);
     result.wokenPoses.push_back(after);
     result.moved.push_back({length(after.position - item.box.centre), after.rotation.angleTo(item.box.rotation)});
   }
   Impl::release(geoms, bodies);  // the snapshot itself was never touched
   return result;
+}
+
+void PhysicsWorld::remove(int id) {
+  Impl& w = *impl_;
+  Impl::Item& item = w.items.at(static_cast<std::size_t>(id));
+  if (item.removed) return;
+  w.unindex(id);
+  item.removed = true;
 }
 
 int PhysicsWorld::commit(const Body& spawn, const SettleResult& settled) {
@@ -528,7 +604,7 @@ double downwardHit(const Vec3& origin, const OrientedBox& box) {
 
 }  // namespace
 
-double PhysicsWorld::placedSurfaceBelow(double x, double y, double top, double bottom) {
+double PhysicsWorld::placedSurfaceBelow(double x, double y, double top, double bottom, bool* carries) {
   Impl& w = *impl_;
   const double reach = top - bottom;
   if (!(reach > 0)) return -std::numeric_limits<double>::infinity();
@@ -536,7 +612,14 @@ double PhysicsWorld::placedSurfaceBelow(double x, double y, double top, double b
   column.extend({x, y, bottom});
   column.extend({x, y, top});
   double nearest = std::numeric_limits<double>::infinity();
-  for (int id : w.near(column)) nearest = std::min(nearest, downwardHit({x, y, top}, w.items[static_cast<std::size_t>(id)].box));
+  for (int id : w.near(column)) {
+    const auto& item = w.items[static_cast<std::size_t>(id)];
+    const double d = downwardHit({x, y, top}, item.box);
+    if (d < nearest) {
+      nearest = d;
+      if (carries) *carries = item.carries;
+    }
+  }
   return nearest <= reach ? top - nearest : -std::numeric_limits<double>::infinity();
 }
 
@@ -573,7 +656,7 @@ bool polygonsOverlap(const std::vector<std::array<double, 2>>& a, const std::vec
 
 }  // namespace
 
-double PhysicsWorld::highestItemUnder(const OrientedBox& box, double ceiling) {
+double PhysicsWorld::highestItemUnder(const OrientedBox& box, double ceiling, bool* carries) {
   Impl& w = *impl_;
   Bounds column = boxBounds(box);
   column.min.z = -INFINITY;
@@ -583,7 +666,10 @@ double PhysicsWorld::highestItemUnder(const OrientedBox& box, double ceiling) {
   for (int id : w.near(column)) {
     const auto& item = w.items[static_cast<std::size_t>(id)];
     if (item.bounds.max.z > ceiling || item.bounds.max.z <= top) continue;
-    if (polygonsOverlap(mine, footprintHull(item.box))) top = item.bounds.max.z;
+    if (polygonsOverlap(mine, footprintHull(item.box))) {
+      top = item.bounds.max.z;
+      if (carries) *carries = item.carries;
+    }
   }
   return top;
 }
@@ -618,7 +704,11 @@ std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, con
   initPhysicsForThread();
   std::vector<dGeomID> geoms;
   std::vector<dBodyID> bodies;
-  for (const auto& item : w.items) {
+  std::vector<int> ids;  // of the items in the settle, in order
+  for (std::size_t i = 0; i < w.items.size(); ++i) {
+    const auto& item = w.items[i];
+    if (item.removed) continue;
+    ids.push_back(static_cast<int>(i));
     geoms.push_back(w.makeGeom(item, w.dynamicSpace));
     bodies.push_back(w.makeBody(geoms.back(), item));
     // Items at rest are put to sleep (ODE's auto-disable, on the speed averaged over the rest
@@ -640,10 +730,11 @@ std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, con
     throw;
   }
   std::vector<int> moved;
-  for (std::size_t i = 0; i < w.items.size(); ++i) {
-    const Pose after = bodyPose(bodies[i]);
-    if (length(after.position - w.items[i].box.centre) > tolerance) moved.push_back(static_cast<int>(i));
-    w.move(static_cast<int>(i), after);
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const int id = ids[k];
+    const Pose after = Impl::boxPose(bodies[k], w.items[static_cast<std::size_t>(id)]);
+    if (length(after.position - w.items[static_cast<std::size_t>(id)].box.centre) > tolerance) moved.push_back(id);
+    w.move(id, after);
   }
   Impl::release(geoms, bodies);
   return moved;

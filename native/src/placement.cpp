@@ -44,6 +44,9 @@ constexpr double kFallAllowance = 0.01;  // an item this far below its region ha
 // desk piles, the fixed 2 mm alone predicted 69% of the landings on clutter that settled well to tip.
 constexpr double kRestingTilt = 0.12;
 constexpr int kFootprintSamples = 5;  // per side
+// The base, as the judge sees it: the item's lowest 3 mm, held where something lies within 5 mm.
+constexpr double kBaseBand = 0.003, kBaseGap = 0.005;
+constexpr int kBaseSamples = 7;  // per side
 
 Quat rotationOf(const Genome& g) {
   return Quat::fromAxisAngle(kWorldUp, g.yawDegrees * M_PI / 180.0) * dieFaceRotation(g.face);
@@ -53,6 +56,14 @@ double verticalHalfExtent(const OrientedBox& b) {
   double h = 0;
   for (int i = 0; i < 3; ++i) h += std::fabs(b.axis(i).z) * b.halfExtents[i];
   return h;
+}
+
+// The smaller of the box's half extents along its two most horizontal axes.
+double narrowestHalfWidth(const OrientedBox& b) {
+  int vertical = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::fabs(b.axis(i).z) > std::fabs(b.axis(vertical).z)) vertical = i;
+  return std::min(b.halfExtents[(vertical + 1) % 3], b.halfExtents[(vertical + 2) % 3]);
 }
 
 // Points over the box's footprint on a grid in its two most horizontal axes, with grid offsets.
@@ -93,6 +104,12 @@ ItemBody itemBody(const Library& library, int item, double scale) {
   for (const Vec3& p : shape.hull) body.hull.push_back((p - shape.centreOffset) * scale);
   body.params = library.resolve(item);
   body.scale = scale;
+  const ShapeFacts& facts = library.facts(item);
+  body.collider = facts.collider;
+  body.collider.radius *= scale;
+  body.collider.massCentre = body.collider.massCentre * scale;
+  for (std::size_t face = 0; face < 6; ++face)
+    body.carries[face] = body.params.carries.value_or(carriesWithFaceUp(facts, static_cast<int>(face)));
   return body;
 }
 
@@ -107,29 +124,81 @@ Placer::Placer(PhysicsWorld& world, const RayScene& rays, const PlacementSetting
 
 Placer::~Placer() = default;
 
-double Placer::surfaceBelow(double x, double y, double top, double bottom) {
+double Placer::surfaceBelow(double x, double y, double top, double bottom, bool* carries) {
   const double reach = top - bottom;
   const double d = rays_.firstHit({x, y, top}, {0, 0, -1});
   const double furniture = d <= reach ? top - d : -INFINITY;
-  return std::max(furniture, world_.placedSurfaceBelow(x, y, top, bottom));
+  bool itemCarries = true;
+  const double item = world_.placedSurfaceBelow(x, y, top, bottom, &itemCarries);
+  if (carries) *carries = item > furniture ? itemCarries : true;
+  return std::max(furniture, item);
+}
+
+double Placer::ceiling(const RegionSite& site, double halfHeight) const {
+  const double pile = site.shape.height + std::max(settings_.maxPileHeight, 2 * halfHeight + 0.01);
+  return std::isfinite(site.clearance) ? std::min(pile, site.shape.height + site.clearance - 1e-4) : pile;
+}
+
+double Placer::baseSupport(const ItemBody& item, const Pose& pose) {
+  std::vector<Vec3> corners;
+  if (item.hull.size() >= 4) {
+    for (const Vec3& p : item.hull) corners.push_back(pose.position + pose.rotation.rotate(p));
+  } else {
+    for (const Vec3& c : OrientedBox{pose.position, pose.rotation, item.halfExtents}.corners()) corners.push_back(c);
+  }
+  double low = INFINITY;
+  for (const Vec3& c : corners) low = std::min(low, c.z);
+  std::vector<std::array<double, 2>> base;
+  for (const Vec3& c : corners)
+    if (c.z < low + kBaseBand) base.push_back({c.x, c.y});
+  const std::vector<std::array<double, 2>> hull = convexHull2D(base);
+  if (hull.size() < 3) return 1;  // a base of no area: the support margin judges it
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (const auto& p : hull) {
+    x0 = std::min(x0, p[0]), x1 = std::max(x1, p[0]);
+    y0 = std::min(y0, p[1]), y1 = std::max(y1, p[1]);
+  }
+  int inside = 0, held = 0;
+  for (int i = 0; i < kBaseSamples; ++i)
+    for (int j = 0; j < kBaseSamples; ++j) {
+      const double x = x0 + (x1 - x0) * (i + 0.5) / kBaseSamples, y = y0 + (y1 - y0) * (j + 0.5) / kBaseSamples;
+      if (!convexHullContains2D(hull, {x, y})) continue;
+      ++inside;
+      held += surfaceBelow(x, y, low + 0.001, low - kBaseGap) > -INFINITY;
+    }
+  return inside ? static_cast<double>(held) / inside : 1.0;
 }
 
 std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSite& site, const Genome& genome) {
   Landing landing;
   Body& body = landing.body;
   body.box = {{genome.x, genome.y, site.shape.height}, rotationOf(genome), item.halfExtents};
+  body.collider = item.collider;
+  body.carries = item.carries;
   const double hz = verticalHalfExtent(body.box);
   const double base = site.shape.height;
-  const double ceiling = std::isfinite(site.clearance) ? base + site.clearance - 1e-4 : base + 2.0 + 4 * hz;
+  const double ceiling = this->ceiling(site, hz);
   const std::vector<FootprintPoint> points = footprint(body.box);
   std::vector<double> heights(points.size());
   double support = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < points.size(); ++i)
-    support = std::max(support, heights[i] = surfaceBelow(points[i].x, points[i].y, ceiling, base - 0.05));
+  bool carried = true;  // by what lies highest under it
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    bool carries = true;
+    heights[i] = surfaceBelow(points[i].x, points[i].y, ceiling, base - 0.05, &carries);
+    if (heights[i] > support) {
+      support = heights[i];
+      carried = carries;
+    }
+  }
   // An item the rays missed (under a corner between samples) still bars the way down.
-  const double cornered = world_.highestItemUnder(body.box, ceiling);
+  bool cornerCarries = true;
+  const double cornered = world_.highestItemUnder(body.box, ceiling, &cornerCarries);
   landing.onClutter = cornered > -INFINITY;
-  if (cornered > support + kCornerAllowance) support = cornered;
+  if (cornered > support + kCornerAllowance) {
+    support = cornered;
+    carried = cornerCarries;
+  }
+  if (!carried) return std::nullopt;  // on a glass, a bottle or anything else that carries nothing
   if (!std::isfinite(support)) support = base;  // nothing below: it will fall, and scoring says so
   if (support + 2 * hz > ceiling) return std::nullopt;
   body.box.centre.z = support + hz + kSpawnGap;
@@ -251,8 +320,14 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "did not come to rest";
   else if (settled.penetration > settings_.maxPenetration)
     e.problem = "cuts into something";
-  else if (settled.supportMargin < settings_.minSupportMargin)
+  else if (settled.supportMargin < std::min(settings_.minSupportMargin, 0.25 * narrowestHalfWidth(box)))
     e.problem = "balances on an edge or a line";
+  else if (settled.onNonCarrier)
+    e.problem = "rests on an item that carries nothing";
+  else if (settled.onClutter && baseSupport(item, settled.pose) < settings_.minBaseSupport)
+    e.problem = "perched: its base is mostly over air";
+  else if (top > site.shape.height + std::max(settings_.maxPileHeight, top - bottom + 0.01) + kSpawnGap)
+    e.problem = "would pile higher than allowed";
   else if (!site.shape.contains(box.centre.x, box.centre.y))
     e.problem = "ended off its region";
   else if (std::isfinite(site.clearance) && top > site.shape.height + site.clearance)

@@ -32,6 +32,8 @@ class ItemNode:
     hull: Optional[Sequence[Sequence[float]]] = None
     params: Dict[str, Any] = field(default_factory=dict)
     source: Any = None  # the Blender object (or anything the caller wants back)
+    # The mesh in the item's frame, (n, 3) vertices and (m, 3) triangles: which sides are flat.
+    mesh: Optional[Tuple[Any, Any]] = None
 
 
 @dataclass
@@ -100,6 +102,8 @@ def to_native(root: ClassNode) -> List[Dict[str, Any]]:
             entry["centre_offset"] = _check_vec(node.centre_offset, f"library item {path!r}: centre_offset", False)
             if node.hull is not None and len(node.hull) >= 4:
                 entry["hull"] = [[float(c) for c in p] for p in node.hull]
+            if node.mesh is not None:
+                entry["mesh_vertices"], entry["mesh_triangles"] = node.mesh
         else:
             entry["item"] = False
         nodes.append(entry)

@@ -37,7 +37,7 @@ PATTERN_NAMES = (
     "facing",
 )
 FACING_AXES = ("+x", "-x", "+y", "-y", "+z", "-z")
-PARAM_KEYS = FLOAT_KEYS + ("facing_axis", "patterns")
+PARAM_KEYS = FLOAT_KEYS + ("facing_axis", "carries", "patterns")
 CLUTTER_JSON = "clutter.json"
 
 # Values the native core uses when nothing on the path to the root sets one.
@@ -84,6 +84,18 @@ def parse_params(raw: Mapping[str, Any], where: str, *, strict: bool = True) -> 
             if axis not in FACING_AXES:
                 raise ValueError(f"{where}: facing_axis must be one of {', '.join(FACING_AXES)}, not {value!r}")
             out[key] = axis
+        elif key == "carries":
+            # True, False, or "auto"/None: inferred from the mesh. Blender's custom properties
+            # store booleans as 0 and 1.
+            text = str(value).strip().lower()
+            if value is None or text in ("", "auto"):
+                continue
+            if value is True or text in ("true", "1", "yes"):
+                out[key] = True
+            elif value is False or text in ("false", "0", "no"):
+                out[key] = False
+            else:
+                raise ValueError(f"{where}: carries must be true, false or auto, not {value!r}")
         elif key == "patterns":
             if not hasattr(value, "items"):
                 raise ValueError(f"{where}: patterns must be a mapping of pattern name to coefficient")
@@ -168,10 +180,12 @@ def to_native(params: Mapping[str, Any]) -> Dict[str, Any]:
             out[key] = float(params[key])
     if params.get("facing_axis"):
         out["facing_axis"] = params["facing_axis"]
+    if params.get("carries") is not None:
+        out["carries"] = bool(params["carries"])
     if params.get("patterns"):
         out["patterns"] = {k: float(v) for k, v in params["patterns"].items()}
     return out
 
 
 def param_names() -> List[str]:
-    return list(FLOAT_KEYS) + ["facing_axis"] + [f"pattern_{p}" for p in PATTERN_NAMES]
+    return list(FLOAT_KEYS) + ["facing_axis", "carries"] + [f"pattern_{p}" for p in PATTERN_NAMES]

@@ -37,7 +37,7 @@ class Settings:
     population_max: int = 35
     generations_min: int = 8
     generations_max: int = 30
-    collision_shape: str = "box"
+    collision_shape: str = "auto"
     threads: int = 0  # 0: one per core
 
     # Help text per setting, used by the panel's tooltips, the CLI and the README table.
@@ -58,7 +58,9 @@ class Settings:
         "population_max": "GA population for the neatest batches",
         "generations_min": "GA generations for the least neat batches",
         "generations_max": "GA generations for the neatest batches",
-        "collision_shape": "shape of each item in the physics settle: its bounding box, or its convex hull",
+        "collision_shape": ("shape of each item in the physics settle: auto follows each item's mesh (a box where it "
+                            "fills its box, a cylinder where it is round, its convex hull otherwise); box or hull "
+                            "use that shape for every item"),
         "threads": "threads for the analysis and the GA's predictions (0: one per core); the result does not depend on it",
     }
 

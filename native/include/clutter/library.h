@@ -7,6 +7,7 @@
 
 #include "clutter/patterns.h"
 #include "clutter/random.h"
+#include "clutter/shape.h"
 
 namespace clutter {
 
@@ -17,6 +18,12 @@ struct ItemShape {
   std::vector<Vec3> hull;   // optional convex hull points, in the local frame
 };
 
+// An item's mesh in its local frame, optional: it tells which sides are flat faces.
+struct ItemMesh {
+  std::vector<Vec3> vertices;
+  std::vector<Triangle> triangles;
+};
+
 // Parameters a node may set; unset ones are inherited.
 struct ClassParams {
   std::optional<double> edgeWeight;       // weight of the edge from the parent to this node
@@ -24,6 +31,7 @@ struct ClassParams {
   std::optional<double> batchLikelihood;  // in [0, 1]: chance the next item joins this one's batch
   std::optional<double> notionalScale;    // > 0
   std::optional<int> facingAxis;          // 0..5 = +X, -X, +Y, -Y, +Z, -Z in the item's frame
+  std::optional<bool> carries;            // whether items may rest on it; unset: its mesh says
   struct Patterns {
     std::optional<double> containment, positional, defaultOrientation, orientationConformity, boundaryAlignment,
         disruption, attractor, facing;
@@ -36,6 +44,7 @@ struct ResolvedParams {
   double batchLikelihood = 0.5;
   double notionalScale = 1.0;
   int facingAxis = -1;  // none
+  std::optional<bool> carries;  // unset: inferred from the mesh (ShapeFacts::topCover)
   PatternWeights patterns;
 };
 
@@ -47,7 +56,9 @@ class Library {
 
   // Names are non-empty, contain no '/', and are unique among siblings. Throw InvalidInput.
   int addClass(int parent, const std::string& name, const ClassParams& params = {});
-  int addItem(int parent, const std::string& name, const ItemShape& shape, const ClassParams& params = {});
+  // The item's ShapeFacts are measured here, once.
+  int addItem(int parent, const std::string& name, const ItemShape& shape, const ClassParams& params = {},
+              const ItemMesh& mesh = {});
 
   // "stationery/books" -> node, or -1. "" is the root.
   int find(const std::string& path) const;
@@ -57,6 +68,7 @@ class Library {
   const std::vector<int>& children(int node) const;
   bool isItem(int node) const;
   const ItemShape& shape(int item) const;
+  const ShapeFacts& facts(int item) const;
   std::size_t nodeCount() const;
   std::size_t itemCount(int node) const;  // items in the subtree
 
@@ -78,6 +90,7 @@ class Library {
     std::vector<int> children;
     bool item = false;
     ItemShape shape;
+    ShapeFacts facts;
     ClassParams params;
     std::size_t items = 0;
   };

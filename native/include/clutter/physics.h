@@ -9,13 +9,13 @@
 #include "clutter/context.h"
 #include "clutter/library.h"
 #include "clutter/pose.h"
+#include "clutter/shape.h"
 
 namespace clutter {
 
-// Auto uses an item's convex hull where its box would misstate it (the hull fills less than
-// kRoundHullShare of the box: a pen, a mug), and the box elsewhere.
+// Auto follows each item (ShapeFacts: a box where it fills its box, a cylinder where it is
+// round, its hull otherwise); Box and ConvexHull use that one shape for every item.
 enum class CollisionShape { Box, ConvexHull, Auto };
-constexpr double kRoundHullShare = 0.8;
 
 struct PhysicsSettings {
   double timeStep = 1.0 / 240.0;
@@ -35,12 +35,10 @@ struct PhysicsSettings {
   int restSteps = 20;           // judged by drift, not speed: over 10, a slow tip read as rest
   double wakeMargin = 0.05;     // placed items this close to a candidate's box join its settle (m)
   double wakeDepth = 0.02;      // unless their tops lie this far below its spawn (m)
-  // Boxes by default (the paper's choice). Measured with the hull manifold, on the Blender demo
-  // (30 items) and the real models (15): box placed 30 and 15 with none rejected, Bullet's
-  // largest motion 4.7 and 1.4 mm; hull placed 28 and 15 (two "balance on an edge"), 2.1
-  // and 1.1 mm, at three times the time on the demo; auto placed 29 and 15. Hulls follow round
-  // items more truly, boxes place more; Auto and Hull remain for those who need them.
-  CollisionShape shape = CollisionShape::Box;
+  // Measured on the whole shared library in a room (blender_tests/test_real_room.py): boxes
+  // leave round items rolling and items perched on glasses' boxes; shapes that follow the item
+  // rest as Bullet leaves them.
+  CollisionShape shape = CollisionShape::Auto;
 };
 
 // Installs ODE's handlers once per process (its default handlers abort, which would kill the
@@ -51,6 +49,8 @@ void initPhysicsForThread();
 struct Body {
   OrientedBox box;                 // world box at spawn (centre, rotation, half extents)
   std::vector<Vec3> hull;          // local hull points around the box centre, scaled; may be empty
+  Collider collider;               // scaled; which shape the settings make of it is the world's
+  std::array<bool, 6> carries{true, true, true, true, true, true};  // per die face up
 };
 
 struct SettleResult {
@@ -62,6 +62,8 @@ struct SettleResult {
   // contacts (m); 0 or less when it rests on a line or a point, as a cylinder on its side does,
   // which only friction holds and the slightest push rolls.
   double supportMargin = 0;
+  bool onClutter = false;     // some of its support is placed clutter
+  bool onNonCarrier = false;  // some of it is clutter that carries nothing (a glass, a bottle)
   std::vector<int> woken;    // placed items that took part
   std::vector<Pose> wokenPoses;  // their poses after the settle
   std::vector<Movement> moved;   // and how far each moved
@@ -84,15 +86,19 @@ class PhysicsWorld {
 
   // Height of the first placed item's surface below (x, y) from `top` down to `bottom`, or
   // -infinity. (Furniture is the ray tracer's to answer: it is much faster at it.)
-  double placedSurfaceBelow(double x, double y, double top, double bottom);
+  // `carries`, when given, says whether that item carries others.
+  double placedSurfaceBelow(double x, double y, double top, double bottom, bool* carries = nullptr);
 
   // The highest top, below `ceiling`, of the placed items whose XY footprint overlaps that of
   // `box`; -infinity when none does. Rays alone miss an item that only a footprint's corner covers.
-  double highestItemUnder(const OrientedBox& box, double ceiling);
+  double highestItemUnder(const OrientedBox& box, double ceiling, bool* carries = nullptr);
 
   // Deepest contact of placed item `id`, shifted by `offset`, with furniture or any other placed
   // item; negative when it touches nothing. For plausibility checks.
   double contactDepth(int id, const Vec3& offset);
+
+  // Takes placed item `id` out of the world (one that would not rest); its id stays unused.
+  void remove(int id);
 
   std::size_t itemCount() const;
   Pose itemPose(int id) const;

@@ -33,6 +33,8 @@ RegionShape regionShape(const Region& region);
 struct ItemBody {
   Vec3 halfExtents;
   std::vector<Vec3> hull;
+  Collider collider;  // scaled
+  std::array<bool, 6> carries{true, true, true, true, true, true};  // per die face up
   ResolvedParams params;
   double scale = 1;  // world size over library size
 };
@@ -69,7 +71,13 @@ struct PlacementSettings {
   int maxSettles = 16;
   int threads = 0;             // for the screening's predictions; 0: one per core
   double maxPenetration = 0.002;
-  double minSupportMargin = 0.003;  // the centre of mass this far inside the support (m)
+  // The centre of mass this far inside the support (m), or a quarter of the item's narrowest
+  // half width where that is less: a pencil on its hexagon's face rests 2.6 mm inside it.
+  double minSupportMargin = 0.003;
+  // Resting on clutter, at least this share of its base must lie over something (paper, not a
+  // glass's rim): the judge calls under 20% perched.
+  double minBaseSupport = 0.3;
+  double maxPileHeight = 0.5;  // no pile grows taller over its region than this (m)
   double wallDistance = 0.6;   // vertical surfaces farther than this do not count for facing
   std::vector<Attractor> attractors;
 };
@@ -131,7 +139,12 @@ class Placer {
 
  private:
   // The first surface, furniture or placed clutter, below (x, y) between top and bottom.
-  double surfaceBelow(double x, double y, double top, double bottom);
+  // `carries`, when given, says whether what is there carries others (furniture always does).
+  double surfaceBelow(double x, double y, double top, double bottom, bool* carries = nullptr);
+  // The highest an item of that half height may reach over the site: its clearance, or the pile limit.
+  double ceiling(const RegionSite& site, double halfHeight) const;
+  // The share of the item's base, in `pose`, that has something right under it.
+  double baseSupport(const ItemBody& item, const Pose& pose);
   // The scores that depend on where the box lies (and the direction away from the nearest wall,
   // for facing), then those that depend on which way it is turned.
   PatternScores scoreWhere(const ItemBody& item, const RegionSite& site, const BatchState& batch,

@@ -1,0 +1,60 @@
+#pragma once
+// What an item's mesh says about how it rests and what it carries, measured once per item: the
+// collider that follows it (a box where it fills its box, ODE's cylinder where it is round, its
+// convex hull otherwise), which of its sides are real flat faces that can carry other items,
+// and its volume centre, where its mass is.
+#include <array>
+#include <vector>
+
+#include "clutter/geometry.h"
+#include "clutter/mesh.h"
+
+namespace clutter {
+
+enum class ColliderKind { Box, Cylinder, Hull };
+
+// Measured on the shared models (../shared/assets), hull volume over box volume: books, pads,
+// binders, trays and storage boxes 0.90-1.00; a flat bottle 0.86 and a product box 0.85, whose
+// boxes stand flat where their hulls tilt. Round items, hull volume over the cylinder round
+// their axis: a tumbler 0.95, a jar 0.92, a can 0.87; a wine bottle 0.78 and a pencil 0.70
+// (its hexagon and point) follow their hulls better.
+constexpr double kBoxFill = 0.88;
+constexpr double kCylinderFill = 0.85;
+constexpr double kRoundness = 0.95;  // the two extents across a round axis agree this well
+// A round item may lie on its side along a line only when it is long: a disc on its rim (a
+// bowl, a plate) rolls away at the slightest push.
+constexpr double kLyingLength = 1.5;  // its length over its diameter
+// A side carries other items when a flat face covers this share of its footprint there, and
+// so does the side it stands on: an upturned glass's foot is flat, but it stands on a rim.
+constexpr double kCarryCover = 0.5;
+
+
+struct Collider {
+  ColliderKind kind = ColliderKind::Box;
+  int axis = 2;         // a cylinder's axis in the item's frame (0 X, 1 Y, 2 Z)
+  double radius = 0;    // a cylinder's radius
+  bool mayLie = false;  // a long cylinder: resting on a line along its axis is resting
+  Vec3 massCentre;      // the volume centre, relative to the bounding box's centre
+};
+
+struct ShapeFacts {
+  Collider collider;
+  double hullFill = 1;  // hull volume over box volume (1 without a hull)
+  // Per die face (see dieFaceRotation: 0 +Z up, 1 -Z, 2 +X, 3 -X, 4 +Y, 5 -Y), the share of the
+  // footprint that a flat face of the mesh covers at the top.
+  std::array<double, 6> topCover{1, 1, 1, 1, 1, 1};
+};
+
+// `hull` and the mesh's vertices are in the item's frame about its bounding box's centre;
+// `size` is the box. Without a hull the item is a box; without a mesh its sides are judged by
+// its hull's faces.
+ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hull, const std::vector<Vec3>& meshVertices,
+                        const std::vector<Triangle>& meshTriangles);
+
+// Whether the item carries others with die face `face` up, by its measured top covers.
+bool carriesWithFaceUp(const ShapeFacts& facts, int face);
+
+// The die face whose side points most nearly up under `rotation` applied to the item's frame.
+int faceUp(const Vec3& localUp);
+
+}  // namespace clutter

@@ -1,0 +1,137 @@
+#include "clutter/shape.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "clutter/errors.h"
+#include "clutter/hull.h"
+
+namespace clutter {
+
+namespace {
+
+constexpr int kCoverGrid = 16;           // cells a side over a footprint
+constexpr double kFlatCosine = 0.94;     // a face within 20 degrees of the side's direction
+// and this near the top: 2% of the item's largest extent, at most 3 mm (library units are metres
+// for real models). 1 cm let a keyboard's stepped rows of keys pass as a flat top, and a tray
+// on them floated 4 mm over the keys.
+constexpr double kFlatBand = 0.02, kFlatBandMax = 0.003;
+
+// The volume centre of a convex hull, about the frame's origin.
+Vec3 hullCentroid(const ConvexHull& hull) {
+  Vec3 apex;
+  for (const Vec3& v : hull.vertices) apex = apex + v;
+  apex = apex * (1.0 / static_cast<double>(hull.vertices.size()));
+  Vec3 sum;
+  double volume = 0;
+  for (const auto& t : hull.triangles) {
+    const Vec3 &a = hull.vertices[static_cast<std::size_t>(t[0])], &b = hull.vertices[static_cast<std::size_t>(t[1])],
+               &c = hull.vertices[static_cast<std::size_t>(t[2])];
+    const double v = std::fabs(dot(a - apex, cross(b - apex, c - apex))) / 6.0;
+    sum = sum + (a + b + c + apex) * (v / 4.0);
+    volume += v;
+  }
+  return volume > 0 ? sum * (1.0 / volume) : apex;
+}
+
+double signedArea(double ax, double ay, double bx, double by, double cx, double cy) {
+  return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+}
+
+// Share of the footprint of side (axis, sign) covered by triangles that face that way at the top.
+double topCover(const Vec3& size, const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles, int axis,
+                double sign) {
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  const double top = 0.5 * size[axis],
+               band = std::min(kFlatBandMax, kFlatBand * std::max(size.x, std::max(size.y, size.z)));
+  std::vector<char> covered(kCoverGrid * kCoverGrid, 0);
+  const double cu = size[u] / kCoverGrid, cv = size[v] / kCoverGrid;
+  for (const Triangle& t : triangles) {
+    const Vec3 &a = vertices[t[0]], &b = vertices[t[1]], &c = vertices[t[2]];
+    const Vec3 n = cross(b - a, c - a);
+    const double len = length(n);
+    if (!(len > 0) || sign * n[axis] < kFlatCosine * len) continue;
+    if (std::min({sign * a[axis], sign * b[axis], sign * c[axis]}) < top - band) continue;
+    const double lo[2] = {std::min({a[u], b[u], c[u]}), std::min({a[v], b[v], c[v]})};
+    const double hi[2] = {std::max({a[u], b[u], c[u]}), std::max({a[v], b[v], c[v]})};
+    const auto cell = [](double x, double origin, double step) {
+      return std::clamp(static_cast<int>(std::floor((x - origin) / step)), 0, kCoverGrid - 1);
+    };
+    const double area = signedArea(a[u], a[v], b[u], b[v], c[u], c[v]);
+    for (int i = cell(lo[0], -0.5 * size[u], cu); i <= cell(hi[0], -0.5 * size[u], cu); ++i)
+      for (int j = cell(lo[1], -0.5 * size[v], cv); j <= cell(hi[1], -0.5 * size[v], cv); ++j) {
+        const double x = -0.5 * size[u] + (i + 0.5) * cu, y = -0.5 * size[v] + (j + 0.5) * cv;
+        const double s0 = signedArea(a[u], a[v], b[u], b[v], x, y), s1 = signedArea(b[u], b[v], c[u], c[v], x, y),
+                     s2 = signedArea(c[u], c[v], a[u], a[v], x, y);
+        if (area > 0 ? (s0 >= 0 && s1 >= 0 && s2 >= 0) : (s0 <= 0 && s1 <= 0 && s2 <= 0))
+          covered[static_cast<std::size_t>(i * kCoverGrid + j)] = 1;
+      }
+  }
+  return static_cast<double>(std::count(covered.begin(), covered.end(), 1)) / (kCoverGrid * kCoverGrid);
+}
+
+}  // namespace
+
+bool carriesWithFaceUp(const ShapeFacts& facts, int face) {
+  const int opposite = face % 2 == 0 ? face + 1 : face - 1;
+  return facts.topCover[static_cast<std::size_t>(face)] >= kCarryCover &&
+         facts.topCover[static_cast<std::size_t>(opposite)] >= kCarryCover;
+}
+
+int faceUp(const Vec3& localUp) {
+  int axis = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::fabs(localUp[i]) > std::fabs(localUp[axis])) axis = i;
+  static const int faces[3][2] = {{2, 3}, {4, 5}, {0, 1}};  // (+, -) per axis
+  return faces[axis][localUp[axis] >= 0 ? 0 : 1];
+}
+
+ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hullPoints, const std::vector<Vec3>& meshVertices,
+                        const std::vector<Triangle>& meshTriangles) {
+  ShapeFacts facts;
+  if (hullPoints.size() < 4) return facts;
+  ConvexHull hull;
+  try {
+    hull = convexHull(hullPoints);
+  } catch (const InvalidInput&) {
+    return facts;  // a flat item: its box is its shape
+  }
+  const double boxVolume = size.x * size.y * size.z;
+  const double hullVolume = convexHullVolume(hull.vertices);
+  facts.hullFill = boxVolume > 0 ? std::min(1.0, hullVolume / boxVolume) : 1.0;
+  facts.collider.massCentre = hullCentroid(hull);
+  if (facts.hullFill >= kBoxFill) {
+    facts.collider.kind = ColliderKind::Box;
+  } else {
+    facts.collider.kind = ColliderKind::Hull;
+    double bestFill = kCylinderFill;
+    for (int axis = 0; axis < 3; ++axis) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      if (std::min(size[u], size[v]) < kRoundness * std::max(size[u], size[v])) continue;
+      double radius = 0;
+      for (const Vec3& p : hull.vertices) radius = std::max(radius, std::hypot(p[u], p[v]));
+      // Round: no corner reaches beyond the circle through the sides (a square's reach 41% more).
+      if (radius > (2 - kRoundness) * 0.5 * std::max(size[u], size[v])) continue;
+      const double fill = hullVolume / (M_PI * radius * radius * size[axis]);
+      if (fill < bestFill) continue;
+      bestFill = fill;
+      facts.collider = {ColliderKind::Cylinder, axis, radius, size[axis] >= kLyingLength * 2 * radius,
+                        facts.collider.massCentre};
+    }
+  }
+  // Which sides are flat: the mesh's own faces where it has them, else its hull's.
+  std::vector<Triangle> hullTriangles;
+  for (const auto& t : hull.triangles)
+    hullTriangles.push_back({static_cast<Index>(t[0]), static_cast<Index>(t[1]), static_cast<Index>(t[2])});
+  const bool meshed = !meshTriangles.empty();
+  for (int face = 0; face < 6; ++face) {
+    static const int axes[6] = {2, 2, 0, 0, 1, 1};
+    const double sign = face % 2 == 0 ? 1.0 : -1.0;
+    facts.topCover[static_cast<std::size_t>(face)] =
+        meshed ? topCover(size, meshVertices, meshTriangles, axes[face], sign)
+               : topCover(size, hull.vertices, hullTriangles, axes[face], sign);
+  }
+  return facts;
+}
+
+}  // namespace clutter
