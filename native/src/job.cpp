@@ -38,33 +38,18 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   settings.validate();
   JobResult result;
   result.seed = settings.analysis.seed;
-  tags.validate(library, result.warnings);
+  tags.validate(&library, result.warnings);
   if (library.itemCount(Library::kRoot) == 0) throw InvalidInput("the clutter library has no items");
   if (context) context->restartProgress();
 
-  // 1-4: regions and weights; each object's attraction comes from its tag.
+  // 1-4: regions and weights, then the tags' attraction and overrides (once, as Find Regions).
   auto start = Clock::now();
-  for (SceneObject& o : furniture) o.attraction *= tags.tagFor(o.name).attraction;
   {
     const ProgressSpan first(context, 0.0, 0.05);  // the analysis reports its own 0 to 1
     result.analysis = analyseScene(furniture, settings.analysis, context);
   }
   checkCancelled(context);
-  // Region overrides: turn off or scale.
-  std::vector<AnalysedRegion> kept;
-  for (AnalysedRegion& r : result.analysis.regions) {
-    const std::string& object = furniture[r.region.objectIndex].name;
-    if (const RegionOverride* o = tags.overrideFor(object, r.region.firstPolygon)) {
-      if (!o->enabled) r.score.dropReason = "turned off by a region override";
-      r.score.weight *= o->weightScale;
-      if (r.score.dropReason.empty() && !(r.score.weight > 0)) r.score.dropReason = "weight scaled to 0 by a region override";
-    }
-    if (r.score.dropReason.empty())
-      kept.push_back(std::move(r));
-    else
-      result.analysis.dropped.push_back(std::move(r));
-  }
-  result.analysis.regions = std::move(kept);
+  applyTags(result.analysis, furniture, tags, settings.analysis.weighting);
   result.timings["regions"] = seconds(start);
   setProgress(context, 0.05);
 
@@ -98,11 +83,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
     const AnalysedRegion& region = result.analysis.regions[r];
     const std::string& object = furniture[region.region.objectIndex].name;
     const Tag& tag = tags.tagFor(object);
-    const RegionOverride* o = tags.overrideFor(object, region.region.firstPolygon);
-    const ResolvedComposition composition =
-        resolveComposition(o && o->composition ? *o->composition : tag.composition,
-                           o && o->composition ? object + ":" + std::to_string(region.region.firstPolygon) : object,
-                           library, result.warnings);
+    const ResolvedComposition composition = tags.compositionFor(object, region.region.firstPolygon, library);
     auto fits = [&](int item) { return fitsUnder(item, region.clearance); };
     Random random(deriveSeed(settings.analysis.seed, 0x5EED0000ull + r));
     const std::vector<Draw> draws = counts.empty()

@@ -1,6 +1,8 @@
 #include "clutter/tags.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -19,13 +21,17 @@ std::string number(double v) {
   return out.str();
 }
 
-void checkTag(const Tag& tag, const std::string& tagName, const Library& library, std::vector<std::string>& warnings) {
+void checkTag(const Tag& tag, const std::string& tagName, const Library* library, std::vector<std::string>& warnings) {
   if (!std::isfinite(tag.attraction) || tag.attraction < 0)
     throw InvalidInput("tag '" + tagName + "': attraction is " + number(tag.attraction) +
                        "; it must be finite and >= 0");
   if (!(tag.neatness >= 0 && tag.neatness <= 1))
     throw InvalidInput("tag '" + tagName + "': neatness is " + number(tag.neatness) + "; it must be in [0, 1]");
-  resolveComposition(tag.composition, tagName, library, warnings);
+  if (library) resolveComposition(tag.composition, tagName, *library, warnings);
+}
+
+std::string overrideName(const RegionOverride& o) {
+  return "region override " + o.object + ":" + std::to_string(o.firstPolygon);
 }
 
 }  // namespace
@@ -68,19 +74,67 @@ const RegionOverride* TagSet::overrideFor(const std::string& object, Index first
   return nullptr;
 }
 
-void TagSet::validate(const Library& library, std::vector<std::string>& warnings) const {
+void TagSet::validate(const Library* library, std::vector<std::string>& warnings) const {
   checkTag(defaultTag, "default", library, warnings);
   for (const auto& [name, tag] : objectTags) checkTag(tag, name, library, warnings);
-  for (std::size_t i = 0; i < regionOverrides.size(); ++i) {
-    const RegionOverride& o = regionOverrides[i];
-    const std::string id = "region override " + o.object + ":" + std::to_string(o.firstPolygon);
+  for (const RegionOverride& o : regionOverrides) {
+    const std::string id = overrideName(o);
     if (!std::isfinite(o.weightScale) || o.weightScale < 0)
       throw InvalidInput(id + ": weight scale is " + number(o.weightScale) + "; it must be finite and >= 0");
-    if (o.composition) resolveComposition(*o.composition, id, library, warnings);
+    if (o.composition && library) resolveComposition(*o.composition, id, *library, warnings);
     // overrideFor returns the first match, so a later duplicate would be silently ignored.
     if (overrideFor(o.object, o.firstPolygon) != &o)
       warnings.push_back(id + ": given more than once; only the first is used");
   }
+}
+
+ResolvedComposition TagSet::compositionFor(const std::string& object, Index firstPolygon,
+                                           const Library& library) const {
+  std::vector<std::string> given;  // by validate, once per tag; a region must not repeat them
+  const RegionOverride* o = overrideFor(object, firstPolygon);
+  if (o && o->composition) return resolveComposition(*o->composition, overrideName(*o), library, given);
+  return resolveComposition(tagFor(object).composition, objectTags.count(object) ? object : "default", library,
+                            given);
+}
+
+void applyTags(SceneAnalysis& analysis, const std::vector<SceneObject>& objects, const TagSet& tags,
+               const WeightingSettings& weighting) {
+  auto objectOf = [&](const AnalysedRegion& r) -> const std::string& { return objects[r.region.objectIndex].name; };
+  // Weighing again drops the regions F_A makes 0 and rescales by the largest area left, exactly
+  // as if F_A had been in the object's attraction from the start.
+  std::vector<RegionScore> scores;
+  for (AnalysedRegion& r : analysis.regions) {
+    r.score.attraction *= tags.tagFor(objectOf(r)).attraction;
+    scores.push_back(r.score);
+  }
+  weighRegions(scores, weighting);
+  std::vector<AnalysedRegion> kept, dropped;
+  for (std::size_t i = 0; i < analysis.regions.size(); ++i) {
+    AnalysedRegion& r = analysis.regions[i];
+    r.score = std::move(scores[i]);
+    const RegionOverride* o = r.score.dropReason.empty() ? tags.overrideFor(objectOf(r), r.region.firstPolygon) : nullptr;
+    if (o) {
+      if (!o->enabled) r.score.dropReason = "turned off by a region override";
+      r.score.weight *= o->weightScale;
+      if (r.score.dropReason.empty() && !(r.score.weight > 0)) r.score.dropReason = "weight scaled to 0 by a region override";
+    }
+    if (r.score.dropReason.empty()) {
+      kept.push_back(std::move(r));
+    } else {
+      r.sampler.reset();
+      dropped.push_back(std::move(r));
+    }
+  }
+  auto byId = [](const AnalysedRegion& a, const AnalysedRegion& b) {
+    return std::make_pair(a.region.objectIndex, a.region.firstPolygon) <
+           std::make_pair(b.region.objectIndex, b.region.firstPolygon);
+  };
+  std::vector<AnalysedRegion> allDropped;
+  std::merge(std::make_move_iterator(analysis.dropped.begin()), std::make_move_iterator(analysis.dropped.end()),
+             std::make_move_iterator(dropped.begin()), std::make_move_iterator(dropped.end()),
+             std::back_inserter(allDropped), byId);
+  analysis.regions = std::move(kept);
+  analysis.dropped = std::move(allDropped);
 }
 
 }  // namespace clutter

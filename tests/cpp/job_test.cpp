@@ -241,6 +241,43 @@ TEST(Job, CancelAndBadSettings) {
   EXPECT_THROW(placeClutter(test::deskScene(), test::deskLibrary(), unknown, deskSettings(3)), InvalidInput);
 }
 
+// Two desks; the second tagged F_A = 2. Count 0: only the analysis and the draws run.
+TEST(Job, TagAttractionReachesTheWeightsOnceAsAnalyseSceneShowsThem) {
+  std::vector<SceneObject> scene = test::deskScene();
+  scene.push_back(scene.front());
+  scene.back().name = "desk2";
+  for (Vec3& v : scene.back().mesh.vertices) v.x += 3;
+  TagSet tags;
+  tags.objectTags["desk2"].attraction = 2.0;
+  const JobResult r = placeClutter(scene, test::deskLibrary(), tags, deskSettings(0));
+  SceneAnalysis shown = analyseScene(scene, deskSettings(0).analysis);
+  applyTags(shown, scene, tags, deskSettings(0).analysis.weighting);
+  ASSERT_EQ(r.analysis.regions.size(), shown.regions.size());
+  double top[2] = {0, 0};
+  for (std::size_t i = 0; i < shown.regions.size(); ++i) {
+    EXPECT_EQ(r.analysis.regions[i].score.weight, shown.regions[i].score.weight);
+    const AnalysedRegion& region = r.analysis.regions[i];
+    top[region.region.objectIndex] = std::max(top[region.region.objectIndex], region.score.weight);
+  }
+  EXPECT_DOUBLE_EQ(top[0], 1.0);  // the moved copy's area may differ in the last bit
+  EXPECT_DOUBLE_EQ(top[1], 2.0);  // doubled once, not twice
+}
+
+TEST(Job, CompositionWarningIsGivenOnceNamingTheTag) {
+  std::vector<SceneObject> scene = test::deskScene();
+  scene.push_back(scene.front());
+  scene.back().name = "desk2";
+  for (Vec3& v : scene.back().mesh.vertices) v.x += 3;
+  TagSet tags;
+  tags.defaultTag.composition = {{"books", 1}, {"papers", 1}};
+  const JobResult r = placeClutter(scene, test::deskLibrary(), tags, deskSettings(0));
+  std::vector<std::string> normalised;
+  for (const std::string& w : r.warnings)
+    if (w.find("normalised") != std::string::npos) normalised.push_back(w);
+  ASSERT_EQ(normalised.size(), 1u);
+  EXPECT_NE(normalised[0].find("'default'"), std::string::npos) << normalised[0];
+}
+
 TEST(Job, ItemsTallerThanTheClearanceAreNeverChosen) {
   // A cubby 0.1 high: only the pad and the pen fit lying down... and the books lie flat too.
   PolygonMesh cubby;

@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "clutter/errors.h"
+#include "shapes.h"
 
 namespace clutter {
 namespace {
@@ -105,7 +107,8 @@ TEST(Tags, TagForAndOverrideLookup) {
   EXPECT_EQ(tags.overrideFor("Shelf", 40), nullptr);
   EXPECT_EQ(tags.overrideFor("Sofa", 12), nullptr);
   std::vector<std::string> warnings;
-  EXPECT_NO_THROW(tags.validate(library(), warnings));
+  const Library lib = library();
+  EXPECT_NO_THROW(tags.validate(&lib, warnings));
   EXPECT_TRUE(warnings.empty());
 }
 
@@ -113,7 +116,7 @@ TEST(Tags, ValidateChecksEveryTagAndOverride) {
   const Library lib = library();
   auto invalid = [&](const TagSet& t, const char* a, const char* b) {
     std::vector<std::string> w;
-    const std::string m = messageOf([&] { t.validate(lib, w); });
+    const std::string m = messageOf([&] { t.validate(&lib, w); });
     EXPECT_NE(m.find(a), std::string::npos) << m;
     EXPECT_NE(m.find(b), std::string::npos) << m;
   };
@@ -144,10 +147,104 @@ TEST(Tags, ValidateChecksEveryTagAndOverride) {
   t.regionOverrides.push_back({"Desk", 3, true, std::nullopt, 1});
   t.regionOverrides.push_back({"Desk", 3, false, std::nullopt, 1});
   std::vector<std::string> w;
-  EXPECT_NO_THROW(t.validate(lib, w));
+  EXPECT_NO_THROW(t.validate(&lib, w));
   ASSERT_EQ(w.size(), 2u);
   EXPECT_NE(w[0].find("Desk"), std::string::npos);
   EXPECT_NE(w[1].find("more than once"), std::string::npos);
+}
+
+TEST(Tags, ValidateWithoutALibraryChecksNumbersButNotCompositions) {
+  TagSet t;
+  t.objectTags["Desk"].composition = {{"nowhere", 3}};
+  std::vector<std::string> w;
+  EXPECT_NO_THROW(t.validate(nullptr, w));
+  EXPECT_TRUE(w.empty());
+  t.objectTags["Desk"].attraction = -1;
+  EXPECT_NE(messageOf([&] { t.validate(nullptr, w); }).find("attraction"), std::string::npos);
+}
+
+TEST(Tags, CompositionForPicksTheOverrideElseTheTagAndNeverWarns) {
+  const Library lib = library();
+  TagSet t;
+  t.defaultTag.composition = {{"food", 2}};
+  t.objectTags["Desk"].composition = {{"stationery", 1}};
+  t.regionOverrides.push_back({"Desk", 4, true, Composition{{"stationery/pens", 3}}, 1.0});
+  EXPECT_EQ(t.compositionFor("Desk", 4, lib).nodes, std::vector<int>{lib.find("stationery/pens")});
+  EXPECT_EQ(t.compositionFor("Desk", 5, lib).nodes, std::vector<int>{lib.find("stationery")});
+  const ResolvedComposition sofa = t.compositionFor("Sofa", 0, lib);
+  EXPECT_EQ(sofa.nodes, std::vector<int>{lib.find("food")});
+  EXPECT_EQ(sofa.weights, std::vector<double>{1.0});  // normalised, silently: validate warned
+}
+
+// Two equal tables, side by side: each has one top region of the same area.
+std::vector<SceneObject> twoTables() {
+  return {{"a", test::box({0, 0, 0}, {1, 1, 0.7}), 1.0}, {"b", test::box({3, 0, 0}, {4, 1, 0.7}), 1.0}};
+}
+
+const AnalysedRegion& topOf(const SceneAnalysis& a, const std::vector<SceneObject>& objects, const std::string& name) {
+  for (const AnalysedRegion& r : a.regions)
+    if (objects[r.region.objectIndex].name == name) return r;
+  ADD_FAILURE() << "no kept region on " << name;
+  return a.regions.front();
+}
+
+TEST(Tags, AttractionTwoDoublesARegionsWeightOnce) {
+  const auto objects = twoTables();
+  AnalysisSettings settings;
+  SceneAnalysis a = analyseScene(objects, settings);
+  ASSERT_EQ(a.regions.size(), 2u);
+  EXPECT_EQ(topOf(a, objects, "a").score.weight, 1.0);
+  TagSet tags;
+  tags.objectTags["b"].attraction = 2.0;
+  applyTags(a, objects, tags, settings.weighting);
+  EXPECT_EQ(topOf(a, objects, "a").score.weight, 1.0);
+  EXPECT_EQ(topOf(a, objects, "b").score.weight, 2.0);  // not 4: F_A reaches the weight once
+}
+
+TEST(Tags, AttractionZeroDropsAndTheRestAreWeighedAgain) {
+  auto objects = twoTables();
+  objects[1].mesh = test::box({3, 0, 0}, {5, 1, 0.7});  // b twice as large, so the largest
+  AnalysisSettings settings;
+  SceneAnalysis a = analyseScene(objects, settings);
+  EXPECT_DOUBLE_EQ(topOf(a, objects, "a").score.weight, 0.5);
+  TagSet tags;
+  tags.objectTags["b"].attraction = 0.0;
+  applyTags(a, objects, tags, settings.weighting);
+  ASSERT_EQ(a.regions.size(), 1u);
+  EXPECT_EQ(topOf(a, objects, "a").score.weight, 1.0);  // a is now the largest kept
+  // Exactly what an object attraction of 0 gives without tags.
+  objects[1].attraction = 0.0;
+  const SceneAnalysis direct = analyseScene(objects, settings);
+  ASSERT_EQ(direct.dropped.size(), a.dropped.size());
+  for (std::size_t i = 0; i < a.dropped.size(); ++i) {
+    EXPECT_EQ(a.dropped[i].region.objectIndex, direct.dropped[i].region.objectIndex);
+    EXPECT_EQ(a.dropped[i].region.firstPolygon, direct.dropped[i].region.firstPolygon);
+    EXPECT_EQ(a.dropped[i].score.dropReason, direct.dropped[i].score.dropReason);
+    EXPECT_FALSE(a.dropped[i].sampler);
+  }
+}
+
+TEST(Tags, RegionOverridesScaleOrTurnOffAfterTheAttraction) {
+  const auto objects = twoTables();
+  AnalysisSettings settings;
+  SceneAnalysis a = analyseScene(objects, settings);
+  const Index topA = topOf(a, objects, "a").region.firstPolygon, topB = topOf(a, objects, "b").region.firstPolygon;
+  TagSet tags;
+  tags.objectTags["b"].attraction = 2.0;
+  tags.regionOverrides.push_back({"b", topB, true, std::nullopt, 0.25});
+  tags.regionOverrides.push_back({"a", topA, false, std::nullopt, 1.0});
+  applyTags(a, objects, tags, settings.weighting);
+  ASSERT_EQ(a.regions.size(), 1u);
+  EXPECT_EQ(topOf(a, objects, "b").score.weight, 0.5);
+  const auto off = std::find_if(a.dropped.begin(), a.dropped.end(), [&](const AnalysedRegion& r) {
+    return r.region.objectIndex == 0 && r.region.firstPolygon == topA;
+  });
+  ASSERT_NE(off, a.dropped.end());
+  EXPECT_EQ(off->score.dropReason, "turned off by a region override");
+  EXPECT_TRUE(std::is_sorted(a.dropped.begin(), a.dropped.end(), [](const AnalysedRegion& x, const AnalysedRegion& y) {
+    return std::make_pair(x.region.objectIndex, x.region.firstPolygon) <
+           std::make_pair(y.region.objectIndex, y.region.firstPolygon);
+  }));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "clutter/analysis.h"
 #include "clutter/library.h"
 #include "clutter/mesh.h"
 
@@ -46,8 +47,21 @@ struct TagSet {
 
   const Tag& tagFor(const std::string& object) const;
   const RegionOverride* overrideFor(const std::string& object, Index firstPolygon) const;
-  // Checks every tag and override (attraction >= 0, neatness in [0, 1], compositions as above).
-  void validate(const Library& library, std::vector<std::string>& warnings) const;
+  // Checks every tag and override: attraction >= 0, neatness in [0, 1], weight scale >= 0 and,
+  // given a library, the compositions as above, each warned about once. An analysis alone has
+  // no library, and needs none: it reads no composition.
+  void validate(const Library* library, std::vector<std::string>& warnings) const;
+  // The composition a region draws from: its override's, else its object's tag's. No warnings:
+  // validate gave them, once per tag.
+  ResolvedComposition compositionFor(const std::string& object, Index firstPolygon, const Library& library) const;
 };
+
+// The one place tags change an analysis, shared by analyse_scene and placeClutter so that Find
+// Regions shows the weights Augment uses. Each region's attraction is its object's base (1 for
+// furniture, 0 for obstacles) times its tag's F_A, and the regions are weighed again; then the
+// region overrides turn regions off or scale their weights. Regions that drop move to
+// analysis.dropped, which stays ordered by object then first polygon. Call validate first.
+void applyTags(SceneAnalysis& analysis, const std::vector<SceneObject>& objects, const TagSet& tags,
+               const WeightingSettings& weighting);
 
 }  // namespace clutter

@@ -30,7 +30,7 @@ struct WeightingSettings {
 struct RegionScore {
   double area = 0;
   double visibility = 1;
-  double attraction = 1;  // F_A of the furniture, times any region override
+  double attraction = 1;  // the object's base (1, or 0 for an obstacle), times its tag's F_A
   double weight = 0;
   std::string dropReason;  // empty while kept
 };
