@@ -121,6 +121,8 @@ Tag toTag(const py::handle& v, const std::string& what) {
   return tag;
 }
 
+}  // namespace
+
 TagSet toTags(const py::handle& v) {
   TagSet tags;
   if (v.is_none()) return tags;
@@ -153,6 +155,8 @@ TagSet toTags(const py::handle& v) {
   }
   return tags;
 }
+
+namespace {
 
 std::pair<int, int> toRange(const py::handle& v, const std::string& what) {
   const std::vector<double> d = toDoubles(v, what);

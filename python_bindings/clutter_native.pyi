@@ -64,6 +64,7 @@ class SceneAnalysis:
 def analyse_scene(
     objects: Sequence[Mapping[str, object]],
     *,
+    tags: Optional[Mapping[str, object]] = None,
     phi_degrees: float = 10.0,
     min_area: float = 0.01,
     scene_scale: float = 1.0,
@@ -86,7 +87,15 @@ def analyse_scene(
       loop_total  (P,) integer, corner count of each polygon (>= 3)
       loops       (L,) integer, vertex index of each loop
       triangles   optional (T, 3) integer vertex indices; else triangulated
-      attraction  optional real number >= 0, the furniture's F_A (default 1)
+      attraction  optional real number >= 0: 1 (the default) for furniture, 0 for
+                  an obstacle, which blocks rays but has no regions; a tag's F_A
+                  multiplies it
+
+    tags: as for place_clutter. Each region's weight is multiplied by its
+    object's tag F_A (regions it makes 0 drop, and the rest are weighed
+    again), then region overrides turn regions off or scale them, exactly as
+    place_clutter does: these are the weights it allocates by. Compositions
+    are not read here (there is no library to check them against).
 
     visibility_use: "dismiss" (only drop below threshold), "weight" (also
     scale weight) or "auto" (weight when visibility_rays >= 64).

@@ -8,6 +8,7 @@
 
 #include "clutter/geometry.h"
 #include "clutter/mesh.h"
+#include "clutter/tags.h"
 
 namespace clutter::bindings {
 
@@ -22,6 +23,9 @@ std::vector<Index> toIndices(const py::handle& value, const std::string& what, i
 double toReal(const py::handle& value, const std::string& what);
 // Any array-like of a real dtype, 1-D.
 std::vector<double> toDoubles(const py::handle& value, const std::string& what);
+
+// place_clutter's and analyse_scene's tags (None: no tags); defined in bind_placement.cpp.
+TagSet toTags(const py::handle& value);
 
 py::array_t<double> pointsArray(const std::vector<Vec3>& points);
 py::array_t<double> vectorArray(const Vec3& v);
