@@ -121,6 +121,7 @@ void applyTags(SceneAnalysis& analysis, const std::vector<SceneObject>& objects,
     if (r.score.dropReason.empty()) {
       kept.push_back(std::move(r));
     } else {
+      r.score.weight = 0;  // as weighRegions leaves every region it drops
       r.sampler.reset();
       dropped.push_back(std::move(r));
     }

@@ -241,6 +241,7 @@ TEST(Tags, RegionOverridesScaleOrTurnOffAfterTheAttraction) {
   });
   ASSERT_NE(off, a.dropped.end());
   EXPECT_EQ(off->score.dropReason, "turned off by a region override");
+  EXPECT_EQ(off->score.weight, 0.0);
   EXPECT_TRUE(std::is_sorted(a.dropped.begin(), a.dropped.end(), [](const AnalysedRegion& x, const AnalysedRegion& y) {
     return std::make_pair(x.region.objectIndex, x.region.firstPolygon) <
            std::make_pair(y.region.objectIndex, y.region.firstPolygon);

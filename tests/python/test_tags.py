@@ -51,6 +51,7 @@ def test_analyse_scene_with_tags_shows_the_weights_place_clutter_uses():
     assert weights(shown) == pytest.approx({("desk", BOX_TOP): 2.0, ("side", BOX_TOP): 0.5})
     assert reasons(shown)[("bench", BOX_TOP)] == "turned off by a region override"
     assert reasons(shown)[("floor", BOX_TOP)] == "attraction is 0"
+    assert all(r.weight == 0 for r in shown.dropped)
 
 
 def test_attraction_two_doubles_a_weight_once():
