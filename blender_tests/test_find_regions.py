@@ -1,4 +1,4 @@
-"""Find Regions: on the demo scene and on real furniture models; the preview; overrides."""
+"""Find Regions: on the demo scene and on real furniture models; the preview; overrides; Augment's weights."""
 
 import numpy as np
 import pytest
@@ -134,3 +134,49 @@ def test_find_regions_on_real_furniture(assets_dir):
         assert not [r for r in kept if r.object_name == d and r.area > 0.1], d
         assert [r for r in props.regions if r.object_name == d and r.dropped and "visib" in r.drop_reason]
     assert preview.OBJECT_NAME in bpy.data.objects
+
+
+def test_find_regions_shows_the_weights_augment_uses():
+    # A tagged collection of F_A = 2 and region overrides: the panel's list must show the weights
+    # the core allocates by, not a Python copy of the arithmetic (F_A once, overrides once).
+    helpers.build_demo(count=4, visibility_rays=64)
+    props = bpy.context.scene.clutter
+    bpy.data.collections["Desk"].clutter_tag.attraction = 2.0
+    bpy.ops.clutter.find_regions()
+    # Polygon numbers, not rows: Find Regions rebuilds the list.
+    shelves = [r.first_polygon for r in sorted((r for r in props.regions if r.object_name == "bookcase"
+                                                and not r.dropped), key=lambda r: -r.area)]
+    find_override(bpy.data.objects["bookcase"], shelves[0], create=True).weight_scale = 0.5
+    find_override(bpy.data.objects["bookcase"], shelves[1], create=True).enabled = False
+    bpy.ops.clutter.find_regions()
+    shown = {(r.object_name, r.first_polygon): r.weight for r in props.regions if not r.dropped}
+    shown_dropped = {(r.object_name, r.first_polygon) for r in props.regions if r.dropped}
+    job = helpers.run_job()
+    assert job.error is None
+    analysis = job.result.analysis
+    used = {r.id: r.weight for r in analysis.regions}
+    assert shown == pytest.approx(used, rel=1e-6)  # the list holds single-precision floats
+    # The obstacles' (walls', floor's) dropped regions are not listed; every other one is.
+    _, obstacles = pipeline.gather_furniture(bpy.context.scene, bpy.context.view_layer, props)
+    assert shown_dropped == {r.id for r in analysis.dropped if r.object_name not in {o.name for o in obstacles}}
+    assert ("bookcase", shelves[1]) in shown_dropped
+    # F_A = 2 doubles the desk top's weight once against an F_A of 1.
+    desk_top = max((r for r in analysis.regions if r.object_name == "desk"), key=lambda r: r.area)
+    bpy.data.collections["Desk"].clutter_tag.attraction = 1.0
+    bpy.ops.clutter.find_regions()
+    single = next(r.weight for r in props.regions if (r.object_name, r.first_polygon) == desk_top.id)
+    assert desk_top.weight == pytest.approx(2 * single, rel=1e-6)
+
+
+def test_a_collection_tag_composition_warning_is_given_once():
+    helpers.build_demo(count=2)
+    chest = bpy.data.collections["Chest of Drawers"]
+    assert len(chest.all_objects) > 1  # a carcass and its drawers share the tag
+    for row in chest.clutter_tag.composition:
+        row.weight *= 2
+    job = helpers.run_job()
+    assert job.error is None
+    job.finish()
+    normalised = [w for w in job.warnings if "normalised" in w]
+    assert len(normalised) == 1, job.warnings
+    assert "collection 'Chest of Drawers'" in normalised[0]

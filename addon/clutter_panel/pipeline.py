@@ -113,10 +113,13 @@ def gather_tags(scene, props, furniture, known_classes=None, warnings=None) -> D
     default = _tag_dict_from_rows(props.default_composition, "global composition", known_classes, warnings)
     objects = {}
     regions = []
+    made = {}  # by source: a collection's tag is checked, and warned about, once for all its objects
     for obj in furniture:
         tag, where = tag_source(obj, scene, parents)
         if tag is not None:
-            objects[obj.name] = _tag_dict(tag, f"tag of {where}", known_classes, warnings)
+            if where not in made:
+                made[where] = _tag_dict(tag, f"tag of {where}", known_classes, warnings)
+            objects[obj.name] = made[where]
         for o in obj.clutter_regions:
             comp = None
             if o.use_composition and len(o.composition):
@@ -132,10 +135,12 @@ def _tag_dict_from_rows(rows, where, known, warnings):
     return core_tags.make_tag(comp, 1.0, 1.0, where)
 
 
-def export_scene(furniture, obstacles, depsgraph, tags) -> List[dict]:
-    """Dicts for the native module: furniture with its F_A, obstacles with F_A = 0."""
-    attraction = {name: t["attraction"] for name, t in tags["objects"].items()}
-    data = scene_io.export_objects(furniture, depsgraph, attraction)
+def export_scene(furniture, obstacles, depsgraph) -> List[dict]:
+    """Dicts for the native module: furniture with attraction 1, obstacles with 0.
+
+    The tags' F_A is not in them: the core applies it, once, from the tags.
+    """
+    data = scene_io.export_objects(furniture, depsgraph, 1.0)
     data += scene_io.export_objects(obstacles, depsgraph, 0.0)
     return data
 
@@ -235,7 +240,7 @@ class AugmentJob:
             raise ValueError("no furniture: no visible mesh outside the library and the output")
         self.furniture_names = [o.name for o in furniture]
         self.tags = gather_tags(self.scene, self.props, furniture, known, self.warnings)
-        self.objects = export_scene(furniture, obstacles, depsgraph, self.tags)
+        self.objects = export_scene(furniture, obstacles, depsgraph)
         self.kwargs = self.settings.placement_kwargs()
         self.ctx = self.cn.Context()
 
@@ -329,10 +334,10 @@ def find_regions(context, props=None, build_preview: bool = True, warnings: Opti
         raise ValueError("no furniture: no visible mesh outside the library and the output")
     tags = gather_tags(scene, props, furniture, None, warnings)
     depsgraph = context.evaluated_depsgraph_get()
-    exported = export_scene(furniture, obstacles, depsgraph, tags)
-    analysis = cn.analyse_scene(exported, **settings.analysis_kwargs())
+    exported = export_scene(furniture, obstacles, depsgraph)
+    # With the tags the core weighs as Augment does: F_A, then region overrides.
+    analysis = cn.analyse_scene(exported, tags=tags, **settings.analysis_kwargs())
     warnings += list(analysis.warnings)
-    overrides = {(r["object"], r["polygon"]): r for r in tags["regions"]}
 
     props.regions.clear()
     rows = []
@@ -340,19 +345,16 @@ def find_regions(context, props=None, build_preview: bool = True, warnings: Opti
     for r, dropped in [(r, False) for r in analysis.regions] + [(r, True) for r in analysis.dropped]:
         if dropped and r.object_name in obstacle_names:
             continue  # floors and walls are not furniture; do not list them
-        o = overrides.get((r.object_name, int(r.first_polygon)))
-        enabled = True if o is None else o["enabled"]
-        scale = 1.0 if o is None else o["weight_scale"]
         row = props.regions.add()
         row.object_name = r.object_name
         row.first_polygon = int(r.first_polygon)
         row.area = float(r.area)
         row.visibility = float(r.visibility) if r.visibility == r.visibility else -1.0
         row.clearance = float(r.clearance) if r.clearance == r.clearance else -1.0
-        row.weight = 0.0 if dropped else float(r.weight) * scale
+        row.weight = float(r.weight)
         row.dropped = dropped
         row.drop_reason = r.drop_reason or ""
-        rows.append((r.object_name, int(r.first_polygon), list(r.polygons), row.weight, dropped or not enabled))
+        rows.append((r.object_name, int(r.first_polygon), list(r.polygons), row.weight, dropped))
     props.region_index = 0
     obj = preview.build(scene, exported, rows, preview.LIFT * settings.scene_scale) if build_preview else None
     return analysis, obj
