@@ -112,11 +112,13 @@ void applyTags(SceneAnalysis& analysis, const std::vector<SceneObject>& objects,
   for (std::size_t i = 0; i < analysis.regions.size(); ++i) {
     AnalysedRegion& r = analysis.regions[i];
     r.score = std::move(scores[i]);
-    const RegionOverride* o = r.score.dropReason.empty() ? tags.overrideFor(objectOf(r), r.region.firstPolygon) : nullptr;
+    const RegionOverride* o =
+        r.score.dropReason.empty() ? tags.overrideFor(objectOf(r), r.region.firstPolygon) : nullptr;
     if (o) {
       if (!o->enabled) r.score.dropReason = "turned off by a region override";
       r.score.weight *= o->weightScale;
-      if (r.score.dropReason.empty() && !(r.score.weight > 0)) r.score.dropReason = "weight scaled to 0 by a region override";
+      if (r.score.dropReason.empty() && !(r.score.weight > 0))
+        r.score.dropReason = "weight scaled to 0 by a region override";
     }
     if (r.score.dropReason.empty()) {
       kept.push_back(std::move(r));

@@ -91,7 +91,8 @@ def test_analyse_scene_does_not_read_compositions():
 
 
 def test_analyse_scene_warns_about_a_duplicate_override():
-    tags = {"regions": [{"object": "desk", "polygon": BOX_TOP}, {"object": "desk", "polygon": BOX_TOP, "enabled": False}]}
+    first = {"object": "desk", "polygon": BOX_TOP}
+    tags = {"regions": [first, dict(first, enabled=False)]}
     result = cn.analyse_scene(scene(), tags=tags)
     assert ("desk", BOX_TOP) in weights(result)  # the first is used
     assert any("more than once" in w for w in result.warnings)
