@@ -75,6 +75,8 @@ void setGeomPose(dGeomID g, const Pose& p) {
 
 Pose poseOf(const OrientedBox& b) { return {b.centre, b.rotation}; }
 
+Vec3 unitAxis(int axis) { return axis == 0 ? Vec3{1, 0, 0} : (axis == 1 ? Vec3{0, 1, 0} : Vec3{0, 0, 1}); }
+
 Pose bodyPose(dBodyID b) {
   const dReal* p = dBodyGetPosition(b);
   const dReal* q = dBodyGetQuaternion(b);
@@ -123,6 +125,7 @@ struct PhysicsWorld::Impl {
   double deepest = 0;
   dBodyID watched = nullptr;  // the body whose supporting contacts are recorded
   std::vector<std::array<double, 2>> support;
+  std::vector<double> supportHeights;
   bool supportOnClutter = false, supportOnNonCarrier = false;
 
   static std::uint64_t cellKey(std::int64_t x, std::int64_t y) {
@@ -183,6 +186,11 @@ struct PhysicsWorld::Impl {
       case CollisionShape::ConvexHull: item.kind = ColliderKind::Hull; break;
       case CollisionShape::Auto: item.kind = body.collider.kind; break;
     }
+    // Lying, a round item rests as its hull does (a can's rims, a jar's wider lid), which is
+    // how Bullet will see it; standing, the cylinder gives its base several contacts.
+    if (item.kind == ColliderKind::Cylinder &&
+        std::fabs(at.rotation.rotate(unitAxis(item.collider.axis)).z) < std::sqrt(0.5))
+      item.kind = ColliderKind::Hull;
     if (item.kind == ColliderKind::Hull && body.hull.size() < 4) item.kind = ColliderKind::Box;
     if (item.kind == ColliderKind::Hull) {
       const ConvexHull hull = convexHull(body.hull);
@@ -335,6 +343,7 @@ struct PhysicsWorld::Impl {
         const double nz = (ba == self->watched ? 1.0 : -1.0) * k.geom.normal[2];
         if (nz > 0.3) {
           self->support.push_back({k.geom.pos[0], k.geom.pos[1]});
+          self->supportHeights.push_back(k.geom.pos[2]);
           if (const auto* under = static_cast<const Item*>(dGeomGetData(ba == self->watched ? b : a))) {
             self->supportOnClutter = true;
             self->supportOnNonCarrier |= !under->carries;
@@ -477,8 +486,6 @@ double insideMargin(const std::vector<std::array<double, 2>>& points, const std:
   return std::isfinite(margin) ? margin : 0;
 }
 
-Vec3 unitAxis(int axis) { return axis == 0 ? Vec3{1, 0, 0} : (axis == 1 ? Vec3{0, 1, 0} : Vec3{0, 0, 1}); }
-
 // How far p lies inside the span of the support points along a lying cylinder's axis (its
 // horizontal part): a round item resting on a line rests when its centre is well within it.
 // 0 when the axis stands up.
@@ -536,6 +543,7 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
   result.rested = rested;
   w.watched = bodies[0];
   w.support.clear();
+  w.supportHeights.clear();
   w.supportOnClutter = w.supportOnNonCarrier = false;
   w.collide();  // contacts of the final state, for penetration and support
   w.watched = nullptr;
@@ -544,10 +552,13 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
   {
     const dReal* c = dBodyGetPosition(bodies[0]);
     result.supportMargin = insideMargin(w.support, {c[0], c[1]});
-    if (candidate.kind == ColliderKind::Cylinder && candidate.collider.mayLie)
-      result.supportMargin =
-          std::max(result.supportMargin, lineMargin(w.support, {c[0], c[1]},
-                                                    result.pose.rotation.rotate(unitAxis(candidate.collider.axis))));
+    double lowest = INFINITY;
+    for (double z : w.supportHeights) lowest = std::min(lowest, z);
+    result.supportHeight = std::isfinite(lowest) ? c[2] - lowest : 0;
+    if (candidate.collider.kind == ColliderKind::Cylinder && candidate.collider.mayLie) {
+      result.lineMargin =
+          lineMargin(w.support, {c[0], c[1]}, result.pose.rotation.rotate(unitAxis(candidate.collider.axis)));
+    }
   }
   result.onClutter = w.supportOnClutter;
   result.onNonCarrier = w.supportOnNonCarrier;

@@ -47,6 +47,7 @@ constexpr int kFootprintSamples = 5;  // per side
 // The base, as the judge sees it: the item's lowest 3 mm, held where something lies within 5 mm.
 constexpr double kBaseBand = 0.003, kBaseGap = 0.005;
 constexpr int kBaseSamples = 7;  // per side
+constexpr double kMinTipDegrees = 5;  // the judge's Bullet tilt allowance
 
 Quat rotationOf(const Genome& g) {
   return Quat::fromAxisAngle(kWorldUp, g.yawDegrees * M_PI / 180.0) * dieFaceRotation(g.face);
@@ -300,6 +301,15 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
   return best;
 }
 
+bool Placer::stablyHeld(const SettleResult& settled, const OrientedBox& box) const {
+  const double margin = std::min(settings_.minSupportMargin, 0.25 * narrowestHalfWidth(box));
+  // A long round item on its side rests along its line of support, and rolls nowhere on a level.
+  if (settled.lineMargin >= margin) return true;
+  // Else its centre lies inside its support, and far enough that a tilt of kMinTipDegrees does
+  // not tip it: a folder on its edge is inside, but the judge's Bullet knocks it over.
+  return settled.supportMargin >= std::max(margin, std::tan(kMinTipDegrees * M_PI / 180) * settled.supportHeight);
+}
+
 Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, const BatchState& batch,
                                   const Body& spawn, SettleResult& settled) {
   // Below this its bottom is surely more than the allowance under the region: it fell off.
@@ -320,7 +330,7 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "did not come to rest";
   else if (settled.penetration > settings_.maxPenetration)
     e.problem = "cuts into something";
-  else if (settled.supportMargin < std::min(settings_.minSupportMargin, 0.25 * narrowestHalfWidth(box)))
+  else if (!stablyHeld(settled, box))
     e.problem = "balances on an edge or a line";
   else if (settled.onNonCarrier)
     e.problem = "rests on an item that carries nothing";

@@ -62,6 +62,10 @@ struct SettleResult {
   // contacts (m); 0 or less when it rests on a line or a point, as a cylinder on its side does,
   // which only friction holds and the slightest push rolls.
   double supportMargin = 0;
+  double supportHeight = 0;  // of the centre of mass over its lowest supporting contact (m)
+  // For a long round item lying on its side: how far its centre lies within its line of support
+  // along its axis (m); 0 otherwise.
+  double lineMargin = 0;
   bool onClutter = false;     // some of its support is placed clutter
   bool onNonCarrier = false;  // some of it is clutter that carries nothing (a glass, a bottle)
   std::vector<int> woken;    // placed items that took part

@@ -145,6 +145,8 @@ class Placer {
   double ceiling(const RegionSite& site, double halfHeight) const;
   // The share of the item's base, in `pose`, that has something right under it.
   double baseSupport(const ItemBody& item, const Pose& pose);
+  // Whether a settled item is held: see kMinTipDegrees.
+  bool stablyHeld(const SettleResult& settled, const OrientedBox& box) const;
   // The scores that depend on where the box lies (and the direction away from the nearest wall,
   // for facing), then those that depend on which way it is turned.
   PatternScores scoreWhere(const ItemBody& item, const RegionSite& site, const BatchState& batch,
