@@ -12,6 +12,7 @@ add_library(clutter_core STATIC
   src/placement.cpp
   src/pose.cpp
   src/regions.cpp
+  src/shells.cpp
   src/tags.cpp
   src/visibility.cpp
   src/weighting.cpp)

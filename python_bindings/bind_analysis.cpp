@@ -21,6 +21,8 @@ struct PyRegion {
 struct PyAnalysis {
   std::vector<std::shared_ptr<PyRegion>> regions, dropped;
   std::vector<std::string> warnings;
+  std::vector<std::string> shells;  // names of the objects recognised as room shells
+  double floorLevel = 0;
   std::uint64_t seed = 0;
 };
 
@@ -117,6 +119,11 @@ AnalysisSettings toAnalysisSettings(const py::kwargs& kwargs) {
       s.hemisphere = toHemisphere(py::str(v).cast<std::string>());
     else if (key == "clearance_rays")
       s.clearanceRays = whole();
+    else if (key == "floor_regions") {
+      if (!py::isinstance<py::bool_>(v)) throw InvalidInput("floor_regions must be True or False");
+      s.floorRegions = v.cast<bool>();
+    } else if (key == "min_height_above_floor")
+      s.minHeightAboveFloor = real();
     else if (key == "weld_tolerance")
       s.weldTolerance = real();
     else if (key == "threads")
@@ -131,6 +138,8 @@ py::object wrapAnalysis(SceneAnalysis result, const std::vector<SceneObject>& ob
   PyAnalysis out;
   out.seed = seed;
   out.warnings = result.warnings;
+  out.floorLevel = result.floorLevel;
+  for (Index i : result.shells) out.shells.push_back(objects[i].name);
   auto wrap = [&](std::vector<AnalysedRegion>& from, std::vector<std::shared_ptr<PyRegion>>& to) {
     for (AnalysedRegion& a : from) {
       auto r = std::make_shared<PyRegion>();
@@ -205,6 +214,10 @@ void bindAnalysis(py::module_& m) {
       .def_readonly("regions", &PyAnalysis::regions, "Regions kept, ordered by object then first polygon.")
       .def_readonly("dropped", &PyAnalysis::dropped, "Regions dismissed, each with its drop_reason.")
       .def_readonly("warnings", &PyAnalysis::warnings)
+      .def_readonly("shells", &PyAnalysis::shells,
+                    "Names of the objects recognised as room shells: they occlude clearance rays only.")
+      .def_readonly("floor_level", &PyAnalysis::floorLevel,
+                    "Height of the room shells' floor, else of the scene's lowest point.")
       .def_readonly("seed", &PyAnalysis::seed)
       .def(
           "sample_points",
@@ -236,7 +249,9 @@ triangles ((T, 3) int) and optional attraction (float >= 0, the furniture's F_A)
 Regions are found per object; visibility and clearance are traced against all objects.
 Settings (keywords, defaults): phi_degrees=10, min_area=0.01, scene_scale=1, visibility_rays=16,
 visibility_threshold=0.1, visibility_use='auto', hemisphere='furniture', clearance_rays=16,
-weld_tolerance=1e-6, threads=0 (0: one per core; results do not depend on it).
+floor_regions=False, min_height_above_floor=0.1, weld_tolerance=1e-6, threads=0 (0: one per
+core; results do not depend on it). Room shells (a room object, floor, ceiling, wall slabs) are
+recognised, left out of visibility and carry no region but the floor with floor_regions.
 Raises ValueError for bad input and Cancelled when the context is cancelled.)doc");
 }
 

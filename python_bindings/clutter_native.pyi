@@ -55,6 +55,10 @@ class SceneAnalysis:
     dropped: list[Region]
     """Regions dismissed, each with its drop_reason."""
     warnings: list[str]
+    shells: list[str]
+    """Objects recognised as room shells: they occlude clearance rays only."""
+    floor_level: float
+    """Height of the room shells' floor, else of the scene's lowest point."""
     seed: int
     def sample_points(
         self, region: int, count: int, seed: int = 0
@@ -72,6 +76,8 @@ def analyse_scene(
     visibility_use: str = "auto",
     hemisphere: str = "furniture",
     clearance_rays: int = 16,
+    floor_regions: bool = False,
+    min_height_above_floor: float = 0.1,
     weld_tolerance: float = 1e-6,
     threads: int = 0,
     seed: int = 0,
@@ -95,6 +101,11 @@ def analyse_scene(
     its object joined with any object of comparable size whose bounds contain
     the region, such as a carcass around separate drawers) or the scene.
     min_area is notional and is multiplied by scene_scale squared.
+    Room shells (a room object holding most others, a floor or ground plane
+    under them, a ceiling over them, thin wall slabs from floor to top) are
+    left out of visibility and of every region's furniture, and carry no
+    regions, except the floor when floor_regions is True. Surfaces lower than
+    min_height_above_floor * scene_scale above the floor are dropped.
     weld_tolerance is relative to each object's bounding-box diagonal.
     """
 

@@ -1,10 +1,13 @@
 #include "clutter/analysis.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "clutter/errors.h"
+#include "clutter/shells.h"
 #include "clutter/visibility.h"
+#include "detail/format.h"
 #include "detail/parallel.h"
 
 namespace clutter {
@@ -23,6 +26,8 @@ void AnalysisSettings::validate() const {
   if (clearanceRays < 0 || clearanceRays > 100000) throw InvalidInput("clearance_rays must lie in [0, 100000]");
   if (threads < 0 || threads > 1024) throw InvalidInput("threads must lie in [0, 1024] (0: one per core)");
   if (!(weldTolerance >= 0 && weldTolerance < 0.1)) throw InvalidInput("weld_tolerance must lie in [0, 0.1)");
+  if (!(minHeightAboveFloor >= 0) || !std::isfinite(minHeightAboveFloor))
+    throw InvalidInput("min_height_above_floor must be finite and >= 0");
 }
 
 namespace {
@@ -35,18 +40,18 @@ double hemisphereRadius(const Region& region, const Bounds& b) {
   return length(far);
 }
 
-// The furniture a region belongs to: its own object, joined with any object of comparable size
-// whose bounds contain the region (a carcass around separate drawer or shelf objects). Much
-// larger containers, such as a room shell, are left out, or every hemisphere would sit outside
-// the walls.
-Bounds furnitureBounds(const Region& region, const std::vector<Bounds>& objects) {
+// The furniture a region belongs to: its own object, joined with any furniture object of
+// comparable size whose bounds contain the region (a carcass around separate drawer or shelf
+// objects). Obstacles and room shells never join (`joins` is false for them), nor do much larger
+// containers, or every hemisphere would sit outside the walls.
+Bounds furnitureBounds(const Region& region, const std::vector<Bounds>& objects, const std::vector<bool>& joins) {
   constexpr double kAssemblyScale = 4.0;
   Bounds out = objects[region.objectIndex];
   const double limit = kAssemblyScale * std::max(out.diagonal(), region.bounds.diagonal());
   const Vec3& c = region.centroid;
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const Bounds& b = objects[i];
-    if (i == region.objectIndex || b.diagonal() > limit) continue;
+    if (i == region.objectIndex || !joins[i] || b.diagonal() > limit) continue;
     const double margin = 1e-6 * b.diagonal();
     if (c.x >= b.min.x - margin && c.x <= b.max.x + margin && c.y >= b.min.y - margin && c.y <= b.max.y + margin &&
         c.z >= b.min.z - margin && c.z <= b.max.z + margin)
@@ -56,13 +61,58 @@ Bounds furnitureBounds(const Region& region, const std::vector<Bounds>& objects)
 }
 
 Bounds hemisphereBounds(HemisphereMode mode, const Region& region, const std::vector<Bounds>& objects,
-                        const Bounds& scene) {
+                        const std::vector<bool>& joins, const Bounds& scene) {
   switch (mode) {
     case HemisphereMode::Local: return region.bounds;
-    case HemisphereMode::Furniture: return furnitureBounds(region, objects);
+    case HemisphereMode::Furniture: return furnitureBounds(region, objects, joins);
     case HemisphereMode::Scene: return scene;
   }
   return scene;
+}
+
+void addToRays(RayScene& rays, const SceneObject& o) {
+  if (o.mesh.triangles.empty())
+    rays.addMesh(o.mesh.vertices, triangulate(o.mesh));
+  else
+    rays.addMesh(o.mesh.vertices, o.mesh.triangles);  // not through ?:, which would copy them
+}
+
+// The shells' floor: their highest region no higher than the lowest furniture, else the scene's
+// lowest point.
+double floorLevel(const std::vector<AnalysedRegion>& regions, const std::vector<Bounds>& objects,
+                  const std::vector<bool>& shell, double tolerance) {
+  double lowest = INFINITY, furnitureLowest = INFINITY;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    lowest = std::fmin(lowest, objects[i].min.z);
+    if (!shell[i]) furnitureLowest = std::fmin(furnitureLowest, objects[i].min.z);
+  }
+  if (!std::isfinite(furnitureLowest)) furnitureLowest = lowest;
+  double level = -INFINITY;
+  for (const AnalysedRegion& a : regions)
+    if (shell[a.region.objectIndex] && a.region.centroid.z <= furnitureLowest + tolerance)
+      level = std::fmax(level, a.region.centroid.z);
+  return std::isfinite(level) ? level : lowest;
+}
+
+// Room shells carry no regions but their floor, and only when asked; surfaces just above the
+// floor (foot bars, stretchers) carry nothing by default.
+void dropShellAndLowRegions(const std::vector<AnalysedRegion>& regions, const std::vector<bool>& shell,
+                            double floor, double tolerance, const AnalysisSettings& settings,
+                            std::vector<RegionScore>& scores) {
+  const double minHeight = settings.minHeightAboveFloor * settings.weighting.sceneScale;
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    if (!scores[i].dropReason.empty()) continue;
+    const double height = regions[i].region.centroid.z - floor;
+    if (shell[regions[i].region.objectIndex]) {
+      if (std::fabs(height) > tolerance)
+        scores[i].dropReason = "part of a room shell (a wall's or ceiling's top), not furniture";
+      else if (!settings.floorRegions)
+        scores[i].dropReason = "the room's floor (floor_regions is off)";
+    } else if (height < minHeight) {
+      scores[i].dropReason =
+          detail::format("height %.3g above the floor is below min_height_above_floor %.3g", height, minHeight);
+    }
+  }
 }
 
 }  // namespace
@@ -96,6 +146,11 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
   for (std::size_t i = 0; i < objects.size(); ++i) objectBounds[i] = objects[i].mesh.bounds();
   checkCancelled(context);
   setProgress(context, 0.3);
+  constexpr double kNotionalShellTolerance = 0.02;  // feet sunk into a floor, a gap under a ceiling
+  const double shellTolerance = kNotionalShellTolerance * settings.weighting.sceneScale;
+  const std::vector<bool> shell = findRoomShells(objectBounds, shellTolerance);
+  std::vector<bool> joins(objects.size());
+  for (std::size_t i = 0; i < objects.size(); ++i) joins[i] = !shell[i] && objects[i].attraction > 0;
 
   std::vector<AnalysedRegion> all;
   for (auto& list : perObject)
@@ -109,21 +164,26 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
   std::vector<RegionScore> scores(all.size());
   for (std::size_t i = 0; i < all.size(); ++i) scores[i] = all[i].score;
   dropSmallRegions(scores, settings.weighting);
+  const double floor = floorLevel(all, objectBounds, shell, shellTolerance);
+  dropShellAndLowRegions(all, shell, floor, shellTolerance, settings, scores);
 
-  // One ray scene of ALL geometry, so that one object can hide another's regions.
+  // One ray scene of ALL geometry, so that one object can hide another's regions, for clearance
+  // and later queries. Visibility leaves the room shells out, so that a room changes no verdict.
   auto scene = std::make_shared<RayScene>();
-  RayScene& rays = *scene;
-  for (const SceneObject& o : objects) {
-    if (o.mesh.triangles.empty())
-      rays.addMesh(o.mesh.vertices, triangulate(o.mesh));
-    else
-      rays.addMesh(o.mesh.vertices, o.mesh.triangles);  // not through ?:, which would copy them
+  for (const SceneObject& o : objects) addToRays(*scene, o);
+  scene->commit(context);
+  std::shared_ptr<RayScene> seen = scene;
+  if (std::find(shell.begin(), shell.end(), true) != shell.end()) {
+    seen = std::make_shared<RayScene>();
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      if (!shell[i]) addToRays(*seen, objects[i]);
+    seen->commit(context);
   }
-  rays.commit(context);
+  const RayScene& rays = *scene;
   checkCancelled(context);
   setProgress(context, 0.5);
 
-  const Bounds& sceneBounds = rays.bounds();
+  const Bounds& sceneBounds = seen->bounds().empty() ? rays.bounds() : seen->bounds();
   const double offset = 1e-5 * std::max(sceneBounds.diagonal(), 1e-9);
   const std::vector<Vec3> spiral = hemisphereSpiral(settings.weighting.visibilityRays);
   std::atomic<std::size_t> done{0};
@@ -138,10 +198,11 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
     if (sampler->area() > 0) {
       const VisibilityQuery query{
           a.region.centroid,
-          std::max(hemisphereRadius(a.region, hemisphereBounds(settings.hemisphere, a.region, objectBounds, sceneBounds)),
+          std::max(hemisphereRadius(a.region,
+                                    hemisphereBounds(settings.hemisphere, a.region, objectBounds, joins, sceneBounds)),
                    10 * offset),
           settings.weighting.visibilityRays, offset};
-      a.visibility = regionVisibility(rays, *sampler, a.region.normal, query, spiral, random);
+      a.visibility = regionVisibility(*seen, *sampler, a.region.normal, query, spiral, random);
       a.clearance = regionClearance(rays, *sampler, settings.clearanceRays, offset, random);
     } else {
       a.visibility = 0;
@@ -156,6 +217,9 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
 
   SceneAnalysis result;
   result.rays = std::move(scene);
+  result.floorLevel = floor;
+  for (std::size_t i = 0; i < shell.size(); ++i)
+    if (shell[i]) result.shells.push_back(static_cast<Index>(i));
   for (std::size_t i = 0; i < all.size(); ++i) {
     all[i].score = scores[i];
     if (scores[i].dropReason.empty()) {

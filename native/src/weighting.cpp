@@ -1,19 +1,12 @@
 #include "clutter/weighting.h"
 
 #include <algorithm>
-#include <cstdio>
+
+#include "detail/format.h"
 
 namespace clutter {
 
-namespace {
-
-std::string format(const char* pattern, double a, double b) {
-  char buffer[160];
-  std::snprintf(buffer, sizeof buffer, pattern, a, b);
-  return buffer;
-}
-
-}  // namespace
+using detail::format;
 
 void dropSmallRegions(std::vector<RegionScore>& regions, const WeightingSettings& settings) {
   const double minimum = settings.minimumArea();

@@ -89,6 +89,86 @@ inline Library rowLibrary() {
   return lib;
 }
 
+// Room scenes (issue 8). The room is 5 x 5 x 2.7 m about the origin, floor at z = 0.
+
+// Walls, floor and ceiling as one object of inward faces.
+inline SceneObject roomShell() {
+  PolygonMesh m;
+  addBox(m, {-2.5, -2.5, 0}, {2.5, 2.5, 2.7}, true);
+  return {"room", m, 1.0};
+}
+
+// The same room as separate slabs 10 cm thick: floor, four walls, ceiling.
+inline std::vector<SceneObject> roomSlabs() {
+  return {{"floor", box({-2.6, -2.6, -0.1}, {2.6, 2.6, 0}), 1.0},
+          {"wall_n", box({-2.6, 2.5, 0}, {2.6, 2.6, 2.7}), 1.0},
+          {"wall_s", box({-2.6, -2.6, 0}, {2.6, -2.5, 2.7}), 1.0},
+          {"wall_e", box({2.5, -2.5, 0}, {2.6, 2.5, 2.7}), 1.0},
+          {"wall_w", box({-2.6, -2.5, 0}, {-2.5, 2.5, 2.7}), 1.0},
+          {"ceiling", box({-2.6, -2.6, 2.7}, {2.6, 2.6, 2.8}), 1.0}};
+}
+
+// An open bookcase (two posts 2 m tall, four boards, no back) with its back against the +y wall
+// at `x`: boards 0.92 x 0.26 with tops at 0.33 / 0.60 / 0.87 / 1.14. The room is within 4 times
+// its diagonal, which once made the room its furniture.
+inline SceneObject bookcase(double x) {
+  PolygonMesh m;
+  const double back = 2.5, front = back - 0.3;
+  addBox(m, {x, front, 0}, {x + 0.04, back, 2.0});
+  addBox(m, {x + 0.96, front, 0}, {x + 1.0, back, 2.0});
+  for (double top : {0.33, 0.60, 0.87, 1.14}) addBox(m, {x + 0.04, front + 0.02, top - 0.026}, {x + 0.96, back - 0.02, top});
+  return {"bookcase", m, 1.0};
+}
+
+// A closed cabinet on legs, front at y = y0: a carcass (with an inner shelf in its upper part,
+// 0.84 m up) and, as separate objects, a door over the upper part and two drawers (bottoms at
+// 0.21 and 0.42) below. `doorAttraction` 0 makes the door an obstacle, as outside the furniture.
+inline std::vector<SceneObject> closedCabinet(double x0, double y0, double doorAttraction = 1.0) {
+  const double w = 0.8, d = 0.45, t = 0.02;
+  PolygonMesh carcass;
+  for (double x : {x0, x0 + w - 0.04})
+    for (double y : {y0, y0 + d - 0.04}) addBox(carcass, {x, y, 0}, {x + 0.04, y + 0.04, 0.15});
+  addBox(carcass, {x0, y0, 0.15}, {x0 + t, y0 + d, 1.05});
+  addBox(carcass, {x0 + w - t, y0, 0.15}, {x0 + w, y0 + d, 1.05});
+  addBox(carcass, {x0, y0 + d - t, 0.15}, {x0 + w, y0 + d, 1.05});
+  addBox(carcass, {x0, y0, 0.15}, {x0 + w, y0 + d, 0.17});
+  addBox(carcass, {x0, y0, 1.03}, {x0 + w, y0 + d, 1.05});
+  addBox(carcass, {x0 + t, y0 + t, 0.58}, {x0 + w - t, y0 + d - t, 0.6});  // between drawers and door
+  addBox(carcass, {x0 + t, y0 + t, 0.82}, {x0 + w - t, y0 + d - t, 0.84});  // the shelf behind the door
+  std::vector<SceneObject> out{{"cabinet", carcass, 1.0}};
+  // Fronts overlap the carcass by 5 mm so that no ray slips between them.
+  out.push_back({"cabinet_door", box({x0 + 0.015, y0, 0.595}, {x0 + w - 0.015, y0 + t, 1.035}), doorAttraction});
+  for (int k = 0; k < 2; ++k) {
+    const double z = 0.18 + 0.2 * k;
+    PolygonMesh drawer;
+    addBox(drawer, {x0 + 0.015, y0, z}, {x0 + w - 0.015, y0 + t, z + 0.2});                // front
+    addBox(drawer, {x0 + 0.03, y0 + t, z + 0.02}, {x0 + w - 0.03, y0 + d - 0.03, z + 0.03});  // bottom
+    addBox(drawer, {x0 + 0.03, y0 + d - 0.04, z + 0.02}, {x0 + w - 0.03, y0 + d - 0.03, z + 0.15});
+    addBox(drawer, {x0 + 0.03, y0 + t, z + 0.02}, {x0 + 0.04, y0 + d - 0.04, z + 0.15});
+    addBox(drawer, {x0 + w - 0.04, y0 + t, z + 0.02}, {x0 + w - 0.03, y0 + d - 0.04, z + 0.15});
+    out.push_back({"cabinet_drawer_" + std::to_string(k + 1), drawer, 1.0});
+  }
+  return out;
+}
+
+// A desk 1.2 x 0.6 at 0.75 whose legs are joined by a foot bar 3 cm above the floor.
+inline SceneObject deskWithFootBar(double x0, double y0) {
+  PolygonMesh m;
+  addBox(m, {x0, y0, 0.72}, {x0 + 1.2, y0 + 0.6, 0.75});
+  for (double x : {x0, x0 + 1.15})
+    for (double y : {y0, y0 + 0.55}) addBox(m, {x, y, 0}, {x + 0.05, y + 0.05, 0.72});
+  addBox(m, {x0 + 0.05, y0 + 0.25, 0.0}, {x0 + 1.15, y0 + 0.35, 0.03});
+  return {"desk", m, 1.0};
+}
+
+// The furniture of the room scenes: a bookcase against the +y wall, a closed cabinet and a desk.
+inline std::vector<SceneObject> roomFurniture() {
+  std::vector<SceneObject> out{bookcase(-2.0)};
+  for (SceneObject& o : closedCabinet(0.5, 1.0)) out.push_back(std::move(o));
+  out.push_back(deskWithFootBar(-1.5, -1.5));
+  return out;
+}
+
 inline Vec3 halfExtentsOf(const Library& lib, const PlacedRecord& r, double sceneScale = 1.0) {
   return lib.shape(r.item).size * (0.5 * sceneScale / lib.resolve(r.item).notionalScale);
 }

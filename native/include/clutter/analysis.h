@@ -17,7 +17,8 @@ namespace clutter {
 // The visibility hemisphere is centred on the region's centroid and is the smallest one that
 // encloses the bounds of the region itself, of its furniture (its object, joined with any
 // object of comparable size whose bounds contain the region, such as the carcass around a
-// separate drawer), or of the whole scene.
+// separate drawer; never an obstacle of attraction 0 nor a room shell), or of the whole scene
+// (room shells left out).
 enum class HemisphereMode { Local, Furniture, Scene };
 
 struct SceneObject {
@@ -31,6 +32,8 @@ struct AnalysisSettings {
   WeightingSettings weighting;
   HemisphereMode hemisphere = HemisphereMode::Furniture;
   int clearanceRays = 16;
+  bool floorRegions = false;        // keep the room's floor as a region
+  double minHeightAboveFloor = 0.1;  // notional (times weighting.sceneScale); lower surfaces drop
   double weldTolerance = 1e-6;  // relative to each object's bounding-box diagonal
   std::uint64_t seed = 0;
   int threads = 0;  // 0: one per core
@@ -52,6 +55,8 @@ struct SceneAnalysis {
   std::vector<AnalysedRegion> dropped;  // with score.dropReason
   std::vector<std::string> warnings;
   std::shared_ptr<const RayScene> rays;  // all the scene's geometry, for later ray queries
+  std::vector<Index> shells;             // objects recognised as room shells (shells.h), ascending
+  double floorLevel = 0;                 // the shells' floor, else the scene's lowest point
 };
 
 // Regions of every object (welded, flood-filled), objects in parallel; result per object.

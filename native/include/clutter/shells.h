@@ -1,0 +1,23 @@
+#pragma once
+// Room shells: objects that bound the room rather than furnish it (a room object, a floor or
+// ground plane, a ceiling, wall slabs). They occlude clearance rays but never hide a region from
+// view, never join a region's furniture and carry no regions unless the floor is asked for.
+#include <vector>
+
+#include "clutter/geometry.h"
+
+namespace clutter {
+
+// Which of the objects (by their world bounds) are room shells. Every rule asks that MOST other
+// objects lie inside the candidate and are at most half as wide and deep as it, since furniture
+// parts (drawers, shelves, doors) span most of their carcass while a room's contents do not:
+//  - enclosure: its bounds hold the others' centres (a single room object);
+//  - floor: at the scene's lowest level, with the others standing on or above its top, within
+//    its XY extent;
+//  - ceiling: the same from above, over a recognised floor;
+//  - wall: a thin slab from the floor up to the ceiling (or the scene's top), at least twice as
+//    long as the median other object is wide (a carcass's side or back panel is not).
+// `tolerance` is the contact slack in scene units (feet sunk into a floor, gaps under a ceiling).
+std::vector<bool> findRoomShells(const std::vector<Bounds>& objects, double tolerance);
+
+}  // namespace clutter
