@@ -110,6 +110,9 @@ class CLUTTER_PT_regions(ClutterPanelMixin, bpy.types.Panel):
         col.prop(props, "visibility_use", text="Visibility")
         col.prop(props, "hemisphere")
         col.prop(props, "clearance_rays")
+        col = layout.column(align=True)
+        col.prop(props, "floor_regions")
+        col.prop(props, "min_height_above_floor")
         layout.template_list("CLUTTER_UL_regions", "", props, "regions", props, "region_index", rows=4)
         if 0 <= props.region_index < len(props.regions):
             row_item = props.regions[props.region_index]

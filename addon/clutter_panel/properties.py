@@ -160,6 +160,9 @@ class ClutterSettings(bpy.types.PropertyGroup):
     )
     clearance_rays: IntProperty(name="Clearance Rays", description=HELP["clearance_rays"],
                                 default=_D.clearance_rays, min=0, soft_max=256)
+    floor_regions: BoolProperty(name="Floor Regions", description=HELP["floor_regions"], default=_D.floor_regions)
+    min_height_above_floor: FloatProperty(name="Min Height Above Floor", description=HELP["min_height_above_floor"],
+                                          default=_D.min_height_above_floor, min=0.0, soft_max=1.0, precision=3)
     population_min: IntProperty(name="Population Min", description=HELP["population_min"],
                                 default=_D.population_min, min=1)
     population_max: IntProperty(name="Population Max", description=HELP["population_max"],
@@ -202,6 +205,8 @@ class ClutterSettings(bpy.types.PropertyGroup):
             visibility_use=self.visibility_use,
             hemisphere=self.hemisphere,
             clearance_rays=int(self.clearance_rays),
+            floor_regions=bool(self.floor_regions),
+            min_height_above_floor=float(self.min_height_above_floor),
             population_min=int(self.population_min),
             population_max=int(self.population_max),
             generations_min=int(self.generations_min),

@@ -72,6 +72,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"{h['visibility_use']} (default {d.visibility_use})")
     g.add_argument("--hemisphere", choices=HEMISPHERES, default=d.hemisphere, help=f"(default {d.hemisphere})")
     g.add_argument("--clearance-rays", type=int, default=d.clearance_rays, help=f"(default {d.clearance_rays})")
+    g.add_argument("--floor-regions", action=argparse.BooleanOptionalAction, default=d.floor_regions,
+                   help=f"{h['floor_regions']} (default {'on' if d.floor_regions else 'off'})")
+    g.add_argument("--min-height-above-floor", type=float, default=d.min_height_above_floor, metavar="H",
+                   help=f"{h['min_height_above_floor']} (default {d.min_height_above_floor})")
     g = p.add_argument_group("placement")
     g.add_argument("--population", type=int, nargs=2, metavar=("MIN", "MAX"),
                    default=(d.population_min, d.population_max), help="GA population bounds")
@@ -97,6 +101,8 @@ def settings_from(args) -> Settings:
         visibility_use=args.visibility_mode,
         hemisphere=args.hemisphere,
         clearance_rays=args.clearance_rays,
+        floor_regions=args.floor_regions,
+        min_height_above_floor=args.min_height_above_floor,
         population_min=args.population[0],
         population_max=args.population[1],
         generations_min=args.generations[0],

@@ -33,6 +33,8 @@ class Settings:
     visibility_use: str = "auto"
     hemisphere: str = "furniture"
     clearance_rays: int = 16
+    floor_regions: bool = False
+    min_height_above_floor: float = 0.1
     population_min: int = 8
     population_max: int = 35
     generations_min: int = 8
@@ -54,6 +56,8 @@ class Settings:
         "visibility_use": "dismiss: visibility only drops regions; weight: it also scales weights; auto: weight from 64 rays",
         "hemisphere": "radius of the ray hemisphere: the region (local), its furniture, or the whole scene",
         "clearance_rays": "upward rays that measure the free height above a region",
+        "floor_regions": "keep the room's floor as a region (walls' and ceilings' tops never are)",
+        "min_height_above_floor": "notional height, times scene_scale: lower surfaces (foot bars) are dropped; 0 keeps them",
         "population_min": "GA population for the least neat batches",
         "population_max": "GA population for the neatest batches",
         "generations_min": "GA generations for the least neat batches",
@@ -90,6 +94,9 @@ class Settings:
         check(self.hemisphere in HEMISPHERES, f"hemisphere must be one of {HEMISPHERES}, not {self.hemisphere!r}")
         check(isinstance(self.clearance_rays, int) and self.clearance_rays >= 0,
               f"clearance_rays must be a whole number >= 0, not {self.clearance_rays!r}")
+        check(isinstance(self.floor_regions, bool), f"floor_regions must be True or False, not {self.floor_regions!r}")
+        check(finite(self.min_height_above_floor) and self.min_height_above_floor >= 0,
+              f"min_height_above_floor must be >= 0, not {self.min_height_above_floor!r}")
         for name in ("population", "generations"):
             lo, hi = getattr(self, name + "_min"), getattr(self, name + "_max")
             ok = isinstance(lo, int) and isinstance(hi, int) and 1 <= lo <= hi
@@ -116,6 +123,8 @@ class Settings:
             "visibility_use": self.visibility_use,
             "hemisphere": self.hemisphere,
             "clearance_rays": int(self.clearance_rays),
+            "floor_regions": bool(self.floor_regions),
+            "min_height_above_floor": float(self.min_height_above_floor),
             "threads": int(self.threads),
             "seed": int(self.seed),
         }
