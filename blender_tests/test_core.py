@@ -129,6 +129,7 @@ def test_settings_defaults_valid_and_kwargs():
     assert kw["count"] == 30 and "volume" not in kw and kw["population"] == (8, 35)
     assert kw["generations"] == (8, 30) and kw["collision_shape"] == "box" and kw["phi_degrees"] == 10.0
     assert kw["threads"] == 0
+    assert kw["floor_regions"] is False and kw["min_height_above_floor"] == 0.1
     v = settings.Settings(amount_mode="volume", volume=0.5).placement_kwargs()
     assert v["volume"] == 0.5 and "count" not in v
     assert {n for n, _, _ in settings.defaults_table()} == set(s.to_dict())
@@ -137,11 +138,12 @@ def test_settings_defaults_valid_and_kwargs():
 
 def test_settings_report_every_problem():
     s = settings.Settings(count=-1, phi_degrees=90, population_min=40, hemisphere="moon", collision_shape="ball",
-                          scene_scale=0, visibility_threshold=2, threads=-1)
+                          scene_scale=0, visibility_threshold=2, threads=-1, floor_regions=1,
+                          min_height_above_floor=-1)
     errors = s.validate()
     text = " ".join(errors)
     for word in ("count", "phi_degrees", "population", "hemisphere", "collision_shape", "scene_scale",
-                 "visibility_threshold", "threads"):
+                 "visibility_threshold", "threads", "floor_regions", "min_height_above_floor"):
         assert word in text
     with pytest.raises(ValueError):
         s.check()
@@ -153,6 +155,9 @@ def test_cli_parse_good_and_bad(tmp_path):
     a = cli.parse(["--output", "o.blend", "--count", "12", "--seed", "4", "--population", "5", "9"])
     assert a.settings.count == 12 and a.settings.seed == 4 and a.settings.population_max == 9
     v = cli.parse(["--output", "o.blend", "--volume", "0.2", "--threads", "1"])
+    f = cli.parse(["--output", "o.blend", "--floor-regions", "--min-height-above-floor", "0"])
+    assert f.settings.floor_regions is True and f.settings.min_height_above_floor == 0.0
+    assert cli.parse(["--output", "o.blend", "--no-floor-regions"]).settings.floor_regions is False
     assert v.settings.amount_mode == "volume" and v.settings.placement_kwargs()["threads"] == 1
     scene = tmp_path / "in.blend"
     scene.write_bytes(b"")
@@ -166,6 +171,7 @@ def test_cli_parse_good_and_bad(tmp_path):
         ["--output", "o.blend", "--population", "9", "5"],
         ["--output", "o.blend", "--hemisphere", "moon"],
         ["--output", "o.blend", "--threads", "-1"],
+        ["--output", "o.blend", "--min-height-above-floor", "-0.1"],
         ["--output", "o.blend", "--render", "x.jpg"],
         ["--output", "o.blend", "--side-by-side"],
         ["--output", "o.blend", "--tags", str(tmp_path / "missing.json")],
@@ -189,7 +195,7 @@ def test_cli_help_lists_every_option(capsys):
     out = capsys.readouterr().out
     for opt in ("--library", "--count", "--volume", "--seed", "--output", "--render", "--report", "--furniture",
                 "--tags", "--overwrite", "--phi", "--visibility-mode", "--population", "--collision-shape",
-                "--threads"):
+                "--threads", "--floor-regions", "--min-height-above-floor"):
         assert opt in out
 
 

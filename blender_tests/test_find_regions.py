@@ -33,7 +33,8 @@ def preview_face_colours():
 
 
 def test_find_regions_on_demo_scene():
-    helpers.build_demo(visibility_rays=64)
+    # The lowest drawer's bottom lies 6 cm up: keep low surfaces, so that visibility judges it.
+    helpers.build_demo(visibility_rays=64, min_height_above_floor=0.0)
     furniture = list(bpy.data.collections["Furniture"].all_objects)
     before = helpers.scene_hash(set(furniture))
     assert bpy.ops.clutter.find_regions() == {"FINISHED"}

@@ -105,7 +105,8 @@ def analyse_scene(
     under them, a ceiling over them, thin wall slabs from floor to top) are
     left out of visibility and of every region's furniture, and carry no
     regions, except the floor when floor_regions is True. Surfaces lower than
-    min_height_above_floor * scene_scale above the floor are dropped.
+    min_height_above_floor * scene_scale above the floor, on furniture that
+    rises higher (foot bars, stretchers), are dropped.
     weld_tolerance is relative to each object's bounding-box diagonal.
     """
 

@@ -94,11 +94,12 @@ double floorLevel(const std::vector<AnalysedRegion>& regions, const std::vector<
   return std::isfinite(level) ? level : lowest;
 }
 
-// Room shells carry no regions but their floor, and only when asked; surfaces just above the
-// floor (foot bars, stretchers) carry nothing by default.
-void dropShellAndLowRegions(const std::vector<AnalysedRegion>& regions, const std::vector<bool>& shell,
-                            double floor, double tolerance, const AnalysisSettings& settings,
-                            std::vector<RegionScore>& scores) {
+// Room shells carry no regions but their floor, and only when asked. Surfaces just above the
+// floor under furniture that rises higher (foot bars, stretchers, a bottom board) carry nothing
+// by default; a flat object's own top (a tray, a rug, a lone plane) is kept.
+void dropShellAndLowRegions(const std::vector<AnalysedRegion>& regions, const std::vector<Bounds>& objects,
+                            const std::vector<bool>& shell, double floor, double tolerance,
+                            const AnalysisSettings& settings, std::vector<RegionScore>& scores) {
   const double minHeight = settings.minHeightAboveFloor * settings.weighting.sceneScale;
   for (std::size_t i = 0; i < regions.size(); ++i) {
     if (!scores[i].dropReason.empty()) continue;
@@ -108,7 +109,7 @@ void dropShellAndLowRegions(const std::vector<AnalysedRegion>& regions, const st
         scores[i].dropReason = "part of a room shell (a wall's or ceiling's top), not furniture";
       else if (!settings.floorRegions)
         scores[i].dropReason = "the room's floor (floor_regions is off)";
-    } else if (height < minHeight) {
+    } else if (height < minHeight && objects[regions[i].region.objectIndex].max.z - floor > minHeight) {
       scores[i].dropReason =
           detail::format("height %.3g above the floor is below min_height_above_floor %.3g", height, minHeight);
     }
@@ -165,7 +166,7 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
   for (std::size_t i = 0; i < all.size(); ++i) scores[i] = all[i].score;
   dropSmallRegions(scores, settings.weighting);
   const double floor = floorLevel(all, objectBounds, shell, shellTolerance);
-  dropShellAndLowRegions(all, shell, floor, shellTolerance, settings, scores);
+  dropShellAndLowRegions(all, objectBounds, shell, floor, shellTolerance, settings, scores);
 
   // One ray scene of ALL geometry, so that one object can hide another's regions, for clearance
   // and later queries. Visibility leaves the room shells out, so that a room changes no verdict.

@@ -236,6 +236,11 @@ TEST(RoomShells, AFootBarJustAboveTheFloorIsDroppedUnlessAsked) {
     bar = regionAt(analyseScene(*objects, s), "desk", 0.03, *objects);
     EXPECT_TRUE(bar->score.dropReason.empty()) << bar->score.dropReason;
   }
+  // A flat object's own top is no foot bar: a lone plane, or a tray under a lid, keeps it.
+  EXPECT_EQ(analyseScene({{"plane", test::grid(4, 1.0, 0.0, false), 1.0}}, AnalysisSettings{}).regions.size(), 1u);
+  const std::vector<SceneObject> tray{{"tray", test::box({0, 0, 0}, {0.6, 0.4, 0.02}), 1.0},
+                                      {"lid", test::box({-0.02, -0.02, 0.08}, {0.62, 0.42, 0.1}), 1.0}};
+  EXPECT_TRUE(regionAt(analyseScene(tray, AnalysisSettings{}), "tray", 0.02, tray)->score.dropReason.empty());
 }
 
 // A wardrobe 2 x 0.65 x 2.4 m holding four drawers (or four loose boards) and two doors.

@@ -81,15 +81,15 @@ TEST(Visibility, ShelfInsideClosedBoxIsHiddenAndTopIsSeen) {
 }
 
 TEST(Visibility, RoomShellDoesNotBecomeTheFurniture) {
-  // A closed room around a table: in furniture mode the table top stays visible, because the
-  // room is far larger than the table; in scene mode the walls and ceiling hide it.
+  // A closed room around a table is a room shell: it hides nothing, so the table top stays
+  // visible in furniture and in scene mode (whose hemisphere leaves the room out).
   std::vector<SceneObject> objects{{"room", test::box({-3, -3, -0.1}, {4, 4, 2.6}), 0.0},
                                    {"table", test::box({0, 0, 0}, {1, 0.6, 0.7}), 1.0}};
   AnalysisSettings s;
   s.weighting.visibilityRays = 64;
   EXPECT_EQ(analyseScene(objects, s).regions.size(), 1u);
   s.hemisphere = HemisphereMode::Scene;
-  EXPECT_EQ(analyseScene(objects, s).regions.size(), 0u);
+  EXPECT_EQ(analyseScene(objects, s).regions.size(), 1u);
 }
 
 TEST(Visibility, LocalHemisphereSeesTheShelfFromInside) {

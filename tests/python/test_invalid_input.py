@@ -205,6 +205,9 @@ BAD_SETTINGS = [
     (dict(weld_tolerance=0.5), r"weld_tolerance"),
     (dict(threads=-1), r"threads"),
     (dict(threads=5000), r"threads"),
+    (dict(min_height_above_floor=-0.1), r"min_height_above_floor"),
+    (dict(min_height_above_floor=math.nan), r"min_height_above_floor"),
+    (dict(min_height_above_floor=math.inf), r"min_height_above_floor"),
 ]
 
 
@@ -222,6 +225,9 @@ def test_bad_settings_raise_value_error(settings, pattern):
         (dict(visibility_rays=1.5), "visibility_rays must be a whole number"),
         (dict(threads=1.5), "threads must be a whole number"),
         (dict(hemisphere=3), "hemisphere"),
+        (dict(floor_regions=1), "floor_regions must be True or False"),
+        (dict(floor_regions="yes"), "floor_regions"),
+        (dict(min_height_above_floor="0.1"), "min_height_above_floor must be a number"),
         (dict(no_such_setting=1), "unknown setting 'no_such_setting'"),
     ],
     ids=repr,
