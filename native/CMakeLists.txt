@@ -13,6 +13,7 @@ add_library(clutter_core STATIC
   src/pose.cpp
   src/regions.cpp
   src/shape.cpp
+  src/shells.cpp
   src/tags.cpp
   src/visibility.cpp
   src/weighting.cpp)
