@@ -1,0 +1,172 @@
+"""Placement cost and plausibility on a real room, in Blender (issues 8 and 12).
+
+    blender -b --factory-startup -P bench/room_bench.py -- [--counts 60 200 1000] [--repeats 3]
+        [--shapes default box] [--seed 1] [--threads 0] [--judge-max 1000] [--no-judge] [--report out.json]
+
+It builds the room of blender_tests/room.py (a 5 x 5 x 2.7 m shell with seven pieces of
+../shared/assets furniture) and the whole clutter library (42 models), then runs the add-on's
+Augment job with default settings and no furniture collection, at each count and collision shape,
+``--repeats`` times with the same seed. ``--shapes`` takes ``default`` (the add-on's default
+collision shape, whatever it is today) and any of the shape names; a shape that resolves to one
+already listed is run once. Per count and shape it prints:
+
+* items asked and placed, and the rejections by reason;
+* the native placement seconds (result.timings["placement"]) and the whole native time (every
+  phase of result.timings), medians of the repeats;
+* ms per item asked: the whole native time divided by the items asked, median of the repeats
+  (issue 12's measure; the target is 10 ms an item);
+* the ratio of that cost at the largest count to the cost at the smallest (60 by default; issue
+  12's target is 1.5 or less);
+* the judge's figures (../shared/tools/judge.py in a fresh Blender) for the first repeat, unless
+  ``--no-judge`` or the count is above ``--judge-max``.
+
+It is a benchmark, not a test: nothing in the test suite runs it. Keep the other core free while it
+runs (2 cores here). Expect minutes: on today's code 200 items take about a minute with boxes.
+"""
+
+import argparse
+import json
+import os
+import statistics
+import sys
+import tempfile
+import time
+
+import bpy
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+for p in (os.path.join(REPO, "addon"), os.path.join(REPO, "blender_tests")):
+    if p not in sys.path:
+        sys.path.insert(0, p)
+sys.dont_write_bytecode = True
+
+import helpers  # noqa: E402
+import room  # noqa: E402
+from clutter_panel.core.settings import COLLISION_SHAPES, Settings  # noqa: E402
+
+ASSETS = os.path.normpath(os.path.join(REPO, "..", "shared", "assets", "base_meshes", "models"))
+
+
+def parse():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    ap = argparse.ArgumentParser(prog="blender -b --factory-startup -P bench/room_bench.py --")
+    ap.add_argument("--counts", type=int, nargs="+", default=[60, 200, 1000])
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--shapes", nargs="+", default=["default", "box"],
+                    help="'default' and/or " + ", ".join(COLLISION_SHAPES))
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--threads", type=int, default=Settings().threads)
+    ap.add_argument("--judge-max", type=int, default=1000, help="judge only counts up to this")
+    ap.add_argument("--no-judge", action="store_true")
+    ap.add_argument("--assets", default=ASSETS)
+    ap.add_argument("--report", help="write every figure to this JSON file")
+    args = ap.parse_args(argv)
+    default = Settings().collision_shape
+    shapes = []
+    for s in args.shapes:
+        name = default if s == "default" else s
+        if name not in COLLISION_SHAPES:
+            ap.error(f"unknown shape {s!r}: 'default' or one of {COLLISION_SHAPES}")
+        if name not in shapes:
+            shapes.append(name)
+    args.shape_names = shapes
+    args.default_shape = default
+    if not os.path.isdir(args.assets):
+        ap.error(f"assets not found: {args.assets}")
+    return args
+
+
+def run_once(props, count, shape, seed, threads):
+    props.count = count
+    props.seed = seed
+    props.collision_shape = shape
+    props.threads = threads
+    bpy.context.view_layer.update()
+    wall = time.perf_counter()
+    job = helpers.run_job()
+    job.finish()
+    wall = time.perf_counter() - wall
+    r = job.result
+    timings = {k: float(v) for k, v in dict(r.timings).items()}
+    reasons = {}
+    for x in r.rejected:
+        reasons[x.reason] = reasons.get(x.reason, 0) + 1
+    return {"asked": count, "placed": len(r.placed), "rejected": len(r.rejected), "reasons": reasons,
+            "placement_s": timings.get("placement", float("nan")), "native_s": sum(timings.values()),
+            "timings": timings, "unsettled": len(r.unsettled), "wall_s": wall}
+
+
+def main():
+    args = parse()
+    tmp = tempfile.mkdtemp(prefix="clutter_room_bench_")
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    helpers.setup_addon()
+    t0 = time.perf_counter()
+    room.build_room(args.assets)
+    lib = room.load_library(args.assets, folder=os.path.join(tmp, "lib"))
+    props = bpy.context.scene.clutter
+    props.library_source = "COLLECTION"
+    props.library_collection = lib
+    props.furniture_collection = None
+    before = os.path.join(tmp, "before.blend")
+    room.save_copy(before)
+    print(f"ROOM built with the library in {time.perf_counter() - t0:.1f} s; files in {tmp}")
+    print(f"ROOM default collision shape: {args.default_shape}; shapes run: {args.shape_names}; "
+          f"seed {args.seed}; threads {args.threads}; repeats {args.repeats}")
+
+    rows = []
+    for shape in args.shape_names:
+        for count in args.counts:
+            runs = []
+            judge = None
+            for k in range(args.repeats):
+                run = run_once(props, count, shape, args.seed, args.threads)
+                runs.append(run)
+                print(f"RUN shape={shape} asked={count} repeat={k} placed={run['placed']} "
+                      f"placement_s={run['placement_s']:.2f} native_s={run['native_s']:.2f} "
+                      f"wall_s={run['wall_s']:.2f} unsettled={run['unsettled']} rejected={run['reasons']}",
+                      flush=True)
+                if k == 0 and not args.no_judge and count <= args.judge_max:
+                    after = os.path.join(tmp, f"after_{shape}_{count}.blend")
+                    room.save_copy(after)
+                    t = time.perf_counter()
+                    judge = room.run_judge(before, after, os.path.join(tmp, f"judge_{shape}_{count}.json"))["summary"]
+                    print(f"JUDGE shape={shape} asked={count} " + " ".join(f"{a}={b}" for a, b in judge.items())
+                          + f" ({time.perf_counter() - t:.0f} s)", flush=True)
+            rows.append({
+                "shape": shape, "asked": count,
+                "placed": statistics.median(r["placed"] for r in runs),
+                "placement_s": statistics.median(r["placement_s"] for r in runs),
+                "native_s": statistics.median(r["native_s"] for r in runs),
+                "ms_per_item": statistics.median(1000 * r["native_s"] / count for r in runs),
+                "judge": judge, "runs": runs})
+
+    print()
+    print(f"{'shape':6} {'asked':>6} {'placed':>6} {'place s':>8} {'native s':>9} {'ms/item':>8} {'x cost':>7}  judge")
+    for shape in args.shape_names:
+        mine = [r for r in rows if r["shape"] == shape]
+        base = min(mine, key=lambda r: r["asked"])
+        for r in mine:
+            ratio = r["ms_per_item"] / base["ms_per_item"] if base["ms_per_item"] > 0 else float("nan")
+            r["cost_ratio_to_smallest"] = ratio
+            j = r["judge"]
+            jt = ("-" if j is None else
+                  " ".join(f"{k}={j[k]}" for k in ("cutting_in", "floating", "perched", "unstable_bullet", "on_floor")))
+            label = shape + ("*" if shape == args.default_shape else "")
+            print(f"{label:6} {r['asked']:6d} {r['placed']:6.0f} {r['placement_s']:8.2f} {r['native_s']:9.2f} "
+                  f"{r['ms_per_item']:8.1f} {ratio:7.2f}  {jt}")
+        big = max(mine, key=lambda r: r["asked"])
+        print(f"SUMMARY shape={shape} ms_per_item_at_{big['asked']}={big['ms_per_item']:.1f} (target 10) "
+              f"cost_ratio_{big['asked']}_to_{base['asked']}={big['cost_ratio_to_smallest']:.2f} (target 1.5)")
+    print("* the default shape; ms/item = whole native time / items asked, median of repeats; "
+          "x cost = ms/item against the smallest count; judge on the first repeat")
+    if args.report:
+        with open(args.report, "w") as f:
+            json.dump({"default_shape": args.default_shape, "seed": args.seed, "threads": args.threads,
+                       "rows": rows}, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
+    sys.stdout.flush()
