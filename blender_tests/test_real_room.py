@@ -83,6 +83,28 @@ def judged(room_blend, after, tmp_path):
     return report
 
 
+def test_room_and_library_are_as_described(room_blend):
+    """The fixture itself: a closed inward-facing 5 x 5 x 2.7 m shell, furniture on its floor, 42 + 2 items."""
+    bpy.ops.wm.open_mainfile(filepath=room_blend)
+    shell = bpy.data.objects["Room"]
+    me = shell.data
+    assert len(me.polygons) == 6
+    lo, hi = room._world_bounds([shell])
+    assert tuple(round(x, 6) for x in hi - lo) == room.ROOM_SIZE and lo.z == 0
+    for p in me.polygons:
+        assert p.normal.dot((lo + hi) / 2 - p.center) > 0, p.index
+    pieces = [o for o in bpy.data.collections["Furniture"].all_objects if o.parent is None]
+    assert sorted(o.name for o in pieces) == sorted(n + "_root" for n, *_ in room.FURNITURE)
+    for o in pieces:
+        meshes = [c for c in [o] + list(o.children_recursive) if c.type == "MESH"]
+        flo, fhi = room._world_bounds(meshes)
+        assert abs(flo.z) < 1e-4 and fhi.z < room.ROOM_SIZE[2], o.name
+    items = {c.get("clutter_item_name") for c in bpy.data.collections[FULL_LIBRARY].all_objects}
+    assert items == set(room.CLUTTER_MODELS)
+    assert {c.get("clutter_item_name") for c in bpy.data.collections[PENS_LIBRARY].all_objects} == set(PENS)
+    assert not any(o.visible_get() for o in bpy.data.collections[FULL_LIBRARY].all_objects)
+
+
 def test_whole_library_150_items(room_blend, tmp_path):
     asked = 150
     job, made, after = augment_room(room_blend, FULL_LIBRARY, asked, 3, tmp_path)
