@@ -21,7 +21,8 @@ already listed is run once. Per count and shape it prints:
   ``--no-judge`` or the count is above ``--judge-max``.
 
 It is a benchmark, not a test: nothing in the test suite runs it. Keep the other core free while it
-runs (2 cores here). Expect minutes: on today's code 200 items take about a minute with boxes.
+runs (2 cores here). Expect minutes: before issues 8 and 12, 200 items took 24 s with boxes and 98 s with
+auto, 1,000 items 240 s with boxes, and the judge 30 s at 200 items.
 """
 
 import argparse
