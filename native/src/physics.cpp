@@ -555,7 +555,7 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
     double lowest = INFINITY;
     for (double z : w.supportHeights) lowest = std::min(lowest, z);
     result.supportHeight = std::isfinite(lowest) ? c[2] - lowest : 0;
-    if (candidate.collider.kind == ColliderKind::Cylinder && candidate.collider.mayLie) {
+    if (candidate.collider.mayLie) {
       result.lineMargin =
           lineMargin(w.support, {c[0], c[1]}, result.pose.rotation.rotate(unitAxis(candidate.collider.axis)));
     }

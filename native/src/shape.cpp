@@ -11,6 +11,10 @@ namespace clutter {
 namespace {
 
 constexpr int kCoverGrid = 16;           // cells a side over a footprint
+// A round item's ends, within 2% of its length, reach this share of its radius for a cylinder.
+// Measured: a tumbler 0.94 and 1.0; a jar 0.73 (its foot), a can 0.80 and 0.42 (its rims), a
+// fruit bowl 0.88 and 0.85, a wine glass 0.86 and 0.65: their hulls say how they stand.
+constexpr double kEndBand = 0.02, kEndWidth = 0.9;
 constexpr double kFlatCosine = 0.94;     // a face within 20 degrees of the side's direction
 // and this near the top: 2% of the item's largest extent, at most 3 mm (library units are metres
 // for real models). 1 cm let a keyboard's stepped rows of keys pass as a flat top, and a tray
@@ -100,25 +104,31 @@ ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hullPoints, c
   const double hullVolume = convexHullVolume(hull.vertices);
   facts.hullFill = boxVolume > 0 ? std::min(1.0, hullVolume / boxVolume) : 1.0;
   facts.collider.massCentre = hullCentroid(hull);
-  if (facts.hullFill >= kBoxFill) {
-    facts.collider.kind = ColliderKind::Box;
-  } else {
-    facts.collider.kind = ColliderKind::Hull;
-    double bestFill = kCylinderFill;
-    for (int axis = 0; axis < 3; ++axis) {
-      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-      if (std::min(size[u], size[v]) < kRoundness * std::max(size[u], size[v])) continue;
-      double radius = 0;
-      for (const Vec3& p : hull.vertices) radius = std::max(radius, std::hypot(p[u], p[v]));
-      // Round: no corner reaches beyond the circle through the sides (a square's reach 41% more).
-      if (radius > (2 - kRoundness) * 0.5 * std::max(size[u], size[v])) continue;
-      const double fill = hullVolume / (M_PI * radius * radius * size[axis]);
-      if (fill < bestFill) continue;
-      bestFill = fill;
-      facts.collider = {ColliderKind::Cylinder, axis, radius, size[axis] >= kLyingLength * 2 * radius,
-                        facts.collider.massCentre};
-    }
+  // Round about an axis: the hull nearly fills the cylinder round it. Such an item may lie on
+  // its side when long; its collider is that cylinder only where it is as wide at both ends.
+  double bestFill = kCylinderFill;
+  bool cylinder = false;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    if (std::min(size[u], size[v]) < kRoundness * std::max(size[u], size[v])) continue;
+    double radius = 0;
+    for (const Vec3& p : hull.vertices) radius = std::max(radius, std::hypot(p[u], p[v]));
+    // Round: no corner reaches beyond the circle through the sides (a square's reach 41% more).
+    if (radius > (2 - kRoundness) * 0.5 * std::max(size[u], size[v])) continue;
+    const double fill = hullVolume / (M_PI * radius * radius * size[axis]);
+    if (fill < bestFill) continue;
+    bestFill = fill;
+    double ends[2] = {0, 0};
+    for (const Vec3& p : hull.vertices)
+      if (std::fabs(p[axis]) > (0.5 - kEndBand) * size[axis])
+        ends[p[axis] > 0] = std::max(ends[p[axis] > 0], std::hypot(p[u], p[v]));
+    cylinder = std::min(ends[0], ends[1]) >= kEndWidth * radius;
+    facts.collider.axis = axis;
+    facts.collider.radius = radius;
+    facts.collider.mayLie = size[axis] >= kLyingLength * 2 * radius;
   }
+  facts.collider.kind =
+      facts.hullFill >= kBoxFill ? ColliderKind::Box : (cylinder ? ColliderKind::Cylinder : ColliderKind::Hull);
   // Which sides are flat: the mesh's own faces where it has them, else its hull's.
   std::vector<Triangle> hullTriangles;
   for (const auto& t : hull.triangles)

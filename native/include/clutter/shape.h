@@ -31,9 +31,9 @@ constexpr double kCarryCover = 0.5;
 
 struct Collider {
   ColliderKind kind = ColliderKind::Box;
-  int axis = 2;         // a cylinder's axis in the item's frame (0 X, 1 Y, 2 Z)
-  double radius = 0;    // a cylinder's radius
-  bool mayLie = false;  // a long cylinder: resting on a line along its axis is resting
+  int axis = 2;         // a round item's axis in the item's frame (0 X, 1 Y, 2 Z)
+  double radius = 0;    // and its radius: the cylinder's, for a cylinder collider
+  bool mayLie = false;  // long and round: resting on a line along its axis is resting
   Vec3 massCentre;      // the volume centre, relative to the bounding box's centre
 };
 
