@@ -44,57 +44,6 @@ def import_furniture(assets_dir, offsets):
     return furniture
 
 
-# The room of issue 8: model name -> (x, y) of its origin, which is at the middle of its base.
-# Bookcase, shelving unit, chest and filing cabinet stand with their backs to the +y wall.
-ROOM_SIZE = (5.0, 5.0, 2.7)
-ROOM_FURNITURE = {
-    "medieval_bookcase": (-1.2, 2.35),
-    "shelving_unit": (0.3, 2.35),
-    "chest_of_drawers_01": (1.6, 2.29),
-    "filing_cabinet": (-2.2, 2.25),
-    "bedside_table_01": (2.2, 0.0),
-    "office_desk": (-1.2, -1.5),
-    "coffee_table": (0.6, -0.3),
-}
-
-
-def build_room(assets_dir):
-    """A room shell with real furniture in it, and no furniture collection chosen.
-
-    The shell is one mesh object named "walls" (named so that it sorts after the furniture): floor,
-    four walls and ceiling of ROOM_SIZE about the origin in x and y, floor at z = 0, faces pointing
-    inward. The models of ROOM_FURNITURE are imported at their places. Returns (room, furniture),
-    furniture mapping each model name to its mesh objects (the carcass first, then drawers).
-    Skips the test when a model is missing.
-    """
-    import bmesh
-    import pytest
-
-    furniture = {}
-    for name, (x, y) in ROOM_FURNITURE.items():
-        path = os.path.join(assets_dir, name, name + ".glb")
-        if not os.path.isfile(path):
-            pytest.skip(f"model missing: {path}")
-        objects = scene_io.import_gltf(path)
-        for o in objects:
-            if o.parent is None:
-                o.location = (x, y, 0.0)
-        furniture[name] = [o for o in objects if o.type == "MESH"]
-    sx, sy, sz = ROOM_SIZE
-    bm = bmesh.new()
-    bmesh.ops.create_cube(bm, size=1.0)
-    for v in bm.verts:
-        v.co = Vector((v.co.x * sx, v.co.y * sy, (v.co.z + 0.5) * sz))
-    bmesh.ops.reverse_faces(bm, faces=bm.faces)  # inward
-    me = bpy.data.meshes.new("walls")
-    bm.to_mesh(me)
-    bm.free()
-    room = bpy.data.objects.new("walls", me)
-    bpy.context.scene.collection.objects.link(room)
-    bpy.context.view_layer.update()
-    return room, furniture
-
-
 def scene_hash(include=None):
     """A hash of every object's name, transform, parent and mesh, and of the collection tree."""
     h = hashlib.sha256()

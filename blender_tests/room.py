@@ -1,10 +1,11 @@
 """A room of shared furniture and the whole shared clutter library, and an independent judge of a result.
 
-Used by test_real_room.py and by bench/room_bench.py (issues 8 and 12):
+Used by test_real_room.py, test_room_regions.py and bench/room_bench.py (issues 8 and 12):
 
-* :func:`build_room` builds a procedural room shell (one object: floor, four walls and a ceiling,
-  5 x 5 x 2.7 m, faces pointing inward) and imports seven pieces of the shared furniture into it,
-  each put on the floor by its bounding box (several models' origins are not at their base).
+* :func:`build_room` builds a procedural room shell (one object named :data:`ROOM_NAME`: floor,
+  four walls and a ceiling, 5 x 5 x 2.7 m, faces pointing inward) and imports seven pieces of the
+  shared furniture into it, each put on the floor by its bounding box (several models' origins are
+  not at their base).
 * :func:`load_library` imports the 42 clutter models of ``../shared/assets``' README ("Clutter"
   list), or some of them, as a folder library through the add-on's own folder import (symlinks in
   a temporary folder, never copies), sorted into sensible classes.
@@ -36,6 +37,10 @@ JUDGE = os.path.normpath(os.path.join(REPO, "..", "shared", "tools", "judge.py")
 
 ROOM_SIZE = (5.0, 5.0, 2.7)  # x, y, z in metres; the floor spans [-2.5, 2.5]^2 at z = 0
 WALL_GAP = 0.01              # furniture stands this far from the wall it backs onto
+# The add-on orders furniture by object name (pipeline.gather_furniture), and each object's index
+# seeds its regions' random streams. Named to sort after every furniture object, the room leaves
+# those indices, and so every verdict, the same when it is deleted (test_room_regions checks that).
+ROOM_NAME = "walls"
 
 # name, yaw in degrees, (x, y) of its bounding box's centre, wall it backs onto (or None).
 # The models' fronts face -Y (drawer handles stick out that way), so a yaw of 0 puts the back on +Y.
@@ -78,7 +83,7 @@ def model_path(assets_dir: str, name: str) -> str:
 # the room
 
 
-def room_shell(name: str = "Room", size: Tuple[float, float, float] = ROOM_SIZE):
+def room_shell(name: str = ROOM_NAME, size: Tuple[float, float, float] = ROOM_SIZE):
     """One mesh object: floor, four walls and a ceiling, every face's normal pointing into the room."""
     hx, hy, h = size[0] / 2, size[1] / 2, size[2]
     v = [(-hx, -hy, 0), (hx, -hy, 0), (hx, hy, 0), (-hx, hy, 0),
@@ -136,12 +141,13 @@ def _place_on_floor(roots, objects, yaw_deg: float, xy: Tuple[float, float], wal
     bpy.context.view_layer.update()
 
 
-def build_room(assets_dir: str, furniture=FURNITURE, scene=None):
-    """The room shell and its furniture in the current scene: (room object, furniture mesh objects).
+def build_room(assets_dir: str, layout=FURNITURE, scene=None):
+    """The room shell and its furniture in the current scene: (room object, furniture).
 
-    The room goes into a "Room" collection, the furniture into "Furniture" (its drawers are
-    separate objects, parented as the models have them). Neither collection is meant to be given
-    to the add-on as its furniture: the tests run with no furniture collection set.
+    ``furniture`` maps each model name of ``layout`` to its mesh objects, the carcass first, then
+    its drawers by name. The room goes into a "Room" collection, the furniture into "Furniture" (its
+    drawers are separate objects, parented as the models have them). Neither collection is meant
+    to be given to the add-on as its furniture: the tests run with no furniture collection set.
     """
     scene = scene or bpy.context.scene
     room_coll = bpy.data.collections.new("Room")
@@ -150,8 +156,8 @@ def build_room(assets_dir: str, furniture=FURNITURE, scene=None):
     room_coll.objects.link(room)
     furn_coll = bpy.data.collections.new("Furniture")
     scene.collection.children.link(furn_coll)
-    meshes = []
-    for name, yaw, xy, wall in furniture:
+    furniture: Dict[str, List] = {}
+    for name, yaw, xy, wall in layout:
         path = model_path(assets_dir, name)
         if not os.path.isfile(path):
             raise FileNotFoundError(f"furniture model missing: {path}")
@@ -165,22 +171,31 @@ def build_room(assets_dir: str, furniture=FURNITURE, scene=None):
             if r.type == "EMPTY":
                 r.name = name + "_root"  # "RootNode", "RootNode.001", ... says nothing
         _place_on_floor(roots, new, yaw, xy, wall)
-        meshes += sorted((o for o in new if o.type in scene_io.MESH_LIKE_TYPES), key=lambda o: o.name)
+        meshes = [o for o in new if o.type in scene_io.MESH_LIKE_TYPES]
+        furniture[name] = sorted(meshes, key=lambda o: (_mesh_depth(o), o.name))
     bpy.context.view_layer.update()
-    _check_layout(room, meshes)
-    return room, meshes
+    _check_layout(room, furniture)
+    return room, furniture
 
 
-def _check_layout(room, meshes) -> None:
-    """Every piece inside the room, on the floor, and no two pieces' boxes overlapping."""
+def _mesh_depth(obj) -> int:
+    """How many mesh ancestors ``obj`` has: 0 for a model's carcass, 1 for a drawer in it."""
+    n, p = 0, obj.parent
+    while p is not None:
+        n += p.type in scene_io.MESH_LIKE_TYPES
+        p = p.parent
+    return n
+
+
+def _check_layout(room, furniture) -> None:
+    """Every piece inside the room, on the floor, and no two pieces' boxes overlapping; each model
+    one carcass, and the room sorting after every furniture object."""
     hx, hy, h = ROOM_SIZE[0] / 2, ROOM_SIZE[1] / 2, ROOM_SIZE[2]
-    by_model: Dict[str, List] = {}
-    for o in meshes:
-        top = o
-        while top.parent is not None:
-            top = top.parent
-        by_model.setdefault(top.name, []).append(o)
-    boxes = {k: _world_bounds(v) for k, v in by_model.items()}
+    for k, meshes in furniture.items():
+        assert [_mesh_depth(o) for o in meshes].count(0) == 1, f"{k} has no single carcass"
+        late = [o.name for o in meshes if o.name >= room.name]
+        assert not late, f"the room {room.name!r} does not sort after {late}"
+    boxes = {k: _world_bounds(v) for k, v in furniture.items()}
     for k, (lo, hi) in boxes.items():
         assert abs(lo.z) < 1e-4, f"{k} does not stand on the floor: lowest point {lo.z:.4f}"
         assert -hx < lo.x and hi.x < hx and -hy < lo.y and hi.y < hy and hi.z < h, f"{k} sticks out of the room"

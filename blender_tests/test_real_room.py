@@ -86,7 +86,7 @@ def judged(room_blend, after, tmp_path):
 def test_room_and_library_are_as_described(room_blend):
     """The fixture itself: a closed inward-facing 5 x 5 x 2.7 m shell, furniture on its floor, 42 + 2 items."""
     bpy.ops.wm.open_mainfile(filepath=room_blend)
-    shell = bpy.data.objects["Room"]
+    shell = bpy.data.objects[room.ROOM_NAME]
     me = shell.data
     assert len(me.polygons) == 6
     lo, hi = room._world_bounds([shell])

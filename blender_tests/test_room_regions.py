@@ -5,14 +5,14 @@ desk's foot bars go, and removing the room changes no verdict.
 Heights are of the shared models (../shared/assets/README.md): medieval_bookcase boards at
 0.33 / 0.60 / 0.87 / 1.14; chest_of_drawers_01 drawer bottoms at 0.17 / 0.44 / 0.71;
 bedside_table_01 top 0.61 and two drawers over a board at 0.27; filing_cabinet top 1.50 and four
-drawers; office_desk top 0.72 and foot bars at 0.03.
+drawers; office_desk top 0.72 and foot bars at 0.03. The room is blender_tests/room.py's.
 """
 
 import pytest
 
 bpy = pytest.importorskip("bpy")
 
-import helpers  # noqa: E402
+import room as room_builder  # noqa: E402
 from clutter_panel import pipeline  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("addon_enabled")
@@ -53,7 +53,7 @@ def shelves(found, objects):
 
 
 def test_room_regions_on_real_furniture(assets_dir):
-    room, furniture = helpers.build_room(assets_dir)
+    room, furniture = room_builder.build_room(assets_dir)
     analysis = find_regions()
     found = verdicts(analysis, furniture)
     print("\nin the room:")
