@@ -198,7 +198,7 @@ void bindPlacement(py::module_& m) {
           const ShapeFacts& f = library.facts(n);
           const std::optional<bool> carries = library.resolve(n).carries;
           py::list carry;
-          for (std::size_t face = 0; face < 6; ++face) carry.append(carries.value_or(carriesWithFaceUp(f, static_cast<int>(face))));
+          for (std::size_t face = 0; face < 6; ++face) carry.append(carries.value_or(f.carries[face]));
           py::dict d;
           d["collider"] = kinds[static_cast<int>(f.collider.kind)];
           d["axis"] = f.collider.axis;

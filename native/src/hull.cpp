@@ -457,4 +457,23 @@ double convexHullArea2D(const std::vector<std::array<double, 2>>& points) {
   return std::max(0.0, 0.5 * twice);
 }
 
+// Signed distance from p to the boundary of the convex hull of `points`, positive inside; 0 for
+// a hull of no area.
+double convexHullMargin2D(const std::vector<std::array<double, 2>>& points, const std::array<double, 2>& p) {
+  const std::vector<std::array<double, 2>> hull = convexHull2D(points);
+  if (hull.size() < 3) return 0;
+  auto turn = [](const std::array<double, 2>& o, const std::array<double, 2>& a, const std::array<double, 2>& b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  };
+  double margin = INFINITY;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const auto& a = hull[i];
+    const auto& b = hull[(i + 1) % hull.size()];
+    const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+    if (len <= 0) continue;
+    margin = std::min(margin, turn(a, b, p) / len);  // counter-clockwise hull: inside is left
+  }
+  return std::isfinite(margin) ? margin : 0;
+}
+
 }  // namespace clutter

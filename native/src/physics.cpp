@@ -89,7 +89,7 @@ constexpr int kItemContacts = 4;
 // The hull manifold (hullManifold): how far the direction tilts to pick a side's corner, how near
 // the contact plane a corner must come, how far apart contacts are, and the probing ray's lead-in.
 constexpr double kManifoldTilt = 0.1;
-constexpr double kManifoldSlack = 0.0005;   // m
+constexpr double kManifoldSlack = 0.00005;  // m: 0.5 mm propped a pen 6 degrees off its rest on a phantom corner
 constexpr double kManifoldSpacing = 0.005;  // m
 constexpr double kManifoldProbe = 0.01;     // m
 
@@ -284,6 +284,9 @@ struct PhysicsWorld::Impl {
       corners.push_back(position + rotation.rotate({item.points[i], item.points[i + 1], item.points[i + 2]}));
       reach = std::max(reach, dot(corners.back(), into));
     }
+    // Thin items too: a pencil's face is 5 mm wide, and corners 5 mm apart left it on a line.
+    const Vec3& h = item.box.halfExtents;
+    const double spacing = std::min(kManifoldSpacing, 0.4 * std::min({h.x, h.y, h.z}));
     const Vec3 t1 = normalized(cross(normal, std::fabs(normal.z) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0}));
     const Vec3 t2 = cross(normal, t1);
     dGeomID ray = dCreateRay(nullptr, 1.0);
@@ -297,7 +300,7 @@ struct PhysicsWorld::Impl {
       if (depth < -kManifoldSlack) continue;  // that side does not touch
       bool fresh = true;
       for (int i = 0; i < n && fresh; ++i)
-        fresh = length(*far - Vec3{c[i].geom.pos[0], c[i].geom.pos[1], c[i].geom.pos[2]}) > kManifoldSpacing;
+        fresh = length(*far - Vec3{c[i].geom.pos[0], c[i].geom.pos[1], c[i].geom.pos[2]}) > spacing;
       if (!fresh) continue;
       const Vec3 start = *far - into * kManifoldProbe;
       dGeomRaySetLength(ray, kManifoldProbe + std::max(0.0, depth) + kManifoldSlack);
@@ -423,6 +426,7 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
   dWorldSetCFM(w.world, 1e-6);
   dWorldSetContactSurfaceLayer(w.world, 0.0002);
   dWorldSetContactMaxCorrectingVel(w.world, 0.2);
+  dWorldSetAngularDamping(w.world, settings.angularDamping);
   dWorldSetQuickStepNumIterations(w.world, settings.solverIterations);
   w.furnitureSpace = dSimpleSpaceCreate(nullptr);
   w.dynamicSpace = dHashSpaceCreate(nullptr);
@@ -467,24 +471,6 @@ PhysicsWorld::~PhysicsWorld() {
 
 namespace {
 
-// Signed distance from p to the boundary of the convex hull of `points`, positive inside; 0 for
-// a hull of no area.
-double insideMargin(const std::vector<std::array<double, 2>>& points, const std::array<double, 2>& p) {
-  const std::vector<std::array<double, 2>> hull = convexHull2D(points);
-  if (hull.size() < 3) return 0;
-  auto turn = [](const std::array<double, 2>& o, const std::array<double, 2>& a, const std::array<double, 2>& b) {
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-  };
-  double margin = INFINITY;
-  for (std::size_t i = 0; i < hull.size(); ++i) {
-    const auto& a = hull[i];
-    const auto& b = hull[(i + 1) % hull.size()];
-    const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
-    if (len <= 0) continue;
-    margin = std::min(margin, turn(a, b, p) / len);  // counter-clockwise hull: inside is left
-  }
-  return std::isfinite(margin) ? margin : 0;
-}
 
 // How far p lies inside the span of the support points along a lying cylinder's axis (its
 // horizontal part): a round item resting on a line rests when its centre is well within it.
@@ -551,7 +537,7 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
   result.pose = Impl::boxPose(bodies[0], candidate);
   {
     const dReal* c = dBodyGetPosition(bodies[0]);
-    result.supportMargin = insideMargin(w.support, {c[0], c[1]});
+    result.supportMargin = convexHullMargin2D(w.support, {c[0], c[1]});
     double lowest = INFINITY;
     for (double z : w.supportHeights) lowest = std::min(lowest, z);
     result.supportHeight = std::isfinite(lowest) ? c[2] - lowest : 0;

@@ -14,6 +14,8 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <cstdio>
+#include <cstdlib>
 
 #include "clutter/errors.h"
 #include "clutter/hull.h"
@@ -48,9 +50,27 @@ constexpr int kFootprintSamples = 5;  // per side
 constexpr double kBaseBand = 0.003, kBaseGap = 0.005;
 constexpr int kBaseSamples = 7;  // per side
 constexpr double kMinTipDegrees = 5;  // the judge's Bullet tilt allowance
+// A narrow item's centre this share of its half width inside its support (minSupportMargin where
+// that is less): a pencil on its hexagon's face rests 2.6 mm inside; a pen on its clip and body
+// 1.2 mm inside passed at a quarter, and Bullet rolled it over.
+constexpr double kNarrowMargin = 0.4;
+constexpr double kRestBand = 0.001;   // hull corners this near its lowest are its base on a flat
 
 Quat rotationOf(const Genome& g) {
   return Quat::fromAxisAngle(kWorldUp, g.yawDegrees * M_PI / 180.0) * dieFaceRotation(g.face);
+}
+
+// An item that is not a box is turned this much about its longest axis at spawn: put down
+// exactly on an edge of its hull (a pencil's hexagon, a can's polygon), it would balance there in
+// ODE, where the slightest push, and Bullet, roll it onto a face.
+constexpr double kRollDegrees = 3;
+Quat rotationOf(const Genome& g, const ItemBody& item) {
+  const Quat r = rotationOf(g);
+  if (item.collider.kind == ColliderKind::Box) return r;
+  const Vec3& h = item.halfExtents;
+  const int longest = h.x >= h.y && h.x >= h.z ? 0 : (h.y >= h.z ? 1 : 2);
+  const Vec3 axis = longest == 0 ? Vec3{1, 0, 0} : (longest == 1 ? Vec3{0, 1, 0} : Vec3{0, 0, 1});
+  return r * Quat::fromAxisAngle(axis, kRollDegrees * M_PI / 180.0);
 }
 
 double verticalHalfExtent(const OrientedBox& b) {
@@ -110,7 +130,7 @@ ItemBody itemBody(const Library& library, int item, double scale) {
   body.collider.radius *= scale;
   body.collider.massCentre = body.collider.massCentre * scale;
   for (std::size_t face = 0; face < 6; ++face)
-    body.carries[face] = body.params.carries.value_or(carriesWithFaceUp(facts, static_cast<int>(face)));
+    body.carries[face] = body.params.carries.value_or(facts.carries[face]);
   return body;
 }
 
@@ -173,7 +193,7 @@ double Placer::baseSupport(const ItemBody& item, const Pose& pose) {
 std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSite& site, const Genome& genome) {
   Landing landing;
   Body& body = landing.body;
-  body.box = {{genome.x, genome.y, site.shape.height}, rotationOf(genome), item.halfExtents};
+  body.box = {{genome.x, genome.y, site.shape.height}, rotationOf(genome, item), item.halfExtents};
   body.collider = item.collider;
   body.carries = item.carries;
   const double hz = verticalHalfExtent(body.box);
@@ -284,7 +304,7 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
       g.face = face;
       Evaluation e;
       e.scores = where;
-      const Quat rotation = rotationOf(g);
+      const Quat rotation = rotationOf(g, item);
       scoreHow(item, batch, rotation, away, e.scores);
       e.fitness = weightedFitness(e.scores, item.params.patterns);
       e.acceptable = stable;
@@ -301,13 +321,32 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
   return best;
 }
 
-bool Placer::stablyHeld(const SettleResult& settled, const OrientedBox& box) const {
-  const double margin = std::min(settings_.minSupportMargin, 0.25 * narrowestHalfWidth(box));
+bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) const {
+  const double margin = std::min(settings_.minSupportMargin, kNarrowMargin * narrowestHalfWidth(box));
   // A long round item on its side rests along its line of support, and rolls nowhere on a level.
   if (settled.lineMargin >= margin) return true;
   // Else its centre lies inside its support, and far enough that a tilt of kMinTipDegrees does
-  // not tip it: a folder on its edge is inside, but the judge's Bullet knocks it over.
-  return settled.supportMargin >= std::max(margin, std::tan(kMinTipDegrees * M_PI / 180) * settled.supportHeight);
+  // not tip it: a folder on its edge is inside, but the judge's Bullet knocks it over. On
+  // furniture, which is flat, the support is the base itself: ODE gives a convex hull a contact
+  // or two a triangle, which put a pencil lying on its hexagon's face on a line.
+  double support = settled.supportMargin;
+  if (!settled.onClutter) support = std::max(support, baseMargin(item, settled.pose));
+  return support >= std::max(margin, std::tan(kMinTipDegrees * M_PI / 180) * settled.supportHeight);
+}
+
+double Placer::baseMargin(const ItemBody& item, const Pose& pose) {
+  if (item.hull.size() < 4) return 0;  // a box: its contacts are its corners
+  std::vector<Vec3> corners;
+  double low = INFINITY;
+  for (const Vec3& p : item.hull) {
+    corners.push_back(pose.position + pose.rotation.rotate(p));
+    low = std::min(low, corners.back().z);
+  }
+  std::vector<std::array<double, 2>> base;
+  for (const Vec3& c : corners)
+    if (c.z < low + kRestBand) base.push_back({c.x, c.y});
+  const Vec3 centre = pose.position + pose.rotation.rotate(item.collider.massCentre);
+  return convexHullMargin2D(base, {centre.x, centre.y});
 }
 
 Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, const BatchState& batch,
@@ -330,8 +369,12 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "did not come to rest";
   else if (settled.penetration > settings_.maxPenetration)
     e.problem = "cuts into something";
-  else if (!stablyHeld(settled, box))
+  else if (e.scores.containment < settings_.minContainment)
+    e.problem = "hangs over its region's edge";
+  else if (!stablyHeld(item, settled, box)) {
     e.problem = "balances on an edge or a line";
+    if (std::getenv("CLUTTER_DEBUG")) std::fprintf(stderr, "DBG margin %.4f line %.4f height %.4f narrow %.4f rested %d\n", settled.supportMargin, settled.lineMargin, settled.supportHeight, narrowestHalfWidth(box), settled.rested);
+  }
   else if (settled.onNonCarrier)
     e.problem = "rests on an item that carries nothing";
   else if (settled.onClutter && baseSupport(item, settled.pose) < settings_.minBaseSupport)

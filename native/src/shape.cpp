@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "clutter/errors.h"
 #include "clutter/hull.h"
@@ -14,6 +15,7 @@ constexpr int kCoverGrid = 16;           // cells a side over a footprint
 // A round item's ends, within 2% of its length, reach this share of its radius for a cylinder.
 // Measured: a tumbler 0.94 and 1.0; a jar 0.73 (its foot), a can 0.80 and 0.42 (its rims), a
 // fruit bowl 0.88 and 0.85, a wine glass 0.86 and 0.65: their hulls say how they stand.
+constexpr double kMinEnclosed = 0.01;   // of the hull's volume, for a mesh's own volume centre
 constexpr double kEndBand = 0.02, kEndWidth = 0.9;
 constexpr double kFlatCosine = 0.94;     // a face within 20 degrees of the side's direction
 // and this near the top: 2% of the item's largest extent, at most 3 mm (library units are metres
@@ -36,6 +38,27 @@ Vec3 hullCentroid(const ConvexHull& hull) {
     volume += v;
   }
   return volume > 0 ? sum * (1.0 / volume) : apex;
+}
+
+// The volume centre of a mesh by signed tetrahedra from its vertices' mean, as Blender's "origin
+// to centre of volume" finds it, which is where the judge's Bullet puts the mass; nullopt when
+// the mesh encloses no volume (a lone sheet).
+std::optional<Vec3> meshCentroid(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles,
+                                 double hullVolume) {
+  if (vertices.empty() || triangles.empty()) return std::nullopt;
+  Vec3 apex;
+  for (const Vec3& v : vertices) apex = apex + v;
+  apex = apex * (1.0 / static_cast<double>(vertices.size()));
+  Vec3 sum;
+  double volume = 0;
+  for (const Triangle& t : triangles) {
+    const Vec3 a = vertices[t[0]] - apex, b = vertices[t[1]] - apex, c = vertices[t[2]] - apex;
+    const double v = dot(a, cross(b, c)) / 6.0;
+    sum = sum + (a + b + c) * (v / 4.0);
+    volume += v;
+  }
+  if (!(std::fabs(volume) > kMinEnclosed * hullVolume)) return std::nullopt;
+  return apex + sum * (1.0 / volume);
 }
 
 double signedArea(double ax, double ay, double bx, double by, double cx, double cy) {
@@ -76,12 +99,6 @@ double topCover(const Vec3& size, const std::vector<Vec3>& vertices, const std::
 
 }  // namespace
 
-bool carriesWithFaceUp(const ShapeFacts& facts, int face) {
-  const int opposite = face % 2 == 0 ? face + 1 : face - 1;
-  return facts.topCover[static_cast<std::size_t>(face)] >= kCarryCover &&
-         facts.topCover[static_cast<std::size_t>(opposite)] >= kCarryCover;
-}
-
 int faceUp(const Vec3& localUp) {
   int axis = 0;
   for (int i = 1; i < 3; ++i)
@@ -103,7 +120,7 @@ ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hullPoints, c
   const double boxVolume = size.x * size.y * size.z;
   const double hullVolume = convexHullVolume(hull.vertices);
   facts.hullFill = boxVolume > 0 ? std::min(1.0, hullVolume / boxVolume) : 1.0;
-  facts.collider.massCentre = hullCentroid(hull);
+  facts.collider.massCentre = meshCentroid(meshVertices, meshTriangles, hullVolume).value_or(hullCentroid(hull));
   // Round about an axis: the hull nearly fills the cylinder round it. Such an item may lie on
   // its side when long; its collider is that cylinder only where it is as wide at both ends.
   double bestFill = kCylinderFill;
@@ -134,12 +151,19 @@ ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hullPoints, c
   for (const auto& t : hull.triangles)
     hullTriangles.push_back({static_cast<Index>(t[0]), static_cast<Index>(t[1]), static_cast<Index>(t[2])});
   const bool meshed = !meshTriangles.empty();
+  static const int axes[6] = {2, 2, 0, 0, 1, 1};
   for (int face = 0; face < 6; ++face) {
-    static const int axes[6] = {2, 2, 0, 0, 1, 1};
     const double sign = face % 2 == 0 ? 1.0 : -1.0;
     facts.topCover[static_cast<std::size_t>(face)] =
         meshed ? topCover(size, meshVertices, meshTriangles, axes[face], sign)
                : topCover(size, hull.vertices, hullTriangles, axes[face], sign);
+  }
+  for (int face = 0; face < 6; ++face) {
+    const int up = axes[face], opposite = face % 2 == 0 ? face + 1 : face - 1;
+    facts.carries[static_cast<std::size_t>(face)] =
+        facts.topCover[static_cast<std::size_t>(face)] >= kCarryCover &&
+        facts.topCover[static_cast<std::size_t>(opposite)] >= kCarryCover &&
+        size[up] <= std::min(size[(up + 1) % 3], size[(up + 2) % 3]);
   }
   return facts;
 }

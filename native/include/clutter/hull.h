@@ -24,6 +24,9 @@ std::vector<std::array<double, 2>> convexHull2D(std::vector<std::array<double, 2
 // Whether p lies in the closed convex hull of points (x, y): inside or on its boundary, which
 // for points on one line is the segment between the outermost. Exact for small integers.
 bool convexHullContains2D(std::vector<std::array<double, 2>> points, const std::array<double, 2>& p);
+// Signed distance from p to the boundary of the convex hull of points (x, y), positive inside;
+// 0 for a hull of no area.
+double convexHullMargin2D(const std::vector<std::array<double, 2>>& points, const std::array<double, 2>& p);
 // Area of the 2D convex hull of points (x, y).
 double convexHullArea2D(const std::vector<std::array<double, 2>>& points);
 

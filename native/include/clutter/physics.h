@@ -23,7 +23,11 @@ struct PhysicsSettings {
   int contactsPerPair = 16;     // with furniture; fewer let a box on a fine trimesh spin forever
   int solverIterations = 40;    // of dWorldQuickStep
   double friction = 0.5;         // below Bullet's checks (0.8), so what rests here rests there
-  double rollingFriction = 0.002;
+  // No rolling friction, as in Bullet: 0.002 held a pencil 3 degrees off its face and a pen on
+  // its round side, which Bullet then rolled 87 degrees onto its clip. Angular damping (per step)
+  // stops the rocking instead.
+  double rollingFriction = 0.0;
+  double angularDamping = 0.02;
   double density = 400.0;       // kg / m^3; only ratios matter
   // Lighter items weigh this much (kg). A pen under a book is 1/50 of its mass, and QuickStep then
   // spun it about its long axis until the step limit; at 0.15 kg (a ninth of the atlas) it rests.

@@ -71,13 +71,16 @@ struct PlacementSettings {
   int maxSettles = 16;
   int threads = 0;             // for the screening's predictions; 0: one per core
   double maxPenetration = 0.002;
-  // The centre of mass this far inside the support (m), or a quarter of the item's narrowest
-  // half width where that is less: a pencil on its hexagon's face rests 2.6 mm inside it.
+  // The centre of mass this far inside the support (m), or less for a narrow item (see
+  // kNarrowMargin in placement.cpp).
   double minSupportMargin = 0.003;
   // Resting on clutter, at least this share of its base must lie over something (paper, not a
   // glass's rim): the judge calls under 20% perched.
-  double minBaseSupport = 0.3;
+  double minBaseSupport = 0.5;
   double maxPileHeight = 0.5;  // no pile grows taller over its region than this (m)
+  // At least this share of the footprint over its region (paper 4.2's containment floor): a box
+  // a third over a table's corner held in ODE and toppled in Bullet, and no one puts it there.
+  double minContainment = 0.75;
   double wallDistance = 0.6;   // vertical surfaces farther than this do not count for facing
   std::vector<Attractor> attractors;
 };
@@ -146,7 +149,9 @@ class Placer {
   // The share of the item's base, in `pose`, that has something right under it.
   double baseSupport(const ItemBody& item, const Pose& pose);
   // Whether a settled item is held: see kMinTipDegrees.
-  bool stablyHeld(const SettleResult& settled, const OrientedBox& box) const;
+  bool stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) const;
+  // How far its centre of mass lies inside the base of its hull in `pose` (m).
+  static double baseMargin(const ItemBody& item, const Pose& pose);
   // The scores that depend on where the box lies (and the direction away from the nearest wall,
   // for facing), then those that depend on which way it is turned.
   PatternScores scoreWhere(const ItemBody& item, const RegionSite& site, const BatchState& batch,

@@ -24,8 +24,9 @@ constexpr double kRoundness = 0.95;  // the two extents across a round axis agre
 // A round item may lie on its side along a line only when it is long: a disc on its rim (a
 // bowl, a plate) rolls away at the slightest push.
 constexpr double kLyingLength = 1.5;  // its length over its diameter
-// A side carries other items when a flat face covers this share of its footprint there, and
-// so does the side it stands on: an upturned glass's foot is flat, but it stands on a rim.
+// A side carries other items when a flat face covers this share of its footprint there, so does
+// the side it stands on (an upturned glass's foot is flat, but it stands on a rim), and it stands
+// no taller than it is wide (a tray on its edge has a flat rim, and whatever it carries topples it).
 constexpr double kCarryCover = 0.5;
 
 
@@ -43,6 +44,7 @@ struct ShapeFacts {
   // Per die face (see dieFaceRotation: 0 +Z up, 1 -Z, 2 +X, 3 -X, 4 +Y, 5 -Y), the share of the
   // footprint that a flat face of the mesh covers at the top.
   std::array<double, 6> topCover{1, 1, 1, 1, 1, 1};
+  std::array<bool, 6> carries{true, true, true, true, true, true};  // per die face, by the above
 };
 
 // `hull` and the mesh's vertices are in the item's frame about its bounding box's centre;
@@ -50,9 +52,6 @@ struct ShapeFacts {
 // its hull's faces.
 ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hull, const std::vector<Vec3>& meshVertices,
                         const std::vector<Triangle>& meshTriangles);
-
-// Whether the item carries others with die face `face` up, by its measured top covers.
-bool carriesWithFaceUp(const ShapeFacts& facts, int face);
 
 // The die face whose side points most nearly up under `rotation` applied to the item's frame.
 int faceUp(const Vec3& localUp);
