@@ -16,12 +16,13 @@ LIBRARY = [
 
 
 def scene():
-    """Three tables of one size and a floor obstacle (attraction 0) under them."""
+    """Three tables of one size and an obstacle (attraction 0) beside them: a low crate, not a floor,
+    which the core would take for a room shell."""
     return [
         box((0, 0, 0), (1.2, 0.6, 0.75), name="desk"),
         box((3, 0, 0), (4.2, 0.6, 0.75), name="side"),
         box((6, 0, 0), (7.2, 0.6, 0.75), name="bench"),
-        box((-1, -1, -0.1), (8, 2, 0.0), name="floor", attraction=0.0),
+        box((9, 0, 0), (9.6, 0.6, 0.4), name="crate", attraction=0.0),
     ]
 
 
@@ -50,7 +51,7 @@ def test_analyse_scene_with_tags_shows_the_weights_place_clutter_uses():
     assert reasons(shown) == reasons(used)
     assert weights(shown) == pytest.approx({("desk", BOX_TOP): 2.0, ("side", BOX_TOP): 0.5})
     assert reasons(shown)[("bench", BOX_TOP)] == "turned off by a region override"
-    assert reasons(shown)[("floor", BOX_TOP)] == "attraction is 0"
+    assert reasons(shown)[("crate", BOX_TOP)] == "attraction is 0"
     assert all(r.weight == 0 for r in shown.dropped)
 
 
