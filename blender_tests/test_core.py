@@ -127,7 +127,7 @@ def test_settings_defaults_valid_and_kwargs():
     assert s.validate() == []
     kw = s.placement_kwargs()
     assert kw["count"] == 30 and "volume" not in kw and kw["population"] == (8, 35)
-    assert kw["generations"] == (8, 30) and kw["collision_shape"] == "box" and kw["phi_degrees"] == 10.0
+    assert kw["generations"] == (8, 30) and kw["collision_shape"] == "auto" and kw["phi_degrees"] == 10.0
     assert kw["threads"] == 0
     assert kw["floor_regions"] is False and kw["min_height_above_floor"] == 0.1
     v = settings.Settings(amount_mode="volume", volume=0.5).placement_kwargs()

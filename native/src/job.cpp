@@ -1,5 +1,6 @@
 #include "clutter/job.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -23,6 +24,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr int kFullAfter = 3;     // items in a row with no pose before a region counts as full
 constexpr int kFinalPasses = 2;   // settles after the first final settle
+constexpr int kFitSamples = 64;   // points that find a region's widest inscribed circle
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 std::array<double, 16> originMatrix(const Pose& pose, const Vec3& centreOffset, double scale) {
@@ -31,6 +33,55 @@ std::array<double, 16> originMatrix(const Pose& pose, const Vec3& centreOffset, 
   const Vec3 x = pose.rotation.rotate({scale, 0, 0}), y = pose.rotation.rotate({0, scale, 0}),
              z = pose.rotation.rotate({0, 0, scale});
   return {x.x, y.x, z.x, origin.x, x.y, y.y, z.y, origin.y, x.z, y.z, z.z, origin.z, 0, 0, 0, 1};
+}
+
+// Items of a class's subtree.
+void itemsUnder(const Library& library, int node, std::vector<int>& out) {
+  if (library.isItem(node)) {
+    out.push_back(node);
+    return;
+  }
+  for (int c : library.children(node)) itemsUnder(library, c, out);
+}
+
+// A region no item of its composition can lie on is dropped: a drawer front's top edge, a back
+// panel's strip. An item fits when its footprint lying on its largest side, a by b (a <= b),
+// fits the region's widest inscribed circle across (a) and its extent along (b).
+void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObject>& furniture, const Library& library,
+                           const TagSet& tags, const AnalysisSettings& settings) {
+  std::vector<AnalysedRegion> kept;
+  for (AnalysedRegion& r : analysis.regions) {
+    const std::string& object = furniture[r.region.objectIndex].name;
+    std::vector<int> items;
+    for (int node : tags.compositionFor(object, r.region.firstPolygon, library).nodes) itemsUnder(library, node, items);
+    const RegionShape shape = regionShape(r.region);
+    Random random(deriveSeed(settings.seed, 0xF170000ull ^ (static_cast<std::uint64_t>(r.region.objectIndex) << 32) ^
+                                                r.region.firstPolygon));
+    double across = 0;  // twice the widest inscribed circle's radius found
+    for (int k = 0; k < kFitSamples && r.sampler; ++k) {
+      const Vec3 p = r.sampler->sample(random);
+      across = std::max(across, 2 * shape.nearestEdge(p.x, p.y, nullptr));
+    }
+    const double along = std::hypot(r.region.bounds.max.x - r.region.bounds.min.x, r.region.bounds.max.y - r.region.bounds.min.y);
+    const bool fits = std::any_of(items.begin(), items.end(), [&](int item) {
+      Vec3 s = library.shape(item).size * (settings.weighting.sceneScale / library.resolve(item).notionalScale);
+      std::array<double, 3> d{s.x, s.y, s.z};
+      std::sort(d.begin(), d.end());
+      return d[0] < r.clearance && d[1] <= across && d[2] <= along;
+    });
+    if (fits) {
+      kept.push_back(std::move(r));
+    } else {
+      r.score.dropReason = "no item of its composition fits on it";
+      r.score.weight = 0;
+      r.sampler.reset();
+      analysis.dropped.push_back(std::move(r));
+    }
+  }
+  analysis.regions = std::move(kept);
+  std::sort(analysis.dropped.begin(), analysis.dropped.end(), [](const AnalysedRegion& a, const AnalysedRegion& b) {
+    return std::make_pair(a.region.objectIndex, a.region.firstPolygon) < std::make_pair(b.region.objectIndex, b.region.firstPolygon);
+  });
 }
 
 }  // namespace
@@ -52,6 +103,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   }
   checkCancelled(context);
   applyTags(result.analysis, furniture, tags, settings.analysis.weighting);
+  dropRegionsNoItemFits(result.analysis, furniture, library, tags, settings.analysis);
   result.timings["regions"] = seconds(start);
   setProgress(context, 0.05);
 

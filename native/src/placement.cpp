@@ -54,6 +54,10 @@ constexpr double kMinTipDegrees = 5;  // the judge's Bullet tilt allowance
 // that is less): a pencil on its hexagon's face rests 2.6 mm inside; a pen on its clip and body
 // 1.2 mm inside passed at a quarter, and Bullet rolled it over.
 constexpr double kNarrowMargin = 0.4;
+// A slender item (longest half extent this many times the next) is nudged kNudgeDegrees about
+// its long axis each way after its settle, and must come back: a pen balanced on its clip's edge
+// rested in ODE, and Bullet rolled it 87 degrees.
+constexpr double kSlender = 4, kNudgeDegrees = 3;
 constexpr double kRestBand = 0.001;   // hull corners this near its lowest are its base on a flat
 
 Quat rotationOf(const Genome& g) {
@@ -323,8 +327,9 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
 
 bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) const {
   const double margin = std::min(settings_.minSupportMargin, kNarrowMargin * narrowestHalfWidth(box));
-  // A long round item on its side rests along its line of support, and rolls nowhere on a level.
-  if (settled.lineMargin >= margin) return true;
+  // A long round item on its side rests along its line of support, and rolls nowhere on a level
+  // (furniture, not a pile, whose tops lean).
+  if (!settled.onClutter && settled.lineMargin >= margin) return true;
   // Else its centre lies inside its support, and far enough that a tilt of kMinTipDegrees does
   // not tip it: a folder on its edge is inside, but the judge's Bullet knocks it over. On
   // furniture, which is flat, the support is the base itself: ODE gives a convex hull a contact
@@ -385,8 +390,29 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "ended off its region";
   else if (std::isfinite(site.clearance) && top > site.shape.height + site.clearance)
     e.problem = "does not fit under what is above";
+  if (e.problem.empty() && !staysPut(item, settled, fallen)) e.problem = "rolls over when nudged";
   e.acceptable = e.problem.empty();
   return e;
+}
+
+bool Placer::staysPut(const ItemBody& item, const SettleResult& settled, double fallen) {
+  const Vec3& h = item.halfExtents;
+  std::array<double, 3> d{h.x, h.y, h.z};
+  std::sort(d.begin(), d.end());
+  if (d[2] < kSlender * d[1]) return true;
+  const int longest = h.x >= h.y && h.x >= h.z ? 0 : (h.y >= h.z ? 1 : 2);
+  const Vec3 axis = longest == 0 ? Vec3{1, 0, 0} : (longest == 1 ? Vec3{0, 1, 0} : Vec3{0, 0, 1});
+  for (const double sign : {1.0, -1.0}) {
+    Body nudged;
+    nudged.box = {settled.pose.position + Vec3{0, 0, kSpawnGap}, settled.pose.rotation *
+                  Quat::fromAxisAngle(axis, sign * kNudgeDegrees * M_PI / 180.0), item.halfExtents};
+    nudged.hull = item.hull;
+    nudged.collider = item.collider;
+    nudged.carries = item.carries;
+    const SettleResult again = world_.settle(nudged, fallen);
+    if (!again.rested || again.pose.rotation.angleTo(settled.pose.rotation) > kNudgeDegrees * M_PI / 180.0) return false;
+  }
+  return true;
 }
 
 namespace {

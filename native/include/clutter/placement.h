@@ -150,6 +150,8 @@ class Placer {
   double baseSupport(const ItemBody& item, const Pose& pose);
   // Whether a settled item is held: see kMinTipDegrees.
   bool stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) const;
+  // For a slender item, whether nudged about its long axis it settles back (see kSlender).
+  bool staysPut(const ItemBody& item, const SettleResult& settled, double fallen);
   // How far its centre of mass lies inside the base of its hull in `pose` (m).
   static double baseMargin(const ItemBody& item, const Pose& pose);
   // The scores that depend on where the box lies (and the direction away from the nearest wall,
