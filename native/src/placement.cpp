@@ -58,7 +58,8 @@ constexpr double kNarrowMargin = 0.4;
 // its long axis each way after its settle, and must come back: a pen balanced on its clip's edge
 // rested in ODE, and Bullet rolled it 87 degrees.
 constexpr double kSlender = 4, kNudgeDegrees = 3;
-constexpr double kRestBand = 0.001;   // hull corners this near its lowest are its base on a flat
+constexpr double kRestBand = 0.001;
+constexpr double kClutterMargin = 0.01;  // m   // hull corners this near its lowest are its base on a flat
 
 Quat rotationOf(const Genome& g) {
   return Quat::fromAxisAngle(kWorldUp, g.yawDegrees * M_PI / 180.0) * dieFaceRotation(g.face);
@@ -336,7 +337,10 @@ bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const
   // or two a triangle, which put a pencil lying on its hexagon's face on a line.
   double support = settled.supportMargin;
   if (!settled.onClutter) support = std::max(support, baseMargin(item, settled.pose));
-  return support >= std::max(margin, std::tan(kMinTipDegrees * M_PI / 180) * settled.supportHeight);
+  // On clutter, whose tops are boxes that real lids round off at their edges, a centre some
+  // millimetres inside is not enough: a can 7 mm inside a storage box's edge fell in Bullet.
+  const double onClutter = settled.onClutter ? kClutterMargin : 0.0;
+  return support >= std::max({margin, onClutter, std::tan(kMinTipDegrees * M_PI / 180) * settled.supportHeight});
 }
 
 double Placer::baseMargin(const ItemBody& item, const Pose& pose) {
