@@ -11,6 +11,7 @@ add_executable(clutter_tests
   physics_test.cpp
   pose_test.cpp
   regions_test.cpp
+  shape_test.cpp
   tags_test.cpp
   visibility_test.cpp
   weighting_test.cpp)
