@@ -9,6 +9,7 @@ add_executable(clutter_tests
   parallel_test.cpp
   patterns_test.cpp
   physics_test.cpp
+  placement_rules_test.cpp
   pose_test.cpp
   regions_test.cpp
   shape_test.cpp

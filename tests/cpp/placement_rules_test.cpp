@@ -1,0 +1,446 @@
+// What may rest where: carrying, perching, pile height, containment and balance (Placer), the
+// physics behind them (mass centres, cylinders, remove, carries), and the job's region-full rule.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "clutter/placement.h"
+#include "items.h"
+#include "scenes.h"
+
+namespace clutter {
+namespace {
+
+const std::array<bool, 6> kCarriesNothing{false, false, false, false, false, false};
+
+Body boxBody(Vec3 centre, Vec3 half, std::array<bool, 6> carries = {true, true, true, true, true, true},
+             Quat rotation = {}) {
+  Body b;
+  b.box = {centre, rotation, half};
+  b.carries = carries;
+  return b;
+}
+
+int freeze(PhysicsWorld& world, const Body& b) {
+  SettleResult at;
+  at.pose = {b.box.centre, b.box.rotation};
+  return world.commit(b, at);
+}
+
+ItemBody boxItem(Vec3 half) {
+  ItemBody item;
+  item.halfExtents = half;
+  return item;
+}
+
+// The desk of figure 8 (top 1.2 x 0.6 at 0.75), its top as a site, and a world and rays for it.
+class PlacementRules : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    AnalysisSettings a;
+    a.weighting.visibilityThreshold = 0;
+    analysis = analyseScene(scene, a);
+    const auto top = std::max_element(analysis.regions.begin(), analysis.regions.end(),
+                                      [](const AnalysedRegion& x, const AnalysedRegion& y) { return x.region.area < y.region.area; });
+    ASSERT_NE(top, analysis.regions.end());
+    ASSERT_NEAR(top->region.centroid.z, 0.75, 1e-9);
+    site = {&top->region, top->sampler.get(), regionShape(top->region), top->clearance};
+    world = std::make_unique<PhysicsWorld>(scene, PhysicsSettings{});
+  }
+  // Settles `spawn` (as Placer::place would, bypassing land) and scores it.
+  Evaluation score(const ItemBody& item, const Body& spawn, PlacementSettings settings = {}) {
+    settings.threads = 1;
+    Placer placer(*world, *analysis.rays, settings);
+    SettleResult settled;
+    return placer.settleAndScore(item, site, BatchState{}, spawn, settled);
+  }
+  std::optional<Placer::Landing> land(const ItemBody& item, const Genome& g, PlacementSettings settings = {}) {
+    settings.threads = 1;
+    Placer placer(*world, *analysis.rays, settings);
+    return placer.land(item, site, g);
+  }
+  std::vector<SceneObject> scene = test::deskScene();
+  SceneAnalysis analysis;
+  RegionSite site;
+  std::unique_ptr<PhysicsWorld> world;
+};
+
+const Vec3 kBook{0.04, 0.04, 0.01};  // half extents
+
+TEST_F(PlacementRules, LandRefusesToLandOnAnItemThatCarriesNothing) {
+  freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.05, 0.05, 0.02}, kCarriesNothing));
+  EXPECT_FALSE(land(boxItem(kBook), {0.6, 0.3, 0, 0}).has_value());
+  // Beside it, on the desk, it lands.
+  const auto beside = land(boxItem(kBook), {0.3, 0.3, 0, 0});
+  ASSERT_TRUE(beside.has_value());
+  EXPECT_NEAR(beside->body.box.centre.z, 0.75 + 0.01 + 0.001, 1e-6);
+}
+
+TEST_F(PlacementRules, LandLandsOnACarrier) {
+  freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.05, 0.05, 0.02}));
+  const auto on = land(boxItem(kBook), {0.6, 0.3, 0, 0});
+  ASSERT_TRUE(on.has_value());
+  EXPECT_TRUE(on->onClutter);
+  EXPECT_NEAR(on->body.box.centre.z, 0.79 + 0.01 + 0.001, 1e-6);
+}
+
+TEST_F(PlacementRules, WhatCarriesDependsOnWhichSideIsUp) {
+  // Carries only with its -Z side up: upright it carries nothing, turned over it does.
+  const std::array<bool, 6> onlyUpsideDown{false, true, false, false, false, false};
+  freeze(*world, boxBody({0.3, 0.3, 0.77}, {0.05, 0.05, 0.02}, onlyUpsideDown));
+  freeze(*world, boxBody({0.9, 0.3, 0.77}, {0.05, 0.05, 0.02}, onlyUpsideDown, dieFaceRotation(1)));
+  bool carries = true;
+  EXPECT_NEAR(world->placedSurfaceBelow(0.3, 0.3, 1.0, 0.7, &carries), 0.79, 1e-9);
+  EXPECT_FALSE(carries);
+  EXPECT_NEAR(world->placedSurfaceBelow(0.9, 0.3, 1.0, 0.7, &carries), 0.79, 1e-9);
+  EXPECT_TRUE(carries);
+  carries = true;
+  EXPECT_NEAR(world->highestItemUnder({{0.36, 0.36, 0.9}, {}, kBook}, 1.0, &carries), 0.79, 1e-9);
+  EXPECT_FALSE(carries);
+  EXPECT_NEAR(world->highestItemUnder({{0.96, 0.36, 0.9}, {}, kBook}, 1.0, &carries), 0.79, 1e-9);
+  EXPECT_TRUE(carries);
+  EXPECT_FALSE(land(boxItem(kBook), {0.3, 0.3, 0, 0}).has_value());
+  EXPECT_TRUE(land(boxItem(kBook), {0.9, 0.3, 0, 0}).has_value());
+}
+
+TEST_F(PlacementRules, RestingOnAnItemThatCarriesNothingIsRejected) {
+  const Body spawn = boxBody({0.6, 0.3, 0.79 + 0.01 + 0.001}, kBook);
+  freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.08, 0.08, 0.02}, kCarriesNothing));
+  const Evaluation e = score(boxItem(kBook), spawn);
+  EXPECT_FALSE(e.acceptable);
+  EXPECT_EQ(e.problem, "rests on an item that carries nothing");
+}
+
+TEST_F(PlacementRules, RestingOnACarrierIsAccepted) {
+  const Body spawn = boxBody({0.6, 0.3, 0.79 + 0.01 + 0.001}, kBook);
+  freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.08, 0.08, 0.02}));
+  const Evaluation e = score(boxItem(kBook), spawn);
+  EXPECT_TRUE(e.acceptable) << e.problem;
+}
+
+TEST_F(PlacementRules, ABoardOnASmallBlockIsPerched) {
+  const Vec3 board{0.12, 0.12, 0.005};
+  const Body spawn = boxBody({0.6, 0.3, 0.79 + 0.005 + 0.001}, board);
+  freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.03, 0.03, 0.02}));  // 6% of the board's base
+  const Evaluation e = score(boxItem(board), spawn);
+  EXPECT_EQ(e.problem, "perched: its base is mostly over air");
+}
+
+TEST_F(PlacementRules, ABoardOnAWideBlockIsNotPerched) {
+  const Vec3 board{0.12, 0.12, 0.005};
+  const Body spawn = boxBody({0.6, 0.3, 0.79 + 0.005 + 0.001}, board);
+  freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.1, 0.1, 0.02}));  // 69% of it
+  const Evaluation e = score(boxItem(board), spawn);
+  EXPECT_TRUE(e.acceptable) << e.problem;
+}
+
+TEST_F(PlacementRules, PilesGrowNoHigherThanTheLimit) {
+  freeze(*world, boxBody({0.6, 0.3, 0.78}, {0.05, 0.05, 0.03}));  // top at 0.81
+  const Body spawn = boxBody({0.6, 0.3, 0.81 + 0.01 + 0.001}, kBook);  // top at 0.831
+  PlacementSettings low;
+  low.maxPileHeight = 0.05;
+  EXPECT_EQ(score(boxItem(kBook), spawn, low).problem, "would pile higher than allowed");
+  EXPECT_FALSE(land(boxItem(kBook), {0.6, 0.3, 0, 0}, low).has_value());
+  PlacementSettings high;
+  high.maxPileHeight = 0.1;
+  EXPECT_TRUE(score(boxItem(kBook), spawn, high).acceptable);
+  EXPECT_TRUE(land(boxItem(kBook), {0.6, 0.3, 0, 0}, high).has_value());
+}
+
+TEST_F(PlacementRules, AnItemHangingOverTheRegionsEdgeIsRejected) {
+  const Vec3 half{0.1, 0.1, 0.01};
+  // 35% of it over the desk's +X edge (x = 1.2), its centre 3 cm inside: it rests, but hangs.
+  // (Containment is sampled on a grid: 30% over reads as 0.75, the floor itself.)
+  const Evaluation hanging = score(boxItem(half), boxBody({1.17, 0.3, 0.761}, half));
+  EXPECT_EQ(hanging.problem, "hangs over its region's edge") << "containment " << hanging.scores.containment;
+  // 5% over: contained enough.
+  EXPECT_TRUE(score(boxItem(half), boxBody({1.11, 0.3, 0.761}, half)).acceptable);
+}
+
+TEST_F(PlacementRules, AThinBoardOnItsEdgeBalancesAndIsRejected) {
+  // Standing on a face 12 mm wide with its centre 0.1 up: a 5 degree tilt would tip it.
+  const Vec3 thin{0.1, 0.006, 0.1};
+  EXPECT_EQ(score(boxItem(thin), boxBody({0.6, 0.3, 0.851}, thin)).problem, "balances on an edge or a line");
+  // A thick book standing is held.
+  const Vec3 thick{0.1, 0.03, 0.1};
+  EXPECT_TRUE(score(boxItem(thick), boxBody({0.6, 0.3, 0.851}, thick)).acceptable);
+}
+
+// ------------------------------------------------------------------------------- physics
+
+// A block table whose top (at 0.75) ends at x = 0.
+std::vector<SceneObject> ledge() { return {{"ledge", test::box({-0.5, -0.5, 0}, {0, 0.5, 0.75}), 1.0}}; }
+
+TEST(PhysicsMassCentre, AnLShapeOverAnEdgeRestsOnItsHeavyEnd) {
+  // The L of shape_test: a slab 0.2 long with an upright at its -X end; mass 4 cm towards -X.
+  ItemMesh l;
+  test::addClosedBox(l, {0, 0, 0}, {0.2, 0.05, 0.02});
+  test::addClosedBox(l, {0, 0, 0.02}, {0.04, 0.05, 0.12});
+  Library lib;
+  const int item = lib.addItem(Library::kRoot, "l", test::shapeOf(l), {}, l);
+  const ItemBody body = itemBody(lib, item, 1.0);
+  ASSERT_NEAR(body.collider.massCentre.x, -0.04, 1e-9);
+  // Its box centre 1 cm beyond the edge: the mass centre is 3 cm inside, so it rests.
+  Body spawn;
+  spawn.box = {{0.01, 0, 0.75 + 0.06 + 0.001}, {}, body.halfExtents};
+  spawn.hull = body.hull;
+  spawn.collider = body.collider;
+  PhysicsWorld world(ledge(), PhysicsSettings{});
+  const SettleResult held = world.settle(spawn, 0.5);
+  EXPECT_TRUE(held.rested);
+  EXPECT_NEAR(held.pose.position.z, spawn.box.centre.z, 0.005);
+  EXPECT_NEAR(held.pose.position.x, 0.01, 0.005);
+  // With its mass at its box centre, over air, it tips off the ledge.
+  spawn.collider.massCentre = {};
+  const SettleResult tipped = world.settle(spawn, 0.5);
+  EXPECT_LT(tipped.pose.position.z, spawn.box.centre.z - 0.02);
+}
+
+TEST(PhysicsMassCentre, SupportHeightIsOfTheMassCentre) {
+  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
+  Body b = boxBody({0.6, 0.3, 0.761}, kBook);
+  EXPECT_NEAR(world.settle(b).supportHeight, 0.01, 0.001);
+  b.collider.massCentre = {0, 0, -0.005};
+  EXPECT_NEAR(world.settle(b).supportHeight, 0.005, 0.001);
+}
+
+TEST(PhysicsSettle, ReportsWhatItRestsOn) {
+  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
+  const SettleResult onDesk = world.settle(boxBody({0.3, 0.3, 0.761}, kBook));
+  EXPECT_FALSE(onDesk.onClutter);
+  EXPECT_FALSE(onDesk.onNonCarrier);
+  freeze(world, boxBody({0.6, 0.3, 0.77}, {0.08, 0.08, 0.02}));
+  freeze(world, boxBody({0.9, 0.3, 0.77}, {0.08, 0.08, 0.02}, kCarriesNothing));
+  const SettleResult onCarrier = world.settle(boxBody({0.6, 0.3, 0.801}, kBook));
+  EXPECT_TRUE(onCarrier.onClutter);
+  EXPECT_FALSE(onCarrier.onNonCarrier);
+  const SettleResult onCup = world.settle(boxBody({0.9, 0.3, 0.801}, kBook));
+  EXPECT_TRUE(onCup.onClutter);
+  EXPECT_TRUE(onCup.onNonCarrier);
+}
+
+TEST(PhysicsSettle, ARodLyingOnTheDeskRestsAlongItsLine) {
+  Library lib;
+  const ItemMesh rod = test::prism(32, 0.005, 0.18, 0);
+  const int item = lib.addItem(Library::kRoot, "rod", test::shapeOf(rod), {}, rod);
+  const ItemBody body = itemBody(lib, item, 1.0);
+  ASSERT_TRUE(body.collider.mayLie);
+  Body spawn;
+  spawn.box = {{0.6, 0.3, 0.75 + 0.005 + 0.001}, {}, body.halfExtents};
+  spawn.hull = body.hull;
+  spawn.collider = body.collider;
+  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
+  const SettleResult r = world.settle(spawn);
+  EXPECT_TRUE(r.rested);
+  EXPECT_GT(r.lineMargin, 0.05) << "its centre lies well within its 0.18 line of support";
+  spawn.collider.mayLie = false;
+  EXPECT_EQ(world.settle(spawn).lineMargin, 0.0);
+}
+
+TEST(PhysicsCylinder, AStandingCylinderIsRoundNotItsBox) {
+  // A can (r 0.04) and a small box by its box's corner, outside its circle, in the air.
+  Library lib;
+  const ItemMesh can = test::prism(32, 0.04, 0.1);
+  const int item = lib.addItem(Library::kRoot, "can", test::shapeOf(can), {}, can);
+  const ItemBody body = itemBody(lib, item, 1.0);
+  ASSERT_EQ(body.collider.kind, ColliderKind::Cylinder);
+  for (CollisionShape shape : {CollisionShape::Auto, CollisionShape::Box}) {
+    PhysicsSettings settings;
+    settings.shape = shape;
+    PhysicsWorld world(test::deskScene(), settings);
+    Body b;
+    b.box = {{0.6, 0.3, 1.2}, {}, body.halfExtents};
+    b.hull = body.hull;
+    b.collider = body.collider;
+    const int id = freeze(world, b);
+    freeze(world, boxBody({0.6 + 0.045, 0.3 + 0.045, 1.2}, {0.01, 0.01, 0.01}));
+    if (shape == CollisionShape::Auto)
+      EXPECT_LT(world.contactDepth(id, {}), 0.0) << "a cylinder does not reach its box's corners";
+    else
+      EXPECT_GT(world.contactDepth(id, {}), 0.0) << "a box collider does";
+  }
+}
+
+TEST(PhysicsCylinder, ALyingCylinderRestsAsItsHullOnAFace) {
+  // A 12-gon can lying on its side, rolled 10 degrees off a face: its hull rolls onto a face (a
+  // true cylinder would stay as put, nothing pushing it).
+  Library lib;
+  const ItemMesh can = test::prism(12, 0.04, 0.1, 0);
+  const int item = lib.addItem(Library::kRoot, "can", test::shapeOf(can), {}, can);
+  const ItemBody body = itemBody(lib, item, 1.0);
+  ASSERT_EQ(body.collider.kind, ColliderKind::Cylinder);
+  ASSERT_EQ(body.collider.axis, 0);
+  // The 12-gon's faces face 15 + 30k degrees about X; turn one down (-Z), then 10 degrees more.
+  const double down = -M_PI / 2 - 15 * M_PI / 180;
+  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
+  Body b;
+  b.box = {{0.6, 0.3, 0.75 + 0.041}, Quat::fromAxisAngle({1, 0, 0}, down + 10 * M_PI / 180), body.halfExtents};
+  b.hull = body.hull;
+  b.collider = body.collider;
+  const SettleResult r = world.settle(b);
+  ASSERT_TRUE(r.rested);
+  const Vec3 up = r.pose.rotation.rotate({0, 0, 1});  // the item's Z in the world
+  const double roll = std::atan2(up.z, up.y) * 180 / M_PI;
+  const double offFace = std::fabs(std::remainder(roll - 15, 30.0));
+  EXPECT_LT(offFace, 2.0) << "rolled to " << roll << " degrees";
+}
+
+TEST(PhysicsRemove, ARemovedItemIsNoLongerThere) {
+  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
+  const int kept = freeze(world, boxBody({0.3, 0.3, 0.77}, {0.05, 0.05, 0.02}));
+  const int gone = freeze(world, boxBody({0.6, 0.3, 0.77}, {0.05, 0.05, 0.02}));
+  EXPECT_NEAR(world.placedSurfaceBelow(0.6, 0.3, 1.0, 0.7), 0.79, 1e-9);
+  world.remove(gone);
+  world.remove(gone);  // twice is harmless
+  EXPECT_EQ(world.placedSurfaceBelow(0.6, 0.3, 1.0, 0.7), -INFINITY);
+  EXPECT_EQ(world.highestItemUnder({{0.6, 0.3, 0.9}, {}, kBook}, 1.0), -INFINITY);
+  EXPECT_NEAR(world.placedSurfaceBelow(0.3, 0.3, 1.0, 0.7), 0.79, 1e-9);
+  // A drop there falls to the desk, touching nothing placed.
+  const SettleResult r = world.settle(boxBody({0.6, 0.3, 0.80}, kBook));
+  EXPECT_NEAR(r.pose.position.z, 0.76, 0.002);
+  EXPECT_FALSE(r.onClutter);
+  EXPECT_TRUE(r.woken.empty());
+  // The final settle leaves it out and moves the rest as before.
+  EXPECT_TRUE(world.finalSettle(0.5, 0.01).empty());
+  EXPECT_NEAR(world.itemPose(kept).position.z, 0.77, 0.002);
+  EXPECT_EQ(world.itemCount(), 2u);  // its id stays unused
+}
+
+// ------------------------------------------------------------------------------- the job
+
+// A small table: top 0.3 x 0.3 at 0.75 on four legs.
+std::vector<SceneObject> smallTable(double side = 0.3) {
+  PolygonMesh m;
+  test::addBox(m, {0, 0, 0.72}, {side, side, 0.75});
+  for (double x : {0.0, side - 0.03})
+    for (double y : {0.0, side - 0.03}) test::addBox(m, {x, y, 0}, {x + 0.03, y + 0.03, 0.72});
+  return {{"table", m, 1.0}};
+}
+
+JobSettings smallJob(std::int64_t count, std::uint64_t seed = 5) {
+  JobSettings s;
+  s.count = count;
+  s.minimumBudget = {8, 8};
+  s.maximumBudget = {8, 8};
+  s.analysis.seed = seed;
+  s.analysis.weighting.visibilityThreshold = 0;
+  return s;
+}
+
+Library libraryOf(const std::string& name, const ItemMesh& mesh, ClassParams params = {}) {
+  Library lib;
+  const int c = lib.addClass(Library::kRoot, "things", params);
+  lib.addItem(c, name, test::shapeOf(mesh), {}, mesh);
+  return lib;
+}
+
+// The world boxes of the result.
+std::vector<OrientedBox> boxesOf(const Library& lib, const JobResult& r) {
+  std::vector<OrientedBox> out;
+  for (const PlacedRecord& p : r.placed) out.push_back({p.pose.position, p.pose.rotation, test::halfExtentsOf(lib, p)});
+  return out;
+}
+
+double bottomOf(const OrientedBox& b) {
+  double z = INFINITY;
+  for (const Vec3& c : b.corners()) z = std::min(z, c.z);
+  return z;
+}
+double topOf(const OrientedBox& b) {
+  double z = -INFINITY;
+  for (const Vec3& c : b.corners()) z = std::max(z, c.z);
+  return z;
+}
+
+// Pairs (upper, lower) where upper's bottom is above lower's top and their XY bounds overlap by
+// more than 5 mm: upper rests on lower or over it.
+int stacked(const std::vector<OrientedBox>& boxes) {
+  int n = 0;
+  for (std::size_t i = 0; i < boxes.size(); ++i)
+    for (std::size_t j = 0; j < boxes.size(); ++j) {
+      if (i == j) continue;
+      const OrientedBox &up = boxes[i], &low = boxes[j];
+      double ux0 = INFINITY, ux1 = -INFINITY, uy0 = INFINITY, uy1 = -INFINITY;
+      double lx0 = INFINITY, lx1 = -INFINITY, ly0 = INFINITY, ly1 = -INFINITY;
+      for (const Vec3& c : up.corners()) ux0 = std::min(ux0, c.x), ux1 = std::max(ux1, c.x), uy0 = std::min(uy0, c.y), uy1 = std::max(uy1, c.y);
+      for (const Vec3& c : low.corners()) lx0 = std::min(lx0, c.x), lx1 = std::max(lx1, c.x), ly0 = std::min(ly0, c.y), ly1 = std::max(ly1, c.y);
+      const bool over = ux0 < lx1 - 0.005 && lx0 < ux1 - 0.005 && uy0 < ly1 - 0.005 && ly0 < uy1 - 0.005;
+      if (over && bottomOf(up) >= topOf(low) - 0.005) ++n;
+    }
+  return n;
+}
+
+TEST(PlacementJob, CupsAreNeverPlacedOnCups) {
+  const ItemMesh tumbler = test::cup(24, 0.035, 0.06, 0.004);
+  const Library lib = libraryOf("tumbler", tumbler);
+  ASSERT_FALSE(lib.facts(lib.find("things/tumbler")).carries[0]);
+  const JobResult r = placeClutter(smallTable(), lib, TagSet{}, smallJob(10));
+  ASSERT_GE(r.placed.size(), 3u);
+  EXPECT_EQ(r.placed.size() + r.rejected.size(), 10u);
+  const std::vector<OrientedBox> boxes = boxesOf(lib, r);
+  EXPECT_EQ(stacked(boxes), 0);
+  for (const OrientedBox& b : boxes) EXPECT_NEAR(bottomOf(b), 0.75, 0.01) << "every cup stands on the table";
+}
+
+TEST(PlacementJob, BooksPileOnBooks) {
+  // The same table and count, with flat closed boxes (carriers): when the table fills, they pile.
+  const Library lib = libraryOf("book", test::closedBox({0.12, 0.16, 0.025}));
+  const JobResult r = placeClutter(smallTable(), lib, TagSet{}, smallJob(8));
+  EXPECT_EQ(r.placed.size() + r.rejected.size(), 8u);
+  EXPECT_GT(stacked(boxesOf(lib, r)), 0) << r.placed.size() << " placed; a carrier must be able to carry";
+}
+
+TEST(PlacementJob, ACarriesOverrideLetsCupsCarry) {
+  // The control of CupsAreNeverPlacedOnCups: the same cups, table and count, said to carry, do
+  // pile, so that test's check would see it if they were put on each other.
+  ClassParams carry;
+  carry.carries = true;
+  const Library lib = libraryOf("tumbler", test::cup(24, 0.035, 0.06, 0.004), carry);
+  const JobResult r = placeClutter(smallTable(), lib, TagSet{}, smallJob(10));
+  EXPECT_GT(stacked(boxesOf(lib, r)), 0) << r.placed.size() << " placed";
+}
+
+TEST(PlacementJob, NothingPilesAboveTheLimit) {
+  const Library lib = libraryOf("book", test::closedBox({0.12, 0.16, 0.025}));
+  JobSettings s = smallJob(10);
+  s.placement.maxPileHeight = 0.06;
+  const JobResult r = placeClutter(smallTable(), lib, TagSet{}, s);
+  EXPECT_EQ(r.placed.size() + r.rejected.size(), 10u);
+  // A pile's top stays under the limit; an item taller than it (a book on its end) may stand
+  // alone, its top 1 cm over its height at most (settleAndScore's rule).
+  int piled = 0;
+  for (const OrientedBox& b : boxesOf(lib, r)) {
+    EXPECT_LE(topOf(b), 0.75 + std::max(0.06, topOf(b) - bottomOf(b) + 0.01) + 0.003);
+    if (bottomOf(b) > 0.76) {
+      ++piled;
+      EXPECT_LE(topOf(b), 0.75 + 0.06 + 0.003) << "a piled item tops the pile limit";
+    }
+  }
+  EXPECT_GT(piled, 0) << "the books must pile for the limit to say anything";
+  // Without the limit (the default 0.5 m) the same books pile higher than that.
+  s.placement.maxPileHeight = 0.5;
+  double highest = 0;
+  const JobResult free = placeClutter(smallTable(), lib, TagSet{}, s);
+  for (const OrientedBox& b : boxesOf(lib, free))
+    if (bottomOf(b) > 0.76) highest = std::max(highest, topOf(b));
+  EXPECT_GT(highest, 0.75 + 0.06 + 0.003) << "the control should pile higher";
+}
+
+TEST(PlacementJob, ATinyRegionFillsAndTheRestIsRejectedAsFull) {
+  const Library lib = libraryOf("book", test::closedBox({0.12, 0.16, 0.025}));
+  JobSettings s = smallJob(30);
+  s.placement.maxPileHeight = 0.03;  // one layer
+  const JobResult r = placeClutter(smallTable(0.2), lib, TagSet{}, s);
+  EXPECT_EQ(r.placed.size() + r.rejected.size(), 30u);
+  const auto full = std::count_if(r.rejected.begin(), r.rejected.end(),
+                                  [](const RejectedRecord& x) { return x.reason == "region full"; });
+  EXPECT_GT(full, 0);
+  // Full only after kFullAfter (3) misses in a row, each with its own reason.
+  EXPECT_GE(r.rejected.size(), static_cast<std::size_t>(full) + 3);
+  for (const RejectedRecord& x : r.rejected) EXPECT_EQ(x.itemPath, "things/book");
+}
+
+}  // namespace
+}  // namespace clutter
