@@ -9,8 +9,10 @@ add_executable(clutter_tests
   parallel_test.cpp
   patterns_test.cpp
   physics_test.cpp
+  placement_rules_test.cpp
   pose_test.cpp
   regions_test.cpp
+  shape_test.cpp
   tags_test.cpp
   visibility_test.cpp
   weighting_test.cpp)
