@@ -24,7 +24,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr int kFullAfter = 3;     // items in a row with no pose before a region counts as full
 constexpr int kFinalPasses = 2;   // settles after the first final settle
-constexpr int kFitSamples = 64;   // points that find a region's widest inscribed circle
+constexpr int kFitSamples = 64;
+constexpr std::size_t kFallbacks = 4;  // other regions an item may go to (see the placement loop)   // points that find a region's widest inscribed circle
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 std::array<double, 16> originMatrix(const Pose& pose, const Vec3& centreOffset, double scale) {
@@ -33,6 +34,14 @@ std::array<double, 16> originMatrix(const Pose& pose, const Vec3& centreOffset, 
   const Vec3 x = pose.rotation.rotate({scale, 0, 0}), y = pose.rotation.rotate({0, scale, 0}),
              z = pose.rotation.rotate({0, 0, scale});
   return {x.x, y.x, z.x, origin.x, x.y, y.y, z.y, origin.y, x.z, y.z, z.z, origin.z, 0, 0, 0, 1};
+}
+
+// The area a box covers lying as it lies: the product of its two most horizontal extents.
+double footprintArea(const OrientedBox& b) {
+  int vertical = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::fabs(b.axis(i).z) > std::fabs(b.axis(vertical).z)) vertical = i;
+  return 4 * b.halfExtents[(vertical + 1) % 3] * b.halfExtents[(vertical + 2) % 3];
 }
 
 // Items of a class's subtree.
@@ -175,57 +184,86 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   // Items in a row that found no pose, per region: at kFullAfter the region is full, and the rest
   // of its items are rejected at once instead of each spending a search on it.
   std::vector<int> misses(result.analysis.regions.size(), 0);
+  // Where an item finds no pose on its own region it may go to one of kFallbacks others that
+  // hold its class, the freest first (area less the footprints placed on it): a shelf's
+  // clearance or a full desk is no reason to drop it.
+  std::vector<double> freeArea;
+  for (const AnalysedRegion& r : result.analysis.regions) freeArea.push_back(r.region.area);
+  std::vector<std::vector<int>> classes(result.analysis.regions.size());  // composition nodes per region
+  for (std::size_t r = 0; r < classes.size(); ++r) {
+    const Region& region = result.analysis.regions[r].region;
+    classes[r] = tags.compositionFor(furniture[region.objectIndex].name, region.firstPolygon, library).nodes;
+  }
+  auto holds = [&](std::size_t r, int item) {
+    for (int n = item; n >= 0; n = library.parent(n))
+      if (std::find(classes[r].begin(), classes[r].end(), n) != classes[r].end()) return true;
+    return false;
+  };
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     checkCancelled(context);
     const auto itemStart = Clock::now();
     const Job& job = jobs[j];
-    const AnalysedRegion& region = result.analysis.regions[job.region];
-    const std::string& object = furniture[region.region.objectIndex].name;
-    if (misses[job.region] >= kFullAfter) {
-      result.rejected.push_back({library.path(job.draw.item), object, region.region.firstPolygon, "region full"});
-      result.itemSeconds.push_back(seconds(itemStart));
-      continue;
-    }
-    Random picks(deriveSeed(settings.analysis.seed, 0xA11C0000ull + j));
-    int item = job.draw.item;
+    std::vector<std::size_t> freest(freeArea.size());
+    for (std::size_t r = 0; r < freest.size(); ++r) freest[r] = r;
+    std::stable_sort(freest.begin(), freest.end(), [&](std::size_t a, std::size_t b) { return freeArea[a] > freeArea[b]; });
+    std::vector<std::size_t> tries{job.region};
+    for (std::size_t r : freest)
+      if (tries.size() <= kFallbacks && r != job.region && misses[r] < kFullAfter && holds(r, job.draw.item) &&
+          fitsUnder(job.draw.item, result.analysis.regions[r].clearance))
+        tries.push_back(r);
     std::string lastReason;
     bool placed = false;
-    for (int attempt = 0; attempt <= settings.retries && item >= 0 && !placed; ++attempt) {
-      const ItemBody body = itemBody(library, item, worldScale(item));
-      std::vector<OrientedBox> mates;
-      for (int id : batchMembers[{job.region, job.draw.batch}]) mates.push_back(world.itemBox(id));
-      const BatchState batch(std::move(mates));
-      const PlacementOutcome outcome =
-          placer.place(body, sites[job.region], batch, job.budget,
-                       deriveSeed(settings.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt)));
-      result.candidatesEvaluated += outcome.candidatesEvaluated;
-      result.candidatesSettled += outcome.candidatesSettled;
-      result.posesPredicted += outcome.posesPredicted;
-      if (!outcome.placed) {
-        lastReason = outcome.reason;
-        // Retry with another pick of the same class.
-        item = library.pickItem(job.draw.classNode, picks,
-                                [&](int candidate) { return fitsUnder(candidate, region.clearance); });
+    for (std::size_t t = 0; t < tries.size() && !placed; ++t) {
+      const std::size_t r = tries[t];
+      const AnalysedRegion& region = result.analysis.regions[r];
+      const std::string& object = furniture[region.region.objectIndex].name;
+      if (misses[r] >= kFullAfter) {
+        lastReason = "region full";
         continue;
       }
-      const int id = world.commit(outcome.spawn, outcome.settled);
-      batchMembers[{job.region, job.draw.batch}].push_back(id);
-      PlacedRecord record;
-      record.item = item;
-      record.itemPath = library.path(item);
-      record.regionObject = object;
-      record.regionPolygon = region.region.firstPolygon;
-      record.batch = job.draw.batch;
-      record.evaluation = outcome.evaluation;
-      record.settleSteps = outcome.settled.steps;
-      result.placed.push_back(std::move(record));
-      worldIds.push_back(id);
-      placed = true;
+      Random picks(deriveSeed(settings.analysis.seed, 0xA11C0000ull + j + (t << 40)));
+      int item = job.draw.item;
+      const int retries = t == 0 ? settings.retries : 0;  // elsewhere, the item itself once
+      for (int attempt = 0; attempt <= retries && item >= 0 && !placed; ++attempt) {
+        const ItemBody body = itemBody(library, item, worldScale(item));
+        std::vector<OrientedBox> mates;
+        for (int id : batchMembers[{r, job.draw.batch}]) mates.push_back(world.itemBox(id));
+        const BatchState batch(std::move(mates));
+        const std::uint64_t seed = deriveSeed(
+            settings.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt) | (t << 48));
+        const PlacementOutcome outcome = placer.place(body, sites[r], batch, job.budget, seed);
+        result.candidatesEvaluated += outcome.candidatesEvaluated;
+        result.candidatesSettled += outcome.candidatesSettled;
+        result.posesPredicted += outcome.posesPredicted;
+        if (!outcome.placed) {
+          lastReason = outcome.reason;
+          // Retry with another pick of the same class.
+          item = library.pickItem(job.draw.classNode, picks,
+                                  [&](int candidate) { return fitsUnder(candidate, region.clearance); });
+          continue;
+        }
+        const int id = world.commit(outcome.spawn, outcome.settled);
+        batchMembers[{r, job.draw.batch}].push_back(id);
+        freeArea[r] -= footprintArea(world.itemBox(id));
+        PlacedRecord record;
+        record.item = item;
+        record.itemPath = library.path(item);
+        record.regionObject = object;
+        record.regionPolygon = region.region.firstPolygon;
+        record.batch = job.draw.batch;
+        record.evaluation = outcome.evaluation;
+        record.settleSteps = outcome.settled.steps;
+        result.placed.push_back(std::move(record));
+        worldIds.push_back(id);
+        placed = true;
+      }
+      misses[r] = placed ? 0 : misses[r] + 1;
     }
-    misses[job.region] = placed ? 0 : misses[job.region] + 1;
-    if (!placed)
-      result.rejected.push_back({library.path(job.draw.item), object, region.region.firstPolygon,
+    if (!placed) {
+      const Region& home = result.analysis.regions[job.region].region;
+      result.rejected.push_back({library.path(job.draw.item), furniture[home.objectIndex].name, home.firstPolygon,
                                  lastReason.empty() ? "no eligible item to retry with" : lastReason});
+    }
     result.itemSeconds.push_back(seconds(itemStart));
     setProgress(context, 0.05 + 0.9 * static_cast<double>(j + 1) / static_cast<double>(jobs.size()));
   }

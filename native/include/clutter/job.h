@@ -24,7 +24,7 @@ struct JobSettings {
   Budget maximumBudget{35, 30};
   PhysicsSettings physics;
   PlacementSettings placement;
-  int retries = 2;                 // other picks of an item's class before it is rejected
+  int retries = 3;                 // other picks of an item's class before it is rejected
   double finalSettleSeconds = 1.0;
   double finalTolerance = 0.01;    // an item moving more in the final settle is reported
 

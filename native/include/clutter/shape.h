@@ -13,12 +13,12 @@ namespace clutter {
 
 enum class ColliderKind { Box, Cylinder, Hull };
 
-// Measured on the shared models (../shared/assets), hull volume over box volume: books, pads,
-// binders, trays and storage boxes 0.90-1.00; a flat bottle 0.86 and a product box 0.85, whose
-// boxes stand flat where their hulls tilt. Round items, hull volume over the cylinder round
-// their axis: a tumbler 0.95, a jar 0.92, a can 0.87; a wine bottle 0.78 and a pencil 0.70
-// (its hexagon and point) follow their hulls better.
-constexpr double kBoxFill = 0.88;
+// Measured on the shared models (../shared/assets), hull volume over box volume: books, pads
+// and storage boxes 0.98-1.00 are boxes; a ring binder 0.91 (its round spine), a letter rack
+// 0.91 and a tray 0.90 stand on less than their boxes' bases, and a binder standing on its box
+// fell over in Bullet. Round items, hull volume over the cylinder round their axis: a tumbler
+// 0.95, a jar 0.92, a can 0.87; a wine bottle 0.78 and a pencil 0.70 (its hexagon and point).
+constexpr double kBoxFill = 0.95;
 constexpr double kCylinderFill = 0.85;
 constexpr double kRoundness = 0.95;  // the two extents across a round axis agree this well
 // A round item may lie on its side along a line only when it is long: a disc on its rim (a
