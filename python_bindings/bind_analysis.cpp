@@ -3,9 +3,11 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include "clutter/analysis.h"
+#include "clutter/job.h"
 #include "clutter/errors.h"
 #include "clutter/tags.h"
 #include "convert.h"
@@ -156,19 +158,22 @@ py::object wrapAnalysis(SceneAnalysis result, const std::vector<SceneObject>& ob
 
 namespace {
 
-py::object analyse(const py::object& objectsArg, const py::object& tagsArg, std::uint64_t seed, Context* context,
-                   const py::kwargs& kwargs) {
+py::object analyse(const py::object& objectsArg, const py::object& tagsArg, const py::object& libraryArg,
+                   std::uint64_t seed, Context* context, const py::kwargs& kwargs) {
   const std::vector<SceneObject> objects = toObjects(objectsArg);
   const TagSet tags = toTags(tagsArg);
+  const std::optional<Library> library =
+      libraryArg.is_none() ? std::nullopt : std::optional<Library>(toLibrary(libraryArg));
   AnalysisSettings settings = toAnalysisSettings(kwargs);
   settings.seed = seed;
   std::vector<std::string> warnings;
-  tags.validate(nullptr, warnings);  // no library: compositions are place_clutter's to check
+  tags.validate(library ? &*library : nullptr, warnings);
   SceneAnalysis result;
   {
     py::gil_scoped_release release;
     result = analyseScene(objects, settings, context);
     applyTags(result, objects, tags, settings.weighting);
+    if (library) dropRegionsNoItemFits(result, objects, *library, tags, settings);
   }
   result.warnings.insert(result.warnings.begin(), warnings.begin(), warnings.end());
   return wrapAnalysis(std::move(result), objects, seed);
@@ -247,7 +252,7 @@ void bindAnalysis(py::module_& m) {
           "Uniform random points (count, 3) on kept region number `region`.");
 
   m.def("analyse_scene", &analyse, py::arg("objects"), py::kw_only(), py::arg("tags") = py::none(),
-        py::arg("seed") = 0, py::arg("context") = nullptr,
+        py::arg("library") = py::none(), py::arg("seed") = 0, py::arg("context") = nullptr,
         R"doc(Find, weigh and filter the regions of a whole scene.
 
 Each object is a mapping with keys name (str), vertices ((N, 3) float, world space),
@@ -255,7 +260,9 @@ loop_start and loop_total ((P,) int), loops ((L,) int vertex index per loop), op
 triangles ((T, 3) int) and optional attraction (float >= 0: 1 for furniture, the default, 0 for
 an obstacle). Regions are found per object; visibility and clearance are traced against all
 objects. tags, as for place_clutter, apply each tag's F_A and the region overrides just as
-place_clutter does, so the weights are the ones it allocates by; compositions are not read.
+place_clutter does, so the weights are the ones it allocates by. library, as for place_clutter,
+also drops the regions no item of their composition fits on, as place_clutter does; without it
+compositions are not read.
 Settings (keywords, defaults): phi_degrees=10, min_area=0.01, scene_scale=1, visibility_rays=16,
 visibility_threshold=0.1, visibility_use='auto', hemisphere='furniture', clearance_rays=16,
 floor_regions=False, min_height_above_floor=0.1, weld_tolerance=1e-6, threads=0 (0: one per

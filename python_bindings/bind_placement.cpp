@@ -51,6 +51,28 @@ const std::map<std::string, std::optional<double> ClassParams::Patterns::*> kPat
 
 const std::map<std::string, int> kAxes{{"+x", 0}, {"-x", 1}, {"+y", 2}, {"-y", 3}, {"+z", 4}, {"-z", 5}};
 
+
+Composition toComposition(const py::handle& v, const std::string& what) {
+  Composition out;
+  for (const auto& kv : asDict(v, what)) {
+    if (!py::isinstance<py::str>(kv.first)) throw InvalidInput(what + ": class paths must be strings");
+    out.emplace_back(kv.first.cast<std::string>(), toFinite(kv.second, what + " weight of '" + kv.first.cast<std::string>() + "'"));
+  }
+  return out;
+}
+
+Tag toTag(const py::handle& v, const std::string& what) {
+  const py::dict d = asDict(v, what);
+  checkKeys(d, {"composition", "attraction", "neatness"}, what);
+  Tag tag;
+  if (d.contains("composition")) tag.composition = toComposition(d["composition"], what + " composition");
+  if (d.contains("attraction")) tag.attraction = toFinite(d["attraction"], what + " attraction");
+  if (d.contains("neatness")) tag.neatness = toFinite(d["neatness"], what + " neatness");
+  return tag;
+}
+
+}  // namespace
+
 Library toLibrary(const py::handle& value) {
   if (!py::isinstance<py::sequence>(value) || py::isinstance<py::str>(value))
     throw InvalidInput("library must be a sequence of mappings, one per class or item");
@@ -114,27 +136,6 @@ Library toLibrary(const py::handle& value) {
   }
   return library;
 }
-
-Composition toComposition(const py::handle& v, const std::string& what) {
-  Composition out;
-  for (const auto& kv : asDict(v, what)) {
-    if (!py::isinstance<py::str>(kv.first)) throw InvalidInput(what + ": class paths must be strings");
-    out.emplace_back(kv.first.cast<std::string>(), toFinite(kv.second, what + " weight of '" + kv.first.cast<std::string>() + "'"));
-  }
-  return out;
-}
-
-Tag toTag(const py::handle& v, const std::string& what) {
-  const py::dict d = asDict(v, what);
-  checkKeys(d, {"composition", "attraction", "neatness"}, what);
-  Tag tag;
-  if (d.contains("composition")) tag.composition = toComposition(d["composition"], what + " composition");
-  if (d.contains("attraction")) tag.attraction = toFinite(d["attraction"], what + " attraction");
-  if (d.contains("neatness")) tag.neatness = toFinite(d["neatness"], what + " neatness");
-  return tag;
-}
-
-}  // namespace
 
 TagSet toTags(const py::handle& v) {
   TagSet tags;

@@ -69,6 +69,7 @@ def analyse_scene(
     objects: Sequence[Mapping[str, object]],
     *,
     tags: Optional[Mapping[str, object]] = None,
+    library: Optional[Sequence[Mapping[str, object]]] = None,
     phi_degrees: float = 10.0,
     min_area: float = 0.01,
     scene_scale: float = 1.0,

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "clutter/geometry.h"
+#include "clutter/library.h"
 #include "clutter/mesh.h"
 #include "clutter/tags.h"
 
@@ -26,6 +27,8 @@ std::vector<double> toDoubles(const py::handle& value, const std::string& what);
 
 // place_clutter's and analyse_scene's tags (None: no tags); defined in bind_placement.cpp.
 TagSet toTags(const py::handle& value);
+// place_clutter's library: a sequence of node mappings, parents first.
+Library toLibrary(const py::handle& value);
 
 py::array_t<double> pointsArray(const std::vector<Vec3>& points);
 py::array_t<double> vectorArray(const Vec3& v);

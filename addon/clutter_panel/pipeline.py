@@ -332,11 +332,16 @@ def find_regions(context, props=None, build_preview: bool = True, warnings: Opti
     furniture, obstacles = gather_furniture(scene, context.view_layer, props, lib)
     if not furniture:
         raise ValueError("no furniture: no visible mesh outside the library and the output")
-    tags = gather_tags(scene, props, furniture, None, warnings)
     depsgraph = context.evaluated_depsgraph_get()
+    library = known = None
+    if lib is not None:  # Augment drops the regions no item of the library fits on: so do these
+        tree, _ = library_io.from_collection(lib, depsgraph)
+        if tree.item_count():
+            library, known = library_to_native(tree), tree.class_paths()
+    tags = gather_tags(scene, props, furniture, known, warnings)
     exported = export_scene(furniture, obstacles, depsgraph)
     # With the tags the core weighs as Augment does: F_A, then region overrides.
-    analysis = cn.analyse_scene(exported, tags=tags, **settings.analysis_kwargs())
+    analysis = cn.analyse_scene(exported, tags=tags, library=library, **settings.analysis_kwargs())
     warnings += list(analysis.warnings)
 
     props.regions.clear()

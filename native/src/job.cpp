@@ -53,9 +53,8 @@ void itemsUnder(const Library& library, int node, std::vector<int>& out) {
   for (int c : library.children(node)) itemsUnder(library, c, out);
 }
 
-// A region no item of its composition can lie on is dropped: a drawer front's top edge, a back
-// panel's strip. An item fits when its footprint lying on its largest side, a by b (a <= b),
-// fits the region's widest inscribed circle across (a) and its extent along (b).
+}  // namespace
+
 void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObject>& furniture, const Library& library,
                            const TagSet& tags, const AnalysisSettings& settings) {
   std::vector<AnalysedRegion> kept;
@@ -93,7 +92,6 @@ void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObjec
   });
 }
 
-}  // namespace
 
 JobResult placeClutter(std::vector<SceneObject> furniture, const Library& library, const TagSet& tags,
                        const JobSettings& settings, Context* context) {
@@ -183,7 +181,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   std::map<std::pair<std::size_t, int>, std::vector<int>> batchMembers;  // (region, batch) -> world ids
   // Items in a row that found no pose, per region: at kFullAfter the region is full, and the rest
   // of its items are rejected at once instead of each spending a search on it.
-  std::vector<int> misses(result.analysis.regions.size(), 0);
+  std::vector<int> misses(result.analysis.regions.size(), 0), foreignMisses(misses);
   // Where an item finds no pose on its own region it may go to one of kFallbacks others that
   // hold its class, the freest first (area less the footprints placed on it): a shelf's
   // clearance or a full desk is no reason to drop it.
@@ -208,7 +206,8 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
     std::stable_sort(freest.begin(), freest.end(), [&](std::size_t a, std::size_t b) { return freeArea[a] > freeArea[b]; });
     std::vector<std::size_t> tries{job.region};
     for (std::size_t r : freest)
-      if (tries.size() <= kFallbacks && r != job.region && misses[r] < kFullAfter && holds(r, job.draw.item) &&
+      if (tries.size() <= kFallbacks && r != job.region && misses[r] < kFullAfter && foreignMisses[r] < kFullAfter &&
+          holds(r, job.draw.item) &&
           fitsUnder(job.draw.item, result.analysis.regions[r].clearance))
         tries.push_back(r);
     std::string lastReason;
@@ -257,7 +256,11 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
         worldIds.push_back(id);
         placed = true;
       }
-      misses[r] = placed ? 0 : misses[r] + 1;
+      // Its own items fill a region; others that fail there only stop it taking more others.
+      if (placed)
+        misses[r] = foreignMisses[r] = 0;
+      else
+        ++(t == 0 ? misses[r] : foreignMisses[r]);
     }
     if (!placed) {
       const Region& home = result.analysis.regions[job.region].region;

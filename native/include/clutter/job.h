@@ -64,6 +64,13 @@ struct JobResult {
   SceneAnalysis analysis;
 };
 
+// A region no item of its composition can lie on is dropped: a drawer front's top edge, a back
+// panel's strip. An item fits when its footprint lying on its largest side, a by b (a <= b),
+// fits the region's widest inscribed circle across (a) and its extent along (b), and its
+// thickness the clearance. placeClutter does this after the tags; analyse_scene with a library too.
+void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObject>& furniture, const Library& library,
+                           const TagSet& tags, const AnalysisSettings& settings);
+
 JobResult placeClutter(std::vector<SceneObject> furniture, const Library& library, const TagSet& tags,
                        const JobSettings& settings, Context* context = nullptr);
 
