@@ -75,7 +75,6 @@ void setGeomPose(dGeomID g, const Pose& p) {
 
 Pose poseOf(const OrientedBox& b) { return {b.centre, b.rotation}; }
 
-Vec3 unitAxis(int axis) { return axis == 0 ? Vec3{1, 0, 0} : (axis == 1 ? Vec3{0, 1, 0} : Vec3{0, 0, 1}); }
 
 Pose bodyPose(dBodyID b) {
   const dReal* p = dBodyGetPosition(b);

@@ -73,8 +73,7 @@ Quat rotationOf(const Genome& g, const ItemBody& item) {
   const Quat r = rotationOf(g);
   if (item.collider.kind == ColliderKind::Box) return r;
   const Vec3& h = item.halfExtents;
-  const int longest = h.x >= h.y && h.x >= h.z ? 0 : (h.y >= h.z ? 1 : 2);
-  const Vec3 axis = longest == 0 ? Vec3{1, 0, 0} : (longest == 1 ? Vec3{0, 1, 0} : Vec3{0, 0, 1});
+  const Vec3 axis = unitAxis(largestAxis(h));
   return r * Quat::fromAxisAngle(axis, kRollDegrees * M_PI / 180.0);
 }
 
@@ -404,8 +403,7 @@ bool Placer::staysPut(const ItemBody& item, const SettleResult& settled, double 
   std::array<double, 3> d{h.x, h.y, h.z};
   std::sort(d.begin(), d.end());
   if (d[2] < kSlender * d[1]) return true;
-  const int longest = h.x >= h.y && h.x >= h.z ? 0 : (h.y >= h.z ? 1 : 2);
-  const Vec3 axis = longest == 0 ? Vec3{1, 0, 0} : (longest == 1 ? Vec3{0, 1, 0} : Vec3{0, 0, 1});
+  const Vec3 axis = unitAxis(largestAxis(h));
   for (const double sign : {1.0, -1.0}) {
     Body nudged;
     nudged.box = {settled.pose.position + Vec3{0, 0, kSpawnGap}, settled.pose.rotation *

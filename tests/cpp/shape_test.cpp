@@ -60,9 +60,10 @@ TEST(ShapeCollider, ABookFillsItsBoxAndIsABox) {
 }
 
 TEST(ShapeCollider, BoxFillThresholdDecidesBoxOrHull) {
-  // Fill = 1 - a^2 / (2 s^2): 0.90 stays a box, 0.86 follows its hull (kBoxFill 0.88).
+  // Fill = 1 - a^2 / (2 s^2): just over kBoxFill stays a box, just under follows its hull.
   const double s = 0.1, d = 0.05;
-  for (const auto& [fill, kind] : {std::pair{0.90, ColliderKind::Box}, std::pair{0.86, ColliderKind::Hull}}) {
+  for (const auto& [fill, kind] :
+       {std::pair{kBoxFill + 0.01, ColliderKind::Box}, std::pair{kBoxFill - 0.02, ColliderKind::Hull}}) {
     const double a = s * std::sqrt(2 * (1 - fill));
     const ShapeFacts f = measureShape({s, 2 * d, s}, cutBox(s, d, a), {}, {});
     EXPECT_NEAR(f.hullFill, fill, 1e-6);

@@ -40,6 +40,11 @@ inline Vec3 maxComponents(const Vec3& a, const Vec3& b) {
 
 constexpr Vec3 kWorldUp{0, 0, 1};
 
+// The unit vector of axis 0 (X), 1 (Y) or 2 (Z).
+inline Vec3 unitAxis(int axis) { return axis == 0 ? Vec3{1, 0, 0} : (axis == 1 ? Vec3{0, 1, 0} : Vec3{0, 0, 1}); }
+// The axis (0, 1, 2) of the largest component of v (half extents: an item's longest axis).
+inline int largestAxis(const Vec3& v) { return v.x >= v.y && v.x >= v.z ? 0 : (v.y >= v.z ? 1 : 2); }
+
 struct Bounds {
   Vec3 min{INFINITY, INFINITY, INFINITY};
   Vec3 max{-INFINITY, -INFINITY, -INFINITY};
