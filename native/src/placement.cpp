@@ -14,8 +14,6 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
-#include <cstdio>
-#include <cstdlib>
 
 #include "clutter/errors.h"
 #include "clutter/hull.h"
@@ -81,6 +79,23 @@ double verticalHalfExtent(const OrientedBox& b) {
   double h = 0;
   for (int i = 0; i < 3; ++i) h += std::fabs(b.axis(i).z) * b.halfExtents[i];
   return h;
+}
+
+// The corners of the item's hull (else its box) in `pose` within `band` of the lowest, in XY;
+// `low` is the lowest height.
+std::vector<std::array<double, 2>> basePoints(const ItemBody& item, const Pose& pose, double band, double& low) {
+  std::vector<Vec3> corners;
+  if (item.hull.size() >= 4) {
+    for (const Vec3& p : item.hull) corners.push_back(pose.position + pose.rotation.rotate(p));
+  } else {
+    for (const Vec3& c : OrientedBox{pose.position, pose.rotation, item.halfExtents}.corners()) corners.push_back(c);
+  }
+  low = INFINITY;
+  for (const Vec3& c : corners) low = std::min(low, c.z);
+  std::vector<std::array<double, 2>> base;
+  for (const Vec3& c : corners)
+    if (c.z < low + band) base.push_back({c.x, c.y});
+  return base;
 }
 
 // The smaller of the box's half extents along its two most horizontal axes.
@@ -165,18 +180,8 @@ double Placer::ceiling(const RegionSite& site, double halfHeight) const {
 }
 
 double Placer::baseSupport(const ItemBody& item, const Pose& pose) {
-  std::vector<Vec3> corners;
-  if (item.hull.size() >= 4) {
-    for (const Vec3& p : item.hull) corners.push_back(pose.position + pose.rotation.rotate(p));
-  } else {
-    for (const Vec3& c : OrientedBox{pose.position, pose.rotation, item.halfExtents}.corners()) corners.push_back(c);
-  }
-  double low = INFINITY;
-  for (const Vec3& c : corners) low = std::min(low, c.z);
-  std::vector<std::array<double, 2>> base;
-  for (const Vec3& c : corners)
-    if (c.z < low + kBaseBand) base.push_back({c.x, c.y});
-  const std::vector<std::array<double, 2>> hull = convexHull2D(base);
+  double low = 0;
+  const std::vector<std::array<double, 2>> hull = convexHull2D(basePoints(item, pose, kBaseBand, low));
   if (hull.size() < 3) return 1;  // a base of no area: the support margin judges it
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
   for (const auto& p : hull) {
@@ -344,15 +349,8 @@ bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const
 
 double Placer::baseMargin(const ItemBody& item, const Pose& pose) {
   if (item.hull.size() < 4) return 0;  // a box: its contacts are its corners
-  std::vector<Vec3> corners;
-  double low = INFINITY;
-  for (const Vec3& p : item.hull) {
-    corners.push_back(pose.position + pose.rotation.rotate(p));
-    low = std::min(low, corners.back().z);
-  }
-  std::vector<std::array<double, 2>> base;
-  for (const Vec3& c : corners)
-    if (c.z < low + kRestBand) base.push_back({c.x, c.y});
+  double low = 0;
+  const std::vector<std::array<double, 2>> base = basePoints(item, pose, kRestBand, low);
   const Vec3 centre = pose.position + pose.rotation.rotate(item.collider.massCentre);
   return convexHullMargin2D(base, {centre.x, centre.y});
 }
@@ -379,10 +377,8 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "cuts into something";
   else if (e.scores.containment < settings_.minContainment)
     e.problem = "hangs over its region's edge";
-  else if (!stablyHeld(item, settled, box)) {
+  else if (!stablyHeld(item, settled, box))
     e.problem = "balances on an edge or a line";
-    if (std::getenv("CLUTTER_DEBUG")) std::fprintf(stderr, "DBG margin %.4f line %.4f height %.4f narrow %.4f rested %d\n", settled.supportMargin, settled.lineMargin, settled.supportHeight, narrowestHalfWidth(box), settled.rested);
-  }
   else if (settled.onNonCarrier)
     e.problem = "rests on an item that carries nothing";
   else if (settled.onClutter && baseSupport(item, settled.pose) < settings_.minBaseSupport)
