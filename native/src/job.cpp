@@ -24,8 +24,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr int kFullAfter = 3;     // items in a row with no pose before a region counts as full
 constexpr int kFinalPasses = 2;   // settles after the first final settle
-constexpr int kFitSamples = 64;
-constexpr std::size_t kFallbacks = 4;  // other regions an item may go to (see the placement loop)   // points that find a region's widest inscribed circle
+constexpr int kFitSamples = 64;         // points that find a region's widest inscribed circle
+constexpr std::size_t kFallbacks = 4;  // other regions an item may go to (see the placement loop)
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 std::array<double, 16> originMatrix(const Pose& pose, const Vec3& centreOffset, double scale) {
@@ -179,8 +179,9 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
     sites.push_back({&r.region, r.sampler.get(), regionShape(r.region), r.clearance});
   std::vector<int> worldIds;              // per placed record
   std::map<std::pair<std::size_t, int>, std::vector<int>> batchMembers;  // (region, batch) -> world ids
-  // Items in a row that found no pose, per region: at kFullAfter the region is full, and the rest
-  // of its items are rejected at once instead of each spending a search on it.
+  // Its own items in a row that found no pose, per region: at kFullAfter the region is full, and
+  // the rest of its items go elsewhere or are rejected at once instead of each spending a search
+  // on it. foreignMisses counts others' items that failed there as a fallback.
   std::vector<int> misses(result.analysis.regions.size(), 0), foreignMisses(misses);
   // Where an item finds no pose on its own region it may go to one of kFallbacks others that
   // hold its class, the freest first (area less the footprints placed on it): a shelf's
@@ -274,7 +275,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
 
   // 7: a final settle of everything confirms it rests; the output takes its final poses. What
   // moved is settled again where it came to; what still moves then is taken out and reported,
-  // and the rest settled once more, so no item is written that is not at rest.
+  // up to kFinalPasses times, so no item is written that is not at rest.
   start = Clock::now();
   checkCancelled(context);
   std::vector<int> moved = world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance, context);
