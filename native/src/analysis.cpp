@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "clutter/errors.h"
@@ -117,6 +118,29 @@ void dropShellAndLowRegions(const std::vector<AnalysedRegion>& regions, const st
 }
 
 }  // namespace
+
+void moveDropped(SceneAnalysis& analysis) {
+  std::vector<AnalysedRegion> kept, dropped;
+  for (AnalysedRegion& r : analysis.regions) {
+    if (r.score.dropReason.empty()) {
+      kept.push_back(std::move(r));
+      continue;
+    }
+    r.score.weight = 0;  // as weighRegions leaves every region it drops
+    r.sampler.reset();
+    dropped.push_back(std::move(r));
+  }
+  auto byId = [](const AnalysedRegion& a, const AnalysedRegion& b) {
+    return std::make_pair(a.region.objectIndex, a.region.firstPolygon) <
+           std::make_pair(b.region.objectIndex, b.region.firstPolygon);
+  };
+  std::vector<AnalysedRegion> all;
+  std::merge(std::make_move_iterator(analysis.dropped.begin()), std::make_move_iterator(analysis.dropped.end()),
+             std::make_move_iterator(dropped.begin()), std::make_move_iterator(dropped.end()), std::back_inserter(all),
+             byId);
+  analysis.regions = std::move(kept);
+  analysis.dropped = std::move(all);
+}
 
 std::vector<std::vector<Region>> findSceneRegions(const std::vector<SceneObject>& objects, double phiDegrees,
                                                   double weldTolerance, int threads, Context* context) {

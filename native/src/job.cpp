@@ -57,7 +57,6 @@ void itemsUnder(const Library& library, int node, std::vector<int>& out) {
 
 void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObject>& furniture, const Library& library,
                            const TagSet& tags, const AnalysisSettings& settings) {
-  std::vector<AnalysedRegion> kept;
   for (AnalysedRegion& r : analysis.regions) {
     const std::string& object = furniture[r.region.objectIndex].name;
     std::vector<int> items;
@@ -77,19 +76,9 @@ void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObjec
       std::sort(d.begin(), d.end());
       return d[0] < r.clearance && d[1] <= across && d[2] <= along;
     });
-    if (fits) {
-      kept.push_back(std::move(r));
-    } else {
-      r.score.dropReason = "no item of its composition fits on it";
-      r.score.weight = 0;
-      r.sampler.reset();
-      analysis.dropped.push_back(std::move(r));
-    }
+    if (!fits) r.score.dropReason = "no item of its composition fits on it";
   }
-  analysis.regions = std::move(kept);
-  std::sort(analysis.dropped.begin(), analysis.dropped.end(), [](const AnalysedRegion& a, const AnalysedRegion& b) {
-    return std::make_pair(a.region.objectIndex, a.region.firstPolygon) < std::make_pair(b.region.objectIndex, b.region.firstPolygon);
-  });
+  moveDropped(analysis);
 }
 
 

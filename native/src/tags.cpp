@@ -1,8 +1,6 @@
 #include "clutter/tags.h"
 
-#include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -108,7 +106,6 @@ void applyTags(SceneAnalysis& analysis, const std::vector<SceneObject>& objects,
     scores.push_back(r.score);
   }
   weighRegions(scores, weighting);
-  std::vector<AnalysedRegion> kept, dropped;
   for (std::size_t i = 0; i < analysis.regions.size(); ++i) {
     AnalysedRegion& r = analysis.regions[i];
     r.score = std::move(scores[i]);
@@ -120,24 +117,8 @@ void applyTags(SceneAnalysis& analysis, const std::vector<SceneObject>& objects,
       if (r.score.dropReason.empty() && !(r.score.weight > 0))
         r.score.dropReason = "weight scaled to 0 by a region override";
     }
-    if (r.score.dropReason.empty()) {
-      kept.push_back(std::move(r));
-    } else {
-      r.score.weight = 0;  // as weighRegions leaves every region it drops
-      r.sampler.reset();
-      dropped.push_back(std::move(r));
-    }
   }
-  auto byId = [](const AnalysedRegion& a, const AnalysedRegion& b) {
-    return std::make_pair(a.region.objectIndex, a.region.firstPolygon) <
-           std::make_pair(b.region.objectIndex, b.region.firstPolygon);
-  };
-  std::vector<AnalysedRegion> allDropped;
-  std::merge(std::make_move_iterator(analysis.dropped.begin()), std::make_move_iterator(analysis.dropped.end()),
-             std::make_move_iterator(dropped.begin()), std::make_move_iterator(dropped.end()),
-             std::back_inserter(allDropped), byId);
-  analysis.regions = std::move(kept);
-  analysis.dropped = std::move(allDropped);
+  moveDropped(analysis);
 }
 
 }  // namespace clutter

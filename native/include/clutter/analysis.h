@@ -63,6 +63,10 @@ struct SceneAnalysis {
 std::vector<std::vector<Region>> findSceneRegions(const std::vector<SceneObject>& objects, double phiDegrees,
                                                   double weldTolerance, int threads, Context* context = nullptr);
 
+// Moves the kept regions that now have a drop reason to `dropped`, with weight 0 and no sampler,
+// keeping `dropped` ordered by object then first polygon: the one way a later step drops a region.
+void moveDropped(SceneAnalysis& analysis);
+
 SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const AnalysisSettings& settings,
                            Context* context = nullptr);
 
