@@ -38,9 +38,7 @@ std::array<double, 16> originMatrix(const Pose& pose, const Vec3& centreOffset, 
 
 // The area a box covers lying as it lies: the product of its two most horizontal extents.
 double footprintArea(const OrientedBox& b) {
-  int vertical = 0;
-  for (int i = 1; i < 3; ++i)
-    if (std::fabs(b.axis(i).z) > std::fabs(b.axis(vertical).z)) vertical = i;
+  const int vertical = b.verticalAxis();
   return 4 * b.halfExtents[(vertical + 1) % 3] * b.halfExtents[(vertical + 2) % 3];
 }
 

@@ -100,9 +100,7 @@ std::vector<std::array<double, 2>> basePoints(const ItemBody& item, const Pose& 
 
 // The smaller of the box's half extents along its two most horizontal axes.
 double narrowestHalfWidth(const OrientedBox& b) {
-  int vertical = 0;
-  for (int i = 1; i < 3; ++i)
-    if (std::fabs(b.axis(i).z) > std::fabs(b.axis(vertical).z)) vertical = i;
+  const int vertical = b.verticalAxis();
   return std::min(b.halfExtents[(vertical + 1) % 3], b.halfExtents[(vertical + 2) % 3]);
 }
 
@@ -112,9 +110,7 @@ struct FootprintPoint {
   int u, v;
 };
 std::vector<FootprintPoint> footprint(const OrientedBox& b) {
-  int vertical = 0;
-  for (int i = 1; i < 3; ++i)
-    if (std::fabs(b.axis(i).z) > std::fabs(b.axis(vertical).z)) vertical = i;
+  const int vertical = b.verticalAxis();
   const int a = (vertical + 1) % 3, c = (vertical + 2) % 3;
   const Vec3 ea = b.axis(a) * (0.95 * b.halfExtents[a]), ec = b.axis(c) * (0.95 * b.halfExtents[c]);
   std::vector<FootprintPoint> points;

@@ -60,6 +60,13 @@ struct OrientedBox {
     return c;
   }
   double volume() const { return 8.0 * halfExtents.x * halfExtents.y * halfExtents.z; }
+  // The box axis nearest world up (its footprint lies across the other two).
+  int verticalAxis() const {
+    int vertical = 0;
+    for (int i = 1; i < 3; ++i)
+      if (std::fabs(axis(i).z) > std::fabs(axis(vertical).z)) vertical = i;
+    return vertical;
+  }
 };
 
 // The rotation that puts die face `face` up: 0 +Z (as modelled), 1 -Z, 2 +X, 3 -X, 4 +Y, 5 -Y,
