@@ -23,26 +23,9 @@ constexpr double kFlatCosine = 0.94;     // a face within 20 degrees of the side
 // on them floated 4 mm over the keys.
 constexpr double kFlatBand = 0.02, kFlatBandMax = 0.003;
 
-// The volume centre of a convex hull, about the frame's origin.
-Vec3 hullCentroid(const ConvexHull& hull) {
-  Vec3 apex;
-  for (const Vec3& v : hull.vertices) apex = apex + v;
-  apex = apex * (1.0 / static_cast<double>(hull.vertices.size()));
-  Vec3 sum;
-  double volume = 0;
-  for (const auto& t : hull.triangles) {
-    const Vec3 &a = hull.vertices[static_cast<std::size_t>(t[0])], &b = hull.vertices[static_cast<std::size_t>(t[1])],
-               &c = hull.vertices[static_cast<std::size_t>(t[2])];
-    const double v = std::fabs(dot(a - apex, cross(b - apex, c - apex))) / 6.0;
-    sum = sum + (a + b + c + apex) * (v / 4.0);
-    volume += v;
-  }
-  return volume > 0 ? sum * (1.0 / volume) : apex;
-}
-
-// The volume centre of a mesh by signed tetrahedra from its vertices' mean, as Blender's "origin
-// to centre of volume" finds it, which is where the judge's Bullet puts the mass; nullopt when
-// the mesh encloses no volume (a lone sheet).
+// The volume centre of a mesh (or a hull) by signed tetrahedra from its vertices' mean, as
+// Blender's "origin to centre of volume" finds it, which is where the judge's Bullet puts the
+// mass; nullopt when it encloses no more than `kMinEnclosed` of `hullVolume` (a lone sheet).
 std::optional<Vec3> meshCentroid(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles,
                                  double hullVolume) {
   if (vertices.empty() || triangles.empty()) return std::nullopt;
@@ -120,7 +103,11 @@ ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hullPoints, c
   const double boxVolume = size.x * size.y * size.z;
   const double hullVolume = convexHullVolume(hull.vertices);
   facts.hullFill = boxVolume > 0 ? std::min(1.0, hullVolume / boxVolume) : 1.0;
-  facts.collider.massCentre = meshCentroid(meshVertices, meshTriangles, hullVolume).value_or(hullCentroid(hull));
+  std::vector<Triangle> hullTriangles;
+  for (const auto& t : hull.triangles)
+    hullTriangles.push_back({static_cast<Index>(t[0]), static_cast<Index>(t[1]), static_cast<Index>(t[2])});
+  facts.collider.massCentre = meshCentroid(meshVertices, meshTriangles, hullVolume)
+                                  .value_or(meshCentroid(hull.vertices, hullTriangles, 0).value_or(Vec3{}));
   // Round about an axis: the hull nearly fills the cylinder round it. Such an item may lie on
   // its side when long; its collider is that cylinder only where it is as wide at both ends.
   double bestFill = kCylinderFill;
@@ -147,9 +134,6 @@ ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hullPoints, c
   facts.collider.kind =
       facts.hullFill >= kBoxFill ? ColliderKind::Box : (cylinder ? ColliderKind::Cylinder : ColliderKind::Hull);
   // Which sides are flat: the mesh's own faces where it has them, else its hull's.
-  std::vector<Triangle> hullTriangles;
-  for (const auto& t : hull.triangles)
-    hullTriangles.push_back({static_cast<Index>(t[0]), static_cast<Index>(t[1]), static_cast<Index>(t[2])});
   const bool meshed = !meshTriangles.empty();
   static const int axes[6] = {2, 2, 0, 0, 1, 1};
   for (int face = 0; face < 6; ++face) {
