@@ -156,8 +156,9 @@ def test_dense_400_items(room_blend, tmp_path):
 
 
 def test_pens_only_10_of_10(room_blend, tmp_path):
-    # Seed 1. Over seeds 1 to 8 (80 pens), 2 pencils rolled 6 to 11 degrees in Bullet, one of them
-    # at seed 7, where this test first ran: a known miss, told in issue 8's note, not hidden.
+    # Seed 1. At seed 7, where this test first ran, one pencil rolls 11 degrees in Bullet; through
+    # augment.py on this room, seeds 2 to 6 and 8 moved 2 of 60: a known miss, told in issue 8's
+    # note, not hidden.
     asked = 10
     job, made, after = augment_room(room_blend, PENS_LIBRARY, asked, 1, tmp_path)
     placed = len(job.result.placed)
