@@ -26,7 +26,7 @@ import bpy
 import numpy as np
 from mathutils import Matrix
 
-from . import scene_io
+from . import preview, scene_io, scene_state
 from .core import library as core_library
 from .core import params as core_params
 
@@ -119,11 +119,13 @@ def from_collection(root, depsgraph=None) -> Tuple[core_library.ClassNode, Dict[
     def build(coll, prefix: str) -> core_library.ClassNode:
         node = core_library.ClassNode(class_name(coll), params_of(coll))
         for child in sorted(coll.children, key=class_name):
+            if child.get(preview.MARK):
+                continue  # the region preview is never part of a library
             sub = build(child, prefix + class_name(child) + "/")
             if sub.item_count():
                 node.classes.append(sub)
         for obj in sorted(coll.objects, key=lambda o: o.name):
-            if obj.type not in scene_io.MESH_LIKE_TYPES:
+            if obj.type not in scene_io.MESH_LIKE_TYPES or obj.get(preview.MARK):
                 continue
             measured = measure_item(obj, depsgraph)
             if measured is None:
@@ -278,10 +280,28 @@ def find_imported(folder: str) -> Optional["bpy.types.Collection"]:
 
 
 def import_folder(folder: str, reuse: bool = True, warnings: Optional[List[str]] = None) -> "bpy.types.Collection":
-    """Import a library folder into a hidden collection tree (reused if already imported).
+    """Import a library folder into a hidden collection tree (reused if already imported)."""
+    steps = import_folder_steps(folder, reuse, warnings)
+    while True:
+        try:
+            next(steps)
+        except StopIteration as done:
+            return done.value
 
-    The collection is linked under the scene collection, hidden in viewport
-    and render, and marked with the folder's real path.
+
+def _model_files(folder: str) -> int:
+    return sum(1 for _root, _dirs, names in os.walk(folder)
+               for n in names if n.lower().endswith(core_library.MODEL_EXTENSIONS))
+
+
+def import_folder_steps(folder: str, reuse: bool = True, warnings: Optional[List[str]] = None):
+    """:func:`import_folder` one file at a time: a generator that yields (files done, files in all)
+    after each file and returns the collection, so a modal operator can show progress and take Esc.
+
+    The collection is linked under the scene collection, hidden in viewport and render, and
+    marked with the folder's real path. The scene's settings, active object and selection, which
+    importers change, are put back after every file (see :mod:`scene_state`). Closing the
+    generator early (a cancel) removes what it imported.
     """
     folder = os.path.realpath(folder)
     if not os.path.isdir(folder):
@@ -290,14 +310,20 @@ def import_folder(folder: str, reuse: bool = True, warnings: Optional[List[str]]
         found = find_imported(folder)
         if found is not None:
             return found
+    total = _model_files(folder)
+    done = 0
     scene = bpy.context.scene
     view_layer = bpy.context.view_layer
     root = bpy.data.collections.new(f"Clutter Library ({os.path.basename(folder) or folder})")
     root[LIBRARY_PROP] = folder
     scene.collection.children.link(root)
-    saved_active = view_layer.active_layer_collection
+    root.hide_viewport = True
+    root.hide_render = True
+    snap = scene_state.snapshot(scene, view_layer)
+    finished = False
     try:
-        def walk(path: str, coll) -> int:
+        def walk(path: str, coll):
+            nonlocal done
             params = core_params.read_clutter_json(path)
             _set_params(coll, params)
             item_params = params.get("items", {})
@@ -308,7 +334,7 @@ def import_folder(folder: str, reuse: bool = True, warnings: Optional[List[str]]
                     child = bpy.data.collections.new(entry)
                     child["clutter_name"] = entry
                     coll.children.link(child)
-                    n = walk(full, child)
+                    n = yield from walk(full, child)
                     if n == 0:
                         bpy.data.collections.remove(child)
                     count += n
@@ -317,29 +343,28 @@ def import_folder(folder: str, reuse: bool = True, warnings: Optional[List[str]]
                     try:
                         new = _import_file(full)
                     except Exception as exc:  # an importer's failure names the file, we keep going
+                        new = None
                         if warnings is not None:
                             warnings.append(f"{full}: import failed ({exc})")
-                        continue
-                    obj = _merge_to_item(name, new, coll)
+                    obj = _merge_to_item(name, new, coll) if new is not None else None
+                    scene_state.restore(snap, scene, view_layer)
+                    done += 1
                     if obj is None:
-                        if warnings is not None:
+                        if new is not None and warnings is not None:
                             warnings.append(f"{full}: no mesh in the file")
-                        continue
-                    _set_params(obj, item_params.get(name, {}))
-                    count += 1
+                    else:
+                        _set_params(obj, item_params.get(name, {}))
+                        count += 1
+                    yield done, total
             return count
 
-        walk(folder, root)
-    except Exception:
-        remove_collection_tree(root)
-        raise
+        yield 0, total
+        yield from walk(folder, root)
+        finished = True
     finally:
-        try:
-            view_layer.active_layer_collection = saved_active
-        except Exception:  # pragma: no cover
-            pass
-    root.hide_viewport = True
-    root.hide_render = True
+        scene_state.restore(snap, scene, view_layer)
+        if not finished:  # an error, or the generator closed by a cancel
+            remove_collection_tree(root)
     return root
 
 

@@ -9,10 +9,16 @@ the scene as it was.
 
 from __future__ import annotations
 
+import time
+
 import bpy
-from bpy.props import EnumProperty
+from bpy.props import EnumProperty, IntProperty
 
 from . import pipeline, preview
+from .core import capacity as core_capacity
+
+CANCELLED = "Cancelled: the previous result was kept"
+IMPORT_BUDGET = 0.1  # seconds of folder import per timer tick, so the window keeps answering
 
 
 def _props(context):
@@ -53,12 +59,38 @@ class CLUTTER_OT_find_regions(bpy.types.Operator):
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
         _report_warnings(self, warnings)
-        self.report({"INFO"}, f"{len(analysis.regions)} regions kept, {len(analysis.dropped)} dismissed")
+        preview.highlight(_props(context))
+        self.report({"INFO"}, _props(context).region_summary)
+        return {"FINISHED"}
+
+
+class CLUTTER_OT_region_select(bpy.types.Operator):
+    """Select this region: it is outlined in the viewport"""
+    bl_idname = "clutter.region_select"
+    bl_label = "Select Region"
+    bl_options = {"INTERNAL"}
+    index: IntProperty(name="Row", description="The row of the region list", default=0, min=0)
+
+    @classmethod
+    def description(cls, context, properties):
+        rows = _props(context).regions
+        if not (0 <= properties.index < len(rows)):
+            return cls.__doc__
+        row = rows[properties.index]
+        if row.dropped:
+            return f"Dismissed: {row.drop_reason}"
+        vis = "not measured" if row.visibility < 0 else f"{row.visibility:.0%}"
+        return (f"{row.object_name}, region {row.level} of {row.levels} from the bottom, {row.height:.2f} m up "
+                f"(polygon {row.first_polygon}): {row.area:.3f} m\u00b2, seen by {vis} of the rays, "
+                f"weight {row.weight:.2f}. Click to outline it in the viewport")
+
+    def execute(self, context):
+        _props(context).region_index = self.index  # its update outlines the region
         return {"FINISHED"}
 
 
 class CLUTTER_OT_clear_regions(bpy.types.Operator):
-    """Remove the region preview"""
+    """Remove the coloured region preview from the viewport (the region list stays)"""
     bl_idname = "clutter.clear_regions"
     bl_label = "Hide Regions"
     bl_options = {"REGISTER", "UNDO"}
@@ -69,7 +101,7 @@ class CLUTTER_OT_clear_regions(bpy.types.Operator):
 
 
 class CLUTTER_OT_augment(bpy.types.Operator):
-    """Place clutter from the library on the furniture (Esc cancels)"""
+    """Place clutter from the library on the furniture, in the background with progress; Esc cancels and keeps the previous result"""
     bl_idname = "clutter.augment"
     bl_label = "Augment"
     bl_options = {"REGISTER", "UNDO"}
@@ -81,55 +113,81 @@ class CLUTTER_OT_augment(bpy.types.Operator):
     def poll(cls, context):
         return context.scene is not None and not _props(context).running
 
-    def _prepare(self, context):
-        job = pipeline.AugmentJob(context)
-        try:
-            job.prepare()
-        except BaseException:
-            job.discard()
-            raise
-        return job
+    _steps = None  # the job's prepare_steps while a folder library is imported
+
+    def _warn_capacity(self, context):
+        props = _props(context)
+        if props.amount_mode == "COUNT":
+            warning = core_capacity.shortfall(props.count, None if props.capacity < 0 else props.capacity)
+            if warning:
+                self.report({"WARNING"}, warning)
 
     def execute(self, context):
         """Blocking run (scripts, the CLI): the same job, waited for on this thread."""
+        job = pipeline.AugmentJob(context)
         try:
-            job = self._prepare(context)
+            job.prepare()
         except (ValueError, ImportError, RuntimeError) as exc:
+            job.discard()
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
+        self._warn_capacity(context)
         job.start()
         job.wait()
         return self._finish(context, job)
 
     def invoke(self, context, event):
-        try:
-            job = self._prepare(context)
-        except (ValueError, ImportError, RuntimeError) as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        self._job = job
+        self._job = job = pipeline.AugmentJob(context)
+        self._steps = job.prepare_steps()
+        self._warn_capacity(context)
         props = _props(context)
         props.running, props.progress, props.status = True, 0.0, "Starting"
         wm = context.window_manager
-        self._timer = wm.event_timer_add(0.1, window=context.window)
+        self._timer = wm.event_timer_add(0.05, window=context.window)
         wm.modal_handler_add(self)
         wm.progress_begin(0, 1000)
-        job.start()
         return {"RUNNING_MODAL"}
+
+    def _prepare_some(self):
+        """Advance the preparation (a folder import, a file at a time) for up to IMPORT_BUDGET
+        seconds; True once it is done and the job runs."""
+        deadline = time.perf_counter() + IMPORT_BUDGET
+        while time.perf_counter() < deadline:
+            try:
+                next(self._steps)
+            except StopIteration:
+                self._steps = None
+                self._job.start()
+                return True
+        return False
 
     def modal(self, context, event):
         job = self._job
+        props = _props(context)
         if event.type == "ESC" and event.value == "PRESS":
+            if self._steps is not None:  # still importing: stop, and remove what was imported
+                self._steps.close()
+                self._steps = None
+                job.cancelled = True
+                self._end(context)
+                return self._finish(context, job)
             job.cancel()
-            _props(context).status = "Cancelling"
+            props.status = "Cancelling"
             return {"RUNNING_MODAL"}
         if event.type != "TIMER":
             return {"PASS_THROUGH"}
-        if not job.done:
+        if self._steps is not None:
+            try:
+                self._prepare_some()
+            except (ValueError, ImportError, RuntimeError) as exc:
+                self._steps = None
+                job.error = exc
+                self._end(context)
+                return self._finish(context, job)
+        if self._steps is not None or not job.done:
             p = job.progress
-            props = _props(context)
             props.progress = p
-            props.status = f"Placing clutter: {p:.0%} (Esc to cancel)"
+            props.status = f"{job.status} (Esc to cancel)"
             context.window_manager.progress_update(int(p * 1000))
             if context.workspace is not None:
                 context.workspace.status_text_set(props.status)
@@ -152,6 +210,9 @@ class CLUTTER_OT_augment(bpy.types.Operator):
 
     def cancel(self, context):
         """Blender calls this when the operator is aborted (file load, window close)."""
+        if self._steps is not None:
+            self._steps.close()
+            self._steps = None
         if self._job is not None:
             self._job.cancel()
             self._job.wait()
@@ -159,19 +220,23 @@ class CLUTTER_OT_augment(bpy.types.Operator):
         self._end(context)
 
     def _finish(self, context, job):
+        props = _props(context)
         if job.cancelled:
             job.discard()
-            self.report({"WARNING"}, "Augment cancelled; the scene is unchanged")
+            props.last_summary = CANCELLED
+            self.report({"WARNING"}, CANCELLED)
             return {"CANCELLED"}
         if job.error is not None:
             job.discard()
-            self.report({"ERROR"}, f"Augment failed: {job.error}")
+            props.last_summary = f"Failed: {job.error}. The previous result was kept"
+            self.report({"ERROR"}, props.last_summary)
             return {"CANCELLED"}
         try:
             job.finish()
         except (ValueError, RuntimeError) as exc:
             job.discard()
-            self.report({"ERROR"}, f"Augment failed while writing the result: {exc}")
+            props.last_summary = f"Failed while writing the result: {exc}"
+            self.report({"ERROR"}, props.last_summary)
             return {"CANCELLED"}
         _report_warnings(self, job.warnings)
         self.report({"INFO"}, "Clutter: " + job.summary)
@@ -180,7 +245,7 @@ class CLUTTER_OT_augment(bpy.types.Operator):
 
 
 class CLUTTER_OT_clear(bpy.types.Operator):
-    """Remove the generated clutter from the output collection"""
+    """Remove the generated clutter from the output collection, and the last run's summary"""
     bl_idname = "clutter.clear"
     bl_label = "Clear"
     bl_options = {"REGISTER", "UNDO"}
@@ -190,8 +255,11 @@ class CLUTTER_OT_clear(bpy.types.Operator):
         return context.scene is not None and not _props(context).running
 
     def execute(self, context):
-        coll = pipeline.output_collection(context.scene, _props(context), create=False)
-        n = pipeline.clear_output(coll)
+        props = _props(context)
+        coll = pipeline.output_collection(context.scene, props, create=False)
+        with pipeline.scene_state.kept(context.scene, context.view_layer):
+            n = pipeline.clear_output(coll)
+        props.last_summary = ""
         self.report({"INFO"}, f"Removed {n} clutter objects")
         return {"FINISHED"}
 
@@ -299,6 +367,7 @@ class CLUTTER_OT_build_demo(bpy.types.Operator):
 
 CLASSES = (
     CLUTTER_OT_find_regions,
+    CLUTTER_OT_region_select,
     CLUTTER_OT_clear_regions,
     CLUTTER_OT_augment,
     CLUTTER_OT_clear,

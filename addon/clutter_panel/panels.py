@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import bpy
 
-from . import native
+from . import native, pipeline, preview, scene_io
 
 
 class ClutterPanelMixin:
@@ -22,23 +22,77 @@ def module_problem():
     return None
 
 
+def region_name(row) -> str:
+    """A region row's name: its object, which of the object's regions it is, and its height."""
+    if row.levels <= 1:
+        where = ""
+    elif row.level == row.levels:
+        where = " \u00b7 top"
+    else:
+        where = f" \u00b7 shelf {row.level}"
+    return f"{row.object_name}{where} \u00b7 {row.height:.2f} m"
+
+
+def region_short_name(row) -> str:
+    """A region row's name in the list, where the sidebar is narrow: its height first (what tells an
+    object's shelves apart when the name is cut), then its object."""
+    return f"{row.height:.2f} m {row.object_name}"
+
+
+def region_visibility(row) -> str:
+    """A row's visibility as the list shows it: the share of its rays that saw it."""
+    return "\u2013" if row.visibility < 0 else f"{row.visibility:.0%}"
+
+
+# The legend's and the rows' colour chips, red (least weight) to green (most), as in the preview.
+WEIGHT_ICONS = ("SEQUENCE_COLOR_01", "SEQUENCE_COLOR_02", "SEQUENCE_COLOR_03", "SEQUENCE_COLOR_04")
+DISMISSED_ICON = "SEQUENCE_COLOR_09"
+
+
+def weight_icon(row, max_weight: float) -> str:
+    """The colour chip of a row: its weight's share of the largest, or grey when it is off."""
+    if row.dropped or not row.enabled:
+        return DISMISSED_ICON
+    t = row.weight / max_weight if max_weight > 0 else 0.0
+    return WEIGHT_ICONS[min(int(t * len(WEIGHT_ICONS)), len(WEIGHT_ICONS) - 1)]
+
+
+def switched_off(row) -> bool:
+    """A region the user turned off (its checkbox can turn it on again), not one the analysis dropped."""
+    return not row.enabled or row.drop_reason.endswith("by a region override")
+
+
 class CLUTTER_UL_composition(bpy.types.UIList):
+    """Class shares: a class of the library (picked from its classes) and its share."""
+
     def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index=0):
         row = layout.row(align=True)
-        row.prop(item, "class_path", text="", emboss=False, icon="OUTLINER_COLLECTION")
+        known = pipeline.library_class_paths(context.scene.clutter)
+        if known and (not item.class_path or item.class_path in known):
+            row.prop(item, "class_choice", text="")
+        else:  # no library to pick from yet, or a path it does not have: the text, flagged
+            sub = row.row(align=True)
+            sub.alert = bool(known) and bool(item.class_path)
+            sub.prop(item, "class_path", text="", icon="OUTLINER_COLLECTION")
         row.prop(item, "weight", text="")
 
 
 class CLUTTER_UL_regions(bpy.types.UIList):
+    """The regions of the last Find Regions: name, weight (the colour chip, as in the viewport) and
+    visibility; dismissed rows greyed, their reason in the name's tooltip."""
+
     def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index=0):
         row = layout.row(align=True)
-        row.prop(item, "enabled", text="")
-        label = f"{item.object_name}:{item.first_polygon}"
-        sub = row.row()
-        sub.active = item.enabled and not item.dropped
-        sub.label(text=label, icon="ERROR" if item.dropped else "MESH_PLANE")
-        vis = "-" if item.visibility < 0 else f"{item.visibility:.2f}"
-        sub.label(text=f"{item.area:.3f} m\u00b2  v{vis}  w{item.weight:.2f}")
+        if item.dropped and not switched_off(item):
+            row.label(text="", icon="X")  # dismissed by the analysis: no switch to offer
+        else:
+            row.prop(item, "enabled", text="")
+        max_w = max((r.weight for r in data.regions if not r.dropped), default=1.0)
+        split = row.split(factor=0.78, align=True)
+        split.active = item.enabled and not item.dropped
+        split.operator("clutter.region_select", text=region_short_name(item), emboss=False,
+                       icon=weight_icon(item, max_w)).index = index
+        split.label(text=region_visibility(item))
 
 
 def _composition_list(layout, data, prop, index_prop, target, list_id):
@@ -47,6 +101,16 @@ def _composition_list(layout, data, prop, index_prop, target, list_id):
     col = row.column(align=True)
     col.operator("clutter.composition_add", icon="ADD", text="").target = target
     col.operator("clutter.composition_remove", icon="REMOVE", text="").target = target
+
+
+def _labels(layout, text, icon="NONE", width=24):
+    """Wrapped lines of ``text``, the first with ``icon``: the sidebar cuts long labels."""
+    for i, line in enumerate(_wrap(text, width)):
+        layout.label(text=line, icon=icon if i == 0 else "BLANK1")
+
+
+def _library_set(props) -> bool:
+    return props.library_collection is not None if props.library_source == "COLLECTION" else bool(props.library_folder)
 
 
 class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
@@ -61,36 +125,45 @@ class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
             box = layout.box()
             box.alert = True
             box.label(text="Native module not loaded:", icon="ERROR")
-            for line in _wrap(problem, 48):
+            for line in _wrap(problem, 24):
                 box.label(text=line)
+        if not _library_set(props):
+            box = layout.box()
+            box.label(text="New here? Try the demo:", icon="INFO")
+            box.operator("clutter.build_demo", icon="HOME")
 
+        layout.row().prop(props, "library_source", expand=True)
         col = layout.column()
-        col.prop(props, "library_source", expand=True)
+        col.use_property_split = True
+        col.use_property_decorate = False
         if props.library_source == "COLLECTION":
-            col.prop(props, "library_collection", text="Library")
+            col.prop(props, "library_collection")
         else:
-            col.prop(props, "library_folder", text="Folder")
-        col.prop(props, "furniture_collection", text="Furniture")
-        col.prop(props, "output_collection", text="Output")
+            col.prop(props, "library_folder")
+        col.prop(props, "furniture_collection")
+        col.prop(props, "output_collection")
 
         col = layout.column(align=True)
-        col.row().prop(props, "amount_mode", expand=True)
+        col.row(align=True).prop(props, "amount_mode", expand=True)
         col.prop(props, "count" if props.amount_mode == "COUNT" else "volume")
         col.prop(props, "seed")
 
-        row = layout.row(align=True)
-        row.scale_y = 1.3
-        row.enabled = problem is None and not props.running
+        col = layout.column(align=True)
+        col.enabled = problem is None and not props.running
+        col.scale_y = 1.3
+        row = col.row(align=True)
         row.operator("clutter.find_regions", icon="VIEWZOOM")
+        row.operator("clutter.clear_regions", icon="HIDE_ON", text="")
+        row = col.row(align=True)
         row.operator("clutter.augment", icon="PLAY")
-        row = layout.row(align=True)
-        row.operator("clutter.clear", icon="TRASH")
-        row.operator("clutter.clear_regions", icon="HIDE_ON")
+        row.operator("clutter.clear", icon="TRASH", text="")
         if props.running:
             layout.prop(props, "progress", text=props.status or "Running", slider=True)
             layout.label(text="Esc cancels", icon="CANCEL")
         if props.last_summary:
-            layout.label(text=props.last_summary, icon="INFO")
+            _labels(layout, props.last_summary, "INFO")
+        if props.region_summary:
+            _labels(layout, props.region_summary, "SNAP_FACE")
 
 
 class CLUTTER_PT_regions(ClutterPanelMixin, bpy.types.Panel):
@@ -100,89 +173,125 @@ class CLUTTER_PT_regions(ClutterPanelMixin, bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         props = context.scene.clutter
-        col = layout.column(align=True)
-        col.prop(props, "phi_degrees")
-        col.prop(props, "min_area")
-        col.prop(props, "scene_scale")
-        col = layout.column(align=True)
-        col.prop(props, "visibility_rays")
-        col.prop(props, "visibility_threshold")
-        col.prop(props, "visibility_use", text="Visibility")
-        col.prop(props, "hemisphere")
-        col.prop(props, "clearance_rays")
-        col = layout.column(align=True)
-        col.prop(props, "floor_regions")
-        col.prop(props, "min_height_above_floor")
-        layout.template_list("CLUTTER_UL_regions", "", props, "regions", props, "region_index", rows=4)
-        if 0 <= props.region_index < len(props.regions):
-            row_item = props.regions[props.region_index]
-            box = layout.box()
-            box.label(text=f"{row_item.object_name}:{row_item.first_polygon}")
-            if row_item.dropped:
-                box.label(text=f"Dismissed: {row_item.drop_reason}", icon="ERROR")
-            clear = "inf" if row_item.clearance > 1e30 else ("-" if row_item.clearance < 0 else f"{row_item.clearance:.3f}")
-            box.label(text=f"area {row_item.area:.4f}  visibility {row_item.visibility:.2f}  clearance {clear}")
-            from .properties import find_override
-            o = find_override(bpy.data.objects.get(row_item.object_name), row_item.first_polygon)
-            if o is not None:
-                box.prop(o, "weight_scale")
-                box.prop(o, "use_composition")
-                if o.use_composition:
-                    _composition_list(box, o, "composition", "composition_index", "REGION", "region")
-                box.operator("clutter.region_override_clear", icon="LOOP_BACK")
-            else:
-                box.operator("clutter.composition_add", text="Override Composition", icon="ADD").target = "REGION"
+        if not len(props.regions):
+            _labels(layout, "Find Regions lists the surfaces that can take clutter here.", "INFO")
+            return
+        row = layout.row(align=True)  # the preview's colours
+        row.label(text="most", icon=WEIGHT_ICONS[-1])
+        row.label(text="least", icon=WEIGHT_ICONS[0])
+        row.label(text="off", icon=DISMISSED_ICON)
+        layout.template_list("CLUTTER_UL_regions", "", props, "regions", props, "region_index", rows=5)
+        if not (0 <= props.region_index < len(props.regions)):
+            return
+        item = props.regions[props.region_index]
+        box = layout.box()
+        box.label(text=region_name(item), icon="RESTRICT_SELECT_OFF")
+        if item.dropped:
+            _labels(box, f"Dismissed: {item.drop_reason}", "ERROR")
+        clear = "free" if item.clearance > 1e30 else ("\u2013" if item.clearance < 0 else f"{item.clearance:.2f} m")
+        col = box.column(align=True)
+        col.label(text=f"Area {item.area:.3f} m\u00b2")
+        col.label(text=f"Weight {item.weight:.2f}, seen {region_visibility(item)}")
+        col.label(text=f"Clearance {clear}")
+        from .properties import find_override
+        o = find_override(bpy.data.objects.get(item.object_name), item.first_polygon)
+        if o is not None:
+            box.prop(o, "weight_scale")
+            box.prop(o, "use_composition")
+            if o.use_composition:
+                _composition_list(box, o, "composition", "composition_index", "REGION", "region")
+            box.operator("clutter.region_override_clear", icon="LOOP_BACK")
+        else:
+            box.operator("clutter.composition_add", text="Own Composition", icon="ADD").target = "REGION"
+
+
+def tag_collection(context):
+    """The collection the Tags section edits (the Outliner's active one), or None for the scene's
+    own collection and the add-on's collections."""
+    coll = context.collection
+    if coll is None or coll == context.scene.collection or pipeline.internal_collection(coll):
+        return None
+    return coll
+
+
+def tag_object(context):
+    """The object whose tag override the Tags section edits: the active object, if it is furniture
+    (a mesh or other geometry), else None (an empty such as a glTF RootNode has no regions)."""
+    obj = context.active_object
+    if obj is None or obj.type not in scene_io.MESH_LIKE_TYPES or obj.get(preview.MARK):
+        return None
+    return obj
 
 
 class CLUTTER_PT_tags(ClutterPanelMixin, bpy.types.Panel):
     bl_label = "Tags"
-    bl_parent_id = "CLUTTER_PT_main"
-
-    def draw(self, context):
-        layout = self.layout
-        props = context.scene.clutter
-        layout.label(text="Global composition (untagged furniture):")
-        _composition_list(layout, props, "default_composition", "default_composition_index", "DEFAULT", "default")
-        coll = context.collection
-        if coll is not None:
-            box = layout.box()
-            box.prop(coll.clutter_tag, "use", text=f"Tag collection '{coll.name}'")
-            if coll.clutter_tag.use:
-                _tag_editor(box, coll.clutter_tag, "COLLECTION")
-        obj = context.active_object
-        if obj is not None:
-            box = layout.box()
-            box.prop(obj.clutter_tag, "use", text=f"Override on object '{obj.name}'")
-            if obj.clutter_tag.use:
-                _tag_editor(box, obj.clutter_tag, "OBJECT")
-
-
-def _tag_editor(layout, tag, target):
-    _composition_list(layout, tag, "composition", "composition_index", target, target.lower())
-    row = layout.row(align=True)
-    row.prop(tag, "attraction")
-    row.prop(tag, "neatness")
-
-
-class CLUTTER_PT_placement(ClutterPanelMixin, bpy.types.Panel):
-    bl_label = "Placement"
     bl_parent_id = "CLUTTER_PT_main"
     bl_options = {"DEFAULT_CLOSED"}
 
     def draw(self, context):
         layout = self.layout
         props = context.scene.clutter
+        layout.label(text="Untagged furniture gets:")
+        _composition_list(layout, props, "default_composition", "default_composition_index", "DEFAULT", "default")
+        coll = tag_collection(context)
+        box = layout.box()
+        if coll is None:
+            _labels(box, "Select a collection in the Outliner to tag it.", "OUTLINER_COLLECTION")
+        else:
+            box.label(text=f"Tags of collection: {coll.name}", icon="OUTLINER_COLLECTION")
+            box.prop(coll.clutter_tag, "use", text="Tag This Collection")
+            if coll.clutter_tag.use:
+                _tag_editor(box, coll.clutter_tag, "COLLECTION")
+        obj = tag_object(context)
+        if obj is not None:
+            box = layout.box()
+            box.label(text=f"Override of object: {obj.name}", icon="OBJECT_DATA")
+            box.prop(obj.clutter_tag, "use", text="Override Its Tag")
+            if obj.clutter_tag.use:
+                _tag_editor(box, obj.clutter_tag, "OBJECT")
+
+
+def _tag_editor(layout, tag, target):
+    _composition_list(layout, tag, "composition", "composition_index", target, target.lower())
+    col = layout.column(align=True)
+    col.prop(tag, "attraction")
+    col.prop(tag, "neatness")
+
+
+class CLUTTER_PT_advanced(ClutterPanelMixin, bpy.types.Panel):
+    bl_label = "Advanced"
+    bl_parent_id = "CLUTTER_PT_main"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        layout = self.layout
+        props = context.scene.clutter
+        layout.label(text="Surfaces")
         col = layout.column(align=True)
-        col.label(text="GA budget (least to most neat):")
+        for name in ("phi_degrees", "min_area", "scene_scale", "min_height_above_floor", "clearance_rays"):
+            col.prop(props, name)
+        layout.prop(props, "floor_regions")
+        col = layout.column(align=True)
+        col.prop(props, "visibility_rays")
+        col.prop(props, "visibility_threshold")
+        layout.label(text="Visibility Use")
+        layout.row().prop(props, "visibility_use", expand=True)
+        layout.label(text="Hemisphere")
+        layout.row().prop(props, "hemisphere", expand=True)
+        layout.separator()
+        layout.label(text="Placement")
+        col = layout.column(align=True)
         row = col.row(align=True)
-        row.prop(props, "population_min", text="Pop Min")
+        row.prop(props, "population_min", text="Pop. Min")
         row.prop(props, "population_max", text="Max")
         row = col.row(align=True)
-        row.prop(props, "generations_min", text="Gen Min")
+        row.prop(props, "generations_min", text="Gen. Min")
         row.prop(props, "generations_max", text="Max")
-        layout.prop(props, "collision_shape")
+        layout.label(text="Collision Shape")
+        layout.row().prop(props, "collision_shape", expand=True)
         layout.prop(props, "threads")
-        layout.operator("clutter.build_demo", icon="HOME")
+        if _library_set(props):
+            layout.operator("clutter.build_demo", icon="HOME")
 
 
 def _wrap(text, width):
@@ -204,7 +313,7 @@ CLASSES = (
     CLUTTER_PT_main,
     CLUTTER_PT_regions,
     CLUTTER_PT_tags,
-    CLUTTER_PT_placement,
+    CLUTTER_PT_advanced,
 )
 
 register, unregister = bpy.utils.register_classes_factory(CLASSES)

@@ -13,14 +13,14 @@ from typing import Any, Dict, List, Optional, Set, Tuple
 import bpy
 from mathutils import Matrix
 
-from . import library_io, native, scene_io
+from . import library_io, native, preview, scene_io, scene_state
+from .core import capacity as core_capacity
 from .core import report as core_report
 from .core import tags as core_tags
 from .core.library import to_native as library_to_native
 from .core.settings import Settings
 
 OUTPUT_NAME = "Clutter"
-PREVIEW_COLLECTION = "Clutter Region Preview"
 ITEM_PROP = "clutter_item"  # marks generated objects; value is the class path of the item
 
 
@@ -30,6 +30,17 @@ ITEM_PROP = "clutter_item"  # marks generated objects; value is the class path o
 
 def library_collection(props, warnings: Optional[List[str]] = None, create: bool = True):
     """(collection, created) of the library the settings name; folder libraries are imported."""
+    steps = library_collection_steps(props, warnings, create)
+    while True:
+        try:
+            next(steps)
+        except StopIteration as done:
+            return done.value
+
+
+def library_collection_steps(props, warnings: Optional[List[str]] = None, create: bool = True):
+    """:func:`library_collection` as a generator that yields (files done, files) while a folder
+    library is imported (see :func:`library_io.import_folder_steps`), and returns its result."""
     if props.library_source == "FOLDER":
         folder = bpy.path.abspath(props.library_folder) if props.library_folder else ""
         if not folder:
@@ -37,10 +48,34 @@ def library_collection(props, warnings: Optional[List[str]] = None, create: bool
         found = library_io.find_imported(folder)
         if found is not None or not create:
             return found, False
-        return library_io.import_folder(folder, warnings=warnings), True
+        coll = yield from library_io.import_folder_steps(folder, warnings=warnings)
+        return coll, True
     if props.library_collection is None:
         raise ValueError("no library collection is set")
     return props.library_collection, False
+
+
+def library_class_paths(props) -> List[str]:
+    """The class paths of the library the settings name, for the composition pickers ([] when
+    there is none yet: a folder not imported, no collection)."""
+    try:
+        lib, _ = library_collection(props, create=False)
+    except ValueError:
+        return []
+    if lib is None:
+        return []
+    paths: List[str] = []
+
+    def walk(coll, prefix):
+        for child in sorted(coll.children, key=library_io.class_name):
+            if internal_collection(child) == "the region preview":
+                continue
+            path = prefix + library_io.class_name(child)
+            paths.append(path)
+            walk(child, path + "/")
+
+    walk(lib, "")
+    return paths
 
 
 def _all_objects(coll) -> Set:
@@ -53,10 +88,23 @@ def excluded_objects(scene, props, library=None) -> Set:
     if props.library_source == "FOLDER" and props.library_folder:
         out |= _all_objects(library_io.find_imported(bpy.path.abspath(props.library_folder)))
     out |= _all_objects(output_collection(scene, props, create=False))
-    preview = bpy.data.collections.get(PREVIEW_COLLECTION)
-    out |= _all_objects(preview)
-    out |= {o for o in bpy.data.objects if ITEM_PROP in o.keys()}
+    for coll in bpy.data.collections:
+        if coll.get(preview.MARK):
+            out |= _all_objects(coll)
+    out |= {o for o in bpy.data.objects if ITEM_PROP in o.keys() or o.get(preview.MARK)}
     return out
+
+
+def internal_collection(coll) -> Optional[str]:
+    """Why ``coll`` is the add-on's own and not the user's (the preview, an imported folder
+    library, generated clutter), or None. The pickers offer no such collection as furniture."""
+    if coll.get(preview.MARK):
+        return "the region preview"
+    if coll.get(library_io.LIBRARY_PROP):
+        return "an imported folder library"
+    if any(ITEM_PROP in o.keys() for o in coll.objects):
+        return "generated clutter"
+    return None
 
 
 def gather_furniture(scene, view_layer, props, library=None) -> Tuple[List, List]:
@@ -202,9 +250,16 @@ class AugmentJob:
     """One Augment run: :meth:`prepare` (main thread), :meth:`run` (any thread), :meth:`finish` (main).
 
     ``prepare`` reads the scene and, for a folder library not yet imported,
-    imports it; :meth:`discard` undoes exactly that, so a cancel or an error
-    leaves the scene as it was. Only :meth:`finish` writes the result.
+    imports it (:meth:`prepare_steps` does so a file at a time, for the modal
+    operator); :meth:`discard` undoes exactly that, so a cancel or an error
+    leaves the scene as it was. Only :meth:`finish` writes the result. The
+    scene's settings, active object and selection are kept throughout.
+
+    :attr:`progress` covers the whole run: the import (when there is one) its
+    :data:`IMPORT_SHARE`, then the core's own progress, per item in placement.
     """
+
+    IMPORT_SHARE = 0.2
 
     def __init__(self, context, props=None):
         self.scene = context.scene
@@ -220,27 +275,45 @@ class AugmentJob:
         self.ctx = None
         self._created_library = None
         self._data_before = None
+        self._import = None  # (files done, files) while a folder library is imported
 
     # main thread
     def prepare(self) -> None:
+        for _ in self.prepare_steps():
+            pass
+
+    def prepare_steps(self):
+        """:meth:`prepare` as a generator: yields after each imported file; closing it early
+        (a cancel) removes what it imported."""
         self.settings.check()
         self.cn = native.load()
         if not hasattr(self.cn, "place_clutter"):
             raise RuntimeError("the Clutter native module has no place_clutter yet: rebuild it")
         self._data_before = {k: set(getattr(bpy.data, k)) for k in ("materials", "meshes", "images", "objects")}
-        lib, created = library_collection(self.props, self.warnings)
+        steps = library_collection_steps(self.props, self.warnings)
+        try:
+            while True:
+                try:
+                    self._import = next(steps)
+                except StopIteration as done:
+                    lib, created = done.value
+                    break
+                yield self.progress
+        finally:
+            steps.close()  # a cancel: the import removes what it made
         if created:
             self._created_library = lib
-        depsgraph = bpy.context.evaluated_depsgraph_get()
-        tree, self.item_objects = library_io.from_collection(lib, depsgraph)
-        self.library = library_to_native(tree)
-        known = tree.class_paths()
-        furniture, obstacles = gather_furniture(self.scene, self.view_layer, self.props, lib)
-        if not furniture:
-            raise ValueError("no furniture: no visible mesh outside the library and the output")
-        self.furniture_names = [o.name for o in furniture]
-        self.tags = gather_tags(self.scene, self.props, furniture, known, self.warnings)
-        self.objects = export_scene(furniture, obstacles, depsgraph)
+        with scene_state.kept(self.scene, self.view_layer):
+            depsgraph = bpy.context.evaluated_depsgraph_get()
+            tree, self.item_objects = library_io.from_collection(lib, depsgraph)
+            self.library = library_to_native(tree)
+            known = tree.class_paths()
+            furniture, obstacles = gather_furniture(self.scene, self.view_layer, self.props, lib)
+            if not furniture:
+                raise ValueError("no furniture: no visible mesh outside the library and the output")
+            self.furniture_names = [o.name for o in furniture]
+            self.tags = gather_tags(self.scene, self.props, furniture, known, self.warnings)
+            self.objects = export_scene(furniture, obstacles, depsgraph)
         self.kwargs = self.settings.placement_kwargs()
         self.ctx = self.cn.Context()
 
@@ -268,8 +341,25 @@ class AugmentJob:
         return self.thread is not None and not self.thread.is_alive()
 
     @property
+    def importing(self) -> bool:
+        return self.ctx is None and self._import is not None
+
+    @property
     def progress(self) -> float:
-        return float(self.ctx.progress) if self.ctx is not None else 0.0
+        """The whole run's progress in [0, 1], never going back."""
+        share = self.IMPORT_SHARE if self._import is not None else 0.0
+        if self.ctx is None:
+            done, total = self._import or (0, 0)
+            return share * (done / total if total else 0.0)
+        return share + (1.0 - share) * float(self.ctx.progress)
+
+    @property
+    def status(self) -> str:
+        """What the run is doing, for the status bar."""
+        if self.importing:
+            done, total = self._import
+            return f"Importing the library: {done} of {total} files"
+        return f"Placing clutter: {self.progress:.0%}"
 
     def wait(self, timeout: Optional[float] = None) -> None:
         if self.thread is not None:
@@ -281,12 +371,12 @@ class AugmentJob:
         if self._created_library is not None:
             library_io.remove_collection_tree(self._created_library)
             self._created_library = None
-            if self._data_before is not None:
-                for kind in ("materials", "meshes", "images"):
-                    coll = getattr(bpy.data, kind)
-                    for block in [b for b in coll if b not in self._data_before[kind]]:
-                        if block.users == 0:
-                            coll.remove(block)
+        if self._data_before is not None:
+            for kind in ("materials", "meshes", "images"):
+                coll = getattr(bpy.data, kind)
+                for block in [b for b in coll if b not in self._data_before[kind]]:
+                    if block.users == 0:
+                        coll.remove(block)
 
     def finish(self) -> List:
         """Write the result (main thread); returns the new objects."""
@@ -294,8 +384,9 @@ class AugmentJob:
             raise self.error
         if self.result is None:
             raise RuntimeError("the job has no result")
-        coll = output_collection(self.scene, self.props)
-        made = write_result(self.result, coll, self.item_objects, self.settings.seed)
+        with scene_state.kept(self.scene, self.view_layer):
+            coll = output_collection(self.scene, self.props)
+            made = write_result(self.result, coll, self.item_objects, self.settings.seed)
         self.warnings += list(self.result.warnings)
         self.summary = core_report.summary(self.result, self.seconds)
         self.props.last_summary = self.summary
@@ -315,10 +406,14 @@ class AugmentJob:
 def find_regions(context, props=None, build_preview: bool = True, warnings: Optional[List[str]] = None):
     """Analyse the furniture, fill the panel's region list and build the preview.
 
-    Returns (analysis, preview object or None). Reads furniture, never writes it.
+    Returns (analysis, preview object or None). Reads furniture, never writes it; the scene's
+    settings, active object and selection are kept.
     """
-    from . import preview
+    with scene_state.kept(context.scene, context.view_layer):
+        return _find_regions(context, props, build_preview, warnings)
 
+
+def _find_regions(context, props, build_preview, warnings):
     scene = context.scene
     props = props if props is not None else scene.clutter
     settings = props.to_settings().check()
@@ -333,11 +428,12 @@ def find_regions(context, props=None, build_preview: bool = True, warnings: Opti
     if not furniture:
         raise ValueError("no furniture: no visible mesh outside the library and the output")
     depsgraph = context.evaluated_depsgraph_get()
-    library = known = None
+    library = known = footprints = None
     if lib is not None:  # Augment drops the regions no item of the library fits on: so do these
         tree, _ = library_io.from_collection(lib, depsgraph)
         if tree.item_count():
             library, known = library_to_native(tree), tree.class_paths()
+            footprints = core_capacity.item_footprints(tree, settings.scene_scale)
     tags = gather_tags(scene, props, furniture, known, warnings)
     exported = export_scene(furniture, obstacles, depsgraph)
     # With the tags the core weighs as Augment does: F_A, then region overrides.
@@ -347,6 +443,7 @@ def find_regions(context, props=None, build_preview: bool = True, warnings: Opti
     props.regions.clear()
     rows = []
     obstacle_names = {o.name for o in obstacles}
+    floor = float(analysis.floor_level)
     for r, dropped in [(r, False) for r in analysis.regions] + [(r, True) for r in analysis.dropped]:
         if dropped and r.object_name in obstacle_names:
             continue  # floors and walls are not furniture; do not list them
@@ -357,9 +454,28 @@ def find_regions(context, props=None, build_preview: bool = True, warnings: Opti
         row.visibility = float(r.visibility) if r.visibility == r.visibility else -1.0
         row.clearance = float(r.clearance) if r.clearance == r.clearance else -1.0
         row.weight = float(r.weight)
+        row.height = float(r.centroid[2]) - floor
         row.dropped = dropped
         row.drop_reason = r.drop_reason or ""
         rows.append((r.object_name, int(r.first_polygon), list(r.polygons), row.weight, dropped))
+    _number_levels(props.regions)
     props.region_index = 0
+    kept_area = sum(float(r.area) for r in analysis.regions)
+    props.capacity = -1 if footprints is None else core_capacity.estimate(
+        [r.area for r in analysis.regions], footprints) or 0
+    props.region_summary = core_capacity.summary(
+        len(analysis.regions), len(props.regions) - len(analysis.regions), kept_area,
+        None if props.capacity < 0 else props.capacity)
     obj = preview.build(scene, exported, rows, preview.LIFT * settings.scene_scale) if build_preview else None
     return analysis, obj
+
+
+def _number_levels(rows) -> None:
+    """Number each object's regions bottom to top (level 1 the lowest), for the list's names."""
+    by_object: Dict[str, List] = {}
+    for row in rows:
+        by_object.setdefault(row.object_name, []).append(row)
+    for same in by_object.values():
+        for level, row in enumerate(sorted(same, key=lambda r: (r.height, r.first_polygon)), start=1):
+            row.level = level
+            row.levels = len(same)

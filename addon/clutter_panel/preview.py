@@ -9,8 +9,9 @@ it), and through one of a few bucket materials whose viewport colour matches
 (for the default Solid shading). A face integer attribute
 ``clutter_region`` holds the region's row in the panel's list.
 
-The mesh lives in its own collection, which Find Regions replaces and
-:func:`remove` deletes; it is never furniture.
+The mesh lives in its own collection, marked with :data:`MARK`, which Find
+Regions replaces and :func:`remove` deletes; it is hidden from renders and
+never furniture, library or output, nor offered by the pickers.
 """
 
 from __future__ import annotations
@@ -23,10 +24,13 @@ import numpy as np
 from .core import colors
 
 OBJECT_NAME = "Clutter Regions"
+HIGHLIGHT_NAME = "Clutter Region Highlight"  # the selected row's region, drawn in front
+HIGHLIGHT_COLOUR = (0.15, 0.75, 1.0, 1.0)
 COLLECTION_NAME = "Clutter Region Preview"
 COLOR_ATTRIBUTE = "clutter_region_color"
 INDEX_ATTRIBUTE = "clutter_region"
 MATERIAL_PREFIX = "Clutter Region "
+MARK = "clutter_preview"  # on the preview's collection and object: never furniture, library or output
 LIFT = 0.002  # metres above the furniture (times the scene scale), against z-fighting
 
 
@@ -50,9 +54,26 @@ def _material(name: str, rgba) -> "bpy.types.Material":
     return mat
 
 
+def collection():
+    """The preview's collection, or None."""
+    return next((c for c in bpy.data.collections if c.get(MARK)), None)
+
+
+def set_rendered(shown: bool) -> bool:
+    """Show the preview in renders (the CLI's regions picture) or hide it; returns whether it was."""
+    coll = collection()
+    if coll is None:
+        return False
+    was = not coll.hide_render
+    coll.hide_render = not shown
+    for obj in coll.objects:
+        obj.hide_render = not shown
+    return was
+
+
 def remove() -> None:
     """Delete the preview object, its mesh, collection and materials."""
-    coll = bpy.data.collections.get(COLLECTION_NAME)
+    coll = collection()
     if coll is not None:
         for obj in list(coll.objects):
             data = obj.data
@@ -140,9 +161,110 @@ def build(scene, exported: Sequence[dict], rows: Sequence[Tuple[str, int, Sequen
         ia.data.foreach_set("value", np.array(face_region, dtype=np.int32))
 
     coll = bpy.data.collections.new(COLLECTION_NAME)
+    coll[MARK] = True
+    coll.hide_render = True  # a viewport aid: F12 renders never show it
     scene.collection.children.link(coll)
     obj = bpy.data.objects.new(OBJECT_NAME, mesh)
+    obj[MARK] = True
     obj.show_wire = True
     obj.hide_select = True
+    obj.hide_render = True
+    coll.objects.link(obj)
+    return obj
+
+
+def _preview_object():
+    coll = collection()
+    if coll is None:
+        return None
+    return next((o for o in coll.objects if o.name.startswith(OBJECT_NAME) and o.type == "MESH"
+                 and INDEX_ATTRIBUTE in o.data.attributes), None)
+
+
+def _face_rows(mesh) -> np.ndarray:
+    rows = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.attributes[INDEX_ATTRIBUTE].data.foreach_get("value", rows)
+    return rows
+
+
+def refresh_from_rows(props) -> None:
+    """Recolour the preview from the panel's rows: a region switched off turns grey at once, one
+    switched back on takes its weight's colour again (Find Regions weighs anew)."""
+    obj = _preview_object()
+    if obj is None or not len(obj.data.polygons):
+        return
+    mesh = obj.data
+    rows = props.regions
+    kept = [r.weight for r in rows if not r.dropped and r.enabled]
+    max_w = max(kept or [1.0])
+    face_rows = _face_rows(mesh)
+    totals = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_total", totals)
+    colours = np.empty((len(face_rows), 4), dtype=np.float32)
+    materials = np.empty(len(face_rows), dtype=np.int32)
+    slots = {m.name: i for i, m in enumerate(mesh.materials) if m is not None}
+    for i, row_index in enumerate(face_rows):
+        row = rows[row_index] if 0 <= row_index < len(rows) else None
+        dismissed = row is None or row.dropped or not row.enabled
+        weight = 0.0 if row is None else row.weight
+        colours[i] = region_colour(weight, max_w, dismissed)
+        key = "dismissed" if dismissed else f"{colors.bucket(weight, max_w):02d}"
+        name = MATERIAL_PREFIX + key
+        if name not in slots:
+            colour = colors.DISMISSED if dismissed else colors.bucket_color(colors.bucket(weight, max_w))
+            mesh.materials.append(_material(name, colour))
+            slots[name] = len(mesh.materials) - 1
+        materials[i] = slots[name]
+    mesh.color_attributes[COLOR_ATTRIBUTE].data.foreach_set("color", np.repeat(colours, totals, axis=0).ravel())
+    mesh.polygons.foreach_set("material_index", materials)
+    mesh.update()
+
+
+def highlight(props) -> "bpy.types.Object":
+    """Outline the selected row's region in the viewport: a copy of its faces drawn in front of
+    everything in a bright colour; None when there is no preview or no selected row."""
+    coll = collection()
+    if coll is None:
+        return None
+    old = coll.objects.get(HIGHLIGHT_NAME)
+    if old is not None:
+        data = old.data
+        bpy.data.objects.remove(old)
+        if data is not None and data.users == 0:
+            bpy.data.meshes.remove(data)
+    src = _preview_object()
+    if src is None or not (0 <= props.region_index < len(props.regions)):
+        return None
+    mesh = src.data
+    faces = np.flatnonzero(_face_rows(mesh) == props.region_index)
+    if not len(faces):
+        return None
+    starts = np.empty(len(mesh.polygons), dtype=np.int32)
+    totals = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_start", starts)
+    mesh.polygons.foreach_get("loop_total", totals)
+    co = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
+    mesh.vertices.foreach_get("co", co)
+    co = co.reshape(-1, 3)
+    idx = np.concatenate([np.arange(starts[f], starts[f] + totals[f]) for f in faces])
+    verts = co[idx].copy()  # the preview has one vertex per corner, so corners index vertices
+    verts[:, 2] += LIFT
+    sub_totals = totals[faces]
+    out = bpy.data.meshes.new(HIGHLIGHT_NAME)
+    out.vertices.add(len(verts))
+    out.vertices.foreach_set("co", verts.ravel())
+    out.loops.add(len(verts))
+    out.loops.foreach_set("vertex_index", np.arange(len(verts), dtype=np.int32))
+    out.polygons.add(len(faces))
+    out.polygons.foreach_set("loop_start", np.concatenate([[0], np.cumsum(sub_totals)[:-1]]).astype(np.int32))
+    out.polygons.foreach_set("loop_total", sub_totals)
+    out.update(calc_edges=True)
+    out.materials.append(_material(MATERIAL_PREFIX + "selected", HIGHLIGHT_COLOUR))
+    obj = bpy.data.objects.new(HIGHLIGHT_NAME, out)
+    obj[MARK] = True
+    obj.show_in_front = True
+    obj.show_wire = True
+    obj.hide_select = True
+    obj.hide_render = True
     coll.objects.link(obj)
     return obj

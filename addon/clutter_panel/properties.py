@@ -30,11 +30,37 @@ HELP = Settings.HELP
 _D = Settings()
 
 
+def _class_path_items(self, context):
+    """The library's class paths, for the composition rows' picker (the whole library first)."""
+    from . import pipeline
+
+    paths = pipeline.library_class_paths(context.scene.clutter) if context and context.scene else []
+    items = [("", "Whole Library", "Every class of the library")]
+    items += [(p, p, f"The library class {p}") for p in paths]
+    _class_path_items.cache = items  # Blender needs the strings kept alive while the menu is open
+    return items
+
+
+def _get_class_choice(self):
+    for i, (path, _name, _desc) in enumerate(getattr(_class_path_items, "cache", [])):
+        if path == self.class_path:
+            return i
+    return 0
+
+
+def _set_class_choice(self, index):
+    items = getattr(_class_path_items, "cache", [])
+    if 0 <= index < len(items):
+        self.class_path = items[index][0]
+
+
 class ClutterCompositionRow(bpy.types.PropertyGroup):
     class_path: StringProperty(
-        name="Class", description="Library class path, e.g. stationery/books (empty: the whole library)"
+        name="Class", description="Library class path, such as stationery/books; empty: the whole library"
     )
-    weight: FloatProperty(name="Weight", description="Share of this class (normalised over the rows)",
+    class_choice: EnumProperty(name="Class", description="Pick a class of the library",
+                               items=_class_path_items, get=_get_class_choice, set=_set_class_choice)
+    weight: FloatProperty(name="Share", description="This class's share of the items (the rows' shares are normalised)",
                           default=1.0, min=0.0, soft_max=1.0)
 
 
@@ -45,20 +71,30 @@ class ClutterTag(bpy.types.PropertyGroup):
         default=False,
     )
     composition: CollectionProperty(type=ClutterCompositionRow)
-    composition_index: IntProperty(default=0)
-    attraction: FloatProperty(name="F_A", description="Attraction: scales the weight of this furniture's regions",
+    composition_index: IntProperty(name="Composition Row", description="The selected composition row", default=0)
+    attraction: FloatProperty(name="Attraction",
+                              description="Scales how many items this furniture's surfaces get (F_A; 0: none, 1: as measured)",
                               default=1.0, min=0.0, soft_max=4.0)
-    neatness: FloatProperty(name="F_N", description="Neatness of the clutter placed on this furniture",
+    neatness: FloatProperty(name="Neatness",
+                            description="How tidy the clutter on this furniture is (F_N; 0: strewn, 1: squared up)",
                             default=1.0, min=0.0, max=1.0)
 
 
+def _preview_update(self, context):
+    from . import preview
+
+    preview.refresh_from_rows(context.scene.clutter)
+
+
 class ClutterRegionOverride(bpy.types.PropertyGroup):
-    polygon: IntProperty(name="First polygon", description="The region's stable id within its object")
+    polygon: IntProperty(name="First Polygon", description="The region's stable id within its object")
     enabled: BoolProperty(name="Enabled", default=True)
-    weight_scale: FloatProperty(name="Weight scale", default=1.0, min=0.0, soft_max=4.0)
-    use_composition: BoolProperty(name="Override composition", default=False)
+    weight_scale: FloatProperty(name="Weight Scale", description="Multiplies this region's share of the items",
+                                default=1.0, min=0.0, soft_max=4.0)
+    use_composition: BoolProperty(name="Own Composition", description="Give this region its own class shares",
+                                  default=False)
     composition: CollectionProperty(type=ClutterCompositionRow)
-    composition_index: IntProperty(default=0)
+    composition_index: IntProperty(name="Composition Row", description="The selected composition row", default=0)
 
 
 def find_override(obj, polygon, create=False):
@@ -94,102 +130,129 @@ def _set_enabled(self, value):
 class ClutterRegionRow(bpy.types.PropertyGroup):
     """One region of the last Find Regions run (display only; overrides live on the object)."""
     object_name: StringProperty(name="Object")
-    first_polygon: IntProperty(name="First polygon")
+    first_polygon: IntProperty(name="First Polygon")
     area: FloatProperty(name="Area")
     visibility: FloatProperty(name="Visibility")
     clearance: FloatProperty(name="Clearance")
     weight: FloatProperty(name="Weight")
+    height: FloatProperty(name="Height", description="Height above the floor, in m")
+    level: IntProperty(name="Level", description="1 for the object's lowest region")
+    levels: IntProperty(name="Levels", description="How many regions the object has")
     dropped: BoolProperty(name="Dropped")
-    drop_reason: StringProperty(name="Drop reason")
-    enabled: BoolProperty(name="Enabled", description="Use this region (stored on the furniture object)",
-                          get=_get_enabled, set=_set_enabled)
+    drop_reason: StringProperty(name="Drop Reason")
+    enabled: BoolProperty(name="Enabled",
+                          description="Use this region (kept on the furniture object, so a new Find Regions keeps it)",
+                          get=_get_enabled, set=_set_enabled, update=_preview_update)
 
 
 def _amount_items():
     return [("COUNT", "Count", HELP["count"]), ("VOLUME", "Volume", HELP["volume"])]
 
 
+def _user_collection(self, coll):
+    """The pickers offer the user's collections: not the preview, an imported library, or clutter."""
+    from . import pipeline
+
+    return pipeline.internal_collection(coll) is None
+
+
+def _library_collection(self, coll):
+    from . import pipeline
+
+    return pipeline.internal_collection(coll) in (None, "an imported folder library")
+
+
+def _region_index_update(self, context):
+    from . import preview
+
+    preview.highlight(context.scene.clutter)
+
+
+def _p(name, **kw):
+    """The name and tooltip of setting ``name``, from the one table in core.settings."""
+    return dict(name=Settings.LABELS[name], description=HELP[name], **kw)
+
+
 class ClutterSettings(bpy.types.PropertyGroup):
     library_source: EnumProperty(
-        name="Library",
+        name="Library Source", description="Where the clutter's models come from",
         items=[("COLLECTION", "Collection", "A collection tree: child collections are classes, objects are items"),
                ("FOLDER", "Folder", "A folder: sub-folders are classes, model files are items")],
         default="COLLECTION",
     )
-    library_collection: PointerProperty(name="Library collection", type=bpy.types.Collection)
-    library_folder: StringProperty(name="Library folder", subtype="DIR_PATH")
+    library_collection: PointerProperty(
+        name="Library", type=bpy.types.Collection, poll=_library_collection,
+        description="The clutter's models: child collections are classes, their mesh objects the items",
+    )
+    library_folder: StringProperty(
+        name="Folder", subtype="DIR_PATH",
+        description="A folder of models: sub-folders are classes, .glb .obj .ply .stl .blend files the items",
+    )
     furniture_collection: PointerProperty(
-        name="Furniture", type=bpy.types.Collection,
-        description="Furniture: every mesh in this collection and its children. "
-                    "Empty: all visible meshes outside the library and the output",
+        name="Furniture", type=bpy.types.Collection, poll=_user_collection,
+        description="What gets clutter: every mesh in this collection and its children. "
+                    "Empty: every visible mesh outside the library and the output",
     )
     output_collection: PointerProperty(
-        name="Output", type=bpy.types.Collection,
-        description="Generated clutter goes here (created as 'Clutter' when empty); a re-run replaces it",
+        name="Output", type=bpy.types.Collection, poll=_user_collection,
+        description="Where the clutter goes (made as 'Clutter' when empty); a new run replaces what it holds",
     )
 
-    amount_mode: EnumProperty(name="Amount", items=_amount_items(), default="COUNT")
-    count: IntProperty(name="Count", description=HELP["count"], default=_D.count, min=0, soft_max=500)
-    volume: FloatProperty(name="Volume", description=HELP["volume"], default=_D.volume, min=0.0,
-                          precision=4, step=0.1)
-    seed: IntProperty(name="Seed", description=HELP["seed"], default=_D.seed, min=0)
+    amount_mode: EnumProperty(items=_amount_items(), default="COUNT", **_p("amount_mode"))
+    count: IntProperty(default=_D.count, min=0, soft_max=500, **_p("count"))
+    volume: FloatProperty(default=_D.volume, min=0.0, precision=4, step=0.1, **_p("volume"))
+    seed: IntProperty(default=_D.seed, min=0, **_p("seed"))
 
-    phi_degrees: FloatProperty(name="Phi", description=HELP["phi_degrees"], default=_D.phi_degrees,
-                               min=0.01, max=89.99)
-    min_area: FloatProperty(name="Min Area", description=HELP["min_area"], default=_D.min_area, min=0.0,
-                            precision=4, step=0.1)
-    scene_scale: FloatProperty(name="Scene Scale", description=HELP["scene_scale"], default=_D.scene_scale,
-                               min=1e-6, soft_max=1000.0)
-    visibility_rays: IntProperty(name="Visibility Rays", description=HELP["visibility_rays"],
-                                 default=_D.visibility_rays, min=0, soft_max=1024)
-    visibility_threshold: FloatProperty(name="Visibility Threshold", description=HELP["visibility_threshold"],
-                                        default=_D.visibility_threshold, min=0.0, max=1.0)
+    phi_degrees: FloatProperty(default=_D.phi_degrees, min=0.01, max=89.99, **_p("phi_degrees"))
+    min_area: FloatProperty(default=_D.min_area, min=0.0, precision=4, step=0.1, **_p("min_area"))
+    scene_scale: FloatProperty(default=_D.scene_scale, min=1e-6, soft_max=1000.0, **_p("scene_scale"))
+    visibility_rays: IntProperty(default=_D.visibility_rays, min=0, soft_max=1024, **_p("visibility_rays"))
+    visibility_threshold: FloatProperty(default=_D.visibility_threshold, min=0.0, max=1.0,
+                                        **_p("visibility_threshold"))
     visibility_use: EnumProperty(
-        name="Visibility", description=HELP["visibility_use"],
         items=[("auto", "Auto", "Weight from 64 rays on, else only dismiss"),
-               ("dismiss", "Dismiss", "Visibility only dismisses regions"),
-               ("weight", "Weight", "Visibility also scales the weight")],
-        default=_D.visibility_use,
+               ("dismiss", "Dismiss", "Visibility only dismisses hidden surfaces"),
+               ("weight", "Weight", "Visibility also scales each surface's share of items")],
+        default=_D.visibility_use, **_p("visibility_use"),
     )
     hemisphere: EnumProperty(
-        name="Hemisphere", description=HELP["hemisphere"],
-        items=[("local", "Local", "The smallest hemisphere enclosing the region"),
-               ("furniture", "Furniture", "Enclosing the region's furniture"),
-               ("scene", "Scene", "Enclosing the whole scene")],
-        default=_D.hemisphere,
+        items=[("local", "Local", "Rays from a dome just around the surface"),
+               ("furniture", "Furniture", "Rays from a dome around the surface's furniture"),
+               ("scene", "Scene", "Rays from a dome around the whole scene")],
+        default=_D.hemisphere, **_p("hemisphere"),
     )
-    clearance_rays: IntProperty(name="Clearance Rays", description=HELP["clearance_rays"],
-                                default=_D.clearance_rays, min=0, soft_max=256)
-    floor_regions: BoolProperty(name="Floor Regions", description=HELP["floor_regions"], default=_D.floor_regions)
-    min_height_above_floor: FloatProperty(name="Min Height Above Floor", description=HELP["min_height_above_floor"],
-                                          default=_D.min_height_above_floor, min=0.0, soft_max=1.0, precision=3)
-    population_min: IntProperty(name="Population Min", description=HELP["population_min"],
-                                default=_D.population_min, min=1)
-    population_max: IntProperty(name="Population Max", description=HELP["population_max"],
-                                default=_D.population_max, min=1)
-    generations_min: IntProperty(name="Generations Min", description=HELP["generations_min"],
-                                 default=_D.generations_min, min=1)
-    generations_max: IntProperty(name="Generations Max", description=HELP["generations_max"],
-                                 default=_D.generations_max, min=1)
+    clearance_rays: IntProperty(default=_D.clearance_rays, min=0, soft_max=256, **_p("clearance_rays"))
+    floor_regions: BoolProperty(default=_D.floor_regions, **_p("floor_regions"))
+    min_height_above_floor: FloatProperty(default=_D.min_height_above_floor, min=0.0, soft_max=1.0, precision=3,
+                                          **_p("min_height_above_floor"))
+    population_min: IntProperty(default=_D.population_min, min=1, **_p("population_min"))
+    population_max: IntProperty(default=_D.population_max, min=1, **_p("population_max"))
+    generations_min: IntProperty(default=_D.generations_min, min=1, **_p("generations_min"))
+    generations_max: IntProperty(default=_D.generations_max, min=1, **_p("generations_max"))
     collision_shape: EnumProperty(
-        name="Collision", description=HELP["collision_shape"],
         items=[("auto", "Auto", "Follows each item: a box where it fills its box, a cylinder where it is round, "
                          "its convex hull otherwise"),
-               ("box", "Box", "Bounding box"), ("hull", "Convex Hull", "Convex hull of the item's mesh")],
-        default=_D.collision_shape,
+               ("box", "Box", "Every item as its bounding box"),
+               ("hull", "Convex Hull", "Every item as the convex hull of its mesh")],
+        default=_D.collision_shape, **_p("collision_shape"),
     )
-    threads: IntProperty(name="Threads", description=HELP["threads"], default=_D.threads, min=0, max=1024, soft_max=64)
+    threads: IntProperty(default=_D.threads, min=0, max=1024, soft_max=64, **_p("threads"))
 
     default_composition: CollectionProperty(type=ClutterCompositionRow)
-    default_composition_index: IntProperty(default=0)
+    default_composition_index: IntProperty(name="Composition Row", description="The selected composition row",
+                                           default=0)
 
     regions: CollectionProperty(type=ClutterRegionRow)
-    region_index: IntProperty(default=0)
+    region_index: IntProperty(name="Region", description="The selected region, outlined in the viewport",
+                              default=0, update=_region_index_update)
+    region_summary: StringProperty(name="Regions", default="", description="What the last Find Regions found")
+    capacity: IntProperty(name="Capacity", default=-1,
+                          description="Items the kept regions hold side by side (-1: not known, no library)")
 
     running: BoolProperty(default=False, options={"SKIP_SAVE"})
-    progress: FloatProperty(default=0.0, min=0.0, max=1.0, subtype="FACTOR", options={"SKIP_SAVE"})
+    progress: FloatProperty(name="Progress", default=0.0, min=0.0, max=1.0, subtype="FACTOR", options={"SKIP_SAVE"})
     status: StringProperty(default="", options={"SKIP_SAVE"})
-    last_summary: StringProperty(name="Last run", default="")
+    last_summary: StringProperty(name="Last Run", default="")
 
     def to_settings(self) -> Settings:
         """The bpy-free settings record of these properties."""

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-from typing import Iterable
 
 import bpy
 import numpy as np
@@ -11,29 +10,17 @@ import numpy as np
 from . import demo, pipeline, preview
 
 
-def _set_hidden(collections: Iterable, hidden: bool) -> dict:
-    saved = {}
-    for coll in collections:
-        if coll is not None:
-            saved[coll.name] = coll.hide_render
-            coll.hide_render = hidden
-    return saved
-
-
 def render_still(scene, path: str, show_clutter: bool, show_regions: bool) -> str:
     """Render the scene's camera to ``path``, with the clutter and the region preview shown or not."""
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     out = pipeline.output_collection(scene, scene.clutter, create=False)
-    prev = bpy.data.collections.get(preview.COLLECTION_NAME)
     saved_out = out.hide_render if out is not None else None
-    saved_prev = prev.hide_render if prev is not None else None
     shading = scene.display.shading
     saved_colour = shading.color_type
+    saved_prev = preview.set_rendered(show_regions)
     try:
         if out is not None:
             out.hide_render = not show_clutter
-        if prev is not None:
-            prev.hide_render = not show_regions
         if show_regions and scene.render.engine == "BLENDER_WORKBENCH":
             shading.color_type = "VERTEX"  # the preview's colour attribute; furniture shows plain
         scene.render.filepath = path
@@ -41,8 +28,7 @@ def render_still(scene, path: str, show_clutter: bool, show_regions: bool) -> st
     finally:
         if out is not None:
             out.hide_render = saved_out
-        if prev is not None:
-            prev.hide_render = saved_prev
+        preview.set_rendered(saved_prev)
         shading.color_type = saved_colour
     return path
 

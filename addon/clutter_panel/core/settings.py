@@ -23,7 +23,7 @@ AMOUNT_MODES = ("count", "volume")
 class Settings:
     amount_mode: str = "count"  # "count" or "volume"
     count: int = 30
-    volume: float = 0.01  # cubic scene units of bounding boxes
+    volume: float = 0.01  # m\u00b3 of bounding boxes (at scene scale 1)
     seed: int = 0
     phi_degrees: float = 10.0
     min_area: float = 0.01
@@ -42,30 +42,59 @@ class Settings:
     collision_shape: str = "auto"
     threads: int = 0  # 0: one per core
 
-    # Help text per setting, used by the panel's tooltips, the CLI and the README table.
+    # What each setting does and in which unit: the panel's tooltips, the CLI's --help and the
+    # README's table all read these, so a setting is explained once.
     HELP = {
-        "amount_mode": "count: a number of items; volume: a total volume of item bounding boxes",
-        "count": "number of items to place (amount mode count)",
-        "volume": "total bounding-box volume to place, in cubic scene units (amount mode volume)",
-        "seed": "random seed; the same inputs and seed give the same result",
-        "phi_degrees": "a polygon belongs to a region when its normal lies within phi of world up",
-        "min_area": "notional minimum region area; the threshold is min_area * scene_scale**2",
-        "scene_scale": "scene lengths per notional length (100 for a scene modelled in centimetres)",
-        "visibility_rays": "rays per region that measure its visibility",
-        "visibility_threshold": "regions seen by fewer rays than this fraction are dismissed",
-        "visibility_use": "dismiss: visibility only drops regions; weight: it also scales weights; auto: weight from 64 rays",
-        "hemisphere": "radius of the ray hemisphere: the region (local), its furniture, or the whole scene",
-        "clearance_rays": "upward rays that measure the free height above a region",
-        "floor_regions": "keep the room's floor as a region (walls' and ceilings' tops never are)",
-        "min_height_above_floor": "notional height, times scene_scale: lower surfaces (foot bars) are dropped; 0 keeps them",
-        "population_min": "GA population for the least neat batches",
-        "population_max": "GA population for the neatest batches",
-        "generations_min": "GA generations for the least neat batches",
-        "generations_max": "GA generations for the neatest batches",
-        "collision_shape": ("shape of each item in the physics settle: auto follows each item's mesh (a box where it "
-                            "fills its box, a cylinder where it is round, its convex hull otherwise); box or hull "
-                            "use that shape for every item"),
-        "threads": "threads for the analysis and the GA's predictions (0: one per core); the result does not depend on it",
+        "amount_mode": "how the amount is given: count (a number of items) or volume (a total item volume)",
+        "count": "how many items to place, split among the regions by their weight",
+        "volume": "total volume of the items' bounding boxes to place, in m\u00b3 (cubic metres at scene scale 1)",
+        "seed": "random seed: the same scene, settings and seed give the same result, bit for bit",
+        "phi_degrees": "in degrees: a face belongs to a surface when it tilts less than this from level",
+        "min_area": ("smallest surface kept, in m\u00b2 (at scene scale 1; the threshold is this times the "
+                     "scene scale squared)"),
+        "scene_scale": "scene units per metre: 1 for a scene modelled in metres, 100 for one in centimetres",
+        "visibility_rays": "rays from around each surface that measure how much of it can be seen; 0 skips it",
+        "visibility_threshold": "surfaces hit by fewer than this fraction of their visibility rays are dismissed (0 to 1)",
+        "visibility_use": ("how visibility counts: dismiss (it only drops hidden surfaces), weight (it also "
+                           "scales their share of items) or auto (weight from 64 rays on)"),
+        "hemisphere": ("where the visibility rays start: on a dome around the surface (local), around its "
+                       "piece of furniture, or around the whole scene"),
+        "clearance_rays": "upward rays per surface that measure the free height above it (what fits under a shelf)",
+        "floor_regions": "also put clutter on the room's floor (walls' and ceilings' tops never take any)",
+        "min_height_above_floor": ("in m (times the scene scale): surfaces lower than this above the floor, "
+                                   "such as foot bars, are dismissed; 0 keeps them"),
+        "population_min": "candidate poses per generation of the genetic search for the untidiest batches",
+        "population_max": "candidate poses per generation of the genetic search for the neatest batches",
+        "generations_min": "generations of the genetic search for the untidiest batches",
+        "generations_max": "generations of the genetic search for the neatest batches",
+        "collision_shape": ("each item's shape in the physics settle: auto follows its mesh (a box where it "
+                            "fills its box, a cylinder where it is round, its convex hull otherwise); box or "
+                            "hull use that shape for every item"),
+        "threads": ("threads for the analysis and the genetic search (0: one per core); the result does not "
+                    "depend on it"),
+    }
+    # The panel's label of each setting: the setting's name, shortened to fit the sidebar.
+    LABELS = {
+        "amount_mode": "Amount",
+        "count": "Count",
+        "volume": "Volume (m\u00b3)",
+        "seed": "Seed",
+        "phi_degrees": "Phi (\u00b0)",
+        "min_area": "Min Area (m\u00b2)",
+        "scene_scale": "Scene Scale",
+        "visibility_rays": "Visibility Rays",
+        "visibility_threshold": "Visibility Threshold",
+        "visibility_use": "Visibility Use",
+        "hemisphere": "Hemisphere",
+        "clearance_rays": "Clearance Rays",
+        "floor_regions": "Floor Regions",
+        "min_height_above_floor": "Min Height (m)",
+        "population_min": "Population Min",
+        "population_max": "Population Max",
+        "generations_min": "Generations Min",
+        "generations_max": "Generations Max",
+        "collision_shape": "Collision Shape",
+        "threads": "Threads",
     }
 
     def validate(self) -> List[str]:
