@@ -69,6 +69,9 @@ class FakeLayout:
 
     row = column = box = split = _sub
 
+    def separator(self, **k):
+        pass
+
     def label(self, text="", icon="NONE", **k):
         self.log.append(("label", text))
 
@@ -97,8 +100,7 @@ def addon():
 
 def draw_all(context):
     log = []
-    for cls in (panels.CLUTTER_PT_main, panels.CLUTTER_PT_regions, panels.CLUTTER_PT_tags,
-                panels.CLUTTER_PT_placement):
+    for cls in [c for c in panels.CLASSES if issubclass(c, bpy.types.Panel)]:
         fake = type("P", (), {"layout": FakeLayout(log)})()
         cls.draw(fake, context)
     return log
@@ -118,7 +120,7 @@ def test_panels_draw(addon):
                  "threads"):
         assert name in drawn, name
     assert ("list", "default_composition") in log
-    assert ("list", "regions") in log
+    assert ("operator", "clutter.build_demo") in log  # no library yet: the demo is offered
     # The other branches: folder library, volume, a region row with an override, tags in use.
     props.library_source, props.amount_mode = "FOLDER", "VOLUME"
     ctx.active_object.clutter_tag.use = True
@@ -129,6 +131,7 @@ def test_panels_draw(addon):
     assert ctx.active_object.clutter_regions[0].polygon == 4
     props.running = True
     log = draw_all(ctx)
+    assert ("list", "regions") in log
     drawn = {x[1] for x in log if x[0] == "prop"}
     assert {"library_folder", "volume", "weight_scale", "attraction", "neatness", "progress"} <= drawn
     props.running = False

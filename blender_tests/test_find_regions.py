@@ -63,11 +63,12 @@ def test_find_regions_on_demo_scene():
     for i, r in enumerate(props.regions):
         if r.dropped:
             assert tuple(face_rgba[idx == i][0]) == pytest.approx(colors.DISMISSED)
-    # It shows in renders and in solid mode: material colours per bucket, and a colour attribute.
+    # It shows in solid mode and, when the CLI asks (preview.set_rendered), in renders: material
+    # colours per bucket, and a colour attribute. F12 renders leave it out.
     obj = bpy.data.objects[preview.OBJECT_NAME]
     assert obj.data.color_attributes.active_color.name == preview.COLOR_ATTRIBUTE
     assert all(m.name.startswith(preview.MATERIAL_PREFIX) for m in obj.data.materials)
-    assert not obj.hide_render
+    assert obj.hide_render
     # And it is never furniture.
     furn, _ = pipeline.gather_furniture(bpy.context.scene, bpy.context.view_layer, props)
     assert obj not in furn

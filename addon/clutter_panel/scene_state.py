@@ -88,7 +88,8 @@ def snapshot(scene=None, view_layer=None) -> Dict[str, Any]:
         snap["pointer_" + name] = block.name if block is not None else None
     active = view_layer.objects.active
     snap["active_object"] = active.name if active is not None else None
-    snap["selected"] = tuple(sorted(o.name for o in view_layer.objects if o.select_get(view_layer=view_layer)))
+    snap["selected"] = tuple(sorted(o.name for o in view_layer.objects
+                                    if o is not None and o.select_get(view_layer=view_layer)))
     snap["active_collection"] = view_layer.active_layer_collection.name
     return snap
 
@@ -125,6 +126,8 @@ def restore(snap: Dict[str, Any], scene=None, view_layer=None) -> None:
             setattr(scene, name, block)
     selected = set(snap["selected"])
     for obj in view_layer.objects:
+        if obj is None:  # a base whose object was just removed, before the layer resyncs
+            continue
         want = obj.name in selected
         if obj.select_get(view_layer=view_layer) != want:
             try:
