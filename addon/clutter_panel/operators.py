@@ -128,9 +128,8 @@ class CLUTTER_OT_augment(bpy.types.Operator):
         try:
             job.prepare()
         except (ValueError, ImportError, RuntimeError) as exc:
-            job.discard()
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
+            job.error = exc
+            return self._finish(context, job)
         self._warn_capacity(context)
         job.start()
         job.wait()
@@ -152,14 +151,15 @@ class CLUTTER_OT_augment(bpy.types.Operator):
         """Advance the preparation (a folder import, a file at a time) for up to IMPORT_BUDGET
         seconds; True once it is done and the job runs."""
         deadline = time.perf_counter() + IMPORT_BUDGET
-        while time.perf_counter() < deadline:
+        while True:  # at least one step a tick
             try:
                 next(self._steps)
             except StopIteration:
                 self._steps = None
                 self._job.start()
                 return True
-        return False
+            if time.perf_counter() >= deadline:
+                return False
 
     def modal(self, context, event):
         job = self._job

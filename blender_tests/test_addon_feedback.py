@@ -1,0 +1,161 @@
+"""Honest feedback: a run's progress only goes forward and in small steps (an import's files, then
+the core's items), a cancel says the previous result was kept, Clear resets the summary, and
+Find Regions tells how many items the regions hold."""
+
+import time
+import types
+
+import pytest
+
+bpy = pytest.importorskip("bpy")
+
+import helpers  # noqa: E402
+from clutter_panel import operators, pipeline  # noqa: E402
+from clutter_panel.core import capacity  # noqa: E402
+from test_library_io import real_library_folder  # noqa: E402
+
+pytestmark = pytest.mark.usefixtures("addon_enabled")
+
+MAX_STEP = 0.15
+
+
+def modal_operator():
+    op = types.SimpleNamespace(_timer=None, reports=[])
+    op.report = lambda kind, msg: op.reports.append((kind, msg))
+    for name in ("_prepare_some", "_end", "_finish", "modal", "cancel", "_warn_capacity"):
+        setattr(op, name, types.MethodType(getattr(operators.CLUTTER_OT_augment, name), op))
+    op._job = pipeline.AugmentJob(bpy.context)
+    op._steps = op._job.prepare_steps()
+    return op
+
+
+def progress_of_a_run(poll=0.005):
+    """The progress the panel shows, tick by tick, through a whole modal run."""
+    op = modal_operator()
+    props = bpy.context.scene.clutter
+    timer = types.SimpleNamespace(type="TIMER", value="NOTHING")
+    seen, statuses = [0.0], []
+    while True:
+        state = op.modal(bpy.context, timer)
+        if state != {"RUNNING_MODAL"}:
+            break
+        seen.append(props.progress)
+        statuses.append(props.status)
+        time.sleep(poll)
+    assert state == {"FINISHED"}, op.reports
+    seen.append(1.0)
+    return seen, statuses, op
+
+
+def check_smooth(seen):
+    steps = [b - a for a, b in zip(seen, seen[1:])]
+    assert min(steps) >= 0, f"progress went back: {seen}"
+    assert max(steps) <= MAX_STEP, f"progress jumped by {max(steps):.0%}: {seen}"
+
+
+def test_progress_is_monotonic_and_smooth_with_a_folder_import(assets_dir, tmp_path):
+    helpers.build_demo(count=40)
+    for coll in bpy.data.collections:
+        coll.clutter_tag.use = False  # the demo's tags name classes of the demo library
+    props = bpy.context.scene.clutter
+    props.library_source = "FOLDER"
+    props.library_folder = str(real_library_folder(assets_dir, tmp_path))
+    operators.IMPORT_BUDGET, budget = 0.0, operators.IMPORT_BUDGET  # one file per tick: 5 steps of 4%
+    try:
+        seen, statuses, _ = progress_of_a_run()
+    finally:
+        operators.IMPORT_BUDGET = budget
+    check_smooth(seen)
+    importing = [s for s in statuses if s.startswith("Importing the library")]
+    assert importing and "5 of 5 files" in importing[-1]
+    assert any(s.startswith("Placing clutter") for s in statuses)
+    # The import has its share, then placement takes over from it.
+    assert pipeline.AugmentJob.IMPORT_SHARE in [round(p, 6) for p in seen]
+
+
+def test_progress_is_per_item_in_placement():
+    helpers.build_demo(count=60)
+    seen, _, op = progress_of_a_run(poll=0.002)
+    check_smooth(seen)
+    assert len(set(seen)) > 10, seen  # not a jump from 0 to done
+
+
+def test_cancel_says_the_previous_result_was_kept():
+    helpers.build_demo(count=12)
+    assert bpy.ops.clutter.augment() == {"FINISHED"}
+    props = bpy.context.scene.clutter
+    first = [(o.name, tuple(map(tuple, o.matrix_world))) for o in helpers.clutter_objects()]
+    assert props.last_summary.startswith("placed 12")
+    op = modal_operator()
+    timer = types.SimpleNamespace(type="TIMER", value="NOTHING")
+    esc = types.SimpleNamespace(type="ESC", value="PRESS")
+    op.modal(bpy.context, timer)
+    op.modal(bpy.context, esc)
+    op._job.wait()
+    assert op.modal(bpy.context, timer) == {"CANCELLED"}
+    assert props.last_summary == operators.CANCELLED == "Cancelled: the previous result was kept"
+    assert ({"WARNING"}, operators.CANCELLED) in op.reports
+    assert [(o.name, tuple(map(tuple, o.matrix_world))) for o in helpers.clutter_objects()] == first
+
+
+def test_failure_says_so_and_keeps_the_result():
+    helpers.build_demo(count=5)
+    assert bpy.ops.clutter.augment() == {"FINISHED"}
+    props = bpy.context.scene.clutter
+    props.library_collection = None
+    props.library_source = "COLLECTION"
+    with pytest.raises(RuntimeError, match="no library collection is set"):
+        bpy.ops.clutter.augment()  # bpy.ops raises what the operator reports as an error
+    assert len(helpers.clutter_objects()) == 5
+    assert props.last_summary == "Failed: no library collection is set. The previous result was kept"
+    props.last_summary = ""
+    op = modal_operator()  # the modal path reports a failed preparation the same way
+    assert op.modal(bpy.context, types.SimpleNamespace(type="TIMER", value="NOTHING")) == {"CANCELLED"}
+    assert props.last_summary.startswith("Failed: no library collection is set")
+    assert props.last_summary.endswith("The previous result was kept")
+
+
+def test_clear_resets_the_summary():
+    helpers.build_demo(count=6)
+    props = bpy.context.scene.clutter
+    assert bpy.ops.clutter.augment() == {"FINISHED"}
+    assert props.last_summary.startswith("placed 6")
+    assert bpy.ops.clutter.clear() == {"FINISHED"}
+    assert props.last_summary == "" and helpers.clutter_objects() == []
+
+
+def test_capacity_after_find_regions_and_before_a_run():
+    helpers.build_demo(count=20)
+    props = bpy.context.scene.clutter
+    assert props.capacity == -1 and props.region_summary == ""
+    assert bpy.ops.clutter.find_regions() == {"FINISHED"}
+    tree, _ = pipeline.library_io.from_collection(props.library_collection)
+    prints = capacity.item_footprints(tree)
+    kept = [r.area for r in props.regions if not r.dropped]
+    assert props.capacity == int(sum(kept) / (sum(prints) / len(prints))) > 20
+    assert f"about {props.capacity} items fit side by side" in props.region_summary
+    assert props.region_summary.startswith(f"{len(kept)} regions")
+    # Asking for more than that warns before the run starts.
+    props.count = props.capacity + 50
+    op = modal_operator()
+    op._warn_capacity(bpy.context)
+    assert any(kind == {"WARNING"} and f"about {props.capacity} side by side" in m for kind, m in op.reports)
+    op._steps.close()
+    props.count = 10
+    op.reports.clear()
+    op._warn_capacity(bpy.context)
+    assert op.reports == []
+
+
+def test_capacity_arithmetic():
+    from clutter_panel.core.library import ClassNode, ItemNode
+
+    assert capacity.footprint((0.02, 0.3, 0.2)) == pytest.approx(0.06)  # lying on its largest side
+    tree = ClassNode("", {}, [ClassNode("big", {"notional_scale": 2.0}, [], [ItemNode("a", (0.2, 0.2, 0.1), (0, 0, 0))])],
+                     [ItemNode("b", (0.1, 0.1, 0.1), (0, 0, 0))])
+    # notional_scale 2 halves each length: 0.1 x 0.1; scene scale 10 makes both ten times longer.
+    assert capacity.item_footprints(tree, 10.0) == pytest.approx([1.0, 1.0])
+    assert capacity.estimate([2.0, 3.0], [1.0, 1.0]) == 5
+    assert capacity.estimate([2.0], []) is None
+    assert capacity.shortfall(5, 5) is None and capacity.shortfall(6, None) is None
+    assert "about 5 side by side" in capacity.shortfall(6, 5)
