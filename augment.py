@@ -5,7 +5,8 @@
         [--furniture COLL] [--tags tags.json] [...]
 
 Run with --help for every option. With no scene and no --library it builds the
-embedded demo room and its procedural clutter library. It never overwrites
+embedded demo room and its procedural clutter library; with no arguments at all
+(`blender -b -P augment.py`) it also writes out/demo.blend, its renders and report. It never overwrites
 the input .blend unless --overwrite is given. Exit codes: 0 done, 1 the run
 failed, 2 bad arguments (nothing written).
 """
@@ -16,7 +17,9 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-ADDON_DIR = os.path.join(HERE, "addon")
+# From a checkout the package is in addon/; from the installed add-on (the zip carries this file
+# inside clutter_panel/) it is this file's own folder, so its parent goes on the path.
+ADDON_DIR = os.path.join(HERE, "addon") if os.path.isdir(os.path.join(HERE, "addon")) else os.path.dirname(HERE)
 
 
 def _argv():

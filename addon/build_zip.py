@@ -2,8 +2,9 @@
 
     /usr/bin/python3 addon/build_zip.py [--output dist/clutter_panel.zip]
 
-It writes two zips of the same files (Python sources, blender_manifest.toml
-and the clutter_native*.so that CMake built into the package):
+It writes two zips of the same files (Python sources, blender_manifest.toml,
+the clutter_native*.so that CMake built into the package, and augment.py, so
+``blender -b -P <add-on folder>/augment.py`` runs from the installed add-on):
 
 * dist/clutter_panel.zip holds the folder clutter_panel/, the layout of a
   legacy add-on ("Install..." in Blender 3.4 to 4.1's add-on preferences);
@@ -22,6 +23,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 PACKAGE = os.path.join(HERE, "clutter_panel")
 SKIP_DIRS = {"__pycache__"}
 SKIP_SUFFIXES = (".pyc", ".pyo")
+# The headless entry goes in too, so the CLI runs from the installed add-on without a checkout.
+AUGMENT = os.path.join(os.path.dirname(HERE), "augment.py")
 
 
 def files():
@@ -46,6 +49,7 @@ def main(argv=None):
         with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as zf:
             for path in files():
                 zf.write(path, os.path.join(prefix, os.path.relpath(path, PACKAGE)))
+            zf.write(AUGMENT, os.path.join(prefix, "augment.py"))
         print(f"build_zip: wrote {out} with {', '.join(modules)}")
     return 0
 

@@ -33,7 +33,7 @@ def test_help():
 
 
 @pytest.mark.parametrize("args, message", [
-    ((), "--output"),
+    (("--count", "3"), "--output"),
     (("--output", "x.blend", "--count", "-2"), "count"),
     (("--output", "x.blend", "--count", "2", "--volume", "1"), "not allowed with"),
     (("--output", "x.blend", "--bogus"), "unrecognized"),

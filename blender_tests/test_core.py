@@ -162,7 +162,7 @@ def test_cli_parse_good_and_bad(tmp_path):
     scene = tmp_path / "in.blend"
     scene.write_bytes(b"")
     bad = [
-        [],                                                   # --output missing
+        ["--count", "3"],                                     # --output missing (only no arguments run the demo)
         ["--output", "o.blend", "--count", "3", "--volume", "1"],
         ["--output", "o.blend", "--count", "-3"],
         ["--output", "o.blend", "--count", "three"],
@@ -194,7 +194,7 @@ def test_cli_help_lists_every_option(capsys):
     assert info.value.code == 0
     out = capsys.readouterr().out
     for opt in ("--library", "--count", "--volume", "--seed", "--output", "--render", "--report", "--furniture",
-                "--tags", "--overwrite", "--phi", "--visibility-mode", "--population", "--collision-shape",
+                "--tags", "--overwrite", "--phi-degrees", "--visibility-use", "--population", "--collision-shape",
                 "--threads", "--floor-regions", "--min-height-above-floor"):
         assert opt in out
 

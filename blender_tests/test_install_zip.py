@@ -41,8 +41,8 @@ NAME = "clutter_panel"
 # Classes the add-on registers (operators.py, panels.py, properties.py).
 OPERATORS = ("CLUTTER_OT_find_regions", "CLUTTER_OT_clear_regions", "CLUTTER_OT_augment", "CLUTTER_OT_clear",
              "CLUTTER_OT_composition_add", "CLUTTER_OT_composition_remove", "CLUTTER_OT_region_override_clear",
-             "CLUTTER_OT_build_demo")
-PANELS = ("CLUTTER_PT_main", "CLUTTER_PT_regions", "CLUTTER_PT_tags", "CLUTTER_PT_placement",
+             "CLUTTER_OT_build_demo", "CLUTTER_OT_region_select")
+PANELS = ("CLUTTER_PT_main", "CLUTTER_PT_regions", "CLUTTER_PT_tags", "CLUTTER_PT_advanced",
           "CLUTTER_UL_composition", "CLUTTER_UL_regions")
 RNA_PROPS = ((bpy.types.Scene, "clutter"), (bpy.types.Collection, "clutter_tag"),
              (bpy.types.Object, "clutter_tag"), (bpy.types.Object, "clutter_regions"))
@@ -134,6 +134,7 @@ def test_install_enable_run_remove_zip(tmp_path, isolated, clutter_native):
     assert f"{NAME}/__init__.py" in names
     assert any(n.startswith(f"{NAME}/clutter_native.") and n.endswith(".so") for n in names), names
     assert not any("__pycache__" in n or n.endswith(".pyc") for n in names), names
+    assert f"{NAME}/augment.py" in names  # the CLI comes with the add-on
 
     # 2. Install it with Blender's operator into <tmp>/scripts/addons (target='PREFS').
     assert bpy.ops.preferences.addon_install(filepath=str(zip_path), overwrite=True, target='PREFS') == {"FINISHED"}
@@ -146,6 +147,10 @@ def test_install_enable_run_remove_zip(tmp_path, isolated, clutter_native):
     assert not os.path.exists(os.path.join(os.path.expanduser("~"), ".config", "blender", "3.4", "scripts",
                                            "addons", NAME))
     assert addons in sys.path  # Blender's refresh_script_paths() added the new folder
+    # The CLI runs from the installed add-on, as the README says, with no checkout.
+    proc = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "-P", os.path.join(installed, "augment.py"),
+                           "--", "--help"], capture_output=True, text=True, timeout=120, cwd=str(tmp_path))
+    assert proc.returncode == 0 and "usage: blender -b [scene.blend] -P augment.py" in proc.stdout, proc.stderr
     assert NAME in {m.__name__ for m in addon_utils.modules()}
 
     # 3. Enable it the way the preferences checkbox does.

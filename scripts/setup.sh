@@ -9,6 +9,7 @@ packages=(
   pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-dev
   googletest libgtest-dev libbenchmark-dev nlohmann-json3-dev
   blender
+  xvfb xdotool
 )
 
 missing=()

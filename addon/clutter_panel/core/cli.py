@@ -14,14 +14,18 @@ from typing import Sequence
 from .settings import COLLISION_SHAPES, HEMISPHERES, VISIBILITY_USES, Settings
 
 PROG = "blender -b [scene.blend] -P augment.py --"
+# What no arguments at all mean: the demo, written into out/.
+DEMO_ARGV = ("--output", "out/demo.blend", "--render", "out/demo.png", "--report", "out/demo_report.json")
 EXIT_USAGE = 2
 
 DESCRIPTION = """\
 Add clutter to the furniture of a Blender scene, headless. With no scene and no
---library it builds the embedded demo room and its procedural library."""
+--library it builds the embedded demo room and its procedural library; with no
+arguments at all it does that and writes out/demo.blend, its renders and report."""
 
 EPILOG = """\
 examples:
+  blender -b -P augment.py
   blender -b -P augment.py -- --output out/demo.blend --render out/demo.png --report out/demo_report.json
   blender -b room.blend -P augment.py -- --library ~/clutter_models --count 40 --seed 3 --output room_clutter.blend
 exit codes: 0 done, 1 the run failed, 2 bad arguments (nothing written)."""
@@ -36,53 +40,84 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
+def _on_off(flag: bool) -> str:
+    return "on" if flag else "off"
+
+
 def build_parser() -> argparse.ArgumentParser:
+    """The options. Each setting of core.settings is --NAME (its name with dashes, as in the panel,
+    the module and the README), and its help says what it does, its default and its unit."""
     d = Settings()
     h = Settings.HELP
     p = _Parser(prog=PROG, description=DESCRIPTION, epilog=EPILOG,
                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--library", metavar="PATH_OR_COLLECTION",
-                   help="a folder of models (sub-folders are classes) or the name of a collection in the scene")
+                   help="a folder of models (sub-folders are classes) or the name of a collection in the scene "
+                        "(default: none; required with a scene, the demo has its own)")
     amount = p.add_mutually_exclusive_group()
-    amount.add_argument("--count", type=int, metavar="N", help=f"number of items (default {d.count})")
-    amount.add_argument("--volume", type=float, metavar="V", help="total bounding-box volume of the items, in m^3")
+    amount.add_argument("--count", type=int, metavar="N", help=f"{h['count']} (default {d.count})")
+    amount.add_argument("--volume", type=float, metavar="V",
+                        help=f"{h['volume']}; instead of --count (default: --count {d.count})")
     p.add_argument("--seed", type=int, default=d.seed, metavar="S", help=f"{h['seed']} (default {d.seed})")
-    p.add_argument("--output", metavar="OUT.blend", required=True, help="where to save the augmented scene")
-    p.add_argument("--overwrite", action="store_true", help="allow --output to be the input .blend")
+    p.add_argument("--output", metavar="OUT.blend",
+                   help="where to save the augmented scene (no default: required, except with no arguments at "
+                        f"all, which mean {' '.join(DEMO_ARGV)})")
+    p.add_argument("--overwrite", action="store_true",
+                   help="allow --output to be the input .blend (default off: the input is never overwritten)")
     p.add_argument("--render", metavar="OUT.png",
-                   help="render OUT_before.png, OUT_after.png and OUT_regions.png (and OUT.png side by side "
-                        "with --side-by-side)")
-    p.add_argument("--side-by-side", action="store_true", help="also write before|after as one image at --render")
-    p.add_argument("--engine", choices=("workbench", "cycles"), default="workbench", help="render engine")
-    p.add_argument("--resolution", type=int, nargs=2, metavar=("W", "H"), default=(960, 600))
-    p.add_argument("--report", metavar="REPORT.json", help="write the full result as JSON")
+                   help="render OUT_before.png, OUT_after.png and OUT_regions.png from the scene's camera (one is "
+                        "placed when there is none) (default: no renders)")
+    p.add_argument("--side-by-side", action="store_true",
+                   help="also write before|after as one image at --render (default off)")
+    p.add_argument("--engine", choices=("workbench", "cycles"), default="workbench",
+                   help="render engine of --render: workbench (about a second) or cycles (32 samples, CPU) "
+                        "(default workbench)")
+    p.add_argument("--resolution", type=int, nargs=2, metavar=("W", "H"), default=(960, 600),
+                   help="size of the --render pictures, in pixels (default 960 600)")
+    p.add_argument("--report", metavar="REPORT.json",
+                   help="write the full result as JSON: settings, regions, each item's pose, rejections and timings "
+                        "(default: none)")
     p.add_argument("--furniture", metavar="COLL",
-                   help="furniture collection (default: every visible mesh outside the library and the output)")
+                   help="the collection whose meshes get clutter (default: every visible mesh outside the "
+                        "library and the output)")
     p.add_argument("--output-collection", metavar="COLL", default="Clutter",
-                   help="collection for the generated clutter; a re-run replaces its previous result")
-    p.add_argument("--tags", metavar="TAGS.json", help="tags: default, objects, collections, regions (see README)")
+                   help="collection for the generated clutter; a re-run replaces its previous result "
+                        "(default Clutter)")
+    p.add_argument("--tags", metavar="TAGS.json",
+                   help="tags: default, objects, collections, regions, as the README shows (default: none, the "
+                        "scene's own tags)")
     g = p.add_argument_group("regions")
-    g.add_argument("--phi", type=float, default=d.phi_degrees, help=f"{h['phi_degrees']} (default {d.phi_degrees})")
-    g.add_argument("--min-area", type=float, default=d.min_area, help=f"(default {d.min_area})")
-    g.add_argument("--scene-scale", type=float, default=d.scene_scale, help=f"(default {d.scene_scale})")
-    g.add_argument("--visibility-rays", type=int, default=d.visibility_rays, help=f"(default {d.visibility_rays})")
-    g.add_argument("--visibility-threshold", type=float, default=d.visibility_threshold,
-                   help=f"(default {d.visibility_threshold})")
-    g.add_argument("--visibility-mode", choices=VISIBILITY_USES, default=d.visibility_use,
+    g.add_argument("--phi-degrees", type=float, default=d.phi_degrees, metavar="DEG",
+                   help=f"{h['phi_degrees']} (default {d.phi_degrees})")
+    g.add_argument("--min-area", type=float, default=d.min_area, metavar="M2",
+                   help=f"{h['min_area']} (default {d.min_area})")
+    g.add_argument("--scene-scale", type=float, default=d.scene_scale, metavar="S",
+                   help=f"{h['scene_scale']} (default {d.scene_scale})")
+    g.add_argument("--visibility-rays", type=int, default=d.visibility_rays, metavar="N",
+                   help=f"{h['visibility_rays']} (default {d.visibility_rays})")
+    g.add_argument("--visibility-threshold", type=float, default=d.visibility_threshold, metavar="F",
+                   help=f"{h['visibility_threshold']} (default {d.visibility_threshold})")
+    g.add_argument("--visibility-use", choices=VISIBILITY_USES, default=d.visibility_use,
                    help=f"{h['visibility_use']} (default {d.visibility_use})")
-    g.add_argument("--hemisphere", choices=HEMISPHERES, default=d.hemisphere, help=f"(default {d.hemisphere})")
-    g.add_argument("--clearance-rays", type=int, default=d.clearance_rays, help=f"(default {d.clearance_rays})")
+    g.add_argument("--hemisphere", choices=HEMISPHERES, default=d.hemisphere,
+                   help=f"{h['hemisphere']} (default {d.hemisphere})")
+    g.add_argument("--clearance-rays", type=int, default=d.clearance_rays, metavar="N",
+                   help=f"{h['clearance_rays']} (default {d.clearance_rays})")
     g.add_argument("--floor-regions", action=argparse.BooleanOptionalAction, default=d.floor_regions,
-                   help=f"{h['floor_regions']} (default {'on' if d.floor_regions else 'off'})")
-    g.add_argument("--min-height-above-floor", type=float, default=d.min_height_above_floor, metavar="H",
+                   help=f"{h['floor_regions']} (default {_on_off(d.floor_regions)})")
+    g.add_argument("--min-height-above-floor", type=float, default=d.min_height_above_floor, metavar="M",
                    help=f"{h['min_height_above_floor']} (default {d.min_height_above_floor})")
     g = p.add_argument_group("placement")
     g.add_argument("--population", type=int, nargs=2, metavar=("MIN", "MAX"),
-                   default=(d.population_min, d.population_max), help="GA population bounds")
+                   default=(d.population_min, d.population_max),
+                   help=f"candidate poses per generation of the genetic search, for the untidiest and the neatest "
+                        f"batches (default {d.population_min} {d.population_max})")
     g.add_argument("--generations", type=int, nargs=2, metavar=("MIN", "MAX"),
-                   default=(d.generations_min, d.generations_max), help="GA generation bounds")
+                   default=(d.generations_min, d.generations_max),
+                   help=f"generations of the genetic search, for the untidiest and the neatest batches "
+                        f"(default {d.generations_min} {d.generations_max})")
     g.add_argument("--collision-shape", choices=COLLISION_SHAPES, default=d.collision_shape,
-                   help=h["collision_shape"])
+                   help=f"{h['collision_shape']} (default {d.collision_shape})")
     g.add_argument("--threads", type=int, default=d.threads, metavar="N", help=f"{h['threads']} (default {d.threads})")
     return p
 
@@ -93,12 +128,12 @@ def settings_from(args) -> Settings:
         count=args.count if args.count is not None else Settings().count,
         volume=args.volume if args.volume is not None else Settings().volume,
         seed=args.seed,
-        phi_degrees=args.phi,
+        phi_degrees=args.phi_degrees,
         min_area=args.min_area,
         scene_scale=args.scene_scale,
         visibility_rays=args.visibility_rays,
         visibility_threshold=args.visibility_threshold,
-        visibility_use=args.visibility_mode,
+        visibility_use=args.visibility_use,
         hemisphere=args.hemisphere,
         clearance_rays=args.clearance_rays,
         floor_regions=args.floor_regions,
@@ -122,7 +157,11 @@ def _same_file(a: str, b: str) -> bool:
 
 def parse(argv: Sequence[str], input_path: str = "") -> argparse.Namespace:
     """Options from the arguments after ``--``; ``input_path`` is the loaded .blend ("" for none)."""
-    args = build_parser().parse_args(list(argv))
+    argv = list(argv) if argv or input_path else list(DEMO_ARGV)
+    args = build_parser().parse_args(argv)
+    if not args.output:
+        raise UsageError("--output is required (it may be left out only with no arguments at all, which "
+                         "runs the demo into out/)")
     args.settings = settings_from(args)
     if not args.output.lower().endswith(".blend"):
         raise UsageError(f"--output must name a .blend file, not {args.output!r}")
