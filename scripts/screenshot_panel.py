@@ -36,6 +36,9 @@ def window_area():
 def setup():
     _xdotool("mousemove", "300", "300")
     _xdotool("key", "Escape")  # the splash screen
+    # An opaque sidebar, so the picture ends where the panels do rather than in the viewport behind
+    # (the panels and their width are Blender's defaults either way; preferences are not saved).
+    bpy.context.preferences.system.use_region_overlap = False
     import clutter_panel
     from clutter_panel import demo, panels
 
@@ -119,11 +122,11 @@ def _save(name, pixels):
 
 def _panel_bottom(sidebar_pixels) -> int:
     """Rows from the top that the panels fill: down a column just inside their left edge they are
-    Blender's neutral panel greys; below them the viewport shows through the sidebar."""
+    Blender's panel greys; below them the sidebar's own darker background."""
     import numpy as np
 
     edge = sidebar_pixels[::-1, 12, :3]  # top row first
-    grey = (np.ptp(edge, axis=1) < 0.004) & (edge[:, 0] > 0.18) & (edge[:, 0] < 0.27)
+    grey = (np.ptp(edge, axis=1) < 0.004) & (edge[:, 0] > 0.2) & (edge[:, 0] < 0.27)
     last, gap = 0, 0
     for i, inside in enumerate(grey):
         last, gap = (i, 0) if inside else (last, gap + 1)
