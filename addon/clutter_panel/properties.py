@@ -42,14 +42,14 @@ def _class_path_items(self, context):
 
 
 def _get_class_choice(self):
-    for i, (path, _name, _desc) in enumerate(getattr(_class_path_items, "cache", [])):
+    for i, (path, _name, _desc) in enumerate(_class_path_items(self, bpy.context)):
         if path == self.class_path:
             return i
     return 0
 
 
 def _set_class_choice(self, index):
-    items = getattr(_class_path_items, "cache", [])
+    items = _class_path_items(self, bpy.context)
     if 0 <= index < len(items):
         self.class_path = items[index][0]
 
