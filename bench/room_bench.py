@@ -15,6 +15,8 @@ already listed is run once. Per count and shape it prints:
   phase of result.timings), medians of the repeats;
 * ms per item asked: the whole native time divided by the items asked, median of the repeats
   (issue 12's measure; the target is 10 ms an item);
+* what placement cost (result.counters): candidates, predictions and settles per item asked, and
+  steps, bodies, woken and context items per settle;
 * the ratio of that cost at the largest count to the cost at the smallest (60 by default; issue
   12's target is 1.5 or less);
 * the judge's figures (../shared/tools/judge.py in a fresh Blender) for the first repeat, unless
@@ -95,7 +97,18 @@ def run_once(props, count, shape, seed, threads):
         reasons[x.reason] = reasons.get(x.reason, 0) + 1
     return {"asked": count, "placed": len(r.placed), "rejected": len(r.rejected), "reasons": reasons,
             "placement_s": timings.get("placement", float("nan")), "native_s": sum(timings.values()),
-            "timings": timings, "unsettled": len(r.unsettled), "wall_s": wall}
+            "timings": timings, "counters": dict(r.counters),
+            "mean_fitness": statistics.fmean(p.fitness for p in r.placed) if r.placed else float("nan"), "unsettled": len(r.unsettled), "wall_s": wall}
+
+
+def cost_line(run):
+    """Where placement's time went: per item asked, and per settle."""
+    c, n = run["counters"], run["asked"]
+    settles = max(1, c["settles"])
+    return (f"per item: {c['candidates_evaluated'] / n:.0f} candidates, {c['poses_predicted'] / n:.0f} poses predicted, "
+            f"{c['settles'] / n:.1f} settles; per settle: {c['settle_steps'] / settles:.0f} steps, "
+            f"{c['body_steps'] / max(1, c['settle_steps']):.2f} bodies, {c['woken'] / settles:.2f} woken, "
+            f"{c['context'] / settles:.1f} context, {c['contacts'] / max(1, c['settle_steps']):.1f} contacts a step, {100 * c['unrested'] / settles:.0f}% never rested")
 
 
 def main():
@@ -126,8 +139,9 @@ def main():
                 runs.append(run)
                 print(f"RUN shape={shape} asked={count} repeat={k} placed={run['placed']} "
                       f"placement_s={run['placement_s']:.2f} native_s={run['native_s']:.2f} "
-                      f"wall_s={run['wall_s']:.2f} unsettled={run['unsettled']} rejected={run['reasons']}",
+                      f"wall_s={run['wall_s']:.2f} fitness={run['mean_fitness']:.3f} unsettled={run['unsettled']} rejected={run['reasons']}",
                       flush=True)
+                print(f"COST shape={shape} asked={count} repeat={k} " + cost_line(run), flush=True)
                 if k == 0 and not args.no_judge and count <= args.judge_max:
                     after = os.path.join(tmp, f"after_{shape}_{count}.blend")
                     room.save_copy(after)

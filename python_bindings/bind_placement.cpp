@@ -300,6 +300,12 @@ carries parameter)}}.)doc");
         out["warnings"] = result.warnings;
         out["unsettled"] = result.unsettled;
         out["timings"] = result.timings;
+        const PhysicsStats& ps = result.physics;
+        out["counters"] = py::dict(
+            py::arg("candidates_evaluated") = result.candidatesEvaluated,
+            py::arg("candidates_settled") = result.candidatesSettled, py::arg("poses_predicted") = result.posesPredicted,
+            py::arg("settles") = ps.settles, py::arg("settle_steps") = ps.steps, py::arg("body_steps") = ps.bodySteps,
+            py::arg("woken") = ps.woken, py::arg("context") = ps.context, py::arg("unrested") = ps.unrested, py::arg("contacts") = ps.contacts);
         out["seed"] = result.seed;
         out["analysis"] = wrapAnalysis(std::move(result.analysis), objects, seed);
         return py::module_::import("types").attr("SimpleNamespace")(**out);
@@ -312,7 +318,7 @@ carries parameter)}}.)doc");
 
 Returns a namespace with placed (dicts with item_path, matrix, position, rotation, region, batch,
 fitness, terms, settle_steps), rejected (item_path, region, reason), warnings, unsettled,
-timings, seed and analysis. Raises ValueError for bad input and Cancelled when cancelled.)doc");
+timings, counters (what placement cost: candidates, settles, solver steps), seed and analysis. Raises ValueError for bad input and Cancelled when cancelled.)doc");
 }
 
 }  // namespace clutter::bindings

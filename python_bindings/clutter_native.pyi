@@ -166,6 +166,12 @@ class PlacementResult:
     """Indices into placed of items that still moved in the final settle."""
     timings: dict[str, float]
     """Seconds per phase."""
+    counters: dict[str, int]
+    """What placement cost: candidates_evaluated (GA genomes scored), candidates_settled,
+    poses_predicted, settles (ODE settles, nudges included), settle_steps (solver steps over all
+    settles), body_steps (dynamic bodies times steps), woken (placed items that joined a settle as
+    bodies), context (as static geometry), unrested (settles that never came to rest) and contacts
+    (contact joints over all steps)."""
     seed: int
     analysis: SceneAnalysis
 

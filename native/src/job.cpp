@@ -259,6 +259,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
     setProgress(context, 0.05 + 0.9 * static_cast<double>(j + 1) / static_cast<double>(jobs.size()));
   }
   result.timings["placement"] = seconds(start);
+  result.physics = world.stats();
 
   // 7: a final settle of everything confirms it rests; the output takes its final poses. What
   // moved is settled again where it came to; what still moves then is taken out and reported,

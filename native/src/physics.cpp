@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <deque>
 #include <limits>
 #include <mutex>
 #include <unordered_map>
@@ -101,8 +102,9 @@ struct PhysicsWorld::Impl {
   std::vector<std::vector<double>> meshVertices;
   std::vector<std::vector<dTriIndex>> meshIndices;
 
-  // A placed item. It has no ODE geometry of its own: every settle makes fresh geoms for the
-  // items it involves and destroys them after, so no stale collision state survives a settle.
+  // A placed item. Its geom is made once, at commit (a hull's edges cost more to build than a
+  // settle's steps); out of a settle it is in no space, and a settle poses it, lends it to the
+  // dynamic or the context space, and takes it back. No collision state of ODE's survives that.
   struct Item {
     OrientedBox box;  // its pose is the box's centre and rotation
     Bounds bounds;
@@ -113,8 +115,10 @@ struct PhysicsWorld::Impl {
     std::array<bool, 6> carriesByFace{true, true, true, true, true, true};
     bool carries = true;  // in its pose: whether its side up carries
     bool removed = false;
+    dGeomID geom = nullptr;  // a placed item's own; copies and candidates have none
   };
-  std::vector<Item> items;
+  std::deque<Item> items;  // a deque: geoms point at their items, which must not move
+  PhysicsStats stats;
   // Placed items by XY cell, for neighbourhood queries that do not scan every item.
   static constexpr double kCell = 0.25;
   std::unordered_map<std::uint64_t, std::vector<int>> grid;
@@ -249,6 +253,21 @@ struct PhysicsWorld::Impl {
     return b;
   }
 
+  // Lends placed item `id`'s geom to `space`, posed where the item is.
+  dGeomID lend(int id, dSpaceID space) {
+    Item& item = items[static_cast<std::size_t>(id)];
+    setGeomPose(item.geom, {item.box.centre, item.box.rotation * cylinderTurn(item)});
+    dSpaceAdd(space, item.geom);
+    return item.geom;
+  }
+  // Takes lent geoms back out of their spaces and off their bodies.
+  static void takeBack(const std::vector<dGeomID>& lent) {
+    for (dGeomID g : lent) {
+      dSpaceRemove(dGeomGetSpace(g), g);
+      if (dGeomGetBody(g)) dGeomSetBody(g, nullptr);
+    }
+  }
+
   // The item's box pose from its body's (see makeBody).
   static Pose boxPose(dBodyID b, const Item& item) {
     const Pose p = bodyPose(b);
@@ -353,6 +372,7 @@ struct PhysicsWorld::Impl {
         }
       }
       dJointAttach(dJointCreateContact(self->world, self->contacts, &k), ba, bb);
+      ++self->stats.contacts;
     }
   }
 
@@ -403,11 +423,12 @@ struct PhysicsWorld::Impl {
     return {step, false};
   }
 
-  // Destroys the temporary geoms and bodies of a settle.
-  static void release(std::vector<dGeomID>& geoms, std::vector<dBodyID>& bodies) {
-    for (dGeomID g : geoms) dGeomDestroy(g);
+  // Ends a settle: lent geoms go back, the candidate's geom and every body are destroyed.
+  static void release(std::vector<dGeomID>& lent, dGeomID own, std::vector<dBodyID>& bodies) {
+    takeBack(lent);
+    if (own) dGeomDestroy(own);
     for (dBodyID b : bodies) dBodyDestroy(b);
-    geoms.clear();
+    lent.clear();
     bodies.clear();
   }
 };
@@ -460,6 +481,8 @@ PhysicsWorld::~PhysicsWorld() {
     return;
   }
   Impl& w = *impl_;
+  for (Impl::Item& item : w.items)
+    if (item.geom) dGeomDestroy(item.geom);
   if (w.contextSpace) dSpaceDestroy(w.contextSpace);
   if (w.dynamicSpace) dSpaceDestroy(w.dynamicSpace);
   if (w.furnitureSpace) dSpaceDestroy(w.furnitureSpace);  // destroys the trimesh geoms it holds
@@ -509,23 +532,28 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
   for (int id : woken) largest = std::max(largest, w.items[static_cast<std::size_t>(id)].bounds.diagonal());
   const std::vector<int> context = w.near(expanded(reach, largest + w.settings.wakeMargin));
 
-  std::vector<dGeomID> geoms;
+  std::vector<dGeomID> lent;
   std::vector<dBodyID> bodies;
   const Impl::Item candidate = w.makeItem(spawn, {spawn.box.centre, spawn.box.rotation});
-  geoms.push_back(w.makeGeom(candidate, w.dynamicSpace));
-  bodies.push_back(w.makeBody(geoms.back(), candidate));
+  const dGeomID own = w.makeGeom(candidate, w.dynamicSpace);
+  bodies.push_back(w.makeBody(own, candidate));
   for (int id : woken) {
-    geoms.push_back(w.makeGeom(w.items[static_cast<std::size_t>(id)], w.dynamicSpace));
-    bodies.push_back(w.makeBody(geoms.back(), w.items[static_cast<std::size_t>(id)]));
+    lent.push_back(w.lend(id, w.dynamicSpace));
+    bodies.push_back(w.makeBody(lent.back(), w.items[static_cast<std::size_t>(id)]));
   }
   for (int id : context)
-    if (!std::binary_search(woken.begin(), woken.end(), id))
-      geoms.push_back(w.makeGeom(w.items[static_cast<std::size_t>(id)], w.contextSpace));
+    if (!std::binary_search(woken.begin(), woken.end(), id)) lent.push_back(w.lend(id, w.contextSpace));
 
   SettleResult result;
   const auto [steps, rested] = w.run(bodies, w.settings.maxSteps, giveUpBelow);
   result.steps = steps;
   result.rested = rested;
+  ++w.stats.settles;
+  w.stats.steps += steps;
+  w.stats.bodySteps += static_cast<std::int64_t>(bodies.size()) * steps;
+  w.stats.woken += static_cast<std::int64_t>(woken.size());
+  w.stats.context += static_cast<std::int64_t>(lent.size() + 1 - bodies.size());
+  w.stats.unrested += rested ? 0 : 1;
   w.watched = bodies[0];
   w.support.clear();
   w.supportHeights.clear();
@@ -555,7 +583,7 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
     result.wokenPoses.push_back(after);
     result.moved.push_back({length(after.position - item.box.centre), after.rotation.angleTo(item.box.rotation)});
   }
-  Impl::release(geoms, bodies);  // the snapshot itself was never touched
+  Impl::release(lent, own, bodies);  // the snapshot itself was never touched
   return result;
 }
 
@@ -565,12 +593,15 @@ void PhysicsWorld::remove(int id) {
   if (item.removed) return;
   w.unindex(id);
   item.removed = true;
+  dGeomDestroy(item.geom);
+  item.geom = nullptr;
 }
 
 int PhysicsWorld::commit(const Body& spawn, const SettleResult& settled) {
   Impl& w = *impl_;
   for (std::size_t k = 0; k < settled.woken.size(); ++k) w.move(settled.woken[k], settled.wokenPoses[k]);
   w.items.push_back(w.makeItem(spawn, settled.pose));
+  w.items.back().geom = w.makeGeom(w.items.back(), nullptr);
   const int id = static_cast<int>(w.items.size() - 1);
   w.index(id);
   return id;
@@ -683,14 +714,15 @@ double PhysicsWorld::contactDepth(int id, const Vec3& offset) {
   for (int i = 0; i < dSpaceGetNumGeoms(w.furnitureSpace); ++i) touch(dSpaceGetGeom(w.furnitureSpace, i));
   for (int other : w.near(expanded(boxBounds(shifted.box), 0.01))) {
     if (other == id) continue;
-    dGeomID g = w.makeGeom(w.items[static_cast<std::size_t>(other)], nullptr);
-    touch(g);
-    dGeomDestroy(g);
+    const Impl::Item& o = w.items[static_cast<std::size_t>(other)];
+    setGeomPose(o.geom, {o.box.centre, o.box.rotation * Impl::cylinderTurn(o)});
+    touch(o.geom);
   }
   dGeomDestroy(probe);
   return deepest;
 }
 
+const PhysicsStats& PhysicsWorld::stats() const { return impl_->stats; }
 std::size_t PhysicsWorld::itemCount() const { return impl_->items.size(); }
 Pose PhysicsWorld::itemPose(int id) const { return poseOf(impl_->items.at(static_cast<std::size_t>(id)).box); }
 const OrientedBox& PhysicsWorld::itemBox(int id) const { return impl_->items.at(static_cast<std::size_t>(id)).box; }
@@ -698,15 +730,15 @@ const OrientedBox& PhysicsWorld::itemBox(int id) const { return impl_->items.at(
 std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, const Context* context) {
   Impl& w = *impl_;
   initPhysicsForThread();
-  std::vector<dGeomID> geoms;
+  std::vector<dGeomID> lent;
   std::vector<dBodyID> bodies;
   std::vector<int> ids;  // of the items in the settle, in order
   for (std::size_t i = 0; i < w.items.size(); ++i) {
     const auto& item = w.items[i];
     if (item.removed) continue;
     ids.push_back(static_cast<int>(i));
-    geoms.push_back(w.makeGeom(item, w.dynamicSpace));
-    bodies.push_back(w.makeBody(geoms.back(), item));
+    lent.push_back(w.lend(static_cast<int>(i), w.dynamicSpace));
+    bodies.push_back(w.makeBody(lent.back(), item));
     // Items at rest are put to sleep (ODE's auto-disable, on the speed averaged over the rest
     // window) and cost nothing until something moving touches them and ODE wakes them.
     dBodyID b = bodies.back();
@@ -722,7 +754,7 @@ std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, con
     w.run(bodies, steps, -INFINITY, context);
   } catch (const Cancelled&) {
     dJointGroupEmpty(w.contacts);
-    Impl::release(geoms, bodies);  // the placed items keep their poses from before the settle
+    Impl::release(lent, nullptr, bodies);  // the placed items keep their poses from before the settle
     throw;
   }
   std::vector<int> moved;
@@ -732,7 +764,7 @@ std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, con
     if (length(after.position - w.items[static_cast<std::size_t>(id)].box.centre) > tolerance) moved.push_back(id);
     w.move(id, after);
   }
-  Impl::release(geoms, bodies);
+  Impl::release(lent, nullptr, bodies);
   return moved;
 }
 

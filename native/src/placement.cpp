@@ -38,6 +38,10 @@ constexpr double kSpawnGap = 0.001;  // dropped from 1 mm above its support
 constexpr double kSupportTolerance = 0.002;
 constexpr double kCornerAllowance = 0.005;
 constexpr double kExpectedDisruption = 0.8;
+// A candidate is settled only when its prediction beats the best settled pose by more than this
+// (of fitness, in [0, 1]): closer, the settle cannot change which pose is placed by a margin
+// anyone would see, and each costs a physics run.
+constexpr double kWorthSettling = 0.01;
 constexpr double kFallAllowance = 0.01;  // an item this far below its region has fallen off it
 // Footprint samples this much lower per metre from the centre still support: an item over a
 // small step (a pile's edge) comes to rest tilted, not tipped. tan(7 degrees); measured on the
@@ -602,6 +606,7 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
       return std::hypot(t.x - g.x, t.y - g.y) < near && t.face == g.face && turn < 10.0;
     });
   };
+  auto hopeless = [&] { return !out.placed && out.candidatesSettled >= settings_.failedSettlesBeforeGivingUp; };
   const int share = std::max(1, settings_.settleShare);
   const int expected = std::max(2, budget.population) * std::max(1, budget.generations);
   const int quota = std::clamp(expected / share, settings_.minSettles, settings_.maxSettles);
@@ -609,8 +614,10 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
     ga.step();
     // Surrogate correction: each generation's best prediction is settled and scored for real,
     // so the search cannot keep chasing a score that only the prediction believes.
-    if (!settings_.screening || out.candidatesSettled >= quota - 2) continue;
+    if (!settings_.screening || out.candidatesSettled >= quota - 2 || hopeless()) continue;
     auto& best = static_cast<GARealGenome&>(ga.population().best());
+    // A prediction not clearly better than what has settled acceptably cannot improve on it.
+    if (out.placed && best.score() <= out.evaluation.fitness + kWorthSettling) continue;
     const Genome g = decode(best);
     if (alreadyTried(g)) continue;
     const std::optional<Landing> landing = land(item, site, g);
@@ -644,7 +651,10 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
     const int fill = std::clamp(out.candidatesEvaluated / share, std::min(settings_.minSettles, out.candidatesEvaluated),
                                 settings_.maxSettles);
     std::size_t next = 0;
-    for (int limit = fill; out.candidatesSettled < limit && next < seen.size(); ++next) {
+    for (int limit = fill; out.candidatesSettled < limit && next < seen.size() && !hopeless(); ++next) {
+      // Predictions come best first: once one settled acceptably at least as well as the best
+      // prediction left, no later one can do better, as far as predictions tell.
+      if (out.placed && out.evaluation.fitness + kWorthSettling >= seen[next].evaluation.fitness) break;
       if (alreadyTried(seen[next].genome)) continue;
       settleCandidate(seen[next].genome, seen[next].spawn);
       if (out.candidatesSettled == limit && !out.placed && limit == fill) limit += std::max(1, fill / 2);

@@ -60,6 +60,7 @@ struct JobResult {
   std::int64_t candidatesEvaluated = 0;    // GA candidates scored, over all items
   std::int64_t candidatesSettled = 0;      // of which ODE settled
   std::int64_t posesPredicted = 0;         // poses the screening scored by prediction
+  PhysicsStats physics;                    // of placement's settles (not the final settle)
   std::uint64_t seed = 0;
   SceneAnalysis analysis;
 };

@@ -2,6 +2,7 @@
 // The physical world (ODE, paper 4.1): furniture as static trimeshes, placed clutter frozen into
 // static geometry, and candidates settled as dynamic bodies together with only the placed items
 // near them, so that the cost of a settle does not grow with the clutter already placed.
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -19,7 +20,9 @@ enum class CollisionShape { Box, ConvexHull, Auto };
 
 struct PhysicsSettings {
   double timeStep = 1.0 / 240.0;
-  int maxSteps = 240;           // 1 simulated second: a candidate still moving then slides or rocks
+  // Half a simulated second: a candidate still moving then slides or rocks. In a dense room most
+  // settles that reached 240 steps never rested; of those that did, 10% needed more than 120.
+  int maxSteps = 120;
   int contactsPerPair = 16;     // with furniture; fewer let a box on a fine trimesh spin forever
   int solverIterations = 40;    // of dWorldQuickStep
   double friction = 0.5;         // below Bullet's checks (0.8), so what rests here rests there
@@ -77,6 +80,17 @@ struct SettleResult {
   std::vector<Movement> moved;   // and how far each moved
 };
 
+// What the settles cost, summed over a world's life: for finding where placement's time goes.
+struct PhysicsStats {
+  std::int64_t settles = 0;
+  std::int64_t steps = 0;         // solver steps over all settles
+  std::int64_t bodySteps = 0;     // dynamic bodies times steps: what QuickStep's cost follows
+  std::int64_t woken = 0;         // placed items that joined a settle as bodies
+  std::int64_t context = 0;       // placed items that joined a settle as static geometry
+  std::int64_t unrested = 0;      // settles that ran to the step limit or fell
+  std::int64_t contacts = 0;      // contact joints made over all steps
+};
+
 class PhysicsWorld {
  public:
   PhysicsWorld(const std::vector<SceneObject>& furniture, const PhysicsSettings& settings);
@@ -108,6 +122,7 @@ class PhysicsWorld {
   // Takes placed item `id` out of the world (one that would not rest); its id stays unused.
   void remove(int id);
 
+  const PhysicsStats& stats() const;
   std::size_t itemCount() const;
   Pose itemPose(int id) const;
   const OrientedBox& itemBox(int id) const;
