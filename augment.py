@@ -169,6 +169,10 @@ def main(argv):
         render.render_still(scene, paths["after"], show_clutter=True, show_regions=False)
         if args.side_by_side:
             render.side_by_side(paths["before"], paths["after"], paths["side_by_side"])
+    if args.annotations or args.instance_pass:  # ids go into the saved .blend: label before saving
+        from clutter_panel import annotations
+        annotations.label(bpy.context, job, input_path, args.annotations, args.instance_pass,
+                          {"output": os.path.abspath(args.output), "seconds": job.seconds})
     os.makedirs(os.path.dirname(os.path.abspath(args.output)), exist_ok=True)
     bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(args.output), copy=True)
     print(f"Clutter: saved {args.output}")

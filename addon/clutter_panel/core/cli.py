@@ -56,6 +56,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--engine", choices=("workbench", "cycles"), default="workbench", help="render engine")
     p.add_argument("--resolution", type=int, nargs=2, metavar=("W", "H"), default=(960, 600))
     p.add_argument("--report", metavar="REPORT.json", help="write the full result as JSON")
+    p.add_argument("--annotations", metavar="ANNOTATIONS.json",
+                   help="write every placed item's labels and the furniture's (schema in the README)")
+    p.add_argument("--instance-pass", metavar="IDS.png",
+                   help="render the instance ids (Cycles object index) from the camera as a 16-bit grey PNG")
     p.add_argument("--furniture", metavar="COLL",
                    help="furniture collection (default: every visible mesh outside the library and the output)")
     p.add_argument("--output-collection", metavar="COLL", default="Clutter",
@@ -128,12 +132,14 @@ def parse(argv: Sequence[str], input_path: str = "") -> argparse.Namespace:
         raise UsageError(f"--output must name a .blend file, not {args.output!r}")
     if _same_file(args.output, input_path) and not args.overwrite:
         raise UsageError(f"--output {args.output} is the input scene; refusing to overwrite it (add --overwrite)")
-    for name in ("report", "render"):
+    for name in ("report", "render", "annotations", "instance_pass"):
         path = getattr(args, name)
         if path and _same_file(path, input_path):
-            raise UsageError(f"--{name} {path} is the input scene")
-    if args.render and not args.render.lower().endswith(".png"):
-        raise UsageError(f"--render must name a .png file, not {args.render!r}")
+            raise UsageError(f"--{name.replace('_', '-')} {path} is the input scene")
+    for name in ("render", "instance_pass"):
+        path = getattr(args, name)
+        if path and not path.lower().endswith(".png"):
+            raise UsageError(f"--{name.replace('_', '-')} must name a .png file, not {path!r}")
     if args.side_by_side and not args.render:
         raise UsageError("--side-by-side needs --render")
     if args.tags and not os.path.isfile(args.tags):
