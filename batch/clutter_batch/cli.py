@@ -1,0 +1,61 @@
+"""The batch command: ``python3 -m clutter_batch MANIFEST [--scheduler tcp://HOST:PORT] [--dry-run]``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Optional, Sequence
+
+from . import manifest, runner
+
+EXIT_FAILED = 1  # some job failed (the others finished); see the summary
+EXIT_USAGE = 2   # bad arguments or manifest: nothing ran
+
+EPILOG = """\
+examples:
+  scripts/batch.sh batch.toml                       # a LocalCluster, one worker per core
+  scripts/batch.sh batch.toml --dry-run             # list the jobs and whether each is done
+  scripts/batch.sh batch.toml --scheduler tcp://10.0.0.5:8786
+exit codes: 0 every job done (now or before), 1 some job failed, 2 bad arguments or manifest."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="scripts/batch.sh", epilog=EPILOG,
+                                description="Run augment.py over every scene x seed x setting of a manifest "
+                                            "(TOML or JSON) on Dask; a re-run skips the jobs already done.",
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("manifest", help="the batch manifest, .toml or .json")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="run on this existing Dask cluster (its workers need Blender, this repository at the "
+                        "same path and the output folder shared) instead of a local one")
+    p.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: one per core)")
+    p.add_argument("--blender", metavar="PATH", help="the Blender executable (default: the manifest's, else blender)")
+    p.add_argument("--dry-run", action="store_true", help="list the jobs, their state and commands; run nothing")
+    return p
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    args = build_parser().parse_args(argv)
+    if args.workers is not None and args.workers < 1:
+        print("batch: error: --workers must be at least 1", file=sys.stderr)
+        return EXIT_USAGE
+    if args.workers is not None and args.scheduler:
+        print("batch: error: --workers is for the local cluster, not with --scheduler", file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        man = manifest.load(args.manifest)
+    except manifest.ManifestError as exc:
+        print(f"batch: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    if args.blender:
+        man.blender = args.blender
+    if args.dry_run:
+        return runner.dry_run(man, sys.stdout)
+    try:
+        result = runner.run(man, scheduler=args.scheduler, workers=args.workers)
+    except runner.BatchError as exc:
+        print(f"batch: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    if result["interrupted"]:
+        return 130
+    return EXIT_FAILED if result["counts"]["failed"] else 0

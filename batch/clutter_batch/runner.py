@@ -1,0 +1,217 @@
+"""Drive a batch on Dask distributed: skip what is done, run the rest, show progress, summarise.
+
+By default a LocalCluster on the loopback interface with one single-threaded worker process per
+core (each job is one Blender, which gets ``threads`` threads); ``scheduler`` names an existing
+cluster instead. Dask reruns the task of a worker that dies, and the worker module makes a rerun
+safe (see worker).
+"""
+
+from __future__ import annotations
+
+import fcntl
+import logging
+import os
+import shutil
+import sys
+import time
+from typing import Any, Dict, List, Optional, TextIO
+
+from . import manifest as manifest_mod
+from . import summary, worker
+
+POLL_SECONDS = 0.5
+
+
+class BatchError(RuntimeError):
+    """A batch that cannot start (its output is locked, Blender is missing, ...)."""
+
+
+def _duration(seconds: float) -> str:
+    seconds = int(round(seconds))
+    h, rest = divmod(seconds, 3600)
+    m, s = divmod(rest, 60)
+    return f"{h}h{m:02d}m" if h else (f"{m}m{s:02d}s" if m else f"{s}s")
+
+
+def progress_line(done: int, failed: int, skipped: int, total: int, elapsed: float) -> str:
+    """One line: how many jobs are done, failed, skipped and remaining, the rate and the ETA."""
+    finished = done + failed
+    remaining = total - finished - skipped
+    text = f"batch: {done} done, {failed} failed, {skipped} skipped, {remaining} remaining of {total}"
+    if finished and elapsed > 0:
+        rate = finished / elapsed
+        text += f" | {rate * 60:.1f} jobs/min"
+        text += f" | ETA {_duration(remaining / rate)}" if remaining else f" | took {_duration(elapsed)}"
+    elif remaining:
+        text += " | ETA --"
+    return text
+
+
+class Progress:
+    """Rewrites one line on a terminal; elsewhere (a log) prints a line when the counts change."""
+
+    def __init__(self, stream: TextIO, total: int, skipped: int):
+        self.stream, self.total, self.skipped = stream, total, skipped
+        self.tty = hasattr(stream, "isatty") and stream.isatty()
+        self.t0 = time.monotonic()
+        self.last = None
+
+    def show(self, done: int, failed: int, final: bool = False) -> None:
+        line = progress_line(done, failed, self.skipped, self.total, time.monotonic() - self.t0)
+        if self.tty:
+            self.stream.write("\r" + line.ljust(len(self.last or "")) + ("\n" if final else ""))
+        elif (done, failed) != self.last or (final and self.last is None):
+            self.stream.write(line + "\n")
+        self.last = line if self.tty else (done, failed)
+        self.stream.flush()
+
+
+def run_settings(man: manifest_mod.Manifest) -> Dict[str, Any]:
+    """What every job of the batch shares, as the worker reads it."""
+    return {"output": man.output, "blender": man.blender, "augment": man.augment, "timeout": man.timeout,
+            "retries": man.retries, "threads": man.threads}
+
+
+def _lock(output: str):
+    os.makedirs(output, exist_ok=True)
+    fh = open(os.path.join(output, ".batch.lock"), "w")
+    try:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        fh.close()
+        raise BatchError(f"another batch is running on {output}")
+    return fh
+
+
+def _remove_temporaries(output: str) -> int:
+    found = worker.temp_dirs(output)
+    for d in found:
+        shutil.rmtree(d, ignore_errors=True)
+    return len(found)
+
+
+def _skipped_row(job: manifest_mod.Job, record: Dict[str, Any], output: str) -> Dict[str, Any]:
+    row = {k: record.get(k) for k in summary.COLUMNS}
+    row.update(outcome="skipped", folder=worker.job_dir(output, job.name), error="")
+    return row
+
+
+def _lost_row(job: manifest_mod.Job, output: str, exc: BaseException) -> Dict[str, Any]:
+    """The row of a task Dask itself gave up on (its workers kept dying, or it was cancelled)."""
+    log = worker.log_path(output, job.name)
+    return {"name": job.name, "scene": job.scene, "seed": job.seed, "settings_hash": job.settings_hash,
+            "outcome": "failed", "placed": None, "rejected": None, "seconds": None, "attempts": None,
+            "host": None, "folder": worker.job_dir(output, job.name), "log": log,
+            "error": f"{type(exc).__name__}: {exc}", "log_tail": worker.log_tail(log)}
+
+
+def dry_run(man: manifest_mod.Manifest, out: TextIO) -> int:
+    settings = run_settings(man)
+    todo = 0
+    for job in man.jobs:
+        d = job.to_dict()
+        state = "done" if worker.finished(worker.job_dir(man.output, job.name), d) else "todo"
+        todo += state == "todo"
+        scene = job.scene or manifest_mod.DEMO
+        out.write(f"{state:4}  {job.name}  scene={scene} seed={job.seed}\n")
+        out.write("      " + " ".join(worker.command(d, settings, worker.job_dir(man.output, job.name))) + "\n")
+    out.write(f"{len(man.jobs)} jobs, {todo} to run, {len(man.jobs) - todo} done, output {man.output}\n")
+    return 0
+
+
+def local_cluster(workers: Optional[int] = None):
+    """A LocalCluster on 127.0.0.1, one single-threaded worker process per core by default."""
+    from distributed import LocalCluster
+
+    return LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                        host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
+
+
+def run(man: manifest_mod.Manifest, scheduler: Optional[str] = None, workers: Optional[int] = None,
+        client=None, out: TextIO = sys.stderr) -> Dict[str, Any]:
+    """Run the batch; returns the summary (its counts and rows). ``client`` reuses a Dask client."""
+    lock = _lock(man.output)
+    try:
+        return _run_locked(man, scheduler, workers, client, out)
+    finally:
+        lock.close()
+
+
+def _run_locked(man, scheduler, workers, client, out) -> Dict[str, Any]:
+    settings = run_settings(man)
+    if client is None and scheduler is None:
+        if shutil.which(man.blender) is None:
+            raise BatchError(f"Blender not found: {man.blender!r} (set blender in the manifest or --blender)")
+        if not os.path.isfile(man.augment):
+            raise BatchError(f"augment.py not found: {man.augment}")
+    t0 = time.monotonic()
+    removed = _remove_temporaries(man.output)
+    if removed:
+        out.write(f"batch: removed {removed} unfinished attempt folder(s) of an earlier run\n")
+    rows: List[Dict[str, Any]] = []
+    todo = []
+    for job in man.jobs:
+        record = worker.finished(worker.job_dir(man.output, job.name), job.to_dict())
+        if record is not None:
+            rows.append(_skipped_row(job, record, man.output))
+        else:
+            todo.append(job)
+    progress = Progress(out, len(man.jobs), len(rows))
+    done = failed = 0
+    interrupted = False
+    if todo:
+        own_cluster = own_client = None
+        try:
+            if client is None:
+                from distributed import Client
+
+                own_cluster = local_cluster(workers) if scheduler is None else None
+                own_client = client = Client(own_cluster if own_cluster is not None else scheduler)
+            _ship_worker_module()
+            futures = {client.submit(worker.run_job, job.to_dict(), settings, key=f"clutter-{job.name}-{os.urandom(4).hex()}",
+                                     pure=False): job for job in todo}
+            progress.show(0, 0)
+            while futures:
+                time.sleep(POLL_SECONDS)
+                for fut in [f for f in futures if f.done()]:
+                    job = futures.pop(fut)
+                    try:
+                        row = fut.result()
+                    except Exception as exc:  # noqa: BLE001 - Dask gave up on the task: record it, go on
+                        row = _lost_row(job, man.output, exc)
+                    rows.append(row)
+                    if row["outcome"] == "failed":
+                        failed += 1
+                    else:
+                        done += 1
+                progress.show(done, failed)
+        except KeyboardInterrupt:
+            interrupted = True
+            for fut, job in futures.items():
+                fut.cancel()
+                rows.append(dict(_lost_row(job, man.output, KeyboardInterrupt("interrupted")), outcome="interrupted"))
+        finally:
+            if own_client is not None:
+                own_client.close()
+            if own_cluster is not None:
+                own_cluster.close()
+        if not interrupted:
+            _remove_temporaries(man.output)  # attempts cut short by a dead worker: their job ran again
+    progress.show(done, failed, final=True)
+    meta = {"manifest": man.path, "output": man.output, "seconds": time.monotonic() - t0,
+            "scheduler": scheduler or "local"}
+    for r in rows:
+        r["scene"] = r["scene"] or manifest_mod.DEMO
+    paths = summary.write(man.output, rows, meta)
+    for r in rows:
+        if r["outcome"] == "failed":
+            out.write(f"batch: FAILED {r['name']}: {r['error']} (log {r['log']})\n")
+    out.write(f"batch: summary {paths['csv']} and {paths['json']}\n")
+    return {"counts": summary.counts(rows), "rows": rows, "paths": paths, "interrupted": interrupted}
+
+
+def _ship_worker_module() -> None:
+    """Send the worker module's code with each task, so a cluster needs no copy of this package."""
+    import cloudpickle
+
+    cloudpickle.register_pickle_by_value(worker)
