@@ -1,0 +1,48 @@
+#!/usr/bin/python3
+"""A stand-in for ``blender -b [scene] -P augment.py -- ...`` that writes what augment.py writes,
+in a fraction of a second, so the worker's retries, time limit and publishing are tested fast.
+
+FAKE_BLENDER_MODE picks a behaviour: "ok"; "fail-once" (exit 1 on the first attempt of a job,
+counted in FAKE_BLENDER_STATE); "fail" (always exit 1); "usage" (exit 2); "hang" (sleep); "partial"
+(exit 0 having written no annotations).
+"""
+
+import json
+import os
+import sys
+import time
+
+args = sys.argv[sys.argv.index("--") + 1:]
+opts = {}
+for i, a in enumerate(args):
+    if a.startswith("--") and i + 1 < len(args) and not args[i + 1].startswith("--"):
+        opts[a] = args[i + 1]
+mode = os.environ.get("FAKE_BLENDER_MODE", "ok")
+print("fake blender", " ".join(sys.argv[1:]), flush=True)
+if mode == "hang":
+    time.sleep(60)
+if mode == "fail-once":
+    state = os.path.join(os.environ["FAKE_BLENDER_STATE"], os.path.basename(os.path.dirname(opts["--output"])).split(".tmp-")[0])
+    if not os.path.exists(state):
+        open(state, "w").close()
+        print("Traceback: a first attempt that fails", flush=True)
+        sys.exit(1)
+if mode == "fail":
+    print("error: this job always fails", flush=True)
+    sys.exit(1)
+if mode == "usage":
+    print("augment.py: error: bad arguments", flush=True)
+    sys.exit(2)
+with open(opts["--output"], "wb") as fh:
+    fh.write(b"BLENDER-v304" + os.urandom(64))
+placed = [{"item": "books/novel"}] * 2
+with open(opts["--report"], "w") as fh:
+    json.dump({"placed": placed, "rejected": [{"reason": "full"}], "summary": "placed 2, rejected 1"}, fh)
+if mode != "partial":
+    with open(opts["--annotations"], "w") as fh:
+        json.dump({"items": placed, "seed": int(opts["--seed"])}, fh)
+if "--render" in opts:
+    for k in ("before", "regions", "after"):
+        open(opts["--render"][:-4] + f"_{k}.png", "wb").write(b"png")
+if "--instance-pass" in opts:
+    open(opts["--instance-pass"], "wb").write(b"png")
