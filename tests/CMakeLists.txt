@@ -4,3 +4,8 @@ add_subdirectory(cpp)
 add_test(NAME python_module
          COMMAND ${Python_EXECUTABLE} -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(python_module PROPERTIES ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1" TIMEOUT 300)
+# The batch runner: manifest, worker and summary (a fake Blender), then Dask with real Blender.
+add_test(NAME batch
+         COMMAND ${Python_EXECUTABLE} -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/batch)
+set_tests_properties(batch PROPERTIES ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;CLUTTER_BLENDER=${CLUTTER_BLENDER}"
+                     TIMEOUT 600)

@@ -51,7 +51,8 @@ def test_summary_lists_every_job(tmp_path):
          "rejected": 0, "seconds": 3.0, "attempts": 1, "host": "n2", "folder": "f", "log": "l", "error": ""},
     ]
     paths = summary.write(str(tmp_path), rows, {"manifest": "m.toml"})
-    doc = json.loads(open(paths["json"]).read())
+    with open(paths["json"]) as fh:
+        doc = json.load(fh)
     assert doc["counts"] == {"done": 1, "skipped": 1, "failed": 1, "interrupted": 0}
     assert [r["name"] for r in doc["jobs"]] == ["a", "b", "c"] and doc["jobs"][1]["log_tail"] == "Traceback"
     with open(paths["csv"], newline="") as fh:
