@@ -66,3 +66,15 @@ def test_check_finds_what_is_missing():
     del doc["items"][0]["region"]
     assert core.check(doc) == ["items[0] lacks region"]
     assert core.check({"schema": "other"})[0].startswith("schema is 'other'")
+
+
+def test_augment_options_for_annotations_and_the_id_pass():
+    from clutter_panel.core import cli
+
+    args = cli.parse(["--output", "o.blend", "--annotations", "a.json", "--instance-pass", "ids.png"])
+    assert (args.annotations, args.instance_pass) == ("a.json", "ids.png")
+    assert cli.parse(["--output", "o.blend"]).annotations is None
+    with pytest.raises(cli.UsageError, match="--instance-pass must name a .png file"):
+        cli.parse(["--output", "o.blend", "--instance-pass", "ids.exr"])
+    with pytest.raises(cli.UsageError, match="--annotations in.blend is the input scene"):
+        cli.parse(["--output", "o.blend", "--library", "L", "--annotations", "in.blend"], "in.blend")
