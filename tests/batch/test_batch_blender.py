@@ -191,3 +191,40 @@ furniture = "Furniture"
     ann = json.loads((tmp_path / "out" / "jobs" / doc["jobs"][-1]["name"] / "annotations.json").read_text())
     assert ann["scene"] == "room.blend" and {f["object"] for f in ann["furniture"]} >= {"desk", "sofa", "bookcase"}
     assert all(i["source"]["object"] and i["class_path"] for i in ann["items"])
+
+
+def test_an_existing_cluster_named_by_scheduler(tmp_path, blender):
+    """dask-scheduler and a dask-worker on loopback, as on a cluster; the worker has no copy of the
+    batch package on its path, so the tasks must bring their code."""
+    import importlib.util
+
+    from distributed import Client
+
+    env = {k: v for k, v in ENV.items() if k != "PYTHONPATH"}
+    info = tmp_path / "scheduler.json"
+    procs = [subprocess.Popen(["dask-scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                               "--scheduler-file", str(info)], cwd=tmp_path, env=env,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        deadline = time.monotonic() + 60
+        while not info.is_file() and time.monotonic() < deadline:
+            time.sleep(0.2)
+        procs.append(subprocess.Popen(["dask-worker", "--scheduler-file", str(info), "--nthreads", "1",
+                                       "--nworkers", "1", "--no-dashboard", "--host", "127.0.0.1"],
+                                      cwd=tmp_path, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        address = json.loads(info.read_text())["address"]
+        with Client(address, timeout=60) as client:
+            client.wait_for_workers(1, timeout=60)
+            assert list(client.run(importlib.util.find_spec, "clutter_batch").values()) == [None]
+        (tmp_path / "batch.json").write_text(json.dumps({
+            "output": "out", "scenes": ["@demo"], "seeds": [5, 6], "count": 3, "blender": blender}))
+        p = subprocess.run([os.path.join(REPO, "scripts", "batch.sh"), "batch.json", "--scheduler", address],
+                           cwd=tmp_path, capture_output=True, text=True, timeout=300, env=ENV)
+        assert p.returncode == 0, p.stdout + p.stderr
+        doc = json.loads((tmp_path / "out" / "summary.json").read_text())
+        assert doc["counts"]["done"] == 2 and doc["scheduler"] == address
+        assert "2 done, 0 failed, 0 skipped, 0 remaining of 2" in p.stderr
+    finally:
+        for proc in reversed(procs):
+            proc.terminate()
+            proc.wait(timeout=30)
