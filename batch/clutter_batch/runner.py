@@ -159,6 +159,8 @@ def _run_locked(man, scheduler, workers, client, out) -> Dict[str, Any]:
     progress = Progress(out, len(man.jobs), len(rows))
     done = failed = 0
     interrupted = False
+    futures: Dict[Any, manifest_mod.Job] = {}
+    address = scheduler or (client.scheduler.address if client is not None else "local")
     if todo:
         own_cluster = own_client = None
         try:
@@ -199,7 +201,7 @@ def _run_locked(man, scheduler, workers, client, out) -> Dict[str, Any]:
             _remove_temporaries(man.output)  # attempts cut short by a dead worker: their job ran again
     progress.show(done, failed, final=True)
     meta = {"manifest": man.path, "output": man.output, "seconds": time.monotonic() - t0,
-            "scheduler": scheduler or "local"}
+            "scheduler": address}
     for r in rows:
         r["scene"] = r["scene"] or manifest_mod.DEMO
     paths = summary.write(man.output, rows, meta)

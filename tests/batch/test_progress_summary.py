@@ -6,6 +6,8 @@ import csv
 import io
 import json
 
+import pytest
+
 from clutter_batch import runner, summary
 
 
@@ -60,3 +62,11 @@ def test_summary_lists_every_job(tmp_path):
     assert [(r["name"], r["outcome"], r["placed"], r["rejected"]) for r in table] == [
         ("a", "done", "5", "1"), ("b", "failed", "", ""), ("c", "skipped", "4", "0")]
     assert table[1]["error"] == "Blender exited with code 1" and list(table[0]) == summary.COLUMNS
+
+
+def test_one_batch_at_a_time_on_an_output_folder(tmp_path):
+    lock = runner._lock(str(tmp_path))
+    with pytest.raises(runner.BatchError, match="another batch is running on"):
+        runner._lock(str(tmp_path))
+    lock.close()
+    runner._lock(str(tmp_path)).close()
