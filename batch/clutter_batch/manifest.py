@@ -237,7 +237,8 @@ def from_dict(data: Dict[str, Any], base: str, path: str = "manifest") -> Manife
     render = dict(_field(path, "render", data.get("render", {}), dict, "a table"))
     unknown = sorted(set(render) - RENDER_KEYS)
     if unknown:
-        raise ManifestError(f"{path}: render: unknown field {', '.join(unknown)} (known: {', '.join(sorted(RENDER_KEYS))})")
+        raise ManifestError(f"{path}: render: unknown field {', '.join(unknown)} "
+                            f"(known: {', '.join(sorted(RENDER_KEYS))})")
     images = bool(_field(path, "render.images", render.get("images", False), bool, "true or false"))
     ids = bool(_field(path, "render.instance_pass", render.get("instance_pass", False), bool, "true or false"))
     if "resolution" in render:

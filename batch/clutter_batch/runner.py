@@ -168,10 +168,13 @@ def _run_locked(man, scheduler, workers, client, out) -> Dict[str, Any]:
                 from distributed import Client
 
                 own_cluster = local_cluster(workers) if scheduler is None else None
-                own_client = client = Client(own_cluster if own_cluster is not None else scheduler)
+                try:
+                    own_client = client = Client(own_cluster if own_cluster is not None else scheduler)
+                except OSError as exc:  # a scheduler that does not answer: distributed's TimeoutError is one
+                    raise BatchError(f"cannot reach the Dask scheduler {scheduler}: {exc}") from exc
             _ship_worker_module()
-            futures = {client.submit(worker.run_job, job.to_dict(), settings, key=f"clutter-{job.name}-{os.urandom(4).hex()}",
-                                     pure=False): job for job in todo}
+            futures = {client.submit(worker.run_job, job.to_dict(), settings, pure=False,
+                                     key=f"clutter-{job.name}-{os.urandom(4).hex()}"): job for job in todo}
             progress.show(0, 0)
             while futures:
                 time.sleep(POLL_SECONDS)
@@ -189,9 +192,12 @@ def _run_locked(man, scheduler, workers, client, out) -> Dict[str, Any]:
                 progress.show(done, failed)
         except KeyboardInterrupt:
             interrupted = True
-            for fut, job in futures.items():
+            for fut in futures:
                 fut.cancel()
-                rows.append(dict(_lost_row(job, man.output, KeyboardInterrupt("interrupted")), outcome="interrupted"))
+            reported = {r["name"] for r in rows}
+            for job in todo:
+                if job.name not in reported:
+                    rows.append(dict(_lost_row(job, man.output, KeyboardInterrupt("interrupted")), outcome="interrupted"))
         finally:
             if own_client is not None:
                 own_client.close()

@@ -22,7 +22,8 @@ print("fake blender", " ".join(sys.argv[1:]), flush=True)
 if mode == "hang":
     time.sleep(60)
 if mode == "fail-once":
-    state = os.path.join(os.environ["FAKE_BLENDER_STATE"], os.path.basename(os.path.dirname(opts["--output"])).split(".tmp-")[0])
+    job = os.path.basename(os.path.dirname(opts["--output"])).split(".tmp-")[0]
+    state = os.path.join(os.environ["FAKE_BLENDER_STATE"], job)
     if not os.path.exists(state):
         open(state, "w").close()
         print("Traceback: a first attempt that fails", flush=True)

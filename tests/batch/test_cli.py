@@ -37,3 +37,11 @@ def test_bad_input_exits_2(tmp_path):
     (tmp_path / "c.toml").write_text('output = "out"\nscenes = ["@demo"]\nseeds = [1]\nblender = "no-such-blender"\n')
     p = run("c.toml", cwd=tmp_path)
     assert p.returncode == 2 and "Blender not found: 'no-such-blender'" in p.stderr
+
+
+def test_a_scheduler_that_does_not_answer_exits_2(tmp_path):
+    (tmp_path / "b.toml").write_text('output = "out"\nscenes = ["@demo"]\nseeds = [1]\n')
+    env = dict(os.environ, DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT="2s")
+    p = subprocess.run([BATCH, "b.toml", "--scheduler", "tcp://127.0.0.1:1"], cwd=tmp_path, env=env,
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2 and "cannot reach the Dask scheduler tcp://127.0.0.1:1" in p.stderr
