@@ -47,13 +47,24 @@ def assert_all_finished(man):
     assert sorted(os.listdir(os.path.join(man.output, "jobs"))) == sorted(j.name for j in man.jobs)
 
 
+def _png_size(path):
+    with open(path, "rb") as fh:
+        head = fh.read(24)
+    assert head[:8] == b"\x89PNG\r\n\x1a\n"
+    return int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+
+
 def test_demo_batch_completes_skips_on_rerun_and_matches_augment(tmp_path, blender, cluster_client):
-    man = demo_manifest(tmp_path, blender)
+    man = demo_manifest(tmp_path, blender, render={"images": True, "instance_pass": True, "resolution": [160, 100]})
     result = runner.run(man, client=cluster_client, out=io.StringIO())
     assert result["counts"]["done"] == 4, failures(result)
     assert_all_finished(man)
     with open(result["paths"]["csv"]) as fh:
         assert len(fh.read().splitlines()) == 5
+    for job in man.jobs:  # the id pass beside the RGB renders, pixel for pixel
+        folder = worker.job_dir(man.output, job.name)
+        assert _png_size(os.path.join(folder, "instance_ids.png")) == _png_size(
+            os.path.join(folder, "render_after.png")) == (160, 100)
 
     # A second run finds every job done and runs nothing: no log grows.
     logs = {p: os.path.getsize(p) for p in (os.path.join(man.output, "logs", f"{j.name}.log") for j in man.jobs)}
