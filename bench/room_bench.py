@@ -1,7 +1,7 @@
 """Placement cost and plausibility on a real room, in Blender (issues 8 and 12).
 
     blender -b --factory-startup -P bench/room_bench.py -- [--counts 60 200 1000] [--repeats 3]
-        [--shapes default box] [--seed 1] [--threads 0] [--judge-max 1000] [--no-judge] [--report out.json]
+        [--shapes default box] [--seed 1] [--threads 0] [--thread-check 100] [--judge-max 1000] [--no-judge] [--report out.json]
 
 It builds the room of blender_tests/room.py (a 5 x 5 x 2.7 m shell with seven pieces of
 ../shared/assets furniture) and the whole clutter library (42 models), then runs the add-on's
@@ -19,6 +19,8 @@ already listed is run once. Per count and shape it prints:
   steps, bodies, woken and context items per settle;
 * the ratio of that cost at the largest count to the cost at the smallest (60 by default; issue
   12's target is 1.5 or less);
+* with ``--thread-check N``: N items on 1 and on 2 threads, the speed-up and whether every placed
+  matrix and counter is the same bit for bit;
 * the judge's figures (../shared/tools/judge.py in a fresh Blender) for the first repeat, unless
   ``--no-judge`` or the count is above ``--judge-max``.
 
@@ -60,6 +62,9 @@ def parse():
                     help="'default' and/or " + ", ".join(COLLISION_SHAPES))
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--threads", type=int, default=Settings().threads)
+    ap.add_argument("--thread-check", type=int, metavar="COUNT",
+                    help="also run COUNT items of the default shape on 1 and 2 threads: the speed-up, and "
+                         "whether the results are the same bit for bit")
     ap.add_argument("--judge-max", type=int, default=1000, help="judge only counts up to this")
     ap.add_argument("--no-judge", action="store_true")
     ap.add_argument("--assets", default=ASSETS)
@@ -98,6 +103,7 @@ def run_once(props, count, shape, seed, threads):
     return {"asked": count, "placed": len(r.placed), "rejected": len(r.rejected), "reasons": reasons,
             "placement_s": timings.get("placement", float("nan")), "native_s": sum(timings.values()),
             "timings": timings, "counters": dict(r.counters),
+            "poses": [(p.item_path, tuple(tuple(row) for row in p.matrix)) for p in r.placed],
             "mean_fitness": statistics.fmean(p.fitness for p in r.placed) if r.placed else float("nan"), "unsettled": len(r.unsettled), "wall_s": wall}
 
 
@@ -176,10 +182,18 @@ def main():
               f"cost_ratio_{big['asked']}_to_{base['asked']}={big['cost_ratio_to_smallest']:.2f} (target 1.5)")
     print("* the default shape; ms/item = whole native time / items asked, median of repeats; "
           "x cost = ms/item against the smallest count; judge on the first repeat")
+    thread_check = None
+    if args.thread_check:
+        one, two = (run_once(props, args.thread_check, args.default_shape, args.seed, t) for t in (1, 2))
+        same = one["poses"] == two["poses"] and one["counters"] == two["counters"]
+        print(f"THREADS asked={args.thread_check} 1 thread {one['native_s']:.2f} s, 2 threads {two['native_s']:.2f} s, "
+              f"speed-up {one['native_s'] / two['native_s']:.2f}; placed {one['placed']} and {two['placed']}; "
+              f"same result bit for bit: {same}")
+        thread_check = {"asked": args.thread_check, "one": one, "two": two, "identical": same}
     if args.report:
         with open(args.report, "w") as f:
             json.dump({"default_shape": args.default_shape, "seed": args.seed, "threads": args.threads,
-                       "rows": rows}, f, indent=1)
+                       "rows": rows, "thread_check": thread_check}, f, indent=1)
 
 
 if __name__ == "__main__":
