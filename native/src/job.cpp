@@ -21,6 +21,23 @@ void JobSettings::validate() const {
 
 namespace {
 
+// The placed items' neighbourhood grid cell: twice the median item's largest side in the world,
+// so a settle's query covers a few cells whatever the scene's unit.
+template <class Scale>
+double neighbourhoodCell(const Library& library, const Scale& worldScale) {
+  std::vector<double> sides;
+  for (std::size_t n = 0; n < library.nodeCount(); ++n) {
+    const int node = static_cast<int>(n);
+    if (!library.isItem(node)) continue;
+    const Vec3& s = library.shape(node).size;
+    sides.push_back(std::max({s.x, s.y, s.z}) * worldScale(node));
+  }
+  if (sides.empty()) return PhysicsSettings{}.gridCell;
+  std::nth_element(sides.begin(), sides.begin() + static_cast<std::ptrdiff_t>(sides.size() / 2), sides.end());
+  const double cell = 2 * sides[sides.size() / 2];
+  return cell > 0 && std::isfinite(cell) ? cell : PhysicsSettings{}.gridCell;
+}
+
 using Clock = std::chrono::steady_clock;
 constexpr int kFullAfter = 3;     // items in a row with no pose before a region counts as full
 constexpr int kFinalPasses = 2;   // settles after the first final settle
@@ -157,7 +174,9 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   // 6: placement, one item at a time.
   start = Clock::now();
   const RayScene& rays = *result.analysis.rays;  // the analysis's, of the same geometry
-  PhysicsWorld world(furniture, settings.physics);
+  PhysicsSettings physics = settings.physics;
+  physics.gridCell = neighbourhoodCell(library, worldScale);
+  PhysicsWorld world(furniture, physics);
   PlacementSettings placement = settings.placement;
   placement.maxPileHeight *= sceneScale;
   Placer placer(world, rays, placement);

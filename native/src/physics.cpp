@@ -119,10 +119,6 @@ struct PhysicsWorld::Impl {
   };
   std::deque<Item> items;  // a deque: geoms point at their items, which must not move
   PhysicsStats stats;
-  // Placed items by XY cell, for neighbourhood queries that do not scan every item.
-  static constexpr double kCell = 0.25;
-  std::unordered_map<std::uint64_t, std::vector<int>> grid;
-
   // Per-step collision state.
   std::vector<dContact> scratch;
   double deepest = 0;
@@ -131,26 +127,52 @@ struct PhysicsWorld::Impl {
   std::vector<double> supportHeights;
   bool supportOnClutter = false, supportOnNonCarrier = false;
 
+  // Placed items by XY cell, for neighbourhood queries that do not scan every item. The cell
+  // follows the items' size (settings.gridCell); an item or a query covering more than
+  // kMaxCells cells (a table-sized item among pens, a scene kilometres wide) is kept in, or
+  // answered from, a plain list instead, so no cost grows with the extent of anything.
+  static constexpr std::int64_t kMaxCells = 64;
+  std::unordered_map<std::uint64_t, std::vector<int>> grid;
+  std::vector<int> oversized;  // placed items in no cell
+
   static std::uint64_t cellKey(std::int64_t x, std::int64_t y) {
     return (static_cast<std::uint64_t>(x) << 32) ^ static_cast<std::uint64_t>(y & 0xFFFFFFFF);
   }
+  struct CellSpan {
+    std::int64_t x0, x1, y0, y1;
+    bool small;  // covers at most kMaxCells cells
+  };
+  CellSpan span(const Bounds& b) const {
+    const double c = settings.gridCell;
+    // Clamped first, so that no bound casts out of range (nor a NaN to anything).
+    auto cell = [c](double v) {
+      return static_cast<std::int64_t>(std::floor(std::clamp(v / c, -1e15, 1e15)));
+    };
+    CellSpan s{cell(b.min.x), cell(b.max.x), cell(b.min.y), cell(b.max.y), false};
+    s.small = s.x1 - s.x0 < kMaxCells && s.y1 - s.y0 < kMaxCells && (s.x1 - s.x0 + 1) * (s.y1 - s.y0 + 1) <= kMaxCells;
+    return s;
+  }
   template <class F>
-  void forCells(const Bounds& b, F&& f) {
-    const auto x0 = static_cast<std::int64_t>(std::floor(b.min.x / kCell)),
-               x1 = static_cast<std::int64_t>(std::floor(b.max.x / kCell));
-    const auto y0 = static_cast<std::int64_t>(std::floor(b.min.y / kCell)),
-               y1 = static_cast<std::int64_t>(std::floor(b.max.y / kCell));
-    for (auto x = x0; x <= x1; ++x)
-      for (auto y = y0; y <= y1; ++y) f(cellKey(x, y));
+  static void forCells(const CellSpan& s, F&& f) {
+    for (auto x = s.x0; x <= s.x1; ++x)
+      for (auto y = s.y0; y <= s.y1; ++y) f(cellKey(x, y));
   }
   void index(int id) {
-    forCells(items[static_cast<std::size_t>(id)].bounds, [&](std::uint64_t k) { grid[k].push_back(id); });
+    const CellSpan s = span(items[static_cast<std::size_t>(id)].bounds);
+    if (!s.small) {
+      oversized.push_back(id);
+      return;
+    }
+    forCells(s, [&](std::uint64_t k) { grid[k].push_back(id); });
   }
   void unindex(int id) {
-    forCells(items[static_cast<std::size_t>(id)].bounds, [&](std::uint64_t k) {
-      auto& v = grid[k];
-      v.erase(std::remove(v.begin(), v.end(), id), v.end());
-    });
+    const CellSpan s = span(items[static_cast<std::size_t>(id)].bounds);
+    auto drop = [id](std::vector<int>& v) { v.erase(std::remove(v.begin(), v.end(), id), v.end()); };
+    if (!s.small) {
+      drop(oversized);
+      return;
+    }
+    forCells(s, [&](std::uint64_t k) { drop(grid[k]); });
   }
   void move(int id, const Pose& to) {
     unindex(id);
@@ -159,12 +181,21 @@ struct PhysicsWorld::Impl {
   }
   std::vector<int> near(const Bounds& query) {
     std::vector<int> found;
-    forCells(query, [&](std::uint64_t k) {
-      auto it = grid.find(k);
-      if (it == grid.end()) return;
-      for (int id : it->second)
-        if (overlaps(items[static_cast<std::size_t>(id)].bounds, query)) found.push_back(id);
-    });
+    auto take = [&](int id) {
+      if (overlaps(items[static_cast<std::size_t>(id)].bounds, query)) found.push_back(id);
+    };
+    const CellSpan s = span(query);
+    if (s.small) {
+      forCells(s, [&](std::uint64_t k) {
+        auto it = grid.find(k);
+        if (it != grid.end())
+          for (int id : it->second) take(id);
+      });
+      for (int id : oversized) take(id);
+    } else {
+      for (std::size_t id = 0; id < items.size(); ++id)
+        if (!items[id].removed) take(static_cast<int>(id));
+    }
     std::sort(found.begin(), found.end());
     found.erase(std::unique(found.begin(), found.end()), found.end());
     return found;
@@ -438,8 +469,9 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
   initPhysicsForThread();
   Impl& w = *impl_;
   w.settings = settings;
-  if (!(settings.timeStep > 0) || settings.maxSteps < 1 || settings.contactsPerPair < 1)
-    throw InvalidInput("physics settings: time step, step limit and contacts per pair must be positive");
+  if (!(settings.timeStep > 0) || settings.maxSteps < 1 || settings.contactsPerPair < 1 ||
+      !(settings.gridCell > 0) || !std::isfinite(settings.gridCell))
+    throw InvalidInput("physics settings: time step, step limit, contacts per pair and grid cell must be positive");
   w.world = dWorldCreate();
   dWorldSetGravity(w.world, 0, 0, -9.81);
   dWorldSetERP(w.world, 0.4);

@@ -42,6 +42,7 @@ struct PhysicsSettings {
   int restSteps = 20;           // judged by drift, not speed: over 10, a slow tip read as rest
   double wakeMargin = 0.05;     // placed items this close to a candidate's box join its settle (m)
   double wakeDepth = 0.02;      // unless their tops lie this far below its spawn (m)
+  double gridCell = 0.25;       // of the placed items' neighbourhood grid (m); the job sets it from the items' size
   // Measured on the whole shared library in a room (blender_tests/test_real_room.py): boxes
   // leave round items rolling and items perched on glasses' boxes; shapes that follow the item
   // rest as Bullet leaves them.

@@ -72,7 +72,7 @@ struct PlacementSettings {
   // An item whose first this many settles here all failed gives this region up: it tries
   // another (or another pick) instead. In a full room most settles went to items that then
   // failed all the same, each run to the step limit.
-  int failedSettlesBeforeGivingUp = 8;
+  int failedSettlesBeforeGivingUp = 12;
   int threads = 0;             // for the screening's predictions; 0: one per core
   double maxPenetration = 0.002;
   // The centre of mass this far inside the support (m), or less for a narrow item (see
