@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 
+#include "clutter/errors.h"
 #include "clutter/placement.h"
 #include "items.h"
 #include "scenes.h"
@@ -288,6 +289,32 @@ TEST(PhysicsCylinder, ALyingCylinderRestsAsItsHullOnAFace) {
   const double roll = std::atan2(up.z, up.y) * 180 / M_PI;
   const double offFace = std::fabs(std::remainder(roll - 15, 30.0));
   EXPECT_LT(offFace, 2.0) << "rolled to " << roll << " degrees";
+}
+
+TEST(PhysicsGrid, ItemsAndQueriesWiderThanTheGridAreStillFound) {
+  // A placed slab 2 km wide among small items, with the grid's cell at 5 cm: the slab covers
+  // 1.6e9 cells, so it lives in the oversized list, and a query as wide scans the items instead.
+  PhysicsSettings settings;
+  settings.gridCell = 0.05;
+  PhysicsWorld world(test::deskScene(), settings);
+  const int slab = freeze(world, boxBody({0.6, 0.3, 0.77}, {1000, 1000, 0.01}));
+  const int small = freeze(world, boxBody({0.3, 0.3, 0.80}, {0.02, 0.02, 0.02}));
+  EXPECT_NEAR(world.placedSurfaceBelow(400.0, -300.0, 1.0, 0.7), 0.78, 1e-9);  // far out on the slab
+  EXPECT_NEAR(world.placedSurfaceBelow(0.3, 0.3, 1.0, 0.7), 0.82, 1e-9);       // the small one on top
+  EXPECT_NEAR(world.highestItemUnder({{0.3, 0.3, 0.9}, {}, {5000, 5000, 0.01}}, 1.0), 0.82, 1e-9);
+  // A candidate dropped far out on the slab has it in its settle (and, of the small ones, nothing).
+  const SettleResult r = world.settle(boxBody({-200.0, 100.0, 0.80}, kBook));
+  EXPECT_EQ(r.woken, std::vector<int>{slab});
+  world.remove(slab);
+  EXPECT_EQ(world.placedSurfaceBelow(400.0, -300.0, 1.0, 0.7), -INFINITY);
+  EXPECT_NEAR(world.placedSurfaceBelow(0.3, 0.3, 1.0, 0.7), 0.82, 1e-9);
+  (void)small;
+}
+
+TEST(PhysicsGrid, ACellThatIsNotPositiveIsRefused) {
+  PhysicsSettings settings;
+  settings.gridCell = 0;
+  EXPECT_THROW(PhysicsWorld(test::deskScene(), settings), InvalidInput);
 }
 
 TEST(PhysicsRemove, ARemovedItemIsNoLongerThere) {

@@ -160,6 +160,20 @@ def test_round_trip_on_a_desk(count):
     assert [r.id for r in result.analysis.regions] == [("desk", BOX_TOP)]
 
 
+def test_counters_say_what_placement_cost():
+    result = place(count=6, seed=3)
+    c = result.counters
+    assert set(c) == {"candidates_evaluated", "candidates_settled", "poses_predicted", "settles", "settle_steps",
+                      "body_steps", "woken", "context", "unrested", "contacts"}
+    assert c["candidates_evaluated"] > 0 and c["poses_predicted"] >= c["candidates_evaluated"]
+    # Every settled candidate is a settle; nudges of slender items are settles too.
+    assert c["settles"] >= c["candidates_settled"] > 0
+    assert c["settles"] <= c["settle_steps"] <= 120 * c["settles"]  # the candidate's step limit
+    assert c["body_steps"] >= c["settle_steps"] and c["contacts"] > 0
+    assert 0 <= c["unrested"] <= c["settles"]
+    assert result.counters == place(count=6, seed=3).counters  # as reproducible as the poses
+
+
 def test_origin_matrix_with_an_off_centre_origin():
     """An item whose origin is far from its box centre: the matrix must still satisfy
     translation = position - R @ centre_offset."""
