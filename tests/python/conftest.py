@@ -1,8 +1,9 @@
-"""Shared setup for the clutter_native tests.
+"""Shared setup for the clutter_native tests and the add-on core's tests (addon_core/).
 
-Puts addon/clutter_panel (where CMake builds the module) and this folder (for
-the mesh helpers in clutter_meshes.py) on sys.path, so that `import
-clutter_native` and `import clutter_meshes` work from any working directory.
+Puts addon/clutter_panel (where CMake builds the module), addon/ (for the
+bpy-free clutter_panel.core) and this folder (for the mesh helpers in
+clutter_meshes.py) on sys.path, so that `import clutter_native`, `import
+clutter_panel.core` and `import clutter_meshes` work from any working directory.
 """
 
 from __future__ import annotations
@@ -14,9 +15,10 @@ import pytest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
-MODULE_DIR = os.path.join(REPO, "addon", "clutter_panel")
+ADDON_DIR = os.path.join(REPO, "addon")
+MODULE_DIR = os.path.join(ADDON_DIR, "clutter_panel")
 
-for path in (MODULE_DIR, HERE):
+for path in (MODULE_DIR, ADDON_DIR, HERE):
     if path not in sys.path:
         sys.path.insert(0, path)
 

@@ -1,23 +1,16 @@
 """item_shapes(library): the collider, carrying and mass centre that place_clutter measures from
 each item's mesh, the class parameter carries that overrides it, its input checks, and the
-add-on's parsing of carries (clutter_panel.core.params, which is bpy-free)."""
+add-on's carries reaching it (its parsing is in addon_core/test_params.py)."""
 
 from __future__ import annotations
 
 import math
-import os
-import sys
 
 import numpy as np
 import pytest
 
 import clutter_native
-
-ADDON = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "addon")
-if ADDON not in sys.path:
-    sys.path.insert(0, ADDON)
-
-from clutter_panel.core import params  # noqa: E402  (needs the path above)
+from clutter_panel.core import params
 
 
 # ------------------------------------------------------------------------------ meshes
@@ -200,27 +193,7 @@ def test_the_item_is_named_in_errors():
         clutter_native.item_shapes([item("crate", v, np.array([[0, 1, 8]]))])
 
 
-# ------------------------------------------------------------------------------ params.py
-
-@pytest.mark.parametrize(
-    "value, parsed",
-    [(True, True), (False, False), (1, True), (0, False), ("true", True), ("False", False),
-     ("1", True), ("0", False), ("yes", True), ("no", False), (" TRUE ", True)],
-)
-def test_parse_params_reads_carries(value, parsed):
-    assert params.parse_params({"carries": value}, "clutter.json") == {"carries": parsed}
-
-
-@pytest.mark.parametrize("value", [None, "", "auto", "AUTO", " auto "])
-def test_parse_params_leaves_carries_unset_for_auto(value):
-    assert params.parse_params({"carries": value}, "clutter.json") == {}
-
-
-@pytest.mark.parametrize("value", ["x", 2, -1, 0.5, "maybe", [True], {"a": 1}])
-def test_parse_params_rejects_other_carries(value):
-    with pytest.raises(ValueError, match="carries"):
-        params.parse_params({"carries": value}, "clutter.json")
-
+# ------------------------------------------------------------------------------ params.py to the module
 
 def test_carries_reaches_the_native_library():
     assert params.to_native(params.parse_params({"carries": 0}, "c")) == {"carries": False}

@@ -1,5 +1,4 @@
 """The bpy-free part of the add-on: marshalling, settings, parameters and reports.
 
-Nothing here imports bpy, so plain pytest can run it (see blender_tests/test_core.py,
-which also runs inside Blender).
+Nothing here imports bpy, so plain pytest runs its tests (tests/python/addon_core/).
 """

@@ -1,4 +1,4 @@
-"""Round trips through analyse_scene: regions, arrays, sampling, input dtypes, determinism."""
+"""The regions analyse_scene finds: their fields and arrays, boundary loops, welding, order and determinism."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import clutter_native as cn
-from clutter_meshes import BOX_TOP, box, box_triangles, grid, polygons
+from clutter_meshes import BOX_TOP, box, grid, polygons
 
 
 def analyse_cube(**kw):
@@ -98,142 +98,6 @@ def test_split_seam_vertices_are_welded_into_one_region():
     np.testing.assert_array_equal(region.polygons, [0, 1])
     assert region.area == pytest.approx(2.0)
     assert len(region.boundary_loops) == 1 and len(region.boundary_loops[0]) == 6
-
-
-# --- sample_points ---------------------------------------------------------------------------
-
-
-def test_sample_points_lie_on_the_region():
-    result = analyse_cube()
-    points = result.sample_points(0, 2000, seed=7)
-    assert isinstance(points, np.ndarray)
-    assert points.dtype == np.float64 and points.shape == (2000, 3)
-    np.testing.assert_allclose(points[:, 2], 1.0, atol=1e-12)
-    assert np.all(points[:, :2] >= -1e-12) and np.all(points[:, :2] <= 1 + 1e-12)
-    # Uniform over the square: means near 1/2, both halves used.
-    assert np.abs(points[:, :2].mean(axis=0) - 0.5).max() < 0.05
-    assert (points[:, 0] < 0.5).any() and (points[:, 0] > 0.5).any()
-
-
-def test_sample_points_is_deterministic_per_seed():
-    result = analyse_cube()
-    a = result.sample_points(0, 100, seed=1)
-    b = result.sample_points(0, 100, seed=1)
-    c = result.sample_points(0, 100, seed=2)
-    np.testing.assert_array_equal(a, b)
-    assert not np.array_equal(a, c)
-    np.testing.assert_array_equal(result.sample_points(0, 10), result.sample_points(0, 10, seed=0))
-    # The same seed on a fresh analysis of the same scene gives the same points.
-    np.testing.assert_array_equal(analyse_cube().sample_points(0, 100, seed=1), a)
-
-
-def test_sample_points_count_zero_gives_empty_array():
-    points = analyse_cube().sample_points(0, 0)
-    assert points.shape == (0, 3) and points.dtype == np.float64
-
-
-def test_sample_points_avoid_the_notch_of_a_concave_polygon():
-    # An L-shaped hexagon: the square (1, 2) x (1, 2) is not part of it.
-    lshape = polygons(
-        "ell",
-        [[0, 0, 0], [2, 0, 0], [2, 1, 0], [1, 1, 0], [1, 2, 0], [0, 2, 0]],
-        [[0, 1, 2, 3, 4, 5]],
-    )
-    result = cn.analyse_scene([lshape])
-    (region,) = result.regions
-    assert region.area == pytest.approx(3.0)
-    assert region.boundary_loops[0].shape == (6, 3)
-    points = result.sample_points(0, 3000, seed=3)
-    assert np.all(points[:, :2] >= -1e-12) and np.all(points[:, :2] <= 2 + 1e-12)
-    in_notch = (points[:, 0] > 1 + 1e-9) & (points[:, 1] > 1 + 1e-9)
-    assert not in_notch.any()
-    # Each of the three unit squares gets about a third of the points.
-    left_top = ((points[:, 0] < 1) & (points[:, 1] > 1)).mean()
-    assert left_top == pytest.approx(1 / 3, abs=0.05)
-
-
-# --- accepted input types ------------------------------------------------------------------
-
-
-@pytest.mark.parametrize("dtype", [np.float32, np.float64])
-def test_float32_and_float64_vertices(dtype):
-    obj = box(name="cube")
-    obj["vertices"] = obj["vertices"].astype(dtype)
-    (region,) = cn.analyse_scene([obj]).regions
-    assert region.id == ("cube", BOX_TOP)
-    assert region.area == pytest.approx(1.0)
-    np.testing.assert_allclose(region.normal, [0, 0, 1], atol=1e-12)
-
-
-@pytest.mark.parametrize("dtype", [np.int32, np.int64, np.uint32, np.uint64, np.int16, np.uint8])
-def test_integer_index_dtypes(dtype):
-    obj = box(name="cube", triangles=box_triangles().astype(dtype))
-    for key in ("loop_start", "loop_total", "loops"):
-        obj[key] = obj[key].astype(dtype)
-    (region,) = cn.analyse_scene([obj]).regions
-    assert region.id == ("cube", BOX_TOP)
-    assert region.area == pytest.approx(1.0)
-
-
-def test_plain_python_lists_are_accepted():
-    obj = box(name="cube")
-    for key in ("vertices", "loop_start", "loop_total", "loops"):
-        obj[key] = obj[key].tolist()
-    (region,) = cn.analyse_scene([obj]).regions
-    assert region.id == ("cube", BOX_TOP)
-
-
-def test_non_contiguous_and_byteswapped_arrays():
-    obj = box(name="cube")
-    wide = np.zeros((8, 5))
-    wide[:, 1:4] = obj["vertices"]
-    obj["vertices"] = wide[:, 1:4]  # a strided view
-    assert not obj["vertices"].flags.c_contiguous
-    obj["loops"] = np.repeat(obj["loops"], 2)[::2]
-    obj["loop_total"] = obj["loop_total"].astype(">i8")  # big-endian
-    obj["loop_start"] = np.asfortranarray(obj["loop_start"].astype(np.int32))
-    (region,) = cn.analyse_scene([obj]).regions
-    assert region.id == ("cube", BOX_TOP)
-    assert region.area == pytest.approx(1.0)
-
-
-@pytest.mark.parametrize("triangles", ["omitted", "none", "given"])
-def test_triangles_may_be_given_or_omitted(triangles):
-    obj = box(name="cube")
-    if triangles == "none":
-        obj["triangles"] = None
-    elif triangles == "given":
-        obj["triangles"] = box_triangles()
-    (region,) = cn.analyse_scene([obj]).regions
-    assert region.id == ("cube", BOX_TOP)
-    assert region.area == pytest.approx(1.0)
-    assert region.visibility == pytest.approx(1.0)
-
-
-def test_given_triangles_are_what_the_rays_hit():
-    # A plate hovering over a table hides part of it when its own quads are traced, but not
-    # when its triangles are given as a single degenerate triangle.
-    table = box((0, 0, 0), (1, 1, 0.5), name="table")
-    plate = box((-0.2, -1, 1.0), (0.6, 2, 1.05), name="plate")
-    hidden = cn.analyse_scene([table, plate], visibility_rays=64)
-    see_through = dict(plate, triangles=np.array([[0, 0, 0]]))
-    clear = cn.analyse_scene([table, see_through], visibility_rays=64)
-    assert hidden.regions[0].id == clear.regions[0].id == ("table", BOX_TOP)
-    assert hidden.regions[0].visibility < 0.95
-    assert clear.regions[0].visibility == pytest.approx(1.0)
-    assert clear.regions[0].clearance == float("inf")
-
-
-def test_mapping_objects_other_than_dict_are_accepted():
-    from types import MappingProxyType
-
-    (region,) = cn.analyse_scene([MappingProxyType(box(name="cube"))]).regions
-    assert region.id == ("cube", BOX_TOP)
-
-
-def test_objects_may_be_a_tuple():
-    (region,) = cn.analyse_scene((box(name="cube"),)).regions
-    assert region.id == ("cube", BOX_TOP)
 
 
 # --- determinism ------------------------------------------------------------------------------

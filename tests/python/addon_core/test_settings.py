@@ -1,0 +1,32 @@
+"""The settings of the panel and the CLI: defaults, checks, native keywords (core/settings.py)."""
+
+import pytest
+
+from clutter_panel.core import settings
+
+
+def test_settings_defaults_valid_and_kwargs():
+    s = settings.Settings()
+    assert s.validate() == []
+    kw = s.placement_kwargs()
+    assert kw["count"] == 30 and "volume" not in kw and kw["population"] == (8, 35)
+    assert kw["generations"] == (8, 30) and kw["collision_shape"] == "auto" and kw["phi_degrees"] == 10.0
+    assert kw["threads"] == 0
+    assert kw["floor_regions"] is False and kw["min_height_above_floor"] == 0.1
+    v = settings.Settings(amount_mode="volume", volume=0.5).placement_kwargs()
+    assert v["volume"] == 0.5 and "count" not in v
+    assert {n for n, _, _ in settings.defaults_table()} == set(s.to_dict())
+    assert settings.Settings.from_dict(s.to_dict()) == s
+
+
+def test_settings_report_every_problem():
+    s = settings.Settings(count=-1, phi_degrees=90, population_min=40, hemisphere="moon", collision_shape="ball",
+                          scene_scale=0, visibility_threshold=2, threads=-1, floor_regions=1,
+                          min_height_above_floor=-1)
+    errors = s.validate()
+    text = " ".join(errors)
+    for word in ("count", "phi_degrees", "population", "hemisphere", "collision_shape", "scene_scale",
+                 "visibility_threshold", "threads", "floor_regions", "min_height_above_floor"):
+        assert word in text
+    with pytest.raises(ValueError):
+        s.check()
