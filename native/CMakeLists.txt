@@ -11,6 +11,7 @@ add_library(clutter_core STATIC
   src/physics.cpp
   src/placement.cpp
   src/pose.cpp
+  src/region_shape.cpp
   src/regions.cpp
   src/shape.cpp
   src/shells.cpp

@@ -21,17 +21,6 @@
 
 namespace clutter {
 
-RegionShape regionShape(const Region& region) {
-  RegionShape shape;
-  shape.height = region.centroid.z;
-  for (const auto& loop : region.boundaryLoops) {
-    std::vector<std::array<double, 2>> flat;
-    for (const Vec3& p : loop) flat.push_back({p.x, p.y});
-    shape.loops.push_back(std::move(flat));
-  }
-  return shape;
-}
-
 namespace {
 
 constexpr double kSpawnGap = 0.001;  // dropped from 1 mm above its support

@@ -2,6 +2,7 @@ add_executable(clutter_tests
   allocation_test.cpp
   analysis_test.cpp
   batches_test.cpp
+  context_test.cpp
   hull_test.cpp
   job_test.cpp
   library_test.cpp
@@ -11,6 +12,7 @@ add_executable(clutter_tests
   physics_test.cpp
   placement_rules_test.cpp
   pose_test.cpp
+  region_shape_test.cpp
   regions_test.cpp
   shape_test.cpp
   tags_test.cpp

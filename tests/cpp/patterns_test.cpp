@@ -28,19 +28,6 @@ Quat yawFace(double yawDegrees, int face = 0) {
 
 OrientedBox box(Vec3 centre, Vec3 half = {0.2, 0.2, 0.1}, Quat q = {}) { return {centre, q, half}; }
 
-TEST(PatternsRegionShape, ContainsWithHoleAndNearestEdge) {
-  const RegionShape r = square(0.5);
-  EXPECT_TRUE(r.contains(0.75, 0));
-  EXPECT_FALSE(r.contains(0, 0));  // in the hole
-  EXPECT_FALSE(r.contains(1.5, 0));
-  std::array<double, 2> dir{};
-  EXPECT_NEAR(r.nearestEdge(0.8, 0.1, &dir), 0.2, 1e-12);
-  EXPECT_NEAR(std::fabs(dir[1]), 1.0, 1e-12);                        // the edge x = 1 runs along y
-  EXPECT_NEAR(r.nearestEdge(0.6, 0.0, &dir), 0.1, 1e-12);            // the hole's edge x = 0.5
-  EXPECT_NEAR(r.nearestEdge(2, 2, nullptr), std::sqrt(2.0), 1e-12);  // to a corner
-  EXPECT_TRUE(std::isinf(RegionShape{}.nearestEdge(0, 0, &dir)));
-}
-
 TEST(PatternsFitness, IsTheWeightedMean) {
   PatternScores s;
   s.containment = 0.5, s.positional = 0.2, s.defaultOrientation = 1, s.orientationConformity = 0.0,

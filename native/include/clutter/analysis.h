@@ -9,6 +9,7 @@
 #include "clutter/context.h"
 #include "clutter/mesh.h"
 #include "clutter/regions.h"
+#include "clutter/scene_object.h"
 #include "clutter/visibility.h"
 #include "clutter/weighting.h"
 
@@ -20,12 +21,6 @@ namespace clutter {
 // separate drawer; never an obstacle of attraction 0 nor a room shell), or of the whole scene
 // (room shells left out).
 enum class HemisphereMode { Local, Furniture, Scene };
-
-struct SceneObject {
-  std::string name;
-  PolygonMesh mesh;
-  double attraction = 1.0;  // F_A
-};
 
 struct AnalysisSettings {
   double phiDegrees = 10.0;

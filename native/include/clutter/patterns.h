@@ -7,17 +7,9 @@
 #include <vector>
 
 #include "clutter/pose.h"
+#include "clutter/region_shape.h"
 
 namespace clutter {
-
-// A region's outline projected on the XY plane: the outer loop first, then holes.
-struct RegionShape {
-  std::vector<std::vector<std::array<double, 2>>> loops;
-  double height = 0;  // the region plane's height at its centroid
-  bool contains(double x, double y) const;  // inside the outer loop and outside every hole
-  // Distance to the nearest boundary edge, and that edge's unit direction.
-  double nearestEdge(double x, double y, std::array<double, 2>* direction) const;
-};
 
 struct PatternWeights {
   double containment = 1.0;

@@ -5,10 +5,10 @@
 #include <memory>
 #include <vector>
 
-#include "clutter/analysis.h"
 #include "clutter/context.h"
 #include "clutter/library.h"
 #include "clutter/pose.h"
+#include "clutter/scene_object.h"
 #include "clutter/shape.h"
 
 namespace clutter {

@@ -26,7 +26,6 @@ struct RegionSite {
   RegionShape shape;
   double clearance = 0;  // free height above the region (+infinity when open)
 };
-RegionShape regionShape(const Region& region);
 
 // An item scaled into the world: its box half extents and, optionally, hull points around the
 // box centre, in its local frame.

@@ -1,4 +1,5 @@
-"""Multi-object scenes: occlusion across objects, attraction, the area threshold, weighting modes."""
+"""analyse_scene's settings on multi-object scenes: occlusion and hemispheres, attraction, the area
+threshold, weighting modes, clearance, phi."""
 
 from __future__ import annotations
 
