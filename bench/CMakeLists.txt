@@ -5,3 +5,6 @@ target_include_directories(clutter_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp
 add_executable(clutter_placement_bench placement_bench.cpp)
 target_link_libraries(clutter_placement_bench PRIVATE clutter::core PkgConfig::ODE clutter_warnings)
 target_include_directories(clutter_placement_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp)
+
+add_executable(clutter_hull_bench hull_bench.cpp)
+target_link_libraries(clutter_hull_bench PRIVATE clutter::core PkgConfig::QHULL nlohmann_json::nlohmann_json clutter_warnings)

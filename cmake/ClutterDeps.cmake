@@ -22,6 +22,9 @@ if(CLUTTER_TEST)
 endif()
 if(CLUTTER_BENCH)
   find_package(benchmark REQUIRED)
+  # Only the hull benchmark, which measures our 3D hull against qhull's.
+  pkg_check_modules(QHULL REQUIRED IMPORTED_TARGET qhull_r)
+  find_package(nlohmann_json 3 REQUIRED)
 endif()
 
 add_library(clutter_warnings INTERFACE)
