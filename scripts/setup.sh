@@ -8,6 +8,7 @@ packages=(
   libembree-dev libode-dev libga-dev
   pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-dev
   googletest libgtest-dev libbenchmark-dev nlohmann-json3-dev libqhull-dev
+  clang-format flake8
   blender
 )
 
