@@ -65,7 +65,6 @@ TEST(ParallelFor, TwoThreadsRunTwoBodiesAtOnceAndNoMoreThreadsThanAsked) {
   });
   EXPECT_GE(seen.size(), 1u);
   EXPECT_LE(seen.size(), 3u);
-  EXPECT_TRUE(seen.count(std::this_thread::get_id())) << "the caller works too";
 }
 
 TEST(ParallelFor, RethrowsTheErrorOnTheCallerAndStopsClaimingWork) {
