@@ -4,15 +4,16 @@
 // the box corners of a batch (positional conformity: a few dozen points, many thousand times
 // per item), each real model's vertices and its hull's vertices (item shapes and colliders),
 // and item-like point sets of 10,000 to 50,000 points. It prints the median microseconds of
-// both per call, their ratio and the vertex counts each finds.
+// both per call (CPU time), their ratio, the vertex counts each finds and how far their volumes
+// differ.
 #include <libqhull_r/libqhull_r.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -48,7 +49,8 @@ QhullResult qhullHull(const std::vector<Vec3>& points, bool wantHull) {
   qhT* qh = &qhStorage;
   qh_zero(qh, quiet);
   char options[] = "qhull Qt";
-  const int exitcode = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(), False, options, nullptr, quiet);
+  const int exitcode =
+      qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(), False, options, nullptr, quiet);
   if (exitcode == 0) {
     out.solid = true;
     Vec3 c;
@@ -131,9 +133,14 @@ std::vector<Vec3> mugPoints(std::size_t n, std::uint64_t seed) {
   std::vector<Vec3> pts;
   while (pts.size() < n) {
     const double a = r.uniform(0, 2 * M_PI), pick = r.uniform();
-    if (pick < 0.7) pts.push_back({0.04 * std::cos(a), 0.04 * std::sin(a), r.uniform(0, 0.1)});
-    else if (pick < 0.85) pts.push_back({0.04 * std::sqrt(r.uniform()) * std::cos(a), 0.04 * std::sqrt(r.uniform()) * std::sin(a), 0});
-    else pts.push_back({0.055 + 0.02 * std::cos(a), 0.004 * r.uniform(-1, 1), 0.05 + 0.03 * std::sin(a)});
+    if (pick < 0.7) {
+      pts.push_back({0.04 * std::cos(a), 0.04 * std::sin(a), r.uniform(0, 0.1)});
+    } else if (pick < 0.85) {
+      const double radius = 0.04 * std::sqrt(r.uniform());  // uniform over the base's disc
+      pts.push_back({radius * std::cos(a), radius * std::sin(a), 0});
+    } else {
+      pts.push_back({0.055 + 0.02 * std::cos(a), 0.004 * r.uniform(-1, 1), 0.05 + 0.03 * std::sin(a)});
+    }
   }
   return pts;
 }
@@ -164,19 +171,24 @@ std::vector<Vec3> batchCorners(int boxes, std::uint64_t seed) {
 
 // ------------------------------------------------------------------ timing
 
-using Clock = std::chrono::steady_clock;
+// This thread's CPU time: on a machine shared with other work, wall time measures the others too.
+double cpuMicroseconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e6 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_nsec);
+}
 
-// Median over five runs of the microseconds per call, each run repeating for at least 20 ms.
+// Median over five runs of the CPU microseconds per call, each run repeating for at least 20 ms.
 double microseconds(const std::function<void()>& call) {
   std::vector<double> runs;
   for (int run = 0; run < 5; ++run) {
     int calls = 0;
-    const auto start = Clock::now();
+    const double start = cpuMicroseconds();
     double elapsed = 0;
     do {
       call();
       ++calls;
-      elapsed = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+      elapsed = cpuMicroseconds() - start;
     } while (elapsed < 20000);
     runs.push_back(elapsed / calls);
   }
@@ -220,8 +232,8 @@ void row(const std::string& name, const std::vector<Vec3>& pts, bool hull, Total
 }
 
 void header(const char* title) {
-  std::printf("\n%s\n%-28s %7s %10s %10s %7s %6s %6s %9s\n", title, "case", "points", "ours us", "qhull us",
-              "q/ours", "v ours", "v qh", "dvolume");
+  std::printf("\n%s\n%-28s %7s %10s %10s %7s %6s %6s %9s\n", title, "case", "points", "ours us", "qhull us", "q/ours",
+              "v ours", "v qh", "dvolume");
 }
 
 }  // namespace
