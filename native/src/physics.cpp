@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <deque>
 #include <limits>
 #include <mutex>
 #include <unordered_map>
@@ -101,8 +102,9 @@ struct PhysicsWorld::Impl {
   std::vector<std::vector<double>> meshVertices;
   std::vector<std::vector<dTriIndex>> meshIndices;
 
-  // A placed item. It has no ODE geometry of its own: every settle makes fresh geoms for the
-  // items it involves and destroys them after, so no stale collision state survives a settle.
+  // A placed item. Its geom is made once, at commit (a hull's edges cost more to build than a
+  // settle's steps); out of a settle it is in no space, and a settle poses it, lends it to the
+  // dynamic or the context space, and takes it back. No collision state of ODE's survives that.
   struct Item {
     OrientedBox box;  // its pose is the box's centre and rotation
     Bounds bounds;
@@ -113,12 +115,10 @@ struct PhysicsWorld::Impl {
     std::array<bool, 6> carriesByFace{true, true, true, true, true, true};
     bool carries = true;  // in its pose: whether its side up carries
     bool removed = false;
+    dGeomID geom = nullptr;  // a placed item's own; copies and candidates have none
   };
-  std::vector<Item> items;
-  // Placed items by XY cell, for neighbourhood queries that do not scan every item.
-  static constexpr double kCell = 0.25;
-  std::unordered_map<std::uint64_t, std::vector<int>> grid;
-
+  std::deque<Item> items;  // a deque: geoms point at their items, which must not move
+  PhysicsStats stats;
   // Per-step collision state.
   std::vector<dContact> scratch;
   double deepest = 0;
@@ -127,26 +127,52 @@ struct PhysicsWorld::Impl {
   std::vector<double> supportHeights;
   bool supportOnClutter = false, supportOnNonCarrier = false;
 
+  // Placed items by XY cell, for neighbourhood queries that do not scan every item. The cell
+  // follows the items' size (settings.gridCell); an item or a query covering more than
+  // kMaxCells cells (a table-sized item among pens, a scene kilometres wide) is kept in, or
+  // answered from, a plain list instead, so no cost grows with the extent of anything.
+  static constexpr std::int64_t kMaxCells = 64;
+  std::unordered_map<std::uint64_t, std::vector<int>> grid;
+  std::vector<int> oversized;  // placed items in no cell
+
   static std::uint64_t cellKey(std::int64_t x, std::int64_t y) {
     return (static_cast<std::uint64_t>(x) << 32) ^ static_cast<std::uint64_t>(y & 0xFFFFFFFF);
   }
+  struct CellSpan {
+    std::int64_t x0, x1, y0, y1;
+    bool small;  // covers at most kMaxCells cells
+  };
+  CellSpan span(const Bounds& b) const {
+    const double c = settings.gridCell;
+    // Clamped first, so that no bound casts out of range (nor a NaN to anything).
+    auto cell = [c](double v) {
+      return static_cast<std::int64_t>(std::floor(std::clamp(v / c, -1e15, 1e15)));
+    };
+    CellSpan s{cell(b.min.x), cell(b.max.x), cell(b.min.y), cell(b.max.y), false};
+    s.small = s.x1 - s.x0 < kMaxCells && s.y1 - s.y0 < kMaxCells && (s.x1 - s.x0 + 1) * (s.y1 - s.y0 + 1) <= kMaxCells;
+    return s;
+  }
   template <class F>
-  void forCells(const Bounds& b, F&& f) {
-    const auto x0 = static_cast<std::int64_t>(std::floor(b.min.x / kCell)),
-               x1 = static_cast<std::int64_t>(std::floor(b.max.x / kCell));
-    const auto y0 = static_cast<std::int64_t>(std::floor(b.min.y / kCell)),
-               y1 = static_cast<std::int64_t>(std::floor(b.max.y / kCell));
-    for (auto x = x0; x <= x1; ++x)
-      for (auto y = y0; y <= y1; ++y) f(cellKey(x, y));
+  static void forCells(const CellSpan& s, F&& f) {
+    for (auto x = s.x0; x <= s.x1; ++x)
+      for (auto y = s.y0; y <= s.y1; ++y) f(cellKey(x, y));
   }
   void index(int id) {
-    forCells(items[static_cast<std::size_t>(id)].bounds, [&](std::uint64_t k) { grid[k].push_back(id); });
+    const CellSpan s = span(items[static_cast<std::size_t>(id)].bounds);
+    if (!s.small) {
+      oversized.push_back(id);
+      return;
+    }
+    forCells(s, [&](std::uint64_t k) { grid[k].push_back(id); });
   }
   void unindex(int id) {
-    forCells(items[static_cast<std::size_t>(id)].bounds, [&](std::uint64_t k) {
-      auto& v = grid[k];
-      v.erase(std::remove(v.begin(), v.end(), id), v.end());
-    });
+    const CellSpan s = span(items[static_cast<std::size_t>(id)].bounds);
+    auto drop = [id](std::vector<int>& v) { v.erase(std::remove(v.begin(), v.end(), id), v.end()); };
+    if (!s.small) {
+      drop(oversized);
+      return;
+    }
+    forCells(s, [&](std::uint64_t k) { drop(grid[k]); });
   }
   void move(int id, const Pose& to) {
     unindex(id);
@@ -155,12 +181,21 @@ struct PhysicsWorld::Impl {
   }
   std::vector<int> near(const Bounds& query) {
     std::vector<int> found;
-    forCells(query, [&](std::uint64_t k) {
-      auto it = grid.find(k);
-      if (it == grid.end()) return;
-      for (int id : it->second)
-        if (overlaps(items[static_cast<std::size_t>(id)].bounds, query)) found.push_back(id);
-    });
+    auto take = [&](int id) {
+      if (overlaps(items[static_cast<std::size_t>(id)].bounds, query)) found.push_back(id);
+    };
+    const CellSpan s = span(query);
+    if (s.small) {
+      forCells(s, [&](std::uint64_t k) {
+        auto it = grid.find(k);
+        if (it != grid.end())
+          for (int id : it->second) take(id);
+      });
+      for (int id : oversized) take(id);
+    } else {
+      for (std::size_t id = 0; id < items.size(); ++id)
+        if (!items[id].removed) take(static_cast<int>(id));
+    }
     std::sort(found.begin(), found.end());
     found.erase(std::unique(found.begin(), found.end()), found.end());
     return found;
@@ -247,6 +282,21 @@ struct PhysicsWorld::Impl {
     const Vec3 back = item.collider.massCentre * -1.0;
     dGeomSetOffsetPosition(g, back.x, back.y, back.z);
     return b;
+  }
+
+  // Lends placed item `id`'s geom to `space`, posed where the item is.
+  dGeomID lend(int id, dSpaceID space) {
+    Item& item = items[static_cast<std::size_t>(id)];
+    setGeomPose(item.geom, {item.box.centre, item.box.rotation * cylinderTurn(item)});
+    dSpaceAdd(space, item.geom);
+    return item.geom;
+  }
+  // Takes lent geoms back out of their spaces and off their bodies.
+  static void takeBack(const std::vector<dGeomID>& lent) {
+    for (dGeomID g : lent) {
+      dSpaceRemove(dGeomGetSpace(g), g);
+      if (dGeomGetBody(g)) dGeomSetBody(g, nullptr);
+    }
   }
 
   // The item's box pose from its body's (see makeBody).
@@ -353,6 +403,7 @@ struct PhysicsWorld::Impl {
         }
       }
       dJointAttach(dJointCreateContact(self->world, self->contacts, &k), ba, bb);
+      ++self->stats.contacts;
     }
   }
 
@@ -403,11 +454,12 @@ struct PhysicsWorld::Impl {
     return {step, false};
   }
 
-  // Destroys the temporary geoms and bodies of a settle.
-  static void release(std::vector<dGeomID>& geoms, std::vector<dBodyID>& bodies) {
-    for (dGeomID g : geoms) dGeomDestroy(g);
+  // Ends a settle: lent geoms go back, the candidate's geom and every body are destroyed.
+  static void release(std::vector<dGeomID>& lent, dGeomID own, std::vector<dBodyID>& bodies) {
+    takeBack(lent);
+    if (own) dGeomDestroy(own);
     for (dBodyID b : bodies) dBodyDestroy(b);
-    geoms.clear();
+    lent.clear();
     bodies.clear();
   }
 };
@@ -417,8 +469,9 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
   initPhysicsForThread();
   Impl& w = *impl_;
   w.settings = settings;
-  if (!(settings.timeStep > 0) || settings.maxSteps < 1 || settings.contactsPerPair < 1)
-    throw InvalidInput("physics settings: time step, step limit and contacts per pair must be positive");
+  if (!(settings.timeStep > 0) || settings.maxSteps < 1 || settings.contactsPerPair < 1 ||
+      !(settings.gridCell > 0) || !std::isfinite(settings.gridCell))
+    throw InvalidInput("physics settings: time step, step limit, contacts per pair and grid cell must be positive");
   w.world = dWorldCreate();
   dWorldSetGravity(w.world, 0, 0, -9.81);
   dWorldSetERP(w.world, 0.4);
@@ -460,6 +513,8 @@ PhysicsWorld::~PhysicsWorld() {
     return;
   }
   Impl& w = *impl_;
+  for (Impl::Item& item : w.items)
+    if (item.geom) dGeomDestroy(item.geom);
   if (w.contextSpace) dSpaceDestroy(w.contextSpace);
   if (w.dynamicSpace) dSpaceDestroy(w.dynamicSpace);
   if (w.furnitureSpace) dSpaceDestroy(w.furnitureSpace);  // destroys the trimesh geoms it holds
@@ -509,23 +564,28 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
   for (int id : woken) largest = std::max(largest, w.items[static_cast<std::size_t>(id)].bounds.diagonal());
   const std::vector<int> context = w.near(expanded(reach, largest + w.settings.wakeMargin));
 
-  std::vector<dGeomID> geoms;
+  std::vector<dGeomID> lent;
   std::vector<dBodyID> bodies;
   const Impl::Item candidate = w.makeItem(spawn, {spawn.box.centre, spawn.box.rotation});
-  geoms.push_back(w.makeGeom(candidate, w.dynamicSpace));
-  bodies.push_back(w.makeBody(geoms.back(), candidate));
+  const dGeomID own = w.makeGeom(candidate, w.dynamicSpace);
+  bodies.push_back(w.makeBody(own, candidate));
   for (int id : woken) {
-    geoms.push_back(w.makeGeom(w.items[static_cast<std::size_t>(id)], w.dynamicSpace));
-    bodies.push_back(w.makeBody(geoms.back(), w.items[static_cast<std::size_t>(id)]));
+    lent.push_back(w.lend(id, w.dynamicSpace));
+    bodies.push_back(w.makeBody(lent.back(), w.items[static_cast<std::size_t>(id)]));
   }
   for (int id : context)
-    if (!std::binary_search(woken.begin(), woken.end(), id))
-      geoms.push_back(w.makeGeom(w.items[static_cast<std::size_t>(id)], w.contextSpace));
+    if (!std::binary_search(woken.begin(), woken.end(), id)) lent.push_back(w.lend(id, w.contextSpace));
 
   SettleResult result;
   const auto [steps, rested] = w.run(bodies, w.settings.maxSteps, giveUpBelow);
   result.steps = steps;
   result.rested = rested;
+  ++w.stats.settles;
+  w.stats.steps += steps;
+  w.stats.bodySteps += static_cast<std::int64_t>(bodies.size()) * steps;
+  w.stats.woken += static_cast<std::int64_t>(woken.size());
+  w.stats.context += static_cast<std::int64_t>(lent.size() + 1 - bodies.size());
+  w.stats.unrested += rested ? 0 : 1;
   w.watched = bodies[0];
   w.support.clear();
   w.supportHeights.clear();
@@ -555,7 +615,7 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
     result.wokenPoses.push_back(after);
     result.moved.push_back({length(after.position - item.box.centre), after.rotation.angleTo(item.box.rotation)});
   }
-  Impl::release(geoms, bodies);  // the snapshot itself was never touched
+  Impl::release(lent, own, bodies);  // the snapshot itself was never touched
   return result;
 }
 
@@ -565,12 +625,15 @@ void PhysicsWorld::remove(int id) {
   if (item.removed) return;
   w.unindex(id);
   item.removed = true;
+  dGeomDestroy(item.geom);
+  item.geom = nullptr;
 }
 
 int PhysicsWorld::commit(const Body& spawn, const SettleResult& settled) {
   Impl& w = *impl_;
   for (std::size_t k = 0; k < settled.woken.size(); ++k) w.move(settled.woken[k], settled.wokenPoses[k]);
   w.items.push_back(w.makeItem(spawn, settled.pose));
+  w.items.back().geom = w.makeGeom(w.items.back(), nullptr);
   const int id = static_cast<int>(w.items.size() - 1);
   w.index(id);
   return id;
@@ -683,14 +746,15 @@ double PhysicsWorld::contactDepth(int id, const Vec3& offset) {
   for (int i = 0; i < dSpaceGetNumGeoms(w.furnitureSpace); ++i) touch(dSpaceGetGeom(w.furnitureSpace, i));
   for (int other : w.near(expanded(boxBounds(shifted.box), 0.01))) {
     if (other == id) continue;
-    dGeomID g = w.makeGeom(w.items[static_cast<std::size_t>(other)], nullptr);
-    touch(g);
-    dGeomDestroy(g);
+    const Impl::Item& o = w.items[static_cast<std::size_t>(other)];
+    setGeomPose(o.geom, {o.box.centre, o.box.rotation * Impl::cylinderTurn(o)});
+    touch(o.geom);
   }
   dGeomDestroy(probe);
   return deepest;
 }
 
+const PhysicsStats& PhysicsWorld::stats() const { return impl_->stats; }
 std::size_t PhysicsWorld::itemCount() const { return impl_->items.size(); }
 Pose PhysicsWorld::itemPose(int id) const { return poseOf(impl_->items.at(static_cast<std::size_t>(id)).box); }
 const OrientedBox& PhysicsWorld::itemBox(int id) const { return impl_->items.at(static_cast<std::size_t>(id)).box; }
@@ -698,15 +762,15 @@ const OrientedBox& PhysicsWorld::itemBox(int id) const { return impl_->items.at(
 std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, const Context* context) {
   Impl& w = *impl_;
   initPhysicsForThread();
-  std::vector<dGeomID> geoms;
+  std::vector<dGeomID> lent;
   std::vector<dBodyID> bodies;
   std::vector<int> ids;  // of the items in the settle, in order
   for (std::size_t i = 0; i < w.items.size(); ++i) {
     const auto& item = w.items[i];
     if (item.removed) continue;
     ids.push_back(static_cast<int>(i));
-    geoms.push_back(w.makeGeom(item, w.dynamicSpace));
-    bodies.push_back(w.makeBody(geoms.back(), item));
+    lent.push_back(w.lend(static_cast<int>(i), w.dynamicSpace));
+    bodies.push_back(w.makeBody(lent.back(), item));
     // Items at rest are put to sleep (ODE's auto-disable, on the speed averaged over the rest
     // window) and cost nothing until something moving touches them and ODE wakes them.
     dBodyID b = bodies.back();
@@ -722,7 +786,7 @@ std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, con
     w.run(bodies, steps, -INFINITY, context);
   } catch (const Cancelled&) {
     dJointGroupEmpty(w.contacts);
-    Impl::release(geoms, bodies);  // the placed items keep their poses from before the settle
+    Impl::release(lent, nullptr, bodies);  // the placed items keep their poses from before the settle
     throw;
   }
   std::vector<int> moved;
@@ -732,7 +796,7 @@ std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, con
     if (length(after.position - w.items[static_cast<std::size_t>(id)].box.centre) > tolerance) moved.push_back(id);
     w.move(id, after);
   }
-  Impl::release(geoms, bodies);
+  Impl::release(lent, nullptr, bodies);
   return moved;
 }
 
