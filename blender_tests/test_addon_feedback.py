@@ -151,8 +151,8 @@ def test_capacity_arithmetic():
     from clutter_panel.core.library import ClassNode, ItemNode
 
     assert capacity.footprint((0.02, 0.3, 0.2)) == pytest.approx(0.06)  # lying on its largest side
-    tree = ClassNode("", {}, [ClassNode("big", {"notional_scale": 2.0}, [], [ItemNode("a", (0.2, 0.2, 0.1), (0, 0, 0))])],
-                     [ItemNode("b", (0.1, 0.1, 0.1), (0, 0, 0))])
+    big = ClassNode("big", {"notional_scale": 2.0}, [], [ItemNode("a", (0.2, 0.2, 0.1), (0, 0, 0))])
+    tree = ClassNode("", {}, [big], [ItemNode("b", (0.1, 0.1, 0.1), (0, 0, 0))])
     # notional_scale 2 halves each length: 0.1 x 0.1; scene scale 10 makes both ten times longer.
     assert capacity.item_footprints(tree, 10.0) == pytest.approx([1.0, 1.0])
     assert capacity.estimate([2.0, 3.0], [1.0, 1.0]) == 5

@@ -40,7 +40,7 @@ def setup():
     # (the panels and their width are Blender's defaults either way; preferences are not saved).
     bpy.context.preferences.system.use_region_overlap = False
     import clutter_panel
-    from clutter_panel import demo, panels
+    from clutter_panel import panels
 
     for obj in list(bpy.data.objects):
         bpy.data.objects.remove(obj)

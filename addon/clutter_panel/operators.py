@@ -64,12 +64,15 @@ class CLUTTER_OT_find_regions(bpy.types.Operator):
         return {"FINISHED"}
 
 
+ROW_INDEX = IntProperty(name="Row", description="The row of the region list", default=0, min=0)
+
+
 class CLUTTER_OT_region_select(bpy.types.Operator):
     """Select this region: it is outlined in the viewport"""
     bl_idname = "clutter.region_select"
     bl_label = "Select Region"
     bl_options = {"INTERNAL"}
-    index: IntProperty(name="Row", description="The row of the region list", default=0, min=0)
+    index: ROW_INDEX
 
     @classmethod
     def description(cls, context, properties):
@@ -101,7 +104,8 @@ class CLUTTER_OT_clear_regions(bpy.types.Operator):
 
 
 class CLUTTER_OT_augment(bpy.types.Operator):
-    """Place clutter from the library on the furniture, in the background with progress; Esc cancels and keeps the previous result"""
+    """Place clutter from the library on the furniture, in the background with progress; Esc cancels and keeps
+    the previous result"""
     bl_idname = "clutter.augment"
     bl_label = "Augment"
     bl_options = {"REGISTER", "UNDO"}

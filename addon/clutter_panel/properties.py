@@ -73,7 +73,8 @@ class ClutterTag(bpy.types.PropertyGroup):
     composition: CollectionProperty(type=ClutterCompositionRow)
     composition_index: IntProperty(name="Composition Row", description="The selected composition row", default=0)
     attraction: FloatProperty(name="Attraction",
-                              description="Scales how many items this furniture's surfaces get (F_A; 0: none, 1: as measured)",
+                              description="Scales how many items this furniture's surfaces get "
+                                          "(F_A; 0: none, 1: as measured)",
                               default=1.0, min=0.0, soft_max=4.0)
     neatness: FloatProperty(name="Neatness",
                             description="How tidy the clutter on this furniture is (F_N; 0: strewn, 1: squared up)",
@@ -231,7 +232,7 @@ class ClutterSettings(bpy.types.PropertyGroup):
     generations_max: IntProperty(default=_D.generations_max, min=1, **_p("generations_max"))
     collision_shape: EnumProperty(
         items=[("auto", "Auto", "Follows each item: a box where it fills its box, a cylinder where it is round, "
-                         "its convex hull otherwise"),
+                                "its convex hull otherwise"),
                ("box", "Box", "Every item as its bounding box"),
                ("hull", "Convex Hull", "Every item as the convex hull of its mesh")],
         default=_D.collision_shape, **_p("collision_shape"),

@@ -58,4 +58,3 @@ def shortfall(asked: int, capacity: Optional[int]) -> Optional[str]:
         return None
     return (f"{asked} items asked for, but the regions hold about {capacity} side by side: "
             "the rest can only go on piles, or are not placed")
-

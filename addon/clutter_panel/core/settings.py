@@ -54,7 +54,8 @@ class Settings:
                      "scene scale squared)"),
         "scene_scale": "scene units per metre: 1 for a scene modelled in metres, 100 for one in centimetres",
         "visibility_rays": "rays from around each surface that measure how much of it can be seen; 0 skips it",
-        "visibility_threshold": "surfaces hit by fewer than this fraction of their visibility rays are dismissed (0 to 1)",
+        "visibility_threshold": ("surfaces hit by fewer than this fraction of their visibility rays are dismissed "
+                                 "(0 to 1)"),
         "visibility_use": ("how visibility counts: dismiss (it only drops hidden surfaces), weight (it also "
                            "scales their share of items) or auto (weight from 64 rays on)"),
         "hemisphere": ("where the visibility rays start: on a dome around the surface (local), around its "
