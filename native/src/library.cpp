@@ -100,7 +100,8 @@ int Library::addClass(int parent, const std::string& name, const ClassParams& pa
 
 int Library::addItem(int parent, const std::string& name, const ItemShape& shape, const ClassParams& params,
                      const ItemMesh& mesh) {
-  // Checked before adding, so that a rejected item leaves the library as it was.
+  // Checked and measured before adding, so that a rejected item leaves the library as it was.
+  ShapeFacts facts;
   if (parent >= 0 && static_cast<std::size_t>(parent) < nodes_.size()) {
     const std::string parentPath = path(parent);
     const std::string full = parentPath.empty() ? name : parentPath + "/" + name;
@@ -116,16 +117,21 @@ int Library::addItem(int parent, const std::string& name, const ItemShape& shape
         if (k >= mesh.vertices.size())
           fail(full, "mesh triangle " + std::to_string(i) + " names vertex " + std::to_string(k) + " of " +
                          std::to_string(mesh.vertices.size()));
+    // Measured about the box's centre, once per item: settles reuse it.
+    std::vector<Vec3> hull, vertices;
+    for (const Vec3& p : shape.hull) hull.push_back(p - shape.centreOffset);
+    for (const Vec3& p : mesh.vertices) vertices.push_back(p - shape.centreOffset);
+    try {
+      facts = measureShape(shape.size, hull, vertices, mesh.triangles);
+    } catch (const InvalidInput& e) {
+      fail(full, e.what());  // a hull with no volume, say: named by the item it belongs to
+    }
   }
   const int id = add(parent, name, params);
   Node& node = nodes_[static_cast<std::size_t>(id)];
   node.item = true;
   node.shape = shape;
-  // Measured about the box's centre, once per item: settles reuse it.
-  std::vector<Vec3> hull, vertices;
-  for (const Vec3& p : shape.hull) hull.push_back(p - shape.centreOffset);
-  for (const Vec3& p : mesh.vertices) vertices.push_back(p - shape.centreOffset);
-  node.facts = measureShape(shape.size, hull, vertices, mesh.triangles);
+  node.facts = facts;
   for (int n = id; n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) ++nodes_[static_cast<std::size_t>(n)].items;
   return id;
 }
@@ -203,6 +209,15 @@ ResolvedParams Library::resolve(int node) const {
   ResolvedParams r;
   for (auto it = chain.rbegin(); it != chain.rend(); ++it) apply(nodes_[static_cast<std::size_t>(*it)].params, r);
   return r;
+}
+
+bool Library::drawable(int node) const {
+  checkNode(node, nodes_.size());
+  const Node& n = nodes_[static_cast<std::size_t>(node)];
+  if (n.item) return true;
+  for (int c : n.children)
+    if (edgeWeight(c) > 0 && drawable(c)) return true;
+  return false;
 }
 
 double Library::edgeWeight(int node) const {

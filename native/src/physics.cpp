@@ -3,7 +3,6 @@
 #include <ode/ode.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -18,17 +17,46 @@ namespace clutter {
 
 namespace {
 
-// Set once ODE has reported an error: its spaces may be left locked, so worlds are then leaked
-// rather than destroyed, which would raise again inside a destructor and end the process.
-std::atomic<bool> odeBroken{false};
+// What an ODE error does to the world whose call is under way on this thread (see OdeCall). Raised
+// while its spaces collide or its world steps, it may leave a space locked, and destroying that
+// would raise again inside a destructor and end the process: that one world is then leaked.
+// Every other world, before or after, is destroyed as usual.
+struct OdeState {
+  bool locked = false;  // inside a collide or a step
+  bool broken = false;  // an error came while locked
+};
+thread_local OdeState* odeCaller = nullptr;
 
 [[noreturn]] void odeFailure(int errnum, const char* msg, va_list ap) {
-  odeBroken = true;
+  if (odeCaller && odeCaller->locked) odeCaller->broken = true;
   char text[512];
   std::vsnprintf(text, sizeof text, msg ? msg : "", ap);
   throw Error("ODE error " + std::to_string(errnum) + ": " + text);
 }
 void odeMessage(int, const char*, va_list) {}  // solver chatter: not for the user's stderr
+
+// Names the world making ODE calls on this thread for the length of one of its methods.
+class OdeCall {
+ public:
+  explicit OdeCall(OdeState& state) : previous_(odeCaller) { odeCaller = &state; }
+  ~OdeCall() { odeCaller = previous_; }
+  OdeCall(const OdeCall&) = delete;
+  OdeCall& operator=(const OdeCall&) = delete;
+
+ private:
+  OdeState* previous_;
+};
+
+// Marks a collide or a step; left by an exception, the mark stays, as the lock it stands for may.
+struct OdeLocked {
+  explicit OdeLocked(OdeState& state) : state_(state) { state_.locked = true; }
+  ~OdeLocked() { if (!state_.broken) state_.locked = false; }
+  OdeLocked(const OdeLocked&) = delete;
+  OdeLocked& operator=(const OdeLocked&) = delete;
+
+ private:
+  OdeState& state_;
+};
 
 }  // namespace
 
@@ -93,6 +121,16 @@ constexpr double kManifoldSpacing = 0.005;  // m
 constexpr double kManifoldProbe = 0.01;     // m
 
 struct PhysicsWorld::Impl {
+  ~Impl() {
+    if (ode.broken) return;  // leaked: see OdeState
+    if (contextSpace) dSpaceDestroy(contextSpace);
+    if (dynamicSpace) dSpaceDestroy(dynamicSpace);
+    if (furnitureSpace) dSpaceDestroy(furnitureSpace);  // destroys the trimesh geoms it holds
+    for (dTriMeshDataID d : meshData) dGeomTriMeshDataDestroy(d);
+    if (contacts) dJointGroupDestroy(contacts);
+    if (world) dWorldDestroy(world);
+  }
+  OdeState ode;
   PhysicsSettings settings;
   dWorldID world = nullptr;
   dSpaceID furnitureSpace = nullptr, dynamicSpace = nullptr, contextSpace = nullptr;
@@ -357,6 +395,7 @@ struct PhysicsWorld::Impl {
   }
 
   void collide() {
+    const OdeLocked lock(ode);
     deepest = 0;
     dSpaceCollide(dynamicSpace, this, nearCallback);
     dSpaceCollide2(reinterpret_cast<dGeomID>(dynamicSpace), reinterpret_cast<dGeomID>(furnitureSpace), this, nearCallback);
@@ -386,7 +425,10 @@ struct PhysicsWorld::Impl {
       collide();
       // QuickStep, not dWorldStep: the exact LCP fails on the redundant contacts of piles
       // ("LCP internal error") and its garbage lets whole piles sink through furniture.
-      dWorldQuickStep(world, settings.timeStep);
+      {
+        const OdeLocked lock(ode);
+        dWorldQuickStep(world, settings.timeStep);
+      }
       dJointGroupEmpty(contacts);
       if (!bodies.empty() && dBodyGetPosition(bodies[0])[2] < giveUpBelow) return {step + 1, false};
       bool still = calm > 0;
@@ -417,6 +459,7 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
   initPhysicsForThread();
   Impl& w = *impl_;
   w.settings = settings;
+  const OdeCall call(w.ode);
   if (!(settings.timeStep > 0) || settings.maxSteps < 1 || settings.contactsPerPair < 1)
     throw InvalidInput("physics settings: time step, step limit and contacts per pair must be positive");
   w.world = dWorldCreate();
@@ -435,38 +478,37 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
   for (const SceneObject& o : furniture) {
     const std::vector<Triangle> tris = o.mesh.triangles.empty() ? triangulate(o.mesh) : o.mesh.triangles;
     if (tris.empty()) continue;
+    // Only the vertices the triangles use: ODE asserts that a trimesh has no more vertices than
+    // edges, which loose vertices, or triangles covering part of the polygons, break.
+    std::vector<dTriIndex> slot(o.mesh.vertices.size(), std::numeric_limits<dTriIndex>::max());
     std::vector<double> v;
-    v.reserve(o.mesh.vertices.size() * 3);
-    for (const Vec3& p : o.mesh.vertices) v.insert(v.end(), {p.x, p.y, p.z});
     std::vector<dTriIndex> idx;
     idx.reserve(tris.size() * 3);
-    for (const Triangle& t : tris) idx.insert(idx.end(), {t[0], t[1], t[2]});
+    for (const Triangle& t : tris)
+      for (const auto corner : t) {
+        dTriIndex& s = slot.at(static_cast<std::size_t>(corner));
+        if (s == std::numeric_limits<dTriIndex>::max()) {
+          s = static_cast<dTriIndex>(v.size() / 3);
+          const Vec3& p = o.mesh.vertices[static_cast<std::size_t>(corner)];
+          v.insert(v.end(), {p.x, p.y, p.z});
+        }
+        idx.push_back(s);
+      }
+    const int vertexCount = static_cast<int>(v.size() / 3);
     w.meshVertices.push_back(std::move(v));
     w.meshIndices.push_back(std::move(idx));
     dTriMeshDataID data = dGeomTriMeshDataCreate();
-    dGeomTriMeshDataBuildDouble(data, w.meshVertices.back().data(), 3 * sizeof(double),
-                                static_cast<int>(o.mesh.vertices.size()), w.meshIndices.back().data(),
-                                static_cast<int>(w.meshIndices.back().size()), 3 * sizeof(dTriIndex));
+    w.meshData.push_back(data);
+    dGeomTriMeshDataBuildDouble(data, w.meshVertices.back().data(), 3 * sizeof(double), vertexCount,
+                                w.meshIndices.back().data(), static_cast<int>(w.meshIndices.back().size()),
+                                3 * sizeof(dTriIndex));
     // Convex-trimesh collision (libccd) needs the face angles.
     dGeomTriMeshDataPreprocess2(data, 1u << dTRIDATAPREPROCESS_BUILD_FACE_ANGLES, nullptr);
-    w.meshData.push_back(data);
     dCreateTriMesh(w.furnitureSpace, data, nullptr, nullptr, nullptr);
   }
 }
 
-PhysicsWorld::~PhysicsWorld() {
-  if (odeBroken) {
-    (void)impl_.release();
-    return;
-  }
-  Impl& w = *impl_;
-  if (w.contextSpace) dSpaceDestroy(w.contextSpace);
-  if (w.dynamicSpace) dSpaceDestroy(w.dynamicSpace);
-  if (w.furnitureSpace) dSpaceDestroy(w.furnitureSpace);  // destroys the trimesh geoms it holds
-  for (dTriMeshDataID d : w.meshData) dGeomTriMeshDataDestroy(d);
-  if (w.contacts) dJointGroupDestroy(w.contacts);
-  if (w.world) dWorldDestroy(w.world);
-}
+PhysicsWorld::~PhysicsWorld() = default;
 
 namespace {
 
@@ -491,6 +533,7 @@ double lineMargin(const std::vector<std::array<double, 2>>& points, const std::a
 
 SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
   Impl& w = *impl_;
+  const OdeCall call(w.ode);
   initPhysicsForThread();
   const Bounds spawnBounds = boxBounds(spawn.box);
   // Items the candidate may touch take part; those just beyond hold them up as static context.
@@ -569,6 +612,7 @@ void PhysicsWorld::remove(int id) {
 
 int PhysicsWorld::commit(const Body& spawn, const SettleResult& settled) {
   Impl& w = *impl_;
+  const OdeCall call(w.ode);
   for (std::size_t k = 0; k < settled.woken.size(); ++k) w.move(settled.woken[k], settled.wokenPoses[k]);
   w.items.push_back(w.makeItem(spawn, settled.pose));
   const int id = static_cast<int>(w.items.size() - 1);
@@ -672,6 +716,7 @@ double PhysicsWorld::highestItemUnder(const OrientedBox& box, double ceiling, bo
 
 double PhysicsWorld::contactDepth(int id, const Vec3& offset) {
   Impl& w = *impl_;
+  const OdeCall call(w.ode);
   Impl::Item shifted = w.items.at(static_cast<std::size_t>(id));
   shifted.box.centre = shifted.box.centre + offset;
   dGeomID probe = w.makeGeom(shifted, nullptr);
@@ -697,6 +742,7 @@ const OrientedBox& PhysicsWorld::itemBox(int id) const { return impl_->items.at(
 
 std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, const Context* context) {
   Impl& w = *impl_;
+  const OdeCall call(w.ode);
   initPhysicsForThread();
   std::vector<dGeomID> geoms;
   std::vector<dBodyID> bodies;

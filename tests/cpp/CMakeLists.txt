@@ -6,6 +6,7 @@ add_executable(clutter_tests
   job_test.cpp
   library_test.cpp
   mesh_test.cpp
+  ode_errors_test.cpp
   parallel_test.cpp
   patterns_test.cpp
   physics_test.cpp

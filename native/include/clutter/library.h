@@ -75,6 +75,8 @@ class Library {
   ResolvedParams resolve(int node) const;
   // The edge weight from a node's parent: explicit, or the subtree's item count.
   double edgeWeight(int node) const;
+  // Whether pickItem can reach an item from `node`: through edges of positive weight.
+  bool drawable(int node) const;
   // Walks down from `node` to an item, each step biased by edge weights; subtrees with no item
   // that `eligible` accepts are skipped. Returns -1 when none is eligible.
   template <class Eligible>
