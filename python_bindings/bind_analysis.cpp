@@ -101,11 +101,11 @@ AnalysisSettings toAnalysisSettings(const py::kwargs& kwargs) {
     const std::string key = py::str(kv.first).cast<std::string>();
     const py::handle v = kv.second;
     auto real = [&] { return toReal(v, key); };
-    auto whole = [&] {
-      const double d = real();
-      if (d != std::floor(d) || std::fabs(d) > 1e9) throw InvalidInput(key + " must be a whole number");
-      return static_cast<int>(d);
+    auto text = [&] {
+      if (!py::isinstance<py::str>(v)) throw InvalidInput(key + " must be a string");
+      return v.cast<std::string>();
     };
+    auto whole = [&] { return static_cast<int>(toWhole(v, key, 0, 1000000000)); };
     if (key == "phi_degrees")
       s.phiDegrees = real();
     else if (key == "min_area")
@@ -117,14 +117,13 @@ AnalysisSettings toAnalysisSettings(const py::kwargs& kwargs) {
     else if (key == "visibility_threshold")
       s.weighting.visibilityThreshold = real();
     else if (key == "visibility_use")
-      s.weighting.use = toVisibilityUse(py::str(v).cast<std::string>());
+      s.weighting.use = toVisibilityUse(text());
     else if (key == "hemisphere")
-      s.hemisphere = toHemisphere(py::str(v).cast<std::string>());
+      s.hemisphere = toHemisphere(text());
     else if (key == "clearance_rays")
       s.clearanceRays = whole();
     else if (key == "floor_regions") {
-      if (!py::isinstance<py::bool_>(v)) throw InvalidInput("floor_regions must be True or False");
-      s.floorRegions = v.cast<bool>();
+      s.floorRegions = toBool(v, "floor_regions");
     } else if (key == "min_height_above_floor")
       s.minHeightAboveFloor = real();
     else if (key == "weld_tolerance")
@@ -159,7 +158,9 @@ py::object wrapAnalysis(SceneAnalysis result, const std::vector<SceneObject>& ob
 namespace {
 
 py::object analyse(const py::object& objectsArg, const py::object& tagsArg, const py::object& libraryArg,
-                   std::uint64_t seed, Context* context, const py::kwargs& kwargs) {
+                   const py::object& seedArg, const py::object& contextArg, const py::kwargs& kwargs) {
+  const std::uint64_t seed = toSeed(seedArg);
+  Context* context = toContext(contextArg);
   const std::vector<SceneObject> objects = toObjects(objectsArg);
   const TagSet tags = toTags(tagsArg);
   const std::optional<Library> library =
@@ -173,6 +174,7 @@ py::object analyse(const py::object& objectsArg, const py::object& tagsArg, cons
     py::gil_scoped_release release;
     result = analyseScene(objects, settings, context);
     applyTags(result, objects, tags, settings.weighting);
+    tags.warnUnmatched(objects, result, warnings);
     if (library) dropRegionsNoItemFits(result, objects, *library, tags, settings);
   }
   result.warnings.insert(result.warnings.begin(), warnings.begin(), warnings.end());
@@ -233,14 +235,17 @@ void bindAnalysis(py::module_& m) {
       .def_readonly("seed", &PyAnalysis::seed)
       .def(
           "sample_points",
-          [](const PyAnalysis& a, py::ssize_t region, py::ssize_t count, std::uint64_t seed) {
-            if (region < 0 || region >= static_cast<py::ssize_t>(a.regions.size()))
-              throw InvalidInput("region " + std::to_string(region) + " is out of range: there are " +
+          [](const PyAnalysis& a, const py::object& regionArg, const py::object& countArg, const py::object& seedArg) {
+            const py::int_ index = toInteger(regionArg, "region");
+            if (index < py::int_(0) || index >= py::int_(a.regions.size()))
+              throw InvalidInput("region " + py::repr(index).cast<std::string>() + " is out of range: there are " +
                                  std::to_string(a.regions.size()) + " kept regions");
-            if (count < 0 || count > 100000000) throw InvalidInput("count must lie in [0, 1e8]");
-            const RegionSampler& sampler = *a.regions[static_cast<std::size_t>(region)]->data.sampler;
+            const std::size_t region = index.cast<std::size_t>();
+            const std::size_t count = toWhole(countArg, "count", 0, 100000000);
+            const std::uint64_t seed = toSeed(seedArg);
+            const RegionSampler& sampler = *a.regions[region]->data.sampler;
             if (!(sampler.area() > 0)) throw InvalidInput("region " + std::to_string(region) + " has no area");
-            std::vector<Vec3> points(static_cast<std::size_t>(count));
+            std::vector<Vec3> points(count);
             {
               py::gil_scoped_release release;
               Random random(seed);
@@ -252,7 +257,7 @@ void bindAnalysis(py::module_& m) {
           "Uniform random points (count, 3) on kept region number `region`.");
 
   m.def("analyse_scene", &analyse, py::arg("objects"), py::kw_only(), py::arg("tags") = py::none(),
-        py::arg("library") = py::none(), py::arg("seed") = 0, py::arg("context") = nullptr,
+        py::arg("library") = py::none(), py::arg("seed") = 0, py::arg("context") = py::none(),
         R"doc(Find, weigh and filter the regions of a whole scene.
 
 Each object is a mapping with keys name (str), vertices ((N, 3) float, world space),

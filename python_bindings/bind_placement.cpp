@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "clutter/allocation.h"
 #include "clutter/errors.h"
 #include "clutter/job.h"
 #include "convert.h"
@@ -114,7 +115,7 @@ Library toLibrary(const py::handle& value) {
         params.patterns.*(it->second) = toFinite(kv.second, what + " pattern " + key);
       }
     }
-    const bool item = d.contains("item") && py::bool_(d["item"]);
+    const bool item = d.contains("item") && toBool(d["item"], what + " item");
     if (item) {
       if (!d.contains("size")) throw InvalidInput(what + ": an item needs a size");
       ItemShape shape;
@@ -145,7 +146,8 @@ TagSet toTags(const py::handle& v) {
   if (d.contains("default")) tags.defaultTag = toTag(d["default"], "the default tag");
   if (d.contains("objects"))
     for (const auto& kv : asDict(d["objects"], "tags['objects']")) {
-      const std::string name = py::str(kv.first).cast<std::string>();
+      if (!py::isinstance<py::str>(kv.first)) throw InvalidInput("tags['objects'] keys must be object names (str)");
+      const std::string name = kv.first.cast<std::string>();
       tags.objectTags[name] = toTag(kv.second, "the tag of '" + name + "'");
     }
   if (d.contains("regions")) {
@@ -155,13 +157,12 @@ TagSet toTags(const py::handle& v) {
       checkKeys(o, {"object", "polygon", "enabled", "composition", "weight_scale"}, "a region override");
       if (!o.contains("object") || !o.contains("polygon")) throw InvalidInput("a region override needs 'object' and 'polygon'");
       RegionOverride r;
-      r.object = py::str(o["object"]).cast<std::string>();
-      const double polygon = toFinite(o["polygon"], "a region override's polygon");
-      if (polygon < 0 || polygon != std::floor(polygon) || polygon >= kNoIndex)
-        throw InvalidInput("a region override's polygon must be a polygon index");
-      r.firstPolygon = static_cast<Index>(polygon);
+      if (!py::isinstance<py::str>(o["object"])) throw InvalidInput("a region override's object must be a name (str)");
+      r.object = o["object"].cast<std::string>();
+      r.firstPolygon = static_cast<Index>(toWhole(o["polygon"], "the polygon of a region override of '" + r.object + "'", 0,
+                                                  kNoIndex - 1));
       const std::string what = "the override of region " + r.object + ":" + std::to_string(r.firstPolygon);
-      if (o.contains("enabled")) r.enabled = py::bool_(o["enabled"]);
+      if (o.contains("enabled")) r.enabled = toBool(o["enabled"], what + " enabled");
       if (o.contains("composition")) r.composition = toComposition(o["composition"], what + " composition");
       if (o.contains("weight_scale")) r.weightScale = toFinite(o["weight_scale"], what + " weight_scale");
       tags.regionOverrides.push_back(std::move(r));
@@ -221,9 +222,22 @@ carries parameter)}}.)doc");
   m.def(
       "place_clutter",
       [](const py::object& objectsArg, const py::object& libraryArg, const py::object& tagsArg,
-         const std::optional<std::int64_t> count, const std::optional<double> volume, std::uint64_t seed,
-         const py::object& population, const py::object& generations, const std::string& shape,
-         const py::object& attractorsArg, Context* context, const py::kwargs& kwargs) {
+         const py::object& countArg, const py::object& volumeArg, const py::object& seedArg,
+         const py::object& population, const py::object& generations, const py::object& shapeArg,
+         const py::object& attractorsArg, const py::object& contextArg, const py::kwargs& kwargs) {
+        const std::uint64_t seed = toSeed(seedArg);
+        Context* context = toContext(contextArg);
+        std::optional<std::int64_t> count;
+        if (!countArg.is_none())
+          count = static_cast<std::int64_t>(toWhole(countArg, "count", 0, static_cast<std::uint64_t>(kMaxItemCount)));
+        std::optional<double> volume;
+        if (!volumeArg.is_none()) {
+          volume = toReal(volumeArg, "volume");
+          if (!(std::isfinite(*volume) && *volume >= 0)) throw InvalidInput("volume must be finite and >= 0");
+        }
+        if (count.has_value() == volume.has_value()) throw InvalidInput("give exactly one of count and volume");
+        if (!py::isinstance<py::str>(shapeArg)) throw InvalidInput("collision_shape must be 'auto', 'box' or 'hull'");
+        const std::string shape = shapeArg.cast<std::string>();
         const std::vector<SceneObject> objects = toObjects(objectsArg);
         const Library library = toLibrary(libraryArg);
         const TagSet tags = toTags(tagsArg);
@@ -307,7 +321,7 @@ carries parameter)}}.)doc");
       py::arg("objects"), py::arg("library"), py::arg("tags") = py::none(), py::kw_only(), py::arg("count") = py::none(),
       py::arg("volume") = py::none(), py::arg("seed") = 0, py::arg("population") = py::make_tuple(8, 35),
       py::arg("generations") = py::make_tuple(8, 30), py::arg("collision_shape") = "auto",
-      py::arg("attractors") = py::tuple(), py::arg("context") = nullptr,
+      py::arg("attractors") = py::tuple(), py::arg("context") = py::none(),
       R"doc(Place clutter on the scene's regions; see clutter_native.pyi for the input formats.
 
 Returns a namespace with placed (dicts with item_path, matrix, position, rotation, region, batch,

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "clutter/context.h"
 #include "clutter/geometry.h"
 #include "clutter/library.h"
 #include "clutter/mesh.h"
@@ -24,6 +25,17 @@ std::vector<Index> toIndices(const py::handle& value, const std::string& what, i
 double toReal(const py::handle& value, const std::string& what);
 // Any array-like of a real dtype, 1-D.
 std::vector<double> toDoubles(const py::handle& value, const std::string& what);
+// A whole number of any size: a Python or numpy integer, or a float with no fraction; not a bool.
+py::int_ toInteger(const py::handle& value, const std::string& what);
+// A whole number in [lo, hi]: a Python or numpy integer, or a float with no fraction; not a
+// bool. Anything else raises ValueError naming `what`, never pybind11's TypeError.
+std::uint64_t toWhole(const py::handle& value, const std::string& what, std::uint64_t lo, std::uint64_t hi);
+// A seed: a whole number in [0, 2**64).
+std::uint64_t toSeed(const py::handle& value, const std::string& what = "seed");
+// A bool, Python's or numpy's; not a string such as 'false', nor a number.
+bool toBool(const py::handle& value, const std::string& what);
+// None or a clutter_native.Context.
+Context* toContext(const py::handle& value);
 
 // place_clutter's and analyse_scene's tags (None: no tags); defined in bind_placement.cpp.
 TagSet toTags(const py::handle& value);

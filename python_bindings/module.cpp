@@ -1,6 +1,8 @@
 // clutter_native: the thin pybind11 layer over the Clutter core.
 #include <pybind11/pybind11.h>
 
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "clutter/context.h"
@@ -84,6 +86,64 @@ std::vector<double> toDoubles(const py::handle& value, const std::string& what) 
   if (raw.ndim() != 1) throw InvalidInput(what + " must be 1-dimensional, got shape " + shapeOf(raw));
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
   return std::vector<double>(a.data(), a.data() + a.size());
+}
+
+namespace {
+
+std::string reprOf(const py::handle& value) {
+  std::string text = py::repr(value).cast<std::string>();
+  return text.size() > 60 ? text.substr(0, 57) + "..." : text;
+}
+
+}  // namespace
+
+py::int_ toInteger(const py::handle& value, const std::string& what) {
+  const std::string wrong = what + " must be a whole number, got " + reprOf(value);
+  PyObject* v = value.ptr();
+  if (PyBool_Check(v) || PyObject_TypeCheck(v, reinterpret_cast<PyTypeObject*>(
+                                                   py::module_::import("numpy").attr("bool_").ptr())))
+    throw InvalidInput(wrong);
+  py::int_ whole;
+  if (PyFloat_Check(v)) {
+    const double d = PyFloat_AsDouble(v);
+    if (!std::isfinite(d) || d != std::floor(d)) throw InvalidInput(wrong);
+    whole = py::int_(py::reinterpret_steal<py::object>(PyLong_FromDouble(d)));
+  } else if (PyIndex_Check(v)) {
+    whole = py::reinterpret_steal<py::int_>(PyNumber_Index(v));
+    if (!whole) throw py::error_already_set();
+  } else {
+    throw InvalidInput(wrong);
+  }
+  return whole;
+}
+
+std::uint64_t toWhole(const py::handle& value, const std::string& what, std::uint64_t lo, std::uint64_t hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " +
+                            (hi == UINT64_MAX ? std::string("2**64)") : std::to_string(hi) + "]");
+  const std::string wrong = what + " must be a whole number in " + range + ", got " + reprOf(value);
+  py::int_ whole;
+  try {
+    whole = toInteger(value, what);
+  } catch (const InvalidInput&) {
+    throw InvalidInput(wrong);
+  }
+  if (whole < py::int_(lo) || whole > py::int_(hi)) throw InvalidInput(wrong);
+  return whole.cast<std::uint64_t>();
+}
+
+std::uint64_t toSeed(const py::handle& value, const std::string& what) { return toWhole(value, what, 0, UINT64_MAX); }
+
+bool toBool(const py::handle& value, const std::string& what) {
+  if (PyBool_Check(value.ptr()) || py::isinstance(value, py::module_::import("numpy").attr("bool_")))
+    return py::bool_(py::reinterpret_borrow<py::object>(value)).cast<bool>();
+  throw InvalidInput(what + " must be True or False, got " + reprOf(value));
+}
+
+Context* toContext(const py::handle& value) {
+  if (value.is_none()) return nullptr;
+  if (!py::isinstance<Context>(value))
+    throw InvalidInput("context must be a clutter_native.Context or None, got " + reprOf(value));
+  return value.cast<Context*>();
 }
 
 py::array_t<double> pointsArray(const std::vector<Vec3>& points) {

@@ -1,6 +1,8 @@
 #include "clutter/batches.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "clutter/errors.h"
@@ -87,9 +89,12 @@ class Drawer {
 
 std::vector<Draw> drawItems(const ResolvedComposition& composition, const Library& library, std::size_t count,
                             Random& random, const std::function<bool(int)>& eligible) {
+  if (count > kMaxDraws)
+    throw InvalidInput("count is " + std::to_string(count) + "; at most " + std::to_string(kMaxDraws) +
+                       " items can be drawn");
   Drawer drawer(composition, library, random, eligible);
   std::vector<Draw> out;
-  out.reserve(count);
+  out.reserve(std::min<std::size_t>(count, 4096));  // the draws may run out long before count
   Draw d;
   while (out.size() < count && drawer.next(d)) out.push_back(d);
   return out;
@@ -112,6 +117,24 @@ std::vector<Draw> drawItemsByVolume(const ResolvedComposition& composition, cons
     total += s.x * s.y * s.z;
   }
   return out;
+}
+
+std::int64_t holdingCapacity(const std::vector<double>& areas, const Library& library, double sceneScale,
+                             double pileHeight) {
+  double smallestFace = INFINITY, thinnest = INFINITY;
+  for (std::size_t node = 0; node < library.nodeCount(); ++node) {
+    const int n = static_cast<int>(node);
+    if (!library.isItem(n)) continue;
+    const Vec3 s = library.shape(n).size * (sceneScale / library.resolve(n).notionalScale);
+    const double lo = std::fmin(s.x, std::fmin(s.y, s.z)), hi = std::fmax(s.x, std::fmax(s.y, s.z));
+    smallestFace = std::fmin(smallestFace, lo * (s.x + s.y + s.z - lo - hi));
+    thinnest = std::fmin(thinnest, lo);
+  }
+  if (!(smallestFace > 0)) return 0;
+  const double layers = std::fmax(1.0, std::floor(pileHeight / thinnest));
+  double total = 0;
+  for (double a : areas) total += std::floor(std::fmax(0.0, a) / smallestFace) * layers;
+  return total >= static_cast<double>(INT64_MAX / 2) ? INT64_MAX / 2 : static_cast<std::int64_t>(total);
 }
 
 Budget budgetFor(double neatness, const Budget& minimum, const Budget& maximum) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "clutter/allocation.h"
+#include "clutter/batches.h"
 #include "clutter/errors.h"
 
 namespace clutter {
@@ -12,7 +13,8 @@ namespace clutter {
 void JobSettings::validate() const {
   analysis.validate();
   if (count.has_value() == volume.has_value()) throw InvalidInput("give exactly one of count and volume");
-  if (count && *count < 0) throw InvalidInput("count must be >= 0");
+  if (count && (*count < 0 || *count > kMaxItemCount))
+    throw InvalidInput("count is " + std::to_string(*count) + "; it must lie in [0, " + std::to_string(kMaxItemCount) + "]");
   if (volume && !(std::isfinite(*volume) && *volume >= 0)) throw InvalidInput("volume must be finite and >= 0");
   budgetFor(0.5, minimumBudget, maximumBudget);  // throws for bad bounds
   if (retries < 0) throw InvalidInput("retries must be >= 0");
@@ -97,6 +99,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   }
   checkCancelled(context);
   applyTags(result.analysis, furniture, tags, settings.analysis.weighting);
+  tags.warnUnmatched(furniture, result.analysis, result.warnings);
   dropRegionsNoItemFits(result.analysis, furniture, library, tags, settings.analysis);
   result.timings["regions"] = seconds(start);
   setProgress(context, 0.05);
@@ -110,7 +113,18 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   if (weights.empty()) {
     result.warnings.push_back("no region can take clutter, so nothing was placed");
   } else if (settings.count) {
-    counts = allocateCounts(weights, *settings.count);
+    std::vector<double> areas;
+    for (const AnalysedRegion& r : result.analysis.regions) areas.push_back(r.region.area);
+    const double scale = settings.analysis.weighting.sceneScale;
+    const std::int64_t capacity = holdingCapacity(areas, library, scale, settings.placement.maxPileHeight * scale);
+    std::int64_t count = *settings.count;
+    if (count > capacity) {
+      result.warnings.push_back("count " + std::to_string(count) + " is more than the regions can hold (at most " +
+                                std::to_string(capacity) + " of this library's items), so " +
+                                std::to_string(capacity) + " are placed at most");
+      count = capacity;
+    }
+    counts = allocateCounts(weights, count);
   } else {
     volumes = allocateVolume(weights, *settings.volume);
   }
@@ -218,7 +232,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
         const BatchState batch(std::move(mates));
         const std::uint64_t seed = deriveSeed(
             settings.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt) | (t << 48));
-        const PlacementOutcome outcome = placer.place(body, sites[r], batch, job.budget, seed);
+        const PlacementOutcome outcome = placer.place(body, sites[r], batch, job.budget, seed, context);
         result.candidatesEvaluated += outcome.candidatesEvaluated;
         result.candidatesSettled += outcome.candidatesSettled;
         result.posesPredicted += outcome.posesPredicted;

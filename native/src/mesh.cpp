@@ -89,9 +89,137 @@ Vec3 polygonCentroid(const PolygonMesh& mesh, std::size_t polygon) {
   return sum / total;
 }
 
-void triangulatePolygon(const PolygonMesh& mesh, std::size_t polygon, std::vector<Triangle>& out) {
+namespace {
+
+// Ear clipping of a simple polygon given in 2-D, counter-clockwise for `sign` > 0. Only reflex
+// corners can lie inside an ear, so only they are tested, found through a grid over them: on
+// real polygons each ear test then looks at a handful of corners, and a 60,000-corner outline
+// takes milliseconds where testing every corner against every ear took seconds. Emits corner
+// indices (into u, v); a self-intersecting remainder, where no ear is left, is fanned.
+class EarClipper {
+ public:
+  EarClipper(const std::vector<double>& u, const std::vector<double>& v, double sign, const Context* context)
+      : u_(u), v_(v), sign_(sign), context_(context), n_(u.size()), prev_(n_), next_(n_), reflex_(n_, 0) {
+    for (std::size_t i = 0; i < n_; ++i) {
+      prev_[i] = (i + n_ - 1) % n_;
+      next_[i] = (i + 1) % n_;
+    }
+    std::vector<std::size_t> reflex;
+    for (std::size_t i = 0; i < n_; ++i)
+      if (area2(prev_[i], i, next_[i]) < 0) {
+        reflex_[i] = 1;
+        reflex.push_back(i);
+      }
+    buildGrid(reflex);
+  }
+
+  template <class Emit>
+  void run(Emit&& emit) {
+    std::size_t left = n_, ear = 0, stop = ear, polls = 0;
+    bool relaxed = false;  // after a full turn finds no ear: flat (collinear) corners may go too
+    while (left > 3) {
+      if (++polls % 4096 == 0) checkCancelled(context_);
+      const std::size_t a = prev_[ear], c = next_[ear];
+      if (isEar(a, ear, c, relaxed)) {
+        emit(a, ear, c);
+        remove(ear);
+        --left;
+        refresh(a);
+        refresh(c);
+        ear = a;
+        stop = a;
+        relaxed = false;
+        continue;
+      }
+      ear = c;
+      if (ear == stop) {
+        if (relaxed) break;  // self-intersecting: fan what is left
+        relaxed = true;
+      }
+    }
+    const std::size_t first = ear;
+    for (std::size_t b = next_[first]; next_[b] != first; b = next_[b]) emit(first, b, next_[b]);
+  }
+
+ private:
+  double area2(std::size_t a, std::size_t b, std::size_t c) const {
+    return sign_ * ((u_[b] - u_[a]) * (v_[c] - v_[a]) - (u_[c] - u_[a]) * (v_[b] - v_[a]));
+  }
+
+  bool isEar(std::size_t a, std::size_t b, std::size_t c, bool relaxed) const {
+    const double turn = area2(a, b, c);
+    if (relaxed ? turn < 0 : turn <= 0) return false;
+    if (cells_ == 0) return true;
+    const double lo[2] = {std::fmin(u_[a], std::fmin(u_[b], u_[c])), std::fmin(v_[a], std::fmin(v_[b], v_[c]))};
+    const double hi[2] = {std::fmax(u_[a], std::fmax(u_[b], u_[c])), std::fmax(v_[a], std::fmax(v_[b], v_[c]))};
+    const std::size_t x0 = cellX(lo[0]), x1 = cellX(hi[0]), y0 = cellY(lo[1]), y1 = cellY(hi[1]);
+    for (std::size_t y = y0; y <= y1; ++y)
+      for (std::size_t x = x0; x <= x1; ++x)
+        for (std::size_t k = cellStart_[y * cells_ + x]; k < cellStart_[y * cells_ + x + 1]; ++k) {
+          const std::size_t p = cellItems_[k];
+          if (!reflex_[p] || p == a || p == b || p == c) continue;
+          if (u_[p] < lo[0] || u_[p] > hi[0] || v_[p] < lo[1] || v_[p] > hi[1]) continue;
+          if (area2(a, b, p) >= 0 && area2(b, c, p) >= 0 && area2(c, a, p) >= 0) return false;
+        }
+    return true;
+  }
+
+  void remove(std::size_t b) {
+    next_[prev_[b]] = next_[b];
+    prev_[next_[b]] = prev_[b];
+    reflex_[b] = 0;
+  }
+
+  // A reflex corner only turns convex as its neighbours are clipped; it then blocks no ear.
+  void refresh(std::size_t i) {
+    if (reflex_[i] && area2(prev_[i], i, next_[i]) > 0) reflex_[i] = 0;
+  }
+
+  void buildGrid(const std::vector<std::size_t>& reflex) {
+    if (reflex.empty()) return;
+    lo_[0] = hi_[0] = u_[reflex[0]];
+    lo_[1] = hi_[1] = v_[reflex[0]];
+    for (std::size_t p : reflex) {
+      lo_[0] = std::fmin(lo_[0], u_[p]);
+      hi_[0] = std::fmax(hi_[0], u_[p]);
+      lo_[1] = std::fmin(lo_[1], v_[p]);
+      hi_[1] = std::fmax(hi_[1], v_[p]);
+    }
+    cells_ = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(reflex.size()))));
+    cellStart_.assign(cells_ * cells_ + 1, 0);
+    for (std::size_t p : reflex) ++cellStart_[cellY(v_[p]) * cells_ + cellX(u_[p]) + 1];
+    for (std::size_t k = 1; k < cellStart_.size(); ++k) cellStart_[k] += cellStart_[k - 1];
+    cellItems_.resize(reflex.size());
+    std::vector<std::size_t> fill(cellStart_.begin(), cellStart_.end() - 1);
+    for (std::size_t p : reflex) cellItems_[fill[cellY(v_[p]) * cells_ + cellX(u_[p])]++] = p;
+  }
+  std::size_t cell(double x, int axis) const {
+    const double span = hi_[axis] - lo_[axis];
+    if (!(span > 0) || x <= lo_[axis]) return 0;
+    const double t = (x - lo_[axis]) / span * static_cast<double>(cells_);
+    return t >= static_cast<double>(cells_ - 1) ? cells_ - 1 : static_cast<std::size_t>(t);
+  }
+  std::size_t cellX(double x) const { return cell(x, 0); }
+  std::size_t cellY(double y) const { return cell(y, 1); }
+
+  const std::vector<double>& u_;
+  const std::vector<double>& v_;
+  const double sign_;
+  const Context* context_;
+  const std::size_t n_;
+  std::vector<std::size_t> prev_, next_;
+  std::vector<char> reflex_;
+  std::size_t cells_ = 0;
+  double lo_[2] = {0, 0}, hi_[2] = {0, 0};
+  std::vector<std::size_t> cellStart_, cellItems_;  // reflex corners by cell (CSR)
+};
+
+}  // namespace
+
+void triangulatePolygon(const PolygonMesh& mesh, std::size_t polygon, std::vector<Triangle>& out,
+                        const Context* context) {
   const Index count = mesh.loopTotal[polygon];
-  auto corner = [&](Index i) { return mesh.corner(polygon, i); };
+  auto corner = [&](std::size_t i) { return mesh.corner(polygon, static_cast<Index>(i)); };
   if (count == 3) {
     out.push_back({corner(0), corner(1), corner(2)});
     return;
@@ -107,49 +235,27 @@ void triangulatePolygon(const PolygonMesh& mesh, std::size_t polygon, std::vecto
     u[i] = p[(drop + 1) % 3];
     v[i] = p[(drop + 2) % 3];
   }
-  auto area2 = [&](Index a, Index b, Index c) {
+  auto area2 = [&](std::size_t a, std::size_t b, std::size_t c) {
     return sign * ((u[b] - u[a]) * (v[c] - v[a]) - (u[c] - u[a]) * (v[b] - v[a]));
   };
-  std::vector<Index> ring(count);
-  for (Index i = 0; i < count; ++i) ring[i] = i;
   bool convex = true;
-  for (Index i = 0; i < count && convex; ++i) convex = area2(i, (i + 1) % count, (i + 2) % count) >= 0;
+  for (std::size_t i = 0; i < count && convex; ++i) convex = area2(i, (i + 1) % count, (i + 2) % count) >= 0;
   if (convex || (n.x == 0 && n.y == 0 && n.z == 0)) {
     for (Index i = 1; i + 1 < count; ++i) out.push_back({corner(0), corner(i), corner(i + 1)});
     return;
   }
-  auto inside = [&](Index p, Index a, Index b, Index c) {
-    return area2(a, b, p) >= 0 && area2(b, c, p) >= 0 && area2(c, a, p) >= 0;
-  };
-  std::size_t guard = 0;
-  while (ring.size() > 3 && guard < 2 * count * count) {
-    bool clipped = false;
-    for (std::size_t i = 0; i < ring.size(); ++i, ++guard) {
-      const Index a = ring[(i + ring.size() - 1) % ring.size()], b = ring[i],
-                  c = ring[(i + 1) % ring.size()];
-      if (area2(a, b, c) <= 0) continue;
-      bool ear = true;
-      for (Index p : ring)
-        if (p != a && p != b && p != c && inside(p, a, b, c)) {
-          ear = false;
-          break;
-        }
-      if (!ear) continue;
-      out.push_back({corner(a), corner(b), corner(c)});
-      ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(i));
-      clipped = true;
-      break;
-    }
-    if (!clipped) break;  // self-intersecting input: fan the rest rather than loop forever
-  }
-  for (std::size_t i = 1; i + 1 < ring.size(); ++i)
-    out.push_back({corner(ring[0]), corner(ring[i]), corner(ring[i + 1])});
+  EarClipper(u, v, sign, context).run([&](std::size_t a, std::size_t b, std::size_t c) {
+    out.push_back({corner(a), corner(b), corner(c)});
+  });
 }
 
-std::vector<Triangle> triangulate(const PolygonMesh& mesh) {
+std::vector<Triangle> triangulate(const PolygonMesh& mesh, const Context* context) {
   std::vector<Triangle> out;
   out.reserve(mesh.loops.size());
-  for (std::size_t p = 0; p < mesh.polygonCount(); ++p) triangulatePolygon(mesh, p, out);
+  for (std::size_t p = 0; p < mesh.polygonCount(); ++p) {
+    if (p % kCancelPollInterval == 0) checkCancelled(context);
+    triangulatePolygon(mesh, p, out, context);
+  }
   return out;
 }
 

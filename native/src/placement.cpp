@@ -431,6 +431,7 @@ struct Search {
   detail::WorkerPool* pool;
   bool queueing = false;
   std::vector<GARealGenome*> queued;  // genomes waiting for their prediction
+  const Context* context = nullptr;   // polled between predictions and settles
 };
 
 Genome decode(const GARealGenome& g) {
@@ -457,6 +458,7 @@ float takePrediction(Search& s, GARealGenome& g, const std::optional<Placer::Pre
 float objective(GAGenome& genome) {
   auto& g = static_cast<GARealGenome&>(genome);
   auto* s = static_cast<Search*>(g.userData());
+  checkCancelled(s->context);
   const Genome decoded = decode(g);
   if (s->screening) {
     if (s->queueing) {
@@ -491,8 +493,13 @@ void evaluatePopulation(GAPopulation& population) {
   if (s->queued.empty()) return;
   std::vector<std::optional<Placer::Prediction>> predictions(s->queued.size());
   s->pool->run(s->queued.size(), [&](std::size_t i) {
+    if (s->context && s->context->cancelled()) return;  // thrown below, on this thread
     predictions[i] = s->placer->predictBestFace(*s->item, *s->site, *s->batch, decode(*s->queued[i]));
   });
+  if (s->context && s->context->cancelled()) {
+    s->queued.clear();
+    checkCancelled(s->context);
+  }
   for (std::size_t i = 0; i < predictions.size(); ++i) {
     GARealGenome& g = *s->queued[i];
     g.score(takePrediction(*s, g, predictions[i]));  // after the face is written, which marks it stale
@@ -547,10 +554,10 @@ void initialise(GAGenome& genome) {
 }  // namespace
 
 PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, const BatchState& batch,
-                               const Budget& budget, std::uint64_t seed) {
+                               const Budget& budget, std::uint64_t seed, const Context* context) {
   Random random(seed);
   predictions_ = 0;
-  Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0, pool_.get(), false, {}};
+  Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0, pool_.get(), false, {}, context};
   GARealAlleleSetArray alleles;
   alleles.add(static_cast<float>(search.area.min.x), static_cast<float>(search.area.max.x));
   alleles.add(static_cast<float>(search.area.min.y), static_cast<float>(search.area.max.y));
@@ -606,6 +613,7 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
   const int expected = std::max(2, budget.population) * std::max(1, budget.generations);
   const int quota = std::clamp(expected / share, settings_.minSettles, settings_.maxSettles);
   while (!ga.done()) {
+    checkCancelled(context);
     ga.step();
     // Surrogate correction: each generation's best prediction is settled and scored for real,
     // so the search cannot keep chasing a score that only the prediction believes.
@@ -645,6 +653,7 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
                                 settings_.maxSettles);
     std::size_t next = 0;
     for (int limit = fill; out.candidatesSettled < limit && next < seen.size(); ++next) {
+      checkCancelled(context);
       if (alreadyTried(seen[next].genome)) continue;
       settleCandidate(seen[next].genome, seen[next].spawn);
       if (out.candidatesSettled == limit && !out.placed && limit == fill) limit += std::max(1, fill / 2);

@@ -1,6 +1,7 @@
 #include "clutter/tags.h"
 
 #include <cmath>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -38,25 +39,42 @@ ResolvedComposition resolveComposition(const Composition& composition, const std
                                        const Library& library, std::vector<std::string>& warnings) {
   ResolvedComposition out;
   if (composition.empty()) {
+    if (library.itemCount(Library::kRoot) > 0 && !library.drawable(Library::kRoot))
+      throw InvalidInput("tag '" + tagName + "': every edge weight of the library is 0, so no item can be drawn");
     out.nodes.push_back(Library::kRoot);
     out.weights.push_back(1.0);
     return out;
   }
-  double sum = 0;
+  double largest = 0;
+  bool anyDrawable = false;
   for (const auto& [path, weight] : composition) {
     if (!std::isfinite(weight) || weight < 0)
       throw InvalidInput("tag '" + tagName + "': class '" + path + "' has weight " + number(weight) +
                          "; weights must be finite and >= 0");
     const int node = library.find(path);
     if (node < 0) throw InvalidInput("tag '" + tagName + "': unknown class path '" + path + "' in the library");
+    if (library.itemCount(node) == 0)
+      warnings.push_back("tag '" + tagName + "': class '" + path + "' holds no items, so it draws nothing");
+    else if (!library.drawable(node))
+      warnings.push_back("tag '" + tagName + "': every edge weight under class '" + path +
+                         "' is 0, so it draws nothing");
+    else if (weight > 0)
+      anyDrawable = true;
     out.nodes.push_back(node);
     out.weights.push_back(weight);
-    sum += weight;
+    largest = std::fmax(largest, weight);
   }
-  if (!(sum > 0)) throw InvalidInput("tag '" + tagName + "': every composition weight is 0, so nothing can be drawn");
-  if (std::fabs(sum - 1.0) > kSumTolerance) {
-    for (double& w : out.weights) w /= sum;
-    warnings.push_back("tag '" + tagName + "': composition weights sum to " + number(sum) + ", normalised to 1");
+  if (!(largest > 0)) throw InvalidInput("tag '" + tagName + "': every composition weight is 0, so nothing can be drawn");
+  if (!anyDrawable)
+    throw InvalidInput("tag '" + tagName + "': no class of its composition has an item it can draw (no items, or "
+                       "every edge weight 0)");
+  // Summed over the largest, so that weights near the largest double cannot sum to infinity.
+  double sum = 0;
+  for (double w : out.weights) sum += w / largest;
+  if (std::fabs(sum * largest - 1.0) > kSumTolerance) {
+    for (double& w : out.weights) w = w / largest / sum;
+    warnings.push_back("tag '" + tagName + "': composition weights sum to " + number(sum * largest) +
+                       ", normalised to 1");
   }
   return out;
 }
@@ -83,6 +101,28 @@ void TagSet::validate(const Library* library, std::vector<std::string>& warnings
     // overrideFor returns the first match, so a later duplicate would be silently ignored.
     if (overrideFor(o.object, o.firstPolygon) != &o)
       warnings.push_back(id + ": given more than once; only the first is used");
+  }
+}
+
+void TagSet::warnUnmatched(const std::vector<SceneObject>& objects, const SceneAnalysis& analysis,
+                           std::vector<std::string>& warnings) const {
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < objects.size(); ++i) index[objects[i].name] = i;
+  for (const auto& [name, tag] : objectTags)
+    if (!index.count(name)) warnings.push_back("the tag of '" + name + "' matches no object of the scene; it is unused");
+  for (const RegionOverride& o : regionOverrides) {
+    const auto it = index.find(o.object);
+    if (it == index.end()) {
+      warnings.push_back(overrideName(o) + " matches no object of the scene; it is unused");
+      continue;
+    }
+    bool found = false;
+    for (const auto* list : {&analysis.regions, &analysis.dropped})
+      for (const AnalysedRegion& r : *list)
+        found |= r.region.objectIndex == it->second && r.region.firstPolygon == o.firstPolygon;
+    if (!found)
+      warnings.push_back(overrideName(o) + " matches no region: no region of '" + o.object +
+                         "' has polygon " + std::to_string(o.firstPolygon) + " as its lowest; it is unused");
   }
 }
 

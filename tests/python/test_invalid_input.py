@@ -237,10 +237,15 @@ def test_wrongly_typed_settings_raise_value_error(settings, pattern):
         cn.analyse_scene([box(name=NAME)], **settings)
 
 
-@pytest.mark.parametrize("settings", [dict(seed=-1), dict(context="ctx")], ids=repr)
-def test_wrongly_typed_keywords_raise_type_error(settings):
-    # pybind11's own argument conversion: a TypeError naming the call, never a crash.
-    with pytest.raises(TypeError, match="analyse_scene"):
+@pytest.mark.parametrize(
+    "settings, pattern",
+    [(dict(seed=-1), r"seed must be a whole number in \[0, 2\*\*64\), got -1"),
+     (dict(context="ctx"), r"context must be a clutter_native.Context or None, got 'ctx'")],
+    ids=repr,
+)
+def test_wrongly_typed_keywords_raise_value_error_naming_them(settings, pattern):
+    # Checked by the module, not pybind11's conversion, whose TypeError lists the whole signature.
+    with pytest.raises(ValueError, match=pattern):
         cn.analyse_scene([box(name=NAME)], **settings)
 
 

@@ -433,7 +433,7 @@ BAD_PLACEMENTS = [
     ("attractor without centre", dict(attractors=[{"radius": 0.2}]), r"attractor needs a centre"),
     ("attractor falloff 0", dict(attractors=[{"centre": (0.5, 0.3, 0.8), "falloff": 0.0}]), r"falloff > 0"),
     ("attractor unknown key", dict(attractors=[{"centre": (0.5, 0.3, 0.8), "strength": 1}]), r"attractor: unknown key 'strength'"),
-    ("negative count", dict(count=-1), r"count must be >= 0"),
+    ("negative count", dict(count=-1), r"count must be a whole number in \[0, 1000000\], got -1"),
     ("negative volume", dict(count=None, volume=-1.0), r"volume must be finite and >= 0"),
     ("unknown analysis setting", dict(colour=1), r"unknown setting 'colour'"),
     ("bad analysis setting", dict(phi_degrees=0), r"phi_degrees"),

@@ -5,6 +5,9 @@
 
 namespace clutter {
 
+// The most items one call may ask for: more is a mistake (units, a typo), not a night's work.
+constexpr std::int64_t kMaxItemCount = 1000000;
+
 // Integer shares that sum exactly to `total` (largest remainder; ties go to the lower index).
 // Weights must be finite and >= 0, with a positive sum unless total is 0; total is at most 2^53.
 std::vector<std::int64_t> allocateCounts(const std::vector<double>& weights, std::int64_t total);

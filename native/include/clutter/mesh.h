@@ -35,10 +35,12 @@ struct PolygonMesh {
 Vec3 newellVector(const PolygonMesh& mesh, std::size_t polygon);
 // Area-weighted centroid of a (possibly non-planar) polygon, by a fan over its first corner.
 Vec3 polygonCentroid(const PolygonMesh& mesh, std::size_t polygon);
-// Triangulates one polygon by ear clipping in its own plane (fan for convex ones).
-void triangulatePolygon(const PolygonMesh& mesh, std::size_t polygon, std::vector<Triangle>& out);
+// Triangulates one polygon by ear clipping in its own plane (fan for convex ones), in time close
+// to linear in its corners on real outlines; polls `context` on large ones.
+void triangulatePolygon(const PolygonMesh& mesh, std::size_t polygon, std::vector<Triangle>& out,
+                        const Context* context = nullptr);
 // Triangulates every polygon.
-std::vector<Triangle> triangulate(const PolygonMesh& mesh);
+std::vector<Triangle> triangulate(const PolygonMesh& mesh, const Context* context = nullptr);
 
 // Maps each vertex to the lowest-indexed vertex within `tolerance` of it (chains resolve to the
 // first vertex met in index order), so seams split for UVs or hard edges join up again.

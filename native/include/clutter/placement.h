@@ -134,9 +134,10 @@ class Placer {
   // (world snapshot, genome) -> (settled state, score): settles from the spawn, scores the result.
   Evaluation settleAndScore(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Body& spawn,
                             SettleResult& settled);
-  // Runs the GA for one item with the given budget and seed. Does not commit.
+  // Runs the GA for one item with the given budget and seed. Does not commit. Polls `context`
+  // between predictions and settles, and throws Cancelled.
   PlacementOutcome place(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Budget& budget,
-                         std::uint64_t seed);
+                         std::uint64_t seed, const Context* context = nullptr);
 
   PhysicsWorld& world() { return world_; }
 

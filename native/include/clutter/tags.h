@@ -26,8 +26,10 @@ struct ResolvedComposition {
   std::vector<double> weights;
 };
 
-// Throws InvalidInput for a negative or non-finite weight, or an unknown class path (naming the
-// path and `tagName`); weights that do not sum to 1 are normalised with a warning appended.
+// Throws InvalidInput for a negative or non-finite weight, an unknown class path (naming the
+// path and `tagName`), or a composition none of whose classes can draw an item; a class that
+// cannot (no items, or every edge weight under it 0) gets a warning, and weights that do not sum
+// to 1 are normalised with a warning appended.
 ResolvedComposition resolveComposition(const Composition& composition, const std::string& tagName,
                                        const Library& library, std::vector<std::string>& warnings);
 
@@ -51,6 +53,10 @@ struct TagSet {
   // given a library, the compositions as above, each warned about once. An analysis alone has
   // no library, and needs none: it reads no composition.
   void validate(const Library* library, std::vector<std::string>& warnings) const;
+  // Appends a warning for each object tag naming no object, and each region override naming no
+  // region (kept or dropped) of `analysis`: a typo would otherwise change nothing, silently.
+  void warnUnmatched(const std::vector<SceneObject>& objects, const SceneAnalysis& analysis,
+                     std::vector<std::string>& warnings) const;
   // The composition a region draws from: its override's, else its object's tag's. No warnings:
   // validate gave them, once per tag.
   ResolvedComposition compositionFor(const std::string& object, Index firstPolygon, const Library& library) const;
