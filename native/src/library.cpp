@@ -4,6 +4,7 @@
 #include <string>
 
 #include "clutter/errors.h"
+#include "clutter/hull.h"
 
 namespace clutter {
 
@@ -131,6 +132,9 @@ int Library::addItem(int parent, const std::string& name, const ItemShape& shape
   Node& node = nodes_[static_cast<std::size_t>(id)];
   node.item = true;
   node.shape = shape;
+  // Hull points that span no volume (a sheet of paper's outline) leave the item its box, as
+  // measureShape judged: a hull collider could not be built from them.
+  if (!shape.hull.empty() && !(convexHullVolume(shape.hull) > 0)) node.shape.hull.clear();
   node.facts = facts;
   for (int n = id; n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) ++nodes_[static_cast<std::size_t>(n)].items;
   return id;
