@@ -92,33 +92,34 @@ Vec3 polygonCentroid(const PolygonMesh& mesh, std::size_t polygon) {
 namespace {
 
 // Ear clipping of a simple polygon given in 2-D, counter-clockwise for `sign` > 0. Only reflex
-// corners can lie inside an ear, so only they are tested, found through a grid over them: on
-// real polygons each ear test then looks at a handful of corners, and a 60,000-corner outline
-// takes milliseconds where testing every corner against every ear took seconds. Emits corner
-// indices (into u, v); a self-intersecting remainder, where no ear is left, is fanned.
+// corners can lie inside an ear, so only they are tested, through a k-d tree over them that
+// counts the ones still reflex under each node: a test skips every part of the polygon already
+// clipped or convex, however large the ear's box. A 65,536-corner comb then takes milliseconds
+// where testing every corner against every ear took seconds. Emits corner indices (into u, v);
+// a self-intersecting remainder, where no ear is left, is fanned.
 class EarClipper {
  public:
   EarClipper(const std::vector<double>& u, const std::vector<double>& v, double sign, const Context* context)
-      : u_(u), v_(v), sign_(sign), context_(context), n_(u.size()), prev_(n_), next_(n_), reflex_(n_, 0) {
+      : u_(u), v_(v), sign_(sign), context_(context), n_(u.size()), prev_(n_), next_(n_), reflex_(n_, 0),
+        leaf_(n_, -1) {
     for (std::size_t i = 0; i < n_; ++i) {
       prev_[i] = (i + n_ - 1) % n_;
       next_[i] = (i + 1) % n_;
     }
-    std::vector<std::size_t> reflex;
     for (std::size_t i = 0; i < n_; ++i)
       if (area2(prev_[i], i, next_[i]) < 0) {
         reflex_[i] = 1;
-        reflex.push_back(i);
+        order_.push_back(i);
       }
-    buildGrid(reflex);
+    if (!order_.empty()) build(0, order_.size(), -1);
   }
 
   template <class Emit>
   void run(Emit&& emit) {
     std::size_t left = n_, ear = 0, stop = ear, polls = 0;
     bool relaxed = false;  // after a full turn finds no ear: flat (collinear) corners may go too
-    while (left > 3) {
-      if (++polls % 4096 == 0) checkCancelled(context_);
+    while (left > 3 && live() > 0) {  // with no reflex corner left, the rest is convex
+      if (++polls % 1024 == 0) checkCancelled(context_);
       const std::size_t a = prev_[ear], c = next_[ear];
       if (isEar(a, ear, c, relaxed)) {
         emit(a, ear, c);
@@ -126,8 +127,8 @@ class EarClipper {
         --left;
         refresh(a);
         refresh(c);
-        ear = a;
-        stop = a;
+        ear = c;  // on along the ring: the next ears stay near
+        stop = c;
         relaxed = false;
         continue;
       }
@@ -142,65 +143,89 @@ class EarClipper {
   }
 
  private:
+  struct Node {
+    double lo[2], hi[2];   // box of its corners
+    std::size_t begin, end;  // its corners in order_
+    int parent, left = -1, right = -1;
+    std::size_t live;      // of them still reflex
+  };
+  static constexpr std::size_t kLeafSize = 8;
+
   double area2(std::size_t a, std::size_t b, std::size_t c) const {
     return sign_ * ((u_[b] - u_[a]) * (v_[c] - v_[a]) - (u_[c] - u_[a]) * (v_[b] - v_[a]));
   }
+  std::size_t live() const { return nodes_.empty() ? 0 : nodes_[0].live; }
 
-  bool isEar(std::size_t a, std::size_t b, std::size_t c, bool relaxed) const {
+  int build(std::size_t begin, std::size_t end, int parent) {
+    const int id = static_cast<int>(nodes_.size());
+    nodes_.push_back(Node{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}, begin, end, parent, -1, -1, end - begin});
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::size_t p = order_[k];
+      nodes_[id].lo[0] = std::fmin(nodes_[id].lo[0], u_[p]);
+      nodes_[id].hi[0] = std::fmax(nodes_[id].hi[0], u_[p]);
+      nodes_[id].lo[1] = std::fmin(nodes_[id].lo[1], v_[p]);
+      nodes_[id].hi[1] = std::fmax(nodes_[id].hi[1], v_[p]);
+    }
+    if (end - begin <= kLeafSize) {
+      for (std::size_t k = begin; k < end; ++k) leaf_[order_[k]] = id;
+      return id;
+    }
+    const bool alongU = nodes_[id].hi[0] - nodes_[id].lo[0] >= nodes_[id].hi[1] - nodes_[id].lo[1];
+    const std::vector<double>& key = alongU ? u_ : v_;
+    const std::size_t mid = begin + (end - begin) / 2;
+    std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(begin), order_.begin() + static_cast<std::ptrdiff_t>(mid),
+                     order_.begin() + static_cast<std::ptrdiff_t>(end),
+                     [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+    const int l = build(begin, mid, id), r = build(mid, end, id);
+    nodes_[static_cast<std::size_t>(id)].left = l;
+    nodes_[static_cast<std::size_t>(id)].right = r;
+    return id;
+  }
+
+  bool isEar(std::size_t a, std::size_t b, std::size_t c, bool relaxed) {
     const double turn = area2(a, b, c);
     if (relaxed ? turn < 0 : turn <= 0) return false;
-    if (cells_ == 0) return true;
     const double lo[2] = {std::fmin(u_[a], std::fmin(u_[b], u_[c])), std::fmin(v_[a], std::fmin(v_[b], v_[c]))};
     const double hi[2] = {std::fmax(u_[a], std::fmax(u_[b], u_[c])), std::fmax(v_[a], std::fmax(v_[b], v_[c]))};
-    const std::size_t x0 = cellX(lo[0]), x1 = cellX(hi[0]), y0 = cellY(lo[1]), y1 = cellY(hi[1]);
-    for (std::size_t y = y0; y <= y1; ++y)
-      for (std::size_t x = x0; x <= x1; ++x)
-        for (std::size_t k = cellStart_[y * cells_ + x]; k < cellStart_[y * cells_ + x + 1]; ++k) {
-          const std::size_t p = cellItems_[k];
-          if (!reflex_[p] || p == a || p == b || p == c) continue;
-          if (u_[p] < lo[0] || u_[p] > hi[0] || v_[p] < lo[1] || v_[p] > hi[1]) continue;
-          if (area2(a, b, p) >= 0 && area2(b, c, p) >= 0 && area2(c, a, p) >= 0) return false;
-        }
+    stack_.clear();
+    if (!nodes_.empty()) stack_.push_back(0);
+    while (!stack_.empty()) {
+      const Node& node = nodes_[static_cast<std::size_t>(stack_.back())];
+      stack_.pop_back();
+      if (node.live == 0 || node.lo[0] > hi[0] || node.hi[0] < lo[0] || node.lo[1] > hi[1] || node.hi[1] < lo[1])
+        continue;
+      if (node.left >= 0) {
+        stack_.push_back(node.left);
+        stack_.push_back(node.right);
+        continue;
+      }
+      for (std::size_t k = node.begin; k < node.end; ++k) {
+        const std::size_t p = order_[k];
+        if (!reflex_[p] || p == a || p == b || p == c) continue;
+        if (u_[p] < lo[0] || u_[p] > hi[0] || v_[p] < lo[1] || v_[p] > hi[1]) continue;
+        if (area2(a, b, p) >= 0 && area2(b, c, p) >= 0 && area2(c, a, p) >= 0) return false;
+      }
+    }
     return true;
   }
 
   void remove(std::size_t b) {
     next_[prev_[b]] = next_[b];
     prev_[next_[b]] = prev_[b];
-    reflex_[b] = 0;
+    unmark(b);
   }
 
-  // A reflex corner only turns convex as its neighbours are clipped; it then blocks no ear.
+  void unmark(std::size_t i) {
+    if (!reflex_[i]) return;
+    reflex_[i] = 0;
+    for (int n = leaf_[i]; n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) --nodes_[static_cast<std::size_t>(n)].live;
+  }
+
+  // A reflex corner only turns convex (or straight) as its neighbours are clipped; it then
+  // blocks no ear, just as a straight corner never did.
   void refresh(std::size_t i) {
-    if (reflex_[i] && area2(prev_[i], i, next_[i]) > 0) reflex_[i] = 0;
+    if (reflex_[i] && area2(prev_[i], i, next_[i]) >= 0) unmark(i);
   }
-
-  void buildGrid(const std::vector<std::size_t>& reflex) {
-    if (reflex.empty()) return;
-    lo_[0] = hi_[0] = u_[reflex[0]];
-    lo_[1] = hi_[1] = v_[reflex[0]];
-    for (std::size_t p : reflex) {
-      lo_[0] = std::fmin(lo_[0], u_[p]);
-      hi_[0] = std::fmax(hi_[0], u_[p]);
-      lo_[1] = std::fmin(lo_[1], v_[p]);
-      hi_[1] = std::fmax(hi_[1], v_[p]);
-    }
-    cells_ = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(reflex.size()))));
-    cellStart_.assign(cells_ * cells_ + 1, 0);
-    for (std::size_t p : reflex) ++cellStart_[cellY(v_[p]) * cells_ + cellX(u_[p]) + 1];
-    for (std::size_t k = 1; k < cellStart_.size(); ++k) cellStart_[k] += cellStart_[k - 1];
-    cellItems_.resize(reflex.size());
-    std::vector<std::size_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-    for (std::size_t p : reflex) cellItems_[fill[cellY(v_[p]) * cells_ + cellX(u_[p])]++] = p;
-  }
-  std::size_t cell(double x, int axis) const {
-    const double span = hi_[axis] - lo_[axis];
-    if (!(span > 0) || x <= lo_[axis]) return 0;
-    const double t = (x - lo_[axis]) / span * static_cast<double>(cells_);
-    return t >= static_cast<double>(cells_ - 1) ? cells_ - 1 : static_cast<std::size_t>(t);
-  }
-  std::size_t cellX(double x) const { return cell(x, 0); }
-  std::size_t cellY(double y) const { return cell(y, 1); }
 
   const std::vector<double>& u_;
   const std::vector<double>& v_;
@@ -209,9 +234,10 @@ class EarClipper {
   const std::size_t n_;
   std::vector<std::size_t> prev_, next_;
   std::vector<char> reflex_;
-  std::size_t cells_ = 0;
-  double lo_[2] = {0, 0}, hi_[2] = {0, 0};
-  std::vector<std::size_t> cellStart_, cellItems_;  // reflex corners by cell (CSR)
+  std::vector<int> leaf_;            // per corner: its k-d tree leaf, while reflex
+  std::vector<std::size_t> order_;   // the reflex corners, as the tree splits them
+  std::vector<Node> nodes_;          // 0 is the root
+  std::vector<int> stack_;
 };
 
 }  // namespace

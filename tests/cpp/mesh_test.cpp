@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "clutter/errors.h"
 #include "clutter/mesh.h"
 #include "shapes.h"
@@ -30,6 +33,90 @@ TEST(Mesh, NewellAreaOfConcavePentagon) {
     area += 0.5 * length(n);
   }
   EXPECT_NEAR(area, 3.0, 1e-12);
+}
+
+// One polygon over all of `corners`, in order.
+PolygonMesh outline(const std::vector<Vec3>& corners) {
+  PolygonMesh m;
+  m.vertices = corners;
+  m.loopStart = {0};
+  m.loopTotal = {static_cast<Index>(corners.size())};
+  for (std::size_t i = 0; i < corners.size(); ++i) m.loops.push_back(static_cast<Index>(i));
+  return m;
+}
+
+// A comb: `teeth` thin teeth along a spine; its corners turn in and out in turn.
+std::vector<Vec3> comb(int teeth) {
+  std::vector<Vec3> c{{0, -1, 0}};
+  for (int i = 0; i < teeth; ++i) {
+    const double x = i;
+    c.insert(c.end(), {{x, 0, 0}, {x, 1, 0}, {x + 0.5, 1, 0}, {x + 0.5, 0, 0}});
+  }
+  c.insert(c.end(), {{teeth - 0.5, -1, 0}});
+  std::reverse(c.begin(), c.end());  // counter-clockwise seen from above
+  return c;
+}
+
+// Checks a triangulation of a simple polygon: n - 2 triangles, all wound as the polygon, whose
+// areas add up to the polygon's (so none overlaps another or leaves the outline).
+void expectExactCover(const PolygonMesh& m) {
+  std::vector<Triangle> tris;
+  triangulatePolygon(m, 0, tris);
+  ASSERT_EQ(tris.size(), m.vertices.size() - 2);
+  double area = 0;
+  std::size_t flipped = 0;
+  for (const Triangle& t : tris) {
+    const double z = cross(m.vertices[t[1]] - m.vertices[t[0]], m.vertices[t[2]] - m.vertices[t[0]]).z;
+    flipped += z < 0;
+    area += 0.5 * z;
+  }
+  EXPECT_EQ(flipped, 0u);
+  EXPECT_NEAR(area, 0.5 * length(newellVector(m, 0)), 1e-9 * area);
+}
+
+TEST(Mesh, EarClippingCoversA65536CornerCombExactly) {
+  // 2 + 4 * 16383.5 corners would not be whole: 16383 teeth and 2 more corners make 65,534; two
+  // extra spine corners make exactly 2^16, where 2 * count * count once overflowed 32 bits.
+  std::vector<Vec3> c = comb(16383);
+  c.insert(c.end() - 1, {{-0.5, 0, 0}, {-0.5, -1, 0}});  // a step at the spine's start
+  ASSERT_EQ(c.size(), 65536u);
+  expectExactCover(outline(c));
+}
+
+TEST(Mesh, EarClippingCoversAStarExactly) {
+  std::vector<Vec3> c;
+  const int n = 60000;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n, r = i % 2 ? 0.3 : 0.5;
+    c.push_back({r * std::cos(a), r * std::sin(a), 0.75});
+  }
+  expectExactCover(outline(c));
+}
+
+TEST(Mesh, EarClippingCoversRandomStarShapedPolygonsExactly) {
+  // Star-shaped about the origin with random radii, so simple, yet full of reflex corners, some
+  // of them straight (equal radii in a row at even angles are not, so radii repeat on purpose).
+  std::uint64_t state = 12345;
+  auto next = [&] { return static_cast<double>((state = state * 6364136223846793005ull + 1442695040888963407ull) >> 11) * 0x1.0p-53; };
+  for (int k = 0; k < 60; ++k) {
+    const int n = 4 + static_cast<int>(next() * (k < 50 ? 200 : 5000));
+    std::vector<Vec3> c;
+    double r = 1;
+    for (int i = 0; i < n; ++i) {
+      if (next() < 0.7) r = 0.2 + next();
+      const double a = 2 * M_PI * i / n;
+      c.push_back({r * std::cos(a), r * std::sin(a), 0});
+    }
+    SCOPED_TRACE("polygon " + std::to_string(k) + " of " + std::to_string(n) + " corners");
+    expectExactCover(outline(c));
+  }
+}
+
+TEST(Mesh, EarClippingPollsTheContext) {
+  Context cancelled;
+  cancelled.cancel();
+  std::vector<Triangle> tris;
+  EXPECT_THROW(triangulatePolygon(outline(comb(5000)), 0, tris, &cancelled), Cancelled);
 }
 
 TEST(Mesh, WeldJoinsSplitVerticesWithinTolerance) {
