@@ -91,6 +91,29 @@ Vec3 polygonCentroid(const PolygonMesh& mesh, std::size_t polygon) {
 
 namespace {
 
+// Triangulates a convex ring (indices in order) by halving it again and again rather than by a
+// fan: a fan over thousands of corners is thousands of slivers through one corner, and a box
+// lying anywhere on them meets hundreds at once, which ODE's trimesh collision pays per step.
+template <class Ring, class Emit>
+void splitConvex(const Ring& ring, Emit&& emit) {
+  constexpr std::size_t kFanBelow = 32;  // small rings fan, as they always did
+  if (ring.size() < 3) return;
+  if (ring.size() < kFanBelow) {
+    for (std::size_t i = 1; i + 1 < ring.size(); ++i) emit(ring[0], ring[i], ring[i + 1]);
+    return;
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> spans{{0, ring.size() - 1}};  // closed by their chord
+  while (!spans.empty()) {
+    const auto [i, j] = spans.back();
+    spans.pop_back();
+    if (j - i < 2) continue;
+    const std::size_t m = i + (j - i) / 2;
+    emit(ring[i], ring[m], ring[j]);
+    spans.push_back({i, m});
+    spans.push_back({m, j});
+  }
+}
+
 // Ear clipping of a simple polygon given in 2-D, counter-clockwise for `sign` > 0. Only reflex
 // corners can lie inside an ear, so only they are tested, through a k-d tree over them that
 // counts the ones still reflex under each node: a test skips every part of the polygon already
@@ -138,8 +161,9 @@ class EarClipper {
         relaxed = true;
       }
     }
-    const std::size_t first = ear;
-    for (std::size_t b = next_[first]; next_[b] != first; b = next_[b]) emit(first, b, next_[b]);
+    std::vector<std::size_t> rest{ear};
+    for (std::size_t b = next_[ear]; b != ear; b = next_[b]) rest.push_back(b);
+    splitConvex(rest, emit);
   }
 
  private:
@@ -267,7 +291,11 @@ void triangulatePolygon(const PolygonMesh& mesh, std::size_t polygon, std::vecto
   bool convex = true;
   for (std::size_t i = 0; i < count && convex; ++i) convex = area2(i, (i + 1) % count, (i + 2) % count) >= 0;
   if (convex || (n.x == 0 && n.y == 0 && n.z == 0)) {
-    for (Index i = 1; i + 1 < count; ++i) out.push_back({corner(0), corner(i), corner(i + 1)});
+    std::vector<std::size_t> ring(count);
+    for (std::size_t i = 0; i < count; ++i) ring[i] = i;
+    splitConvex(ring, [&](std::size_t a, std::size_t b, std::size_t c) {
+      out.push_back({corner(a), corner(b), corner(c)});
+    });
     return;
   }
   EarClipper(u, v, sign, context).run([&](std::size_t a, std::size_t b, std::size_t c) {

@@ -421,7 +421,7 @@ struct PhysicsWorld::Impl {
     std::vector<Pose> anchors(bodies.size());
     int calm = 0, step = 0;
     for (; step < maxSteps; ++step) {
-      if (step % 16 == 0) checkCancelled(context);
+      checkCancelled(context);  // a step on a fine trimesh can take tens of milliseconds
       collide();
       // QuickStep, not dWorldStep: the exact LCP fails on the redundant contacts of piles
       // ("LCP internal error") and its garbage lets whole piles sink through furniture.
@@ -531,7 +531,7 @@ double lineMargin(const std::vector<std::array<double, 2>>& points, const std::a
 
 }  // namespace
 
-SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
+SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const Context* cancel) {
   Impl& w = *impl_;
   const OdeCall call(w.ode);
   initPhysicsForThread();
@@ -566,7 +566,15 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow) {
       geoms.push_back(w.makeGeom(w.items[static_cast<std::size_t>(id)], w.contextSpace));
 
   SettleResult result;
-  const auto [steps, rested] = w.run(bodies, w.settings.maxSteps, giveUpBelow);
+  std::pair<int, bool> ran;
+  try {
+    ran = w.run(bodies, w.settings.maxSteps, giveUpBelow, cancel);
+  } catch (const Cancelled&) {
+    dJointGroupEmpty(w.contacts);
+    Impl::release(geoms, bodies);  // the snapshot itself was never touched
+    throw;
+  }
+  const auto [steps, rested] = ran;
   result.steps = steps;
   result.rested = rested;
   w.watched = bodies[0];

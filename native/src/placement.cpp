@@ -357,7 +357,7 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
   const double fallen = site.shape.height - kFallAllowance;
   Body body = spawn;
   body.hull = item.hull;  // landings leave it out: only a settle needs it
-  settled = world_.settle(body, fallen);
+  settled = world_.settle(body, fallen, context_);
   OrientedBox box{settled.pose.position, settled.pose.rotation, item.halfExtents};
   Evaluation e;
   std::optional<Vec3> away;
@@ -403,7 +403,7 @@ bool Placer::staysPut(const ItemBody& item, const SettleResult& settled, double 
     nudged.hull = item.hull;
     nudged.collider = item.collider;
     nudged.carries = item.carries;
-    const SettleResult again = world_.settle(nudged, fallen);
+    const SettleResult again = world_.settle(nudged, fallen, context_);
     if (!again.rested || again.pose.rotation.angleTo(settled.pose.rotation) > kNudgeDegrees * M_PI / 180.0) return false;
   }
   return true;
@@ -555,6 +555,7 @@ void initialise(GAGenome& genome) {
 
 PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, const BatchState& batch,
                                const Budget& budget, std::uint64_t seed, const Context* context) {
+  context_ = context;  // for the settles, which also run outside place()
   Random random(seed);
   predictions_ = 0;
   Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0, pool_.get(), false, {}, context};

@@ -86,8 +86,8 @@ class PhysicsWorld {
 
   // Settles a candidate from `spawn` with the placed items near it; the world is left exactly as
   // it was, so every candidate starts from the same snapshot. A candidate whose centre falls
-  // below `giveUpBelow` is stopped there, not at rest.
-  SettleResult settle(const Body& spawn, double giveUpBelow = -INFINITY);
+  // below `giveUpBelow` is stopped there, not at rest. Polls `context` and throws Cancelled.
+  SettleResult settle(const Body& spawn, double giveUpBelow = -INFINITY, const Context* context = nullptr);
   // Commits a settled candidate: the item is frozen at its settled pose, and the items it woke
   // take their settled poses. Returns the new item's id.
   int commit(const Body& spawn, const SettleResult& settled);

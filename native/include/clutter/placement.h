@@ -165,6 +165,7 @@ class Placer {
   const RayScene& rays_;
   PlacementSettings settings_;
   std::atomic<int> predictions_{0};  // poses predicted in the current place()
+  const Context* context_ = nullptr;  // the current place()'s, polled by its settles
   std::unique_ptr<detail::WorkerPool> pool_;  // for the screening's predictions
 };
 
