@@ -6,12 +6,14 @@
 
 Run with --help for every option. With no scene and no --library it builds the
 embedded demo room and its procedural clutter library. It never overwrites
-the input .blend unless --overwrite is given. Exit codes: 0 done, 1 the run
-failed, 2 bad arguments (nothing written).
+the input .blend unless --overwrite is given. Exit codes: 0 done (the output,
+and the report when asked, written), 1 the run or a write failed, 2 bad
+arguments, 130 interrupted (Ctrl-C cancels at once); only 0 leaves new files.
 """
 
 import json
 import os
+import signal
 import sys
 import time
 
@@ -23,11 +25,80 @@ def _argv():
     return sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 
 
+EXIT_FAILED, EXIT_INTERRUPTED = 1, 130
+
+
 def _fail(message, code):
+    message = " ".join(str(message).split())  # one line, whatever the exception said
     print(f"augment.py: error: {message}", file=sys.stderr)
     sys.stdout.flush()
     sys.stderr.flush()
     sys.exit(code)
+
+
+def _reason(exc):
+    if isinstance(exc, OSError) and exc.strerror:
+        return f"{exc.strerror}: {exc.filename}" if exc.filename else exc.strerror
+    return str(exc) if isinstance(exc, (ValueError, RuntimeError)) else f"{type(exc).__name__}: {exc}"
+
+
+class _Interrupt:
+    """Ctrl-C: cancels the running job at once (from the signal handler, so no wait for the next
+    poll of the main loop) and raises KeyboardInterrupt in the main thread."""
+
+    def __init__(self):
+        self.job = None
+        self.previous = signal.signal(signal.SIGINT, self._handle)
+
+    def _handle(self, signum, frame):
+        if self.job is not None:
+            self.job.cancel()
+        raise KeyboardInterrupt
+
+    def restore(self):
+        # None: Blender's own C handler was there, which Python cannot put back; the default then.
+        signal.signal(signal.SIGINT, signal.SIG_DFL if self.previous is None else self.previous)
+
+
+def _temporary(path):
+    """A name beside `path` for writing it, renamed onto it once whole."""
+    folder, name = os.path.split(os.path.abspath(path))
+    stem, ext = os.path.splitext(name)
+    return os.path.join(folder, f".{stem}.partial-{os.getpid()}{ext}")
+
+
+def _write_outputs(output, report):
+    """Saves the scene to `output` and `report` (a dict or None) as JSON, each under a temporary
+    name first; both are renamed into place only when both are whole, so a failure or Ctrl-C
+    leaves neither half-written nor one without the other."""
+    import bpy
+
+    temporaries = []
+    try:
+        for path in (output, report and report["_path"]):
+            if path:
+                folder = os.path.dirname(os.path.abspath(path))
+                os.makedirs(folder, exist_ok=True)
+                if not os.access(folder, os.W_OK):
+                    raise PermissionError(13, "cannot write to the folder", folder)
+        blend = _temporary(output)
+        temporaries.append((blend, output))
+        result = bpy.ops.wm.save_as_mainfile(filepath=blend, copy=True)
+        if "FINISHED" not in result or not os.path.isfile(blend):
+            raise OSError(f"Blender could not save {output}")
+        if report:
+            path = report.pop("_path")
+            text = _temporary(path)
+            temporaries.append((text, path))
+            with open(text, "w", encoding="utf-8") as fh:
+                json.dump(report, fh, indent=1)
+        for temporary, final in temporaries:
+            os.replace(temporary, final)
+        temporaries.clear()
+    finally:
+        for temporary, _ in temporaries:
+            if os.path.exists(temporary):
+                os.remove(temporary)
 
 
 def _apply_tags(scene, props, tags, furniture_names):
@@ -73,6 +144,27 @@ def main(argv):
     except cli.UsageError as exc:
         cli.build_parser().print_usage(sys.stderr)
         _fail(str(exc), cli.EXIT_USAGE)
+    interrupt = _Interrupt()
+    try:
+        return _run(args, input_path, interrupt)
+    except KeyboardInterrupt:
+        if interrupt.job is not None:
+            interrupt.job.cancel()
+            interrupt.job.wait()
+            interrupt.job.discard()
+        _fail("interrupted: nothing was written", EXIT_INTERRUPTED)
+    except SystemExit:
+        raise
+    except BaseException as exc:  # noqa: BLE001 (Blender's -P would print it and exit 0)
+        _fail(_reason(exc), EXIT_FAILED)
+    finally:
+        interrupt.restore()
+
+
+def _run(args, input_path, interrupt):
+    import bpy
+
+    from clutter_panel.core import cli
 
     if not input_path:
         # No scene given: start from an empty one, not the startup file's cube, camera and light.
@@ -142,6 +234,7 @@ def main(argv):
         preview.remove()
 
         job = pipeline.AugmentJob(bpy.context, props)
+        interrupt.job = job
         try:
             job.prepare()
         except Exception:
@@ -158,9 +251,10 @@ def main(argv):
         if job.cancelled or job.error is not None:
             job.discard()
             raise job.error or RuntimeError("cancelled")
+        interrupt.job = None  # the job has written its result into the scene: nothing to cancel
         job.finish()
     except Exception as exc:  # any failure of the run exits 1, never 0 with a traceback
-        _fail(str(exc) if isinstance(exc, (ValueError, RuntimeError)) else f"{type(exc).__name__}: {exc}", 1)
+        _fail(_reason(exc), EXIT_FAILED)
     print("Clutter: " + job.summary)
     for w in warnings + job.warnings:
         print("warning: " + w)
@@ -169,9 +263,7 @@ def main(argv):
         render.render_still(scene, paths["after"], show_clutter=True, show_regions=False)
         if args.side_by_side:
             render.side_by_side(paths["before"], paths["after"], paths["side_by_side"])
-    os.makedirs(os.path.dirname(os.path.abspath(args.output)), exist_ok=True)
-    bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(args.output), copy=True)
-    print(f"Clutter: saved {args.output}")
+    report = None
     if args.report:
         report = job.report_dict()
         report.update({
@@ -180,14 +272,20 @@ def main(argv):
             "renders": {k: os.path.abspath(v) for k, v in paths.items() if k != "side_by_side" or args.side_by_side},
             "demo": built is not None,
             "total_seconds": time.perf_counter() - t0,
+            "_path": args.report,
         })
-        os.makedirs(os.path.dirname(os.path.abspath(args.report)), exist_ok=True)
-        with open(args.report, "w", encoding="utf-8") as fh:
-            json.dump(report, fh, indent=1)
+    try:
+        _write_outputs(args.output, report)
+    except (OSError, RuntimeError) as exc:  # Blender's save raises RuntimeError
+        _fail(f"could not write the output: {_reason(exc)}", EXIT_FAILED)
+    print(f"Clutter: saved {args.output}")
+    if args.report:
         print(f"Clutter: report {args.report}")
     return 0
 
 
 if __name__ == "__main__":
-    main(_argv())
+    code = main(_argv())
     sys.stdout.flush()
+    sys.stderr.flush()
+    sys.exit(code)  # Blender turns a -P script's SystemExit into its exit code

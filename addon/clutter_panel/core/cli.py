@@ -117,7 +117,15 @@ def settings_from(args) -> Settings:
 
 
 def _same_file(a: str, b: str) -> bool:
-    return bool(a) and bool(b) and os.path.realpath(a) == os.path.realpath(b)
+    """The same file by any path: the same real path, or a hard link to it."""
+    if not a or not b:
+        return False
+    if os.path.realpath(a) == os.path.realpath(b):
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # either does not exist yet
+        return False
 
 
 def parse(argv: Sequence[str], input_path: str = "") -> argparse.Namespace:
