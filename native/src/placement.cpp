@@ -434,10 +434,14 @@ struct Search {
   const Context* context = nullptr;   // polled between predictions and settles
 };
 
+// The position genes are float32 (GAlib's real genome) and relative to the region's lowest
+// corner, so they keep their precision however far the region lies from the world's origin: at
+// 1e6 m a float32 world coordinate is only good to 6 cm.
 Genome decode(const GARealGenome& g) {
+  const Bounds& area = static_cast<const Search*>(g.userData())->area;
   Genome out;
-  out.x = g.gene(0);
-  out.y = g.gene(1);
+  out.x = area.min.x + g.gene(0);
+  out.y = area.min.y + g.gene(1);
   out.face = std::clamp(static_cast<int>(std::lround(g.gene(2))), 0, 5);
   out.yawDegrees = g.gene(3);
   return out;
@@ -519,11 +523,11 @@ int mutate(GAGenome& genome, float probability) {
   const double step = r.uniform() < 0.25 ? 0.25 : 0.04;
   auto normal = [&] { return std::sqrt(-2.0 * std::log(1.0 - r.uniform())) * std::cos(2 * M_PI * r.uniform()); };
   if (r.uniform() < probability) {
-    g.gene(0, static_cast<float>(std::clamp(g.gene(0) + step * spanX * normal(), s->area.min.x, s->area.max.x)));
+    g.gene(0, static_cast<float>(std::clamp(g.gene(0) + step * spanX * normal(), 0.0, spanX)));
     ++changed;
   }
   if (r.uniform() < probability) {
-    g.gene(1, static_cast<float>(std::clamp(g.gene(1) + step * spanY * normal(), s->area.min.y, s->area.max.y)));
+    g.gene(1, static_cast<float>(std::clamp(g.gene(1) + step * spanY * normal(), 0.0, spanY)));
     ++changed;
   }
   if (r.uniform() < 0.3 * probability) {
@@ -545,8 +549,8 @@ void initialise(GAGenome& genome) {
   auto& g = static_cast<GARealGenome&>(genome);
   auto* s = static_cast<Search*>(g.userData());
   const Vec3 p = s->site->sampler->sample(*s->random);
-  g.gene(0, static_cast<float>(p.x));
-  g.gene(1, static_cast<float>(p.y));
+  g.gene(0, static_cast<float>(p.x - s->area.min.x));
+  g.gene(1, static_cast<float>(p.y - s->area.min.y));
   g.gene(2, static_cast<float>(s->random->below(6)));
   g.gene(3, static_cast<float>(s->random->uniform(0, 360)));
 }
@@ -560,8 +564,8 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
   predictions_ = 0;
   Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0, pool_.get(), false, {}, context};
   GARealAlleleSetArray alleles;
-  alleles.add(static_cast<float>(search.area.min.x), static_cast<float>(search.area.max.x));
-  alleles.add(static_cast<float>(search.area.min.y), static_cast<float>(search.area.max.y));
+  alleles.add(0.0f, static_cast<float>(search.area.max.x - search.area.min.x));  // see decode
+  alleles.add(0.0f, static_cast<float>(search.area.max.y - search.area.min.y));
   float faces[6] = {0, 1, 2, 3, 4, 5};
   alleles.add(6, faces);
   alleles.add(0.0f, 360.0f, GAAllele::INCLUSIVE, GAAllele::EXCLUSIVE);

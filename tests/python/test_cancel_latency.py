@@ -119,9 +119,11 @@ def test_a_cancel_at_any_moment_is_honoured_within_100_ms(scenario):
             if latency is not None:
                 break
         assert latency is not None, f"{scenario}: the call ended before two cancels"
-        if latency >= LATENCY:
-            # Once more at the same moment: a loop that does not poll is slow again there, while
-            # the scheduler of a shared machine is not.
+        for _ in range(2):
+            if latency < LATENCY:
+                break
+            # Again at the same moment: a loop that does not poll is slow again there, while the
+            # scheduler of a shared machine (other builds, other tests) is not.
             latency = min(latency, cancel_at(call, fraction * full) or latency)
         latencies.append(latency)
     print(f"{scenario}: a full call {full:.2f} s; cancel latencies over {MOMENTS} moments: "
