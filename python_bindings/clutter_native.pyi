@@ -214,7 +214,10 @@ def place_clutter(
                    "neatness": float}
       OVERRIDE    {"object": str, "polygon": int, "enabled": bool,
                    "composition": {...}, "weight_scale": float}
-    Exactly one of count and volume. population and generations are the
+    Exactly one of count (a whole number in [0, 1000000]; beyond what the regions can hold it
+    is capped, with a warning) and volume. seed is a whole number in [0, 2**64) and context a
+    Context or None; any other value raises ValueError naming it. A tag or region override
+    that matches no object or region gets a warning. population and generations are the
     (minimum, maximum) budget, interpolated by each batch's neatness.
     collision_shape: "auto" (default: each item's own shape, a box where its hull fills 88%
     of its box, ODE's cylinder where it is round, its hull otherwise), "box" or "hull"; items

@@ -563,9 +563,10 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
   Random random(seed);
   predictions_ = 0;
   Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0, pool_.get(), false, {}, context};
-  GARealAlleleSetArray alleles;
-  alleles.add(0.0f, static_cast<float>(search.area.max.x - search.area.min.x));  // see decode
-  alleles.add(0.0f, static_cast<float>(search.area.max.y - search.area.min.y));
+  // Made with its first set: adding one to an empty array memcpy's from a null pointer
+  // (GAAllele.C:478), undefined behaviour that UBSan reports (scripts/test.sh --sanitize).
+  GARealAlleleSetArray alleles(GARealAlleleSet(0.0f, static_cast<float>(search.area.max.x - search.area.min.x)));
+  alleles.add(0.0f, static_cast<float>(search.area.max.y - search.area.min.y));  // both relative: see decode
   float faces[6] = {0, 1, 2, 3, 4, 5};
   alleles.add(6, faces);
   alleles.add(0.0f, 360.0f, GAAllele::INCLUSIVE, GAAllele::EXCLUSIVE);
