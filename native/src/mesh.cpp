@@ -89,9 +89,187 @@ Vec3 polygonCentroid(const PolygonMesh& mesh, std::size_t polygon) {
   return sum / total;
 }
 
-void triangulatePolygon(const PolygonMesh& mesh, std::size_t polygon, std::vector<Triangle>& out) {
+namespace {
+
+// Triangulates a convex ring (indices in order) by halving it again and again rather than by a
+// fan: a fan over thousands of corners is thousands of slivers through one corner, and a box
+// lying anywhere on them meets hundreds at once, which ODE's trimesh collision pays per step.
+template <class Ring, class Emit>
+void splitConvex(const Ring& ring, Emit&& emit) {
+  constexpr std::size_t kFanBelow = 32;  // small rings fan, as they always did
+  if (ring.size() < 3) return;
+  if (ring.size() < kFanBelow) {
+    for (std::size_t i = 1; i + 1 < ring.size(); ++i) emit(ring[0], ring[i], ring[i + 1]);
+    return;
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> spans{{0, ring.size() - 1}};  // closed by their chord
+  while (!spans.empty()) {
+    const auto [i, j] = spans.back();
+    spans.pop_back();
+    if (j - i < 2) continue;
+    const std::size_t m = i + (j - i) / 2;
+    emit(ring[i], ring[m], ring[j]);
+    spans.push_back({i, m});
+    spans.push_back({m, j});
+  }
+}
+
+// Ear clipping of a simple polygon given in 2-D, counter-clockwise for `sign` > 0. Only reflex
+// corners can lie inside an ear, so only they are tested, through a k-d tree over them that
+// counts the ones still reflex under each node: a test skips every part of the polygon already
+// clipped or convex, however large the ear's box. A 65,536-corner comb then takes milliseconds
+// where testing every corner against every ear took seconds. Emits corner indices (into u, v);
+// a self-intersecting remainder, where no ear is left, is fanned.
+class EarClipper {
+ public:
+  EarClipper(const std::vector<double>& u, const std::vector<double>& v, double sign, const Context* context)
+      : u_(u), v_(v), sign_(sign), context_(context), n_(u.size()), prev_(n_), next_(n_), reflex_(n_, 0),
+        leaf_(n_, -1) {
+    for (std::size_t i = 0; i < n_; ++i) {
+      prev_[i] = (i + n_ - 1) % n_;
+      next_[i] = (i + 1) % n_;
+    }
+    for (std::size_t i = 0; i < n_; ++i)
+      if (area2(prev_[i], i, next_[i]) < 0) {
+        reflex_[i] = 1;
+        order_.push_back(i);
+      }
+    if (!order_.empty()) build(0, order_.size(), -1);
+  }
+
+  template <class Emit>
+  void run(Emit&& emit) {
+    std::size_t left = n_, ear = 0, stop = ear, polls = 0;
+    bool relaxed = false;  // after a full turn finds no ear: flat (collinear) corners may go too
+    while (left > 3 && live() > 0) {  // with no reflex corner left, the rest is convex
+      if (++polls % 1024 == 0) checkCancelled(context_);
+      const std::size_t a = prev_[ear], c = next_[ear];
+      if (isEar(a, ear, c, relaxed)) {
+        emit(a, ear, c);
+        remove(ear);
+        --left;
+        refresh(a);
+        refresh(c);
+        ear = c;  // on along the ring: the next ears stay near
+        stop = c;
+        relaxed = false;
+        continue;
+      }
+      ear = c;
+      if (ear == stop) {
+        if (relaxed) break;  // self-intersecting: fan what is left
+        relaxed = true;
+      }
+    }
+    std::vector<std::size_t> rest{ear};
+    for (std::size_t b = next_[ear]; b != ear; b = next_[b]) rest.push_back(b);
+    splitConvex(rest, emit);
+  }
+
+ private:
+  struct Node {
+    double lo[2], hi[2];   // box of its corners
+    std::size_t begin, end;  // its corners in order_
+    int parent, left = -1, right = -1;
+    std::size_t live;      // of them still reflex
+  };
+  static constexpr std::size_t kLeafSize = 8;
+
+  double area2(std::size_t a, std::size_t b, std::size_t c) const {
+    return sign_ * ((u_[b] - u_[a]) * (v_[c] - v_[a]) - (u_[c] - u_[a]) * (v_[b] - v_[a]));
+  }
+  std::size_t live() const { return nodes_.empty() ? 0 : nodes_[0].live; }
+
+  int build(std::size_t begin, std::size_t end, int parent) {
+    const int id = static_cast<int>(nodes_.size());
+    nodes_.push_back(Node{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}, begin, end, parent, -1, -1, end - begin});
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::size_t p = order_[k];
+      nodes_[id].lo[0] = std::fmin(nodes_[id].lo[0], u_[p]);
+      nodes_[id].hi[0] = std::fmax(nodes_[id].hi[0], u_[p]);
+      nodes_[id].lo[1] = std::fmin(nodes_[id].lo[1], v_[p]);
+      nodes_[id].hi[1] = std::fmax(nodes_[id].hi[1], v_[p]);
+    }
+    if (end - begin <= kLeafSize) {
+      for (std::size_t k = begin; k < end; ++k) leaf_[order_[k]] = id;
+      return id;
+    }
+    const bool alongU = nodes_[id].hi[0] - nodes_[id].lo[0] >= nodes_[id].hi[1] - nodes_[id].lo[1];
+    const std::vector<double>& key = alongU ? u_ : v_;
+    const std::size_t mid = begin + (end - begin) / 2;
+    std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(begin), order_.begin() + static_cast<std::ptrdiff_t>(mid),
+                     order_.begin() + static_cast<std::ptrdiff_t>(end),
+                     [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+    const int l = build(begin, mid, id), r = build(mid, end, id);
+    nodes_[static_cast<std::size_t>(id)].left = l;
+    nodes_[static_cast<std::size_t>(id)].right = r;
+    return id;
+  }
+
+  bool isEar(std::size_t a, std::size_t b, std::size_t c, bool relaxed) {
+    const double turn = area2(a, b, c);
+    if (relaxed ? turn < 0 : turn <= 0) return false;
+    const double lo[2] = {std::fmin(u_[a], std::fmin(u_[b], u_[c])), std::fmin(v_[a], std::fmin(v_[b], v_[c]))};
+    const double hi[2] = {std::fmax(u_[a], std::fmax(u_[b], u_[c])), std::fmax(v_[a], std::fmax(v_[b], v_[c]))};
+    stack_.clear();
+    if (!nodes_.empty()) stack_.push_back(0);
+    while (!stack_.empty()) {
+      const Node& node = nodes_[static_cast<std::size_t>(stack_.back())];
+      stack_.pop_back();
+      if (node.live == 0 || node.lo[0] > hi[0] || node.hi[0] < lo[0] || node.lo[1] > hi[1] || node.hi[1] < lo[1])
+        continue;
+      if (node.left >= 0) {
+        stack_.push_back(node.left);
+        stack_.push_back(node.right);
+        continue;
+      }
+      for (std::size_t k = node.begin; k < node.end; ++k) {
+        const std::size_t p = order_[k];
+        if (!reflex_[p] || p == a || p == b || p == c) continue;
+        if (u_[p] < lo[0] || u_[p] > hi[0] || v_[p] < lo[1] || v_[p] > hi[1]) continue;
+        if (area2(a, b, p) >= 0 && area2(b, c, p) >= 0 && area2(c, a, p) >= 0) return false;
+      }
+    }
+    return true;
+  }
+
+  void remove(std::size_t b) {
+    next_[prev_[b]] = next_[b];
+    prev_[next_[b]] = prev_[b];
+    unmark(b);
+  }
+
+  void unmark(std::size_t i) {
+    if (!reflex_[i]) return;
+    reflex_[i] = 0;
+    for (int n = leaf_[i]; n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) --nodes_[static_cast<std::size_t>(n)].live;
+  }
+
+  // A reflex corner only turns convex (or straight) as its neighbours are clipped; it then
+  // blocks no ear, just as a straight corner never did.
+  void refresh(std::size_t i) {
+    if (reflex_[i] && area2(prev_[i], i, next_[i]) >= 0) unmark(i);
+  }
+
+  const std::vector<double>& u_;
+  const std::vector<double>& v_;
+  const double sign_;
+  const Context* context_;
+  const std::size_t n_;
+  std::vector<std::size_t> prev_, next_;
+  std::vector<char> reflex_;
+  std::vector<int> leaf_;            // per corner: its k-d tree leaf, while reflex
+  std::vector<std::size_t> order_;   // the reflex corners, as the tree splits them
+  std::vector<Node> nodes_;          // 0 is the root
+  std::vector<int> stack_;
+};
+
+}  // namespace
+
+void triangulatePolygon(const PolygonMesh& mesh, std::size_t polygon, std::vector<Triangle>& out,
+                        const Context* context) {
   const Index count = mesh.loopTotal[polygon];
-  auto corner = [&](Index i) { return mesh.corner(polygon, i); };
+  auto corner = [&](std::size_t i) { return mesh.corner(polygon, static_cast<Index>(i)); };
   if (count == 3) {
     out.push_back({corner(0), corner(1), corner(2)});
     return;
@@ -107,49 +285,31 @@ void triangulatePolygon(const PolygonMesh& mesh, std::size_t polygon, std::vecto
     u[i] = p[(drop + 1) % 3];
     v[i] = p[(drop + 2) % 3];
   }
-  auto area2 = [&](Index a, Index b, Index c) {
+  auto area2 = [&](std::size_t a, std::size_t b, std::size_t c) {
     return sign * ((u[b] - u[a]) * (v[c] - v[a]) - (u[c] - u[a]) * (v[b] - v[a]));
   };
-  std::vector<Index> ring(count);
-  for (Index i = 0; i < count; ++i) ring[i] = i;
   bool convex = true;
-  for (Index i = 0; i < count && convex; ++i) convex = area2(i, (i + 1) % count, (i + 2) % count) >= 0;
+  for (std::size_t i = 0; i < count && convex; ++i) convex = area2(i, (i + 1) % count, (i + 2) % count) >= 0;
   if (convex || (n.x == 0 && n.y == 0 && n.z == 0)) {
-    for (Index i = 1; i + 1 < count; ++i) out.push_back({corner(0), corner(i), corner(i + 1)});
+    std::vector<std::size_t> ring(count);
+    for (std::size_t i = 0; i < count; ++i) ring[i] = i;
+    splitConvex(ring, [&](std::size_t a, std::size_t b, std::size_t c) {
+      out.push_back({corner(a), corner(b), corner(c)});
+    });
     return;
   }
-  auto inside = [&](Index p, Index a, Index b, Index c) {
-    return area2(a, b, p) >= 0 && area2(b, c, p) >= 0 && area2(c, a, p) >= 0;
-  };
-  std::size_t guard = 0;
-  while (ring.size() > 3 && guard < 2 * count * count) {
-    bool clipped = false;
-    for (std::size_t i = 0; i < ring.size(); ++i, ++guard) {
-      const Index a = ring[(i + ring.size() - 1) % ring.size()], b = ring[i],
-                  c = ring[(i + 1) % ring.size()];
-      if (area2(a, b, c) <= 0) continue;
-      bool ear = true;
-      for (Index p : ring)
-        if (p != a && p != b && p != c && inside(p, a, b, c)) {
-          ear = false;
-          break;
-        }
-      if (!ear) continue;
-      out.push_back({corner(a), corner(b), corner(c)});
-      ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(i));
-      clipped = true;
-      break;
-    }
-    if (!clipped) break;  // self-intersecting input: fan the rest rather than loop forever
-  }
-  for (std::size_t i = 1; i + 1 < ring.size(); ++i)
-    out.push_back({corner(ring[0]), corner(ring[i]), corner(ring[i + 1])});
+  EarClipper(u, v, sign, context).run([&](std::size_t a, std::size_t b, std::size_t c) {
+    out.push_back({corner(a), corner(b), corner(c)});
+  });
 }
 
-std::vector<Triangle> triangulate(const PolygonMesh& mesh) {
+std::vector<Triangle> triangulate(const PolygonMesh& mesh, const Context* context) {
   std::vector<Triangle> out;
   out.reserve(mesh.loops.size());
-  for (std::size_t p = 0; p < mesh.polygonCount(); ++p) triangulatePolygon(mesh, p, out);
+  for (std::size_t p = 0; p < mesh.polygonCount(); ++p) {
+    if (p % kCancelPollInterval == 0) checkCancelled(context);
+    triangulatePolygon(mesh, p, out, context);
+  }
   return out;
 }
 
