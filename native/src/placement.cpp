@@ -350,7 +350,7 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
   const double fallen = site.shape.height - kFallAllowance;
   Body body = spawn;
   body.hull = item.hull;  // landings leave it out: only a settle needs it
-  settled = world_.settle(body, fallen);
+  settled = world_.settle(body, fallen, context_);
   OrientedBox box{settled.pose.position, settled.pose.rotation, item.halfExtents};
   Evaluation e;
   std::optional<Vec3> away;
@@ -396,7 +396,7 @@ bool Placer::staysPut(const ItemBody& item, const SettleResult& settled, double 
     nudged.hull = item.hull;
     nudged.collider = item.collider;
     nudged.carries = item.carries;
-    const SettleResult again = world_.settle(nudged, fallen);
+    const SettleResult again = world_.settle(nudged, fallen, context_);
     if (!again.rested || again.pose.rotation.angleTo(settled.pose.rotation) > kNudgeDegrees * M_PI / 180.0) return false;
   }
   return true;
@@ -424,12 +424,17 @@ struct Search {
   detail::WorkerPool* pool;
   bool queueing = false;
   std::vector<GARealGenome*> queued;  // genomes waiting for their prediction
+  const Context* context = nullptr;   // polled between predictions and settles
 };
 
+// The position genes are float32 (GAlib's real genome) and relative to the region's lowest
+// corner, so they keep their precision however far the region lies from the world's origin: at
+// 1e6 m a float32 world coordinate is only good to 6 cm.
 Genome decode(const GARealGenome& g) {
+  const Bounds& area = static_cast<const Search*>(g.userData())->area;
   Genome out;
-  out.x = g.gene(0);
-  out.y = g.gene(1);
+  out.x = area.min.x + g.gene(0);
+  out.y = area.min.y + g.gene(1);
   out.face = std::clamp(static_cast<int>(std::lround(g.gene(2))), 0, 5);
   out.yawDegrees = g.gene(3);
   return out;
@@ -450,6 +455,7 @@ float takePrediction(Search& s, GARealGenome& g, const std::optional<Placer::Pre
 float objective(GAGenome& genome) {
   auto& g = static_cast<GARealGenome&>(genome);
   auto* s = static_cast<Search*>(g.userData());
+  checkCancelled(s->context);
   const Genome decoded = decode(g);
   if (s->screening) {
     if (s->queueing) {
@@ -484,8 +490,13 @@ void evaluatePopulation(GAPopulation& population) {
   if (s->queued.empty()) return;
   std::vector<std::optional<Placer::Prediction>> predictions(s->queued.size());
   s->pool->run(s->queued.size(), [&](std::size_t i) {
+    if (s->context && s->context->cancelled()) return;  // thrown below, on this thread
     predictions[i] = s->placer->predictBestFace(*s->item, *s->site, *s->batch, decode(*s->queued[i]));
   });
+  if (s->context && s->context->cancelled()) {
+    s->queued.clear();
+    checkCancelled(s->context);
+  }
   for (std::size_t i = 0; i < predictions.size(); ++i) {
     GARealGenome& g = *s->queued[i];
     g.score(takePrediction(*s, g, predictions[i]));  // after the face is written, which marks it stale
@@ -505,11 +516,11 @@ int mutate(GAGenome& genome, float probability) {
   const double step = r.uniform() < 0.25 ? 0.25 : 0.04;
   auto normal = [&] { return std::sqrt(-2.0 * std::log(1.0 - r.uniform())) * std::cos(2 * M_PI * r.uniform()); };
   if (r.uniform() < probability) {
-    g.gene(0, static_cast<float>(std::clamp(g.gene(0) + step * spanX * normal(), s->area.min.x, s->area.max.x)));
+    g.gene(0, static_cast<float>(std::clamp(g.gene(0) + step * spanX * normal(), 0.0, spanX)));
     ++changed;
   }
   if (r.uniform() < probability) {
-    g.gene(1, static_cast<float>(std::clamp(g.gene(1) + step * spanY * normal(), s->area.min.y, s->area.max.y)));
+    g.gene(1, static_cast<float>(std::clamp(g.gene(1) + step * spanY * normal(), 0.0, spanY)));
     ++changed;
   }
   if (r.uniform() < 0.3 * probability) {
@@ -531,8 +542,8 @@ void initialise(GAGenome& genome) {
   auto& g = static_cast<GARealGenome&>(genome);
   auto* s = static_cast<Search*>(g.userData());
   const Vec3 p = s->site->sampler->sample(*s->random);
-  g.gene(0, static_cast<float>(p.x));
-  g.gene(1, static_cast<float>(p.y));
+  g.gene(0, static_cast<float>(p.x - s->area.min.x));
+  g.gene(1, static_cast<float>(p.y - s->area.min.y));
   g.gene(2, static_cast<float>(s->random->below(6)));
   g.gene(3, static_cast<float>(s->random->uniform(0, 360)));
 }
@@ -540,13 +551,15 @@ void initialise(GAGenome& genome) {
 }  // namespace
 
 PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, const BatchState& batch,
-                               const Budget& budget, std::uint64_t seed) {
+                               const Budget& budget, std::uint64_t seed, const Context* context) {
+  context_ = context;  // for the settles, which also run outside place()
   Random random(seed);
   predictions_ = 0;
-  Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0, pool_.get(), false, {}};
-  GARealAlleleSetArray alleles;
-  alleles.add(static_cast<float>(search.area.min.x), static_cast<float>(search.area.max.x));
-  alleles.add(static_cast<float>(search.area.min.y), static_cast<float>(search.area.max.y));
+  Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0, pool_.get(), false, {}, context};
+  // Made with its first set: adding one to an empty array memcpy's from a null pointer
+  // (GAAllele.C:478), undefined behaviour that UBSan reports (scripts/test.sh --sanitize).
+  GARealAlleleSetArray alleles(GARealAlleleSet(0.0f, static_cast<float>(search.area.max.x - search.area.min.x)));
+  alleles.add(0.0f, static_cast<float>(search.area.max.y - search.area.min.y));  // both relative: see decode
   float faces[6] = {0, 1, 2, 3, 4, 5};
   alleles.add(6, faces);
   alleles.add(0.0f, 360.0f, GAAllele::INCLUSIVE, GAAllele::EXCLUSIVE);
@@ -600,6 +613,7 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
   const int expected = std::max(2, budget.population) * std::max(1, budget.generations);
   const int quota = std::clamp(expected / share, settings_.minSettles, settings_.maxSettles);
   while (!ga.done()) {
+    checkCancelled(context);
     ga.step();
     // Surrogate correction: each generation's best prediction is settled and scored for real,
     // so the search cannot keep chasing a score that only the prediction believes.
@@ -641,6 +655,7 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
                                 settings_.maxSettles);
     std::size_t next = 0;
     for (int limit = fill; out.candidatesSettled < limit && next < seen.size() && !hopeless(); ++next) {
+      checkCancelled(context);
       // Predictions come best first: once one settled acceptably at least as well as the best
       // prediction left, no later one can do better, as far as predictions tell.
       if (out.placed && out.evaluation.fitness + kWorthSettling >= seen[next].evaluation.fitness) break;
