@@ -229,11 +229,13 @@ TEST(RoomShells, AFootBarJustAboveTheFloorIsDroppedUnlessAsked) {
     EXPECT_NE(bar->score.dropReason.find("min_height_above_floor"), std::string::npos) << bar->score.dropReason;
     EXPECT_TRUE(regionAt(a, "desk", 0.75, *objects)->score.dropReason.empty());
     s.minHeightAboveFloor = 0;
-    bar = regionAt(analyseScene(*objects, s), "desk", 0.03, *objects);
+    const SceneAnalysis kept = analyseScene(*objects, s);  // named: bar points into it
+    bar = regionAt(kept, "desk", 0.03, *objects);
     EXPECT_TRUE(bar->score.dropReason.empty()) << bar->score.dropReason;
     s.minHeightAboveFloor = 0.1;
     s.weighting.sceneScale = 0.2;  // the threshold is 2 cm in scene units
-    bar = regionAt(analyseScene(*objects, s), "desk", 0.03, *objects);
+    const SceneAnalysis scaled = analyseScene(*objects, s);
+    bar = regionAt(scaled, "desk", 0.03, *objects);
     EXPECT_TRUE(bar->score.dropReason.empty()) << bar->score.dropReason;
   }
   // A flat object's own top is no foot bar: a lone plane, or a tray under a lid, keeps it.
