@@ -44,6 +44,11 @@ TEST(OdeInput, LooseVerticesAndPartialTrianglesMakeAWorkingTrimesh) {
 }
 
 TEST(OdeInput, MemoryStaysFlatAfterAnOdeError) {
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer quarantines freed memory, so resident memory grows regardless; under it
+  // LeakSanitizer checks for leaks instead (scripts/test.sh --sanitize).
+  GTEST_SKIP() << "resident memory is not measurable under AddressSanitizer";
+#endif
   // A large furniture mesh, so that a leaked world shows: its trimesh and tree are megabytes.
   std::vector<SceneObject> furniture = test::deskScene();
   furniture.push_back({"floor", test::grid(80, 3.0, 0.0, false), 1.0});
