@@ -275,10 +275,7 @@ TEST(PhysicsCylinder, ALyingCylinderRestsAsItsHullOnAFace) {
   ASSERT_EQ(body.collider.axis, 0);
   // The 12-gon's faces face 15 + 30k degrees about X; turn one down (-Z), then 10 degrees more.
   const double down = -M_PI / 2 - 15 * M_PI / 180;
-  // Rolling 10 degrees takes longer than a candidate's settle is given (spawns roll 3 degrees).
-  PhysicsSettings slow;
-  slow.maxSteps = 480;
-  PhysicsWorld world(test::deskScene(), slow);
+  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
   Body b;
   b.box = {{0.6, 0.3, 0.75 + 0.041}, Quat::fromAxisAngle({1, 0, 0}, down + 10 * M_PI / 180), body.halfExtents};
   b.hull = body.hull;

@@ -168,7 +168,7 @@ def test_counters_say_what_placement_cost():
     assert c["candidates_evaluated"] > 0 and c["poses_predicted"] >= c["candidates_evaluated"]
     # Every settled candidate is a settle; nudges of slender items are settles too.
     assert c["settles"] >= c["candidates_settled"] > 0
-    assert c["settles"] <= c["settle_steps"] <= 120 * c["settles"]  # the candidate's step limit
+    assert c["settles"] <= c["settle_steps"] <= 240 * c["settles"]  # the candidate's step limit
     assert c["body_steps"] >= c["settle_steps"] and c["contacts"] > 0
     assert 0 <= c["unrested"] <= c["settles"]
     assert result.counters == place(count=6, seed=3).counters  # as reproducible as the poses

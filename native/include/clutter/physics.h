@@ -20,9 +20,10 @@ enum class CollisionShape { Box, ConvexHull, Auto };
 
 struct PhysicsSettings {
   double timeStep = 1.0 / 240.0;
-  // Half a simulated second: a candidate still moving then slides or rocks. In a dense room most
-  // settles that reached 240 steps never rested; of those that did, 10% needed more than 120.
-  int maxSteps = 120;
+  // 1 simulated second: a candidate still moving then slides or rocks. 120 steps saved a third
+  // of the steps, but Bullet then moved 3 of 141 items of the shared library (seed 3) and a
+  // pencil in 10; at 240, 1 of 145 and 1 in 80 pens (seeds 1 to 8).
+  int maxSteps = 240;
   int contactsPerPair = 16;     // with furniture; fewer let a box on a fine trimesh spin forever
   int solverIterations = 40;    // of dWorldQuickStep
   double friction = 0.5;         // below Bullet's checks (0.8), so what rests here rests there
