@@ -28,7 +28,8 @@ examples:
   blender -b -P augment.py
   blender -b -P augment.py -- --output out/demo.blend --render out/demo.png --report out/demo_report.json
   blender -b room.blend -P augment.py -- --library ~/clutter_models --count 40 --seed 3 --output room_clutter.blend
-exit codes: 0 done, 1 the run failed, 2 bad arguments (nothing written)."""
+exit codes: 0 done (output and report written), 1 the run or a write failed, 2 bad arguments,
+  130 interrupted by Ctrl-C (nothing written)."""
 
 
 class UsageError(Exception):
