@@ -8,6 +8,7 @@ independently.
 import hashlib
 import os
 import struct
+import types
 
 import bpy
 import numpy as np
@@ -15,7 +16,7 @@ from mathutils import Vector
 from mathutils.bvhtree import BVHTree
 
 import clutter_panel
-from clutter_panel import demo, pipeline, scene_io
+from clutter_panel import demo, operators, pipeline, scene_io
 
 TOL = 0.002  # 2 mm
 
@@ -249,3 +250,14 @@ def rigid_body_motion(clutter, furniture, seconds=2.0, margin=0.0005):
     dg = bpy.context.evaluated_depsgraph_get()
     moved = {o.name: (Vector(o.evaluated_get(dg).matrix_world.translation) - start[o.name]).length for o in clutter}
     return moved
+
+
+def modal_operator():
+    """The modal Augment operator's methods on a stand-in, as invoke leaves it (no window timer)."""
+    op = types.SimpleNamespace(_timer=None, reports=[])
+    op.report = lambda kind, msg: op.reports.append((kind, msg))
+    for name in ("_prepare_some", "_end", "_finish", "modal", "cancel", "_warn_capacity"):
+        setattr(op, name, types.MethodType(getattr(operators.CLUTTER_OT_augment, name), op))
+    op._job = pipeline.AugmentJob(bpy.context)
+    op._steps = op._job.prepare_steps()
+    return op

@@ -19,19 +19,9 @@ pytestmark = pytest.mark.usefixtures("addon_enabled")
 MAX_STEP = 0.15
 
 
-def modal_operator():
-    op = types.SimpleNamespace(_timer=None, reports=[])
-    op.report = lambda kind, msg: op.reports.append((kind, msg))
-    for name in ("_prepare_some", "_end", "_finish", "modal", "cancel", "_warn_capacity"):
-        setattr(op, name, types.MethodType(getattr(operators.CLUTTER_OT_augment, name), op))
-    op._job = pipeline.AugmentJob(bpy.context)
-    op._steps = op._job.prepare_steps()
-    return op
-
-
 def progress_of_a_run(poll=0.005):
     """The progress the panel shows, tick by tick, through a whole modal run."""
-    op = modal_operator()
+    op = helpers.modal_operator()
     props = bpy.context.scene.clutter
     timer = types.SimpleNamespace(type="TIMER", value="NOTHING")
     seen, statuses = [0.0], []
@@ -86,7 +76,7 @@ def test_cancel_says_the_previous_result_was_kept():
     props = bpy.context.scene.clutter
     first = [(o.name, tuple(map(tuple, o.matrix_world))) for o in helpers.clutter_objects()]
     assert props.last_summary.startswith("placed 12")
-    op = modal_operator()
+    op = helpers.modal_operator()
     timer = types.SimpleNamespace(type="TIMER", value="NOTHING")
     esc = types.SimpleNamespace(type="ESC", value="PRESS")
     op.modal(bpy.context, timer)
@@ -109,7 +99,7 @@ def test_failure_says_so_and_keeps_the_result():
     assert len(helpers.clutter_objects()) == 5
     assert props.last_summary == "Failed: no library collection is set. The previous result was kept"
     props.last_summary = ""
-    op = modal_operator()  # the modal path reports a failed preparation the same way
+    op = helpers.modal_operator()  # the modal path reports a failed preparation the same way
     assert op.modal(bpy.context, types.SimpleNamespace(type="TIMER", value="NOTHING")) == {"CANCELLED"}
     assert props.last_summary.startswith("Failed: no library collection is set")
     assert props.last_summary.endswith("The previous result was kept")
@@ -137,7 +127,7 @@ def test_capacity_after_find_regions_and_before_a_run():
     assert props.region_summary.startswith(f"{len(kept)} regions")
     # Asking for more than that warns before the run starts.
     props.count = props.capacity + 50
-    op = modal_operator()
+    op = helpers.modal_operator()
     op._warn_capacity(bpy.context)
     assert any(kind == {"WARNING"} and f"about {props.capacity} side by side" in m for kind, m in op.reports)
     op._steps.close()

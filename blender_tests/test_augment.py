@@ -8,7 +8,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
-from clutter_panel import library_io, operators, pipeline  # noqa: E402
+from clutter_panel import library_io, operators  # noqa: E402
 from test_library_io import real_library_folder  # noqa: E402
 
 
@@ -73,22 +73,11 @@ def test_cancel_leaves_scene_unchanged(tmp_path, assets_dir):
     assert helpers.clutter_objects() == []
 
 
-def modal_operator():
-    """The modal Augment operator's methods on a stand-in, as invoke leaves it (no window timer)."""
-    op = types.SimpleNamespace(_timer=None, reports=[])
-    op.report = lambda kind, msg: op.reports.append((kind, msg))
-    for name in ("_prepare_some", "_end", "_finish", "modal", "cancel", "_warn_capacity"):
-        setattr(op, name, types.MethodType(getattr(operators.CLUTTER_OT_augment, name), op))
-    op._job = pipeline.AugmentJob(bpy.context)
-    op._steps = op._job.prepare_steps()
-    return op
-
-
 def test_modal_operator_esc_cancels_and_scene_is_unchanged():
     helpers.build_demo(count=80)
     bpy.context.view_layer.update()
     before = helpers.scene_hash()
-    op = modal_operator()
+    op = helpers.modal_operator()
     esc = types.SimpleNamespace(type="ESC", value="PRESS")
     timer = types.SimpleNamespace(type="TIMER", value="NOTHING")
     assert op.modal(bpy.context, timer) == {"RUNNING_MODAL"}  # prepared, and running
@@ -101,7 +90,7 @@ def test_modal_operator_esc_cancels_and_scene_is_unchanged():
 
 def test_modal_operator_polls_progress_then_finishes():
     helpers.build_demo(count=10)
-    op = modal_operator()
+    op = helpers.modal_operator()
     props = bpy.context.scene.clutter
     props.running = True
     timer = types.SimpleNamespace(type="TIMER", value="NOTHING")
@@ -116,7 +105,7 @@ def test_modal_operator_polls_progress_then_finishes():
     assert len(helpers.clutter_objects()) == 10
     assert any(m.startswith("Clutter: placed 10") for _, m in op.reports)
     mouse = types.SimpleNamespace(type="MOUSEMOVE", value="NOTHING")
-    op = modal_operator()  # other events pass through to Blender (the UI stays live)
+    op = helpers.modal_operator()  # other events pass through to Blender (the UI stays live)
     assert op.modal(bpy.context, mouse) == {"PASS_THROUGH"}
 
 

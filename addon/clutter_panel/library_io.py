@@ -281,7 +281,11 @@ def find_imported(folder: str) -> Optional["bpy.types.Collection"]:
 
 def import_folder(folder: str, reuse: bool = True, warnings: Optional[List[str]] = None) -> "bpy.types.Collection":
     """Import a library folder into a hidden collection tree (reused if already imported)."""
-    steps = import_folder_steps(folder, reuse, warnings)
+    return drain(import_folder_steps(folder, reuse, warnings))
+
+
+def drain(steps):
+    """Run a step generator (as the modal operator runs one a tick) to its end; its return value."""
     while True:
         try:
             next(steps)

@@ -30,12 +30,7 @@ ITEM_PROP = "clutter_item"  # marks generated objects; value is the class path o
 
 def library_collection(props, warnings: Optional[List[str]] = None, create: bool = True):
     """(collection, created) of the library the settings name; folder libraries are imported."""
-    steps = library_collection_steps(props, warnings, create)
-    while True:
-        try:
-            next(steps)
-        except StopIteration as done:
-            return done.value
+    return library_io.drain(library_collection_steps(props, warnings, create))
 
 
 def library_collection_steps(props, warnings: Optional[List[str]] = None, create: bool = True):
