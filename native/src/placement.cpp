@@ -49,8 +49,8 @@ constexpr double kNarrowMargin = 0.4;
 // its long axis each way after its settle, and must come back: a pen balanced on its clip's edge
 // rested in ODE, and Bullet rolled it 87 degrees.
 constexpr double kSlender = 4, kNudgeDegrees = 3;
-constexpr double kRestBand = 0.001;
-constexpr double kClutterMargin = 0.01;  // m   // hull corners this near its lowest are its base on a flat
+constexpr double kRestBand = 0.001;      // m: hull corners this near its lowest are its base on a flat
+constexpr double kClutterMargin = 0.01;  // m: on clutter, how far the centre of mass lies inside its support
 
 Quat rotationOf(const Genome& g) {
   return Quat::fromAxisAngle(kWorldUp, g.yawDegrees * M_PI / 180.0) * dieFaceRotation(g.face);
