@@ -251,7 +251,10 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
         const BatchState batch(std::move(mates));
         const std::uint64_t seed = deriveSeed(
             settings.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt) | (t << 48));
-        const PlacementOutcome outcome = placer.place(body, sites[r], batch, job.budget, seed, context);
+        // A fallback, or a region where the last item found no pose, is a second chance: it gets
+        // fewer settles before it is given up.
+        const int giveUp = t > 0 || misses[r] > 0 ? placement.failedSettlesOnSecondChance : 0;
+        const PlacementOutcome outcome = placer.place(body, sites[r], batch, job.budget, seed, context, giveUp);
         result.candidatesEvaluated += outcome.candidatesEvaluated;
         result.candidatesSettled += outcome.candidatesSettled;
         result.posesPredicted += outcome.posesPredicted;

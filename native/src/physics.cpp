@@ -120,6 +120,7 @@ constexpr double kManifoldTilt = 0.1;
 constexpr double kManifoldSlack = 0.00005;  // m: 0.5 mm propped a pen 6 degrees off its rest on a phantom corner
 constexpr double kManifoldSpacing = 0.005;  // m
 constexpr double kManifoldProbe = 0.01;     // m
+constexpr int kLostEvery = 8;  // steps between asking a settle's `lost` test: it may cost a polygon test
 
 struct PhysicsWorld::Impl {
   ~Impl() {
@@ -456,13 +457,14 @@ struct PhysicsWorld::Impl {
       dSpaceCollide2(reinterpret_cast<dGeomID>(dynamicSpace), reinterpret_cast<dGeomID>(contextSpace), this, nearCallback);
   }
 
-  // Steps until every body rests, the first body falls below `giveUpBelow`, or the step limit;
-  // returns the steps taken and whether it rested. Rest is judged by drift, not speed: every body
-  // stays within restLinear and restAngular times the window of where the window began, for
-  // restSteps steps. A thin item's few contacts make its speed flicker about zero while it goes
-  // nowhere, and a speed test then never sees it rest.
+  // Steps until every body rests, the first body falls below `giveUpBelow` or is `lost`, or the
+  // step limit; returns the steps taken and whether it rested. Rest is judged by drift, not
+  // speed: every body stays within restLinear and restAngular times the window of where the
+  // window began, for restSteps steps. A thin item's few contacts make its speed flicker about
+  // zero while it goes nowhere, and a speed test then never sees it rest.
   std::pair<int, bool> run(const std::vector<dBodyID>& bodies, int maxSteps, double giveUpBelow = -INFINITY,
-                           const Context* context = nullptr) {
+                           const Context* context = nullptr, const PhysicsWorld::LostTest& lost = {},
+                           bool* wasLost = nullptr) {
     // QuickStep shuffles constraints with ODE's global generator: reseed it, so that a settle
     // depends on its inputs alone, and hold it for the whole settle, so that one running at the
     // same time in another world (another call, another thread) cannot draw from it meanwhile.
@@ -484,6 +486,13 @@ struct PhysicsWorld::Impl {
       }
       dJointGroupEmpty(contacts);
       if (!bodies.empty() && dBodyGetPosition(bodies[0])[2] < giveUpBelow) return {step + 1, false};
+      if (lost && !bodies.empty() && step % kLostEvery == kLostEvery - 1) {
+        const dReal* c = dBodyGetPosition(bodies[0]);
+        if (lost({c[0], c[1], c[2]})) {
+          if (wasLost) *wasLost = true;
+          return {step + 1, false};
+        }
+      }
       bool still = calm > 0;
       for (std::size_t k = 0; still && k < bodies.size(); ++k) {
         const Pose now = bodyPose(bodies[k]);
@@ -586,7 +595,7 @@ double lineMargin(const std::vector<std::array<double, 2>>& points, const std::a
 
 }  // namespace
 
-SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const Context* cancel) {
+SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const Context* cancel, const LostTest& lost) {
   Impl& w = *impl_;
   const OdeCall call(w.ode);
   initPhysicsForThread();
@@ -622,7 +631,7 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const C
   SettleResult result;
   std::pair<int, bool> ran;
   try {
-    ran = w.run(bodies, w.settings.maxSteps, giveUpBelow, cancel);
+    ran = w.run(bodies, w.settings.maxSteps, giveUpBelow, cancel, lost, &result.lost);
   } catch (const Cancelled&) {
     dJointGroupEmpty(w.contacts);
     Impl::release(lent, own, bodies);  // the snapshot itself was never touched

@@ -128,6 +128,31 @@ TEST(Physics, SettleGivesUpOnAnItemThatFallsOffTheDesk) {
   EXPECT_LT(r.steps, 60) << "stopped as soon as it fell below, not after the step limit";
 }
 
+TEST(Physics, SettleStopsWhenTheLostTestSaysSo) {
+  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
+  // Two thirds over the desk's edge (x = 1.2): it tips off.
+  const Body hanging = flatBox({1.22, 0.3, 0.771}, {0.03, 0.03, 0.02});
+  const SettleResult fell = world.settle(hanging, 0.74);
+  ASSERT_FALSE(fell.lost);
+  ASSERT_LT(fell.pose.position.z, 0.74);
+  int asked = 0;
+  const SettleResult lost = world.settle(hanging, 0.74, nullptr, [&](const Vec3& c) {
+    ++asked;
+    return c.x > 1.23;
+  });
+  EXPECT_TRUE(lost.lost);
+  EXPECT_FALSE(lost.rested);
+  EXPECT_GT(lost.pose.position.x, 1.23);
+  EXPECT_GT(lost.pose.position.z, 0.74) << "stopped on its way off, before it fell below";
+  EXPECT_LT(lost.steps, fell.steps);
+  EXPECT_GE(asked, 1);
+  EXPECT_LT(asked, lost.steps) << "asked every few steps, not every step";
+  // A test that never says lost changes nothing.
+  const SettleResult kept = world.settle(hanging, 0.74, nullptr, [](const Vec3&) { return false; });
+  EXPECT_EQ(kept.steps, fell.steps);
+  EXPECT_EQ(kept.pose.position.x, fell.pose.position.x);
+}
+
 TEST(Physics, CancelledFinalSettleLeavesTheItemsWhereTheyWere) {
   PhysicsWorld world(test::deskScene(), PhysicsSettings{});
   const int hanging = freeze(world, flatBox({1.24, 0.3, 0.765}, {0.075, 0.11, 0.015}));  // mostly off the edge

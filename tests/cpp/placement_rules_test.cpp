@@ -169,6 +169,36 @@ TEST_F(PlacementRules, AThinBoardOnItsEdgeBalancesAndIsRejected) {
   EXPECT_TRUE(score(boxItem(thick), boxBody({0.6, 0.3, 0.851}, thick)).acceptable);
 }
 
+TEST_F(PlacementRules, ACandidateSlidingOffTheRegionIsStoppedAsFallen) {
+  // Two thirds over the desk's +X edge (x = 1.2): it tips off, and its settle stops once its
+  // centre is past the edge, before it falls the allowance below the top.
+  const Vec3 half{0.03, 0.03, 0.02};
+  PlacementSettings settings;
+  settings.threads = 1;
+  Placer placer(*world, *analysis.rays, settings);
+  SettleResult settled;
+  const Evaluation e = placer.settleAndScore(boxItem(half), site, BatchState{}, boxBody({1.22, 0.3, 0.771}, half), settled);
+  EXPECT_EQ(e.problem, "fell off its region");
+  EXPECT_TRUE(settled.lost);
+  EXPECT_GT(settled.pose.position.z, 0.75 - 0.01) << "stopped before it fell below the allowance";
+  EXPECT_LT(settled.steps, PhysicsSettings{}.maxSteps);
+}
+
+TEST_F(PlacementRules, AnItemGivesTheRegionUpAfterTheFailedSettlesAsked) {
+  PlacementSettings settings;
+  settings.threads = 1;
+  settings.maxPenetration = -1;  // every settle "cuts into something": none is acceptable
+  Placer placer(*world, *analysis.rays, settings);
+  const Budget budget{40, 20};  // room for more settles than any give-up
+  const PlacementOutcome byDefault = placer.place(boxItem(kBook), site, BatchState{}, budget, 7);
+  EXPECT_FALSE(byDefault.placed);
+  EXPECT_EQ(byDefault.candidatesSettled, settings.failedSettlesBeforeGivingUp);
+  const PlacementOutcome asked = placer.place(boxItem(kBook), site, BatchState{}, budget, 7, nullptr, 3);
+  EXPECT_FALSE(asked.placed);
+  EXPECT_EQ(asked.candidatesSettled, 3);
+  EXPECT_EQ(asked.reason, "cuts into something");
+}
+
 // ------------------------------------------------------------------------------- physics
 
 // A block table whose top (at 0.75) ends at x = 0.

@@ -3,6 +3,7 @@
 // static geometry, and candidates settled as dynamic bodies together with only the placed items
 // near them, so that the cost of a settle does not grow with the clutter already placed.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -66,6 +67,7 @@ struct SettleResult {
   Pose pose;                 // the candidate's settled pose (its box centre)
   int steps = 0;
   bool rested = false;
+  bool lost = false;         // stopped because the candidate's centre went where `lost` said
   double penetration = 0;    // deepest contact at the end (m)
   // How far the centre of mass lies inside the horizontal hull of the candidate's supporting
   // contacts (m); 0 or less when it rests on a line or a point, as a cylinder on its side does,
@@ -102,8 +104,11 @@ class PhysicsWorld {
 
   // Settles a candidate from `spawn` with the placed items near it; the world is left exactly as
   // it was, so every candidate starts from the same snapshot. A candidate whose centre falls
-  // below `giveUpBelow` is stopped there, not at rest. Polls `context` and throws Cancelled.
-  SettleResult settle(const Body& spawn, double giveUpBelow = -INFINITY, const Context* context = nullptr);
+  // below `giveUpBelow`, or for which `lost` (asked every few steps of its centre) says it is
+  // lost, is stopped there, not at rest. Polls `context` and throws Cancelled.
+  using LostTest = std::function<bool(const Vec3& centre)>;
+  SettleResult settle(const Body& spawn, double giveUpBelow = -INFINITY, const Context* context = nullptr,
+                      const LostTest& lost = {});
   // Commits a settled candidate: the item is frozen at its settled pose, and the items it woke
   // take their settled poses. Returns the new item's id.
   int commit(const Body& spawn, const SettleResult& settled);

@@ -72,6 +72,10 @@ struct PlacementSettings {
   // another (or another pick) instead. In a full room most settles went to items that then
   // failed all the same, each run to the step limit.
   int failedSettlesBeforeGivingUp = 12;
+  // The same on a fallback region, or where the item before found no pose. Measured on the
+  // shared room (bench/room_bench.py, 200 asked): at 4, 188 placed with 11.7 settles an item,
+  // against 168 with 13.6 at 12; 4 for the retries of a pick as well placed 167.
+  int failedSettlesOnSecondChance = 4;
   int threads = 0;             // for the screening's predictions; 0: one per core
   double maxPenetration = 0.002;
   // The centre of mass this far inside the support (m), or less for a narrow item (see
@@ -138,9 +142,10 @@ class Placer {
   Evaluation settleAndScore(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Body& spawn,
                             SettleResult& settled);
   // Runs the GA for one item with the given budget and seed. Does not commit. Polls `context`
-  // between predictions and settles, and throws Cancelled.
+  // between predictions and settles, and throws Cancelled. `giveUpAfter` failed settles with
+  // none acceptable, the item gives the region up (0: the settings' failedSettlesBeforeGivingUp).
   PlacementOutcome place(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Budget& budget,
-                         std::uint64_t seed, const Context* context = nullptr);
+                         std::uint64_t seed, const Context* context = nullptr, int giveUpAfter = 0);
 
   PhysicsWorld& world() { return world_; }
 
