@@ -252,8 +252,10 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
         const std::uint64_t seed = deriveSeed(
             settings.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt) | (t << 48));
         // A fallback, or a region where the last item found no pose, is a second chance: it gets
-        // fewer settles before it is given up.
-        const int giveUp = t > 0 || misses[r] > 0 ? placement.failedSettlesOnSecondChance : 0;
+        // fewer settles before it is given up. A retry is another pick, which may fit where the
+        // first did not: it gets the full count.
+        const bool second = t > 0 || (attempt == 0 && misses[r] > 0);
+        const int giveUp = second ? placement.failedSettlesOnSecondChance : 0;
         const PlacementOutcome outcome = placer.place(body, sites[r], batch, job.budget, seed, context, giveUp);
         result.candidatesEvaluated += outcome.candidatesEvaluated;
         result.candidatesSettled += outcome.candidatesSettled;
