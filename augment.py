@@ -148,6 +148,8 @@ def main(argv):
     except cli.UsageError as exc:
         cli.build_parser().print_usage(sys.stderr)
         _fail(str(exc), cli.EXIT_USAGE)
+    except ImportError as exc:  # the options' defaults and choices are the compiled module's
+        _fail(str(exc), EXIT_FAILED)
     interrupt = _Interrupt()
     try:
         return _run(args, input_path, interrupt)

@@ -2,7 +2,6 @@
 
 #include "clutter/allocation.h"
 #include "clutter/errors.h"
-#include "clutter/visibility.h"
 #include "convert.h"
 
 namespace clutter::bindings {
@@ -32,12 +31,6 @@ void bindAllocation(py::module_& m) {
         return out;
       },
       py::arg("weights"), py::arg("total"), "Split a volume in proportion to weights; sums to total.");
-  m.def(
-      "hemisphere_spiral",
-      [](const py::object& count) {
-        return pointsArray(hemisphereSpiral(static_cast<int>(toWhole(count, "count", 0, 1000000))));
-      },
-      py::arg("count"), "(count, 3) unit points on the upper (+Z) hemisphere along a generalised spiral.");
 }
 
 }  // namespace clutter::bindings

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <memory>
 #include <optional>
-#include <set>
 
 #include "clutter/analysis.h"
 #include "clutter/job.h"
@@ -29,112 +28,7 @@ struct PyAnalysis {
   std::uint64_t seed = 0;
 };
 
-const std::set<std::string> kObjectKeys{"name", "vertices", "loop_start", "loop_total", "loops", "triangles",
-                                        "attraction"};
-
-SceneObject toObject(const py::handle& item, std::size_t index) {
-  if (!py::isinstance<py::dict>(item) && !py::hasattr(item, "keys"))
-    throw InvalidInput("objects[" + std::to_string(index) + "] must be a mapping (dict)");
-  const py::dict d = py::dict(py::reinterpret_borrow<py::object>(item));
-  SceneObject o;
-  if (!d.contains("name") || !py::isinstance<py::str>(d["name"]))
-    throw InvalidInput("objects[" + std::to_string(index) + "] needs a 'name' string");
-  o.name = d["name"].cast<std::string>();
-  for (const auto& kv : d) {
-    const std::string key = py::str(kv.first).cast<std::string>();
-    if (!kObjectKeys.count(key)) throw InvalidInput("object '" + o.name + "': unknown key '" + key + "'");
-  }
-  const std::string prefix = "object '" + o.name + "': ";
-  for (const char* key : {"vertices", "loop_start", "loop_total", "loops"})
-    if (!d.contains(key)) throw InvalidInput(prefix + "missing '" + key + "'");
-  o.mesh.vertices = toPoints(d["vertices"], prefix + "vertices");
-  o.mesh.loopStart = toIndices(d["loop_start"], prefix + "loop_start", 1);
-  o.mesh.loopTotal = toIndices(d["loop_total"], prefix + "loop_total", 1);
-  o.mesh.loops = toIndices(d["loops"], prefix + "loops", 1);
-  if (d.contains("triangles") && !d["triangles"].is_none()) {
-    const std::vector<Index> flat = toIndices(d["triangles"], prefix + "triangles", 2, 3);
-    o.mesh.triangles.resize(flat.size() / 3);
-    for (std::size_t t = 0; t < o.mesh.triangles.size(); ++t)
-      o.mesh.triangles[t] = {flat[3 * t], flat[3 * t + 1], flat[3 * t + 2]};
-  }
-  if (d.contains("attraction")) {
-    o.attraction = toReal(d["attraction"], prefix + "attraction");
-  }
-  return o;
-}
-
-VisibilityUse toVisibilityUse(const std::string& s) {
-  if (s == "auto") return VisibilityUse::Automatic;
-  if (s == "dismiss") return VisibilityUse::Dismiss;
-  if (s == "weight") return VisibilityUse::Weight;
-  throw InvalidInput("visibility_use must be 'auto', 'dismiss' or 'weight', got '" + s + "'");
-}
-
-HemisphereMode toHemisphere(const std::string& s) {
-  if (s == "local") return HemisphereMode::Local;
-  if (s == "furniture") return HemisphereMode::Furniture;
-  if (s == "scene") return HemisphereMode::Scene;
-  throw InvalidInput("hemisphere must be 'local', 'furniture' or 'scene', got '" + s + "'");
-}
-
 }  // namespace
-
-std::vector<SceneObject> toObjects(const py::object& objectsArg) {
-  if (py::isinstance<py::str>(objectsArg) || py::isinstance<py::dict>(objectsArg) ||
-      !py::isinstance<py::sequence>(objectsArg))
-    throw InvalidInput("objects must be a sequence of mappings, one per object");
-  const py::sequence seq = py::reinterpret_borrow<py::sequence>(objectsArg);
-  std::vector<SceneObject> objects;
-  std::set<std::string> names;
-  for (std::size_t i = 0; i < seq.size(); ++i) {
-    objects.push_back(toObject(seq[i], i));
-    if (!names.insert(objects.back().name).second)
-      throw InvalidInput("object name '" + objects.back().name + "' is used twice; names must be unique");
-  }
-  return objects;
-}
-
-// The analysis keywords shared by analyse_scene and place_clutter; unknown ones are errors.
-AnalysisSettings toAnalysisSettings(const py::kwargs& kwargs) {
-  AnalysisSettings s;
-  for (const auto& kv : kwargs) {
-    const std::string key = py::str(kv.first).cast<std::string>();
-    const py::handle v = kv.second;
-    auto real = [&] { return toReal(v, key); };
-    auto text = [&] {
-      if (!py::isinstance<py::str>(v)) throw InvalidInput(key + " must be a string");
-      return v.cast<std::string>();
-    };
-    auto whole = [&] { return static_cast<int>(toWhole(v, key, 0, 1000000000)); };
-    if (key == "phi_degrees")
-      s.phiDegrees = real();
-    else if (key == "min_area")
-      s.weighting.notionalMinArea = real();
-    else if (key == "scene_scale")
-      s.weighting.sceneScale = real();
-    else if (key == "visibility_rays")
-      s.weighting.visibilityRays = whole();
-    else if (key == "visibility_threshold")
-      s.weighting.visibilityThreshold = real();
-    else if (key == "visibility_use")
-      s.weighting.use = toVisibilityUse(text());
-    else if (key == "hemisphere")
-      s.hemisphere = toHemisphere(text());
-    else if (key == "clearance_rays")
-      s.clearanceRays = whole();
-    else if (key == "floor_regions") {
-      s.floorRegions = toBool(v, "floor_regions");
-    } else if (key == "min_height_above_floor")
-      s.minHeightAboveFloor = real();
-    else if (key == "weld_tolerance")
-      s.weldTolerance = real();
-    else if (key == "threads")
-      s.threads = whole();
-    else
-      throw InvalidInput("unknown setting '" + key + "'");
-  }
-  return s;
-}
 
 py::object wrapAnalysis(SceneAnalysis result, const std::vector<SceneObject>& objects, std::uint64_t seed) {
   PyAnalysis out;
@@ -256,9 +150,12 @@ void bindAnalysis(py::module_& m) {
           py::arg("region"), py::arg("count"), py::arg("seed") = 0,
           "Uniform random points (count, 3) on kept region number `region`.");
 
-  m.def("analyse_scene", &analyse, py::arg("objects"), py::kw_only(), py::arg("tags") = py::none(),
-        py::arg("library") = py::none(), py::arg("seed") = 0, py::arg("context") = py::none(),
-        R"doc(Find, weigh and filter the regions of a whole scene.
+  // The defaults in the docstring are the settings' own, so they cannot drift.
+  std::string defaults;
+  for (const auto& kv : analysisKeywords(AnalysisSettings{}))
+    defaults += (defaults.empty() ? "" : ", ") + py::str(kv.first).cast<std::string>() + "=" +
+                py::repr(kv.second).cast<std::string>();
+  static const std::string doc = R"doc(Find, weigh and filter the regions of a whole scene.
 
 Each object is a mapping with keys name (str), vertices ((N, 3) float, world space),
 loop_start and loop_total ((P,) int), loops ((L,) int vertex index per loop), optional
@@ -268,12 +165,13 @@ objects. tags, as for place_clutter, apply each tag's F_A and the region overrid
 place_clutter does, so the weights are the ones it allocates by. library, as for place_clutter,
 also drops the regions no item of their composition fits on, as place_clutter does; without it
 compositions are not read.
-Settings (keywords, defaults): phi_degrees=10, min_area=0.01, scene_scale=1, visibility_rays=16,
-visibility_threshold=0.1, visibility_use='auto', hemisphere='furniture', clearance_rays=16,
-floor_regions=False, min_height_above_floor=0.1, weld_tolerance=1e-6, threads=0 (0: one per
-core; results do not depend on it). Room shells (a room object, floor, ceiling, wall slabs) are
-recognised, left out of visibility and carry no region but the floor with floor_regions.
-Raises ValueError for bad input and Cancelled when the context is cancelled.)doc");
+Settings (keywords, defaults): )doc" + defaults + R"doc( (threads 0: one per core; results do not
+depend on it). Room shells (a room object, floor, ceiling, wall slabs) are recognised, left out of
+visibility and carry no region but the floor with floor_regions.
+Raises ValueError for bad input and Cancelled when the context is cancelled.)doc";
+  m.def("analyse_scene", &analyse, py::arg("objects"), py::kw_only(), py::arg("tags") = py::none(),
+        py::arg("library") = py::none(), py::arg("seed") = AnalysisSettings{}.seed, py::arg("context") = py::none(),
+        doc.c_str());
 }
 
 }  // namespace clutter::bindings

@@ -2,192 +2,18 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
-#include <map>
-#include <set>
+#include <optional>
 
 #include "clutter/allocation.h"
 #include "clutter/errors.h"
 #include "clutter/job.h"
 #include "convert.h"
+#include "names.h"
 
 namespace clutter::bindings {
 
-namespace {
-
-double toFinite(const py::handle& v, const std::string& what) {
-  const double d = toReal(v, what);
-  if (!std::isfinite(d)) throw InvalidInput(what + " must be finite");
-  return d;
-}
-
-Vec3 toVec3(const py::handle& v, const std::string& what) {
-  const std::vector<double> d = toDoubles(v, what);
-  if (d.size() != 3) throw InvalidInput(what + " must have 3 components");
-  for (double x : d)
-    if (!std::isfinite(x)) throw InvalidInput(what + " must be finite");
-  return {d[0], d[1], d[2]};
-}
-
-py::dict asDict(const py::handle& v, const std::string& what) {
-  if (!py::isinstance<py::dict>(v)) throw InvalidInput(what + " must be a mapping (dict)");
-  return py::reinterpret_borrow<py::dict>(v);
-}
-
-void checkKeys(const py::dict& d, const std::set<std::string>& allowed, const std::string& what) {
-  for (const auto& kv : d) {
-    const std::string key = py::str(kv.first).cast<std::string>();
-    if (!allowed.count(key)) throw InvalidInput(what + ": unknown key '" + key + "'");
-  }
-}
-
-const std::map<std::string, std::optional<double> ClassParams::Patterns::*> kPatternNames{
-    {"containment", &ClassParams::Patterns::containment},
-    {"positional", &ClassParams::Patterns::positional},
-    {"default_orientation", &ClassParams::Patterns::defaultOrientation},
-    {"orientation_conformity", &ClassParams::Patterns::orientationConformity},
-    {"boundary_alignment", &ClassParams::Patterns::boundaryAlignment},
-    {"disruption", &ClassParams::Patterns::disruption},
-    {"attractor", &ClassParams::Patterns::attractor},
-    {"facing", &ClassParams::Patterns::facing}};
-
-const std::map<std::string, int> kAxes{{"+x", 0}, {"-x", 1}, {"+y", 2}, {"-y", 3}, {"+z", 4}, {"-z", 5}};
-
-
-Composition toComposition(const py::handle& v, const std::string& what) {
-  Composition out;
-  for (const auto& kv : asDict(v, what)) {
-    if (!py::isinstance<py::str>(kv.first)) throw InvalidInput(what + ": class paths must be strings");
-    out.emplace_back(kv.first.cast<std::string>(), toFinite(kv.second, what + " weight of '" + kv.first.cast<std::string>() + "'"));
-  }
-  return out;
-}
-
-Tag toTag(const py::handle& v, const std::string& what) {
-  const py::dict d = asDict(v, what);
-  checkKeys(d, {"composition", "attraction", "neatness"}, what);
-  Tag tag;
-  if (d.contains("composition")) tag.composition = toComposition(d["composition"], what + " composition");
-  if (d.contains("attraction")) tag.attraction = toFinite(d["attraction"], what + " attraction");
-  if (d.contains("neatness")) tag.neatness = toFinite(d["neatness"], what + " neatness");
-  return tag;
-}
-
-}  // namespace
-
-Library toLibrary(const py::handle& value) {
-  if (!py::isinstance<py::sequence>(value) || py::isinstance<py::str>(value))
-    throw InvalidInput("library must be a sequence of mappings, one per class or item");
-  Library library;
-  for (const py::handle& entry : py::reinterpret_borrow<py::sequence>(value)) {
-    const py::dict d = asDict(entry, "each library entry");
-    if (!d.contains("path") || !py::isinstance<py::str>(d["path"])) throw InvalidInput("each library entry needs a 'path' string");
-    const std::string path = d["path"].cast<std::string>();
-    const std::string what = "library entry '" + path + "'";
-    checkKeys(d, {"path", "item", "size", "centre_offset", "hull", "mesh_vertices", "mesh_triangles", "edge_weight",
-                  "neatness", "batch_likelihood", "notional_scale", "facing_axis", "carries", "patterns", "name"},
-              what);
-    const auto slash = path.rfind('/');
-    const std::string parentPath = slash == std::string::npos ? "" : path.substr(0, slash);
-    const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
-    const int parent = library.find(parentPath);
-    if (parent < 0) throw InvalidInput(what + ": its parent class '" + parentPath + "' comes later or is missing");
-    ClassParams params;
-    if (d.contains("edge_weight")) params.edgeWeight = toFinite(d["edge_weight"], what + " edge_weight");
-    if (d.contains("neatness")) params.neatness = toFinite(d["neatness"], what + " neatness");
-    if (d.contains("batch_likelihood")) params.batchLikelihood = toFinite(d["batch_likelihood"], what + " batch_likelihood");
-    if (d.contains("notional_scale")) params.notionalScale = toFinite(d["notional_scale"], what + " notional_scale");
-    if (d.contains("facing_axis")) {
-      const std::string axis = py::str(d["facing_axis"]).cast<std::string>();
-      if (!kAxes.count(axis)) throw InvalidInput(what + ": facing_axis must be one of +x -x +y -y +z -z");
-      params.facingAxis = kAxes.at(axis);
-    }
-    if (d.contains("carries") && !d["carries"].is_none()) {
-      if (!py::isinstance<py::bool_>(d["carries"]) && !py::isinstance(d["carries"], py::module_::import("numpy").attr("bool_")))
-        throw InvalidInput(what + ": carries must be True, False or None (inferred from the mesh)");
-      params.carries = py::bool_(d["carries"]).cast<bool>();
-    }
-    if (d.contains("patterns")) {
-      const py::dict p = asDict(d["patterns"], what + " patterns");
-      for (const auto& kv : p) {
-        const std::string key = py::str(kv.first).cast<std::string>();
-        auto it = kPatternNames.find(key);
-        if (it == kPatternNames.end()) throw InvalidInput(what + ": unknown pattern '" + key + "'");
-        params.patterns.*(it->second) = toFinite(kv.second, what + " pattern " + key);
-      }
-    }
-    const bool item = d.contains("item") && toBool(d["item"], what + " item");
-    if (item) {
-      if (!d.contains("size")) throw InvalidInput(what + ": an item needs a size");
-      ItemShape shape;
-      shape.size = toVec3(d["size"], what + " size");
-      if (d.contains("centre_offset")) shape.centreOffset = toVec3(d["centre_offset"], what + " centre_offset");
-      if (d.contains("hull") && !d["hull"].is_none()) shape.hull = toPoints(d["hull"], what + " hull");
-      if (d.contains("mesh_vertices") != d.contains("mesh_triangles"))
-        throw InvalidInput(what + ": give mesh_vertices and mesh_triangles together");
-      ItemMesh mesh;
-      if (d.contains("mesh_vertices")) {
-        mesh.vertices = toPoints(d["mesh_vertices"], what + " mesh_vertices");
-        const std::vector<Index> flat = toIndices(d["mesh_triangles"], what + " mesh_triangles", 2, 3);
-        for (std::size_t t = 0; t + 2 < flat.size(); t += 3) mesh.triangles.push_back({flat[t], flat[t + 1], flat[t + 2]});
-      }
-      library.addItem(parent, name, shape, params, mesh);
-    } else {
-      library.addClass(parent, name, params);
-    }
-  }
-  return library;
-}
-
-TagSet toTags(const py::handle& v) {
-  TagSet tags;
-  if (v.is_none()) return tags;
-  const py::dict d = asDict(v, "tags");
-  checkKeys(d, {"default", "objects", "regions"}, "tags");
-  if (d.contains("default")) tags.defaultTag = toTag(d["default"], "the default tag");
-  if (d.contains("objects"))
-    for (const auto& kv : asDict(d["objects"], "tags['objects']")) {
-      if (!py::isinstance<py::str>(kv.first)) throw InvalidInput("tags['objects'] keys must be object names (str)");
-      const std::string name = kv.first.cast<std::string>();
-      tags.objectTags[name] = toTag(kv.second, "the tag of '" + name + "'");
-    }
-  if (d.contains("regions")) {
-    if (!py::isinstance<py::sequence>(d["regions"])) throw InvalidInput("tags['regions'] must be a list of overrides");
-    for (const py::handle& e : py::reinterpret_borrow<py::sequence>(d["regions"])) {
-      const py::dict o = asDict(e, "each region override");
-      checkKeys(o, {"object", "polygon", "enabled", "composition", "weight_scale"}, "a region override");
-      if (!o.contains("object") || !o.contains("polygon")) throw InvalidInput("a region override needs 'object' and 'polygon'");
-      RegionOverride r;
-      if (!py::isinstance<py::str>(o["object"])) throw InvalidInput("a region override's object must be a name (str)");
-      r.object = o["object"].cast<std::string>();
-      r.firstPolygon = static_cast<Index>(toWhole(o["polygon"], "the polygon of a region override of '" + r.object + "'", 0,
-                                                  kNoIndex - 1));
-      const std::string what = "the override of region " + r.object + ":" + std::to_string(r.firstPolygon);
-      if (o.contains("enabled")) r.enabled = toBool(o["enabled"], what + " enabled");
-      if (o.contains("composition")) r.composition = toComposition(o["composition"], what + " composition");
-      if (o.contains("weight_scale")) r.weightScale = toFinite(o["weight_scale"], what + " weight_scale");
-      tags.regionOverrides.push_back(std::move(r));
-    }
-  }
-  return tags;
-}
-
-namespace {
-
-std::pair<int, int> toRange(const py::handle& v, const std::string& what) {
-  const std::vector<double> d = toDoubles(v, what);
-  if (d.size() != 2 || d[0] != std::floor(d[0]) || d[1] != std::floor(d[1]) || d[0] < 1 || d[1] > 100000)
-    throw InvalidInput(what + " must be (minimum, maximum) whole numbers in [1, 100000]");
-  return {static_cast<int>(d[0]), static_cast<int>(d[1])};
-}
-
-}  // namespace
-
-// Declared in bind_analysis.cpp.
-std::vector<SceneObject> toObjects(const py::object& objects);
-AnalysisSettings toAnalysisSettings(const py::kwargs& kwargs);
-py::object wrapAnalysis(SceneAnalysis analysis, const std::vector<SceneObject>& objects, std::uint64_t seed);
-
 void bindPlacement(py::module_& m) {
+  const JobSettings jobDefaults;  // the keywords' defaults are the job's own
   m.def(
       "item_shapes",
       [](const py::object& libraryArg) {
@@ -236,7 +62,7 @@ carries parameter)}}.)doc");
           if (!(std::isfinite(*volume) && *volume >= 0)) throw InvalidInput("volume must be finite and >= 0");
         }
         if (count.has_value() == volume.has_value()) throw InvalidInput("give exactly one of count and volume");
-        if (!py::isinstance<py::str>(shapeArg)) throw InvalidInput("collision_shape must be 'auto', 'box' or 'hull'");
+        if (!py::isinstance<py::str>(shapeArg)) throw InvalidInput("collision_shape must be " + choiceList(kCollisionShapes));
         const std::string shape = shapeArg.cast<std::string>();
         const std::vector<SceneObject> objects = toObjects(objectsArg);
         const Library library = toLibrary(libraryArg);
@@ -251,14 +77,7 @@ carries parameter)}}.)doc");
         const auto [gMin, gMax] = toRange(generations, "generations");
         settings.minimumBudget = {pMin, gMin};
         settings.maximumBudget = {pMax, gMax};
-        if (shape == "box")
-          settings.physics.shape = CollisionShape::Box;
-        else if (shape == "hull")
-          settings.physics.shape = CollisionShape::ConvexHull;
-        else if (shape == "auto")
-          settings.physics.shape = CollisionShape::Auto;
-        else
-          throw InvalidInput("collision_shape must be 'auto', 'box' or 'hull', got '" + shape + "'");
+        settings.physics.shape = parseChoice(kCollisionShapes, shape, "collision_shape");
         if (!py::isinstance<py::sequence>(attractorsArg) || py::isinstance<py::str>(attractorsArg))
           throw InvalidInput("attractors must be a sequence of mappings");
         for (const py::handle& a : py::reinterpret_borrow<py::sequence>(attractorsArg)) {
@@ -294,12 +113,9 @@ carries parameter)}}.)doc");
           p["region"] = py::make_tuple(r.regionObject, r.regionPolygon);
           p["batch"] = r.batch;
           p["fitness"] = r.evaluation.fitness;
-          const PatternScores& s = r.evaluation.scores;
-          p["terms"] = py::dict(py::arg("containment") = s.containment, py::arg("positional") = s.positional,
-                                py::arg("default_orientation") = s.defaultOrientation,
-                                py::arg("orientation_conformity") = s.orientationConformity,
-                                py::arg("boundary_alignment") = s.boundaryAlignment, py::arg("disruption") = s.disruption,
-                                py::arg("attractor") = s.attractor, py::arg("facing") = s.facing);
+          py::dict terms;
+          for (const PatternField& f : kPatterns) terms[f.name] = r.evaluation.scores.*(f.score);
+          p["terms"] = terms;
           p["settle_steps"] = r.settleSteps;
           placed.append(py::module_::import("types").attr("SimpleNamespace")(**p));
         }
@@ -325,8 +141,10 @@ carries parameter)}}.)doc");
         return py::module_::import("types").attr("SimpleNamespace")(**out);
       },
       py::arg("objects"), py::arg("library"), py::arg("tags") = py::none(), py::kw_only(), py::arg("count") = py::none(),
-      py::arg("volume") = py::none(), py::arg("seed") = 0, py::arg("population") = py::make_tuple(8, 35),
-      py::arg("generations") = py::make_tuple(8, 30), py::arg("collision_shape") = "auto",
+      py::arg("volume") = py::none(), py::arg("seed") = jobDefaults.analysis.seed,
+      py::arg("population") = py::make_tuple(jobDefaults.minimumBudget.population, jobDefaults.maximumBudget.population),
+      py::arg("generations") = py::make_tuple(jobDefaults.minimumBudget.generations, jobDefaults.maximumBudget.generations),
+      py::arg("collision_shape") = nameOf(kCollisionShapes, jobDefaults.physics.shape),
       py::arg("attractors") = py::tuple(), py::arg("context") = py::none(),
       R"doc(Place clutter on the scene's regions; see clutter_native.pyi for the input formats.
 

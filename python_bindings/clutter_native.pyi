@@ -1,7 +1,9 @@
 """Type stubs for clutter_native, the pybind11 module over the Clutter core.
 
 Every call validates its input and raises ValueError naming the object and
-field at fault; long calls release the GIL.
+field at fault; long calls release the GIL. The defaults written here are the
+core's, as defaults() gives them: tests/python/test_defaults.py checks that
+they agree, and every name of PATTERN_NAMES and CHOICES.
 """
 
 from typing import Dict, Mapping, Optional, Sequence, Tuple
@@ -10,6 +12,28 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+
+PATTERN_NAMES: Tuple[str, ...]
+"""The eight patterns in the paper's order: containment, positional, default_orientation,
+orientation_conformity, boundary_alignment, disruption, attractor, facing. The keys of a library
+node's patterns and of a placed item's terms."""
+
+CHOICES: Dict[str, Tuple[str, ...]]
+"""The values each choice takes: visibility_use ("auto", "dismiss", "weight"), hemisphere
+("local", "furniture", "scene"), collision_shape ("auto", "box", "hull") and a library node's
+facing_axis ("+x", "-x", "+y", "-y", "+z", "-z")."""
+
+def defaults() -> Dict[str, Dict[str, object]]:
+    """The core's defaults, a fresh dict each call:
+      "settings"         every keyword of analyse_scene and place_clutter that has a default
+                         (population and generations as (minimum, maximum) tuples)
+      "class"            a library node's parameters where neither it nor a parent sets them:
+                         edge_weight (None: the subtree's item count), neatness, batch_likelihood,
+                         notional_scale, facing_axis (None), carries (None: the mesh says) and
+                         patterns ({name: coefficient}, in PATTERN_NAMES order)
+      "tag"              a tag's attraction (F_A) and neatness (F_N)
+      "region_override"  an override's enabled and weight_scale
+    """
 
 class Cancelled(Exception):
     """Raised when a long call is cancelled through its Context."""
@@ -150,7 +174,7 @@ class PlacedItem:
     batch: int
     fitness: float
     terms: dict[str, float]
-    """Each pattern term's score in [0, 1]."""
+    """Each pattern's score in [0, 1], by PATTERN_NAMES in that order."""
     settle_steps: int
 
 class RejectedItem:
@@ -211,10 +235,7 @@ def place_clutter(
                   a side up carries where a flat face covers half its footprint
       edge_weight, neatness, batch_likelihood, notional_scale: optional floats
       facing_axis optional "+x" | "-x" | "+y" | "-y" | "+z" | "-z"
-      patterns    optional mapping of pattern name -> coefficient; names are
-                  containment, positional, default_orientation,
-                  orientation_conformity, boundary_alignment, disruption,
-                  attractor, facing
+      patterns    optional mapping of pattern name (PATTERN_NAMES) -> coefficient
     tags: {"default": TAG, "objects": {name: TAG}, "regions": [OVERRIDE]}
       TAG         {"composition": {class path: weight}, "attraction": float,
                    "neatness": float}
@@ -225,7 +246,7 @@ def place_clutter(
     Context or None; any other value raises ValueError naming it. A tag or region override
     that matches no object or region gets a warning. population and generations are the
     (minimum, maximum) budget, interpolated by each batch's neatness.
-    collision_shape: "auto" (default: each item's own shape, a box where its hull fills 88%
+    collision_shape: "auto" (default: each item's own shape, a box where its hull fills 95%
     of its box, ODE's cylinder where it is round, its hull otherwise), "box" or "hull"; items
     without hull points always use their box. An item rests at its volume centre, never on an
     item that carries nothing, and never with its base mostly over air on other clutter.

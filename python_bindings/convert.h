@@ -1,11 +1,16 @@
 #pragma once
-// numpy <-> core conversions with checks that raise ValueError naming the field at fault.
+// numpy <-> core conversions with checks that raise ValueError naming the field at fault; all are
+// defined in convert.cpp, except wrapAnalysis, which needs the bound classes of bind_analysis.cpp.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cstdint>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "clutter/analysis.h"
 #include "clutter/context.h"
 #include "clutter/geometry.h"
 #include "clutter/library.h"
@@ -36,17 +41,37 @@ std::uint64_t toSeed(const py::handle& value, const std::string& what = "seed");
 bool toBool(const py::handle& value, const std::string& what);
 // None or a clutter_native.Context.
 Context* toContext(const py::handle& value);
+// A finite real scalar.
+double toFinite(const py::handle& value, const std::string& what);
+// Three finite reals.
+Vec3 toVec3(const py::handle& value, const std::string& what);
+// A dict (not any mapping), and a check that it holds only the keys `allowed`.
+py::dict asDict(const py::handle& value, const std::string& what);
+void checkKeys(const py::dict& d, const std::set<std::string>& allowed, const std::string& what);
+// A GA budget's (minimum, maximum): two whole numbers in [1, 100000].
+std::pair<int, int> toRange(const py::handle& value, const std::string& what);
 
-// place_clutter's and analyse_scene's tags (None: no tags); defined in bind_placement.cpp.
+// place_clutter's and analyse_scene's tags (None: no tags).
 TagSet toTags(const py::handle& value);
 // place_clutter's library: a sequence of node mappings, parents first.
 Library toLibrary(const py::handle& value);
+
+// The scene's objects (a sequence of mappings with unique names).
+std::vector<SceneObject> toObjects(const py::object& objects);
+// The analysis keywords shared by analyse_scene and place_clutter; unknown ones are errors. Its
+// inverse, analysisKeywords, gives every keyword of `settings` (the defaults of clutter_native.defaults()).
+AnalysisSettings toAnalysisSettings(const py::kwargs& kwargs);
+py::dict analysisKeywords(const AnalysisSettings& settings);
+// The Python SceneAnalysis of an analysis of `objects`; in bind_analysis.cpp.
+py::object wrapAnalysis(SceneAnalysis analysis, const std::vector<SceneObject>& objects, std::uint64_t seed);
 
 py::array_t<double> pointsArray(const std::vector<Vec3>& points);
 py::array_t<double> vectorArray(const Vec3& v);
 
 void bindAnalysis(py::module_& m);
+void bindVisibility(py::module_& m);
 void bindAllocation(py::module_& m);
 void bindPlacement(py::module_& m);
+void bindDefaults(py::module_& m);
 
 }  // namespace clutter::bindings

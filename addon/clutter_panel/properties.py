@@ -24,10 +24,20 @@ from bpy.props import (
     StringProperty,
 )
 
+from .core import settings as core_settings
 from .core.settings import Settings
 
 HELP = Settings.HELP
-_D = Settings()
+try:
+    _D = Settings()  # the core's defaults, read from the compiled module
+    _CORE = core_settings.core_defaults()
+except ImportError:  # no module: the add-on still registers, and the panel says what is wrong
+    _D, _CORE = None, None
+
+
+def _core_default(kind, name):
+    """The ``default=`` of a tag's or region override's field: the core's (none without the module)."""
+    return {} if _CORE is None else {"default": _CORE[kind][name]}
 
 
 def _class_path_items(self, context):
@@ -75,10 +85,10 @@ class ClutterTag(bpy.types.PropertyGroup):
     attraction: FloatProperty(name="Attraction",
                               description="Scales how many items this furniture's surfaces get "
                                           "(F_A; 0: none, 1: as measured)",
-                              default=1.0, min=0.0, soft_max=4.0)
+                              min=0.0, soft_max=4.0, **_core_default("tag", "attraction"))
     neatness: FloatProperty(name="Neatness",
                             description="How tidy the clutter on this furniture is (F_N; 0: strewn, 1: squared up)",
-                            default=1.0, min=0.0, max=1.0)
+                            min=0.0, max=1.0, **_core_default("tag", "neatness"))
 
 
 def _preview_update(self, context):
@@ -89,9 +99,9 @@ def _preview_update(self, context):
 
 class ClutterRegionOverride(bpy.types.PropertyGroup):
     polygon: IntProperty(name="First Polygon", description="The region's stable id within its object")
-    enabled: BoolProperty(name="Enabled", default=True)
+    enabled: BoolProperty(name="Enabled", **_core_default("region_override", "enabled"))
     weight_scale: FloatProperty(name="Weight Scale", description="Multiplies this region's share of the items",
-                                default=1.0, min=0.0, soft_max=4.0)
+                                min=0.0, soft_max=4.0, **_core_default("region_override", "weight_scale"))
     use_composition: BoolProperty(name="Own Composition", description="Give this region its own class shares",
                                   default=False)
     composition: CollectionProperty(type=ClutterCompositionRow)
@@ -170,8 +180,16 @@ def _region_index_update(self, context):
 
 
 def _p(name, **kw):
-    """The name and tooltip of setting ``name``, from the one table in core.settings."""
+    """The name, tooltip and default of setting ``name``: core.settings' tables and the core's default."""
+    if _D is not None:
+        kw.setdefault("default", getattr(_D, name))
     return dict(name=Settings.LABELS[name], description=HELP[name], **kw)
+
+
+def _choices(name):
+    """The items of setting ``name``'s menu: the core's choices, with core.settings' labels."""
+    text = Settings.CHOICE_TEXT[name]
+    return [(c, *text[c]) for c in (text if _D is None else core_settings.choices(name))]
 
 
 class ClutterSettings(bpy.types.PropertyGroup):
@@ -199,45 +217,27 @@ class ClutterSettings(bpy.types.PropertyGroup):
         description="Where the clutter goes (made as 'Clutter' when empty); a new run replaces what it holds",
     )
 
-    amount_mode: EnumProperty(items=_amount_items(), default="COUNT", **_p("amount_mode"))
-    count: IntProperty(default=_D.count, min=0, soft_max=500, **_p("count"))
-    volume: FloatProperty(default=_D.volume, min=0.0, precision=4, step=0.1, **_p("volume"))
-    seed: IntProperty(default=_D.seed, min=0, **_p("seed"))
+    amount_mode: EnumProperty(**_p("amount_mode", items=_amount_items(), default="COUNT"))
+    count: IntProperty(min=0, soft_max=500, **_p("count"))
+    volume: FloatProperty(min=0.0, precision=4, step=0.1, **_p("volume"))
+    seed: IntProperty(min=0, **_p("seed"))
 
-    phi_degrees: FloatProperty(default=_D.phi_degrees, min=0.01, max=89.99, **_p("phi_degrees"))
-    min_area: FloatProperty(default=_D.min_area, min=0.0, precision=4, step=0.1, **_p("min_area"))
-    scene_scale: FloatProperty(default=_D.scene_scale, min=1e-6, soft_max=1000.0, **_p("scene_scale"))
-    visibility_rays: IntProperty(default=_D.visibility_rays, min=0, soft_max=1024, **_p("visibility_rays"))
-    visibility_threshold: FloatProperty(default=_D.visibility_threshold, min=0.0, max=1.0,
-                                        **_p("visibility_threshold"))
-    visibility_use: EnumProperty(
-        items=[("auto", "Auto", "Weight from 64 rays on, else only dismiss"),
-               ("dismiss", "Dismiss", "Visibility only dismisses hidden surfaces"),
-               ("weight", "Weight", "Visibility also scales each surface's share of items")],
-        default=_D.visibility_use, **_p("visibility_use"),
-    )
-    hemisphere: EnumProperty(
-        items=[("local", "Local", "Rays from a dome just around the surface"),
-               ("furniture", "Furniture", "Rays from a dome around the surface's furniture"),
-               ("scene", "Scene", "Rays from a dome around the whole scene")],
-        default=_D.hemisphere, **_p("hemisphere"),
-    )
-    clearance_rays: IntProperty(default=_D.clearance_rays, min=0, soft_max=256, **_p("clearance_rays"))
-    floor_regions: BoolProperty(default=_D.floor_regions, **_p("floor_regions"))
-    min_height_above_floor: FloatProperty(default=_D.min_height_above_floor, min=0.0, soft_max=1.0, precision=3,
-                                          **_p("min_height_above_floor"))
-    population_min: IntProperty(default=_D.population_min, min=1, **_p("population_min"))
-    population_max: IntProperty(default=_D.population_max, min=1, **_p("population_max"))
-    generations_min: IntProperty(default=_D.generations_min, min=1, **_p("generations_min"))
-    generations_max: IntProperty(default=_D.generations_max, min=1, **_p("generations_max"))
-    collision_shape: EnumProperty(
-        items=[("auto", "Auto", "Follows each item: a box where it fills its box, a cylinder where it is round, "
-                                "its convex hull otherwise"),
-               ("box", "Box", "Every item as its bounding box"),
-               ("hull", "Convex Hull", "Every item as the convex hull of its mesh")],
-        default=_D.collision_shape, **_p("collision_shape"),
-    )
-    threads: IntProperty(default=_D.threads, min=0, max=1024, soft_max=64, **_p("threads"))
+    phi_degrees: FloatProperty(min=0.01, max=89.99, **_p("phi_degrees"))
+    min_area: FloatProperty(min=0.0, precision=4, step=0.1, **_p("min_area"))
+    scene_scale: FloatProperty(min=1e-6, soft_max=1000.0, **_p("scene_scale"))
+    visibility_rays: IntProperty(min=0, soft_max=1024, **_p("visibility_rays"))
+    visibility_threshold: FloatProperty(min=0.0, max=1.0, **_p("visibility_threshold"))
+    visibility_use: EnumProperty(items=_choices("visibility_use"), **_p("visibility_use"))
+    hemisphere: EnumProperty(items=_choices("hemisphere"), **_p("hemisphere"))
+    clearance_rays: IntProperty(min=0, soft_max=256, **_p("clearance_rays"))
+    floor_regions: BoolProperty(**_p("floor_regions"))
+    min_height_above_floor: FloatProperty(min=0.0, soft_max=1.0, precision=3, **_p("min_height_above_floor"))
+    population_min: IntProperty(min=1, **_p("population_min"))
+    population_max: IntProperty(min=1, **_p("population_max"))
+    generations_min: IntProperty(min=1, **_p("generations_min"))
+    generations_max: IntProperty(min=1, **_p("generations_max"))
+    collision_shape: EnumProperty(items=_choices("collision_shape"), **_p("collision_shape"))
+    threads: IntProperty(min=0, max=1024, soft_max=64, **_p("threads"))
 
     default_composition: CollectionProperty(type=ClutterCompositionRow)
     default_composition_index: IntProperty(name="Composition Row", description="The selected composition row",

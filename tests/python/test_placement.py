@@ -27,16 +27,7 @@ DESK_TOP = DESK_HI[2]
 NOVEL = dict(path="books/novel", item=True, size=(0.15, 0.22, 0.03), centre_offset=(0.0, 0.0, 0.015))
 MUG = dict(path="mugs/mug", item=True, size=(0.09, 0.09, 0.1), centre_offset=(0.0, 0.0, 0.05))
 
-TERM_KEYS = {
-    "containment",
-    "positional",
-    "default_orientation",
-    "orientation_conformity",
-    "boundary_alignment",
-    "disruption",
-    "attractor",
-    "facing",
-}
+TERM_KEYS = set(cn.PATTERN_NAMES)  # the paper's eight: tests/python/test_defaults.py
 
 
 def desk():

@@ -11,7 +11,7 @@ import argparse
 import os
 from typing import Sequence
 
-from .settings import COLLISION_SHAPES, HEMISPHERES, VISIBILITY_USES, Settings
+from .settings import Settings, choices
 
 PROG = "blender -b [scene.blend] -P augment.py --"
 # What no arguments at all mean: the demo, written into out/.
@@ -47,7 +47,8 @@ def _on_off(flag: bool) -> str:
 
 def build_parser() -> argparse.ArgumentParser:
     """The options. Each setting of core.settings is --NAME (its name with dashes, as in the panel,
-    the module and the README), and its help says what it does, its default and its unit."""
+    the module and the README), and its help says what it does, its default (the core's, through
+    Settings) and its unit. Needs the compiled module, which owns the defaults and the choices."""
     d = Settings()
     h = Settings.HELP
     p = _Parser(prog=PROG, description=DESCRIPTION, epilog=EPILOG,
@@ -103,9 +104,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"{h['visibility_rays']} (default {d.visibility_rays})")
     g.add_argument("--visibility-threshold", type=float, default=d.visibility_threshold, metavar="F",
                    help=f"{h['visibility_threshold']} (default {d.visibility_threshold})")
-    g.add_argument("--visibility-use", choices=VISIBILITY_USES, default=d.visibility_use,
+    g.add_argument("--visibility-use", choices=choices("visibility_use"), default=d.visibility_use,
                    help=f"{h['visibility_use']} (default {d.visibility_use})")
-    g.add_argument("--hemisphere", choices=HEMISPHERES, default=d.hemisphere,
+    g.add_argument("--hemisphere", choices=choices("hemisphere"), default=d.hemisphere,
                    help=f"{h['hemisphere']} (default {d.hemisphere})")
     g.add_argument("--clearance-rays", type=int, default=d.clearance_rays, metavar="N",
                    help=f"{h['clearance_rays']} (default {d.clearance_rays})")
@@ -122,7 +123,7 @@ def build_parser() -> argparse.ArgumentParser:
                    default=(d.generations_min, d.generations_max),
                    help=f"generations of the genetic search, for the untidiest and the neatest batches "
                         f"(default {d.generations_min} {d.generations_max})")
-    g.add_argument("--collision-shape", choices=COLLISION_SHAPES, default=d.collision_shape,
+    g.add_argument("--collision-shape", choices=choices("collision_shape"), default=d.collision_shape,
                    help=f"{h['collision_shape']} (default {d.collision_shape})")
     g.add_argument("--threads", type=int, default=d.threads, metavar="N", help=f"{h['threads']} (default {d.threads})")
     return p

@@ -1,4 +1,4 @@
-"""Class parameters of the clutter library: parsing, validation and inheritance.
+"""Class parameters of the clutter library: parsing and validation (the core inherits them).
 
 A class (or item) may set any of these; the native core inherits unset ones
 from the parent class (``edge_weight`` excepted: it belongs to the edge from
@@ -23,31 +23,23 @@ from __future__ import annotations
 import json
 import math
 import os
-from typing import Any, Dict, Iterable, List, Mapping
+from typing import Any, Dict, List, Mapping
+
+from .. import native  # the compiled module's loader, bpy-free like this package
 
 FLOAT_KEYS = ("edge_weight", "neatness", "batch_likelihood", "notional_scale")
-PATTERN_NAMES = (
-    "containment",
-    "positional",
-    "default_orientation",
-    "orientation_conformity",
-    "boundary_alignment",
-    "disruption",
-    "attractor",
-    "facing",
-)
-FACING_AXES = ("+x", "-x", "+y", "-y", "+z", "-z")
 PARAM_KEYS = FLOAT_KEYS + ("facing_axis", "carries", "patterns")
 CLUTTER_JSON = "clutter.json"
 
-# Values the native core uses when nothing on the path to the root sets one.
-ROOT_DEFAULTS: Dict[str, Any] = {
-    "neatness": 0.5,
-    "batch_likelihood": 0.5,
-    "notional_scale": 1.0,
-    "facing_axis": None,
-}
-INHERITED_KEYS = ("neatness", "batch_likelihood", "notional_scale", "facing_axis")
+
+def pattern_names() -> tuple:
+    """The eight patterns' names, in the paper's order: the core's (clutter_native.PATTERN_NAMES)."""
+    return tuple(native.load().PATTERN_NAMES)
+
+
+def facing_axes() -> tuple:
+    """The values of facing_axis: the core's (clutter_native.CHOICES)."""
+    return tuple(native.load().CHOICES["facing_axis"])
 
 
 def _real(value: Any, where: str, key: str) -> float:
@@ -81,8 +73,8 @@ def parse_params(raw: Mapping[str, Any], where: str, *, strict: bool = True) -> 
             if value in (None, ""):
                 continue
             axis = str(value).lower()
-            if axis not in FACING_AXES:
-                raise ValueError(f"{where}: facing_axis must be one of {', '.join(FACING_AXES)}, not {value!r}")
+            if axis not in facing_axes():
+                raise ValueError(f"{where}: facing_axis must be one of {', '.join(facing_axes())}, not {value!r}")
             out[key] = axis
         elif key == "carries":
             # True, False, or "auto"/None: inferred from the mesh. Blender's custom properties
@@ -101,9 +93,9 @@ def parse_params(raw: Mapping[str, Any], where: str, *, strict: bool = True) -> 
                 raise ValueError(f"{where}: patterns must be a mapping of pattern name to coefficient")
             patterns = {}
             for name, coef in value.items():
-                if name not in PATTERN_NAMES:
+                if name not in pattern_names():
                     raise ValueError(
-                        f"{where}: unknown pattern {name!r}; known: {', '.join(PATTERN_NAMES)}"
+                        f"{where}: unknown pattern {name!r}; known: {', '.join(pattern_names())}"
                     )
                 c = _real(coef, where, f"patterns.{name}")
                 if c < 0:
@@ -111,7 +103,7 @@ def parse_params(raw: Mapping[str, Any], where: str, *, strict: bool = True) -> 
                 patterns[name] = c
             if patterns:
                 out["patterns"] = patterns
-        elif key.startswith("pattern_") and key[len("pattern_"):] in PATTERN_NAMES:
+        elif key.startswith("pattern_") and key[len("pattern_"):] in pattern_names():
             # Flat form, handy for collection custom properties: pattern_containment = 2.0
             c = _real(value, where, key)
             if c < 0:
@@ -152,26 +144,6 @@ def read_clutter_json(folder: str) -> Dict[str, Any]:
     return out
 
 
-def resolve(chain: Iterable[Mapping[str, Any]]) -> Dict[str, Any]:
-    """Effective parameters of a node, given the params from the root down to it.
-
-    Mirrors the core's rule: each inheritable key comes from the nearest node
-    that sets it, patterns merge name by name, and ``edge_weight`` is the
-    node's own (None: proportional to the subtree's item count).
-    """
-    chain = list(chain)
-    out: Dict[str, Any] = dict(ROOT_DEFAULTS)
-    patterns: Dict[str, float] = {}
-    for params in chain:
-        for key in INHERITED_KEYS:
-            if key in params:
-                out[key] = params[key]
-        patterns.update(params.get("patterns", {}))
-    out["patterns"] = patterns
-    out["edge_weight"] = chain[-1].get("edge_weight") if chain else None
-    return out
-
-
 def to_native(params: Mapping[str, Any]) -> Dict[str, Any]:
     """The keys of ``params`` that place_clutter's library nodes take."""
     out: Dict[str, Any] = {}
@@ -188,4 +160,4 @@ def to_native(params: Mapping[str, Any]) -> Dict[str, Any]:
 
 
 def param_names() -> List[str]:
-    return list(FLOAT_KEYS) + ["facing_axis", "carries"] + [f"pattern_{p}" for p in PATTERN_NAMES]
+    return list(FLOAT_KEYS) + ["facing_axis", "carries"] + [f"pattern_{p}" for p in pattern_names()]

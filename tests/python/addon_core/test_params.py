@@ -33,16 +33,6 @@ def test_read_clutter_json(tmp_path):
         params.read_clutter_json(str(tmp_path))
 
 
-def test_resolve_inherits_except_edge_weight():
-    chain = [{"neatness": 0.2, "patterns": {"containment": 2.0}, "edge_weight": 5.0},
-             {"batch_likelihood": 0.9, "patterns": {"facing": 1.0}},
-             {"neatness": 0.7}]
-    r = params.resolve(chain)
-    assert r["neatness"] == 0.7 and r["batch_likelihood"] == 0.9 and r["notional_scale"] == 1.0
-    assert r["patterns"] == {"containment": 2.0, "facing": 1.0}
-    assert r["edge_weight"] is None
-
-
 # ---------------------------------------------------------------- carries
 
 @pytest.mark.parametrize(

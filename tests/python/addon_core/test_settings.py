@@ -9,10 +9,8 @@ def test_settings_defaults_valid_and_kwargs():
     s = settings.Settings()
     assert s.validate() == []
     kw = s.placement_kwargs()
-    assert kw["count"] == 30 and "volume" not in kw and kw["population"] == (8, 35)
-    assert kw["generations"] == (8, 30) and kw["collision_shape"] == "auto" and kw["phi_degrees"] == 10.0
-    assert kw["threads"] == 0
-    assert kw["floor_regions"] is False and kw["min_height_above_floor"] == 0.1
+    assert kw["count"] == 30 and "volume" not in kw  # the rest are the core's: tests/python/test_defaults.py
+    assert isinstance(kw["population"], tuple) and isinstance(kw["floor_regions"], bool)
     v = settings.Settings(amount_mode="volume", volume=0.5).placement_kwargs()
     assert v["volume"] == 0.5 and "count" not in v
     assert {n for n, _, _ in settings.defaults_table()} == set(s.to_dict())
