@@ -105,7 +105,7 @@ def _write_outputs(output, report):
                 os.remove(temporary)
 
 
-def _apply_tags(scene, props, tags, furniture_names):
+def _apply_tags(scene, props, tags):
     """Write a --tags file's tags into the scene's own tag properties (so the saved file keeps them)."""
     from clutter_panel import demo
 
@@ -218,7 +218,7 @@ def _run(args, input_path, interrupt):
             with open(args.tags, "r", encoding="utf-8") as fh:
                 data = json.load(fh)
             tags = core_tags.tags_from_json(data)
-            _apply_tags(scene, props, tags, None)
+            _apply_tags(scene, props, tags)
         except (ValueError, OSError) as exc:  # json.JSONDecodeError is a ValueError
             _fail(f"--tags {args.tags}: {exc}", cli.EXIT_USAGE)
 
@@ -227,18 +227,7 @@ def _run(args, input_path, interrupt):
         demo.render_settings(scene, tuple(args.resolution), "CYCLES" if args.engine == "cycles" else "BLENDER_WORKBENCH")
     paths = cli.render_paths(args.render) if args.render else {}
     t0 = time.perf_counter()
-    warnings = []
     try:
-        analysis, _ = pipeline.find_regions(bpy.context, props, build_preview=bool(args.render), warnings=warnings)
-        print(f"Clutter: {len(analysis.regions)} regions kept, {len(analysis.dropped)} dismissed")
-        if args.render:
-            furniture, _ = pipeline.gather_furniture(scene, bpy.context.view_layer, props)
-            render.ensure_camera(scene, furniture)
-            render.render_still(scene, paths["before"], show_clutter=False, show_regions=False)
-            render.render_still(scene, paths["regions"], show_clutter=False, show_regions=True)
-        from clutter_panel import preview
-        preview.remove()
-
         job = pipeline.AugmentJob(bpy.context, props)
         interrupt.job = job
         try:
@@ -259,10 +248,22 @@ def _run(args, input_path, interrupt):
             raise job.error or RuntimeError("cancelled")
         interrupt.job = None  # the job has written its result into the scene: nothing to cancel
         job.finish()
+        # The regions are the result's own analysis: the list the saved file's panel shows, and the
+        # picture's colours (taken now with the clutter hidden, so it is what the scene was before).
+        analysis = job.result.analysis
+        print(f"Clutter: {len(analysis.regions)} regions kept, {len(analysis.dropped)} dismissed")
+        pipeline.show_regions(bpy.context, props, job.settings, analysis, job.objects, build_preview=bool(args.render))
+        if args.render:
+            furniture, _ = pipeline.gather_furniture(scene, bpy.context.view_layer, props)
+            render.ensure_camera(scene, furniture)
+            render.render_still(scene, paths["before"], show_clutter=False, show_regions=False)
+            render.render_still(scene, paths["regions"], show_clutter=False, show_regions=True)
+            from clutter_panel import preview
+            preview.remove()
     except Exception as exc:  # any failure of the run exits 1, never 0 with a traceback
         _fail(_reason(exc), EXIT_FAILED)
     print("Clutter: " + job.summary)
-    for w in warnings + job.warnings:
+    for w in job.warnings:
         print("warning: " + w)
 
     if args.render:

@@ -57,7 +57,7 @@ def test_never_overwrites_its_input(tmp_path):
     assert os.stat(scene).st_mtime_ns == stamp
 
 
-def test_demo_end_to_end_and_deterministic(tmp_path):
+def test_demo_end_to_end_and_deterministic(tmp_path, addon_enabled):
     base = ["--count", "15", "--seed", "3", "--resolution", "320", "200"]
     code, out, err = run(*base, "--output", tmp_path / "a.blend", "--render", tmp_path / "a.png",
                          "--report", tmp_path / "a.json", "--side-by-side")
@@ -68,6 +68,10 @@ def test_demo_end_to_end_and_deterministic(tmp_path):
     assert report["demo"] is True and len(report["placed"]) + len(report["rejected"]) == 15
     assert report["settings"]["seed"] == 3 and report["summary"].startswith("placed ")
     assert report["analysis"]["regions"] and "timings" in report
+    # The counts printed are the result's own analysis, made once (Augment's), not a second one.
+    kept, dropped = report["analysis"]["regions"], report["analysis"]["dropped"]
+    assert out.count("regions kept") == 1
+    assert f"Clutter: {len(kept)} regions kept, {len(dropped)} dismissed" in out
     for p in report["placed"]:
         assert len(p["matrix"]) == 4 and re.fullmatch(r".+\.clutter(\.\d+)?", p["object"]), p["object"]
     # A second fresh process with the same seed gives the same result.
@@ -79,4 +83,10 @@ def test_demo_end_to_end_and_deterministic(tmp_path):
     bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "a.blend"))
     made = [o for o in bpy.data.objects if "clutter_item" in o.keys()]
     assert len(made) == len(report["placed"])
+    # Its panel lists that analysis's regions, and the preview the regions picture took is gone.
+    rows = bpy.context.scene.clutter.regions
+    assert sorted((r.object_name, r.first_polygon) for r in rows if not r.dropped) == sorted(
+        (r["object"], r["first_polygon"]) for r in kept)
+    from clutter_panel import preview
+    assert not [o for o in bpy.data.objects if o.get(preview.MARK)]
     assert all(o.data.users >= 2 for o in made)  # shared with the library object

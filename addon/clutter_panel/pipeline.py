@@ -434,10 +434,21 @@ def _find_regions(context, props, build_preview, warnings):
     # With the tags the core weighs as Augment does: F_A, then region overrides.
     analysis = cn.analyse_scene(exported, tags=tags, library=library, **settings.analysis_kwargs())
     warnings += list(analysis.warnings)
+    return analysis, _show_regions(scene, props, settings, analysis, exported, footprints, build_preview)
 
+
+def show_regions(context, props, settings, analysis, exported, build_preview: bool = True):
+    """Fill the panel's region list (and the preview) from an analysis already made, such as an
+    Augment result's: what Find Regions shows, without analysing again. ``exported`` are the
+    objects it was made of, as export_scene gives them. Returns the preview object or None."""
+    with scene_state.kept(context.scene, context.view_layer):
+        return _show_regions(context.scene, props, settings, analysis, exported, None, build_preview)
+
+
+def _show_regions(scene, props, settings, analysis, exported, footprints, build_preview):
     props.regions.clear()
     rows = []
-    obstacle_names = {o.name for o in obstacles}
+    obstacle_names = {o["name"] for o in exported if o["attraction"] == 0.0}  # as export_scene marks them
     floor = float(analysis.floor_level)
     for r, dropped in [(r, False) for r in analysis.regions] + [(r, True) for r in analysis.dropped]:
         if dropped and r.object_name in obstacle_names:
@@ -461,8 +472,7 @@ def _find_regions(context, props, build_preview, warnings):
     props.region_summary = core_capacity.summary(
         len(analysis.regions), len(props.regions) - len(analysis.regions), kept_area,
         None if props.capacity < 0 else props.capacity)
-    obj = preview.build(scene, exported, rows, preview.LIFT * settings.scene_scale) if build_preview else None
-    return analysis, obj
+    return preview.build(scene, exported, rows, preview.LIFT * settings.scene_scale) if build_preview else None
 
 
 def _number_levels(rows) -> None:
