@@ -148,7 +148,7 @@ carries parameter)}}.)doc");
       py::arg("attractors") = py::tuple(), py::arg("context") = py::none(),
       R"doc(Place clutter on the scene's regions; see clutter_native.pyi for the input formats.
 
-Returns a namespace with placed (dicts with item_path, matrix, position, rotation, region, batch,
+Returns a namespace with placed (records with item_path, matrix, position, rotation, region, batch,
 fitness, terms, settle_steps), rejected (item_path, region, reason), warnings, unsettled,
 timings, counters (what placement cost: candidates, settles, solver steps), seed and analysis. Raises ValueError for bad input and Cancelled when cancelled.)doc");
 }

@@ -125,8 +125,10 @@ def analyse_scene(
     tags: as for place_clutter. Each region's weight is multiplied by its
     object's tag F_A (regions it makes 0 drop, and the rest are weighed
     again), then region overrides turn regions off or scale them, exactly as
-    place_clutter does: these are the weights it allocates by. Compositions
-    are not read here (there is no library to check them against).
+    place_clutter does: these are the weights it allocates by.
+    library: as for place_clutter; with it the regions no item of their
+    composition fits on (lying on its largest side, under the clearance) are
+    dropped, as place_clutter drops them. Without it compositions are not read.
 
     visibility_use: "dismiss" (only drop below threshold), "weight" (also
     scale weight) or "auto" (weight when visibility_rays >= 64).

@@ -71,8 +71,8 @@ class Settings:
     collision_shape: str = _core("collision_shape")
     threads: int = _core("threads")  # 0: one per core
 
-    # What each setting does and in which unit: the panel's tooltips, the CLI's --help and the
-    # README's table all read these, so a setting is explained once.
+    # What each setting does and in which unit: the panel's tooltips and the CLI's --help both read
+    # these, so a setting is explained once.
     HELP = {
         "amount_mode": "how the amount is given: count (a number of items) or volume (a total item volume)",
         "count": "how many items to place, split among the regions by their weight",
@@ -237,9 +237,3 @@ class Settings:
         if unknown:
             raise ValueError(f"unknown settings: {sorted(unknown)}")
         return cls(**data)
-
-
-def defaults_table() -> List[Tuple[str, Any, str]]:
-    """(name, default, meaning) for every setting, for the README."""
-    s = Settings()
-    return [(f.name, getattr(s, f.name), Settings.HELP[f.name]) for f in fields(Settings)]

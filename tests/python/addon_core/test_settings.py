@@ -13,7 +13,6 @@ def test_settings_defaults_valid_and_kwargs():
     assert isinstance(kw["population"], tuple) and isinstance(kw["floor_regions"], bool)
     v = settings.Settings(amount_mode="volume", volume=0.5).placement_kwargs()
     assert v["volume"] == 0.5 and "count" not in v
-    assert {n for n, _, _ in settings.defaults_table()} == set(s.to_dict())
     assert settings.Settings.from_dict(s.to_dict()) == s
 
 
