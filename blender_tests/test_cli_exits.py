@@ -1,11 +1,13 @@
 """augment.py's exit codes follow the facts, in fresh Blender processes: 0 only when the output
 (and the report, when asked) was written; 1 with a one-line reason when a write fails, leaving
 nothing behind; 2 for bad arguments, including an output that is the input by another path (a
-symlink, a hard link); 130 on Ctrl-C, which cancels at once and writes nothing. Every case checks
-that the input .blend is byte for byte what it was."""
+symlink, a hard link); 130 on Ctrl-C, which cancels at once and writes nothing; 1 with the loader's
+message when the compiled module (which owns the options' defaults) cannot be loaded. Every case
+checks that the input .blend is byte for byte what it was."""
 
 import hashlib
 import os
+import shutil
 import signal
 import subprocess
 import time
@@ -135,3 +137,41 @@ def test_ctrl_c_cancels_at_once_exits_130_and_writes_nothing(scene, tmp_path):
     assert waited < 5, f"Ctrl-C took {waited:.1f} s to stop the run"  # Blender's own shutdown included
     assert not output.exists() and leftovers(tmp_path) == []
     assert sha256(path) == digest
+
+
+@pytest.fixture
+def without_module(tmp_path):
+    """augment.py beside a copy of the add-on that lacks the compiled module (a build for another
+    Python would look the same to the loader)."""
+    tree = tmp_path / "tree"
+    shutil.copytree(os.path.join(REPO, "addon", "clutter_panel"), tree / "addon" / "clutter_panel",
+                    ignore=shutil.ignore_patterns("clutter_native*.so", "__pycache__"))
+    shutil.copy(AUGMENT, tree / "augment.py")
+    return tree
+
+
+def test_no_module_exits_1_with_the_loaders_message(scene, tmp_path, without_module):
+    path, digest, options = scene
+    cmd = command(path, *options, "--output", tmp_path / "out.blend")
+    cmd[cmd.index(AUGMENT)] = str(without_module / "augment.py")
+    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=env)
+    assert p.returncode == 1, p.stdout + p.stderr
+    assert len(error_lines(p.stderr)) == 1 and "Cannot load the Clutter native module" in p.stderr, p.stderr
+    assert "no clutter_native" in p.stderr and "Traceback" not in p.stderr
+    assert not (tmp_path / "out.blend").exists()
+    assert sha256(path) == digest
+
+
+def test_no_module_the_add_on_still_registers_and_its_panel_says_why(without_module):
+    # The settings' defaults are the module's; without it the add-on must still register, so that
+    # the panel can name the problem instead of Blender refusing the add-on with a traceback.
+    code = ("import sys; sys.path.insert(0, sys.argv[-1]); import bpy, clutter_panel; clutter_panel.register(); "
+            "from clutter_panel import panels; print('REGISTERED', hasattr(bpy.types.Scene, 'clutter')); "
+            "print('PROBLEM', panels.module_problem())")
+    p = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code", "1", "--python-expr",
+                        code, "--", str(without_module / "addon")], capture_output=True, text=True, timeout=120,
+                       env=dict(os.environ, PYTHONDONTWRITEBYTECODE="1"))
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "REGISTERED True" in p.stdout, p.stdout + p.stderr
+    assert "PROBLEM Cannot load the Clutter native module" in p.stdout and "no clutter_native" in p.stdout
