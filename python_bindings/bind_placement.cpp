@@ -84,7 +84,8 @@ Library toLibrary(const py::handle& value) {
     const std::string path = d["path"].cast<std::string>();
     const std::string what = "library entry '" + path + "'";
     checkKeys(d, {"path", "item", "size", "centre_offset", "hull", "mesh_vertices", "mesh_triangles", "edge_weight",
-                  "neatness", "batch_likelihood", "notional_scale", "facing_axis", "carries", "patterns", "name"},
+                  "neatness", "batch_likelihood", "notional_scale", "facing_axis", "carries", "patterns", "name",
+                  "scale_range", "yaw_range"},
               what);
     const auto slash = path.rfind('/');
     const std::string parentPath = slash == std::string::npos ? "" : path.substr(0, slash);
@@ -106,6 +107,12 @@ Library toLibrary(const py::handle& value) {
         throw InvalidInput(what + ": carries must be True, False or None (inferred from the mesh)");
       params.carries = py::bool_(d["carries"]).cast<bool>();
     }
+    for (const auto& [key, range] : {std::pair{"scale_range", &params.scaleRange}, std::pair{"yaw_range", &params.yawRange}})
+      if (d.contains(key) && !d[key].is_none()) {  // checked by the library, which names the class
+        const std::vector<double> r = toDoubles(d[key], what + " " + key);
+        if (r.size() != 2) throw InvalidInput(what + ": " + key + " must be (low, high)");
+        *range = std::array<double, 2>{r[0], r[1]};
+      }
     if (d.contains("patterns")) {
       const py::dict p = asDict(d["patterns"], what + " patterns");
       for (const auto& kv : p) {
@@ -182,6 +189,74 @@ std::pair<int, int> toRange(const py::handle& v, const std::string& what) {
 
 }  // namespace
 
+namespace {
+
+// place_clutter's fixed items: [{"item_path", "matrix"}], each a library item at a world matrix
+// as place_clutter returns it (a rotation times a uniform scale, then the origin), committed as
+// placed clutter before the job places anything.
+std::vector<std::pair<Body, SettleResult>> toFixed(const py::handle& value, const Library& library) {
+  if (!py::isinstance<py::sequence>(value) || py::isinstance<py::str>(value))
+    throw InvalidInput("fixed must be a sequence of mappings with item_path and matrix");
+  std::vector<std::pair<Body, SettleResult>> out;
+  for (const py::handle& entry : py::reinterpret_borrow<py::sequence>(value)) {
+    std::string what = "fixed item " + std::to_string(out.size());
+    const py::dict d = asDict(entry, what);
+    checkKeys(d, {"item_path", "matrix"}, what);
+    if (!d.contains("item_path") || !py::isinstance<py::str>(d["item_path"]) || !d.contains("matrix"))
+      throw InvalidInput(what + " needs an item_path string and a matrix");
+    const std::string path = d["item_path"].cast<std::string>();
+    what += " ('" + path + "')";
+    const int item = library.find(path);
+    if (item < 0 || !library.isItem(item)) throw InvalidInput(what + ": no such item in the library");
+    const py::object numpy = py::module_::import("numpy");
+    const std::vector<double> flat =
+        toDoubles(numpy.attr("asarray")(d["matrix"], "float64").attr("ravel")(), what + " matrix");
+    if (flat.size() != 16) throw InvalidInput(what + ": matrix must be 4 x 4");
+    for (double v : flat)
+      if (!std::isfinite(v)) throw InvalidInput(what + ": matrix must be finite");
+    const Vec3 columns[3] = {{flat[0], flat[4], flat[8]}, {flat[1], flat[5], flat[9]}, {flat[2], flat[6], flat[10]}};
+    const double scale = length(columns[0]);
+    const bool uniform = flat[12] == 0 && flat[13] == 0 && flat[14] == 0 && flat[15] == 1 && scale > 0 && std::fabs(length(columns[1]) - scale) <= 1e-4 * scale &&
+                         std::fabs(length(columns[2]) - scale) <= 1e-4 * scale &&
+                         std::fabs(dot(columns[0], columns[1])) <= 1e-4 * scale * scale &&
+                         std::fabs(dot(columns[1], columns[2])) <= 1e-4 * scale * scale &&
+                         std::fabs(dot(columns[0], columns[2])) <= 1e-4 * scale * scale &&
+                         dot(cross(columns[0], columns[1]), columns[2]) > 0;
+    if (!uniform) throw InvalidInput(what + ": matrix must be a rotation times a uniform scale, then a translation");
+    // The rotation's quaternion (Shepperd's method), from the columns over the scale.
+    const Vec3 x = columns[0] * (1 / scale), y = columns[1] * (1 / scale), z = columns[2] * (1 / scale);
+    Quat q;
+    const double trace = x.x + y.y + z.z;
+    if (trace > 0) {
+      const double s = 2 * std::sqrt(1 + trace);
+      q = {0.25 * s, (y.z - z.y) / s, (z.x - x.z) / s, (x.y - y.x) / s};
+    } else if (x.x > y.y && x.x > z.z) {
+      const double s = 2 * std::sqrt(1 + x.x - y.y - z.z);
+      q = {(y.z - z.y) / s, 0.25 * s, (y.x + x.y) / s, (z.x + x.z) / s};
+    } else if (y.y > z.z) {
+      const double s = 2 * std::sqrt(1 + y.y - x.x - z.z);
+      q = {(z.x - x.z) / s, (y.x + x.y) / s, 0.25 * s, (z.y + y.z) / s};
+    } else {
+      const double s = 2 * std::sqrt(1 + z.z - x.x - y.y);
+      q = {(x.y - y.x) / s, (z.x + x.z) / s, (z.y + y.z) / s, 0.25 * s};
+    }
+    q = normalizedQuat(q);
+    const ItemBody body = itemBody(library, item, scale);
+    Body spawn;
+    spawn.box = {Vec3{flat[3], flat[7], flat[11]} + q.rotate(library.shape(item).centreOffset * scale), q, body.halfExtents};
+    spawn.hull = body.hull;
+    spawn.collider = body.collider;
+    spawn.carries = body.carries;
+    SettleResult settled;
+    settled.pose = {spawn.box.centre, q};
+    settled.rested = true;
+    out.emplace_back(std::move(spawn), std::move(settled));
+  }
+  return out;
+}
+
+}  // namespace
+
 // Declared in bind_analysis.cpp.
 std::vector<SceneObject> toObjects(const py::object& objects);
 AnalysisSettings toAnalysisSettings(const py::kwargs& kwargs);
@@ -224,7 +299,8 @@ carries parameter)}}.)doc");
       [](const py::object& objectsArg, const py::object& libraryArg, const py::object& tagsArg,
          const py::object& countArg, const py::object& volumeArg, const py::object& seedArg,
          const py::object& population, const py::object& generations, const py::object& shapeArg,
-         const py::object& attractorsArg, const py::object& contextArg, const py::kwargs& kwargs) {
+         const py::object& attractorsArg, const py::object& contextArg, const py::object& fixedArg,
+         const py::kwargs& kwargs) {
         const std::uint64_t seed = toSeed(seedArg);
         Context* context = toContext(contextArg);
         std::optional<std::int64_t> count;
@@ -247,6 +323,7 @@ carries parameter)}}.)doc");
         settings.placement.threads = settings.analysis.threads;  // one knob for the whole call
         settings.count = count;
         settings.volume = volume;
+        settings.fixed = toFixed(fixedArg, library);
         const auto [pMin, pMax] = toRange(population, "population");
         const auto [gMin, gMax] = toRange(generations, "generations");
         settings.minimumBudget = {pMin, gMin};
@@ -301,6 +378,7 @@ carries parameter)}}.)doc");
                                 py::arg("boundary_alignment") = s.boundaryAlignment, py::arg("disruption") = s.disruption,
                                 py::arg("attractor") = s.attractor, py::arg("facing") = s.facing);
           p["settle_steps"] = r.settleSteps;
+          p["scale"] = r.scale;
           placed.append(py::module_::import("types").attr("SimpleNamespace")(**p));
         }
         py::list rejected;
@@ -327,11 +405,11 @@ carries parameter)}}.)doc");
       py::arg("objects"), py::arg("library"), py::arg("tags") = py::none(), py::kw_only(), py::arg("count") = py::none(),
       py::arg("volume") = py::none(), py::arg("seed") = 0, py::arg("population") = py::make_tuple(8, 35),
       py::arg("generations") = py::make_tuple(8, 30), py::arg("collision_shape") = "auto",
-      py::arg("attractors") = py::tuple(), py::arg("context") = py::none(),
+      py::arg("attractors") = py::tuple(), py::arg("context") = py::none(), py::arg("fixed") = py::tuple(),
       R"doc(Place clutter on the scene's regions; see clutter_native.pyi for the input formats.
 
 Returns a namespace with placed (dicts with item_path, matrix, position, rotation, region, batch,
-fitness, terms, settle_steps), rejected (item_path, region, reason), warnings, unsettled,
+fitness, terms, settle_steps, scale), rejected (item_path, region, reason), warnings, unsettled,
 timings, counters (what placement cost: candidates, settles, solver steps), seed and analysis. Raises ValueError for bad input and Cancelled when cancelled.)doc");
 }
 

@@ -152,6 +152,9 @@ class PlacedItem:
     terms: dict[str, float]
     """Each pattern term's score in [0, 1]."""
     settle_steps: int
+    scale: float
+    """World size over library size: scene_scale / notional_scale, times the class's
+    scale_range draw."""
 
 class RejectedItem:
     item_path: str
@@ -196,6 +199,7 @@ def place_clutter(
     collision_shape: str = "auto",
     attractors: Sequence[Mapping[str, object]] = (),
     context: Optional[Context] = None,
+    fixed: Sequence[Mapping[str, object]] = (),
     **analysis_settings: object,
 ) -> PlacementResult:
     """Place clutter on the scene's regions (steps 1 to 7 of the data flow).
@@ -215,6 +219,10 @@ def place_clutter(
                   containment, positional, default_orientation,
                   orientation_conformity, boundary_alignment, disruption,
                   attractor, facing
+      scale_range optional (low, high), both > 0: each placement of an item
+                  is scaled by a factor drawn uniformly in it (from the seed)
+      yaw_range   optional (low, high) degrees about world up, at most 360
+                  wide: the search turns items only within it
     tags: {"default": TAG, "objects": {name: TAG}, "regions": [OVERRIDE]}
       TAG         {"composition": {class path: weight}, "attraction": float,
                    "neatness": float}
@@ -230,6 +238,11 @@ def place_clutter(
     without hull points always use their box. An item rests at its volume centre, never on an
     item that carries nothing, and never with its base mostly over air on other clutter.
     attractors: [{"centre": (3,), "radius": float, "falloff": float}].
+    fixed: [{"item_path": str, "matrix": (4, 4)}]: clutter already in the scene (a library item
+      at a matrix as placed[i].matrix gives it: a rotation times a uniform scale, then the
+      origin), in the physics world as placed clutter before anything is placed, and never in
+      the result. Items rest on them and do not cut into them; regions and clearance are
+      measured without them.
     analysis_settings: any keyword of analyse_scene; threads also sets the threads that
       predict the GA's candidates (settles stay on one: ODE's solver draws from a process-wide
       generator). Results do not depend on it.

@@ -12,10 +12,12 @@ from __future__ import annotations
 import time
 
 import bpy
-from bpy.props import EnumProperty, IntProperty
+from bpy.props import BoolProperty, EnumProperty, IntProperty
 
-from . import pipeline, preview
+from . import panels, pipeline, preview, redo
 from .core import capacity as core_capacity
+from .core import tags as core_tags
+from .core import variation as core_variation
 
 CANCELLED = "Cancelled: the previous result was kept"
 IMPORT_BUDGET = 0.1  # seconds of folder import per timer tick, so the window keeps answering
@@ -357,6 +359,84 @@ class CLUTTER_OT_region_override_clear(bpy.types.Operator):
         return {"FINISHED"}
 
 
+class CLUTTER_OT_redo(bpy.types.Operator):
+    """Place the selected clutter items again (or the active region's), keeping every other item where it is"""
+    bl_idname = "clutter.redo"
+    bl_label = "Redo"
+    bl_options = {"REGISTER", "UNDO"}
+    scope: EnumProperty(items=[
+        ("SELECTED", "Selected", "The selected clutter items, each on its own region"),
+        ("REGION", "Region", "Every clutter item on the region selected in the region list"),
+    ], default="SELECTED")
+
+    @classmethod
+    def description(cls, context, properties):
+        if properties.scope == "REGION":
+            return "Place the items of the region selected in the list again; every other item stays"
+        return "Place the selected clutter items again, each on its own region; every other item stays"
+
+    @classmethod
+    def poll(cls, context):
+        return context.scene is not None and not _props(context).running
+
+    def execute(self, context):
+        props = _props(context)
+        coll = pipeline.output_collection(context.scene, props, create=False)
+        if self.scope == "REGION":
+            if not (0 <= props.region_index < len(props.regions)):
+                self.report({"ERROR"}, "No region is selected in the region list: run Find Regions")
+                return {"CANCELLED"}
+            row = props.regions[props.region_index]
+            chosen = redo.items_of_region(coll, core_tags.region_key(row.object_name, row.first_polygon))
+            if not chosen:
+                self.report({"ERROR"}, f"No clutter stands on {panels.region_name(row)}")
+                return {"CANCELLED"}
+        else:
+            chosen = list(context.selected_objects)
+        try:
+            outcome = redo.redo(context, chosen, props)
+        except (ValueError, ImportError, RuntimeError) as exc:
+            self.report({"ERROR"}, f"Redo failed: {exc}. Nothing was changed")
+            return {"CANCELLED"}
+        _report_warnings(self, outcome.warnings)
+        props.last_summary = outcome.summary()
+        self.report({"WARNING"} if outcome.rejected or outcome.kept or outcome.perched else {"INFO"},
+                    props.last_summary)
+        return {"FINISHED"}
+
+
+_RANGE_ITEMS = [(k, core_variation.LABELS[k], core_variation.HELP[k]) for k in core_variation.RANGE_KEYS]
+
+
+class CLUTTER_OT_variation_set(bpy.types.Operator):
+    """Give the class a range (a custom property on its collection, as in clutter.json), or remove it"""
+    bl_idname = "clutter.variation_set"
+    bl_label = "Set Variation Range"
+    bl_options = {"REGISTER", "UNDO", "INTERNAL"}
+    key: EnumProperty(items=_RANGE_ITEMS)
+    remove: BoolProperty(name="Remove", default=False)
+
+    @classmethod
+    def description(cls, context, properties):
+        what = core_variation.HELP[properties.key]
+        return f"Stop varying this class ({what.lower()})" if properties.remove else what
+
+    def execute(self, context):
+        props = _props(context)
+        coll = pipeline.class_collection(props, props.variation_class)
+        if coll is None or props.library_source != "COLLECTION":
+            self.report({"ERROR"}, "Pick a class of a collection library (a folder's ranges are in its clutter.json)")
+            return {"CANCELLED"}
+        if self.remove:
+            if self.key in coll.keys():
+                del coll[self.key]
+            return {"FINISHED"}
+        coll[self.key] = list(core_variation.DEFAULTS[self.key])
+        limits = {"min": 0.001, "soft_max": 4.0} if self.key == "scale_range" else {"min": -360.0, "max": 360.0}
+        coll.id_properties_ui(self.key).update(description=core_variation.HELP[self.key], **limits)
+        return {"FINISHED"}
+
+
 class CLUTTER_OT_build_demo(bpy.types.Operator):
     """Build the procedural demo room and its procedural clutter library in this scene"""
     bl_idname = "clutter.build_demo"
@@ -378,6 +458,8 @@ CLASSES = (
     CLUTTER_OT_composition_add,
     CLUTTER_OT_composition_remove,
     CLUTTER_OT_region_override_clear,
+    CLUTTER_OT_redo,
+    CLUTTER_OT_variation_set,
     CLUTTER_OT_build_demo,
 )
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import bpy
 
 from . import native, pipeline, preview, scene_io
+from .core import variation as core_variation
 
 
 class ClutterPanelMixin:
@@ -157,6 +158,10 @@ class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
         row = col.row(align=True)
         row.operator("clutter.augment", icon="PLAY")
         row.operator("clutter.clear", icon="TRASH", text="")
+        row = col.row(align=True)
+        row.scale_y = 1 / 1.3
+        row.operator("clutter.redo", icon="FILE_REFRESH", text="Redo Selected").scope = "SELECTED"
+        row.operator("clutter.redo", text="Region").scope = "REGION"
         if props.running:
             layout.prop(props, "progress", text=props.status or "Running", slider=True)
             layout.label(text="Esc cancels", icon="CANCEL")
@@ -258,6 +263,39 @@ def _tag_editor(layout, tag, target):
     col.prop(tag, "neatness")
 
 
+class CLUTTER_PT_variation(ClutterPanelMixin, bpy.types.Panel):
+    bl_label = "Variation"
+    bl_parent_id = "CLUTTER_PT_main"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        layout = self.layout
+        props = context.scene.clutter
+        layout.prop(props, "variation_class")
+        coll = pipeline.class_collection(props, props.variation_class)
+        if coll is None:
+            _labels(layout, "No library yet: pick a library collection, or run a folder once.", "INFO")
+            return
+        editable = props.library_source == "COLLECTION"
+        col = layout.column(align=True)
+        for key in core_variation.RANGE_KEYS:
+            row = col.row(align=True)
+            if key in coll.keys():
+                sub = row.row(align=True)
+                sub.enabled = editable
+                sub.prop(coll, f'["{key}"]', text=core_variation.LABELS[key])
+                if editable:
+                    op = row.operator("clutter.variation_set", text="", icon="X")
+                    op.key, op.remove = key, True
+            elif editable:
+                op = row.operator("clutter.variation_set", text=f"Vary {core_variation.LABELS[key]}", icon="ADD")
+                op.key, op.remove = key, False
+            else:
+                row.label(text=f"{core_variation.LABELS[key]}: not set on this class")
+        if not editable:
+            _labels(layout, "A folder's ranges are in its clutter.json.", "INFO")
+
+
 class CLUTTER_PT_advanced(ClutterPanelMixin, bpy.types.Panel):
     bl_label = "Advanced"
     bl_parent_id = "CLUTTER_PT_main"
@@ -313,6 +351,7 @@ CLASSES = (
     CLUTTER_PT_main,
     CLUTTER_PT_regions,
     CLUTTER_PT_tags,
+    CLUTTER_PT_variation,
     CLUTTER_PT_advanced,
 )
 

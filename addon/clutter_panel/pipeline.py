@@ -73,6 +73,20 @@ def library_class_paths(props) -> List[str]:
     return paths
 
 
+def class_collection(props, path: str):
+    """The collection of library class ``path`` ("" the library's own), or None when the library
+    is not there yet (a folder not imported) or has no such class."""
+    try:
+        coll, _ = library_collection(props, create=False)
+    except ValueError:
+        return None
+    for name in [p for p in path.split("/") if p]:
+        if coll is None:
+            return None
+        coll = next((c for c in coll.children if library_io.class_name(c) == name), None)
+    return coll
+
+
 def _all_objects(coll) -> Set:
     return set(coll.all_objects) if coll is not None else set()
 
@@ -219,22 +233,24 @@ def clear_output(coll) -> int:
 def write_result(result, coll, item_objects: Dict[str, Any], seed: int) -> List:
     """Linked duplicates of the library objects, one per placed item, in ``coll``."""
     clear_output(coll)
-    made = []
-    for i, p in enumerate(result.placed):
-        src = item_objects.get(p.item_path)
-        if src is None:
-            raise ValueError(f"placed item {p.item_path!r} is not in the library")
-        obj = bpy.data.objects.new(f"{src.name}.clutter", src.data)
-        obj.matrix_world = Matrix([list(row) for row in p.matrix]) @ library_io.item_frame(src)
-        obj[ITEM_PROP] = p.item_path
-        obj["clutter_region"] = core_tags.region_key(p.region[0], p.region[1])
-        obj["clutter_batch"] = int(p.batch)
-        obj["clutter_fitness"] = float(p.fitness)
-        obj["clutter_index"] = i
-        obj["clutter_seed"] = int(seed)
-        coll.objects.link(obj)
-        made.append(obj)
-    return made
+    return [write_item(p, coll, item_objects, seed, i) for i, p in enumerate(result.placed)]
+
+
+def write_item(p, coll, item_objects: Dict[str, Any], seed: int, index: int):
+    """The linked duplicate of placed item ``p`` (one of ``place_clutter``'s ``placed``) in ``coll``."""
+    src = item_objects.get(p.item_path)
+    if src is None:
+        raise ValueError(f"placed item {p.item_path!r} is not in the library")
+    obj = bpy.data.objects.new(f"{src.name}.clutter", src.data)
+    obj.matrix_world = Matrix([list(row) for row in p.matrix]) @ library_io.item_frame(src)
+    obj[ITEM_PROP] = p.item_path
+    obj["clutter_region"] = core_tags.region_key(p.region[0], p.region[1])
+    obj["clutter_batch"] = int(p.batch)
+    obj["clutter_fitness"] = float(p.fitness)
+    obj["clutter_index"] = index
+    obj["clutter_seed"] = int(seed)
+    coll.objects.link(obj)
+    return obj
 
 
 # --------------------------------------------------------------------------

@@ -239,6 +239,9 @@ class ClutterSettings(bpy.types.PropertyGroup):
     )
     threads: IntProperty(default=_D.threads, min=0, max=1024, soft_max=64, **_p("threads"))
 
+    variation_class: EnumProperty(name="Class", items=_class_path_items,
+                                  description="The library class whose scale and yaw ranges the Variation panel edits")
+
     default_composition: CollectionProperty(type=ClutterCompositionRow)
     default_composition_index: IntProperty(name="Composition Row", description="The selected composition row",
                                            default=0)

@@ -194,6 +194,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   PlacementSettings placement = settings.placement;
   placement.maxPileHeight *= sceneScale;
   Placer placer(world, rays, placement);
+  for (const auto& [spawn, settled] : settings.fixed) world.commit(spawn, settled);
   std::vector<RegionSite> sites;
   for (const AnalysedRegion& r : result.analysis.regions)
     sites.push_back({&r.region, r.sampler.get(), regionShape(r.region), r.clearance});
@@ -273,6 +274,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
         record.batch = job.draw.batch;
         record.evaluation = outcome.evaluation;
         record.settleSteps = outcome.settled.steps;
+        record.scale = outcome.scale;
         result.placed.push_back(std::move(record));
         worldIds.push_back(id);
         placed = true;
@@ -318,7 +320,7 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
       continue;
     }
     record.pose = world.itemPose(worldIds[i]);
-    record.transform = originMatrix(record.pose, library.shape(record.item).centreOffset, worldScale(record.item));
+    record.transform = originMatrix(record.pose, library.shape(record.item).centreOffset, record.scale);
     if (std::find(unsettledIds.begin(), unsettledIds.end(), worldIds[i]) != unsettledIds.end())
       result.unsettled.push_back(static_cast<int>(written.size()));
     written.push_back(std::move(record));

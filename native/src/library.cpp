@@ -34,6 +34,18 @@ void checkParams(const std::string& path, const ClassParams& p) {
         "finite and > 0");
   if (p.facingAxis && (*p.facingAxis < 0 || *p.facingAxis > 5))
     fail(path, "facing axis is " + std::to_string(*p.facingAxis) + "; it must be 0..5 (+X, -X, +Y, -Y, +Z, -Z)");
+  const auto range = [&](const std::optional<std::array<double, 2>>& r, const char* field, bool positive, double widest,
+                         const char* rule) {
+    if (!r) return;
+    const double lo = (*r)[0], hi = (*r)[1];
+    const std::string text = std::string(field) + " is [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (!std::isfinite(lo) || !std::isfinite(hi)) fail(path, text + "; both ends must be finite");
+    if (lo > hi) fail(path, text + "; its low end must not exceed its high end");
+    if (positive && !(lo > 0)) fail(path, text + "; both ends must be > 0");
+    if (hi - lo > widest) fail(path, text + "; " + rule);
+  };
+  range(p.scaleRange, "scale range", true, INFINITY, "");
+  range(p.yawRange, "yaw range", false, 360.0, "it may span at most 360 degrees");
   const ClassParams::Patterns& c = p.patterns;
   const std::pair<const std::optional<double>*, const char*> coefficients[] = {
       {&c.containment, "containment coefficient"},
@@ -58,6 +70,8 @@ void apply(const ClassParams& p, ResolvedParams& r) {
   if (p.notionalScale) r.notionalScale = *p.notionalScale;
   if (p.facingAxis) r.facingAxis = *p.facingAxis;
   if (p.carries) r.carries = p.carries;
+  if (p.scaleRange) r.scaleRange = p.scaleRange;
+  if (p.yawRange) r.yawRange = p.yawRange;
   const ClassParams::Patterns& c = p.patterns;
   PatternWeights& w = r.patterns;
   if (c.containment) w.containment = *c.containment;

@@ -91,6 +91,21 @@ std::vector<std::array<double, 2>> basePoints(const ItemBody& item, const Pose& 
   return base;
 }
 
+// Whether a settled item's yaw lies in its class's yaw range, give or take kYawSlack (a settle
+// turns items a little, and the search keeps them at the range's ends when the patterns prefer a
+// yaw outside it). rotationOf turns die faces about X (0, 1, 4, 5) or Y (2, 3), so one of those
+// local axes stays level and its heading is the yaw (less a quarter turn for Y).
+constexpr double kYawSlack = 1.0;  // degrees
+bool withinYawRange(const ItemBody& item, const Quat& rotation) {
+  const auto& range = item.params.yawRange;
+  if (!range) return true;
+  const Vec3 x = rotation.rotate({1, 0, 0}), y = rotation.rotate({0, 1, 0});
+  const double yaw = std::fabs(x.z) < 0.5 ? std::atan2(x.y, x.x) * 180 / M_PI : std::atan2(y.y, y.x) * 180 / M_PI - 90;
+  for (const double turn : {-360.0, 0.0, 360.0})
+    if (yaw + turn >= (*range)[0] - kYawSlack && yaw + turn <= (*range)[1] + kYawSlack) return true;
+  return false;
+}
+
 // The smaller of the box's half extents along its two most horizontal axes.
 double narrowestHalfWidth(const OrientedBox& b) {
   const int vertical = b.verticalAxis();
@@ -378,6 +393,8 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "ended off its region";
   else if (std::isfinite(site.clearance) && top > site.shape.height + site.clearance)
     e.problem = "does not fit under what is above";
+  else if (!withinYawRange(item, box.rotation))
+    e.problem = "turned out of its class's yaw range";
   if (e.problem.empty() && !staysPut(item, settled, fallen)) e.problem = "rolls over when nudged";
   e.acceptable = e.problem.empty();
   return e;
@@ -531,13 +548,32 @@ int mutate(GAGenome& genome, float probability) {
     // Now and then a quarter or half turn: a box's sides then line up as before, but a spine or
     // a handle faces the other way, which small steps would have to climb a valley to reach.
     const double turn = r.uniform() < 0.2 ? 90.0 * static_cast<double>(1 + r.below(3)) : 15.0 * normal();
-    g.gene(3, static_cast<float>(std::fmod(g.gene(3) + turn + 360.0, 360.0)));
+    const double yaw = g.gene(3) + turn;
+    const auto& range = s->item->params.yawRange;  // a class's yaw range bounds the search
+    g.gene(3, static_cast<float>(range ? std::clamp(yaw, (*range)[0], (*range)[1]) : std::fmod(yaw + 360.0, 360.0)));
     ++changed;
   }
   return changed;
 }
 
-// Initial genomes: positions uniform in the region (paper figure 5), any face, any yaw.
+// A class's scale range gives each placement its own size, drawn from the placement's seed (on a
+// stream of its own, so the search's draws stay as they were); none leaves the item as it is.
+std::optional<ItemBody> sizedForPlacement(const ItemBody& item, std::uint64_t seed) {
+  const auto& range = item.params.scaleRange;
+  if (!range) return std::nullopt;
+  Random random(deriveSeed(seed, 0x5CA1Eull));
+  const double factor = random.uniform((*range)[0], (*range)[1]);
+  ItemBody out = item;
+  out.halfExtents = item.halfExtents * factor;
+  for (Vec3& p : out.hull) p = p * factor;
+  out.collider.radius *= factor;
+  out.collider.massCentre = item.collider.massCentre * factor;
+  out.scale = item.scale * factor;
+  return out;
+}
+
+// Initial genomes: positions uniform in the region (paper figure 5), any face, any yaw (in the
+// class's yaw range, when it has one).
 void initialise(GAGenome& genome) {
   auto& g = static_cast<GARealGenome&>(genome);
   auto* s = static_cast<Search*>(g.userData());
@@ -545,14 +581,17 @@ void initialise(GAGenome& genome) {
   g.gene(0, static_cast<float>(p.x - s->area.min.x));
   g.gene(1, static_cast<float>(p.y - s->area.min.y));
   g.gene(2, static_cast<float>(s->random->below(6)));
-  g.gene(3, static_cast<float>(s->random->uniform(0, 360)));
+  const auto& range = s->item->params.yawRange;
+  g.gene(3, static_cast<float>(range ? s->random->uniform((*range)[0], (*range)[1]) : s->random->uniform(0, 360)));
 }
 
 }  // namespace
 
-PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, const BatchState& batch,
+PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, const BatchState& batch,
                                const Budget& budget, std::uint64_t seed, const Context* context) {
   context_ = context;  // for the settles, which also run outside place()
+  const std::optional<ItemBody> varied = sizedForPlacement(given, seed);
+  const ItemBody& item = varied ? *varied : given;
   Random random(seed);
   predictions_ = 0;
   Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0, pool_.get(), false, {}, context};
@@ -562,7 +601,10 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
   alleles.add(0.0f, static_cast<float>(search.area.max.y - search.area.min.y));  // both relative: see decode
   float faces[6] = {0, 1, 2, 3, 4, 5};
   alleles.add(6, faces);
-  alleles.add(0.0f, 360.0f, GAAllele::INCLUSIVE, GAAllele::EXCLUSIVE);
+  if (const auto& yaw = item.params.yawRange)
+    alleles.add(static_cast<float>((*yaw)[0]), static_cast<float>((*yaw)[1]), GAAllele::INCLUSIVE, GAAllele::INCLUSIVE);
+  else
+    alleles.add(0.0f, 360.0f, GAAllele::INCLUSIVE, GAAllele::EXCLUSIVE);
   GARealGenome genome(alleles, objective, &search);
   genome.initializer(initialise);
   genome.mutator(mutate);
@@ -667,6 +709,7 @@ PlacementOutcome Placer::place(const ItemBody& item, const RegionSite& site, con
   if (!out.placed && out.reason.empty()) out.reason = seen.empty() ? "no pose fits under what is above" : "no acceptable pose";
   if (out.placed) out.spawn.hull = item.hull;  // for the commit
   if (out.placed) out.reason.clear();
+  out.scale = item.scale;
   return out;
 }
 

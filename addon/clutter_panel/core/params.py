@@ -25,6 +25,8 @@ import math
 import os
 from typing import Any, Dict, Iterable, List, Mapping
 
+from . import variation
+
 FLOAT_KEYS = ("edge_weight", "neatness", "batch_likelihood", "notional_scale")
 PATTERN_NAMES = (
     "containment",
@@ -38,6 +40,7 @@ PATTERN_NAMES = (
 )
 FACING_AXES = ("+x", "-x", "+y", "-y", "+z", "-z")
 PARAM_KEYS = FLOAT_KEYS + ("facing_axis", "carries", "patterns")
+PARAM_KEYS += variation.RANGE_KEYS
 CLUTTER_JSON = "clutter.json"
 
 # Values the native core uses when nothing on the path to the root sets one.
@@ -48,6 +51,7 @@ ROOT_DEFAULTS: Dict[str, Any] = {
     "facing_axis": None,
 }
 INHERITED_KEYS = ("neatness", "batch_likelihood", "notional_scale", "facing_axis")
+INHERITED_KEYS += variation.RANGE_KEYS  # unset: absent from resolve()'s result
 
 
 def _real(value: Any, where: str, key: str) -> float:
@@ -77,6 +81,8 @@ def parse_params(raw: Mapping[str, Any], where: str, *, strict: bool = True) -> 
             if key == "notional_scale" and v <= 0:
                 raise ValueError(f"{where}: notional_scale must be > 0, not {v}")
             out[key] = v
+        elif key in variation.RANGE_KEYS:
+            out[key] = variation.parse_range(value, where, key)
         elif key == "facing_axis":
             if value in (None, ""):
                 continue
@@ -184,6 +190,7 @@ def to_native(params: Mapping[str, Any]) -> Dict[str, Any]:
         out["carries"] = bool(params["carries"])
     if params.get("patterns"):
         out["patterns"] = {k: float(v) for k, v in params["patterns"].items()}
+    out.update({k: [float(v) for v in params[k]] for k in variation.RANGE_KEYS if k in params})
     return out
 
 

@@ -27,6 +27,7 @@ struct JobSettings {
   int retries = 3;                 // other picks of an item's class before it is rejected
   double finalSettleSeconds = 1.0;
   double finalTolerance = 0.01;    // an item moving more in the final settle is reported
+  std::vector<std::pair<Body, SettleResult>> fixed;  // clutter placed before (a redo keeps it), committed first
 
   void validate() const;
 };
@@ -36,6 +37,7 @@ struct PlacedRecord {
   std::string itemPath;
   Pose pose;                              // the box centre's world pose
   std::array<double, 16> transform{};     // the item origin's world matrix, row-major, with scale
+  double scale = 1;                       // world size over library size, as placed
   std::string regionObject;
   Index regionPolygon = 0;
   int batch = 0;

@@ -1,6 +1,7 @@
 #pragma once
 // The clutter library: a class hierarchy whose leaves are items (paper 2.1, 4). Parameters set on
 // a node are inherited by everything below it unless overridden there.
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@ struct ClassParams {
   std::optional<double> notionalScale;    // > 0
   std::optional<int> facingAxis;          // 0..5 = +X, -X, +Y, -Y, +Z, -Z in the item's frame
   std::optional<bool> carries;            // whether items may rest on it; unset: its mesh says
+  // Variation within a class: each placement draws its size factor uniformly in scaleRange
+  // (both > 0) and the GA searches yaw, degrees about world up, only within yawRange.
+  std::optional<std::array<double, 2>> scaleRange, yawRange;
   struct Patterns {
     std::optional<double> containment, positional, defaultOrientation, orientationConformity, boundaryAlignment,
         disruption, attractor, facing;
@@ -45,6 +49,7 @@ struct ResolvedParams {
   double notionalScale = 1.0;
   int facingAxis = -1;  // none
   std::optional<bool> carries;  // unset: inferred from the mesh (ShapeFacts::topCover)
+  std::optional<std::array<double, 2>> scaleRange, yawRange;  // unset: size 1, any yaw
   PatternWeights patterns;
 };
 

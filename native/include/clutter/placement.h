@@ -105,6 +105,7 @@ struct PlacementOutcome {
   int candidatesEvaluated = 0;  // genomes the GA scored
   int candidatesSettled = 0;    // of which ODE settled
   int posesPredicted = 0;       // poses scored by prediction (screening tries every face of a genome)
+  double scale = 1;             // the world scale placed: the item's, times its class's scale range's draw
 };
 
 class Placer {
