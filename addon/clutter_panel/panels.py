@@ -111,6 +111,8 @@ def _labels(layout, text, icon="NONE", width=24):
 
 
 def _library_set(props) -> bool:
+    if props.library_source == "CATALOG":
+        return bool(props.asset_library)
     return props.library_collection is not None if props.library_source == "COLLECTION" else bool(props.library_folder)
 
 
@@ -139,8 +141,11 @@ class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
         col.use_property_decorate = False
         if props.library_source == "COLLECTION":
             col.prop(props, "library_collection")
-        else:
+        elif props.library_source == "FOLDER":
             col.prop(props, "library_folder")
+        else:
+            col.prop(props, "asset_library")
+            col.prop(props, "asset_catalog_choice")
         col.prop(props, "furniture_collection")
         col.prop(props, "output_collection")
 
@@ -293,7 +298,8 @@ class CLUTTER_PT_variation(ClutterPanelMixin, bpy.types.Panel):
             else:
                 row.label(text=f"{core_variation.LABELS[key]}: not set on this class")
         if not editable:
-            _labels(layout, "A folder's ranges are in its clutter.json.", "INFO")
+            _labels(layout, "A folder's ranges are in its clutter.json; a catalog's are custom properties of its "
+                            "assets.", "INFO")
 
 
 class CLUTTER_PT_advanced(ClutterPanelMixin, bpy.types.Panel):

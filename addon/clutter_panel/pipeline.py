@@ -13,7 +13,7 @@ from typing import Any, Dict, List, Optional, Set, Tuple
 import bpy
 from mathutils import Matrix
 
-from . import library_io, native, preview, scene_io, scene_state
+from . import asset_catalog, library_io, native, preview, scene_io, scene_state
 from .core import capacity as core_capacity
 from .core import report as core_report
 from .core import tags as core_tags
@@ -44,6 +44,14 @@ def library_collection_steps(props, warnings: Optional[List[str]] = None, create
         if found is not None or not create:
             return found, False
         coll = yield from library_io.import_folder_steps(folder, warnings=warnings)
+        return coll, True
+    if props.library_source == "CATALOG":
+        if not props.asset_library:
+            raise ValueError("no asset library is set")
+        found = asset_catalog.find_imported(props.asset_library, props.asset_catalog)
+        if found is not None or not create:
+            return found, False
+        coll = yield from asset_catalog.import_catalog_steps(props.asset_library, props.asset_catalog, warnings)
         return coll, True
     if props.library_collection is None:
         raise ValueError("no library collection is set")
@@ -98,7 +106,7 @@ def excluded_objects(scene, props, library=None) -> Set:
         out |= _all_objects(library_io.find_imported(bpy.path.abspath(props.library_folder)))
     out |= _all_objects(output_collection(scene, props, create=False))
     for coll in bpy.data.collections:
-        if coll.get(preview.MARK):
+        if coll.get(preview.MARK) or coll.get(asset_catalog.CATALOG_PROP):
             out |= _all_objects(coll)
     out |= {o for o in bpy.data.objects if ITEM_PROP in o.keys() or o.get(preview.MARK)}
     return out
@@ -111,6 +119,8 @@ def internal_collection(coll) -> Optional[str]:
         return "the region preview"
     if coll.get(library_io.LIBRARY_PROP):
         return "an imported folder library"
+    if coll.get(asset_catalog.CATALOG_PROP):
+        return "an imported asset catalog"
     if any(ITEM_PROP in o.keys() for o in coll.objects):
         return "generated clutter"
     return None

@@ -54,6 +54,26 @@ def _set_class_choice(self, index):
         self.class_path = items[index][0]
 
 
+def _catalog_items(self, context):
+    """The asset library's catalogs, for the Catalog picker (the whole library first)."""
+    from . import asset_catalog
+
+    items = [("", "Whole Library", "Every object asset of the asset library")]
+    items += [(p, p, f"The catalog {p}") for p in asset_catalog.catalog_choices(self.asset_library)]
+    _catalog_items.cache = items  # Blender needs the strings kept alive while the menu is open
+    return items
+
+
+def _get_catalog_choice(self):
+    return next((i for i, item in enumerate(_catalog_items(self, bpy.context)) if item[0] == self.asset_catalog), 0)
+
+
+def _set_catalog_choice(self, index):
+    items = _catalog_items(self, bpy.context)
+    if 0 <= index < len(items):
+        self.asset_catalog = items[index][0]
+
+
 class ClutterCompositionRow(bpy.types.PropertyGroup):
     class_path: StringProperty(
         name="Class", description="Library class path, such as stationery/books; empty: the whole library"
@@ -178,7 +198,8 @@ class ClutterSettings(bpy.types.PropertyGroup):
     library_source: EnumProperty(
         name="Library Source", description="Where the clutter's models come from",
         items=[("COLLECTION", "Collection", "A collection tree: child collections are classes, objects are items"),
-               ("FOLDER", "Folder", "A folder: sub-folders are classes, model files are items")],
+               ("FOLDER", "Folder", "A folder: sub-folders are classes, model files are items"),
+               ("CATALOG", "Catalog", "An Asset Browser catalog: catalogs below it are classes, object assets items")],
         default="COLLECTION",
     )
     library_collection: PointerProperty(
@@ -189,6 +210,17 @@ class ClutterSettings(bpy.types.PropertyGroup):
         name="Folder", subtype="DIR_PATH",
         description="A folder of models: sub-folders are classes, .glb .obj .ply .stl .blend files the items",
     )
+    asset_library: StringProperty(
+        name="Assets", subtype="DIR_PATH",
+        description="An asset library: a folder of .blend files with its blender_assets.cats.txt "
+                    "(as in Preferences > File Paths > Asset Libraries)",
+    )
+    asset_catalog: StringProperty(
+        name="Catalog", description="The catalog whose object assets are the clutter, such as Clutter; "
+                                    "its sub-catalogs are the classes. Empty: the whole library",
+    )
+    asset_catalog_choice: EnumProperty(name="Catalog", description="Pick a catalog of the asset library",
+                                       items=_catalog_items, get=_get_catalog_choice, set=_set_catalog_choice)
     furniture_collection: PointerProperty(
         name="Furniture", type=bpy.types.Collection, poll=_user_collection,
         description="What gets clutter: every mesh in this collection and its children. "
