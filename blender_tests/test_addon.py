@@ -79,6 +79,10 @@ class FakeLayout:
         assert name in data.bl_rna.properties.keys(), f"{type(data).__name__} has no property {name!r}"
         self.log.append(("prop", name))
 
+    def prop_enum(self, data, name, value, **k):
+        assert value in data.bl_rna.properties[name].enum_items.keys(), f"{name} has no item {value!r}"
+        self.log.append(("prop_enum", name, value))
+
     def operator(self, idname, **k):
         mod, op = idname.split(".")
         getattr(getattr(bpy.ops, mod), op).get_rna_type()  # raises KeyError when missing

@@ -38,6 +38,9 @@ class Recorder:
     def prop(self, data, name, text=None, icon="NONE", **k):
         self.log.append(("prop", name, text, self.active))
 
+    def prop_enum(self, data, name, value, **k):
+        self.log.append(("prop_enum", name, value, self.active))
+
     def operator(self, idname, text="", icon="NONE", **k):
         props = type("OpProps", (), {})()
         self.log.append(("operator", idname, text, icon, self.active, props))

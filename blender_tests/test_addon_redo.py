@@ -10,7 +10,8 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
-from clutter_panel import pipeline, redo, scene_state  # noqa: E402
+from clutter_panel import panels, pipeline, redo, scene_state  # noqa: E402
+from test_addon_panel import draw_panel  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("addon_enabled")
 
@@ -125,3 +126,12 @@ def test_an_item_that_carries_others_is_reported():
     select_only(carriers[:1])
     assert bpy.ops.clutter.redo(scope="SELECTED") == {"FINISHED"}
     assert "rested on them and may now float" in bpy.context.scene.clutter.last_summary
+
+
+def test_the_panel_offers_redo_of_the_selection_and_of_a_region():
+    helpers.build_demo(count=5)
+    log = draw_panel(panels.CLUTTER_PT_main)
+    buttons = [(e[2], e[5].scope) for e in log if e[0] == "operator" and e[1] == "clutter.redo"]
+    assert buttons == [("Redo", "SELECTED"), ("Redo Region", "REGION")]
+    sources = [e[2] for e in log if e[0] == "prop_enum" and e[1] == "library_source"]
+    assert sources == ["COLLECTION", "FOLDER", "CATALOG"]

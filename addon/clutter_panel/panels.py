@@ -135,7 +135,12 @@ class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
             box.label(text="New here? Try the demo:", icon="INFO")
             box.operator("clutter.build_demo", icon="HOME")
 
-        layout.row().prop(props, "library_source", expand=True)
+        # Collection wider than the others, so that its name is not cut at the default width.
+        split = layout.split(factor=0.4, align=True)
+        split.prop_enum(props, "library_source", "COLLECTION")
+        row = split.row(align=True)
+        row.prop_enum(props, "library_source", "FOLDER")
+        row.prop_enum(props, "library_source", "CATALOG")
         col = layout.column()
         col.use_property_split = True
         col.use_property_decorate = False
@@ -165,8 +170,8 @@ class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
         row.operator("clutter.clear", icon="TRASH", text="")
         row = col.row(align=True)
         row.scale_y = 1 / 1.3
-        row.operator("clutter.redo", icon="FILE_REFRESH", text="Redo Selected").scope = "SELECTED"
-        row.operator("clutter.redo", text="Region").scope = "REGION"
+        row.operator("clutter.redo", icon="FILE_REFRESH", text="Redo").scope = "SELECTED"
+        row.operator("clutter.redo", text="Redo Region").scope = "REGION"
         if props.running:
             layout.prop(props, "progress", text=props.status or "Running", slider=True)
             layout.label(text="Esc cancels", icon="CANCEL")
