@@ -3,6 +3,7 @@ add_library(clutter_core STATIC
   src/analysis.cpp
   src/batches.cpp
   src/context.cpp
+  src/fixed_clutter.cpp
   src/hull.cpp
   src/job.cpp
   src/library.cpp

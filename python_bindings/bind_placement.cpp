@@ -7,6 +7,7 @@
 
 #include "clutter/allocation.h"
 #include "clutter/errors.h"
+#include "clutter/fixed_clutter.h"
 #include "clutter/job.h"
 #include "convert.h"
 
@@ -191,9 +192,7 @@ std::pair<int, int> toRange(const py::handle& v, const std::string& what) {
 
 namespace {
 
-// place_clutter's fixed items: [{"item_path", "matrix"}], each a library item at a world matrix
-// as place_clutter returns it (a rotation times a uniform scale, then the origin), committed as
-// placed clutter before the job places anything.
+// place_clutter's fixed items: [{"item_path", "matrix"}] (see fixedClutter).
 std::vector<std::pair<Body, SettleResult>> toFixed(const py::handle& value, const Library& library) {
   if (!py::isinstance<py::sequence>(value) || py::isinstance<py::str>(value))
     throw InvalidInput("fixed must be a sequence of mappings with item_path and matrix");
@@ -206,51 +205,12 @@ std::vector<std::pair<Body, SettleResult>> toFixed(const py::handle& value, cons
       throw InvalidInput(what + " needs an item_path string and a matrix");
     const std::string path = d["item_path"].cast<std::string>();
     what += " ('" + path + "')";
-    const int item = library.find(path);
-    if (item < 0 || !library.isItem(item)) throw InvalidInput(what + ": no such item in the library");
-    const py::object numpy = py::module_::import("numpy");
-    const std::vector<double> flat =
-        toDoubles(numpy.attr("asarray")(d["matrix"], "float64").attr("ravel")(), what + " matrix");
+    const std::vector<double> flat = toDoubles(
+        py::module_::import("numpy").attr("asarray")(d["matrix"], "float64").attr("ravel")(), what + " matrix");
     if (flat.size() != 16) throw InvalidInput(what + ": matrix must be 4 x 4");
-    for (double v : flat)
-      if (!std::isfinite(v)) throw InvalidInput(what + ": matrix must be finite");
-    const Vec3 columns[3] = {{flat[0], flat[4], flat[8]}, {flat[1], flat[5], flat[9]}, {flat[2], flat[6], flat[10]}};
-    const double scale = length(columns[0]);
-    const bool uniform = flat[12] == 0 && flat[13] == 0 && flat[14] == 0 && flat[15] == 1 && scale > 0 && std::fabs(length(columns[1]) - scale) <= 1e-4 * scale &&
-                         std::fabs(length(columns[2]) - scale) <= 1e-4 * scale &&
-                         std::fabs(dot(columns[0], columns[1])) <= 1e-4 * scale * scale &&
-                         std::fabs(dot(columns[1], columns[2])) <= 1e-4 * scale * scale &&
-                         std::fabs(dot(columns[0], columns[2])) <= 1e-4 * scale * scale &&
-                         dot(cross(columns[0], columns[1]), columns[2]) > 0;
-    if (!uniform) throw InvalidInput(what + ": matrix must be a rotation times a uniform scale, then a translation");
-    // The rotation's quaternion (Shepperd's method), from the columns over the scale.
-    const Vec3 x = columns[0] * (1 / scale), y = columns[1] * (1 / scale), z = columns[2] * (1 / scale);
-    Quat q;
-    const double trace = x.x + y.y + z.z;
-    if (trace > 0) {
-      const double s = 2 * std::sqrt(1 + trace);
-      q = {0.25 * s, (y.z - z.y) / s, (z.x - x.z) / s, (x.y - y.x) / s};
-    } else if (x.x > y.y && x.x > z.z) {
-      const double s = 2 * std::sqrt(1 + x.x - y.y - z.z);
-      q = {(y.z - z.y) / s, 0.25 * s, (y.x + x.y) / s, (z.x + x.z) / s};
-    } else if (y.y > z.z) {
-      const double s = 2 * std::sqrt(1 + y.y - x.x - z.z);
-      q = {(z.x - x.z) / s, (y.x + x.y) / s, 0.25 * s, (z.y + y.z) / s};
-    } else {
-      const double s = 2 * std::sqrt(1 + z.z - x.x - y.y);
-      q = {(x.y - y.x) / s, (z.x + x.z) / s, (z.y + y.z) / s, 0.25 * s};
-    }
-    q = normalizedQuat(q);
-    const ItemBody body = itemBody(library, item, scale);
-    Body spawn;
-    spawn.box = {Vec3{flat[3], flat[7], flat[11]} + q.rotate(library.shape(item).centreOffset * scale), q, body.halfExtents};
-    spawn.hull = body.hull;
-    spawn.collider = body.collider;
-    spawn.carries = body.carries;
-    SettleResult settled;
-    settled.pose = {spawn.box.centre, q};
-    settled.rested = true;
-    out.emplace_back(std::move(spawn), std::move(settled));
+    std::array<double, 16> matrix{};
+    std::copy(flat.begin(), flat.end(), matrix.begin());
+    out.push_back(fixedClutter(library, path, matrix, what));
   }
   return out;
 }

@@ -3,6 +3,7 @@ add_executable(clutter_tests
   analysis_test.cpp
   batches_test.cpp
   context_test.cpp
+  fixed_clutter_test.cpp
   hull_test.cpp
   job_test.cpp
   library_test.cpp

@@ -296,3 +296,37 @@ TEST(Library, BadParameters) {
 
 }  // namespace
 }  // namespace clutter
+
+namespace clutter {
+namespace {
+
+TEST(Library, ScaleAndYawRangesAreCheckedNamingTheClassAndInherited) {
+  auto range = [](double lo, double hi) { return std::optional<std::array<double, 2>>(std::array<double, 2>{lo, hi}); };
+  auto withScale = [&](double lo, double hi) {
+    ClassParams p;
+    p.scaleRange = range(lo, hi);
+    return p;
+  };
+  auto withYaw = [&](double lo, double hi) {
+    ClassParams p;
+    p.yawRange = range(lo, hi);
+    return p;
+  };
+  Library lib;
+  expectInvalid([&] { lib.addClass(Library::kRoot, "books", withScale(1.2, 0.8)); },
+                {"'books'", "scale range", "low end must not exceed"});
+  expectInvalid([&] { lib.addClass(Library::kRoot, "books", withScale(0, 1)); }, {"'books'", "both ends must be > 0"});
+  expectInvalid([&] { lib.addClass(Library::kRoot, "books", withScale(0.5, kInf)); }, {"'books'", "finite"});
+  expectInvalid([&] { lib.addClass(Library::kRoot, "books", withYaw(kNaN, 3)); }, {"'books'", "yaw range", "finite"});
+  expectInvalid([&] { lib.addClass(Library::kRoot, "books", withYaw(-200, 170)); }, {"'books'", "at most 360 degrees"});
+  const int books = lib.addClass(Library::kRoot, "books", withYaw(-30, 30));
+  const int novel = lib.addItem(books, "novel", kShape, withScale(0.9, 1.1));
+  const int atlas = lib.addItem(books, "atlas", kShape);
+  EXPECT_EQ(*lib.resolve(novel).yawRange, (std::array<double, 2>{-30, 30}));
+  EXPECT_EQ(*lib.resolve(novel).scaleRange, (std::array<double, 2>{0.9, 1.1}));
+  EXPECT_FALSE(lib.resolve(atlas).scaleRange.has_value());
+  EXPECT_FALSE(lib.resolve(Library::kRoot).yawRange.has_value());
+}
+
+}  // namespace
+}  // namespace clutter
