@@ -135,3 +135,21 @@ def test_the_panel_offers_redo_of_the_selection_and_of_a_region():
     assert buttons == [("Redo", "SELECTED"), ("Redo Region", "REGION")]
     sources = [e[2] for e in log if e[0] == "prop_enum" and e[1] == "library_source"]
     assert sources == ["COLLECTION", "FOLDER", "CATALOG"]
+
+
+def test_an_item_whose_region_is_gone_is_left_as_it_was_and_said_so():
+    _, items = augmented(count=12)
+    chosen = free_standing(items)[:2]
+    gone, kept_item = chosen
+    name, polygon = gone["clutter_region"].rsplit(":", 1)
+    if kept_item["clutter_region"] == gone["clutter_region"]:
+        kept_item = next(o for o in free_standing(items) if o["clutter_region"] != gone["clutter_region"])
+    from clutter_panel.properties import find_override
+    find_override(bpy.data.objects[name], int(polygon), create=True).enabled = False  # the user turns it off
+    before = matrix_bytes(gone)
+    select_only([gone, kept_item])
+    assert bpy.ops.clutter.redo(scope="SELECTED") == {"FINISHED"}
+    summary = bpy.context.scene.clutter.last_summary
+    assert summary.startswith("Re-placed 1 of 1 items") and "1 left as they were" in summary, summary
+    assert f"{gone.name}: its region {name}:{polygon} is no region now" in summary
+    assert matrix_bytes(bpy.data.objects[gone.name]) == before

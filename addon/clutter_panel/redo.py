@@ -8,7 +8,9 @@ clearance and visibility are measured without them, as for the first run (were t
 a desk's clearance would end at the first book on it). The items go back to their own regions
 with their own library items: one core call per (region, item), with every other region switched
 off by an override and the region's composition that item alone. Each call's result is fixed for
-the next. Items whose region is no region any more are left as they are, and said so.
+the next. Items whose region is no region any more, or for which a call places nothing, are left as they
+are (and fixed for the calls after), and said so; when a call places some of its items, the rest
+were not fixed while it ran, so they are removed, and said so.
 
 Everything runs on the main thread, inside :func:`scene_state.kept`; the new objects take the old
 ones' place in the selection.
@@ -159,7 +161,17 @@ def _redo(context, selected, props) -> RedoOutcome:
         seed = (int(settings.seed) * 1_000_003 + count * 7_919 + g) % 2**63
         result = cn.place_clutter(objects, library, core_tags.make_tags(tags["default"], tags["objects"], overrides),
                                   count=len(objs), fixed=fixed, **dict(kwargs, seed=seed))
-        outcome.rejected += [r.reason for r in result.rejected]
+        # Every item asked for and not placed is named: by its region's drop reason (the item alone
+        # may not fit a region that its class's other items made worth keeping), the core's
+        # reasons, else its warnings (a count capped at what the region holds has no record).
+        reasons = [f"{key}: {r.drop_reason}" for r in result.analysis.dropped if tuple(r.id) == region]
+        reasons = reasons + [r.reason for r in result.rejected] + list(result.warnings) or ["no reason given"]
+        if not result.placed:  # none placed: they stay as they are, and fixed for the next calls
+            outcome.kept += [f"{o.name}: {reasons[0]}" for o in objs]
+            fixed += [{"item_path": item_path, "matrix": core_matrix(o, sources[item_path])} for o in objs]
+            continue
+        outcome.rejected += [reasons[min(i, len(reasons) - 1)] for i in range(len(objs) - len(result.placed))]
+        outcome.warnings += list(result.warnings)
         redone += objs
         for p in result.placed:
             fixed.append({"item_path": p.item_path, "matrix": [list(row) for row in p.matrix]})
