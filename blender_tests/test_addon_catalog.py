@@ -132,3 +132,38 @@ def test_a_catalog_with_no_object_asset_is_refused(tmp_path):
     with pytest.raises(ValueError, match="catalog Empty of .* holds no object asset"):
         pipeline.library_collection(props)
     assert helpers.scene_hash() == before
+
+
+def test_this_files_own_assets_with_the_catalogs_of_the_library_it_is_saved_in(tmp_path):
+    lib = asset_library(tmp_path)
+    helpers.build_demo(count=12)
+    for coll in bpy.data.collections:
+        coll.clutter_tag.use = False
+    props = use_catalog("", "Clutter/stationery")
+    with pytest.raises(ValueError, match="this file is not saved"):
+        pipeline.library_collection(props)
+    # This file's own assets: two books in Clutter/stationery/books, a lamp elsewhere.
+    own = {}
+    for name, catalog, size in (("diary", "Clutter/stationery/books", (0.12, 0.18, 0.025)),
+                                ("ledger", "Clutter/stationery/books", (0.2, 0.3, 0.04)),
+                                ("vase", "Props", (0.1, 0.1, 0.3))):
+        own[name] = box_object(name, size)
+        bpy.context.scene.collection.objects.link(own[name])
+        own[name].hide_set(True)
+        own[name].asset_mark()
+        own[name].asset_data.catalog_id = CATALOGS[catalog]
+    (lib / "room").mkdir()
+    bpy.ops.wm.save_as_mainfile(filepath=str(lib / "room" / "room.blend"))
+    settings = scene_state.settings_hash()
+    job = helpers.run_job()
+    made = job.finish()
+    assert {o[pipeline.ITEM_PROP] for o in made} <= {"books/diary", "books/ledger"} and len(made) >= 3
+    assert scene_state.settings_hash() == settings
+    root = asset_catalog.find_imported("", "Clutter/stationery")
+    assert root is not None and root.get(asset_catalog.LINKED_PROP)
+    # The assets are linked, not copied, and stay assets of this file; removing the tree (as a
+    # cancelled import does) unlinks them and deletes nothing of the user's.
+    assert own["diary"].asset_data is not None and own["diary"] in root.all_objects.values()
+    asset_catalog.remove_tree(root)
+    assert all(bpy.data.objects.get(n) is not None for n in own)
+    assert asset_catalog.find_imported("", "Clutter/stationery") is None

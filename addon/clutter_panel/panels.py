@@ -112,7 +112,7 @@ def _labels(layout, text, icon="NONE", width=24):
 
 def _library_set(props) -> bool:
     if props.library_source == "CATALOG":
-        return bool(props.asset_library)
+        return bool(props.asset_library or props.asset_catalog)
     return props.library_collection is not None if props.library_source == "COLLECTION" else bool(props.library_folder)
 
 

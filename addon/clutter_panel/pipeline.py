@@ -46,8 +46,6 @@ def library_collection_steps(props, warnings: Optional[List[str]] = None, create
         coll = yield from library_io.import_folder_steps(folder, warnings=warnings)
         return coll, True
     if props.library_source == "CATALOG":
-        if not props.asset_library:
-            raise ValueError("no asset library is set")
         found = asset_catalog.find_imported(props.asset_library, props.asset_catalog)
         if found is not None or not create:
             return found, False
@@ -390,7 +388,10 @@ class AugmentJob:
     def discard(self) -> None:
         """Undo what prepare did (a folder import), leaving the scene as it was."""
         if self._created_library is not None:
-            library_io.remove_collection_tree(self._created_library)
+            if self._created_library.get(asset_catalog.CATALOG_PROP):
+                asset_catalog.remove_tree(self._created_library)  # this file's own assets stay
+            else:
+                library_io.remove_collection_tree(self._created_library)
             self._created_library = None
         if self._data_before is not None:
             for kind in ("materials", "meshes", "images"):

@@ -213,7 +213,8 @@ class ClutterSettings(bpy.types.PropertyGroup):
     asset_library: StringProperty(
         name="Assets", subtype="DIR_PATH",
         description="An asset library: a folder of .blend files with its blender_assets.cats.txt "
-                    "(as in Preferences > File Paths > Asset Libraries)",
+                    "(as in Preferences > File Paths > Asset Libraries). Empty: this file's own assets, "
+                    "with the catalogs of the asset library it is saved in",
     )
     asset_catalog: StringProperty(
         name="Catalog", description="The catalog whose object assets are the clutter, such as Clutter; "
