@@ -50,7 +50,8 @@ carries parameter)}}.)doc");
       [](const py::object& objectsArg, const py::object& libraryArg, const py::object& tagsArg,
          const py::object& countArg, const py::object& volumeArg, const py::object& seedArg,
          const py::object& population, const py::object& generations, const py::object& shapeArg,
-         const py::object& attractorsArg, const py::object& contextArg, const py::kwargs& kwargs) {
+         const py::object& attractorsArg, const py::object& contextArg, const py::object& fixedArg,
+         const py::kwargs& kwargs) {
         const std::uint64_t seed = toSeed(seedArg);
         Context* context = toContext(contextArg);
         std::optional<std::int64_t> count;
@@ -73,6 +74,7 @@ carries parameter)}}.)doc");
         settings.placement.threads = settings.analysis.threads;  // one knob for the whole call
         settings.count = count;
         settings.volume = volume;
+        settings.fixed = toFixed(fixedArg, library);
         const auto [pMin, pMax] = toRange(population, "population");
         const auto [gMin, gMax] = toRange(generations, "generations");
         settings.minimumBudget = {pMin, gMin};
@@ -117,6 +119,7 @@ carries parameter)}}.)doc");
           for (const PatternField& f : kPatterns) terms[f.name] = r.evaluation.scores.*(f.score);
           p["terms"] = terms;
           p["settle_steps"] = r.settleSteps;
+          p["scale"] = r.scale;
           placed.append(py::module_::import("types").attr("SimpleNamespace")(**p));
         }
         py::list rejected;
@@ -145,11 +148,11 @@ carries parameter)}}.)doc");
       py::arg("population") = py::make_tuple(jobDefaults.minimumBudget.population, jobDefaults.maximumBudget.population),
       py::arg("generations") = py::make_tuple(jobDefaults.minimumBudget.generations, jobDefaults.maximumBudget.generations),
       py::arg("collision_shape") = nameOf(kCollisionShapes, jobDefaults.physics.shape),
-      py::arg("attractors") = py::tuple(), py::arg("context") = py::none(),
+      py::arg("attractors") = py::tuple(), py::arg("context") = py::none(), py::arg("fixed") = py::tuple(),
       R"doc(Place clutter on the scene's regions; see clutter_native.pyi for the input formats.
 
 Returns a namespace with placed (records with item_path, matrix, position, rotation, region, batch,
-fitness, terms, settle_steps), rejected (item_path, region, reason), warnings, unsettled,
+fitness, terms, settle_steps, scale), rejected (item_path, region, reason), warnings, unsettled,
 timings, counters (what placement cost: candidates, settles, solver steps), seed and analysis. Raises ValueError for bad input and Cancelled when cancelled.)doc");
 }
 

@@ -4,6 +4,8 @@
 
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -12,6 +14,7 @@
 #include <set>
 
 #include "clutter/errors.h"
+#include "clutter/fixed_clutter.h"
 #include "names.h"
 
 namespace py = pybind11;
@@ -358,7 +361,8 @@ Library toLibrary(const py::handle& value) {
     const std::string path = d["path"].cast<std::string>();
     const std::string what = "library entry '" + path + "'";
     checkKeys(d, {"path", "item", "size", "centre_offset", "hull", "mesh_vertices", "mesh_triangles", "edge_weight",
-                  "neatness", "batch_likelihood", "notional_scale", "facing_axis", "carries", "patterns", "name"},
+                  "neatness", "batch_likelihood", "notional_scale", "facing_axis", "carries", "patterns", "name",
+                  "scale_range", "yaw_range"},
               what);
     const auto slash = path.rfind('/');
     const std::string parentPath = slash == std::string::npos ? "" : path.substr(0, slash);
@@ -380,6 +384,12 @@ Library toLibrary(const py::handle& value) {
         throw InvalidInput(what + ": carries must be True, False or None (inferred from the mesh)");
       params.carries = py::bool_(d["carries"]).cast<bool>();
     }
+    for (const auto& [key, range] : {std::pair{"scale_range", &params.scaleRange}, std::pair{"yaw_range", &params.yawRange}})
+      if (d.contains(key) && !d[key].is_none()) {  // checked by the library, which names the class
+        const std::vector<double> r = toDoubles(d[key], what + " " + key);
+        if (r.size() != 2) throw InvalidInput(what + ": " + key + " must be (low, high)");
+        *range = std::array<double, 2>{r[0], r[1]};
+      }
     if (d.contains("patterns")) {
       const py::dict p = asDict(d["patterns"], what + " patterns");
       for (const auto& kv : p) {
@@ -443,6 +453,28 @@ TagSet toTags(const py::handle& v) {
     }
   }
   return tags;
+}
+
+std::vector<std::pair<Body, SettleResult>> toFixed(const py::handle& value, const Library& library) {
+  if (!py::isinstance<py::sequence>(value) || py::isinstance<py::str>(value))
+    throw InvalidInput("fixed must be a sequence of mappings with item_path and matrix");
+  std::vector<std::pair<Body, SettleResult>> out;
+  for (const py::handle& entry : py::reinterpret_borrow<py::sequence>(value)) {
+    std::string what = "fixed item " + std::to_string(out.size());
+    const py::dict d = asDict(entry, what);
+    checkKeys(d, {"item_path", "matrix"}, what);
+    if (!d.contains("item_path") || !py::isinstance<py::str>(d["item_path"]) || !d.contains("matrix"))
+      throw InvalidInput(what + " needs an item_path string and a matrix");
+    const std::string path = d["item_path"].cast<std::string>();
+    what += " ('" + path + "')";
+    const std::vector<double> flat = toDoubles(
+        py::module_::import("numpy").attr("asarray")(d["matrix"], "float64").attr("ravel")(), what + " matrix");
+    if (flat.size() != 16) throw InvalidInput(what + ": matrix must be 4 x 4");
+    std::array<double, 16> matrix{};
+    std::copy(flat.begin(), flat.end(), matrix.begin());
+    out.push_back(fixedClutter(library, path, matrix, what));
+  }
+  return out;
 }
 
 std::pair<int, int> toRange(const py::handle& v, const std::string& what) {

@@ -13,6 +13,7 @@
 #include "clutter/analysis.h"
 #include "clutter/context.h"
 #include "clutter/geometry.h"
+#include "clutter/physics.h"
 #include "clutter/library.h"
 #include "clutter/mesh.h"
 #include "clutter/tags.h"
@@ -55,6 +56,8 @@ std::pair<int, int> toRange(const py::handle& value, const std::string& what);
 TagSet toTags(const py::handle& value);
 // place_clutter's library: a sequence of node mappings, parents first.
 Library toLibrary(const py::handle& value);
+// place_clutter's fixed items: [{"item_path", "matrix"}], as placed clutter (see fixedClutter).
+std::vector<std::pair<Body, SettleResult>> toFixed(const py::handle& value, const Library& library);
 
 // The scene's objects (a sequence of mappings with unique names).
 std::vector<SceneObject> toObjects(const py::object& objects);

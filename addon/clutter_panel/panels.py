@@ -5,6 +5,7 @@ from __future__ import annotations
 import bpy
 
 from . import native, pipeline, preview, scene_io
+from .core import variation as core_variation
 
 
 class ClutterPanelMixin:
@@ -110,6 +111,8 @@ def _labels(layout, text, icon="NONE", width=24):
 
 
 def _library_set(props) -> bool:
+    if props.library_source == "CATALOG":
+        return bool(props.asset_library or props.asset_catalog)
     return props.library_collection is not None if props.library_source == "COLLECTION" else bool(props.library_folder)
 
 
@@ -132,14 +135,22 @@ class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
             box.label(text="New here? Try the demo:", icon="INFO")
             box.operator("clutter.build_demo", icon="HOME")
 
-        layout.row().prop(props, "library_source", expand=True)
+        # Collection wider than the others, so that its name is not cut at the default width.
+        split = layout.split(factor=0.4, align=True)
+        split.prop_enum(props, "library_source", "COLLECTION")
+        row = split.row(align=True)
+        row.prop_enum(props, "library_source", "FOLDER")
+        row.prop_enum(props, "library_source", "CATALOG")
         col = layout.column()
         col.use_property_split = True
         col.use_property_decorate = False
         if props.library_source == "COLLECTION":
             col.prop(props, "library_collection")
-        else:
+        elif props.library_source == "FOLDER":
             col.prop(props, "library_folder")
+        else:
+            col.prop(props, "asset_library")
+            col.prop(props, "asset_catalog_choice")
         col.prop(props, "furniture_collection")
         col.prop(props, "output_collection")
 
@@ -157,6 +168,10 @@ class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
         row = col.row(align=True)
         row.operator("clutter.augment", icon="PLAY")
         row.operator("clutter.clear", icon="TRASH", text="")
+        row = col.row(align=True)
+        row.scale_y = 1 / 1.3
+        row.operator("clutter.redo", icon="FILE_REFRESH", text="Redo").scope = "SELECTED"
+        row.operator("clutter.redo", text="Redo Region").scope = "REGION"
         if props.running:
             layout.prop(props, "progress", text=props.status or "Running", slider=True)
             layout.label(text="Esc cancels", icon="CANCEL")
@@ -258,6 +273,40 @@ def _tag_editor(layout, tag, target):
     col.prop(tag, "neatness")
 
 
+class CLUTTER_PT_variation(ClutterPanelMixin, bpy.types.Panel):
+    bl_label = "Variation"
+    bl_parent_id = "CLUTTER_PT_main"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        layout = self.layout
+        props = context.scene.clutter
+        layout.prop(props, "variation_class")
+        coll = pipeline.class_collection(props, props.variation_class)
+        if coll is None:
+            _labels(layout, "No library yet: pick a library collection, or run a folder once.", "INFO")
+            return
+        editable = props.library_source == "COLLECTION"
+        col = layout.column(align=True)
+        for key in core_variation.RANGE_KEYS:
+            row = col.row(align=True)
+            if key in coll.keys():
+                sub = row.row(align=True)
+                sub.enabled = editable
+                sub.prop(coll, f'["{key}"]', text=core_variation.LABELS[key])
+                if editable:
+                    op = row.operator("clutter.variation_set", text="", icon="X")
+                    op.key, op.remove = key, True
+            elif editable:
+                op = row.operator("clutter.variation_set", text=f"Vary {core_variation.LABELS[key]}", icon="ADD")
+                op.key, op.remove = key, False
+            else:
+                row.label(text=f"{core_variation.LABELS[key]}: not set on this class")
+        if not editable:
+            _labels(layout, "A folder's ranges are in its clutter.json; a catalog's are custom properties of its "
+                            "assets.", "INFO")
+
+
 class CLUTTER_PT_advanced(ClutterPanelMixin, bpy.types.Panel):
     bl_label = "Advanced"
     bl_parent_id = "CLUTTER_PT_main"
@@ -313,6 +362,7 @@ CLASSES = (
     CLUTTER_PT_main,
     CLUTTER_PT_regions,
     CLUTTER_PT_tags,
+    CLUTTER_PT_variation,
     CLUTTER_PT_advanced,
 )
 

@@ -13,7 +13,7 @@ from typing import Any, Dict, List, Optional, Set, Tuple
 import bpy
 from mathutils import Matrix
 
-from . import library_io, native, preview, scene_io, scene_state
+from . import asset_catalog, library_io, native, preview, scene_io, scene_state
 from .core import capacity as core_capacity
 from .core import report as core_report
 from .core import tags as core_tags
@@ -45,6 +45,12 @@ def library_collection_steps(props, warnings: Optional[List[str]] = None, create
             return found, False
         coll = yield from library_io.import_folder_steps(folder, warnings=warnings)
         return coll, True
+    if props.library_source == "CATALOG":
+        found = asset_catalog.find_imported(props.asset_library, props.asset_catalog)
+        if found is not None or not create:
+            return found, False
+        coll = yield from asset_catalog.import_catalog_steps(props.asset_library, props.asset_catalog, warnings)
+        return coll, True
     if props.library_collection is None:
         raise ValueError("no library collection is set")
     return props.library_collection, False
@@ -73,6 +79,20 @@ def library_class_paths(props) -> List[str]:
     return paths
 
 
+def class_collection(props, path: str):
+    """The collection of library class ``path`` ("" the library's own), or None when the library
+    is not there yet (a folder not imported) or has no such class."""
+    try:
+        coll, _ = library_collection(props, create=False)
+    except ValueError:
+        return None
+    for name in [p for p in path.split("/") if p]:
+        if coll is None:
+            return None
+        coll = next((c for c in coll.children if library_io.class_name(c) == name), None)
+    return coll
+
+
 def _all_objects(coll) -> Set:
     return set(coll.all_objects) if coll is not None else set()
 
@@ -84,7 +104,7 @@ def excluded_objects(scene, props, library=None) -> Set:
         out |= _all_objects(library_io.find_imported(bpy.path.abspath(props.library_folder)))
     out |= _all_objects(output_collection(scene, props, create=False))
     for coll in bpy.data.collections:
-        if coll.get(preview.MARK):
+        if coll.get(preview.MARK) or coll.get(asset_catalog.CATALOG_PROP):
             out |= _all_objects(coll)
     out |= {o for o in bpy.data.objects if ITEM_PROP in o.keys() or o.get(preview.MARK)}
     return out
@@ -97,6 +117,8 @@ def internal_collection(coll) -> Optional[str]:
         return "the region preview"
     if coll.get(library_io.LIBRARY_PROP):
         return "an imported folder library"
+    if coll.get(asset_catalog.CATALOG_PROP):
+        return "an imported asset catalog"
     if any(ITEM_PROP in o.keys() for o in coll.objects):
         return "generated clutter"
     return None
@@ -219,22 +241,24 @@ def clear_output(coll) -> int:
 def write_result(result, coll, item_objects: Dict[str, Any], seed: int) -> List:
     """Linked duplicates of the library objects, one per placed item, in ``coll``."""
     clear_output(coll)
-    made = []
-    for i, p in enumerate(result.placed):
-        src = item_objects.get(p.item_path)
-        if src is None:
-            raise ValueError(f"placed item {p.item_path!r} is not in the library")
-        obj = bpy.data.objects.new(f"{src.name}.clutter", src.data)
-        obj.matrix_world = Matrix([list(row) for row in p.matrix]) @ library_io.item_frame(src)
-        obj[ITEM_PROP] = p.item_path
-        obj["clutter_region"] = core_tags.region_key(p.region[0], p.region[1])
-        obj["clutter_batch"] = int(p.batch)
-        obj["clutter_fitness"] = float(p.fitness)
-        obj["clutter_index"] = i
-        obj["clutter_seed"] = int(seed)
-        coll.objects.link(obj)
-        made.append(obj)
-    return made
+    return [write_item(p, coll, item_objects, seed, i) for i, p in enumerate(result.placed)]
+
+
+def write_item(p, coll, item_objects: Dict[str, Any], seed: int, index: int):
+    """The linked duplicate of placed item ``p`` (one of ``place_clutter``'s ``placed``) in ``coll``."""
+    src = item_objects.get(p.item_path)
+    if src is None:
+        raise ValueError(f"placed item {p.item_path!r} is not in the library")
+    obj = bpy.data.objects.new(f"{src.name}.clutter", src.data)
+    obj.matrix_world = Matrix([list(row) for row in p.matrix]) @ library_io.item_frame(src)
+    obj[ITEM_PROP] = p.item_path
+    obj["clutter_region"] = core_tags.region_key(p.region[0], p.region[1])
+    obj["clutter_batch"] = int(p.batch)
+    obj["clutter_fitness"] = float(p.fitness)
+    obj["clutter_index"] = index
+    obj["clutter_seed"] = int(seed)
+    coll.objects.link(obj)
+    return obj
 
 
 # --------------------------------------------------------------------------
@@ -364,7 +388,10 @@ class AugmentJob:
     def discard(self) -> None:
         """Undo what prepare did (a folder import), leaving the scene as it was."""
         if self._created_library is not None:
-            library_io.remove_collection_tree(self._created_library)
+            if self._created_library.get(asset_catalog.CATALOG_PROP):
+                asset_catalog.remove_tree(self._created_library)  # this file's own assets stay
+            else:
+                library_io.remove_collection_tree(self._created_library)
             self._created_library = None
         if self._data_before is not None:
             for kind in ("materials", "meshes", "images"):

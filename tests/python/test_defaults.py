@@ -167,6 +167,7 @@ def test_stub_defaults_are_the_cores():
     for name in ("tags", "count", "volume", "context"):
         assert place.pop(name) is None
     assert place.pop("attractors") == ()
+    assert place.pop("fixed") == ()
     assert set(place) == PLACEMENT_ONLY | {"seed"}
     wrong = {k: (v, core[k]) for k, v in place.items() if not same(v, core[k])}
     assert not wrong, f"clutter_native.pyi's place_clutter defaults differ from the core's: {wrong}"

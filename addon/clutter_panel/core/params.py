@@ -26,9 +26,11 @@ import os
 from typing import Any, Dict, List, Mapping
 
 from .. import native  # the compiled module's loader, bpy-free like this package
+from . import variation
 
 FLOAT_KEYS = ("edge_weight", "neatness", "batch_likelihood", "notional_scale")
 PARAM_KEYS = FLOAT_KEYS + ("facing_axis", "carries", "patterns")
+PARAM_KEYS += variation.RANGE_KEYS
 CLUTTER_JSON = "clutter.json"
 
 
@@ -69,6 +71,8 @@ def parse_params(raw: Mapping[str, Any], where: str, *, strict: bool = True) -> 
             if key == "notional_scale" and v <= 0:
                 raise ValueError(f"{where}: notional_scale must be > 0, not {v}")
             out[key] = v
+        elif key in variation.RANGE_KEYS:
+            out[key] = variation.parse_range(value, where, key)
         elif key == "facing_axis":
             if value in (None, ""):
                 continue
@@ -156,6 +160,7 @@ def to_native(params: Mapping[str, Any]) -> Dict[str, Any]:
         out["carries"] = bool(params["carries"])
     if params.get("patterns"):
         out["patterns"] = {k: float(v) for k, v in params["patterns"].items()}
+    out.update({k: [float(v) for v in params[k]] for k in variation.RANGE_KEYS if k in params})
     return out
 
 
