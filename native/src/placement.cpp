@@ -248,6 +248,16 @@ std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSi
   return landing;
 }
 
+bool Placer::stands(const Landing& landing, const RegionSite& site) {
+  const Vec3& c = landing.body.box.centre;
+  // Tipping: the support under the footprint must surround the centre of mass. And it must hold
+  // more than a third of the footprint: on the shared room at 1,000 asked, of 950 settles of
+  // landings held under a third, none was placed (of the 337 held from a third to a half, 1%).
+  // Half saved more, but Bullet then moved 2 of 144 on the whole library (test_real_room.py).
+  return site.shape.contains(c.x, c.y) && centreSupported(landing.supported) &&
+         3 * landing.supported.size() > static_cast<std::size_t>(kFootprintSamples * kFootprintSamples);
+}
+
 PatternScores Placer::scoreWhere(const ItemBody& item, const RegionSite& site, const BatchState& batch,
                                  const OrientedBox& box, const std::vector<Movement>& moved, std::optional<Vec3>& away) {
   const PatternWeights& w = item.params.patterns;
@@ -315,8 +325,7 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
     // Landing on placed clutter may push it; the settle will tell how much, the prediction can
     // only expect some, so that undisturbing poses rank first among otherwise equal ones.
     if (landing->onClutter) where.disruption = kExpectedDisruption;
-    // Tipping: the support under the footprint must surround the centre of mass.
-    const bool stable = site.shape.contains(rest.centre.x, rest.centre.y) && centreSupported(landing->supported);
+    const bool stable = stands(*landing, site);
     for (int face = pair; face < pair + 2; ++face) {
       g.face = face;
       Evaluation e;
@@ -674,7 +683,7 @@ PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, co
     const Genome g = decode(best);
     if (alreadyTried(g)) continue;
     const std::optional<Landing> landing = land(item, site, g);
-    if (!landing) continue;
+    if (!landing || !stands(*landing, site)) continue;
     best.score(static_cast<float>(settleCandidate(g, landing->body)));
     const_cast<GAPopulation&>(ga.population()).touch();
   }
@@ -709,12 +718,12 @@ PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, co
       // Predictions come best first: once one settled acceptably at least as well as the best
       // prediction left, no later one can do better, as far as predictions tell.
       if (out.placed && out.evaluation.fitness + kWorthSettling >= seen[next].evaluation.fitness) break;
-      if (alreadyTried(seen[next].genome)) continue;
+      if (alreadyTried(seen[next].genome) || !seen[next].evaluation.acceptable) continue;  // see stands
       settleCandidate(seen[next].genome, seen[next].spawn);
       if (out.candidatesSettled == limit && !out.placed && limit == fill) limit += std::max(1, fill / 2);
     }
   }
-  if (!out.placed && out.reason.empty()) out.reason = seen.empty() ? "no pose fits under what is above" : "no acceptable pose";
+  if (!out.placed && out.reason.empty()) out.reason = seen.empty() ? "no pose fits under what is above" : "no pose where it stands";
   if (out.placed) out.spawn.hull = item.hull;  // for the commit
   if (out.placed) out.reason.clear();
   out.scale = item.scale;

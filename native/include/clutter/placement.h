@@ -130,6 +130,9 @@ class Placer {
   // The spawn for a genome: the least height that clears what lies under its footprint; nullopt
   // when the item cannot fit under what is above the region.
   std::optional<Landing> land(const ItemBody& item, const RegionSite& site, const Genome& genome);
+  // Whether a landing stands: its centre over the region and inside its support, and more than
+  // a third of its footprint held. Only those are settled.
+  static bool stands(const Landing& landing, const RegionSite& site);
   // The screening fitness: the genome's position and yaw scored on the predicted rest pose (no
   // physics) of every die face; the best face, with its spawn and scores. nullopt when no face fits.
   struct Prediction {
