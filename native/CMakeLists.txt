@@ -14,6 +14,7 @@ add_library(clutter_core STATIC
   src/pose.cpp
   src/region_shape.cpp
   src/regions.cpp
+  src/scene_units.cpp
   src/shape.cpp
   src/shells.cpp
   src/tags.cpp

@@ -66,10 +66,7 @@ py::object analyse(const py::object& objectsArg, const py::object& tagsArg, cons
   SceneAnalysis result;
   {
     py::gil_scoped_release release;
-    result = analyseScene(objects, settings, context);
-    applyTags(result, objects, tags, settings.weighting);
-    tags.warnUnmatched(objects, result, warnings);
-    if (library) dropRegionsNoItemFits(result, objects, *library, tags, settings);
+    result = analyseForClutter(objects, tags, library ? &*library : nullptr, settings, warnings, context);
   }
   result.warnings.insert(result.warnings.begin(), warnings.begin(), warnings.end());
   return wrapAnalysis(std::move(result), objects, seed);

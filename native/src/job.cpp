@@ -7,6 +7,7 @@
 #include "clutter/allocation.h"
 #include "clutter/batches.h"
 #include "clutter/errors.h"
+#include "clutter/scene_units.h"
 
 namespace clutter {
 
@@ -99,9 +100,23 @@ void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObjec
 }
 
 
-JobResult placeClutter(std::vector<SceneObject> furniture, const Library& library, const TagSet& tags,
-                       const JobSettings& settings, Context* context) {
-  settings.validate();
+namespace {
+
+// Steps 1 to 4 on a scene in notional units: regions and weights, then the tags' attraction and
+// overrides, and with a library the regions no item fits on.
+SceneAnalysis analyseInNotionalUnits(const std::vector<SceneObject>& objects, const TagSet& tags, const Library* library,
+                                     const AnalysisSettings& settings, std::vector<std::string>& warnings,
+                                     Context* context) {
+  SceneAnalysis analysis = analyseScene(objects, settings, context);
+  checkCancelled(context);
+  applyTags(analysis, objects, tags, settings.weighting);
+  tags.warnUnmatched(objects, analysis, warnings);
+  if (library) dropRegionsNoItemFits(analysis, objects, *library, tags, settings);
+  return analysis;
+}
+
+JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const Library& library, const TagSet& tags,
+                               const JobSettings& settings, Context* context) {
   JobResult result;
   result.seed = settings.analysis.seed;
   tags.validate(&library, result.warnings);
@@ -112,12 +127,8 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   auto start = Clock::now();
   {
     const ProgressSpan first(context, 0.0, 0.05);  // the analysis reports its own 0 to 1
-    result.analysis = analyseScene(furniture, settings.analysis, context);
+    result.analysis = analyseInNotionalUnits(furniture, tags, &library, settings.analysis, result.warnings, context);
   }
-  checkCancelled(context);
-  applyTags(result.analysis, furniture, tags, settings.analysis.weighting);
-  tags.warnUnmatched(furniture, result.analysis, result.warnings);
-  dropRegionsNoItemFits(result.analysis, furniture, library, tags, settings.analysis);
   result.timings["regions"] = seconds(start);
   setProgress(context, 0.05);
 
@@ -339,6 +350,29 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
     result.warnings.push_back(std::to_string(dropped) + " items did not come to rest in the final settle and were removed");
   result.timings["final_settle"] = seconds(start);
   setProgress(context, 1.0);
+  return result;
+}
+
+}  // namespace
+
+SceneAnalysis analyseForClutter(const std::vector<SceneObject>& objects, const TagSet& tags, const Library* library,
+                                const AnalysisSettings& settings, std::vector<std::string>& warnings, Context* context) {
+  settings.validate();
+  const SceneUnits units(objects, settings.weighting.sceneScale);
+  if (units.identity()) return analyseInNotionalUnits(objects, tags, library, settings, warnings, context);
+  SceneAnalysis analysis =
+      analyseInNotionalUnits(units.toNotional(objects), tags, library, units.toNotional(settings), warnings, context);
+  units.toScene(analysis, objects);
+  return analysis;
+}
+
+JobResult placeClutter(std::vector<SceneObject> furniture, const Library& library, const TagSet& tags,
+                       const JobSettings& settings, Context* context) {
+  settings.validate();
+  const SceneUnits units(furniture, settings.analysis.weighting.sceneScale);
+  if (units.identity()) return placeInNotionalUnits(furniture, library, tags, settings, context);
+  JobResult result = placeInNotionalUnits(units.toNotional(furniture), library, tags, units.toNotional(settings), context);
+  units.toScene(result, furniture);
   return result;
 }
 

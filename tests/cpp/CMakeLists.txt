@@ -16,6 +16,7 @@ add_executable(clutter_tests
   pose_test.cpp
   region_shape_test.cpp
   regions_test.cpp
+  scene_units_test.cpp
   shape_test.cpp
   tags_test.cpp
   visibility_test.cpp

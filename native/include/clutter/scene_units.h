@@ -1,0 +1,55 @@
+#pragma once
+// The scene's units and place, and the notional frame the core works in: metres, near the origin.
+// Every tolerance of the physics and the placement is measured in metres, and the ray tracer and
+// the GA's genes are float32, so the job converts its input into this frame, runs there, and
+// converts its output back. A scene in millimetres, centimetres or metres, or a million units from
+// the origin, then gets the same clutter up to scale and offset. At scene_scale 1 near the origin
+// the conversion is the identity and is skipped, so results stay bit for bit what they were.
+#include <vector>
+
+#include "clutter/analysis.h"
+#include "clutter/geometry.h"
+#include "clutter/job.h"
+#include "clutter/scene_object.h"
+
+namespace clutter {
+
+class SceneUnits {
+ public:
+  // Notional coordinates farther than this from the origin (m) are moved near it.
+  static constexpr double kNearOrigin = 1000.0;
+
+  // scale: scene lengths per notional length (scene_scale), finite and > 0. The origin is the
+  // objects' bounds centre rounded to whole notional lengths, on each axis where that centre lies
+  // farther than kNearOrigin notional lengths from 0, else 0 there. Non-finite coordinates do
+  // not count (the mesh check reports them).
+  SceneUnits(const std::vector<SceneObject>& objects, double scale);
+
+  bool identity() const { return scale_ == 1 && origin_.x == 0 && origin_.y == 0 && origin_.z == 0; }
+  double scale() const { return scale_; }
+  const Vec3& origin() const { return origin_; }  // the scene point at the notional origin
+
+  Vec3 toNotional(const Vec3& scenePoint) const { return (scenePoint - origin_) / scale_; }
+  Vec3 toScene(const Vec3& notionalPoint) const { return notionalPoint * scale_ + origin_; }
+
+  // Each mesh is checked in the scene's units first, so an error quotes the user's values.
+  std::vector<SceneObject> toNotional(const std::vector<SceneObject>& sceneObjects) const;
+  // scene_scale becomes 1: its notional thresholds (min area, height above floor) stay as given.
+  AnalysisSettings toNotional(AnalysisSettings settings) const;
+  // Also the attractors, which are in scene units.
+  JobSettings toNotional(JobSettings settings) const;
+
+  // Every length, area, point and plane of the analysis back in scene units; samplers and the ray
+  // scene are rebuilt from `sceneObjects`, the objects as the caller gave them.
+  void toScene(SceneAnalysis& analysis, const std::vector<SceneObject>& sceneObjects) const;
+  // The analysis as above, and every pose and matrix of the placed items.
+  void toScene(JobResult& result, const std::vector<SceneObject>& sceneObjects) const;
+
+ private:
+  void toScene(AnalysedRegion& region, const std::vector<SceneObject>& sceneObjects) const;
+
+  double scale_ = 1;
+  Vec3 origin_;
+};
+
+}  // namespace clutter
