@@ -4,7 +4,9 @@
 #
 # scripts/test.sh --sanitize [gtest args] instead builds the C++ suite alone with AddressSanitizer
 # and UndefinedBehaviorSanitizer into build-sanitize/ and runs it; any finding fails it. It is
-# not part of the default run: the instrumented suite takes several times as long.
+# not part of the default run nor of .ci/run: the suite itself runs about as fast instrumented
+# (47 s), but its own instrumented build took 13 minutes on the shared 2-core machine, which with
+# the default build and run (about 15) is past the 20-minute budget.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
