@@ -3,8 +3,7 @@
 #include <cmath>
 #include <memory>
 
-#include "clutter/mesh.h"
-#include "clutter/visibility.h"
+#include "clutter/regions.h"
 
 namespace clutter {
 
@@ -60,17 +59,7 @@ void SceneUnits::toScene(SceneAnalysis& analysis, const std::vector<SceneObject>
   for (AnalysedRegion& a : analysis.regions) toScene(a, sceneObjects);
   for (AnalysedRegion& a : analysis.dropped) toScene(a, sceneObjects);
   analysis.floorLevel = analysis.floorLevel * scale_ + origin_.z;
-  if (analysis.rays) {
-    auto rays = std::make_shared<RayScene>();
-    for (const SceneObject& o : sceneObjects) {
-      if (o.mesh.triangles.empty())
-        rays->addMesh(o.mesh.vertices, triangulate(o.mesh));
-      else
-        rays->addMesh(o.mesh.vertices, o.mesh.triangles);
-    }
-    rays->commit();
-    analysis.rays = std::move(rays);
-  }
+  analysis.rays.reset();  // in notional units; the job's placement used it there
 }
 
 void SceneUnits::toScene(JobResult& result, const std::vector<SceneObject>& sceneObjects) const {

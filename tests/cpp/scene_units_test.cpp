@@ -137,9 +137,9 @@ TEST(SceneUnits, TheAnalysisIsTheSameUpToScaleAndOffset) {
   }
   EXPECT_TRUE(finiteClearance) << "the board over the desk should bound one clearance";
   EXPECT_NEAR(b.floorLevel, a.floorLevel * scale + offset.z, tolerance);
-  // The ray scene answers in the scene's units: straight down onto the desk top at 0.75 m.
-  const Vec3 above = Vec3{0.8, 0.3, 2.0} * scale + offset;
-  EXPECT_NEAR(b.rays->firstHit(above, {0, 0, -1}), 1.25 * scale, 1e-3 * scale);
+  // The notional ray scene is not handed out in a scene-unit answer.
+  EXPECT_TRUE(a.rays);
+  EXPECT_FALSE(b.rays);
 }
 
 void expectSamePlacements(double scale, const Vec3& offset) {

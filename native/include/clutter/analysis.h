@@ -49,7 +49,8 @@ struct SceneAnalysis {
   std::vector<AnalysedRegion> regions;  // kept, by object then first polygon
   std::vector<AnalysedRegion> dropped;  // with score.dropReason
   std::vector<std::string> warnings;
-  std::shared_ptr<const RayScene> rays;  // all the scene's geometry, for later ray queries
+  std::shared_ptr<const RayScene> rays;  // all the scene's geometry, for later ray queries; null once
+                                         // converted back from notional units (scene_units.h)
   std::vector<Index> shells;             // objects recognised as room shells (shells.h), ascending
   double floorLevel = 0;                 // the shells' floor, else the scene's lowest point
 };

@@ -77,7 +77,8 @@ void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObjec
 // Steps 1 to 4 as placeClutter runs them: the analysis, the tags' F_A and overrides (warning of
 // those that match nothing), and with a library the regions no item fits on. Both run in
 // notional units whatever scene_scale and wherever the scene lies (scene_units.h) and answer in
-// the scene's, so Find Regions shows the regions Augment places on.
+// the scene's, so Find Regions shows the regions Augment places on. Where they converted, the
+// analysis's `rays` is null (SceneUnits::toScene).
 SceneAnalysis analyseForClutter(const std::vector<SceneObject>& objects, const TagSet& tags, const Library* library,
                                 const AnalysisSettings& settings, std::vector<std::string>& warnings,
                                 Context* context = nullptr);

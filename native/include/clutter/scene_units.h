@@ -39,8 +39,10 @@ class SceneUnits {
   // Also the attractors, which are in scene units.
   JobSettings toNotional(JobSettings settings) const;
 
-  // Every length, area, point and plane of the analysis back in scene units; samplers and the ray
-  // scene are rebuilt from `sceneObjects`, the objects as the caller gave them.
+  // Every length, area, point and plane of the analysis back in scene units; the samplers are
+  // rebuilt from `sceneObjects`, the objects as the caller gave them. The ray scene, in notional
+  // units, is dropped (`rays` is null): rebuilding it more than doubled Find Regions' time on a
+  // scene of 160,000 quads, for a ray scene that nothing outside the job queries.
   void toScene(SceneAnalysis& analysis, const std::vector<SceneObject>& sceneObjects) const;
   // The analysis as above, and every pose and matrix of the placed items.
   void toScene(JobResult& result, const std::vector<SceneObject>& sceneObjects) const;
