@@ -39,6 +39,21 @@ JobSettings SceneUnits::toNotional(JobSettings settings) const {
     a.radius /= scale_;
     a.falloff /= scale_;
   }
+  // Clutter kept from before (a redo): its world box, shape and rest pose, every length of them.
+  for (auto& [body, settled] : settings.fixed) {
+    body.box.centre = toNotional(body.box.centre);
+    body.box.halfExtents = body.box.halfExtents / scale_;
+    for (Vec3& p : body.hull) p = p / scale_;
+    body.collider.radius /= scale_;
+    body.collider.massCentre = body.collider.massCentre / scale_;
+    settled.pose.position = toNotional(settled.pose.position);
+    settled.penetration /= scale_;
+    settled.supportMargin /= scale_;
+    settled.supportHeight /= scale_;
+    settled.lineMargin /= scale_;
+    for (Pose& p : settled.wokenPoses) p.position = toNotional(p.position);
+    for (Movement& m : settled.moved) m.translation /= scale_;
+  }
   return settings;
 }
 
@@ -66,6 +81,7 @@ void SceneUnits::toScene(JobResult& result, const std::vector<SceneObject>& scen
   toScene(result.analysis, sceneObjects);
   for (PlacedRecord& p : result.placed) {
     p.pose.position = toScene(p.pose.position);
+    p.scale *= scale_;
     // Row-major 4 x 4: the turn and the item's own scale grow by the scene's scale; the
     // translation is a point.
     std::array<double, 16>& m = p.transform;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "clutter/errors.h"
+#include "clutter/fixed_clutter.h"
 #include "clutter/scene_units.h"
 #include "scenes.h"
 
@@ -142,10 +143,20 @@ TEST(SceneUnits, TheAnalysisIsTheSameUpToScaleAndOffset) {
   EXPECT_FALSE(b.rays);
 }
 
+// Settings with an atlas kept from before (a redo's fixed clutter), as its matrix in the scene.
+JobSettings withAtlasAt(double scale, const Vec3& offset, const Library& library) {
+  JobSettings s = settingsAt(scale);
+  std::array<double, 16> m{scale, 0, 0, 0.9 * scale + offset.x, 0, scale, 0, 0.3 * scale + offset.y,
+                           0, 0, scale, 0.75 * scale + offset.z, 0, 0, 0, 1};
+  s.fixed.push_back(fixedClutter(library, "books/atlas", m, "fixed"));
+  return s;
+}
+
 void expectSamePlacements(double scale, const Vec3& offset) {
   const Library library = test::deskLibrary();
-  const JobResult reference = placeClutter(deskIn(1, {}), library, deskTags(), settingsAt(1));
-  const JobResult moved = placeClutter(deskIn(scale, offset), library, deskTags(), settingsAt(scale));
+  const JobResult reference = placeClutter(deskIn(1, {}), library, deskTags(), withAtlasAt(1, {}, library));
+  const JobResult moved =
+      placeClutter(deskIn(scale, offset), library, deskTags(), withAtlasAt(scale, offset, library));
   ASSERT_GE(reference.placed.size(), 6u);
   ASSERT_EQ(moved.placed.size(), reference.placed.size());
   double worst = 0;
@@ -155,6 +166,10 @@ void expectSamePlacements(double scale, const Vec3& offset) {
     const Vec3 d = (m.pose.position - offset) / scale - r.pose.position;
     worst = std::fmax(worst, std::fmax(std::fabs(d.x), std::fmax(std::fabs(d.y), std::fabs(d.z))));
     EXPECT_LT(m.pose.rotation.angleTo(r.pose.rotation), 1e-4);
+    EXPECT_NEAR(m.scale, r.scale * scale, 1e-12 * scale);
+    // Nothing goes through the kept atlas (x 0.775 to 1.025, y 0.135 to 0.465 on the desk).
+    const Vec3 p = r.pose.position;
+    EXPECT_FALSE(p.x > 0.8 && p.x < 1.0 && p.y > 0.16 && p.y < 0.44 && p.z < 0.79) << r.itemPath;
     // The matrix is the same item's: turn and size times the scale, origin moved as a point.
     for (int row = 0; row < 3; ++row) {
       for (int column = 0; column < 3; ++column)

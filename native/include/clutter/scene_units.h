@@ -36,7 +36,7 @@ class SceneUnits {
   std::vector<SceneObject> toNotional(const std::vector<SceneObject>& sceneObjects) const;
   // scene_scale becomes 1: its notional thresholds (min area, height above floor) stay as given.
   AnalysisSettings toNotional(AnalysisSettings settings) const;
-  // Also the attractors, which are in scene units.
+  // Also the attractors and the fixed clutter (a redo's), which are in scene units.
   JobSettings toNotional(JobSettings settings) const;
 
   // Every length, area, point and plane of the analysis back in scene units; the samplers are
@@ -44,7 +44,7 @@ class SceneUnits {
   // units, is dropped (`rays` is null): rebuilding it more than doubled Find Regions' time on a
   // scene of 160,000 quads, for a ray scene that nothing outside the job queries.
   void toScene(SceneAnalysis& analysis, const std::vector<SceneObject>& sceneObjects) const;
-  // The analysis as above, and every pose and matrix of the placed items.
+  // The analysis as above, and every pose, matrix and world scale of the placed items.
   void toScene(JobResult& result, const std::vector<SceneObject>& sceneObjects) const;
 
  private:
