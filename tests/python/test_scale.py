@@ -30,7 +30,7 @@ def placements(scale, offset):
     result = cn.place_clutter([desk(scale, offset)], LIBRARY, count=10, seed=3, scene_scale=scale, **SETTINGS)
     shift = np.array([offset, offset, 0.0])
     return [(p.item_path, (np.asarray(p.position) - shift) / scale, np.asarray(p.rotation),
-             np.asarray(p.matrix)[:3, :3] / scale, (np.asarray(p.matrix)[:3, 3] - shift) / scale)
+             np.asarray(p.matrix)[:3, :3] / scale, (np.asarray(p.matrix)[:3, 3] - shift) / scale, p.scale / scale)
             for p in result.placed]
 
 
@@ -61,6 +61,7 @@ def test_the_same_clutter_up_to_scale_and_offset(reference, scale, offset):
         assert min(np.max(np.abs(a[2] - b[2])), np.max(np.abs(a[2] + b[2]))) < 1e-4
         assert np.max(np.abs(a[3] - b[3])) < 1e-4
         assert np.max(np.abs(a[4] - b[4])) < 1e-4 * DESK_SIZE
+        assert a[5] == pytest.approx(b[5], rel=1e-12)  # world size over library size, per scene unit
 
 
 @pytest.mark.parametrize("scale, offset", [(100.0, 0.0), (0.001, 1e3)])
