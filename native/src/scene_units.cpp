@@ -14,8 +14,8 @@ SceneUnits::SceneUnits(const std::vector<SceneObject>& objects, double scale) : 
       if (std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)) bounds.extend(v);
   if (bounds.empty()) return;
   const Vec3 centre = bounds.centre();
-  auto placed = [&](double c) { return std::fabs(c / scale_) <= kNearOrigin ? 0.0 : std::round(c / scale_) * scale_; };
-  origin_ = {placed(centre.x), placed(centre.y), placed(centre.z)};
+  auto originAlong = [&](double c) { return std::fabs(c / scale_) <= kNearOrigin ? 0.0 : std::round(c / scale_) * scale_; };
+  origin_ = {originAlong(centre.x), originAlong(centre.y), originAlong(centre.z)};
 }
 
 std::vector<SceneObject> SceneUnits::toNotional(const std::vector<SceneObject>& sceneObjects) const {
