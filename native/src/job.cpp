@@ -104,9 +104,9 @@ namespace {
 
 // Steps 1 to 4 on a scene in notional units: regions and weights, then the tags' attraction and
 // overrides, and with a library the regions no item fits on.
-SceneAnalysis analyseInNotionalUnits(const std::vector<SceneObject>& objects, const TagSet& tags, const Library* library,
-                                     const AnalysisSettings& settings, std::vector<std::string>& warnings,
-                                     Context* context) {
+SceneAnalysis analyseInNotionalUnits(const std::vector<SceneObject>& objects, const TagSet& tags,
+                                     const Library* library, const AnalysisSettings& settings,
+                                     std::vector<std::string>& warnings, Context* context) {
   SceneAnalysis analysis = analyseScene(objects, settings, context);
   checkCancelled(context);
   applyTags(analysis, objects, tags, settings.weighting);
@@ -356,7 +356,8 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
 }  // namespace
 
 SceneAnalysis analyseForClutter(const std::vector<SceneObject>& objects, const TagSet& tags, const Library* library,
-                                const AnalysisSettings& settings, std::vector<std::string>& warnings, Context* context) {
+                                const AnalysisSettings& settings, std::vector<std::string>& warnings,
+                                Context* context) {
   settings.validate();
   const SceneUnits units(objects, settings.weighting.sceneScale);
   if (units.identity()) return analyseInNotionalUnits(objects, tags, library, settings, warnings, context);
@@ -371,7 +372,8 @@ JobResult placeClutter(std::vector<SceneObject> furniture, const Library& librar
   settings.validate();
   const SceneUnits units(furniture, settings.analysis.weighting.sceneScale);
   if (units.identity()) return placeInNotionalUnits(furniture, library, tags, settings, context);
-  JobResult result = placeInNotionalUnits(units.toNotional(furniture), library, tags, units.toNotional(settings), context);
+  JobResult result =
+      placeInNotionalUnits(units.toNotional(furniture), library, tags, units.toNotional(settings), context);
   units.toScene(result, furniture);
   return result;
 }

@@ -14,7 +14,9 @@ SceneUnits::SceneUnits(const std::vector<SceneObject>& objects, double scale) : 
       if (std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)) bounds.extend(v);
   if (bounds.empty()) return;
   const Vec3 centre = bounds.centre();
-  auto originAlong = [&](double c) { return std::fabs(c / scale_) <= kNearOrigin ? 0.0 : std::round(c / scale_) * scale_; };
+  auto originAlong = [&](double c) {
+    return std::fabs(c / scale_) <= kNearOrigin ? 0.0 : std::round(c / scale_) * scale_;
+  };
   origin_ = {originAlong(centre.x), originAlong(centre.y), originAlong(centre.z)};
 }
 

@@ -146,8 +146,8 @@ TEST(SceneUnits, TheAnalysisIsTheSameUpToScaleAndOffset) {
 // Settings with an atlas kept from before (a redo's fixed clutter), as its matrix in the scene.
 JobSettings withAtlasAt(double scale, const Vec3& offset, const Library& library) {
   JobSettings s = settingsAt(scale);
-  std::array<double, 16> m{scale, 0, 0, 0.9 * scale + offset.x, 0, scale, 0, 0.3 * scale + offset.y,
-                           0, 0, scale, 0.75 * scale + offset.z, 0, 0, 0, 1};
+  std::array<double, 16> m{scale, 0, 0,     0.9 * scale + offset.x,  0, scale, 0, 0.3 * scale + offset.y,
+                           0,     0, scale, 0.75 * scale + offset.z, 0, 0,     0, 1};
   s.fixed.push_back(fixedClutter(library, "books/atlas", m, "fixed"));
   return s;
 }
@@ -155,8 +155,7 @@ JobSettings withAtlasAt(double scale, const Vec3& offset, const Library& library
 void expectSamePlacements(double scale, const Vec3& offset) {
   const Library library = test::deskLibrary();
   const JobResult reference = placeClutter(deskIn(1, {}), library, deskTags(), withAtlasAt(1, {}, library));
-  const JobResult moved =
-      placeClutter(deskIn(scale, offset), library, deskTags(), withAtlasAt(scale, offset, library));
+  const JobResult moved = placeClutter(deskIn(scale, offset), library, deskTags(), withAtlasAt(scale, offset, library));
   ASSERT_GE(reference.placed.size(), 6u);
   ASSERT_EQ(moved.placed.size(), reference.placed.size());
   double worst = 0;
