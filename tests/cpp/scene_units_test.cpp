@@ -164,7 +164,11 @@ void expectSamePlacements(double scale, const Vec3& offset) {
     EXPECT_EQ(m.itemPath, r.itemPath);
     const Vec3 d = (m.pose.position - offset) / scale - r.pose.position;
     worst = std::fmax(worst, std::fmax(std::fabs(d.x), std::fmax(std::fabs(d.y), std::fabs(d.z))));
-    EXPECT_LT(m.pose.rotation.angleTo(r.pose.rotation), 1e-4);
+    // Turns are held to what they move the item's farthest corner by (1e-4 of the scene's size,
+    // as positions): a scene far out carries 1e-10 m of rounding, which a settle may grow.
+    const double reach = 0.5 * length(library.shape(r.item).size) * r.scale;
+    const double turn = 1e-4 * kDeskSize / reach;
+    EXPECT_LT(m.pose.rotation.angleTo(r.pose.rotation), turn);
     EXPECT_NEAR(m.scale, r.scale * scale, 1e-12 * scale);
     // Nothing goes through the kept atlas (x 0.775 to 1.025, y 0.135 to 0.465 on the desk).
     const Vec3 p = r.pose.position;
@@ -172,7 +176,7 @@ void expectSamePlacements(double scale, const Vec3& offset) {
     // The matrix is the same item's: turn and size times the scale, origin moved as a point.
     for (int row = 0; row < 3; ++row) {
       for (int column = 0; column < 3; ++column)
-        EXPECT_NEAR(m.transform[4 * row + column], r.transform[4 * row + column] * scale, 1e-4 * scale);
+        EXPECT_NEAR(m.transform[4 * row + column], r.transform[4 * row + column] * scale, turn * r.scale * scale);
       const double o = (m.transform[4 * row + 3] - offset[row]) / scale;
       EXPECT_NEAR(o, r.transform[4 * row + 3], 1e-4 * kDeskSize);
     }
