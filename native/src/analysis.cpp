@@ -216,7 +216,7 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
     if (!scores[i].dropReason.empty()) return;
     checkCancelled(context);
     AnalysedRegion& a = all[i];
-    auto sampler = std::make_shared<RegionSampler>(objects[a.region.objectIndex].mesh, a.region);
+    auto sampler = std::make_shared<RegionSampler>(objects[a.region.objectIndex].mesh, a.region, context);
     // Each region's stream depends on its stable id alone, not on scheduling.
     Random random(deriveSeed(settings.seed, (static_cast<std::uint64_t>(a.region.objectIndex) << 32) |
                                                 a.region.firstPolygon));

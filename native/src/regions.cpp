@@ -139,7 +139,8 @@ std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, 
   return regions;
 }
 
-RegionSampler::RegionSampler(const PolygonMesh& mesh, const Region& region) : origin_(region.centroid) {
+RegionSampler::RegionSampler(const PolygonMesh& mesh, const Region& region, const Context* context)
+    : origin_(region.centroid) {
   std::vector<Triangle> tris;
   std::vector<double> areas;
   auto store = [](const Vec3& v, float* out) {
@@ -147,7 +148,9 @@ RegionSampler::RegionSampler(const PolygonMesh& mesh, const Region& region) : or
     out[1] = static_cast<float>(v.y);
     out[2] = static_cast<float>(v.z);
   };
+  std::size_t polled = 0;
   for (Index p : region.polygons) {
+    if (++polled % 4096 == 0) checkCancelled(context);
     tris.clear();
     triangulatePolygon(mesh, p, tris);
     for (const Triangle& t : tris) {

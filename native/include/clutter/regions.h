@@ -2,6 +2,7 @@
 // Regions (paper 3.2): connected sets of polygons whose normals lie within phi of world up.
 #include <vector>
 
+#include "clutter/context.h"
 #include "clutter/mesh.h"
 #include "clutter/random.h"
 
@@ -30,7 +31,8 @@ std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, 
 // alias method, so a pick costs O(1)), then uniform barycentric weights (paper figure 5).
 class RegionSampler {
  public:
-  RegionSampler(const PolygonMesh& mesh, const Region& region);
+  // Polls `context` as it goes: a region of a million polygons takes most of a second.
+  RegionSampler(const PolygonMesh& mesh, const Region& region, const Context* context = nullptr);
   Vec3 sample(Random& random) const;
   double area() const { return area_; }
 
