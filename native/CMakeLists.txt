@@ -10,6 +10,8 @@ add_library(clutter_core STATIC
   src/mesh.cpp
   src/patterns.cpp
   src/physics.cpp
+  src/physics_shapes.cpp
+  src/placed_items.cpp
   src/placement.cpp
   src/pose.cpp
   src/region_shape.cpp

@@ -6,13 +6,12 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
-#include <deque>
 #include <limits>
 #include <mutex>
-#include <unordered_map>
 
 #include "clutter/errors.h"
 #include "clutter/hull.h"
+#include "detail/physics_parts.h"
 
 namespace clutter {
 
@@ -76,53 +75,23 @@ void initPhysicsForThread() {
   }
 }
 
-namespace {
-
-Bounds boxBounds(const OrientedBox& b) {
-  Bounds out;
-  for (const Vec3& c : b.corners()) out.extend(c);
-  return out;
-}
-
-bool overlaps(const Bounds& a, const Bounds& b) {
-  return a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y && b.min.y <= a.max.y &&
-         a.min.z <= b.max.z && b.min.z <= a.max.z;
-}
-
-Bounds expanded(const Bounds& b, double margin) {
-  Bounds out = b;
-  out.min = out.min - Vec3{margin, margin, margin};
-  out.max = out.max + Vec3{margin, margin, margin};
-  return out;
-}
-
-void setGeomPose(dGeomID g, const Pose& p) {
-  dGeomSetPosition(g, p.position.x, p.position.y, p.position.z);
-  dQuaternion q{p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z};
-  dGeomSetQuaternion(g, q);
-}
-
-Pose poseOf(const OrientedBox& b) { return {b.centre, b.rotation}; }
-
-
-Pose bodyPose(dBodyID b) {
-  const dReal* p = dBodyGetPosition(b);
-  const dReal* q = dBodyGetQuaternion(b);
-  return {{p[0], p[1], p[2]}, normalizedQuat({q[0], q[1], q[2], q[3]})};
-}
-
-}  // namespace
+using detail::boxBounds;
+using detail::bodyPose;
+using detail::boxPose;
+using detail::cylinderTurn;
+using detail::expanded;
+using detail::makeBody;
+using detail::makeGeom;
+using detail::makeItem;
+using detail::poseOf;
+using detail::setGeomPose;
 
 constexpr int kItemContacts = 4;
-// The hull manifold (hullManifold): how far the direction tilts to pick a side's corner, how near
-// the contact plane a corner must come, how far apart contacts are, and the probing ray's lead-in.
-constexpr double kManifoldTilt = 0.1;
-constexpr double kManifoldSlack = 0.00005;  // m: 0.5 mm propped a pen 6 degrees off its rest on a phantom corner
-constexpr double kManifoldSpacing = 0.005;  // m
-constexpr double kManifoldProbe = 0.01;     // m
 constexpr int kLostEvery = 8;  // steps between asking a settle's `lost` test: it may cost a polygon test
 
-struct PhysicsWorld::Impl {
+// The world: the furniture's trimeshes, the placed items (the base) and what one settle steps.
+struct PhysicsWorld::Impl : detail::PlacedItems {
+  using Item = detail::PlacedItem;
   ~Impl() {
     if (ode.broken) return;  // leaked: see OdeState
     for (Item& item : items)
@@ -130,7 +99,7 @@ struct PhysicsWorld::Impl {
     if (contextSpace) dSpaceDestroy(contextSpace);
     if (dynamicSpace) dSpaceDestroy(dynamicSpace);
     if (furnitureSpace) dSpaceDestroy(furnitureSpace);  // destroys the trimesh geoms it holds
-    for (dTriMeshDataID d : meshData) dGeomTriMeshDataDestroy(d);
+    for (dTriMeshDataID d : meshes.data) dGeomTriMeshDataDestroy(d);
     if (contacts) dJointGroupDestroy(contacts);
     if (world) dWorldDestroy(world);
   }
@@ -139,26 +108,8 @@ struct PhysicsWorld::Impl {
   dWorldID world = nullptr;
   dSpaceID furnitureSpace = nullptr, dynamicSpace = nullptr, contextSpace = nullptr;
   dJointGroupID contacts = nullptr;
-  std::vector<dTriMeshDataID> meshData;
-  std::vector<std::vector<double>> meshVertices;
-  std::vector<std::vector<dTriIndex>> meshIndices;
+  detail::FurnitureMeshes meshes;
 
-  // A placed item. Its geom is made once, at commit (a hull's edges cost more to build than a
-  // settle's steps); out of a settle it is in no space, and a settle poses it, lends it to the
-  // dynamic or the context space, and takes it back. No collision state of ODE's survives that.
-  struct Item {
-    OrientedBox box;  // its pose is the box's centre and rotation
-    Bounds bounds;
-    ColliderKind kind = ColliderKind::Box;
-    Collider collider;
-    std::vector<dReal> planes, points;  // convex hull data, when the shape is a hull
-    std::vector<unsigned> polygons;
-    std::array<bool, 6> carriesByFace{true, true, true, true, true, true};
-    bool carries = true;  // in its pose: whether its side up carries
-    bool removed = false;
-    dGeomID geom = nullptr;  // a placed item's own; copies and candidates have none
-  };
-  std::deque<Item> items;  // a deque: geoms point at their items, which must not move
   PhysicsStats stats;
   // Per-step collision state.
   std::vector<dContact> scratch;
@@ -167,163 +118,6 @@ struct PhysicsWorld::Impl {
   std::vector<std::array<double, 2>> support;
   std::vector<double> supportHeights;
   bool supportOnClutter = false, supportOnNonCarrier = false;
-
-  // Placed items by XY cell, for neighbourhood queries that do not scan every item. The cell
-  // follows the items' size (settings.gridCell); an item or a query covering more than
-  // kMaxCells cells (a table-sized item among pens, a scene kilometres wide) is kept in, or
-  // answered from, a plain list instead, so no cost grows with the extent of anything.
-  static constexpr std::int64_t kMaxCells = 64;
-  std::unordered_map<std::uint64_t, std::vector<int>> grid;
-  std::vector<int> oversized;  // placed items in no cell
-
-  static std::uint64_t cellKey(std::int64_t x, std::int64_t y) {
-    return (static_cast<std::uint64_t>(x) << 32) ^ static_cast<std::uint64_t>(y & 0xFFFFFFFF);
-  }
-  struct CellSpan {
-    std::int64_t x0, x1, y0, y1;
-    bool small;  // covers at most kMaxCells cells
-  };
-  CellSpan span(const Bounds& b) const {
-    const double c = settings.gridCell;
-    // Clamped first, so that no bound casts out of range (nor a NaN to anything).
-    auto cell = [c](double v) {
-      return static_cast<std::int64_t>(std::floor(std::clamp(v / c, -1e15, 1e15)));
-    };
-    CellSpan s{cell(b.min.x), cell(b.max.x), cell(b.min.y), cell(b.max.y), false};
-    s.small = s.x1 - s.x0 < kMaxCells && s.y1 - s.y0 < kMaxCells && (s.x1 - s.x0 + 1) * (s.y1 - s.y0 + 1) <= kMaxCells;
-    return s;
-  }
-  template <class F>
-  static void forCells(const CellSpan& s, F&& f) {
-    for (auto x = s.x0; x <= s.x1; ++x)
-      for (auto y = s.y0; y <= s.y1; ++y) f(cellKey(x, y));
-  }
-  void index(int id) {
-    const CellSpan s = span(items[static_cast<std::size_t>(id)].bounds);
-    if (!s.small) {
-      oversized.push_back(id);
-      return;
-    }
-    forCells(s, [&](std::uint64_t k) { grid[k].push_back(id); });
-  }
-  void unindex(int id) {
-    const CellSpan s = span(items[static_cast<std::size_t>(id)].bounds);
-    auto drop = [id](std::vector<int>& v) { v.erase(std::remove(v.begin(), v.end(), id), v.end()); };
-    if (!s.small) {
-      drop(oversized);
-      return;
-    }
-    forCells(s, [&](std::uint64_t k) { drop(grid[k]); });
-  }
-  void move(int id, const Pose& to) {
-    unindex(id);
-    pose(items[static_cast<std::size_t>(id)], to);
-    index(id);
-  }
-  std::vector<int> near(const Bounds& query) {
-    std::vector<int> found;
-    auto take = [&](int id) {
-      if (overlaps(items[static_cast<std::size_t>(id)].bounds, query)) found.push_back(id);
-    };
-    const CellSpan s = span(query);
-    if (s.small) {
-      forCells(s, [&](std::uint64_t k) {
-        auto it = grid.find(k);
-        if (it != grid.end())
-          for (int id : it->second) take(id);
-      });
-      for (int id : oversized) take(id);
-    } else {
-      for (std::size_t id = 0; id < items.size(); ++id)
-        if (!items[id].removed) take(static_cast<int>(id));
-    }
-    std::sort(found.begin(), found.end());
-    found.erase(std::unique(found.begin(), found.end()), found.end());
-    return found;
-  }
-
-  // Which side is up decides whether an item carries.
-  static void pose(Item& item, const Pose& pose) {
-    item.box.centre = pose.position;
-    item.box.rotation = pose.rotation;
-    item.bounds = boxBounds(item.box);
-    item.carries = item.carriesByFace[static_cast<std::size_t>(faceUp(pose.rotation.conjugate().rotate(kWorldUp)))];
-  }
-
-  Item makeItem(const Body& body, const Pose& at) {
-    Item item;
-    item.box.halfExtents = body.box.halfExtents;
-    item.carriesByFace = body.carries;
-    pose(item, at);
-    item.collider = body.collider;
-    switch (settings.shape) {
-      case CollisionShape::Box: item.kind = ColliderKind::Box; break;
-      case CollisionShape::ConvexHull: item.kind = ColliderKind::Hull; break;
-      case CollisionShape::Auto: item.kind = body.collider.kind; break;
-    }
-    // Lying, a round item rests as its hull does (a can's rims, a jar's wider lid), which is
-    // how Bullet will see it; standing, the cylinder gives its base several contacts.
-    if (item.kind == ColliderKind::Cylinder &&
-        std::fabs(at.rotation.rotate(unitAxis(item.collider.axis)).z) < std::sqrt(0.5))
-      item.kind = ColliderKind::Hull;
-    if (item.kind == ColliderKind::Hull && body.hull.size() < 4) item.kind = ColliderKind::Box;
-    if (item.kind == ColliderKind::Hull) {
-      const ConvexHull hull = convexHull(body.hull);
-      for (const Vec3& v : hull.vertices) item.points.insert(item.points.end(), {v.x, v.y, v.z});
-      for (const auto& t : hull.triangles) {
-        const Vec3 &a = hull.vertices[static_cast<std::size_t>(t[0])], &b = hull.vertices[static_cast<std::size_t>(t[1])],
-                   &c = hull.vertices[static_cast<std::size_t>(t[2])];
-        const Vec3 n = normalized(cross(b - a, c - a));
-        item.planes.insert(item.planes.end(), {n.x, n.y, n.z, dot(n, a)});
-        item.polygons.insert(item.polygons.end(),
-                             {3u, static_cast<unsigned>(t[0]), static_cast<unsigned>(t[1]), static_cast<unsigned>(t[2])});
-      }
-    }
-    return item;
-  }
-
-  // ODE's cylinder lies along its local Z: this turns Z onto the item's round axis.
-  static Quat cylinderTurn(const Item& item) {
-    if (item.kind != ColliderKind::Cylinder || item.collider.axis == 2) return {};
-    return item.collider.axis == 0 ? Quat::fromAxisAngle({0, 1, 0}, M_PI / 2) : Quat::fromAxisAngle({1, 0, 0}, -M_PI / 2);
-  }
-
-  // A fresh geom for an item, posed, in `space` (or none). Its data points at the item, which
-  // outlives the geom, for hullManifold and for what supports a candidate.
-  dGeomID makeGeom(const Item& item, dSpaceID space) {
-    dGeomID g;
-    if (item.kind == ColliderKind::Hull) {
-      g = dCreateConvex(space, item.planes.data(), static_cast<unsigned>(item.planes.size() / 4), item.points.data(),
-                        static_cast<unsigned>(item.points.size() / 3), item.polygons.data());
-    } else if (item.kind == ColliderKind::Cylinder) {
-      g = dCreateCylinder(space, item.collider.radius, 2 * item.box.halfExtents[item.collider.axis]);
-    } else {
-      const Vec3& h = item.box.halfExtents;
-      g = dCreateBox(space, 2 * h.x, 2 * h.y, 2 * h.z);
-    }
-    dGeomSetData(g, const_cast<Item*>(&item));
-    setGeomPose(g, {item.box.centre, item.box.rotation * cylinderTurn(item)});
-    return g;
-  }
-
-  // A body whose centre of mass is the item's volume centre; its geom is offset from it so that
-  // the geom's pose stays the box's (see boxPose).
-  dBodyID makeBody(dGeomID g, const Item& item) {
-    dBodyID b = dBodyCreate(world);
-    dMass m;
-    const Vec3& h = item.box.halfExtents;
-    dMassSetBox(&m, settings.density, 2 * h.x, 2 * h.y, 2 * h.z);
-    if (m.mass < settings.minimumMass) dMassAdjust(&m, settings.minimumMass);
-    dBodySetMass(b, &m);
-    dGeomSetBody(g, b);
-    setGeomPose(g, {item.box.centre + item.box.rotation.rotate(item.collider.massCentre), item.box.rotation});
-    const Quat turn = cylinderTurn(item);
-    dQuaternion q{turn.w, turn.x, turn.y, turn.z};
-    dGeomSetOffsetQuaternion(g, q);
-    const Vec3 back = item.collider.massCentre * -1.0;
-    dGeomSetOffsetPosition(g, back.x, back.y, back.z);
-    return b;
-  }
 
   // Lends placed item `id`'s geom to `space`, posed where the item is.
   dGeomID lend(int id, dSpaceID space) {
@@ -340,74 +134,6 @@ struct PhysicsWorld::Impl {
     }
   }
 
-  // The item's box pose from its body's (see makeBody).
-  static Pose boxPose(dBodyID b, const Item& item) {
-    const Pose p = bodyPose(b);
-    return {p.position - p.rotation.rotate(item.collider.massCentre), p.rotation};
-  }
-
-  // libccd gives a hull one contact a pair (one a triangle against a trimesh), on which a resting
-  // hull rocks from corner to corner. The rest of the manifold comes from the hull's own corners:
-  // the vertices farthest along the contact direction tilted four ways across it, each kept when it
-  // reaches the deepest contact's plane and a short ray finds the other surface under it.
-  static int hullManifold(dGeomID a, dGeomID b, int n, int limit, std::vector<dContact>& c) {
-    const auto hullWithBody = [](dGeomID g) { return dGeomGetClass(g) == dConvexClass && dGeomGetBody(g); };
-    dGeomID hull = hullWithBody(a) ? a : (hullWithBody(b) ? b : nullptr);
-    if (n < 1 || n > 2 || limit <= n || !hull) return n;
-    dGeomID other = hull == a ? b : a;
-    int deepest = 0;
-    for (int i = 1; i < n; ++i)
-      if (c[static_cast<std::size_t>(i)].geom.depth > c[static_cast<std::size_t>(deepest)].geom.depth) deepest = i;
-    const dContactGeom base = c[static_cast<std::size_t>(deepest)].geom;
-    // Into the other geom: ODE pushes geom a along the normal and b against it.
-    const Vec3 normal{base.normal[0], base.normal[1], base.normal[2]};
-    const Vec3 into = normal * (hull == a ? -1.0 : 1.0);
-    const Item& item = *static_cast<const Item*>(dGeomGetData(hull));
-    const dReal* p = dGeomGetPosition(hull);
-    dQuaternion q;
-    dGeomGetQuaternion(hull, q);
-    const Vec3 position{p[0], p[1], p[2]};
-    const Quat rotation = normalizedQuat({q[0], q[1], q[2], q[3]});
-    std::vector<Vec3> corners;
-    double reach = -INFINITY;
-    for (std::size_t i = 0; i + 2 < item.points.size(); i += 3) {
-      corners.push_back(position + rotation.rotate({item.points[i], item.points[i + 1], item.points[i + 2]}));
-      reach = std::max(reach, dot(corners.back(), into));
-    }
-    // Thin items too: a pencil's face is 5 mm wide, and corners 5 mm apart left it on a line.
-    const Vec3& h = item.box.halfExtents;
-    const double spacing = std::min(kManifoldSpacing, 0.4 * std::min({h.x, h.y, h.z}));
-    const Vec3 t1 = normalized(cross(normal, std::fabs(normal.z) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0}));
-    const Vec3 t2 = cross(normal, t1);
-    dGeomID ray = dCreateRay(nullptr, 1.0);
-    for (const Vec3& tilt : {t1, t1 * -1.0, t2, t2 * -1.0}) {
-      if (n >= limit) break;
-      const Vec3 direction = normalized(into + tilt * kManifoldTilt);
-      const Vec3* far = &corners.front();
-      for (const Vec3& v : corners)
-        if (dot(v, direction) > dot(*far, direction)) far = &v;
-      const double depth = base.depth - (reach - dot(*far, into));
-      if (depth < -kManifoldSlack) continue;  // that side does not touch
-      bool fresh = true;
-      for (int i = 0; i < n && fresh; ++i)
-        fresh = length(*far - Vec3{c[i].geom.pos[0], c[i].geom.pos[1], c[i].geom.pos[2]}) > spacing;
-      if (!fresh) continue;
-      const Vec3 start = *far - into * kManifoldProbe;
-      dGeomRaySetLength(ray, kManifoldProbe + std::max(0.0, depth) + kManifoldSlack);
-      dGeomRaySet(ray, start.x, start.y, start.z, into.x, into.y, into.z);
-      dContactGeom hit;
-      if (dCollide(ray, other, 1, &hit, sizeof(dContactGeom)) < 1) continue;  // nothing under it: an edge
-      dContactGeom& k = c[static_cast<std::size_t>(n++)].geom;
-      k = base;
-      k.pos[0] = far->x;
-      k.pos[1] = far->y;
-      k.pos[2] = far->z;
-      k.depth = std::max(0.0, depth);
-    }
-    dGeomDestroy(ray);
-    return n;
-  }
-
   static void nearCallback(void* data, dGeomID a, dGeomID b) {
     auto* self = static_cast<Impl*>(data);
     if (dGeomIsSpace(a) || dGeomIsSpace(b)) {
@@ -422,7 +148,7 @@ struct PhysicsWorld::Impl {
     // LCP ill-conditioned, which lets tall piles sink, so those pairs get a handful.
     const bool furniture = dGeomGetSpace(a) == self->furnitureSpace || dGeomGetSpace(b) == self->furnitureSpace;
     const int limit = furniture ? static_cast<int>(c.size()) : std::min<int>(kItemContacts, static_cast<int>(c.size()));
-    const int n = hullManifold(a, b, dCollide(a, b, limit, &c[0].geom, sizeof(dContact)), limit, c);
+    const int n = detail::hullManifold(a, b, dCollide(a, b, limit, &c[0].geom, sizeof(dContact)), limit, c);
     for (int i = 0; i < n; ++i) {
       dContact& k = c[static_cast<std::size_t>(i)];
       k.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1 | dContactRolling;
@@ -539,43 +265,13 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
   w.contextSpace = dHashSpaceCreate(nullptr);
   w.contacts = dJointGroupCreate(0);
   w.scratch.resize(static_cast<std::size_t>(settings.contactsPerPair));
-  for (const SceneObject& o : furniture) {
-    const std::vector<Triangle> tris = o.mesh.triangles.empty() ? triangulate(o.mesh) : o.mesh.triangles;
-    if (tris.empty()) continue;
-    // Only the vertices the triangles use: ODE asserts that a trimesh has no more vertices than
-    // edges, which loose vertices, or triangles covering part of the polygons, break.
-    std::vector<dTriIndex> slot(o.mesh.vertices.size(), std::numeric_limits<dTriIndex>::max());
-    std::vector<double> v;
-    std::vector<dTriIndex> idx;
-    idx.reserve(tris.size() * 3);
-    for (const Triangle& t : tris)
-      for (const auto corner : t) {
-        dTriIndex& s = slot.at(static_cast<std::size_t>(corner));
-        if (s == std::numeric_limits<dTriIndex>::max()) {
-          s = static_cast<dTriIndex>(v.size() / 3);
-          const Vec3& p = o.mesh.vertices[static_cast<std::size_t>(corner)];
-          v.insert(v.end(), {p.x, p.y, p.z});
-        }
-        idx.push_back(s);
-      }
-    const int vertexCount = static_cast<int>(v.size() / 3);
-    w.meshVertices.push_back(std::move(v));
-    w.meshIndices.push_back(std::move(idx));
-    dTriMeshDataID data = dGeomTriMeshDataCreate();
-    w.meshData.push_back(data);
-    dGeomTriMeshDataBuildDouble(data, w.meshVertices.back().data(), 3 * sizeof(double), vertexCount,
-                                w.meshIndices.back().data(), static_cast<int>(w.meshIndices.back().size()),
-                                3 * sizeof(dTriIndex));
-    // Convex-trimesh collision (libccd) needs the face angles.
-    dGeomTriMeshDataPreprocess2(data, 1u << dTRIDATAPREPROCESS_BUILD_FACE_ANGLES, nullptr);
-    dCreateTriMesh(w.furnitureSpace, data, nullptr, nullptr, nullptr);
-  }
+  w.gridCell = settings.gridCell;
+  for (const SceneObject& o : furniture) detail::addFurnitureMesh(o, w.meshes, w.furnitureSpace);
 }
 
 PhysicsWorld::~PhysicsWorld() = default;
 
 namespace {
-
 
 // How far p lies inside the span of the support points along a lying cylinder's axis (its
 // horizontal part): a round item resting on a line rests when its centre is well within it.
@@ -618,12 +314,12 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const C
 
   std::vector<dGeomID> lent;
   std::vector<dBodyID> bodies;
-  const Impl::Item candidate = w.makeItem(spawn, {spawn.box.centre, spawn.box.rotation});
-  const dGeomID own = w.makeGeom(candidate, w.dynamicSpace);
-  bodies.push_back(w.makeBody(own, candidate));
+  const Impl::Item candidate = makeItem(spawn, {spawn.box.centre, spawn.box.rotation}, w.settings.shape);
+  const dGeomID own = makeGeom(candidate, w.dynamicSpace);
+  bodies.push_back(makeBody(w.world, w.settings, own, candidate));
   for (int id : woken) {
     lent.push_back(w.lend(id, w.dynamicSpace));
-    bodies.push_back(w.makeBody(lent.back(), w.items[static_cast<std::size_t>(id)]));
+    bodies.push_back(makeBody(w.world, w.settings, lent.back(), w.items[static_cast<std::size_t>(id)]));
   }
   for (int id : context)
     if (!std::binary_search(woken.begin(), woken.end(), id)) lent.push_back(w.lend(id, w.contextSpace));
@@ -653,7 +349,7 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const C
   w.collide();  // contacts of the final state, for penetration and support
   w.watched = nullptr;
   dJointGroupEmpty(w.contacts);
-  result.pose = Impl::boxPose(bodies[0], candidate);
+  result.pose = boxPose(bodies[0], candidate);
   {
     const dReal* c = dBodyGetPosition(bodies[0]);
     result.supportMargin = convexHullMargin2D(w.support, {c[0], c[1]});
@@ -671,7 +367,7 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const C
   result.woken = woken;
   for (std::size_t k = 0; k < woken.size(); ++k) {
     const auto& item = w.items[static_cast<std::size_t>(woken[k])];
-    const Pose after = Impl::boxPose(bodies[k + 1], item);
+    const Pose after = boxPose(bodies[k + 1], item);
     result.wokenPoses.push_back(after);
     result.moved.push_back({length(after.position - item.box.centre), after.rotation.angleTo(item.box.rotation)});
   }
@@ -693,105 +389,19 @@ int PhysicsWorld::commit(const Body& spawn, const SettleResult& settled) {
   Impl& w = *impl_;
   const OdeCall call(w.ode);
   for (std::size_t k = 0; k < settled.woken.size(); ++k) w.move(settled.woken[k], settled.wokenPoses[k]);
-  w.items.push_back(w.makeItem(spawn, settled.pose));
-  w.items.back().geom = w.makeGeom(w.items.back(), nullptr);
+  w.items.push_back(makeItem(spawn, settled.pose, w.settings.shape));
+  w.items.back().geom = makeGeom(w.items.back(), nullptr);
   const int id = static_cast<int>(w.items.size() - 1);
   w.index(id);
   return id;
 }
 
-namespace {
-
-// Distance along a downward ray from `origin` to an oriented box (slab test), or +infinity.
-double downwardHit(const Vec3& origin, const OrientedBox& box) {
-  const Vec3 d{0, 0, -1};
-  double t0 = 0, t1 = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 3; ++i) {
-    const Vec3 axis = box.axis(i);
-    const double e = dot(axis, box.centre - origin), f = dot(axis, d), h = box.halfExtents[i];
-    if (std::fabs(f) < 1e-12) {
-      if (std::fabs(e) > h) return std::numeric_limits<double>::infinity();
-      continue;
-    }
-    double a = (e - h) / f, b = (e + h) / f;
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-    if (t0 > t1) return std::numeric_limits<double>::infinity();
-  }
-  return t0;
-}
-
-}  // namespace
-
 double PhysicsWorld::placedSurfaceBelow(double x, double y, double top, double bottom, bool* carries) {
-  Impl& w = *impl_;
-  const double reach = top - bottom;
-  if (!(reach > 0)) return -std::numeric_limits<double>::infinity();
-  Bounds column;
-  column.extend({x, y, bottom});
-  column.extend({x, y, top});
-  double nearest = std::numeric_limits<double>::infinity();
-  for (int id : w.near(column)) {
-    const auto& item = w.items[static_cast<std::size_t>(id)];
-    const double d = downwardHit({x, y, top}, item.box);
-    if (d < nearest) {
-      nearest = d;
-      if (carries) *carries = item.carries;
-    }
-  }
-  return nearest <= reach ? top - nearest : -std::numeric_limits<double>::infinity();
+  return impl_->surfaceBelow(x, y, top, bottom, carries);
 }
-
-namespace {
-
-// The XY convex hull of a box's corners, counter-clockwise.
-std::vector<std::array<double, 2>> footprintHull(const OrientedBox& box) {
-  std::vector<std::array<double, 2>> p;
-  for (const Vec3& c : box.corners()) p.push_back({c.x, c.y});
-  return convexHull2D(std::move(p));
-}
-
-// Separating-axis test of two convex polygons.
-bool polygonsOverlap(const std::vector<std::array<double, 2>>& a, const std::vector<std::array<double, 2>>& b) {
-  for (const auto* poly : {&a, &b}) {
-    for (std::size_t i = 0; i < poly->size(); ++i) {
-      const auto& p = (*poly)[i];
-      const auto& q = (*poly)[(i + 1) % poly->size()];
-      const double nx = q[1] - p[1], ny = p[0] - q[0];
-      double minA = INFINITY, maxA = -INFINITY, minB = INFINITY, maxB = -INFINITY;
-      for (const auto& v : a) {
-        minA = std::min(minA, nx * v[0] + ny * v[1]);
-        maxA = std::max(maxA, nx * v[0] + ny * v[1]);
-      }
-      for (const auto& v : b) {
-        minB = std::min(minB, nx * v[0] + ny * v[1]);
-        maxB = std::max(maxB, nx * v[0] + ny * v[1]);
-      }
-      if (maxA <= minB || maxB <= minA) return false;
-    }
-  }
-  return true;
-}
-
-}  // namespace
 
 double PhysicsWorld::highestItemUnder(const OrientedBox& box, double ceiling, bool* carries) {
-  Impl& w = *impl_;
-  Bounds column = boxBounds(box);
-  column.min.z = -INFINITY;
-  column.max.z = ceiling;
-  const auto mine = footprintHull(box);
-  double top = -INFINITY;
-  for (int id : w.near(column)) {
-    const auto& item = w.items[static_cast<std::size_t>(id)];
-    if (item.bounds.max.z > ceiling || item.bounds.max.z <= top) continue;
-    if (polygonsOverlap(mine, footprintHull(item.box))) {
-      top = item.bounds.max.z;
-      if (carries) *carries = item.carries;
-    }
-  }
-  return top;
+  return impl_->highestUnder(box, ceiling, carries);
 }
 
 double PhysicsWorld::contactDepth(int id, const Vec3& offset) {
@@ -799,7 +409,7 @@ double PhysicsWorld::contactDepth(int id, const Vec3& offset) {
   const OdeCall call(w.ode);
   Impl::Item shifted = w.items.at(static_cast<std::size_t>(id));
   shifted.box.centre = shifted.box.centre + offset;
-  dGeomID probe = w.makeGeom(shifted, nullptr);
+  dGeomID probe = makeGeom(shifted, nullptr);
   double deepest = -1;
   auto touch = [&](dGeomID other) {
     const int n = dCollide(probe, other, static_cast<int>(w.scratch.size()), &w.scratch[0].geom, sizeof(dContact));
@@ -809,7 +419,7 @@ double PhysicsWorld::contactDepth(int id, const Vec3& offset) {
   for (int other : w.near(expanded(boxBounds(shifted.box), 0.01))) {
     if (other == id) continue;
     const Impl::Item& o = w.items[static_cast<std::size_t>(other)];
-    setGeomPose(o.geom, {o.box.centre, o.box.rotation * Impl::cylinderTurn(o)});
+    setGeomPose(o.geom, {o.box.centre, o.box.rotation * cylinderTurn(o)});
     touch(o.geom);
   }
   dGeomDestroy(probe);
@@ -833,7 +443,7 @@ std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, con
     if (item.removed) continue;
     ids.push_back(static_cast<int>(i));
     lent.push_back(w.lend(static_cast<int>(i), w.dynamicSpace));
-    bodies.push_back(w.makeBody(lent.back(), item));
+    bodies.push_back(makeBody(w.world, w.settings, lent.back(), item));
     // Items at rest are put to sleep (ODE's auto-disable, on the speed averaged over the rest
     // window) and cost nothing until something moving touches them and ODE wakes them.
     dBodyID b = bodies.back();
@@ -855,7 +465,7 @@ std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, con
   std::vector<int> moved;
   for (std::size_t k = 0; k < ids.size(); ++k) {
     const int id = ids[k];
-    const Pose after = Impl::boxPose(bodies[k], w.items[static_cast<std::size_t>(id)]);
+    const Pose after = boxPose(bodies[k], w.items[static_cast<std::size_t>(id)]);
     if (length(after.position - w.items[static_cast<std::size_t>(id)].box.centre) > tolerance) moved.push_back(id);
     w.move(id, after);
   }
