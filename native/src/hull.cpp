@@ -476,4 +476,26 @@ double convexHullMargin2D(const std::vector<std::array<double, 2>>& points, cons
   return std::isfinite(margin) ? margin : 0;
 }
 
+// Separating-axis test.
+bool convexPolygonsOverlap2D(const std::vector<std::array<double, 2>>& a, const std::vector<std::array<double, 2>>& b) {
+  for (const auto* poly : {&a, &b}) {
+    for (std::size_t i = 0; i < poly->size(); ++i) {
+      const auto& p = (*poly)[i];
+      const auto& q = (*poly)[(i + 1) % poly->size()];
+      const double nx = q[1] - p[1], ny = p[0] - q[0];
+      double minA = INFINITY, maxA = -INFINITY, minB = INFINITY, maxB = -INFINITY;
+      for (const auto& v : a) {
+        minA = std::min(minA, nx * v[0] + ny * v[1]);
+        maxA = std::max(maxA, nx * v[0] + ny * v[1]);
+      }
+      for (const auto& v : b) {
+        minB = std::min(minB, nx * v[0] + ny * v[1]);
+        maxB = std::max(maxB, nx * v[0] + ny * v[1]);
+      }
+      if (maxA <= minB || maxB <= minA) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace clutter

@@ -95,28 +95,6 @@ std::vector<std::array<double, 2>> footprintHull(const OrientedBox& box) {
   return convexHull2D(std::move(p));
 }
 
-// Separating-axis test of two convex polygons.
-bool polygonsOverlap(const std::vector<std::array<double, 2>>& a, const std::vector<std::array<double, 2>>& b) {
-  for (const auto* poly : {&a, &b}) {
-    for (std::size_t i = 0; i < poly->size(); ++i) {
-      const auto& p = (*poly)[i];
-      const auto& q = (*poly)[(i + 1) % poly->size()];
-      const double nx = q[1] - p[1], ny = p[0] - q[0];
-      double minA = INFINITY, maxA = -INFINITY, minB = INFINITY, maxB = -INFINITY;
-      for (const auto& v : a) {
-        minA = std::min(minA, nx * v[0] + ny * v[1]);
-        maxA = std::max(maxA, nx * v[0] + ny * v[1]);
-      }
-      for (const auto& v : b) {
-        minB = std::min(minB, nx * v[0] + ny * v[1]);
-        maxB = std::max(maxB, nx * v[0] + ny * v[1]);
-      }
-      if (maxA <= minB || maxB <= minA) return false;
-    }
-  }
-  return true;
-}
-
 }  // namespace
 
 double PlacedItems::surfaceBelow(double x, double y, double top, double bottom, bool* carries) {
@@ -146,7 +124,7 @@ double PlacedItems::highestUnder(const OrientedBox& box, double ceiling, bool* c
   for (int id : near(column)) {
     const auto& item = items[static_cast<std::size_t>(id)];
     if (item.bounds.max.z > ceiling || item.bounds.max.z <= top) continue;
-    if (polygonsOverlap(mine, footprintHull(item.box))) {
+    if (convexPolygonsOverlap2D(mine, footprintHull(item.box))) {
       top = item.bounds.max.z;
       if (carries) *carries = item.carries;
     }

@@ -194,6 +194,19 @@ TEST(Hull, Area2D) {
   EXPECT_NEAR(convexHullArea2D(hex), 1.5 * std::sqrt(3.0), 1e-12);
 }
 
+// Two footprints overlap only where they share area: side by side or corner to corner they do not.
+TEST(Hull, ConvexPolygonsOverlap2D) {
+  const std::vector<std::array<double, 2>> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  EXPECT_TRUE(convexPolygonsOverlap2D(square, {{0.5, 0.5}, {1.5, 0.5}, {1.5, 1.5}, {0.5, 1.5}}));
+  EXPECT_TRUE(convexPolygonsOverlap2D(square, {{0.4, 0.4}, {0.6, 0.4}, {0.6, 0.6}}));  // inside it
+  EXPECT_FALSE(convexPolygonsOverlap2D(square, {{1, 0}, {2, 0}, {2, 1}, {1, 1}}));      // edge to edge
+  EXPECT_FALSE(convexPolygonsOverlap2D(square, {{1, 1}, {2, 1}, {2, 2}, {1, 2}}));      // corner to corner
+  // A diamond whose bounds overlap the square's but whose sides keep it off: only an axis of
+  // the diamond separates them.
+  EXPECT_FALSE(convexPolygonsOverlap2D(square, {{1.6, 0.9}, {2.3, 1.6}, {1.6, 2.3}, {0.9, 1.6}}));
+  EXPECT_TRUE(convexPolygonsOverlap2D(square, {{1.3, 0.6}, {2.0, 1.3}, {1.3, 2.0}, {0.6, 1.3}}));
+}
+
 TEST(Hull2D, ContainsIsExactForGridPoints) {
   // A narrow triangle that sixteen probing directions (the old support test) could not separate
   // from the centre, though the centre lies outside it.

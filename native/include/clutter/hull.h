@@ -29,5 +29,7 @@ bool convexHullContains2D(std::vector<std::array<double, 2>> points, const std::
 double convexHullMargin2D(const std::vector<std::array<double, 2>>& points, const std::array<double, 2>& p);
 // Area of the 2D convex hull of points (x, y).
 double convexHullArea2D(const std::vector<std::array<double, 2>>& points);
+// Whether two convex polygons (x, y) overlap by more than a touch along an edge or a corner.
+bool convexPolygonsOverlap2D(const std::vector<std::array<double, 2>>& a, const std::vector<std::array<double, 2>>& b);
 
 }  // namespace clutter
