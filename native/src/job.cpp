@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "clutter/allocation.h"
 #include "clutter/batches.h"
@@ -115,29 +118,31 @@ SceneAnalysis analyseInNotionalUnits(const std::vector<SceneObject>& objects, co
   return analysis;
 }
 
-JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const Library& library, const TagSet& tags,
-                               const JobSettings& settings, Context* context) {
-  JobResult result;
-  result.seed = settings.analysis.seed;
-  tags.validate(&library, result.warnings);
-  if (library.itemCount(Library::kRoot) == 0) throw InvalidInput("the clutter library has no items");
-  if (context) context->restartProgress();
-
-  // 1-4: regions and weights, then the tags' attraction and overrides (once, as Find Regions).
-  auto start = Clock::now();
-  {
-    const ProgressSpan first(context, 0.0, 0.05);  // the analysis reports its own 0 to 1
-    result.analysis = analyseInNotionalUnits(furniture, tags, &library, settings.analysis, result.warnings, context);
+// An item's scale in the world, and whether it fits under a clearance.
+struct ItemScale {
+  const Library& library;
+  double sceneScale;
+  double operator()(int item) const { return sceneScale / library.resolve(item).notionalScale; }
+  // An item fits under a clearance when it can lie on its thinnest side there.
+  bool fitsUnder(int item, double clearance) const {
+    const Vec3& s = library.shape(item).size;
+    return std::fmin(s.x, std::fmin(s.y, s.z)) * (*this)(item) < clearance;
   }
-  result.timings["regions"] = seconds(start);
-  setProgress(context, 0.05);
+};
 
-  // 5: allocation, then draws and batches per region.
-  start = Clock::now();
+// One drawn item to place: its home region, its draw and its search budget.
+struct ItemJob {
+  std::size_t region;
+  Draw draw;
+  Budget budget;
+};
+
+// 5a: how much each kept region gets by weight: a count each (capped at what the regions can
+// hold), or with a volume, a volume each.
+void allocateAmounts(JobResult& result, const Library& library, const JobSettings& settings,
+                     std::vector<std::int64_t>& counts, std::vector<double>& volumes) {
   std::vector<double> weights;
   for (const AnalysedRegion& r : result.analysis.regions) weights.push_back(r.score.weight);
-  std::vector<std::int64_t> counts;
-  std::vector<double> volumes;
   if (weights.empty()) {
     result.warnings.push_back("no region can take clutter, so nothing was placed");
   } else if (settings.count) {
@@ -156,25 +161,20 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
   } else {
     volumes = allocateVolume(weights, *settings.volume);
   }
-  const double sceneScale = settings.analysis.weighting.sceneScale;
-  auto worldScale = [&](int item) { return sceneScale / library.resolve(item).notionalScale; };
-  // An item fits under a clearance when it can lie on its thinnest side there.
-  auto fitsUnder = [&](int item, double clearance) {
-    const Vec3& s = library.shape(item).size;
-    return std::fmin(s.x, std::fmin(s.y, s.z)) * worldScale(item) < clearance;
-  };
-  struct Job {
-    std::size_t region;
-    Draw draw;
-    Budget budget;
-  };
-  std::vector<Job> jobs;
+}
+
+// 5b: each region's draws and batches, in region order, each with its batch's budget; what
+// cannot be drawn under a region's clearance is rejected here.
+std::vector<ItemJob> drawJobs(JobResult& result, const std::vector<SceneObject>& furniture, const Library& library,
+                              const TagSet& tags, const JobSettings& settings, const ItemScale& scale,
+                              const std::vector<std::int64_t>& counts, const std::vector<double>& volumes) {
+  std::vector<ItemJob> jobs;
   for (std::size_t r = 0; r < result.analysis.regions.size(); ++r) {
     const AnalysedRegion& region = result.analysis.regions[r];
     const std::string& object = furniture[region.region.objectIndex].name;
     const Tag& tag = tags.tagFor(object);
     const ResolvedComposition composition = tags.compositionFor(object, region.region.firstPolygon, library);
-    auto fits = [&](int item) { return fitsUnder(item, region.clearance); };
+    auto fits = [&](int item) { return scale.fitsUnder(item, region.clearance); };
     Random random(deriveSeed(settings.analysis.seed, 0x5EED0000ull + r));
     const std::vector<Draw> draws = counts.empty()
                                         ? drawItemsByVolume(composition, library, volumes[r], random, fits)
@@ -194,128 +194,156 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
       jobs.push_back({r, d, budgetFor(n.first / n.second * tag.neatness, settings.minimumBudget, settings.maximumBudget)});
     }
   }
-  result.timings["allocation"] = seconds(start);
+  return jobs;
+}
 
-  // 6: placement, one item at a time.
-  start = Clock::now();
-  const RayScene& rays = *result.analysis.rays;  // the analysis's, of the same geometry
-  PhysicsSettings physics = settings.physics;
-  physics.gridCell = neighbourhoodCell(library, worldScale);
-  PhysicsWorld world(furniture, physics);
-  PlacementSettings placement = settings.placement;
-  placement.maxPileHeight *= sceneScale;
-  Placer placer(world, rays, placement);
-  for (const auto& [spawn, settled] : settings.fixed) world.commit(spawn, settled);
-  std::vector<RegionSite> sites;
-  for (const AnalysedRegion& r : result.analysis.regions)
-    sites.push_back({&r.region, r.sampler.get(), regionShape(r.region), r.clearance});
-  std::vector<int> worldIds;              // per placed record
-  std::map<std::pair<std::size_t, int>, std::vector<int>> batchMembers;  // (region, batch) -> world ids
-  // Its own items in a row that found no pose, per region: at kFullAfter the region is full, and
-  // the rest of its items go elsewhere or are rejected at once instead of each spending a search
-  // on it. foreignMisses counts others' items that failed there as a fallback.
-  std::vector<int> misses(result.analysis.regions.size(), 0), foreignMisses(misses);
-  // Where an item finds no pose on its own region it may go to one of kFallbacks others that
-  // hold its class, the freest first (area less the footprints placed on it): a shelf's
-  // clearance or a full desk is no reason to drop it.
-  std::vector<double> freeArea;
-  for (const AnalysedRegion& r : result.analysis.regions) freeArea.push_back(r.region.area);
-  std::vector<std::vector<int>> classes(result.analysis.regions.size());  // composition nodes per region
-  for (std::size_t r = 0; r < classes.size(); ++r) {
-    const Region& region = result.analysis.regions[r].region;
-    classes[r] = tags.compositionFor(furniture[region.objectIndex].name, region.firstPolygon, library).nodes;
+// 6: the placement of the drawn items, one at a time, into `world`, with what one item's
+// placement leaves for the next: batches, full regions and the regions' free area.
+class PlacementPass {
+ public:
+  PlacementPass(JobResult& result, PhysicsWorld& world, Placer& placer, const PlacementSettings& placement,
+                const std::vector<SceneObject>& furniture, const Library& library, const TagSet& tags,
+                const JobSettings& settings, const ItemScale& scale)
+      : result_(result), world_(world), placer_(placer), placement_(placement), furniture_(furniture),
+        library_(library), settings_(settings), scale_(scale) {
+    const std::vector<AnalysedRegion>& regions = result.analysis.regions;
+    for (const AnalysedRegion& r : regions) sites_.push_back({&r.region, r.sampler.get(), regionShape(r.region), r.clearance});
+    misses_.assign(regions.size(), 0);
+    foreignMisses_ = misses_;
+    for (const AnalysedRegion& r : regions) freeArea_.push_back(r.region.area);
+    classes_.resize(regions.size());
+    for (std::size_t r = 0; r < classes_.size(); ++r) {
+      const Region& region = regions[r].region;
+      classes_[r] = tags.compositionFor(furniture[region.objectIndex].name, region.firstPolygon, library).nodes;
+    }
   }
-  auto holds = [&](std::size_t r, int item) {
-    for (int n = item; n >= 0; n = library.parent(n))
-      if (std::find(classes[r].begin(), classes[r].end(), n) != classes[r].end()) return true;
-    return false;
-  };
-  for (std::size_t j = 0; j < jobs.size(); ++j) {
-    checkCancelled(context);
-    const auto itemStart = Clock::now();
-    const Job& job = jobs[j];
-    std::vector<std::size_t> freest(freeArea.size());
+
+  // Places drawn item `j` on its region, or on a fallback, or rejects it with the last reason.
+  void place(std::size_t j, const ItemJob& job, Context* context) {
+    std::vector<std::size_t> freest(freeArea_.size());
     for (std::size_t r = 0; r < freest.size(); ++r) freest[r] = r;
-    std::stable_sort(freest.begin(), freest.end(), [&](std::size_t a, std::size_t b) { return freeArea[a] > freeArea[b]; });
+    std::stable_sort(freest.begin(), freest.end(), [&](std::size_t a, std::size_t b) { return freeArea_[a] > freeArea_[b]; });
     std::vector<std::size_t> tries{job.region};
     for (std::size_t r : freest)
-      if (tries.size() <= kFallbacks && r != job.region && misses[r] < kFullAfter && foreignMisses[r] < kFullAfter &&
+      if (tries.size() <= kFallbacks && r != job.region && misses_[r] < kFullAfter && foreignMisses_[r] < kFullAfter &&
           holds(r, job.draw.item) &&
-          fitsUnder(job.draw.item, result.analysis.regions[r].clearance))
+          scale_.fitsUnder(job.draw.item, result_.analysis.regions[r].clearance))
         tries.push_back(r);
     std::string lastReason;
     bool placed = false;
     for (std::size_t t = 0; t < tries.size() && !placed; ++t) {
       const std::size_t r = tries[t];
-      const AnalysedRegion& region = result.analysis.regions[r];
-      const std::string& object = furniture[region.region.objectIndex].name;
-      if (misses[r] >= kFullAfter) {
+      if (misses_[r] >= kFullAfter) {
         lastReason = "region full";
         continue;
       }
-      Random picks(deriveSeed(settings.analysis.seed, 0xA11C0000ull + j + (t << 40)));
-      int item = job.draw.item;
-      const int retries = t == 0 ? settings.retries : 0;  // elsewhere, the item itself once
-      for (int attempt = 0; attempt <= retries && item >= 0 && !placed; ++attempt) {
-        const ItemBody body = itemBody(library, item, worldScale(item));
-        std::vector<OrientedBox> mates;
-        for (int id : batchMembers[{r, job.draw.batch}]) mates.push_back(world.itemBox(id));
-        const BatchState batch(std::move(mates));
-        const std::uint64_t seed = deriveSeed(
-            settings.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt) | (t << 48));
-        // A fallback, or a region where the last item found no pose, is a second chance: it gets
-        // fewer settles before it is given up. A retry is another pick, which may fit where the
-        // first did not: it gets the full count.
-        const bool second = t > 0 || (attempt == 0 && misses[r] > 0);
-        const int giveUp = second ? placement.failedSettlesOnSecondChance : 0;
-        const PlacementOutcome outcome = placer.place(body, sites[r], batch, job.budget, seed, context, giveUp);
-        result.candidatesEvaluated += outcome.candidatesEvaluated;
-        result.candidatesSettled += outcome.candidatesSettled;
-        result.posesPredicted += outcome.posesPredicted;
-        if (!outcome.placed) {
-          lastReason = outcome.reason;
-          // Retry with another pick of the same class.
-          item = library.pickItem(job.draw.classNode, picks,
-                                  [&](int candidate) { return fitsUnder(candidate, region.clearance); });
-          continue;
-        }
-        const int id = world.commit(outcome.spawn, outcome.settled);
-        batchMembers[{r, job.draw.batch}].push_back(id);
-        freeArea[r] -= footprintArea(world.itemBox(id));
-        PlacedRecord record;
-        record.item = item;
-        record.itemPath = library.path(item);
-        record.regionObject = object;
-        record.regionPolygon = region.region.firstPolygon;
-        record.batch = job.draw.batch;
-        record.evaluation = outcome.evaluation;
-        record.settleSteps = outcome.settled.steps;
-        record.scale = outcome.scale;
-        result.placed.push_back(std::move(record));
-        worldIds.push_back(id);
-        placed = true;
-      }
+      placed = placeOn(j, job, t, r, lastReason, context);
       // Its own items fill a region; others that fail there only stop it taking more others.
       if (placed)
-        misses[r] = foreignMisses[r] = 0;
+        misses_[r] = foreignMisses_[r] = 0;
       else
-        ++(t == 0 ? misses[r] : foreignMisses[r]);
+        ++(t == 0 ? misses_[r] : foreignMisses_[r]);
     }
     if (!placed) {
-      const Region& home = result.analysis.regions[job.region].region;
-      result.rejected.push_back({library.path(job.draw.item), furniture[home.objectIndex].name, home.firstPolygon,
-                                 lastReason.empty() ? "no eligible item to retry with" : lastReason});
+      const Region& home = result_.analysis.regions[job.region].region;
+      result_.rejected.push_back({library_.path(job.draw.item), furniture_[home.objectIndex].name, home.firstPolygon,
+                                  lastReason.empty() ? "no eligible item to retry with" : lastReason});
     }
-    result.itemSeconds.push_back(seconds(itemStart));
-    setProgress(context, 0.05 + 0.9 * static_cast<double>(j + 1) / static_cast<double>(jobs.size()));
   }
-  result.timings["placement"] = seconds(start);
-  result.physics = world.stats();
 
-  // 7: a final settle of everything confirms it rests; the output takes its final poses. What
-  // moved is settled again where it came to; what still moves then is taken out and reported,
-  // up to kFinalPasses times, so no item is written that is not at rest.
-  start = Clock::now();
+  const std::vector<int>& worldIds() const { return worldIds_; }
+
+ private:
+  // Whether region r's composition holds the item's class.
+  bool holds(std::size_t r, int item) const {
+    for (int n = item; n >= 0; n = library_.parent(n))
+      if (std::find(classes_[r].begin(), classes_[r].end(), n) != classes_[r].end()) return true;
+    return false;
+  }
+
+  // Try `t` of item `j`, on region `r`: the item, then on its own region other picks of its class.
+  bool placeOn(std::size_t j, const ItemJob& job, std::size_t t, std::size_t r, std::string& lastReason,
+               Context* context) {
+    const AnalysedRegion& region = result_.analysis.regions[r];
+    const std::string& object = furniture_[region.region.objectIndex].name;
+    Random picks(deriveSeed(settings_.analysis.seed, 0xA11C0000ull + j + (t << 40)));
+    int item = job.draw.item;
+    const int retries = t == 0 ? settings_.retries : 0;  // elsewhere, the item itself once
+    for (int attempt = 0; attempt <= retries && item >= 0; ++attempt) {
+      const ItemBody body = itemBody(library_, item, scale_(item));
+      std::vector<OrientedBox> mates;
+      for (int id : batchMembers_[{r, job.draw.batch}]) mates.push_back(world_.itemBox(id));
+      const BatchState batch(std::move(mates));
+      const std::uint64_t seed = deriveSeed(
+          settings_.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt) | (t << 48));
+      // A fallback, or a region where the last item found no pose, is a second chance: it gets
+      // fewer settles before it is given up. A retry is another pick, which may fit where the
+      // first did not: it gets the full count.
+      const bool second = t > 0 || (attempt == 0 && misses_[r] > 0);
+      const int giveUp = second ? placement_.failedSettlesOnSecondChance : 0;
+      const PlacementOutcome outcome = placer_.place(body, sites_[r], batch, job.budget, seed, context, giveUp);
+      result_.candidatesEvaluated += outcome.candidatesEvaluated;
+      result_.candidatesSettled += outcome.candidatesSettled;
+      result_.posesPredicted += outcome.posesPredicted;
+      if (!outcome.placed) {
+        lastReason = outcome.reason;
+        // Retry with another pick of the same class.
+        item = library_.pickItem(job.draw.classNode, picks,
+                                 [&](int candidate) { return scale_.fitsUnder(candidate, region.clearance); });
+        continue;
+      }
+      const int id = world_.commit(outcome.spawn, outcome.settled);
+      batchMembers_[{r, job.draw.batch}].push_back(id);
+      freeArea_[r] -= footprintArea(world_.itemBox(id));
+      result_.placed.push_back(record(item, object, region, job, outcome));
+      worldIds_.push_back(id);
+      return true;
+    }
+    return false;
+  }
+
+  // The record of a placed item; its pose and matrix are written after the final settle.
+  PlacedRecord record(int item, const std::string& object, const AnalysedRegion& region, const ItemJob& job,
+                      const PlacementOutcome& outcome) const {
+    PlacedRecord record;
+    record.item = item;
+    record.itemPath = library_.path(item);
+    record.regionObject = object;
+    record.regionPolygon = region.region.firstPolygon;
+    record.batch = job.draw.batch;
+    record.evaluation = outcome.evaluation;
+    record.settleSteps = outcome.settled.steps;
+    record.scale = outcome.scale;
+    return record;
+  }
+
+  JobResult& result_;
+  PhysicsWorld& world_;
+  Placer& placer_;
+  const PlacementSettings& placement_;
+  const std::vector<SceneObject>& furniture_;
+  const Library& library_;
+  const JobSettings& settings_;
+  const ItemScale& scale_;
+  std::vector<RegionSite> sites_;
+  std::vector<int> worldIds_;                                             // per placed record
+  std::map<std::pair<std::size_t, int>, std::vector<int>> batchMembers_;  // (region, batch) -> world ids
+  // Its own items in a row that found no pose, per region: at kFullAfter the region is full, and
+  // the rest of its items go elsewhere or are rejected at once instead of each spending a search
+  // on it. foreignMisses counts others' items that failed there as a fallback.
+  std::vector<int> misses_, foreignMisses_;
+  // Where an item finds no pose on its own region it may go to one of kFallbacks others that
+  // hold its class, the freest first (area less the footprints placed on it): a shelf's
+  // clearance or a full desk is no reason to drop it.
+  std::vector<double> freeArea_;
+  std::vector<std::vector<int>> classes_;  // composition nodes per region
+};
+
+// 7: a final settle of everything confirms it rests; the output takes its final poses. What
+// moved is settled again where it came to; what still moves then is taken out and reported,
+// up to kFinalPasses times, so no item is written that is not at rest.
+void settleAndWrite(JobResult& result, PhysicsWorld& world, const std::vector<int>& worldIds, const Library& library,
+                    const JobSettings& settings, Context* context) {
   checkCancelled(context);
   std::vector<int> moved = world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance, context);
   const std::vector<int> unsettledIds = moved;
@@ -348,6 +376,59 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
   const std::size_t dropped = std::count(removed.begin(), removed.end(), 1);
   if (dropped)
     result.warnings.push_back(std::to_string(dropped) + " items did not come to rest in the final settle and were removed");
+}
+
+JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const Library& library, const TagSet& tags,
+                               const JobSettings& settings, Context* context) {
+  JobResult result;
+  result.seed = settings.analysis.seed;
+  tags.validate(&library, result.warnings);
+  if (library.itemCount(Library::kRoot) == 0) throw InvalidInput("the clutter library has no items");
+  if (context) context->restartProgress();
+
+  // 1-4: regions and weights, then the tags' attraction and overrides (once, as Find Regions).
+  auto start = Clock::now();
+  {
+    const ProgressSpan first(context, 0.0, 0.05);  // the analysis reports its own 0 to 1
+    result.analysis = analyseInNotionalUnits(furniture, tags, &library, settings.analysis, result.warnings, context);
+  }
+  result.timings["regions"] = seconds(start);
+  setProgress(context, 0.05);
+
+  // 5: allocation, then draws and batches per region.
+  start = Clock::now();
+  std::vector<std::int64_t> counts;
+  std::vector<double> volumes;
+  allocateAmounts(result, library, settings, counts, volumes);
+  const double sceneScale = settings.analysis.weighting.sceneScale;
+  const ItemScale scale{library, sceneScale};
+  const std::vector<ItemJob> jobs = drawJobs(result, furniture, library, tags, settings, scale, counts, volumes);
+  result.timings["allocation"] = seconds(start);
+
+  // 6: placement, one item at a time.
+  start = Clock::now();
+  const RayScene& rays = *result.analysis.rays;  // the analysis's, of the same geometry
+  PhysicsSettings physics = settings.physics;
+  physics.gridCell = neighbourhoodCell(library, scale);
+  PhysicsWorld world(furniture, physics);
+  PlacementSettings placement = settings.placement;
+  placement.maxPileHeight *= sceneScale;
+  Placer placer(world, rays, placement);
+  for (const auto& [spawn, settled] : settings.fixed) world.commit(spawn, settled);
+  PlacementPass pass(result, world, placer, placement, furniture, library, tags, settings, scale);
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    checkCancelled(context);
+    const auto itemStart = Clock::now();
+    pass.place(j, jobs[j], context);
+    result.itemSeconds.push_back(seconds(itemStart));
+    setProgress(context, 0.05 + 0.9 * static_cast<double>(j + 1) / static_cast<double>(jobs.size()));
+  }
+  result.timings["placement"] = seconds(start);
+  result.physics = world.stats();
+
+  // 7: the final settle, and the records written in the poses it leaves.
+  start = Clock::now();
+  settleAndWrite(result, world, pass.worldIds(), library, settings, context);
   result.timings["final_settle"] = seconds(start);
   setProgress(context, 1.0);
   return result;
