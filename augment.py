@@ -224,7 +224,8 @@ def _run(args, input_path, interrupt):
 
     scene.render.resolution_x, scene.render.resolution_y = args.resolution
     if args.render:
-        demo.render_settings(scene, tuple(args.resolution), "CYCLES" if args.engine == "cycles" else "BLENDER_WORKBENCH")
+        engine = "CYCLES" if args.engine == "cycles" else "BLENDER_WORKBENCH"
+        demo.render_settings(scene, tuple(args.resolution), engine)
     paths = cli.render_paths(args.render) if args.render else {}
     t0 = time.perf_counter()
     try:

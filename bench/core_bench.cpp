@@ -73,7 +73,8 @@ const std::vector<SceneObject>& bigObject() {
 
 std::size_t triangleCount(const std::vector<SceneObject>& objects) {
   std::size_t n = 0;
-  for (const SceneObject& o : objects) n += o.mesh.triangles.empty() ? triangulate(o.mesh).size() : o.mesh.triangles.size();
+  for (const SceneObject& o : objects)
+    n += o.mesh.triangles.empty() ? triangulate(o.mesh).size() : o.mesh.triangles.size();
   return n;
 }
 
@@ -200,7 +201,8 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("RegionFinding/one_object_1M", BM_RegionFinding, bigObject, 1)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Visibility/1000_regions_x_100_rays", BM_Visibility)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("RegionSampling/1000_regions_x_100_points", BM_RegionSampling)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("RegionSampling/1000_regions_x_100_points", BM_RegionSampling)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("EmbreeRawOcclusion/same_scene", BM_EmbreeRawOcclusion)->Unit(benchmark::kMillisecond);
 
   std::vector<char*> args(argv, argv + argc);

@@ -94,7 +94,8 @@ double rawSettleMs(const std::vector<SceneObject>& desk, const PhysicsSettings& 
       dJointGroupEmpty(group);
       const dReal* x = dBodyGetPosition(body);
       const dReal* q = dBodyGetQuaternion(body);
-      const double dot = std::fabs(q[0] * anchorTurn[0] + q[1] * anchorTurn[1] + q[2] * anchorTurn[2] + q[3] * anchorTurn[3]);
+      const double dot =
+          std::fabs(q[0] * anchorTurn[0] + q[1] * anchorTurn[1] + q[2] * anchorTurn[2] + q[3] * anchorTurn[3]);
       const bool still = calm > 0 &&
                          std::hypot(x[0] - anchor[0], x[1] - anchor[1], x[2] - anchor[2]) <= p.restLinear * window &&
                          2 * std::acos(std::min(1.0, dot)) <= p.restAngular * window;
@@ -130,7 +131,8 @@ double candidateSettleMs(const std::vector<SceneObject>& desk, const PhysicsSett
   std::vector<double> times;
   for (int k = 0; k < repeats; ++k) {
     Body b;
-    b.box = {{0.2 + 0.8 * k / repeats, 0.3, 0.75 + 0.015 + 0.001}, Quat::fromAxisAngle(kWorldUp, 0.1 * k),
+    b.box = {{0.2 + 0.8 * k / repeats, 0.3, 0.75 + 0.015 + 0.001},
+             Quat::fromAxisAngle(kWorldUp, 0.1 * k),
              {0.075, 0.11, 0.015}};
     const auto t = Clock::now();
     const SettleResult r = world.settle(b);
@@ -195,22 +197,28 @@ int main(int argc, char** argv) {
   std::printf("  raw ODE, one box: %.3f ms\n", raw);
   std::printf("  candidate settle, placed clutter elsewhere: %.3f ms   ratio %.2f  (target < 1.5: %s)\n", alone,
               alone / raw, alone / raw < 1.5 ? "met" : "MISSED");
-  std::printf("  candidate settle, six placed items beside it as context: %.3f ms   ratio %.2f\n", beside, beside / raw);
+  std::printf("  candidate settle, six placed items beside it as context: %.3f ms   ratio %.2f\n", beside,
+              beside / raw);
 
   if (settleOnly) return 0;
-  std::printf("\nmilliseconds per placed item, 12 x 12 budget, 100 desks of about ten items each (median of each window of 10 items):\n");
+  std::printf(
+      "\nmilliseconds per placed item, 12 x 12 budget, 100 desks of about ten items each (median of each window of 10 "
+      "items):\n");
   const Run box = placeMany(1000, CollisionShape::Box);
   std::printf("  box:  after 10: %6.2f   after 100: %6.2f   after 1000: %6.2f   (target 10 ms, flat: %s)\n",
               box.perItemMs[0], box.perItemMs[1], box.perItemMs[2],
               box.perItemMs[2] < 1.5 * box.perItemMs[0] ? "flat" : "GROWS");
-  std::printf("        mean over all 1000: %.2f ms; placement %.2f s (target 10 s), then the final settle of all: %.2f s\n",
-              box.meanMs, box.placementS, box.finalSettleS);
+  std::printf(
+      "        mean over all 1000: %.2f ms; placement %.2f s (target 10 s), then the final settle of all: %.2f s\n",
+      box.meanMs, box.placementS, box.finalSettleS);
   std::printf("        placed %zu, rejected %zu, unsettled %zu; settled %lld of %lld candidates\n", box.placed,
               box.rejected, box.unsettled, static_cast<long long>(box.settled), static_cast<long long>(box.evaluated));
   const Run hull = placeMany(100, CollisionShape::ConvexHull);
   const Run box100 = placeMany(100, CollisionShape::Box);
   std::printf("\nbox against convex hull (100 items with chamfered-box hulls):\n");
-  std::printf("  box:  %.2f ms an item, unsettled %zu, rejected %zu\n", box100.perItemMs[1], box100.unsettled, box100.rejected);
-  std::printf("  hull: %.2f ms an item, unsettled %zu, rejected %zu\n", hull.perItemMs[1], hull.unsettled, hull.rejected);
+  std::printf("  box:  %.2f ms an item, unsettled %zu, rejected %zu\n", box100.perItemMs[1], box100.unsettled,
+              box100.rejected);
+  std::printf("  hull: %.2f ms an item, unsettled %zu, rejected %zu\n", hull.perItemMs[1], hull.unsettled,
+              hull.rejected);
   return 0;
 }

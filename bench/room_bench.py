@@ -1,7 +1,8 @@
 """Placement cost and plausibility on a real room, in Blender (issues 8 and 12).
 
     blender -b --factory-startup -P bench/room_bench.py -- [--counts 60 200 1000] [--repeats 3]
-        [--shapes default box] [--seed 1] [--threads 0] [--thread-check 100] [--judge-max 1000] [--no-judge] [--report out.json]
+        [--shapes default box] [--seed 1] [--threads 0] [--thread-check 100] [--judge-max 1000] [--no-judge]
+        [--report out.json]
 
 It builds the room of blender_tests/room.py (a 5 x 5 x 2.7 m shell with seven pieces of
 ../shared/assets furniture) and the whole clutter library (42 models), then runs the add-on's
@@ -104,17 +105,20 @@ def run_once(props, count, shape, seed, threads):
             "placement_s": timings.get("placement", float("nan")), "native_s": sum(timings.values()),
             "timings": timings, "counters": dict(r.counters),
             "poses": [(p.item_path, tuple(tuple(row) for row in p.matrix)) for p in r.placed],
-            "mean_fitness": statistics.fmean(p.fitness for p in r.placed) if r.placed else float("nan"), "unsettled": len(r.unsettled), "wall_s": wall}
+            "mean_fitness": statistics.fmean(p.fitness for p in r.placed) if r.placed else float("nan"),
+            "unsettled": len(r.unsettled), "wall_s": wall}
 
 
 def cost_line(run):
     """Where placement's time went: per item asked, and per settle."""
     c, n = run["counters"], run["asked"]
     settles = max(1, c["settles"])
-    return (f"per item: {c['candidates_evaluated'] / n:.0f} candidates, {c['poses_predicted'] / n:.0f} poses predicted, "
+    return (f"per item: {c['candidates_evaluated'] / n:.0f} candidates, "
+            f"{c['poses_predicted'] / n:.0f} poses predicted, "
             f"{c['settles'] / n:.1f} settles; per settle: {c['settle_steps'] / settles:.0f} steps, "
             f"{c['body_steps'] / max(1, c['settle_steps']):.2f} bodies, {c['woken'] / settles:.2f} woken, "
-            f"{c['context'] / settles:.1f} context, {c['contacts'] / max(1, c['settle_steps']):.1f} contacts a step, {100 * c['unrested'] / settles:.0f}% never rested")
+            f"{c['context'] / settles:.1f} context, {c['contacts'] / max(1, c['settle_steps']):.1f} contacts a step, "
+            f"{100 * c['unrested'] / settles:.0f}% never rested")
 
 
 def main():
@@ -145,7 +149,8 @@ def main():
                 runs.append(run)
                 print(f"RUN shape={shape} asked={count} repeat={k} placed={run['placed']} "
                       f"placement_s={run['placement_s']:.2f} native_s={run['native_s']:.2f} "
-                      f"wall_s={run['wall_s']:.2f} fitness={run['mean_fitness']:.3f} unsettled={run['unsettled']} rejected={run['reasons']}",
+                      f"wall_s={run['wall_s']:.2f} fitness={run['mean_fitness']:.3f} unsettled={run['unsettled']} "
+                      f"rejected={run['reasons']}",
                       flush=True)
                 print(f"COST shape={shape} asked={count} repeat={k} " + cost_line(run), flush=True)
                 if k == 0 and not args.no_judge and count <= args.judge_max:

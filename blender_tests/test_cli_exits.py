@@ -41,7 +41,8 @@ def scene(tmp_path_factory):
 
 
 def command(scene_path, *args):
-    return [bpy.app.binary_path, "-b", "--factory-startup", str(scene_path), "-P", AUGMENT, "--"] + [str(a) for a in args]
+    blender = [bpy.app.binary_path, "-b", "--factory-startup", str(scene_path), "-P", AUGMENT, "--"]
+    return blender + [str(a) for a in args]
 
 
 def run(scene_path, *args, timeout=300):

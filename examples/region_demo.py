@@ -74,7 +74,8 @@ def main():
     analysis = native.analyse_scene(objects, visibility_rays=args.rays, hemisphere=args.hemisphere, seed=args.seed)
     counts = native.allocate_counts([r.weight for r in analysis.regions], 30) if analysis.regions else []
 
-    print(f"{'object':<14} {'polygon':>7} {'z':>6} {'area m2':>8} {'visible':>7} {'clear m':>7} {'weight':>6} {'items':>5}")
+    print(f"{'object':<14} {'polygon':>7} {'z':>6} {'area m2':>8} "
+          f"{'visible':>7} {'clear m':>7} {'weight':>6} {'items':>5}")
     for region, n in zip(analysis.regions, counts):
         print(
             f"{region.object_name:<14} {region.first_polygon:>7} {region.centroid[2]:>6.2f} {region.area:>8.3f} "

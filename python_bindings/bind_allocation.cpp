@@ -13,8 +13,9 @@ void bindAllocation(py::module_& m) {
         const py::int_ whole = toInteger(total, "total");
         // Beyond int64 the core's own check (at most 2^53) says what is wrong.
         const py::int_ limit(std::int64_t{1} << 62);
-        const std::int64_t t = whole > limit ? (std::int64_t{1} << 62) : whole < -limit ? -(std::int64_t{1} << 62)
-                                                                                       : whole.cast<std::int64_t>();
+        const std::int64_t t = whole > limit    ? (std::int64_t{1} << 62)
+                               : whole < -limit ? -(std::int64_t{1} << 62)
+                                                : whole.cast<std::int64_t>();
         const auto shares = allocateCounts(toDoubles(weights, "weights"), t);
         py::array_t<std::int64_t> out(static_cast<py::ssize_t>(shares.size()));
         std::copy(shares.begin(), shares.end(), out.mutable_data());

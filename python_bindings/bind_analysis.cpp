@@ -6,8 +6,8 @@
 #include <optional>
 
 #include "clutter/analysis.h"
-#include "clutter/job.h"
 #include "clutter/errors.h"
+#include "clutter/job.h"
 #include "clutter/tags.h"
 #include "convert.h"
 
@@ -75,12 +75,14 @@ py::object analyse(const py::object& objectsArg, const py::object& tagsArg, cons
 }  // namespace
 
 void bindAnalysis(py::module_& m) {
-  py::class_<PyRegion, std::shared_ptr<PyRegion>>(m, "Region", "A connected set of upward-facing polygons of one object.")
+  py::class_<PyRegion, std::shared_ptr<PyRegion>>(m, "Region",
+                                                  "A connected set of upward-facing polygons of one object.")
       .def_property_readonly("object_index", [](const PyRegion& r) { return r.data.region.objectIndex; })
       .def_property_readonly("object_name", [](const PyRegion& r) { return r.objectName; })
       .def_property_readonly("first_polygon", [](const PyRegion& r) { return r.data.region.firstPolygon; })
-      .def_property_readonly("id", [](const PyRegion& r) { return py::make_tuple(r.objectName, r.data.region.firstPolygon); },
-                             "Stable id: (object name, lowest polygon index).")
+      .def_property_readonly(
+          "id", [](const PyRegion& r) { return py::make_tuple(r.objectName, r.data.region.firstPolygon); },
+          "Stable id: (object name, lowest polygon index).")
       .def_property_readonly("polygons",
                              [](const PyRegion& r) {
                                const auto& p = r.data.region.polygons;
@@ -162,7 +164,8 @@ objects. tags, as for place_clutter, apply each tag's F_A and the region overrid
 place_clutter does, so the weights are the ones it allocates by. library, as for place_clutter,
 also drops the regions no item of their composition fits on, as place_clutter does; without it
 compositions are not read.
-Settings (keywords, defaults): )doc" + defaults + R"doc( (threads 0: one per core; results do not
+Settings (keywords, defaults): )doc" +
+                                 defaults + R"doc( (threads 0: one per core; results do not
 depend on it). Room shells (a room object, floor, ceiling, wall slabs) are recognised, left out of
 visibility and carry no region but the floor with floor_regions.
 Raises ValueError for bad input and Cancelled when the context is cancelled.)doc";

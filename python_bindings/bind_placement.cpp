@@ -63,7 +63,8 @@ carries parameter)}}.)doc");
           if (!(std::isfinite(*volume) && *volume >= 0)) throw InvalidInput("volume must be finite and >= 0");
         }
         if (count.has_value() == volume.has_value()) throw InvalidInput("give exactly one of count and volume");
-        if (!py::isinstance<py::str>(shapeArg)) throw InvalidInput("collision_shape must be " + choiceList(kCollisionShapes));
+        if (!py::isinstance<py::str>(shapeArg))
+          throw InvalidInput("collision_shape must be " + choiceList(kCollisionShapes));
         const std::string shape = shapeArg.cast<std::string>();
         const std::vector<SceneObject> objects = toObjects(objectsArg);
         const Library library = toLibrary(libraryArg);
@@ -134,19 +135,22 @@ carries parameter)}}.)doc");
         out["unsettled"] = result.unsettled;
         out["timings"] = result.timings;
         const PhysicsStats& ps = result.physics;
-        out["counters"] = py::dict(
-            py::arg("candidates_evaluated") = result.candidatesEvaluated,
-            py::arg("candidates_settled") = result.candidatesSettled, py::arg("poses_predicted") = result.posesPredicted,
-            py::arg("settles") = ps.settles, py::arg("settle_steps") = ps.steps, py::arg("body_steps") = ps.bodySteps,
-            py::arg("woken") = ps.woken, py::arg("context") = ps.context, py::arg("unrested") = ps.unrested, py::arg("contacts") = ps.contacts);
+        out["counters"] = py::dict(py::arg("candidates_evaluated") = result.candidatesEvaluated,
+                                   py::arg("candidates_settled") = result.candidatesSettled,
+                                   py::arg("poses_predicted") = result.posesPredicted, py::arg("settles") = ps.settles,
+                                   py::arg("settle_steps") = ps.steps, py::arg("body_steps") = ps.bodySteps,
+                                   py::arg("woken") = ps.woken, py::arg("context") = ps.context,
+                                   py::arg("unrested") = ps.unrested, py::arg("contacts") = ps.contacts);
         out["seed"] = result.seed;
         out["analysis"] = wrapAnalysis(std::move(result.analysis), objects, seed);
         return py::module_::import("types").attr("SimpleNamespace")(**out);
       },
-      py::arg("objects"), py::arg("library"), py::arg("tags") = py::none(), py::kw_only(), py::arg("count") = py::none(),
-      py::arg("volume") = py::none(), py::arg("seed") = jobDefaults.analysis.seed,
-      py::arg("population") = py::make_tuple(jobDefaults.minimumBudget.population, jobDefaults.maximumBudget.population),
-      py::arg("generations") = py::make_tuple(jobDefaults.minimumBudget.generations, jobDefaults.maximumBudget.generations),
+      py::arg("objects"), py::arg("library"), py::arg("tags") = py::none(), py::kw_only(),
+      py::arg("count") = py::none(), py::arg("volume") = py::none(), py::arg("seed") = jobDefaults.analysis.seed,
+      py::arg("population") =
+          py::make_tuple(jobDefaults.minimumBudget.population, jobDefaults.maximumBudget.population),
+      py::arg("generations") =
+          py::make_tuple(jobDefaults.minimumBudget.generations, jobDefaults.maximumBudget.generations),
       py::arg("collision_shape") = nameOf(kCollisionShapes, jobDefaults.physics.shape),
       py::arg("attractors") = py::tuple(), py::arg("context") = py::none(), py::arg("fixed") = py::tuple(),
       R"doc(Place clutter on the scene's regions; see clutter_native.pyi for the input formats.

@@ -64,7 +64,8 @@ std::vector<Index> toIndices(const py::handle& value, const std::string& what, i
     const auto a = py::array_t<std::uint64_t, py::array::c_style>::ensure(raw);
     std::vector<Index> out(static_cast<std::size_t>(a.size()));
     for (py::ssize_t i = 0; i < a.size(); ++i) {
-      if (a.data()[i] >= kNoIndex) throw InvalidInput(what + " holds index " + std::to_string(a.data()[i]) + ", out of range");
+      if (a.data()[i] >= kNoIndex)
+        throw InvalidInput(what + " holds index " + std::to_string(a.data()[i]) + ", out of range");
       out[static_cast<std::size_t>(i)] = static_cast<Index>(a.data()[i]);
     }
     return out;
@@ -108,8 +109,8 @@ std::string reprOf(const py::handle& value) {
 py::int_ toInteger(const py::handle& value, const std::string& what) {
   const std::string wrong = what + " must be a whole number, got " + reprOf(value);
   PyObject* v = value.ptr();
-  if (PyBool_Check(v) || PyObject_TypeCheck(v, reinterpret_cast<PyTypeObject*>(
-                                                   py::module_::import("numpy").attr("bool_").ptr())))
+  if (PyBool_Check(v) ||
+      PyObject_TypeCheck(v, reinterpret_cast<PyTypeObject*>(py::module_::import("numpy").attr("bool_").ptr())))
     throw InvalidInput(wrong);
   py::int_ whole;
   if (PyFloat_Check(v)) {
@@ -126,8 +127,8 @@ py::int_ toInteger(const py::handle& value, const std::string& what) {
 }
 
 std::uint64_t toWhole(const py::handle& value, const std::string& what, std::uint64_t lo, std::uint64_t hi) {
-  const std::string range = "[" + std::to_string(lo) + ", " +
-                            (hi == UINT64_MAX ? std::string("2**64)") : std::to_string(hi) + "]");
+  const std::string range =
+      "[" + std::to_string(lo) + ", " + (hi == UINT64_MAX ? std::string("2**64)") : std::to_string(hi) + "]");
   const std::string wrong = what + " must be a whole number in " + range + ", got " + reprOf(value);
   py::int_ whole;
   try {
@@ -178,8 +179,8 @@ py::array_t<double> vectorArray(const Vec3& v) {
 
 namespace {
 
-const std::set<std::string> kObjectKeys{"name", "vertices", "loop_start", "loop_total", "loops", "triangles",
-                                        "attraction"};
+const std::set<std::string> kObjectKeys{"name",  "vertices",  "loop_start", "loop_total",
+                                        "loops", "triangles", "attraction"};
 
 SceneObject toObject(const py::handle& item, std::size_t index) {
   if (!py::isinstance<py::dict>(item) && !py::hasattr(item, "keys"))
@@ -329,12 +330,12 @@ const std::map<std::string, int> kAxes = [] {
   return axes;
 }();
 
-
 Composition toComposition(const py::handle& v, const std::string& what) {
   Composition out;
   for (const auto& kv : asDict(v, what)) {
     if (!py::isinstance<py::str>(kv.first)) throw InvalidInput(what + ": class paths must be strings");
-    out.emplace_back(kv.first.cast<std::string>(), toFinite(kv.second, what + " weight of '" + kv.first.cast<std::string>() + "'"));
+    out.emplace_back(kv.first.cast<std::string>(),
+                     toFinite(kv.second, what + " weight of '" + kv.first.cast<std::string>() + "'"));
   }
   return out;
 }
@@ -357,12 +358,14 @@ Library toLibrary(const py::handle& value) {
   Library library;
   for (const py::handle& entry : py::reinterpret_borrow<py::sequence>(value)) {
     const py::dict d = asDict(entry, "each library entry");
-    if (!d.contains("path") || !py::isinstance<py::str>(d["path"])) throw InvalidInput("each library entry needs a 'path' string");
+    if (!d.contains("path") || !py::isinstance<py::str>(d["path"]))
+      throw InvalidInput("each library entry needs a 'path' string");
     const std::string path = d["path"].cast<std::string>();
     const std::string what = "library entry '" + path + "'";
-    checkKeys(d, {"path", "item", "size", "centre_offset", "hull", "mesh_vertices", "mesh_triangles", "edge_weight",
-                  "neatness", "batch_likelihood", "notional_scale", "facing_axis", "carries", "patterns", "name",
-                  "scale_range", "yaw_range"},
+    checkKeys(d,
+              {"path", "item", "size", "centre_offset", "hull", "mesh_vertices", "mesh_triangles", "edge_weight",
+               "neatness", "batch_likelihood", "notional_scale", "facing_axis", "carries", "patterns", "name",
+               "scale_range", "yaw_range"},
               what);
     const auto slash = path.rfind('/');
     const std::string parentPath = slash == std::string::npos ? "" : path.substr(0, slash);
@@ -372,7 +375,8 @@ Library toLibrary(const py::handle& value) {
     ClassParams params;
     if (d.contains("edge_weight")) params.edgeWeight = toFinite(d["edge_weight"], what + " edge_weight");
     if (d.contains("neatness")) params.neatness = toFinite(d["neatness"], what + " neatness");
-    if (d.contains("batch_likelihood")) params.batchLikelihood = toFinite(d["batch_likelihood"], what + " batch_likelihood");
+    if (d.contains("batch_likelihood"))
+      params.batchLikelihood = toFinite(d["batch_likelihood"], what + " batch_likelihood");
     if (d.contains("notional_scale")) params.notionalScale = toFinite(d["notional_scale"], what + " notional_scale");
     if (d.contains("facing_axis")) {
       const std::string axis = py::str(d["facing_axis"]).cast<std::string>();
@@ -380,11 +384,13 @@ Library toLibrary(const py::handle& value) {
       params.facingAxis = kAxes.at(axis);
     }
     if (d.contains("carries") && !d["carries"].is_none()) {
-      if (!py::isinstance<py::bool_>(d["carries"]) && !py::isinstance(d["carries"], py::module_::import("numpy").attr("bool_")))
+      if (!py::isinstance<py::bool_>(d["carries"]) &&
+          !py::isinstance(d["carries"], py::module_::import("numpy").attr("bool_")))
         throw InvalidInput(what + ": carries must be True, False or None (inferred from the mesh)");
       params.carries = py::bool_(d["carries"]).cast<bool>();
     }
-    for (const auto& [key, range] : {std::pair{"scale_range", &params.scaleRange}, std::pair{"yaw_range", &params.yawRange}})
+    for (const auto& [key, range] :
+         {std::pair{"scale_range", &params.scaleRange}, std::pair{"yaw_range", &params.yawRange}})
       if (d.contains(key) && !d[key].is_none()) {  // checked by the library, which names the class
         const std::vector<double> r = toDoubles(d[key], what + " " + key);
         if (r.size() != 2) throw InvalidInput(what + ": " + key + " must be (low, high)");
@@ -412,7 +418,8 @@ Library toLibrary(const py::handle& value) {
       if (d.contains("mesh_vertices")) {
         mesh.vertices = toPoints(d["mesh_vertices"], what + " mesh_vertices");
         const std::vector<Index> flat = toIndices(d["mesh_triangles"], what + " mesh_triangles", 2, 3);
-        for (std::size_t t = 0; t + 2 < flat.size(); t += 3) mesh.triangles.push_back({flat[t], flat[t + 1], flat[t + 2]});
+        for (std::size_t t = 0; t + 2 < flat.size(); t += 3)
+          mesh.triangles.push_back({flat[t], flat[t + 1], flat[t + 2]});
       }
       library.addItem(parent, name, shape, params, mesh);
     } else {
@@ -439,12 +446,13 @@ TagSet toTags(const py::handle& v) {
     for (const py::handle& e : py::reinterpret_borrow<py::sequence>(d["regions"])) {
       const py::dict o = asDict(e, "each region override");
       checkKeys(o, {"object", "polygon", "enabled", "composition", "weight_scale"}, "a region override");
-      if (!o.contains("object") || !o.contains("polygon")) throw InvalidInput("a region override needs 'object' and 'polygon'");
+      if (!o.contains("object") || !o.contains("polygon"))
+        throw InvalidInput("a region override needs 'object' and 'polygon'");
       RegionOverride r;
       if (!py::isinstance<py::str>(o["object"])) throw InvalidInput("a region override's object must be a name (str)");
       r.object = o["object"].cast<std::string>();
-      r.firstPolygon = static_cast<Index>(toWhole(o["polygon"], "the polygon of a region override of '" + r.object + "'", 0,
-                                                  kNoIndex - 1));
+      r.firstPolygon = static_cast<Index>(
+          toWhole(o["polygon"], "the polygon of a region override of '" + r.object + "'", 0, kNoIndex - 1));
       const std::string what = "the override of region " + r.object + ":" + std::to_string(r.firstPolygon);
       if (o.contains("enabled")) r.enabled = toBool(o["enabled"], what + " enabled");
       if (o.contains("composition")) r.composition = toComposition(o["composition"], what + " composition");

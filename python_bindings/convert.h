@@ -13,9 +13,9 @@
 #include "clutter/analysis.h"
 #include "clutter/context.h"
 #include "clutter/geometry.h"
-#include "clutter/physics.h"
 #include "clutter/library.h"
 #include "clutter/mesh.h"
+#include "clutter/physics.h"
 #include "clutter/tags.h"
 
 namespace clutter::bindings {

@@ -9,3 +9,6 @@ add_test(NAME batch
          COMMAND ${Python_EXECUTABLE} -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/batch)
 set_tests_properties(batch PROPERTIES ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;CLUTTER_BLENDER=${CLUTTER_BLENDER}"
                      TIMEOUT 600)
+# The formatting: C++ against .clang-format and Python against .flake8 (scripts/check_format.sh).
+add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
+set_tests_properties(format PROPERTIES TIMEOUT 120)

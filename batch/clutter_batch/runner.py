@@ -197,7 +197,8 @@ def _run_locked(man, scheduler, workers, client, out) -> Dict[str, Any]:
             reported = {r["name"] for r in rows}
             for job in todo:
                 if job.name not in reported:
-                    rows.append(dict(_lost_row(job, man.output, KeyboardInterrupt("interrupted")), outcome="interrupted"))
+                    lost = _lost_row(job, man.output, KeyboardInterrupt("interrupted"))
+                    rows.append(dict(lost, outcome="interrupted"))
         finally:
             if own_client is not None:
                 own_client.close()

@@ -30,6 +30,7 @@ INSTANCE_PASS = "instance_ids.png"
 LOG_TAIL_LINES = 30
 EXIT_USAGE = 2  # augment.py's bad-arguments code: trying again cannot help
 
+
 def _die_with_parent():
     """A preexec function that has the child killed when the worker process dies (Linux), so no
     Blender runs on after its worker; looked up before the fork, so the child only calls it."""

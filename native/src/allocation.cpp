@@ -48,7 +48,8 @@ std::vector<std::int64_t> allocateCounts(const std::vector<double>& rawWeights, 
   }
   std::vector<std::size_t> order(weights.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return remainder[a] > remainder[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return remainder[a] > remainder[b]; });
   // Floating error can leave `given` a unit off either way; the loop below settles it exactly.
   for (std::size_t k = 0; given < total; k = (k + 1) % order.size()) {
     if (weights[order[k]] > 0) {

@@ -64,9 +64,12 @@ Bounds furnitureBounds(const Region& region, const std::vector<Bounds>& objects,
 Bounds hemisphereBounds(HemisphereMode mode, const Region& region, const std::vector<Bounds>& objects,
                         const std::vector<bool>& joins, const Bounds& scene) {
   switch (mode) {
-    case HemisphereMode::Local: return region.bounds;
-    case HemisphereMode::Furniture: return furnitureBounds(region, objects, joins);
-    case HemisphereMode::Scene: return scene;
+    case HemisphereMode::Local:
+      return region.bounds;
+    case HemisphereMode::Furniture:
+      return furnitureBounds(region, objects, joins);
+    case HemisphereMode::Scene:
+      return scene;
   }
   return scene;
 }
@@ -218,8 +221,8 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
     AnalysedRegion& a = all[i];
     auto sampler = std::make_shared<RegionSampler>(objects[a.region.objectIndex].mesh, a.region);
     // Each region's stream depends on its stable id alone, not on scheduling.
-    Random random(deriveSeed(settings.seed, (static_cast<std::uint64_t>(a.region.objectIndex) << 32) |
-                                                a.region.firstPolygon));
+    Random random(
+        deriveSeed(settings.seed, (static_cast<std::uint64_t>(a.region.objectIndex) << 32) | a.region.firstPolygon));
     if (sampler->area() > 0) {
       const VisibilityQuery query{
           a.region.centroid,

@@ -42,10 +42,11 @@ std::pair<Body, SettleResult> fixedClutter(const Library& library, const std::st
   const double scale = length(columns[0]);
   // A Blender matrix_world is float32: 1e-4 of the scale is well above its rounding.
   const double slack = 1e-4 * scale, square = slack * scale;
-  const bool uniform = m[12] == 0 && m[13] == 0 && m[14] == 0 && m[15] == 1 && scale > 0 &&
-                       std::fabs(length(columns[1]) - scale) <= slack && std::fabs(length(columns[2]) - scale) <= slack &&
-                       std::fabs(dot(columns[0], columns[1])) <= square && std::fabs(dot(columns[1], columns[2])) <= square &&
-                       std::fabs(dot(columns[0], columns[2])) <= square && dot(cross(columns[0], columns[1]), columns[2]) > 0;
+  const bool uniform =
+      m[12] == 0 && m[13] == 0 && m[14] == 0 && m[15] == 1 && scale > 0 &&
+      std::fabs(length(columns[1]) - scale) <= slack && std::fabs(length(columns[2]) - scale) <= slack &&
+      std::fabs(dot(columns[0], columns[1])) <= square && std::fabs(dot(columns[1], columns[2])) <= square &&
+      std::fabs(dot(columns[0], columns[2])) <= square && dot(cross(columns[0], columns[1]), columns[2]) > 0;
   if (!uniform) throw InvalidInput(what + ": matrix must be a rotation times a uniform scale, then a translation");
   const Quat q = quatFromColumns(columns[0] * (1 / scale), columns[1] * (1 / scale), columns[2] * (1 / scale));
   const ItemBody body = itemBody(library, item, scale);

@@ -73,7 +73,9 @@ class EdgeTable {
 
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-  std::size_t slot(std::uint64_t key) const { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 32) & mask_; }
+  std::size_t slot(std::uint64_t key) const {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 32) & mask_;
+  }
   void grow() {
     std::vector<std::uint64_t> keys;
     std::vector<int> faces;
@@ -321,9 +323,9 @@ class HullBuilder {
   double eps_ = 0;    // in grid steps
   std::vector<Face> faces_;
   std::vector<int> visibleMark_;
-  std::vector<int> aliveIds_;                     // a superset of the live faces, compacted by each scan
-  EdgeTable edges_;                               // directed edge -> the face it bounds
-  std::vector<int> visible_, stack_;               // scratch of addPoint, kept for its capacity
+  std::vector<int> aliveIds_;         // a superset of the live faces, compacted by each scan
+  EdgeTable edges_;                   // directed edge -> the face it bounds
+  std::vector<int> visible_, stack_;  // scratch of addPoint, kept for its capacity
   std::vector<std::array<int, 2>> horizon_;
 };
 

@@ -18,7 +18,8 @@ void JobSettings::validate() const {
   analysis.validate();
   if (count.has_value() == volume.has_value()) throw InvalidInput("give exactly one of count and volume");
   if (count && (*count < 0 || *count > kMaxItemCount))
-    throw InvalidInput("count is " + std::to_string(*count) + "; it must lie in [0, " + std::to_string(kMaxItemCount) + "]");
+    throw InvalidInput("count is " + std::to_string(*count) + "; it must lie in [0, " + std::to_string(kMaxItemCount) +
+                       "]");
   if (volume && !(std::isfinite(*volume) && *volume >= 0)) throw InvalidInput("volume must be finite and >= 0");
   budgetFor(0.5, minimumBudget, maximumBudget);  // throws for bad bounds
   if (retries < 0) throw InvalidInput("retries must be >= 0");
@@ -45,9 +46,9 @@ double neighbourhoodCell(const Library& library, const Scale& worldScale) {
 }
 
 using Clock = std::chrono::steady_clock;
-constexpr int kFullAfter = 3;     // items in a row with no pose before a region counts as full
-constexpr int kFinalPasses = 2;   // settles after the first final settle
-constexpr int kFitSamples = 64;         // points that find a region's widest inscribed circle
+constexpr int kFullAfter = 3;          // items in a row with no pose before a region counts as full
+constexpr int kFinalPasses = 2;        // settles after the first final settle
+constexpr int kFitSamples = 64;        // points that find a region's widest inscribed circle
 constexpr std::size_t kFallbacks = 4;  // other regions an item may go to (see the placement loop)
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
@@ -90,7 +91,8 @@ void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObjec
       const Vec3 p = r.sampler->sample(random);
       across = std::max(across, 2 * shape.nearestEdge(p.x, p.y, nullptr));
     }
-    const double along = std::hypot(r.region.bounds.max.x - r.region.bounds.min.x, r.region.bounds.max.y - r.region.bounds.min.y);
+    const double along =
+        std::hypot(r.region.bounds.max.x - r.region.bounds.min.x, r.region.bounds.max.y - r.region.bounds.min.y);
     const bool fits = std::any_of(items.begin(), items.end(), [&](int item) {
       Vec3 s = library.shape(item).size * (settings.weighting.sceneScale / library.resolve(item).notionalScale);
       std::array<double, 3> d{s.x, s.y, s.z};
@@ -101,7 +103,6 @@ void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObjec
   }
   moveDropped(analysis);
 }
-
 
 namespace {
 
@@ -153,8 +154,8 @@ void allocateAmounts(JobResult& result, const Library& library, const JobSetting
     std::int64_t count = *settings.count;
     if (count > capacity) {
       result.warnings.push_back("count " + std::to_string(count) + " is more than the regions can hold (at most " +
-                                std::to_string(capacity) + " of this library's items), so " +
-                                std::to_string(capacity) + " are placed at most");
+                                std::to_string(capacity) + " of this library's items), so " + std::to_string(capacity) +
+                                " are placed at most");
       count = capacity;
     }
     counts = allocateCounts(weights, count);
@@ -176,12 +177,13 @@ std::vector<ItemJob> drawJobs(JobResult& result, const std::vector<SceneObject>&
     const ResolvedComposition composition = tags.compositionFor(object, region.region.firstPolygon, library);
     auto fits = [&](int item) { return scale.fitsUnder(item, region.clearance); };
     Random random(deriveSeed(settings.analysis.seed, 0x5EED0000ull + r));
-    const std::vector<Draw> draws = counts.empty()
-                                        ? drawItemsByVolume(composition, library, volumes[r], random, fits)
-                                        : drawItems(composition, library, static_cast<std::size_t>(counts[r]), random, fits);
+    const std::vector<Draw> draws =
+        counts.empty() ? drawItemsByVolume(composition, library, volumes[r], random, fits)
+                       : drawItems(composition, library, static_cast<std::size_t>(counts[r]), random, fits);
     const std::size_t wanted = counts.empty() ? draws.size() : static_cast<std::size_t>(counts[r]);
     for (std::size_t k = draws.size(); k < wanted; ++k)
-      result.rejected.push_back({"", object, region.region.firstPolygon, "no item of the composition fits the clearance"});
+      result.rejected.push_back(
+          {"", object, region.region.firstPolygon, "no item of the composition fits the clearance"});
     // Budget per batch from its neatness O_N = mean(C_N) * F_N.
     std::map<int, std::pair<double, int>> neatness;
     for (const Draw& d : draws) {
@@ -191,7 +193,8 @@ std::vector<ItemJob> drawJobs(JobResult& result, const std::vector<SceneObject>&
     }
     for (const Draw& d : draws) {
       const auto& n = neatness[d.batch];
-      jobs.push_back({r, d, budgetFor(n.first / n.second * tag.neatness, settings.minimumBudget, settings.maximumBudget)});
+      jobs.push_back(
+          {r, d, budgetFor(n.first / n.second * tag.neatness, settings.minimumBudget, settings.maximumBudget)});
     }
   }
   return jobs;
@@ -204,10 +207,17 @@ class PlacementPass {
   PlacementPass(JobResult& result, PhysicsWorld& world, Placer& placer, const PlacementSettings& placement,
                 const std::vector<SceneObject>& furniture, const Library& library, const TagSet& tags,
                 const JobSettings& settings, const ItemScale& scale)
-      : result_(result), world_(world), placer_(placer), placement_(placement), furniture_(furniture),
-        library_(library), settings_(settings), scale_(scale) {
+      : result_(result),
+        world_(world),
+        placer_(placer),
+        placement_(placement),
+        furniture_(furniture),
+        library_(library),
+        settings_(settings),
+        scale_(scale) {
     const std::vector<AnalysedRegion>& regions = result.analysis.regions;
-    for (const AnalysedRegion& r : regions) sites_.push_back({&r.region, r.sampler.get(), regionShape(r.region), r.clearance});
+    for (const AnalysedRegion& r : regions)
+      sites_.push_back({&r.region, r.sampler.get(), regionShape(r.region), r.clearance});
     misses_.assign(regions.size(), 0);
     foreignMisses_ = misses_;
     for (const AnalysedRegion& r : regions) freeArea_.push_back(r.region.area);
@@ -222,12 +232,12 @@ class PlacementPass {
   void place(std::size_t j, const ItemJob& job, Context* context) {
     std::vector<std::size_t> freest(freeArea_.size());
     for (std::size_t r = 0; r < freest.size(); ++r) freest[r] = r;
-    std::stable_sort(freest.begin(), freest.end(), [&](std::size_t a, std::size_t b) { return freeArea_[a] > freeArea_[b]; });
+    std::stable_sort(freest.begin(), freest.end(),
+                     [&](std::size_t a, std::size_t b) { return freeArea_[a] > freeArea_[b]; });
     std::vector<std::size_t> tries{job.region};
     for (std::size_t r : freest)
       if (tries.size() <= kFallbacks && r != job.region && misses_[r] < kFullAfter && foreignMisses_[r] < kFullAfter &&
-          holds(r, job.draw.item) &&
-          scale_.fitsUnder(job.draw.item, result_.analysis.regions[r].clearance))
+          holds(r, job.draw.item) && scale_.fitsUnder(job.draw.item, result_.analysis.regions[r].clearance))
         tries.push_back(r);
     std::string lastReason;
     bool placed = false;
@@ -359,8 +369,8 @@ void settleAndWrite(JobResult& result, PhysicsWorld& world, const std::vector<in
   for (std::size_t i = 0; i < result.placed.size(); ++i) {
     PlacedRecord& record = result.placed[i];
     if (removed[static_cast<std::size_t>(worldIds[i])]) {
-      result.rejected.push_back({record.itemPath, record.regionObject, record.regionPolygon,
-                                 "did not come to rest in the final settle"});
+      result.rejected.push_back(
+          {record.itemPath, record.regionObject, record.regionPolygon, "did not come to rest in the final settle"});
       continue;
     }
     record.pose = world.itemPose(worldIds[i]);
@@ -375,7 +385,8 @@ void settleAndWrite(JobResult& result, PhysicsWorld& world, const std::vector<in
                               " items moved in the final settle, and came to rest where they are written");
   const std::size_t dropped = std::count(removed.begin(), removed.end(), 1);
   if (dropped)
-    result.warnings.push_back(std::to_string(dropped) + " items did not come to rest in the final settle and were removed");
+    result.warnings.push_back(std::to_string(dropped) +
+                              " items did not come to rest in the final settle and were removed");
 }
 
 JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const Library& library, const TagSet& tags,

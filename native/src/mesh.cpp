@@ -32,21 +32,21 @@ void PolygonMesh::validate(const std::string& name) const {
   const std::size_t n = vertices.size();
   for (std::size_t p = 0; p < loopStart.size(); ++p) {
     if (loopTotal[p] < 3)
-      fail(name, "polygon " + std::to_string(p) + " has " + std::to_string(loopTotal[p]) +
-                     " corners; at least 3 are needed");
+      fail(name,
+           "polygon " + std::to_string(p) + " has " + std::to_string(loopTotal[p]) + " corners; at least 3 are needed");
     if (static_cast<std::uint64_t>(loopStart[p]) + loopTotal[p] > loops.size())
-      fail(name, "polygon " + std::to_string(p) + " refers to loops beyond the " +
-                     std::to_string(loops.size()) + " given");
+      fail(name,
+           "polygon " + std::to_string(p) + " refers to loops beyond the " + std::to_string(loops.size()) + " given");
   }
   for (std::size_t i = 0; i < loops.size(); ++i)
     if (loops[i] >= n)
-      fail(name, "loop " + std::to_string(i) + " refers to vertex " + std::to_string(loops[i]) +
-                     " but there are " + std::to_string(n) + " vertices");
+      fail(name, "loop " + std::to_string(i) + " refers to vertex " + std::to_string(loops[i]) + " but there are " +
+                     std::to_string(n) + " vertices");
   for (std::size_t t = 0; t < triangles.size(); ++t)
     for (Index v : triangles[t])
       if (v >= n)
-        fail(name, "triangle " + std::to_string(t) + " refers to vertex " + std::to_string(v) +
-                       " but there are " + std::to_string(n) + " vertices");
+        fail(name, "triangle " + std::to_string(t) + " refers to vertex " + std::to_string(v) + " but there are " +
+                       std::to_string(n) + " vertices");
 }
 
 Bounds PolygonMesh::bounds() const {
@@ -123,7 +123,14 @@ void splitConvex(const Ring& ring, Emit&& emit) {
 class EarClipper {
  public:
   EarClipper(const std::vector<double>& u, const std::vector<double>& v, double sign, const Context* context)
-      : u_(u), v_(v), sign_(sign), context_(context), n_(u.size()), prev_(n_), next_(n_), reflex_(n_, 0),
+      : u_(u),
+        v_(v),
+        sign_(sign),
+        context_(context),
+        n_(u.size()),
+        prev_(n_),
+        next_(n_),
+        reflex_(n_, 0),
         leaf_(n_, -1) {
     for (std::size_t i = 0; i < n_; ++i) {
       prev_[i] = (i + n_ - 1) % n_;
@@ -140,7 +147,7 @@ class EarClipper {
   template <class Emit>
   void run(Emit&& emit) {
     std::size_t left = n_, ear = 0, stop = ear, polls = 0;
-    bool relaxed = false;  // after a full turn finds no ear: flat (collinear) corners may go too
+    bool relaxed = false;             // after a full turn finds no ear: flat (collinear) corners may go too
     while (left > 3 && live() > 0) {  // with no reflex corner left, the rest is convex
       if (++polls % 1024 == 0) checkCancelled(context_);
       const std::size_t a = prev_[ear], c = next_[ear];
@@ -168,10 +175,10 @@ class EarClipper {
 
  private:
   struct Node {
-    double lo[2], hi[2];   // box of its corners
+    double lo[2], hi[2];     // box of its corners
     std::size_t begin, end;  // its corners in order_
     int parent, left = -1, right = -1;
-    std::size_t live;      // of them still reflex
+    std::size_t live;  // of them still reflex
   };
   static constexpr std::size_t kLeafSize = 8;
 
@@ -197,7 +204,8 @@ class EarClipper {
     const bool alongU = nodes_[id].hi[0] - nodes_[id].lo[0] >= nodes_[id].hi[1] - nodes_[id].lo[1];
     const std::vector<double>& key = alongU ? u_ : v_;
     const std::size_t mid = begin + (end - begin) / 2;
-    std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(begin), order_.begin() + static_cast<std::ptrdiff_t>(mid),
+    std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(begin),
+                     order_.begin() + static_cast<std::ptrdiff_t>(mid),
                      order_.begin() + static_cast<std::ptrdiff_t>(end),
                      [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
     const int l = build(begin, mid, id), r = build(mid, end, id);
@@ -242,7 +250,8 @@ class EarClipper {
   void unmark(std::size_t i) {
     if (!reflex_[i]) return;
     reflex_[i] = 0;
-    for (int n = leaf_[i]; n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) --nodes_[static_cast<std::size_t>(n)].live;
+    for (int n = leaf_[i]; n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent)
+      --nodes_[static_cast<std::size_t>(n)].live;
   }
 
   // A reflex corner only turns convex (or straight) as its neighbours are clipped; it then
@@ -258,9 +267,9 @@ class EarClipper {
   const std::size_t n_;
   std::vector<std::size_t> prev_, next_;
   std::vector<char> reflex_;
-  std::vector<int> leaf_;            // per corner: its k-d tree leaf, while reflex
-  std::vector<std::size_t> order_;   // the reflex corners, as the tree splits them
-  std::vector<Node> nodes_;          // 0 is the root
+  std::vector<int> leaf_;           // per corner: its k-d tree leaf, while reflex
+  std::vector<std::size_t> order_;  // the reflex corners, as the tree splits them
+  std::vector<Node> nodes_;         // 0 is the root
   std::vector<int> stack_;
 };
 
@@ -346,7 +355,7 @@ std::vector<Index> weldVertices(const std::vector<Vec3>& vertices, double tolera
            static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full ^
            static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull;
   };
-  detail::KeyTable heads(n);                 // cell -> most recent representative in it
+  detail::KeyTable heads(n);                   // cell -> most recent representative in it
   std::vector<Index> nextInCell(n, kNoIndex);  // chain of representatives sharing a cell key
   const double tol2 = tolerance * tolerance;
   for (std::size_t i = 0; i < n; ++i) {

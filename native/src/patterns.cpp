@@ -158,8 +158,7 @@ BatchOrientation batchOrientation(const std::vector<Quat>& batch) {
 double orientationConformity(const Quat& rotation, const BatchOrientation& batch) {
   if (batch.items == 0) return 1.0;
   const Vec3 up = rotation.conjugate().rotate(kWorldUp);
-  const double upScore =
-      length(batch.meanUp) > kTiny ? clamp01(0.5 * (1.0 + dot(up, normalized(batch.meanUp)))) : 0.5;
+  const double upScore = length(batch.meanUp) > kTiny ? clamp01(0.5 * (1.0 + dot(up, normalized(batch.meanUp)))) : 0.5;
   return clamp01(upScore * phaseAgreement(halfTurnYaw(rotation), batch.meanYaw));
 }
 

@@ -50,7 +50,9 @@ class OdeCall {
 // Marks a collide or a step; left by an exception, the mark stays, as the lock it stands for may.
 struct OdeLocked {
   explicit OdeLocked(OdeState& state) : state_(state) { state_.locked = true; }
-  ~OdeLocked() { if (!state_.broken) state_.locked = false; }
+  ~OdeLocked() {
+    if (!state_.broken) state_.locked = false;
+  }
   OdeLocked(const OdeLocked&) = delete;
   OdeLocked& operator=(const OdeLocked&) = delete;
 
@@ -75,8 +77,8 @@ void initPhysicsForThread() {
   }
 }
 
-using detail::boxBounds;
 using detail::bodyPose;
+using detail::boxBounds;
 using detail::boxPose;
 using detail::cylinderTurn;
 using detail::expanded;
@@ -178,9 +180,11 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
     const OdeLocked lock(ode);
     deepest = 0;
     dSpaceCollide(dynamicSpace, this, nearCallback);
-    dSpaceCollide2(reinterpret_cast<dGeomID>(dynamicSpace), reinterpret_cast<dGeomID>(furnitureSpace), this, nearCallback);
+    dSpaceCollide2(reinterpret_cast<dGeomID>(dynamicSpace), reinterpret_cast<dGeomID>(furnitureSpace), this,
+                   nearCallback);
     if (dSpaceGetNumGeoms(contextSpace) > 0)
-      dSpaceCollide2(reinterpret_cast<dGeomID>(dynamicSpace), reinterpret_cast<dGeomID>(contextSpace), this, nearCallback);
+      dSpaceCollide2(reinterpret_cast<dGeomID>(dynamicSpace), reinterpret_cast<dGeomID>(contextSpace), this,
+                     nearCallback);
   }
 
   // Steps until every body rests, the first body falls below `giveUpBelow` or is `lost`, or the
@@ -222,7 +226,8 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
       bool still = calm > 0;
       for (std::size_t k = 0; still && k < bodies.size(); ++k) {
         const Pose now = bodyPose(bodies[k]);
-        still = length(now.position - anchors[k].position) <= drift && now.rotation.angleTo(anchors[k].rotation) <= turn;
+        still =
+            length(now.position - anchors[k].position) <= drift && now.rotation.angleTo(anchors[k].rotation) <= turn;
       }
       if (!still) {
         for (std::size_t k = 0; k < bodies.size(); ++k) anchors[k] = bodyPose(bodies[k]);
@@ -249,8 +254,8 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
   Impl& w = *impl_;
   w.settings = settings;
   const OdeCall call(w.ode);
-  if (!(settings.timeStep > 0) || settings.maxSteps < 1 || settings.contactsPerPair < 1 ||
-      !(settings.gridCell > 0) || !std::isfinite(settings.gridCell))
+  if (!(settings.timeStep > 0) || settings.maxSteps < 1 || settings.contactsPerPair < 1 || !(settings.gridCell > 0) ||
+      !std::isfinite(settings.gridCell))
     throw InvalidInput("physics settings: time step, step limit, contacts per pair and grid cell must be positive");
   w.world = dWorldCreate();
   dWorldSetGravity(w.world, 0, 0, -9.81);
@@ -413,7 +418,8 @@ double PhysicsWorld::contactDepth(int id, const Vec3& offset) {
   double deepest = -1;
   auto touch = [&](dGeomID other) {
     const int n = dCollide(probe, other, static_cast<int>(w.scratch.size()), &w.scratch[0].geom, sizeof(dContact));
-    for (int i = 0; i < n; ++i) deepest = std::max(deepest, static_cast<double>(w.scratch[static_cast<std::size_t>(i)].geom.depth));
+    for (int i = 0; i < n; ++i)
+      deepest = std::max(deepest, static_cast<double>(w.scratch[static_cast<std::size_t>(i)].geom.depth));
   };
   for (int i = 0; i < dSpaceGetNumGeoms(w.furnitureSpace); ++i) touch(dSpaceGetGeom(w.furnitureSpace, i));
   for (int other : w.near(expanded(boxBounds(shifted.box), 0.01))) {

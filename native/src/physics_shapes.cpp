@@ -36,9 +36,15 @@ PlacedItem makeItem(const Body& body, const Pose& at, CollisionShape shape) {
   poseItem(item, at);
   item.collider = body.collider;
   switch (shape) {
-    case CollisionShape::Box: item.kind = ColliderKind::Box; break;
-    case CollisionShape::ConvexHull: item.kind = ColliderKind::Hull; break;
-    case CollisionShape::Auto: item.kind = body.collider.kind; break;
+    case CollisionShape::Box:
+      item.kind = ColliderKind::Box;
+      break;
+    case CollisionShape::ConvexHull:
+      item.kind = ColliderKind::Hull;
+      break;
+    case CollisionShape::Auto:
+      item.kind = body.collider.kind;
+      break;
   }
   // Lying, a round item rests as its hull does (a can's rims, a jar's wider lid), which is
   // how Bullet will see it; standing, the cylinder gives its base several contacts.

@@ -11,9 +11,7 @@ namespace clutter::detail {
 PlacedItems::CellSpan PlacedItems::span(const Bounds& b) const {
   const double c = gridCell;
   // Clamped first, so that no bound casts out of range (nor a NaN to anything).
-  auto cell = [c](double v) {
-    return static_cast<std::int64_t>(std::floor(std::clamp(v / c, -1e15, 1e15)));
-  };
+  auto cell = [c](double v) { return static_cast<std::int64_t>(std::floor(std::clamp(v / c, -1e15, 1e15))); };
   CellSpan s{cell(b.min.x), cell(b.max.x), cell(b.min.y), cell(b.max.y), false};
   s.small = s.x1 - s.x0 < kMaxCells && s.y1 - s.y0 < kMaxCells && (s.x1 - s.x0 + 1) * (s.y1 - s.y0 + 1) <= kMaxCells;
   return s;

@@ -43,7 +43,7 @@ constexpr double kRestingTilt = 0.12;
 constexpr int kFootprintSamples = 5;  // per side
 // The base, as the judge sees it: the item's lowest 3 mm, held where something lies within 5 mm.
 constexpr double kBaseBand = 0.003, kBaseGap = 0.005;
-constexpr int kBaseSamples = 7;  // per side
+constexpr int kBaseSamples = 7;       // per side
 constexpr double kMinTipDegrees = 5;  // the judge's Bullet tilt allowance
 // A narrow item's centre this share of its half width inside its support (minSupportMargin where
 // that is less): a pencil on its hexagon's face rests 2.6 mm inside; a pen on its clip and body
@@ -156,8 +156,7 @@ ItemBody itemBody(const Library& library, int item, double scale) {
   body.collider = facts.collider;
   body.collider.radius *= scale;
   body.collider.massCentre = body.collider.massCentre * scale;
-  for (std::size_t face = 0; face < 6; ++face)
-    body.carries[face] = body.params.carries.value_or(facts.carries[face]);
+  for (std::size_t face = 0; face < 6; ++face) body.carries[face] = body.params.carries.value_or(facts.carries[face]);
   return body;
 }
 
@@ -236,7 +235,7 @@ std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSi
     support = cornered;
     carried = cornerCarries;
   }
-  if (!carried) return std::nullopt;  // on a glass, a bottle or anything else that carries nothing
+  if (!carried) return std::nullopt;            // on a glass, a bottle or anything else that carries nothing
   if (!std::isfinite(support)) support = base;  // nothing below: it will fall, and scoring says so
   if (support + 2 * hz > ceiling) return std::nullopt;
   body.box.centre.z = support + hz + kSpawnGap;
@@ -259,7 +258,8 @@ bool Placer::stands(const Landing& landing, const RegionSite& site) {
 }
 
 PatternScores Placer::scoreWhere(const ItemBody& item, const RegionSite& site, const BatchState& batch,
-                                 const OrientedBox& box, const std::vector<Movement>& moved, std::optional<Vec3>& away) {
+                                 const OrientedBox& box, const std::vector<Movement>& moved,
+                                 std::optional<Vec3>& away) {
   const PatternWeights& w = item.params.patterns;
   PatternScores s;
   s.containment = patterns::containment(box, site.shape);
@@ -287,7 +287,8 @@ void Placer::scoreHow(const ItemBody& item, const BatchState& batch, const Quat&
                       const std::optional<Vec3>& away, PatternScores& s) {
   const PatternWeights& w = item.params.patterns;
   s.defaultOrientation = patterns::defaultOrientation(rotation);
-  if (w.orientationConformity > 0) s.orientationConformity = patterns::orientationConformity(rotation, batch.orientation());
+  if (w.orientationConformity > 0)
+    s.orientationConformity = patterns::orientationConformity(rotation, batch.orientation());
   if (w.facing > 0 && item.params.facingAxis >= 0) {
     static const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     s.facing = patterns::facing(rotation, axes[item.params.facingAxis], away);
@@ -424,13 +425,15 @@ bool Placer::staysPut(const ItemBody& item, const SettleResult& settled, double 
   const Vec3 axis = unitAxis(largestAxis(h));
   for (const double sign : {1.0, -1.0}) {
     Body nudged;
-    nudged.box = {settled.pose.position + Vec3{0, 0, kSpawnGap}, settled.pose.rotation *
-                  Quat::fromAxisAngle(axis, sign * kNudgeDegrees * M_PI / 180.0), item.halfExtents};
+    nudged.box = {settled.pose.position + Vec3{0, 0, kSpawnGap},
+                  settled.pose.rotation * Quat::fromAxisAngle(axis, sign * kNudgeDegrees * M_PI / 180.0),
+                  item.halfExtents};
     nudged.hull = item.hull;
     nudged.collider = item.collider;
     nudged.carries = item.carries;
     const SettleResult again = world_.settle(nudged, fallen, context_);
-    if (!again.rested || again.pose.rotation.angleTo(settled.pose.rotation) > kNudgeDegrees * M_PI / 180.0) return false;
+    if (!again.rested || again.pose.rotation.angleTo(settled.pose.rotation) > kNudgeDegrees * M_PI / 180.0)
+      return false;
   }
   return true;
 }
@@ -610,7 +613,8 @@ PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, co
   const ItemBody& item = varied ? *varied : given;
   Random random(seed);
   predictions_ = 0;
-  Search search{this, &item, &site, &batch, &random, site.region->bounds, settings_.screening, {}, 0, pool_.get(), false, {}, context};
+  Search search{this, &item,       &site, &batch, &random, site.region->bounds, settings_.screening, {},
+                0,    pool_.get(), false, {},     context};
   // Made with its first set: adding one to an empty array memcpy's from a null pointer
   // (GAAllele.C:478), undefined behaviour that UBSan reports (scripts/test.sh --sanitize).
   GARealAlleleSetArray alleles(GARealAlleleSet(0.0f, static_cast<float>(search.area.max.x - search.area.min.x)));
@@ -710,8 +714,8 @@ PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, co
       return a.evaluation.fitness > b.evaluation.fitness;
     });
     // The share is of the candidates actually scored (GAlib rescored fewer than the budget).
-    const int fill = std::clamp(out.candidatesEvaluated / share, std::min(settings_.minSettles, out.candidatesEvaluated),
-                                settings_.maxSettles);
+    const int fill = std::clamp(out.candidatesEvaluated / share,
+                                std::min(settings_.minSettles, out.candidatesEvaluated), settings_.maxSettles);
     std::size_t next = 0;
     for (int limit = fill; out.candidatesSettled < limit && next < seen.size() && !hopeless(); ++next) {
       checkCancelled(context);
@@ -723,7 +727,8 @@ PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, co
       if (out.candidatesSettled == limit && !out.placed && limit == fill) limit += std::max(1, fill / 2);
     }
   }
-  if (!out.placed && out.reason.empty()) out.reason = seen.empty() ? "no pose fits under what is above" : "no pose where it stands";
+  if (!out.placed && out.reason.empty())
+    out.reason = seen.empty() ? "no pose fits under what is above" : "no pose where it stands";
   if (out.placed) out.spawn.hull = item.hull;  // for the commit
   if (out.placed) out.reason.clear();
   out.scale = item.scale;

@@ -11,8 +11,8 @@ namespace {
 
 // Chains a region's boundary half-edges into closed loops of welded vertex ids.
 std::vector<std::vector<Vec3>> boundaryLoops(const PolygonMesh& mesh, const EdgeMesh& edges,
-                                             const std::vector<Index>& polygons,
-                                             const std::vector<int>& regionOfFace, int region) {
+                                             const std::vector<Index>& polygons, const std::vector<int>& regionOfFace,
+                                             int region) {
   std::vector<Index> boundary;
   for (Index p : polygons)
     for (Index h = edges.firstHalfEdge(p); h < edges.faceEnd(p); ++h) {
@@ -25,8 +25,7 @@ std::vector<std::vector<Vec3>> boundaryLoops(const PolygonMesh& mesh, const Edge
     }
   // Outgoing boundary half-edges by start vertex, sorted so that the walk is deterministic.
   std::sort(boundary.begin(), boundary.end(), [&](Index a, Index b) {
-    return edges.halfEdgeFrom(a) != edges.halfEdgeFrom(b) ? edges.halfEdgeFrom(a) < edges.halfEdgeFrom(b)
-                                                          : a < b;
+    return edges.halfEdgeFrom(a) != edges.halfEdgeFrom(b) ? edges.halfEdgeFrom(a) < edges.halfEdgeFrom(b) : a < b;
   });
   auto firstFrom = [&](Index v) {
     return std::lower_bound(boundary.begin(), boundary.end(), v,
@@ -74,10 +73,9 @@ std::vector<std::vector<Vec3>> boundaryLoops(const PolygonMesh& mesh, const Edge
 
 }  // namespace
 
-std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, Index objectIndex,
-                                double phiRadians, const Context* context) {
-  if (!(phiRadians > 0 && phiRadians < M_PI / 2))
-    throw InvalidInput("phi must lie strictly between 0 and 90 degrees");
+std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, Index objectIndex, double phiRadians,
+                                const Context* context) {
+  if (!(phiRadians > 0 && phiRadians < M_PI / 2)) throw InvalidInput("phi must lie strictly between 0 and 90 degrees");
   const std::size_t faces = mesh.polygonCount();
   const double cosPhi = std::cos(phiRadians);
   // acos(n . up) < phi  <=>  n.z > cos(phi), for a unit normal n.

@@ -11,13 +11,13 @@ namespace clutter {
 
 namespace {
 
-constexpr int kCoverGrid = 16;           // cells a side over a footprint
+constexpr int kCoverGrid = 16;  // cells a side over a footprint
 // A round item's ends, within 2% of its length, reach this share of its radius for a cylinder.
 // Measured: a tumbler 0.94 and 1.0; a jar 0.73 (its foot), a can 0.80 and 0.42 (its rims), a
 // fruit bowl 0.88 and 0.85, a wine glass 0.86 and 0.65: their hulls say how they stand.
-constexpr double kMinEnclosed = 0.01;   // of the hull's volume, for a mesh's own volume centre
+constexpr double kMinEnclosed = 0.01;  // of the hull's volume, for a mesh's own volume centre
 constexpr double kEndBand = 0.02, kEndWidth = 0.9;
-constexpr double kFlatCosine = 0.94;     // a face within 20 degrees of the side's direction
+constexpr double kFlatCosine = 0.94;  // a face within 20 degrees of the side's direction
 // and this near the top: 2% of the item's largest extent, at most 3 mm (library units are metres
 // for real models). 1 cm let a keyboard's stepped rows of keys pass as a flat top, and a tray
 // on them floated 4 mm over the keys.
@@ -144,10 +144,9 @@ ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hullPoints, c
   }
   for (int face = 0; face < 6; ++face) {
     const int up = axes[face], opposite = face % 2 == 0 ? face + 1 : face - 1;
-    facts.carries[static_cast<std::size_t>(face)] =
-        facts.topCover[static_cast<std::size_t>(face)] >= kCarryCover &&
-        facts.topCover[static_cast<std::size_t>(opposite)] >= kCarryCover &&
-        size[up] <= std::min(size[(up + 1) % 3], size[(up + 2) % 3]);
+    facts.carries[static_cast<std::size_t>(face)] = facts.topCover[static_cast<std::size_t>(face)] >= kCarryCover &&
+                                                    facts.topCover[static_cast<std::size_t>(opposite)] >= kCarryCover &&
+                                                    size[up] <= std::min(size[(up + 1) % 3], size[(up + 2) % 3]);
   }
   return facts;
 }

@@ -75,8 +75,8 @@ std::vector<bool> findRoomShells(const std::vector<Bounds>& objects, double tole
   for (std::size_t i = 0; i < n; ++i) {
     const Bounds& s = objects[i];
     if (s.empty() || shell[i]) continue;
-    const bool overFloor = std::any_of(floors.begin(), floors.end(),
-                                       [&](std::size_t f) { return holdsXY(s, objects[f], tolerance); });
+    const bool overFloor =
+        std::any_of(floors.begin(), floors.end(), [&](std::size_t f) { return holdsXY(s, objects[f], tolerance); });
     if (overFloor &&
         holdsMost(i, [&](const Bounds& b) { return b.max.z <= s.min.z + tolerance && holdsXY(s, b, tolerance); })) {
       shell[i] = true;

@@ -64,9 +64,11 @@ ResolvedComposition resolveComposition(const Composition& composition, const std
     out.weights.push_back(weight);
     largest = std::fmax(largest, weight);
   }
-  if (!(largest > 0)) throw InvalidInput("tag '" + tagName + "': every composition weight is 0, so nothing can be drawn");
+  if (!(largest > 0))
+    throw InvalidInput("tag '" + tagName + "': every composition weight is 0, so nothing can be drawn");
   if (!anyDrawable)
-    throw InvalidInput("tag '" + tagName + "': no class of its composition has an item it can draw (no items, or "
+    throw InvalidInput("tag '" + tagName +
+                       "': no class of its composition has an item it can draw (no items, or "
                        "every edge weight 0)");
   // Summed over the largest, so that weights near the largest double cannot sum to infinity.
   double sum = 0;
@@ -109,7 +111,8 @@ void TagSet::warnUnmatched(const std::vector<SceneObject>& objects, const SceneA
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < objects.size(); ++i) index[objects[i].name] = i;
   for (const auto& [name, tag] : objectTags)
-    if (!index.count(name)) warnings.push_back("the tag of '" + name + "' matches no object of the scene; it is unused");
+    if (!index.count(name))
+      warnings.push_back("the tag of '" + name + "' matches no object of the scene; it is unused");
   for (const RegionOverride& o : regionOverrides) {
     const auto it = index.find(o.object);
     if (it == index.end()) {
@@ -121,8 +124,8 @@ void TagSet::warnUnmatched(const std::vector<SceneObject>& objects, const SceneA
       for (const AnalysedRegion& r : *list)
         found |= r.region.objectIndex == it->second && r.region.firstPolygon == o.firstPolygon;
     if (!found)
-      warnings.push_back(overrideName(o) + " matches no region: no region of '" + o.object +
-                         "' has polygon " + std::to_string(o.firstPolygon) + " as its lowest; it is unused");
+      warnings.push_back(overrideName(o) + " matches no region: no region of '" + o.object + "' has polygon " +
+                         std::to_string(o.firstPolygon) + " as its lowest; it is unused");
   }
 }
 
@@ -131,8 +134,7 @@ ResolvedComposition TagSet::compositionFor(const std::string& object, Index firs
   std::vector<std::string> given;  // by validate, once per tag; a region must not repeat them
   const RegionOverride* o = overrideFor(object, firstPolygon);
   if (o && o->composition) return resolveComposition(*o->composition, overrideName(*o), library, given);
-  return resolveComposition(tagFor(object).composition, objectTags.count(object) ? object : "default", library,
-                            given);
+  return resolveComposition(tagFor(object).composition, objectTags.count(object) ? object : "default", library, given);
 }
 
 void applyTags(SceneAnalysis& analysis, const std::vector<SceneObject>& objects, const TagSet& tags,

@@ -38,8 +38,8 @@ def test_progress_rewrites_one_line_on_a_terminal_and_prints_changes_elsewhere()
     for done in (0, 0, 1, 1, 3):
         p.show(done, 0)
     p.show(3, 0, final=True)
-    assert [line.split(",")[0] for line in log.getvalue().splitlines()] == ["batch: 0 done", "batch: 1 done",
-                                                                           "batch: 3 done"]
+    shown = [line.split(",")[0] for line in log.getvalue().splitlines()]
+    assert shown == ["batch: 0 done", "batch: 1 done", "batch: 3 done"]
 
 
 def test_summary_lists_every_job(tmp_path):

@@ -136,7 +136,7 @@ TEST(RoomShells, BookcaseAgainstTheWallsOfAClosedRoomKeepsItsOpenShelves) {
 
 TEST(RoomShells, ClosedCabinetWithSeparateDoorAndDrawersHidesItsInsides) {
   const std::vector<std::vector<SceneObject>> scenes{
-      test::closedCabinet(0.5, 1.0),                                 // open space
+      test::closedCabinet(0.5, 1.0),                                   // open space
       test::closedCabinet(0.5, 1.0) + std::vector{test::roomShell()},  // a room with a ceiling
       test::closedCabinet(0.5, 1.0) + test::roomSlabs(),
       test::closedCabinet(0.5, 1.0, 0.0) + std::vector{test::roomShell()},  // the door an obstacle
@@ -256,9 +256,10 @@ std::vector<SceneObject> wardrobe(bool boards) {
   std::vector<SceneObject> out{{"wardrobe", carcass, 1.0}};
   for (int k = 0; k < 4; ++k) {
     const double z = 0.1 + 0.25 * k;
-    out.push_back({"part_" + std::to_string(k),
-                   boards ? test::box({0.02, 0.02, z}, {1.98, 0.63, z + 0.02}) : test::box({0.03, 0, z}, {1.97, 0.6, z + 0.22}),
-                   1.0});
+    out.push_back(
+        {"part_" + std::to_string(k),
+         boards ? test::box({0.02, 0.02, z}, {1.98, 0.63, z + 0.02}) : test::box({0.03, 0, z}, {1.97, 0.6, z + 0.22}),
+         1.0});
   }
   for (int k = 0; k < 2; ++k)
     out.push_back({"door_" + std::to_string(k), test::box({k * 1.0, -0.02, 1.1}, {k * 1.0 + 1.0, 0, 2.38}), 1.0});

@@ -59,7 +59,8 @@ TEST(FixedClutter, OtherMatricesAndUnknownItemsAreInvalidInput) {
       fixedClutter(lib, "books/novel", m, "fixed item 7 ('books/novel')");
       ADD_FAILURE() << "accepted";
     } catch (const InvalidInput& e) {
-      EXPECT_NE(std::string(e.what()).find("fixed item 7 ('books/novel'): matrix must be"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("fixed item 7 ('books/novel'): matrix must be"), std::string::npos)
+          << e.what();
     }
   }
 }

@@ -199,8 +199,8 @@ TEST(Hull, ConvexPolygonsOverlap2D) {
   const std::vector<std::array<double, 2>> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   EXPECT_TRUE(convexPolygonsOverlap2D(square, {{0.5, 0.5}, {1.5, 0.5}, {1.5, 1.5}, {0.5, 1.5}}));
   EXPECT_TRUE(convexPolygonsOverlap2D(square, {{0.4, 0.4}, {0.6, 0.4}, {0.6, 0.6}}));  // inside it
-  EXPECT_FALSE(convexPolygonsOverlap2D(square, {{1, 0}, {2, 0}, {2, 1}, {1, 1}}));      // edge to edge
-  EXPECT_FALSE(convexPolygonsOverlap2D(square, {{1, 1}, {2, 1}, {2, 2}, {1, 2}}));      // corner to corner
+  EXPECT_FALSE(convexPolygonsOverlap2D(square, {{1, 0}, {2, 0}, {2, 1}, {1, 1}}));     // edge to edge
+  EXPECT_FALSE(convexPolygonsOverlap2D(square, {{1, 1}, {2, 1}, {2, 2}, {1, 2}}));     // corner to corner
   // A diamond whose bounds overlap the square's but whose sides keep it off: only an axis of
   // the diamond separates them.
   EXPECT_FALSE(convexPolygonsOverlap2D(square, {{1.6, 0.9}, {2.3, 1.6}, {1.6, 2.3}, {0.9, 1.6}}));

@@ -75,8 +75,7 @@ inline ItemMesh centred(ItemMesh m, Vec3* size = nullptr) {
 // Signed volume of a triangle mesh (positive when closed and outward).
 inline double signedVolume(const ItemMesh& m) {
   double v = 0;
-  for (const Triangle& t : m.triangles)
-    v += dot(m.vertices[t[0]], cross(m.vertices[t[1]], m.vertices[t[2]])) / 6.0;
+  for (const Triangle& t : m.triangles) v += dot(m.vertices[t[0]], cross(m.vertices[t[1]], m.vertices[t[2]])) / 6.0;
   return v;
 }
 

@@ -163,7 +163,7 @@ TEST(Job, ScreenedSearchMatchesSettlingEveryCandidateItemByItem) {
     analysisSettings.seed = seed;
     const SceneAnalysis analysis = analyseScene(scene, analysisSettings, nullptr);
     const auto deskTop = std::max_element(analysis.regions.begin(), analysis.regions.end(),
-                                       [](const auto& a, const auto& b) { return a.region.area < b.region.area; });
+                                          [](const auto& a, const auto& b) { return a.region.area < b.region.area; });
     ASSERT_NE(deskTop, analysis.regions.end());
     const AnalysedRegion& top = *deskTop;
     ASSERT_NEAR(top.region.area, 1.2 * 0.6, 1e-6) << "the desk top";
@@ -191,15 +191,16 @@ TEST(Job, ScreenedSearchMatchesSettlingEveryCandidateItemByItem) {
       settled += a.candidatesSettled;
       evaluated += a.candidatesEvaluated;
       // Every candidate that can land is settled; some cannot (on a mug, which carries nothing).
-    EXPECT_LE(b.candidatesSettled, b.candidatesEvaluated);
-    EXPECT_GE(b.candidatesSettled, 0.9 * b.candidatesEvaluated);
+      EXPECT_LE(b.candidatesSettled, b.candidatesEvaluated);
+      EXPECT_GE(b.candidatesSettled, 0.9 * b.candidatesEvaluated);
       if (a.placed) batches[draws[j].batch].push_back(world.commit(a.spawn, a.settled));
     }
   }
-  std::printf("item by item: screened %.4f, settling every candidate %.4f (%.1f%%); screened worse by > 0.02 on %d "
-              "items, better on %d; settled %lld of %lld\n",
-              screenedSum, everySum, 100 * screenedSum / everySum, worse, better, static_cast<long long>(settled),
-              static_cast<long long>(evaluated));
+  std::printf(
+      "item by item: screened %.4f, settling every candidate %.4f (%.1f%%); screened worse by > 0.02 on %d "
+      "items, better on %d; settled %lld of %lld\n",
+      screenedSum, everySum, 100 * screenedSum / everySum, worse, better, static_cast<long long>(settled),
+      static_cast<long long>(evaluated));
   EXPECT_GE(screenedSum, 0.98 * everySum);
   EXPECT_LE(10 * settled, evaluated);
 }
@@ -289,7 +290,7 @@ TEST(Job, ItemsTallerThanTheClearanceAreNeverChosen) {
   test::addBox(cubby, {0, 0, 0.08}, {0.6, 0.4, 0.1});
   Library lib;
   const int c = lib.addClass(Library::kRoot, "things");
-  lib.addItem(c, "tall", {{0.1, 0.1, 0.3}, {0, 0, 0.15}, {}});   // fits nowhere: 0.1 > 0.06
+  lib.addItem(c, "tall", {{0.1, 0.1, 0.3}, {0, 0, 0.15}, {}});  // fits nowhere: 0.1 > 0.06
   lib.addItem(c, "flat", {{0.1, 0.1, 0.02}, {0, 0, 0.01}, {}});
   JobSettings s = deskSettings(4);
   s.analysis.weighting.visibilityThreshold = 0.0;

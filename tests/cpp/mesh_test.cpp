@@ -97,7 +97,9 @@ TEST(Mesh, EarClippingCoversRandomStarShapedPolygonsExactly) {
   // Star-shaped about the origin with random radii, so simple, yet full of reflex corners, some
   // of them straight (equal radii in a row at even angles are not, so radii repeat on purpose).
   std::uint64_t state = 12345;
-  auto next = [&] { return static_cast<double>((state = state * 6364136223846793005ull + 1442695040888963407ull) >> 11) * 0x1.0p-53; };
+  auto next = [&] {
+    return static_cast<double>((state = state * 6364136223846793005ull + 1442695040888963407ull) >> 11) * 0x1.0p-53;
+  };
   for (int k = 0; k < 60; ++k) {
     const int n = 4 + static_cast<int>(next() * (k < 50 ? 200 : 5000));
     std::vector<Vec3> c;

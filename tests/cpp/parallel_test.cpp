@@ -104,9 +104,10 @@ TEST(WorkerPool, EveryIndexRunsOnceInEveryRound) {
 
 TEST(WorkerPool, RethrowsTheFirstErrorAndStaysUsable) {
   WorkerPool pool(2);
-  EXPECT_THROW(pool.run(50, [](std::size_t i) {
-    if (i == 7) throw std::runtime_error("seven");
-  }),
+  EXPECT_THROW(pool.run(50,
+                        [](std::size_t i) {
+                          if (i == 7) throw std::runtime_error("seven");
+                        }),
                std::runtime_error);
   std::atomic<int> sum{0};
   pool.run(10, [&](std::size_t i) { sum += static_cast<int>(i); });

@@ -43,8 +43,9 @@ class PlacementRules : public ::testing::Test {
     AnalysisSettings a;
     a.weighting.visibilityThreshold = 0;
     analysis = analyseScene(scene, a);
-    const auto top = std::max_element(analysis.regions.begin(), analysis.regions.end(),
-                                      [](const AnalysedRegion& x, const AnalysedRegion& y) { return x.region.area < y.region.area; });
+    const auto top = std::max_element(
+        analysis.regions.begin(), analysis.regions.end(),
+        [](const AnalysedRegion& x, const AnalysedRegion& y) { return x.region.area < y.region.area; });
     ASSERT_NE(top, analysis.regions.end());
     ASSERT_NEAR(top->region.centroid.z, 0.75, 1e-9);
     site = {&top->region, top->sampler.get(), regionShape(top->region), top->clearance};
@@ -138,7 +139,7 @@ TEST_F(PlacementRules, ABoardOnAWideBlockIsNotPerched) {
 }
 
 TEST_F(PlacementRules, PilesGrowNoHigherThanTheLimit) {
-  freeze(*world, boxBody({0.6, 0.3, 0.78}, {0.05, 0.05, 0.03}));  // top at 0.81
+  freeze(*world, boxBody({0.6, 0.3, 0.78}, {0.05, 0.05, 0.03}));       // top at 0.81
   const Body spawn = boxBody({0.6, 0.3, 0.81 + 0.01 + 0.001}, kBook);  // top at 0.831
   PlacementSettings low;
   low.maxPileHeight = 0.05;
@@ -177,7 +178,8 @@ TEST_F(PlacementRules, ACandidateSlidingOffTheRegionIsStoppedAsFallen) {
   settings.threads = 1;
   Placer placer(*world, *analysis.rays, settings);
   SettleResult settled;
-  const Evaluation e = placer.settleAndScore(boxItem(half), site, BatchState{}, boxBody({1.22, 0.3, 0.771}, half), settled);
+  const Evaluation e =
+      placer.settleAndScore(boxItem(half), site, BatchState{}, boxBody({1.22, 0.3, 0.771}, half), settled);
   EXPECT_EQ(e.problem, "fell off its region");
   EXPECT_TRUE(settled.lost);
   EXPECT_GT(settled.pose.position.z, 0.75 - 0.01) << "stopped before it fell below the allowance";
@@ -421,8 +423,10 @@ int stacked(const std::vector<OrientedBox>& boxes) {
       const OrientedBox &up = boxes[i], &low = boxes[j];
       double ux0 = INFINITY, ux1 = -INFINITY, uy0 = INFINITY, uy1 = -INFINITY;
       double lx0 = INFINITY, lx1 = -INFINITY, ly0 = INFINITY, ly1 = -INFINITY;
-      for (const Vec3& c : up.corners()) ux0 = std::min(ux0, c.x), ux1 = std::max(ux1, c.x), uy0 = std::min(uy0, c.y), uy1 = std::max(uy1, c.y);
-      for (const Vec3& c : low.corners()) lx0 = std::min(lx0, c.x), lx1 = std::max(lx1, c.x), ly0 = std::min(ly0, c.y), ly1 = std::max(ly1, c.y);
+      for (const Vec3& c : up.corners())
+        ux0 = std::min(ux0, c.x), ux1 = std::max(ux1, c.x), uy0 = std::min(uy0, c.y), uy1 = std::max(uy1, c.y);
+      for (const Vec3& c : low.corners())
+        lx0 = std::min(lx0, c.x), lx1 = std::max(lx1, c.x), ly0 = std::min(ly0, c.y), ly1 = std::max(ly1, c.y);
       const bool over = ux0 < lx1 - 0.005 && lx0 < ux1 - 0.005 && uy0 < ly1 - 0.005 && ly0 < uy1 - 0.005;
       if (over && bottomOf(up) >= topOf(low) - 0.005) ++n;
     }
@@ -494,8 +498,9 @@ TEST(PlacementJob, ATinyRegionFillsAndTheRestIsRejectedAsFull) {
   const auto capacity = static_cast<std::size_t>(holdingCapacity({0.2 * 0.2}, lib, 1.0, 0.03));
   ASSERT_LT(capacity, 30u);
   EXPECT_EQ(r.placed.size() + r.rejected.size(), capacity);
-  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
-                          [](const std::string& w) { return w.find("more than the regions can hold") != std::string::npos; }));
+  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
+    return w.find("more than the regions can hold") != std::string::npos;
+  }));
   const auto full = std::count_if(r.rejected.begin(), r.rejected.end(),
                                   [](const RejectedRecord& x) { return x.reason == "region full"; });
   EXPECT_GT(full, 0);

@@ -63,7 +63,7 @@ inline Library deskLibrary(bool hulls = false) {
 // Figure 7: a shelf board against a wall (behind it, at +y).
 inline std::vector<SceneObject> shelfScene() {
   PolygonMesh shelf;
-  addBox(shelf, {0, 0, 0.98}, {0.9, 0.3, 1.0});     // board, top at 1.0
+  addBox(shelf, {0, 0, 0.98}, {0.9, 0.3, 1.0});  // board, top at 1.0
   PolygonMesh wall;
   addBox(wall, {-0.5, 0.3, 0.0}, {1.4, 0.32, 2.0});
   return {{"shelf", shelf, 1.0}, {"wall", wall, 0.0}};
@@ -116,7 +116,8 @@ inline SceneObject bookcase(double x) {
   const double back = 2.5, front = back - 0.3;
   addBox(m, {x, front, 0}, {x + 0.04, back, 2.0});
   addBox(m, {x + 0.96, front, 0}, {x + 1.0, back, 2.0});
-  for (double top : {0.33, 0.60, 0.87, 1.14}) addBox(m, {x + 0.04, front + 0.02, top - 0.026}, {x + 0.96, back - 0.02, top});
+  for (double top : {0.33, 0.60, 0.87, 1.14})
+    addBox(m, {x + 0.04, front + 0.02, top - 0.026}, {x + 0.96, back - 0.02, top});
   return {"bookcase", m, 1.0};
 }
 
@@ -133,7 +134,7 @@ inline std::vector<SceneObject> closedCabinet(double x0, double y0, double doorA
   addBox(carcass, {x0, y0 + d - t, 0.15}, {x0 + w, y0 + d, 1.05});
   addBox(carcass, {x0, y0, 0.15}, {x0 + w, y0 + d, 0.17});
   addBox(carcass, {x0, y0, 1.03}, {x0 + w, y0 + d, 1.05});
-  addBox(carcass, {x0 + t, y0 + t, 0.58}, {x0 + w - t, y0 + d - t, 0.6});  // between drawers and door
+  addBox(carcass, {x0 + t, y0 + t, 0.58}, {x0 + w - t, y0 + d - t, 0.6});   // between drawers and door
   addBox(carcass, {x0 + t, y0 + t, 0.82}, {x0 + w - t, y0 + d - t, 0.84});  // the shelf behind the door
   std::vector<SceneObject> out{{"cabinet", carcass, 1.0}};
   // Fronts overlap the carcass by 5 mm so that no ray slips between them.
@@ -141,7 +142,7 @@ inline std::vector<SceneObject> closedCabinet(double x0, double y0, double doorA
   for (int k = 0; k < 2; ++k) {
     const double z = 0.18 + 0.2 * k;
     PolygonMesh drawer;
-    addBox(drawer, {x0 + 0.015, y0, z}, {x0 + w - 0.015, y0 + t, z + 0.2});                // front
+    addBox(drawer, {x0 + 0.015, y0, z}, {x0 + w - 0.015, y0 + t, z + 0.2});                   // front
     addBox(drawer, {x0 + 0.03, y0 + t, z + 0.02}, {x0 + w - 0.03, y0 + d - 0.03, z + 0.03});  // bottom
     addBox(drawer, {x0 + 0.03, y0 + d - 0.04, z + 0.02}, {x0 + w - 0.03, y0 + d - 0.03, z + 0.15});
     addBox(drawer, {x0 + 0.03, y0 + t, z + 0.02}, {x0 + 0.04, y0 + d - 0.04, z + 0.15});

@@ -7,8 +7,8 @@ namespace {
 
 std::vector<RegionScore> scores() {
   // area, visibility, attraction
-  return {{2.0, 1.0, 1.0, 0, ""}, {1.0, 0.5, 1.0, 0, ""}, {1.0, 0.05, 1.0, 0, ""}, {0.001, 1.0, 1.0, 0, ""},
-          {1.0, 1.0, 0.5, 0, ""}, {1.0, 1.0, 0.0, 0, ""}};
+  return {{2.0, 1.0, 1.0, 0, ""},   {1.0, 0.5, 1.0, 0, ""}, {1.0, 0.05, 1.0, 0, ""},
+          {0.001, 1.0, 1.0, 0, ""}, {1.0, 1.0, 0.5, 0, ""}, {1.0, 1.0, 0.0, 0, ""}};
 }
 
 TEST(Weighting, DismissModeIgnoresVisibilityInWeight) {

@@ -106,7 +106,8 @@ def test_new_items_rest_on_and_never_cut_into_fixed_items():
     ({"item_path": "books/novel", "matrix": np.diag([1.0, 2.0, 1.0, 1.0])}, "rotation times a uniform scale"),
     ({"item_path": "books/novel", "matrix": np.diag([1.0, 1.0, -1.0, 1.0])}, "rotation times a uniform scale"),
     ({"item_path": "books/novel", "matrix": np.eye(3)}, "matrix must be 4 x 4"),
-    ({"item_path": "books/novel", "matrix": np.vstack([np.eye(4)[:3], [0, 0, 1, 1]])}, "uniform scale, then a translation"),
+    ({"item_path": "books/novel", "matrix": np.vstack([np.eye(4)[:3], [0, 0, 1, 1]])},
+     "uniform scale, then a translation"),
     ({"item_path": "books/novel"}, "needs an item_path string and a matrix"),
 ])
 def test_bad_fixed_items_are_value_errors(entry, match):

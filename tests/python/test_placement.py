@@ -168,7 +168,8 @@ def test_counters_say_what_placement_cost():
 def test_origin_matrix_with_an_off_centre_origin():
     """An item whose origin is far from its box centre: the matrix must still satisfy
     translation = position - R @ centre_offset."""
-    lib = [dict(path="boxes"), dict(path="boxes/crate", item=True, size=(0.1, 0.2, 0.08), centre_offset=(0.03, -0.07, 0.04))]
+    crate = dict(path="boxes/crate", item=True, size=(0.1, 0.2, 0.08), centre_offset=(0.03, -0.07, 0.04))
+    lib = [dict(path="boxes"), crate]
     result = place(lib=lib, count=4, seed=1)
     assert result.placed
     for p in result.placed:
@@ -407,8 +408,10 @@ BAD_PLACEMENTS = [
     ("library a string", dict(library="mugs/mug"), r"library must be a sequence"),
     ("entry not a mapping", dict(library=[3]), r"library entry must be a mapping"),
     ("entry without path", dict(library=[dict(item=True, size=(0.1, 0.1, 0.1))]), r"needs a 'path' string"),
-    ("parent after child", dict(library=[dict(MUG), dict(path="mugs")]), r"mugs/mug.*parent class 'mugs' comes later or is missing"),
-    ("duplicate siblings", dict(library=[dict(path="mugs"), dict(MUG), dict(MUG)]), r"'mugs/mug'.*already used by a sibling"),
+    ("parent after child", dict(library=[dict(MUG), dict(path="mugs")]),
+     r"mugs/mug.*parent class 'mugs' comes later or is missing"),
+    ("duplicate siblings", dict(library=[dict(path="mugs"), dict(MUG), dict(MUG)]),
+     r"'mugs/mug'.*already used by a sibling"),
     ("item without size", dict(library=_lib_without("size")), r"'mugs/mug'.*needs a size"),
     ("negative size", dict(library=_lib_with(size=(0.1, -0.1, 0.1))), r"'mugs/mug'.*size must be > 0"),
     ("zero size", dict(library=_lib_with(size=(0.1, 0.0, 0.1))), r"'mugs/mug'.*size must be > 0"),
@@ -419,7 +422,8 @@ BAD_PLACEMENTS = [
     ("negative pattern", dict(library=_lib_with(patterns={"facing": -1.0})), r"'mugs/mug'.*facing coefficient"),
     ("bad facing_axis", dict(library=_lib_with(facing_axis="up")), r"'mugs/mug'.*facing_axis must be one of"),
     ("neatness 1.5", dict(library=_lib_with(neatness=1.5)), r"'mugs/mug'.*neatness.*\[0, 1\]"),
-    ("batch_likelihood -0.1", dict(library=_lib_with(batch_likelihood=-0.1)), r"'mugs/mug'.*batch likelihood.*\[0, 1\]"),
+    ("batch_likelihood -0.1", dict(library=_lib_with(batch_likelihood=-0.1)),
+     r"'mugs/mug'.*batch likelihood.*\[0, 1\]"),
     ("notional_scale 0", dict(library=_lib_with(notional_scale=0.0)), r"'mugs/mug'.*notional scale"),
     ("edge_weight string", dict(library=_lib_with(edge_weight="1")), r"'mugs/mug' edge_weight must be a number"),
     ("class with no items", dict(library=[dict(path="mugs")]), r"library has no items"),
@@ -429,15 +433,18 @@ BAD_PLACEMENTS = [
     ("unknown tag key", dict(tags={"default": {"tidiness": 1}}), r"default tag: unknown key 'tidiness'"),
     ("tag neatness 2", dict(tags={"default": {"neatness": 2.0}}), r"tag 'default': neatness"),
     ("negative attraction", dict(tags={"objects": {"desk": {"attraction": -1.0}}}), r"tag 'desk': attraction"),
-    ("override without polygon", dict(tags={"regions": [{"object": "desk"}]}), r"override needs 'object' and 'polygon'"),
-    ("collision_shape sphere", dict(collision_shape="sphere"), r"collision_shape must be 'auto', 'box' or 'hull', got 'sphere'"),
+    ("override without polygon", dict(tags={"regions": [{"object": "desk"}]}),
+     r"override needs 'object' and 'polygon'"),
+    ("collision_shape sphere", dict(collision_shape="sphere"),
+     r"collision_shape must be 'auto', 'box' or 'hull', got 'sphere'"),
     ("population (0, 5)", dict(population=(0, 5)), r"population must be \(minimum, maximum\)"),
     ("population (5, 2)", dict(population=(5, 2)), r"minimum GA budget.*exceeds the maximum"),
     ("generations (3,)", dict(generations=(3,)), r"generations must be \(minimum, maximum\)"),
     ("generations (9, 4)", dict(generations=(9, 4)), r"minimum GA budget.*exceeds the maximum"),
     ("attractor without centre", dict(attractors=[{"radius": 0.2}]), r"attractor needs a centre"),
     ("attractor falloff 0", dict(attractors=[{"centre": (0.5, 0.3, 0.8), "falloff": 0.0}]), r"falloff > 0"),
-    ("attractor unknown key", dict(attractors=[{"centre": (0.5, 0.3, 0.8), "strength": 1}]), r"attractor: unknown key 'strength'"),
+    ("attractor unknown key", dict(attractors=[{"centre": (0.5, 0.3, 0.8), "strength": 1}]),
+     r"attractor: unknown key 'strength'"),
     ("negative count", dict(count=-1), r"count must be a whole number in \[0, 1000000\], got -1"),
     ("negative volume", dict(count=None, volume=-1.0), r"volume must be finite and >= 0"),
     ("unknown analysis setting", dict(colour=1), r"unknown setting 'colour'"),
@@ -452,8 +459,10 @@ def _bad_desk(**changes):
 
 
 BAD_OBJECTS = [
-    ("vertices (n, 2)", [_bad_desk(vertices=desk()["vertices"][:, :2].copy())], r"vertices must have shape \(n, 3\), got \(8, 2\)"),
-    ("vertices int64", [_bad_desk(vertices=desk()["vertices"].astype(np.int64))], r"vertices must be an array of floats"),
+    ("vertices (n, 2)", [_bad_desk(vertices=desk()["vertices"][:, :2].copy())],
+     r"vertices must have shape \(n, 3\), got \(8, 2\)"),
+    ("vertices int64", [_bad_desk(vertices=desk()["vertices"].astype(np.int64))],
+     r"vertices must be an array of floats"),
     ("loops out of range", [_bad_desk(loops=np.where(desk()["loops"] == 7, 8, desk()["loops"]))],
      r"loop \d+ refers to vertex 8 but there are 8 vertices"),
     ("loops negative", [_bad_desk(loops=np.where(desk()["loops"] == 7, -1, desk()["loops"]))], r"loops holds index -1"),

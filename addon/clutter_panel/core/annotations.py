@@ -156,4 +156,3 @@ def check(doc: Dict[str, Any]) -> List[str]:
     if not problems and doc["counts"].get("placed") != len(doc["items"]):
         problems.append("counts.placed differs from the number of items")
     return problems
-

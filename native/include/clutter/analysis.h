@@ -27,9 +27,9 @@ struct AnalysisSettings {
   WeightingSettings weighting;
   HemisphereMode hemisphere = HemisphereMode::Furniture;
   int clearanceRays = 16;
-  bool floorRegions = false;        // keep the room's floor as a region
+  bool floorRegions = false;         // keep the room's floor as a region
   double minHeightAboveFloor = 0.1;  // notional (times weighting.sceneScale); lower surfaces drop
-  double weldTolerance = 1e-6;  // relative to each object's bounding-box diagonal
+  double weldTolerance = 1e-6;       // relative to each object's bounding-box diagonal
   std::uint64_t seed = 0;
   int threads = 0;  // 0: one per core
 

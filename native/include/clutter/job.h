@@ -24,9 +24,9 @@ struct JobSettings {
   Budget maximumBudget{35, 30};
   PhysicsSettings physics;
   PlacementSettings placement;
-  int retries = 3;                 // other picks of an item's class before it is rejected
+  int retries = 3;  // other picks of an item's class before it is rejected
   double finalSettleSeconds = 1.0;
-  double finalTolerance = 0.01;    // an item moving more in the final settle is reported
+  double finalTolerance = 0.01;                      // an item moving more in the final settle is reported
   std::vector<std::pair<Body, SettleResult>> fixed;  // clutter placed before (a redo keeps it), committed first
 
   void validate() const;
@@ -35,9 +35,9 @@ struct JobSettings {
 struct PlacedRecord {
   int item = -1;
   std::string itemPath;
-  Pose pose;                              // the box centre's world pose
-  std::array<double, 16> transform{};     // the item origin's world matrix, row-major, with scale
-  double scale = 1;                       // world size over library size, as placed
+  Pose pose;                           // the box centre's world pose
+  std::array<double, 16> transform{};  // the item origin's world matrix, row-major, with scale
+  double scale = 1;                    // world size over library size, as placed
   std::string regionObject;
   Index regionPolygon = 0;
   int batch = 0;
@@ -56,13 +56,13 @@ struct JobResult {
   std::vector<PlacedRecord> placed;
   std::vector<RejectedRecord> rejected;
   std::vector<std::string> warnings;
-  std::vector<int> unsettled;  // indices into placed that still moved in the final settle
+  std::vector<int> unsettled;             // indices into placed that still moved in the final settle
   std::map<std::string, double> timings;  // seconds per phase
-  std::vector<double> itemSeconds;         // placement time of each drawn item, in order
-  std::int64_t candidatesEvaluated = 0;    // GA candidates scored, over all items
-  std::int64_t candidatesSettled = 0;      // of which ODE settled
-  std::int64_t posesPredicted = 0;         // poses the screening scored by prediction
-  PhysicsStats physics;                    // of placement's settles (not the final settle)
+  std::vector<double> itemSeconds;        // placement time of each drawn item, in order
+  std::int64_t candidatesEvaluated = 0;   // GA candidates scored, over all items
+  std::int64_t candidatesSettled = 0;     // of which ODE settled
+  std::int64_t posesPredicted = 0;        // poses the screening scored by prediction
+  PhysicsStats physics;                   // of placement's settles (not the final settle)
   std::uint64_t seed = 0;
   SceneAnalysis analysis;
 };

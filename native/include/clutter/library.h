@@ -14,9 +14,9 @@ namespace clutter {
 
 // An item's shape in its own (local) frame, as measured from its mesh.
 struct ItemShape {
-  Vec3 size;                // bounding-box size, all > 0
-  Vec3 centreOffset;        // bounding-box centre relative to the item's origin
-  std::vector<Vec3> hull;   // optional convex hull points, in the local frame
+  Vec3 size;               // bounding-box size, all > 0
+  Vec3 centreOffset;       // bounding-box centre relative to the item's origin
+  std::vector<Vec3> hull;  // optional convex hull points, in the local frame
 };
 
 // An item's mesh in its local frame, optional: it tells which sides are flat faces.
@@ -47,8 +47,8 @@ struct ResolvedParams {
   double neatness = 0.5;
   double batchLikelihood = 0.5;
   double notionalScale = 1.0;
-  int facingAxis = -1;  // none
-  std::optional<bool> carries;  // unset: inferred from the mesh (ShapeFacts::topCover)
+  int facingAxis = -1;                                        // none
+  std::optional<bool> carries;                                // unset: inferred from the mesh (ShapeFacts::topCover)
   std::optional<std::array<double, 2>> scaleRange, yawRange;  // unset: size 1, any yaw
   PatternWeights patterns;
 };

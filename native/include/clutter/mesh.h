@@ -44,8 +44,7 @@ std::vector<Triangle> triangulate(const PolygonMesh& mesh, const Context* contex
 
 // Maps each vertex to the lowest-indexed vertex within `tolerance` of it (chains resolve to the
 // first vertex met in index order), so seams split for UVs or hard edges join up again.
-std::vector<Index> weldVertices(const std::vector<Vec3>& vertices, double tolerance,
-                                const Context* context = nullptr);
+std::vector<Index> weldVertices(const std::vector<Vec3>& vertices, double tolerance, const Context* context = nullptr);
 
 // Edge structure over welded vertices. Every polygon corner is a half-edge to the next corner;
 // half-edges on the same undirected edge are grouped, so an edge may have one face (boundary or

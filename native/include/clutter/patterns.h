@@ -32,7 +32,7 @@ double weightedFitness(const PatternScores& scores, const PatternWeights& weight
 
 struct Attractor {
   Vec3 centre;
-  double radius = 0;   // 0 for a point; else a disc of this radius (full score inside)
+  double radius = 0;     // 0 for a point; else a disc of this radius (full score inside)
   double falloff = 0.5;  // distance beyond the radius at which the score halves
 };
 

@@ -25,26 +25,26 @@ struct PhysicsSettings {
   // of the steps, but Bullet then moved 3 of 141 items of the shared library (seed 3) and a
   // pencil in 10; at 240, 1 of 145 and 1 in 80 pens (seeds 1 to 8).
   int maxSteps = 240;
-  int contactsPerPair = 16;     // with furniture; fewer let a box on a fine trimesh spin forever
-  int solverIterations = 40;    // of dWorldQuickStep
-  double friction = 0.5;         // below Bullet's checks (0.8), so what rests here rests there
+  int contactsPerPair = 16;   // with furniture; fewer let a box on a fine trimesh spin forever
+  int solverIterations = 40;  // of dWorldQuickStep
+  double friction = 0.5;      // below Bullet's checks (0.8), so what rests here rests there
   // No rolling friction, as in Bullet: 0.002 held a pencil 3 degrees off its face and a pen on
   // its round side, which Bullet then rolled 87 degrees onto its clip. Angular damping (per step)
   // stops the rocking instead.
   double rollingFriction = 0.0;
   double angularDamping = 0.02;
-  double density = 400.0;       // kg / m^3; only ratios matter
+  double density = 400.0;  // kg / m^3; only ratios matter
   // Lighter items weigh this much (kg). A pen under a book is 1/50 of its mass, and QuickStep then
   // spun it about its long axis until the step limit; at 0.15 kg (a ninth of the atlas) it rests.
   // Measured on ten items a desk: settles that never came to rest fell from 34 in 691 to 5.
   double minimumMass = 0.15;
-  double restLinear = 0.001;    // m/s: drifting slower (and turning slower than restAngular)
-                                // over restSteps, a body rests
-  double restAngular = 0.01;    // rad/s
-  int restSteps = 20;           // judged by drift, not speed: over 10, a slow tip read as rest
-  double wakeMargin = 0.05;     // placed items this close to a candidate's box join its settle (m)
-  double wakeDepth = 0.02;      // unless their tops lie this far below its spawn (m)
-  double gridCell = 0.25;       // of the placed items' neighbourhood grid (m); the job sets it from the items' size
+  double restLinear = 0.001;  // m/s: drifting slower (and turning slower than restAngular)
+                              // over restSteps, a body rests
+  double restAngular = 0.01;  // rad/s
+  int restSteps = 20;         // judged by drift, not speed: over 10, a slow tip read as rest
+  double wakeMargin = 0.05;   // placed items this close to a candidate's box join its settle (m)
+  double wakeDepth = 0.02;    // unless their tops lie this far below its spawn (m)
+  double gridCell = 0.25;     // of the placed items' neighbourhood grid (m); the job sets it from the items' size
   // Measured on the whole shared library in a room (blender_tests/test_real_room.py): boxes
   // leave round items rolling and items perched on glasses' boxes; shapes that follow the item
   // rest as Bullet leaves them.
@@ -57,18 +57,18 @@ void initPhysicsForThread();
 
 // One item to settle: its shape scaled to the world, its pose at spawn.
 struct Body {
-  OrientedBox box;                 // world box at spawn (centre, rotation, half extents)
-  std::vector<Vec3> hull;          // local hull points around the box centre, scaled; may be empty
-  Collider collider;               // scaled; which shape the settings make of it is the world's
+  OrientedBox box;         // world box at spawn (centre, rotation, half extents)
+  std::vector<Vec3> hull;  // local hull points around the box centre, scaled; may be empty
+  Collider collider;       // scaled; which shape the settings make of it is the world's
   std::array<bool, 6> carries{true, true, true, true, true, true};  // per die face up
 };
 
 struct SettleResult {
-  Pose pose;                 // the candidate's settled pose (its box centre)
+  Pose pose;  // the candidate's settled pose (its box centre)
   int steps = 0;
   bool rested = false;
-  bool lost = false;         // stopped because the candidate's centre went where `lost` said
-  double penetration = 0;    // deepest contact at the end (m)
+  bool lost = false;       // stopped because the candidate's centre went where `lost` said
+  double penetration = 0;  // deepest contact at the end (m)
   // How far the centre of mass lies inside the horizontal hull of the candidate's supporting
   // contacts (m); 0 or less when it rests on a line or a point, as a cylinder on its side does,
   // which only friction holds and the slightest push rolls.
@@ -77,9 +77,9 @@ struct SettleResult {
   // For a long round item lying on its side: how far its centre lies within its line of support
   // along its axis (m); 0 otherwise.
   double lineMargin = 0;
-  bool onClutter = false;     // some of its support is placed clutter
-  bool onNonCarrier = false;  // some of it is clutter that carries nothing (a glass, a bottle)
-  std::vector<int> woken;    // placed items that took part
+  bool onClutter = false;        // some of its support is placed clutter
+  bool onNonCarrier = false;     // some of it is clutter that carries nothing (a glass, a bottle)
+  std::vector<int> woken;        // placed items that took part
   std::vector<Pose> wokenPoses;  // their poses after the settle
   std::vector<Movement> moved;   // and how far each moved
 };
@@ -87,12 +87,12 @@ struct SettleResult {
 // What the settles cost, summed over a world's life: for finding where placement's time goes.
 struct PhysicsStats {
   std::int64_t settles = 0;
-  std::int64_t steps = 0;         // solver steps over all settles
-  std::int64_t bodySteps = 0;     // dynamic bodies times steps: what QuickStep's cost follows
-  std::int64_t woken = 0;         // placed items that joined a settle as bodies
-  std::int64_t context = 0;       // placed items that joined a settle as static geometry
-  std::int64_t unrested = 0;      // settles that ran to the step limit or fell
-  std::int64_t contacts = 0;      // contact joints made over all steps
+  std::int64_t steps = 0;      // solver steps over all settles
+  std::int64_t bodySteps = 0;  // dynamic bodies times steps: what QuickStep's cost follows
+  std::int64_t woken = 0;      // placed items that joined a settle as bodies
+  std::int64_t context = 0;    // placed items that joined a settle as static geometry
+  std::int64_t unrested = 0;   // settles that ran to the step limit or fell
+  std::int64_t contacts = 0;   // contact joints made over all steps
 };
 
 class PhysicsWorld {

@@ -32,7 +32,7 @@ struct RegionSite {
 struct ItemBody {
   Vec3 halfExtents;
   std::vector<Vec3> hull;
-  Collider collider;  // scaled
+  Collider collider;                                                // scaled
   std::array<bool, 6> carries{true, true, true, true, true, true};  // per die face up
   ResolvedParams params;
   double scale = 1;  // world size over library size
@@ -61,7 +61,7 @@ class BatchState {
 };
 
 struct PlacementSettings {
-  bool screening = true;       // false: settle every candidate (slow; the reference for screening)
+  bool screening = true;  // false: settle every candidate (slow; the reference for screening)
   // Settle at most one candidate in this many (screened search). The predictions are close
   // enough that 1 in 40 placed as well as 1 in 10 on the figure 8 desk (paired over 30 seeds:
   // 101.2% and 102.0% of settling every candidate), at about half the cost.
@@ -76,7 +76,7 @@ struct PlacementSettings {
   // shared room (bench/room_bench.py, 200 asked): at 4, 188 placed with 11.7 settles an item,
   // against 168 with 13.6 at 12; 4 for the retries of a pick as well placed 167.
   int failedSettlesOnSecondChance = 4;
-  int threads = 0;             // for the screening's predictions; 0: one per core
+  int threads = 0;  // for the screening's predictions; 0: one per core
   double maxPenetration = 0.002;
   // The centre of mass this far inside the support (m), or less for a narrow item (see
   // kNarrowMargin in placement.cpp).
@@ -88,7 +88,7 @@ struct PlacementSettings {
   // At least this share of the footprint over its region (paper 4.2's containment floor): a box
   // a third over a table's corner held in ODE and toppled in Bullet, and no one puts it there.
   double minContainment = 0.75;
-  double wallDistance = 0.6;   // vertical surfaces farther than this do not count for facing
+  double wallDistance = 0.6;  // vertical surfaces farther than this do not count for facing
   std::vector<Attractor> attractors;
 };
 
@@ -176,8 +176,8 @@ class Placer {
   PhysicsWorld& world_;
   const RayScene& rays_;
   PlacementSettings settings_;
-  std::atomic<int> predictions_{0};  // poses predicted in the current place()
-  const Context* context_ = nullptr;  // the current place()'s, polled by its settles
+  std::atomic<int> predictions_{0};           // poses predicted in the current place()
+  const Context* context_ = nullptr;          // the current place()'s, polled by its settles
   std::unique_ptr<detail::WorkerPool> pool_;  // for the screening's predictions
 };
 

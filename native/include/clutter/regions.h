@@ -9,12 +9,12 @@ namespace clutter {
 
 struct Region {
   Index objectIndex = 0;
-  Index firstPolygon = 0;        // lowest polygon index: with objectIndex, the stable id
-  std::vector<Index> polygons;   // ascending
-  double area = 0;               // sum of Newell areas
-  Vec3 normal;                   // area-weighted mean normal
-  Vec3 centroid;                 // area-weighted
-  double planeOffset = 0;        // dot(normal, x) = planeOffset on the region's plane
+  Index firstPolygon = 0;       // lowest polygon index: with objectIndex, the stable id
+  std::vector<Index> polygons;  // ascending
+  double area = 0;              // sum of Newell areas
+  Vec3 normal;                  // area-weighted mean normal
+  Vec3 centroid;                // area-weighted
+  double planeOffset = 0;       // dot(normal, x) = planeOffset on the region's plane
   Bounds bounds;
   // Closed loops of boundary vertex positions, the outer (largest) loop first, then holes.
   std::vector<std::vector<Vec3>> boundaryLoops;
@@ -23,8 +23,8 @@ struct Region {
 // Finds every region of one object. Faces are joined across shared (welded) edges only when both
 // qualify, so the result is the set of connected components and does not depend on where a fill
 // starts. phiRadians must lie in (0, pi/2).
-std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, Index objectIndex,
-                                double phiRadians, const Context* context = nullptr);
+std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, Index objectIndex, double phiRadians,
+                                const Context* context = nullptr);
 
 // Uniform random points on a region: a triangle picked in proportion to its area (by Walker's
 // alias method, so a pick costs O(1)), then uniform barycentric weights (paper figure 5).

@@ -29,7 +29,6 @@ constexpr double kLyingLength = 1.5;  // its length over its diameter
 // no taller than it is wide (a tray on its edge has a flat rim, and whatever it carries topples it).
 constexpr double kCarryCover = 0.5;
 
-
 struct Collider {
   ColliderKind kind = ColliderKind::Box;
   int axis = 2;         // a round item's axis in the item's frame (0 X, 1 Y, 2 Z)

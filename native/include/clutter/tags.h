@@ -43,8 +43,8 @@ struct RegionOverride {
 };
 
 struct TagSet {
-  Tag defaultTag;                           // for untagged furniture
-  std::map<std::string, Tag> objectTags;    // by furniture object name
+  Tag defaultTag;                         // for untagged furniture
+  std::map<std::string, Tag> objectTags;  // by furniture object name
   std::vector<RegionOverride> regionOverrides;
 
   const Tag& tagFor(const std::string& object) const;

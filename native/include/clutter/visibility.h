@@ -46,9 +46,9 @@ class RayScene {
 };
 
 struct VisibilityQuery {
-  Vec3 centre;     // hemisphere centre
-  double radius;   // hemisphere radius
-  int rays;        // one ray per spiral point
+  Vec3 centre;           // hemisphere centre
+  double radius;         // hemisphere radius
+  int rays;              // one ray per spiral point
   double surfaceOffset;  // targets are lifted this far along the normal to skip the region itself
 };
 
@@ -59,7 +59,7 @@ double regionVisibility(const RayScene& scene, const RegionSampler& sampler, con
 
 // Free height above the region: the least distance that `rays` upward rays from random region
 // points travel before a hit (+infinity when nothing is above).
-double regionClearance(const RayScene& scene, const RegionSampler& sampler, int rays,
-                       double surfaceOffset, Random& random);
+double regionClearance(const RayScene& scene, const RegionSampler& sampler, int rays, double surfaceOffset,
+                       Random& random);
 
 }  // namespace clutter

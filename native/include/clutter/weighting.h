@@ -7,9 +7,9 @@
 namespace clutter {
 
 enum class VisibilityUse {
-  Dismiss,  // few rays: visibility only drops regions below the threshold
-  Weight,   // many rays: visibility also scales the weight
-  Automatic // Weight from kWeightingRays rays on, else Dismiss
+  Dismiss,   // few rays: visibility only drops regions below the threshold
+  Weight,    // many rays: visibility also scales the weight
+  Automatic  // Weight from kWeightingRays rays on, else Dismiss
 };
 constexpr int kWeightingRays = 64;
 
