@@ -73,7 +73,9 @@ class EdgeTable {
 
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-  std::size_t slot(std::uint64_t key) const { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 32) & mask_; }
+  std::size_t slot(std::uint64_t key) const {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 32) & mask_;
+  }
   void grow() {
     std::vector<std::uint64_t> keys;
     std::vector<int> faces;
@@ -321,9 +323,9 @@ class HullBuilder {
   double eps_ = 0;    // in grid steps
   std::vector<Face> faces_;
   std::vector<int> visibleMark_;
-  std::vector<int> aliveIds_;                     // a superset of the live faces, compacted by each scan
-  EdgeTable edges_;                               // directed edge -> the face it bounds
-  std::vector<int> visible_, stack_;               // scratch of addPoint, kept for its capacity
+  std::vector<int> aliveIds_;         // a superset of the live faces, compacted by each scan
+  EdgeTable edges_;                   // directed edge -> the face it bounds
+  std::vector<int> visible_, stack_;  // scratch of addPoint, kept for its capacity
   std::vector<std::array<int, 2>> horizon_;
 };
 
@@ -474,6 +476,28 @@ double convexHullMargin2D(const std::vector<std::array<double, 2>>& points, cons
     margin = std::min(margin, turn(a, b, p) / len);  // counter-clockwise hull: inside is left
   }
   return std::isfinite(margin) ? margin : 0;
+}
+
+// Separating-axis test.
+bool convexPolygonsOverlap2D(const std::vector<std::array<double, 2>>& a, const std::vector<std::array<double, 2>>& b) {
+  for (const auto* poly : {&a, &b}) {
+    for (std::size_t i = 0; i < poly->size(); ++i) {
+      const auto& p = (*poly)[i];
+      const auto& q = (*poly)[(i + 1) % poly->size()];
+      const double nx = q[1] - p[1], ny = p[0] - q[0];
+      double minA = INFINITY, maxA = -INFINITY, minB = INFINITY, maxB = -INFINITY;
+      for (const auto& v : a) {
+        minA = std::min(minA, nx * v[0] + ny * v[1]);
+        maxA = std::max(maxA, nx * v[0] + ny * v[1]);
+      }
+      for (const auto& v : b) {
+        minB = std::min(minB, nx * v[0] + ny * v[1]);
+        maxB = std::max(maxB, nx * v[0] + ny * v[1]);
+      }
+      if (maxA <= minB || maxB <= minA) return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace clutter
