@@ -13,6 +13,7 @@ add_library(clutter_core STATIC
   src/physics_shapes.cpp
   src/placed_items.cpp
   src/placement.cpp
+  src/placement_rules.cpp
   src/pose.cpp
   src/region_shape.cpp
   src/regions.cpp

@@ -1,0 +1,399 @@
+// What may rest where (Placer's rules): landings and their predictions, the settle and the checks
+// on what it left. The GA search that calls them is placement.cpp, the only file with GAlib.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "clutter/hull.h"
+#include "clutter/placement.h"
+
+namespace clutter {
+
+namespace {
+
+constexpr double kSpawnGap = 0.001;  // dropped from 1 mm above its support
+constexpr double kSupportTolerance = 0.002;
+constexpr double kCornerAllowance = 0.005;
+constexpr double kExpectedDisruption = 0.8;
+constexpr double kFallAllowance = 0.01;  // an item this far below its region has fallen off it
+// A candidate's centre this far outside its region (m) is past the edge: it falls or ends off the
+// region, and its settle stops there. At density 27% of the solver steps went to candidates
+// falling off; stopping them here saved a fifth of those, with the same placements.
+constexpr double kOffRegion = 0.01;
+// Footprint samples this much lower per metre from the centre still support: an item over a
+// small step (a pile's edge) comes to rest tilted, not tipped. tan(7 degrees); measured on the
+// desk piles, the fixed 2 mm alone predicted 69% of the landings on clutter that settled well to tip.
+constexpr double kRestingTilt = 0.12;
+constexpr int kFootprintSamples = 5;  // per side
+// The base, as the judge sees it: the item's lowest 3 mm, held where something lies within 5 mm.
+constexpr double kBaseBand = 0.003, kBaseGap = 0.005;
+constexpr int kBaseSamples = 7;       // per side
+constexpr double kMinTipDegrees = 5;  // the judge's Bullet tilt allowance
+// A narrow item's centre this share of its half width inside its support (minSupportMargin where
+// that is less): a pencil on its hexagon's face rests 2.6 mm inside; a pen on its clip and body
+// 1.2 mm inside passed at a quarter, and Bullet rolled it over.
+constexpr double kNarrowMargin = 0.4;
+// A slender item (longest half extent this many times the next) is nudged kNudgeDegrees about
+// its long axis each way after its settle, and must come back: a pen balanced on its clip's edge
+// rested in ODE, and Bullet rolled it 87 degrees.
+constexpr double kSlender = 4, kNudgeDegrees = 3;
+constexpr double kRestBand = 0.001;      // m: hull corners this near its lowest are its base on a flat
+constexpr double kClutterMargin = 0.01;  // m: on clutter, how far the centre of mass lies inside its support
+
+Quat rotationOf(const Genome& g) {
+  return Quat::fromAxisAngle(kWorldUp, g.yawDegrees * M_PI / 180.0) * dieFaceRotation(g.face);
+}
+
+// An item that is not a box is turned this much about its longest axis at spawn: put down
+// exactly on an edge of its hull (a pencil's hexagon, a can's polygon), it would balance there in
+// ODE, where the slightest push, and Bullet, roll it onto a face.
+constexpr double kRollDegrees = 3;
+Quat rotationOf(const Genome& g, const ItemBody& item) {
+  const Quat r = rotationOf(g);
+  if (item.collider.kind == ColliderKind::Box) return r;
+  const Vec3& h = item.halfExtents;
+  const Vec3 axis = unitAxis(largestAxis(h));
+  return r * Quat::fromAxisAngle(axis, kRollDegrees * M_PI / 180.0);
+}
+
+double verticalHalfExtent(const OrientedBox& b) {
+  double h = 0;
+  for (int i = 0; i < 3; ++i) h += std::fabs(b.axis(i).z) * b.halfExtents[i];
+  return h;
+}
+
+// The corners of the item's hull (else its box) in `pose` within `band` of the lowest, in XY;
+// `low` is the lowest height.
+std::vector<std::array<double, 2>> basePoints(const ItemBody& item, const Pose& pose, double band, double& low) {
+  std::vector<Vec3> corners;
+  if (item.hull.size() >= 4) {
+    for (const Vec3& p : item.hull) corners.push_back(pose.position + pose.rotation.rotate(p));
+  } else {
+    for (const Vec3& c : OrientedBox{pose.position, pose.rotation, item.halfExtents}.corners()) corners.push_back(c);
+  }
+  low = INFINITY;
+  for (const Vec3& c : corners) low = std::min(low, c.z);
+  std::vector<std::array<double, 2>> base;
+  for (const Vec3& c : corners)
+    if (c.z < low + band) base.push_back({c.x, c.y});
+  return base;
+}
+
+// Whether a settled item's yaw lies in its class's yaw range, give or take kYawSlack (a settle
+// turns items a little, and the search keeps them at the range's ends when the patterns prefer a
+// yaw outside it). rotationOf turns die faces about X (0, 1, 4, 5) or Y (2, 3), so one of those
+// local axes stays level and its heading is the yaw (less a quarter turn for Y).
+constexpr double kYawSlack = 1.0;  // degrees
+bool withinYawRange(const ItemBody& item, const Quat& rotation) {
+  const auto& range = item.params.yawRange;
+  if (!range) return true;
+  const Vec3 x = rotation.rotate({1, 0, 0}), y = rotation.rotate({0, 1, 0});
+  const double yaw = std::fabs(x.z) < 0.5 ? std::atan2(x.y, x.x) * 180 / M_PI : std::atan2(y.y, y.x) * 180 / M_PI - 90;
+  for (const double turn : {-360.0, 0.0, 360.0})
+    if (yaw + turn >= (*range)[0] - kYawSlack && yaw + turn <= (*range)[1] + kYawSlack) return true;
+  return false;
+}
+
+// The smaller of the box's half extents along its two most horizontal axes.
+double narrowestHalfWidth(const OrientedBox& b) {
+  const int vertical = b.verticalAxis();
+  return std::min(b.halfExtents[(vertical + 1) % 3], b.halfExtents[(vertical + 2) % 3]);
+}
+
+// Points over the box's footprint on a grid in its two most horizontal axes, with grid offsets.
+struct FootprintPoint {
+  double x, y;
+  int u, v;
+};
+std::vector<FootprintPoint> footprint(const OrientedBox& b) {
+  const int vertical = b.verticalAxis();
+  const int a = (vertical + 1) % 3, c = (vertical + 2) % 3;
+  const Vec3 ea = b.axis(a) * (0.95 * b.halfExtents[a]), ec = b.axis(c) * (0.95 * b.halfExtents[c]);
+  std::vector<FootprintPoint> points;
+  const int half = kFootprintSamples / 2;
+  for (int u = -half; u <= half; ++u)
+    for (int v = -half; v <= half; ++v) {
+      const Vec3 p = b.centre + ea * (double(u) / half) + ec * (double(v) / half);
+      points.push_back({p.x, p.y, u, v});
+    }
+  return points;
+}
+
+// Whether the centre (0, 0) lies in the closed convex hull of the supported grid offsets (on its
+// boundary too: over a line of support the item may rest, and its settle judges that).
+bool centreSupported(const std::vector<std::pair<int, int>>& supported) {
+  std::vector<std::array<double, 2>> points;
+  for (const auto& s : supported) points.push_back({static_cast<double>(s.first), static_cast<double>(s.second)});
+  return convexHullContains2D(std::move(points), {0.0, 0.0});
+}
+
+}  // namespace
+double Placer::surfaceBelow(double x, double y, double top, double bottom, bool* carries) {
+  const double reach = top - bottom;
+  const double d = rays_.firstHit({x, y, top}, {0, 0, -1});
+  const double furniture = d <= reach ? top - d : -INFINITY;
+  bool itemCarries = true;
+  const double item = world_.placedSurfaceBelow(x, y, top, bottom, &itemCarries);
+  if (carries) *carries = item > furniture ? itemCarries : true;
+  return std::max(furniture, item);
+}
+
+double Placer::ceiling(const RegionSite& site, double halfHeight) const {
+  const double pile = site.shape.height + std::max(settings_.maxPileHeight, 2 * halfHeight + 0.01);
+  return std::isfinite(site.clearance) ? std::min(pile, site.shape.height + site.clearance - 1e-4) : pile;
+}
+
+double Placer::baseSupport(const ItemBody& item, const Pose& pose) {
+  double low = 0;
+  const std::vector<std::array<double, 2>> hull = convexHull2D(basePoints(item, pose, kBaseBand, low));
+  if (hull.size() < 3) return 1;  // a base of no area: the support margin judges it
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (const auto& p : hull) {
+    x0 = std::min(x0, p[0]), x1 = std::max(x1, p[0]);
+    y0 = std::min(y0, p[1]), y1 = std::max(y1, p[1]);
+  }
+  int inside = 0, held = 0;
+  for (int i = 0; i < kBaseSamples; ++i)
+    for (int j = 0; j < kBaseSamples; ++j) {
+      const double x = x0 + (x1 - x0) * (i + 0.5) / kBaseSamples, y = y0 + (y1 - y0) * (j + 0.5) / kBaseSamples;
+      if (!convexHullContains2D(hull, {x, y})) continue;
+      ++inside;
+      held += surfaceBelow(x, y, low + 0.001, low - kBaseGap) > -INFINITY;
+    }
+  return inside ? static_cast<double>(held) / inside : 1.0;
+}
+
+std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSite& site, const Genome& genome) {
+  Landing landing;
+  Body& body = landing.body;
+  body.box = {{genome.x, genome.y, site.shape.height}, rotationOf(genome, item), item.halfExtents};
+  body.collider = item.collider;
+  body.carries = item.carries;
+  const double hz = verticalHalfExtent(body.box);
+  const double base = site.shape.height;
+  const double ceiling = this->ceiling(site, hz);
+  const std::vector<FootprintPoint> points = footprint(body.box);
+  std::vector<double> heights(points.size());
+  double support = -std::numeric_limits<double>::infinity();
+  bool carried = true;  // by what lies highest under it
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    bool carries = true;
+    heights[i] = surfaceBelow(points[i].x, points[i].y, ceiling, base - 0.05, &carries);
+    if (heights[i] > support) {
+      support = heights[i];
+      carried = carries;
+    }
+  }
+  // An item the rays missed (under a corner between samples) still bars the way down.
+  bool cornerCarries = true;
+  const double cornered = world_.highestItemUnder(body.box, ceiling, &cornerCarries);
+  landing.onClutter = cornered > -INFINITY;
+  if (cornered > support + kCornerAllowance) {
+    support = cornered;
+    carried = cornerCarries;
+  }
+  if (!carried) return std::nullopt;            // on a glass, a bottle or anything else that carries nothing
+  if (!std::isfinite(support)) support = base;  // nothing below: it will fall, and scoring says so
+  if (support + 2 * hz > ceiling) return std::nullopt;
+  body.box.centre.z = support + hz + kSpawnGap;
+  double radius = 0;
+  for (const FootprintPoint& p : points) radius = std::max(radius, std::hypot(p.x - genome.x, p.y - genome.y));
+  const double tolerance = std::max(kSupportTolerance, kRestingTilt * radius);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (heights[i] >= support - tolerance) landing.supported.push_back({points[i].u, points[i].v});
+  return landing;
+}
+
+bool Placer::stands(const Landing& landing, const RegionSite& site) {
+  const Vec3& c = landing.body.box.centre;
+  // Tipping: the support under the footprint must surround the centre of mass. And it must hold
+  // more than a third of the footprint: on the shared room at 1,000 asked, of 950 settles of
+  // landings held under a third, none was placed (of the 337 held from a third to a half, 1%).
+  // Half saved more, but Bullet then moved 2 of 144 on the whole library (test_real_room.py).
+  return site.shape.contains(c.x, c.y) && centreSupported(landing.supported) &&
+         3 * landing.supported.size() > static_cast<std::size_t>(kFootprintSamples * kFootprintSamples);
+}
+
+PatternScores Placer::scoreWhere(const ItemBody& item, const RegionSite& site, const BatchState& batch,
+                                 const OrientedBox& box, const std::vector<Movement>& moved,
+                                 std::optional<Vec3>& away) {
+  const PatternWeights& w = item.params.patterns;
+  PatternScores s;
+  s.containment = patterns::containment(box, site.shape);
+  if (w.positional > 0) s.positional = patterns::positionalConformity(box, batch.hull());
+  if (w.boundaryAlignment > 0) s.boundaryAlignment = patterns::boundaryAlignment(box, site.shape);
+  s.disruption = patterns::disruption(moved, 2.0 * length(item.halfExtents));
+  if (w.attractor > 0) s.attractor = patterns::attraction(box.centre, settings_.attractors);
+  away.reset();
+  if (w.facing > 0 && item.params.facingAxis >= 0) {
+    // The nearest vertical surface around the item, by horizontal rays at its centre's height.
+    double nearest = settings_.wallDistance;
+    for (int k = 0; k < 16; ++k) {
+      const Vec3 dir{std::cos(k * M_PI / 8), std::sin(k * M_PI / 8), 0};
+      const double d = rays_.firstHit(box.centre, dir);
+      if (d < nearest) {
+        nearest = d;
+        away = dir * -1.0;
+      }
+    }
+  }
+  return s;
+}
+
+void Placer::scoreHow(const ItemBody& item, const BatchState& batch, const Quat& rotation,
+                      const std::optional<Vec3>& away, PatternScores& s) {
+  const PatternWeights& w = item.params.patterns;
+  s.defaultOrientation = patterns::defaultOrientation(rotation);
+  if (w.orientationConformity > 0)
+    s.orientationConformity = patterns::orientationConformity(rotation, batch.orientation());
+  if (w.facing > 0 && item.params.facingAxis >= 0) {
+    static const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    s.facing = patterns::facing(rotation, axes[item.params.facingAxis], away);
+  }
+}
+
+std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, const RegionSite& site,
+                                                          const BatchState& batch, const Genome& genome) {
+  std::optional<Prediction> best;
+  // Opposite faces (0-1, 2-3, 4-5) differ by a half turn about a box axis: the same box in the
+  // world, so one landing and one set of where-scores serve both. A pair's fitness cannot exceed
+  // its bound (where-scores and facing at 1), so pairs are tried best bound first, and a pair
+  // whose bound is below the best face found is not landed at all: same result, fewer rays.
+  std::array<std::pair<double, int>, 3> pairs;
+  for (int k = 0; k < 3; ++k) {
+    double bound = 0;
+    for (int face = 2 * k; face < 2 * k + 2; ++face) {
+      PatternScores s;
+      scoreHow(item, batch, rotationOf({genome.x, genome.y, face, genome.yawDegrees}), std::nullopt, s);
+      bound = std::max(bound, weightedFitness(s, item.params.patterns));
+    }
+    pairs[static_cast<std::size_t>(k)] = {-bound, 2 * k};
+  }
+  std::sort(pairs.begin(), pairs.end());
+  for (const auto& [negativeBound, pair] : pairs) {
+    if (best && -negativeBound < best->evaluation.fitness) break;
+    Genome g = genome;
+    g.face = pair;
+    const std::optional<Landing> landing = land(item, site, g);
+    if (!landing) continue;
+    OrientedBox rest = landing->body.box;
+    rest.centre.z -= kSpawnGap;
+    std::optional<Vec3> away;
+    PatternScores where = scoreWhere(item, site, batch, rest, {}, away);
+    // Landing on placed clutter may push it; the settle will tell how much, the prediction can
+    // only expect some, so that undisturbing poses rank first among otherwise equal ones.
+    if (landing->onClutter) where.disruption = kExpectedDisruption;
+    const bool stable = stands(*landing, site);
+    for (int face = pair; face < pair + 2; ++face) {
+      g.face = face;
+      Evaluation e;
+      e.scores = where;
+      const Quat rotation = rotationOf(g, item);
+      scoreHow(item, batch, rotation, away, e.scores);
+      e.fitness = weightedFitness(e.scores, item.params.patterns);
+      e.acceptable = stable;
+      if (!stable) e.fitness *= 0.5;  // may tip or fall: keep it, but behind stable poses
+      ++predictions_;
+      // Ties go to the lower face, as if the faces were tried in order.
+      if (best && !(e.fitness > best->evaluation.fitness ||
+                    (e.fitness == best->evaluation.fitness && face < best->genome.face)))
+        continue;
+      best = Prediction{g, landing->body, e};
+      best->spawn.box.rotation = rotation;
+    }
+  }
+  return best;
+}
+
+bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) const {
+  const double margin = std::min(settings_.minSupportMargin, kNarrowMargin * narrowestHalfWidth(box));
+  // A long round item on its side rests along its line of support, and rolls nowhere on a level
+  // (furniture, not a pile, whose tops lean).
+  if (!settled.onClutter && settled.lineMargin >= margin) return true;
+  // Else its centre lies inside its support, and far enough that a tilt of kMinTipDegrees does
+  // not tip it: a folder on its edge is inside, but the judge's Bullet knocks it over. On
+  // furniture, which is flat, the support is the base itself: ODE gives a convex hull a contact
+  // or two a triangle, which put a pencil lying on its hexagon's face on a line.
+  double support = settled.supportMargin;
+  if (!settled.onClutter) support = std::max(support, baseMargin(item, settled.pose));
+  // On clutter, whose tops are boxes that real lids round off at their edges, a centre some
+  // millimetres inside is not enough: a can 7 mm inside a storage box's edge fell in Bullet.
+  const double onClutter = settled.onClutter ? kClutterMargin : 0.0;
+  return support >= std::max({margin, onClutter, std::tan(kMinTipDegrees * M_PI / 180) * settled.supportHeight});
+}
+
+double Placer::baseMargin(const ItemBody& item, const Pose& pose) {
+  if (item.hull.size() < 4) return 0;  // a box: its contacts are its corners
+  double low = 0;
+  const std::vector<std::array<double, 2>> base = basePoints(item, pose, kRestBand, low);
+  const Vec3 centre = pose.position + pose.rotation.rotate(item.collider.massCentre);
+  return convexHullMargin2D(base, {centre.x, centre.y});
+}
+
+Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, const BatchState& batch,
+                                  const Body& spawn, SettleResult& settled) {
+  // Below this its bottom is surely more than the allowance under the region: it fell off.
+  const double fallen = site.shape.height - kFallAllowance;
+  Body body = spawn;
+  body.hull = item.hull;  // landings leave it out: only a settle needs it
+  const auto offRegion = [&site](const Vec3& c) {
+    return !site.shape.contains(c.x, c.y) && site.shape.nearestEdge(c.x, c.y, nullptr) > kOffRegion;
+  };
+  settled = world_.settle(body, fallen, context_, offRegion);
+  OrientedBox box{settled.pose.position, settled.pose.rotation, item.halfExtents};
+  Evaluation e;
+  std::optional<Vec3> away;
+  e.scores = scoreWhere(item, site, batch, box, settled.moved, away);
+  scoreHow(item, batch, box.rotation, away, e.scores);
+  e.fitness = weightedFitness(e.scores, item.params.patterns);
+  const double bottom = box.centre.z - verticalHalfExtent(box), top = box.centre.z + verticalHalfExtent(box);
+  if (bottom < fallen || settled.lost)
+    e.problem = "fell off its region";
+  else if (!settled.rested)
+    e.problem = "did not come to rest";
+  else if (settled.penetration > settings_.maxPenetration)
+    e.problem = "cuts into something";
+  else if (e.scores.containment < settings_.minContainment)
+    e.problem = "hangs over its region's edge";
+  else if (!stablyHeld(item, settled, box))
+    e.problem = "balances on an edge or a line";
+  else if (settled.onNonCarrier)
+    e.problem = "rests on an item that carries nothing";
+  else if (settled.onClutter && baseSupport(item, settled.pose) < settings_.minBaseSupport)
+    e.problem = "perched: its base is mostly over air";
+  else if (top > site.shape.height + std::max(settings_.maxPileHeight, top - bottom + 0.01) + kSpawnGap)
+    e.problem = "would pile higher than allowed";
+  else if (!site.shape.contains(box.centre.x, box.centre.y))
+    e.problem = "ended off its region";
+  else if (std::isfinite(site.clearance) && top > site.shape.height + site.clearance)
+    e.problem = "does not fit under what is above";
+  else if (!withinYawRange(item, box.rotation))
+    e.problem = "turned out of its class's yaw range";
+  if (e.problem.empty() && !staysPut(item, settled, fallen)) e.problem = "rolls over when nudged";
+  e.acceptable = e.problem.empty();
+  return e;
+}
+
+bool Placer::staysPut(const ItemBody& item, const SettleResult& settled, double fallen) {
+  const Vec3& h = item.halfExtents;
+  std::array<double, 3> d{h.x, h.y, h.z};
+  std::sort(d.begin(), d.end());
+  if (d[2] < kSlender * d[1]) return true;
+  const Vec3 axis = unitAxis(largestAxis(h));
+  for (const double sign : {1.0, -1.0}) {
+    Body nudged;
+    nudged.box = {settled.pose.position + Vec3{0, 0, kSpawnGap},
+                  settled.pose.rotation * Quat::fromAxisAngle(axis, sign * kNudgeDegrees * M_PI / 180.0),
+                  item.halfExtents};
+    nudged.hull = item.hull;
+    nudged.collider = item.collider;
+    nudged.carries = item.carries;
+    const SettleResult again = world_.settle(nudged, fallen, context_);
+    if (!again.rested || again.pose.rotation.angleTo(settled.pose.rotation) > kNudgeDegrees * M_PI / 180.0)
+      return false;
+  }
+  return true;
+}
+
+}  // namespace clutter
