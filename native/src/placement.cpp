@@ -219,6 +219,114 @@ void initialise(GAGenome& genome) {
 
 }  // namespace
 
+namespace {
+
+// The GA's genes: x and y relative to the region's lowest corner (see decode), the die face, and
+// the yaw in the class's yaw range (any yaw without one).
+GARealAlleleSetArray allelesFor(const ItemBody& item, const Bounds& area) {
+  // Made with its first set: adding one to an empty array memcpy's from a null pointer
+  // (GAAllele.C:478), undefined behaviour that UBSan reports (scripts/test.sh --sanitize).
+  GARealAlleleSetArray alleles(GARealAlleleSet(0.0f, static_cast<float>(area.max.x - area.min.x)));
+  alleles.add(0.0f, static_cast<float>(area.max.y - area.min.y));
+  float faces[6] = {0, 1, 2, 3, 4, 5};
+  alleles.add(6, faces);
+  if (const auto& yaw = item.params.yawRange)
+    alleles.add(static_cast<float>((*yaw)[0]), static_cast<float>((*yaw)[1]), GAAllele::INCLUSIVE, GAAllele::INCLUSIVE);
+  else
+    alleles.add(0.0f, 360.0f, GAAllele::INCLUSIVE, GAAllele::EXCLUSIVE);
+  return alleles;
+}
+
+// One item's settles: each candidate settled once, the best acceptable result kept in `out`.
+class Settles {
+ public:
+  Settles(Placer& placer, const ItemBody& item, const RegionSite& site, const BatchState& batch, PlacementOutcome& out,
+          int giveUpAfter)
+      : placer_(placer),
+        item_(item),
+        site_(site),
+        batch_(batch),
+        out_(out),
+        giveUpAfter_(giveUpAfter),
+        near_(0.3 * std::min(item.halfExtents.x, item.halfExtents.y) + 0.002) {}
+
+  // Settles a candidate, keeping the best acceptable result; returns its settled fitness.
+  double settle(const Genome& candidate, const Body& spawn) {
+    tried_.push_back(candidate);
+    ++out_.candidatesSettled;
+    SettleResult settled;
+    const Evaluation e = placer_.settleAndScore(item_, site_, batch_, spawn, settled);
+    if (e.acceptable && (!out_.placed || e.fitness > out_.evaluation.fitness)) {
+      out_.placed = true;
+      out_.genome = candidate;
+      out_.spawn = spawn;
+      out_.settled = settled;
+      out_.evaluation = e;
+    } else if (!out_.placed && out_.reason.empty()) {
+      out_.reason = e.problem;
+    }
+    return e.acceptable ? e.fitness : 0.0;
+  }
+  // Near-copies of a pose already settled would settle alike: spend the settles on variety.
+  bool alreadyTried(const Genome& g) const {
+    return std::any_of(tried_.begin(), tried_.end(), [&](const Genome& t) {
+      const double turn = std::fabs(std::remainder(t.yawDegrees - g.yawDegrees, 360.0));
+      return std::hypot(t.x - g.x, t.y - g.y) < near_ && t.face == g.face && turn < 10.0;
+    });
+  }
+  bool hopeless() const { return !out_.placed && out_.candidatesSettled >= giveUpAfter_; }
+
+ private:
+  Placer& placer_;
+  const ItemBody& item_;
+  const RegionSite& site_;
+  const BatchState& batch_;
+  PlacementOutcome& out_;
+  const int giveUpAfter_;
+  const double near_;
+  std::vector<Genome> tried_;
+};
+
+// After the GA: fill the quota with the best predictions not yet settled; when nothing settled
+// acceptably, half a quota more from further down the list before the item is given up.
+void settleBestPredictions(std::vector<Search::Seen>& seen, Settles& settles, PlacementOutcome& out,
+                           const PlacementSettings& settings, const Context* context) {
+  std::stable_sort(seen.begin(), seen.end(), [](const Search::Seen& a, const Search::Seen& b) {
+    return a.evaluation.fitness > b.evaluation.fitness;
+  });
+  // The share is of the candidates actually scored (GAlib rescored fewer than the budget).
+  const int share = std::max(1, settings.settleShare);
+  const int fill = std::clamp(out.candidatesEvaluated / share, std::min(settings.minSettles, out.candidatesEvaluated),
+                              settings.maxSettles);
+  std::size_t next = 0;
+  for (int limit = fill; out.candidatesSettled < limit && next < seen.size() && !settles.hopeless(); ++next) {
+    checkCancelled(context);
+    // Predictions come best first: once one settled acceptably at least as well as the best
+    // prediction left, no later one can do better, as far as predictions tell.
+    if (out.placed && out.evaluation.fitness + kWorthSettling >= seen[next].evaluation.fitness) break;
+    if (settles.alreadyTried(seen[next].genome) || !seen[next].evaluation.acceptable) continue;  // see stands
+    settles.settle(seen[next].genome, seen[next].spawn);
+    if (out.candidatesSettled == limit && !out.placed && limit == fill) limit += std::max(1, fill / 2);
+  }
+}
+
+// Without screening every candidate was settled: take the best acceptable one.
+void takeBestSettled(const std::vector<Search::Seen>& seen, PlacementOutcome& out) {
+  out.candidatesSettled = static_cast<int>(seen.size());
+  const Search::Seen* best = nullptr;
+  for (const auto& s : seen)
+    if (s.evaluation.acceptable && (!best || s.evaluation.fitness > best->evaluation.fitness)) best = &s;
+  if (best) {
+    out.placed = true;
+    out.genome = best->genome;
+    out.spawn = best->spawn;
+    out.settled = best->settled;
+    out.evaluation = best->evaluation;
+  }
+}
+
+}  // namespace
+
 PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, const BatchState& batch,
                                const Budget& budget, std::uint64_t seed, const Context* context, int giveUpAfter) {
   context_ = context;  // for the settles, which also run outside place()
@@ -228,17 +336,7 @@ PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, co
   predictions_ = 0;
   Search search{this, &item,       &site, &batch, &random, site.region->bounds, settings_.screening, {},
                 0,    pool_.get(), false, {},     context};
-  // Made with its first set: adding one to an empty array memcpy's from a null pointer
-  // (GAAllele.C:478), undefined behaviour that UBSan reports (scripts/test.sh --sanitize).
-  GARealAlleleSetArray alleles(GARealAlleleSet(0.0f, static_cast<float>(search.area.max.x - search.area.min.x)));
-  alleles.add(0.0f, static_cast<float>(search.area.max.y - search.area.min.y));  // both relative: see decode
-  float faces[6] = {0, 1, 2, 3, 4, 5};
-  alleles.add(6, faces);
-  if (const auto& yaw = item.params.yawRange)
-    alleles.add(static_cast<float>((*yaw)[0]), static_cast<float>((*yaw)[1]), GAAllele::INCLUSIVE, GAAllele::INCLUSIVE);
-  else
-    alleles.add(0.0f, 360.0f, GAAllele::INCLUSIVE, GAAllele::EXCLUSIVE);
-  GARealGenome genome(alleles, objective, &search);
+  GARealGenome genome(allelesFor(item, search.area), objective, &search);
   genome.initializer(initialise);
   genome.mutator(mutate);
   // GAlib's generator is global: reset it from this item's seed, so every item is reproducible,
@@ -257,34 +355,7 @@ PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, co
   ga.initialize(0);  // 0: keep the generator as just reset
 
   PlacementOutcome out;
-  std::vector<Genome> tried;
-  // Settles a candidate once, keeping the best acceptable result; returns its settled fitness.
-  auto settleCandidate = [&](const Genome& candidate, const Body& spawn) {
-    tried.push_back(candidate);
-    ++out.candidatesSettled;
-    SettleResult settled;
-    const Evaluation e = settleAndScore(item, site, batch, spawn, settled);
-    if (e.acceptable && (!out.placed || e.fitness > out.evaluation.fitness)) {
-      out.placed = true;
-      out.genome = candidate;
-      out.spawn = spawn;
-      out.settled = settled;
-      out.evaluation = e;
-    } else if (!out.placed && out.reason.empty()) {
-      out.reason = e.problem;
-    }
-    return e.acceptable ? e.fitness : 0.0;
-  };
-  // Near-copies of a pose already settled would settle alike: spend the settles on variety.
-  const double near = 0.3 * std::min(item.halfExtents.x, item.halfExtents.y) + 0.002;
-  auto alreadyTried = [&](const Genome& g) {
-    return std::any_of(tried.begin(), tried.end(), [&](const Genome& t) {
-      const double turn = std::fabs(std::remainder(t.yawDegrees - g.yawDegrees, 360.0));
-      return std::hypot(t.x - g.x, t.y - g.y) < near && t.face == g.face && turn < 10.0;
-    });
-  };
-  if (giveUpAfter <= 0) giveUpAfter = settings_.failedSettlesBeforeGivingUp;
-  auto hopeless = [&] { return !out.placed && out.candidatesSettled >= giveUpAfter; };
+  Settles settles(*this, item, site, batch, out, giveUpAfter > 0 ? giveUpAfter : settings_.failedSettlesBeforeGivingUp);
   const int share = std::max(1, settings_.settleShare);
   const int expected = std::max(2, budget.population) * std::max(1, budget.generations);
   const int quota = std::clamp(expected / share, settings_.minSettles, settings_.maxSettles);
@@ -293,55 +364,25 @@ PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, co
     ga.step();
     // Surrogate correction: each generation's best prediction is settled and scored for real,
     // so the search cannot keep chasing a score that only the prediction believes.
-    if (!settings_.screening || out.candidatesSettled >= quota - 2 || hopeless()) continue;
+    if (!settings_.screening || out.candidatesSettled >= quota - 2 || settles.hopeless()) continue;
     auto& best = static_cast<GARealGenome&>(ga.population().best());
     // A prediction not clearly better than what has settled acceptably cannot improve on it.
     if (out.placed && best.score() <= out.evaluation.fitness + kWorthSettling) continue;
     const Genome g = decode(best);
-    if (alreadyTried(g)) continue;
+    if (settles.alreadyTried(g)) continue;
     const std::optional<Landing> landing = land(item, site, g);
     if (!landing || !stands(*landing, site)) continue;
-    best.score(static_cast<float>(settleCandidate(g, landing->body)));
+    best.score(static_cast<float>(settles.settle(g, landing->body)));
     const_cast<GAPopulation&>(ga.population()).touch();
   }
   out.candidatesEvaluated = search.evaluations;
   out.posesPredicted = predictions_;
-  std::vector<Search::Seen>& seen = search.seen;
-  if (!settings_.screening) {
-    // Every candidate was settled: take the best acceptable one.
-    out.candidatesSettled = static_cast<int>(seen.size());
-    const Search::Seen* best = nullptr;
-    for (const auto& s : seen)
-      if (s.evaluation.acceptable && (!best || s.evaluation.fitness > best->evaluation.fitness)) best = &s;
-    if (best) {
-      out.placed = true;
-      out.genome = best->genome;
-      out.spawn = best->spawn;
-      out.settled = best->settled;
-      out.evaluation = best->evaluation;
-    }
-  } else {
-    // Fill the quota with the best predictions not yet settled; when nothing settled acceptably,
-    // half a quota more from further down the list before the item is given up.
-    std::stable_sort(seen.begin(), seen.end(), [](const Search::Seen& a, const Search::Seen& b) {
-      return a.evaluation.fitness > b.evaluation.fitness;
-    });
-    // The share is of the candidates actually scored (GAlib rescored fewer than the budget).
-    const int fill = std::clamp(out.candidatesEvaluated / share,
-                                std::min(settings_.minSettles, out.candidatesEvaluated), settings_.maxSettles);
-    std::size_t next = 0;
-    for (int limit = fill; out.candidatesSettled < limit && next < seen.size() && !hopeless(); ++next) {
-      checkCancelled(context);
-      // Predictions come best first: once one settled acceptably at least as well as the best
-      // prediction left, no later one can do better, as far as predictions tell.
-      if (out.placed && out.evaluation.fitness + kWorthSettling >= seen[next].evaluation.fitness) break;
-      if (alreadyTried(seen[next].genome) || !seen[next].evaluation.acceptable) continue;  // see stands
-      settleCandidate(seen[next].genome, seen[next].spawn);
-      if (out.candidatesSettled == limit && !out.placed && limit == fill) limit += std::max(1, fill / 2);
-    }
-  }
+  if (settings_.screening)
+    settleBestPredictions(search.seen, settles, out, settings_, context);
+  else
+    takeBestSettled(search.seen, out);
   if (!out.placed && out.reason.empty())
-    out.reason = seen.empty() ? "no pose fits under what is above" : "no pose where it stands";
+    out.reason = search.seen.empty() ? "no pose fits under what is above" : "no pose where it stands";
   if (out.placed) out.spawn.hull = item.hull;  // for the commit
   if (out.placed) out.reason.clear();
   out.scale = item.scale;
