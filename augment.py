@@ -168,6 +168,22 @@ def main(argv):
 
 
 def _run(args, input_path, interrupt):
+    from clutter_panel import demo
+    from clutter_panel.core import cli
+
+    scene, props, built = _configure(args, input_path)
+    scene.render.resolution_x, scene.render.resolution_y = args.resolution
+    if args.render:
+        engine = "CYCLES" if args.engine == "cycles" else "BLENDER_WORKBENCH"
+        demo.render_settings(scene, tuple(args.resolution), engine)
+    paths = cli.render_paths(args.render) if args.render else {}
+    t0 = time.perf_counter()
+    job = _augment(args, scene, props, paths, interrupt)
+    return _write_results(args, input_path, scene, job, paths, built, t0)
+
+
+def _configure(args, input_path):
+    """The scene to augment, set up as the options say: returns (scene, props, the demo built or None)."""
     import bpy
 
     from clutter_panel.core import cli
@@ -178,7 +194,7 @@ def _run(args, input_path, interrupt):
     import clutter_panel
     if not hasattr(bpy.types.Scene, "clutter"):
         clutter_panel.register()
-    from clutter_panel import demo, native, pipeline, render
+    from clutter_panel import demo, native
     from clutter_panel.core import tags as core_tags
 
     try:
@@ -221,13 +237,15 @@ def _run(args, input_path, interrupt):
             _apply_tags(scene, props, tags)
         except (ValueError, OSError) as exc:  # json.JSONDecodeError is a ValueError
             _fail(f"--tags {args.tags}: {exc}", cli.EXIT_USAGE)
+    return scene, props, built
 
-    scene.render.resolution_x, scene.render.resolution_y = args.resolution
-    if args.render:
-        engine = "CYCLES" if args.engine == "cycles" else "BLENDER_WORKBENCH"
-        demo.render_settings(scene, tuple(args.resolution), engine)
-    paths = cli.render_paths(args.render) if args.render else {}
-    t0 = time.perf_counter()
+
+def _augment(args, scene, props, paths, interrupt):
+    """Runs Augment (and the before and regions renders); returns the finished job."""
+    import bpy
+
+    from clutter_panel import pipeline, render
+
     try:
         job = pipeline.AugmentJob(bpy.context, props)
         interrupt.job = job
@@ -263,6 +281,15 @@ def _run(args, input_path, interrupt):
             preview.remove()
     except Exception as exc:  # any failure of the run exits 1, never 0 with a traceback
         _fail(_reason(exc), EXIT_FAILED)
+    return job
+
+
+def _write_results(args, input_path, scene, job, paths, built, t0):
+    """The after render, the annotations, the report and the output file; returns 0."""
+    import bpy
+
+    from clutter_panel import render
+
     print("Clutter: " + job.summary)
     for w in job.warnings:
         print("warning: " + w)
