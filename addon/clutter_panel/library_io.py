@@ -132,7 +132,7 @@ def from_collection(root, depsgraph=None) -> Tuple[core_library.ClassNode, Dict[
                 continue
             size, centre, hull, mesh = measured
             name = core_library.clean_name(obj.get("clutter_item_name", obj.name))
-            item = core_library.ItemNode(name, tuple(size), tuple(centre), hull, params_of(obj), obj, mesh)
+            item = core_library.ItemNode(name, tuple(size), tuple(centre), hull, params_of(obj), mesh)
             node.items.append(item)
             objects[prefix + name] = obj
         return node

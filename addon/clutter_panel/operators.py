@@ -246,7 +246,6 @@ class CLUTTER_OT_augment(bpy.types.Operator):
             return {"CANCELLED"}
         _report_warnings(self, job.warnings)
         self.report({"INFO"}, "Clutter: " + job.summary)
-        context.window_manager["clutter_last_report"] = job.summary
         return {"FINISHED"}
 
 

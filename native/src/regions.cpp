@@ -9,7 +9,8 @@ namespace clutter {
 
 namespace {
 
-// Chains a region's boundary half-edges into closed loops of welded vertex ids.
+// Chains a region's boundary half-edges into closed loops of vertex positions, the largest
+// (by area projected on XY) first.
 std::vector<std::vector<Vec3>> boundaryLoops(const PolygonMesh& mesh, const EdgeMesh& edges,
                                              const std::vector<Index>& polygons, const std::vector<int>& regionOfFace,
                                              int region) {
@@ -150,7 +151,7 @@ RegionSampler::RegionSampler(const PolygonMesh& mesh, const Region& region, cons
   for (Index p : region.polygons) {
     if (++polled % 4096 == 0) checkCancelled(context);
     tris.clear();
-    triangulatePolygon(mesh, p, tris);
+    triangulatePolygon(mesh, p, tris, context);
     for (const Triangle& t : tris) {
       const Vec3 a = mesh.vertices[t[0]], e1 = mesh.vertices[t[1]] - a, e2 = mesh.vertices[t[2]] - a;
       const double area = 0.5 * length(cross(e1, e2));

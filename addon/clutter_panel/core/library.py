@@ -31,7 +31,6 @@ class ItemNode:
     centre_offset: Tuple[float, float, float]
     hull: Optional[Sequence[Sequence[float]]] = None
     params: Dict[str, Any] = field(default_factory=dict)
-    source: Any = None  # the Blender object (or anything the caller wants back)
     # The mesh in the item's frame, (n, 3) vertices and (m, 3) triangles: which sides are flat.
     mesh: Optional[Tuple[Any, Any]] = None
 
