@@ -138,6 +138,22 @@ TEST_F(PlacementRules, ABoardOnAWideBlockIsNotPerched) {
   EXPECT_TRUE(e.acceptable) << e.problem;
 }
 
+TEST_F(PlacementRules, OnlyALandingHoldingMoreThanAThirdOfItsFootprintStands) {
+  const Vec3 board{0.12, 0.12, 0.005};
+  // On a block under 6% of it, only the footprint's middle samples are held: it is not settled.
+  const int small = freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.03, 0.03, 0.02}));
+  const auto onSmall = land(boxItem(board), {0.6, 0.3, 0, 0});
+  ASSERT_TRUE(onSmall.has_value());
+  EXPECT_LT(3 * onSmall->supported.size(), 25u);
+  EXPECT_FALSE(Placer::stands(*onSmall, site));
+  world->remove(small);
+  // On a block under 69% of it, most are held: it stands.
+  freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.1, 0.1, 0.02}));
+  const auto onWide = land(boxItem(board), {0.6, 0.3, 0, 0});
+  ASSERT_TRUE(onWide.has_value());
+  EXPECT_TRUE(Placer::stands(*onWide, site));
+}
+
 TEST_F(PlacementRules, PilesGrowNoHigherThanTheLimit) {
   freeze(*world, boxBody({0.6, 0.3, 0.78}, {0.05, 0.05, 0.03}));       // top at 0.81
   const Body spawn = boxBody({0.6, 0.3, 0.81 + 0.01 + 0.001}, kBook);  // top at 0.831
