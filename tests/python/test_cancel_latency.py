@@ -107,9 +107,14 @@ def cancel_at(call, moment):
 @pytest.mark.parametrize("scenario", sorted(SCENARIOS))
 def test_a_cancel_at_any_moment_is_honoured_within_100_ms(scenario):
     call = SCENARIOS[scenario]
-    start = time.perf_counter()
-    call()
-    full = time.perf_counter() - start
+
+    def timed():
+        start = time.perf_counter()
+        call()
+        return time.perf_counter() - start
+
+    # The shortest of two: a moment past a faster call's end would find it already returned.
+    full = min(timed(), timed())
     rng = random.Random(f"cancel {scenario}")
     latencies = []
     for _ in range(MOMENTS):
