@@ -1,12 +1,15 @@
 #pragma once
 // Procedural item meshes (closed or open triangle meshes in the item's frame) for the shape,
 // physics and placement tests: boxes, solids of revolution (cylinders, cups, glasses, pencils),
-// and L shapes, with their analytic volumes where a test needs them.
+// and L shapes, with their analytic volumes where a test needs them; and the box bodies those
+// tests put into a physics world.
+#include <array>
 #include <cmath>
 #include <utility>
 #include <vector>
 
 #include "clutter/library.h"
+#include "clutter/physics.h"
 
 namespace clutter::test {
 
@@ -105,6 +108,26 @@ inline ItemShape shapeOf(const ItemMesh& m) {
   Bounds b;
   for (const Vec3& v : m.vertices) b.extend(v);
   return {size, (b.min + b.max) * 0.5, m.vertices};
+}
+
+// A book's half extents, the item most of the physics and placement tests drop.
+inline constexpr Vec3 kBook{0.04, 0.04, 0.01};
+inline constexpr std::array<bool, 6> kCarriesNothing{false, false, false, false, false, false};
+
+// A box body at `centre`: no hull, a box collider, carrying on the die faces `carries`.
+inline Body boxBody(Vec3 centre, Vec3 half, std::array<bool, 6> carries = {true, true, true, true, true, true},
+                    Quat rotation = {}) {
+  Body b;
+  b.box = {centre, rotation, half};
+  b.carries = carries;
+  return b;
+}
+
+// Places `b` where it is, as placed clutter (no settle); returns its id.
+inline int freeze(PhysicsWorld& world, const Body& b) {
+  SettleResult at;
+  at.pose = {b.box.centre, b.box.rotation};
+  return world.commit(b, at);
 }
 
 }  // namespace clutter::test

@@ -1,12 +1,12 @@
-// What may rest where: carrying, perching, pile height, containment and balance (Placer), the
-// physics behind them (mass centres, cylinders, remove, carries), and the job's region-full rule.
+// What may rest where: carrying, perching, pile height, containment and balance (Placer), and
+// the job's region-full rule. The physics behind them (mass centres, cylinders, the grid, remove)
+// is tested in physics_test.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
 
-#include "clutter/errors.h"
 #include "clutter/placement.h"
 #include "items.h"
 #include "scenes.h"
@@ -14,21 +14,10 @@
 namespace clutter {
 namespace {
 
-const std::array<bool, 6> kCarriesNothing{false, false, false, false, false, false};
-
-Body boxBody(Vec3 centre, Vec3 half, std::array<bool, 6> carries = {true, true, true, true, true, true},
-             Quat rotation = {}) {
-  Body b;
-  b.box = {centre, rotation, half};
-  b.carries = carries;
-  return b;
-}
-
-int freeze(PhysicsWorld& world, const Body& b) {
-  SettleResult at;
-  at.pose = {b.box.centre, b.box.rotation};
-  return world.commit(b, at);
-}
+using test::boxBody;
+using test::freeze;
+using test::kBook;
+using test::kCarriesNothing;
 
 ItemBody boxItem(Vec3 half) {
   ItemBody item;
@@ -68,8 +57,6 @@ class PlacementRules : public ::testing::Test {
   RegionSite site;
   std::unique_ptr<PhysicsWorld> world;
 };
-
-const Vec3 kBook{0.04, 0.04, 0.01};  // half extents
 
 TEST_F(PlacementRules, LandRefusesToLandOnAnItemThatCarriesNothing) {
   freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.05, 0.05, 0.02}, kCarriesNothing));
@@ -215,172 +202,6 @@ TEST_F(PlacementRules, AnItemGivesTheRegionUpAfterTheFailedSettlesAsked) {
   EXPECT_FALSE(asked.placed);
   EXPECT_EQ(asked.candidatesSettled, 3);
   EXPECT_EQ(asked.reason, "cuts into something");
-}
-
-// ------------------------------------------------------------------------------- physics
-
-// A block table whose top (at 0.75) ends at x = 0.
-std::vector<SceneObject> ledge() { return {{"ledge", test::box({-0.5, -0.5, 0}, {0, 0.5, 0.75}), 1.0}}; }
-
-TEST(PhysicsMassCentre, AnLShapeOverAnEdgeRestsOnItsHeavyEnd) {
-  // The L of shape_test: a slab 0.2 long with an upright at its -X end; mass 4 cm towards -X.
-  ItemMesh l;
-  test::addClosedBox(l, {0, 0, 0}, {0.2, 0.05, 0.02});
-  test::addClosedBox(l, {0, 0, 0.02}, {0.04, 0.05, 0.12});
-  Library lib;
-  const int item = lib.addItem(Library::kRoot, "l", test::shapeOf(l), {}, l);
-  const ItemBody body = itemBody(lib, item, 1.0);
-  ASSERT_NEAR(body.collider.massCentre.x, -0.04, 1e-9);
-  // Its box centre 1 cm beyond the edge: the mass centre is 3 cm inside, so it rests.
-  Body spawn;
-  spawn.box = {{0.01, 0, 0.75 + 0.06 + 0.001}, {}, body.halfExtents};
-  spawn.hull = body.hull;
-  spawn.collider = body.collider;
-  PhysicsWorld world(ledge(), PhysicsSettings{});
-  const SettleResult held = world.settle(spawn, 0.5);
-  EXPECT_TRUE(held.rested);
-  EXPECT_NEAR(held.pose.position.z, spawn.box.centre.z, 0.005);
-  EXPECT_NEAR(held.pose.position.x, 0.01, 0.005);
-  // With its mass at its box centre, over air, it tips off the ledge.
-  spawn.collider.massCentre = {};
-  const SettleResult tipped = world.settle(spawn, 0.5);
-  EXPECT_LT(tipped.pose.position.z, spawn.box.centre.z - 0.02);
-}
-
-TEST(PhysicsMassCentre, SupportHeightIsOfTheMassCentre) {
-  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
-  Body b = boxBody({0.6, 0.3, 0.761}, kBook);
-  EXPECT_NEAR(world.settle(b).supportHeight, 0.01, 0.001);
-  b.collider.massCentre = {0, 0, -0.005};
-  EXPECT_NEAR(world.settle(b).supportHeight, 0.005, 0.001);
-}
-
-TEST(PhysicsSettle, ReportsWhatItRestsOn) {
-  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
-  const SettleResult onDesk = world.settle(boxBody({0.3, 0.3, 0.761}, kBook));
-  EXPECT_FALSE(onDesk.onClutter);
-  EXPECT_FALSE(onDesk.onNonCarrier);
-  freeze(world, boxBody({0.6, 0.3, 0.77}, {0.08, 0.08, 0.02}));
-  freeze(world, boxBody({0.9, 0.3, 0.77}, {0.08, 0.08, 0.02}, kCarriesNothing));
-  const SettleResult onCarrier = world.settle(boxBody({0.6, 0.3, 0.801}, kBook));
-  EXPECT_TRUE(onCarrier.onClutter);
-  EXPECT_FALSE(onCarrier.onNonCarrier);
-  const SettleResult onCup = world.settle(boxBody({0.9, 0.3, 0.801}, kBook));
-  EXPECT_TRUE(onCup.onClutter);
-  EXPECT_TRUE(onCup.onNonCarrier);
-}
-
-TEST(PhysicsSettle, ARodLyingOnTheDeskRestsAlongItsLine) {
-  Library lib;
-  const ItemMesh rod = test::prism(32, 0.005, 0.18, 0);
-  const int item = lib.addItem(Library::kRoot, "rod", test::shapeOf(rod), {}, rod);
-  const ItemBody body = itemBody(lib, item, 1.0);
-  ASSERT_TRUE(body.collider.mayLie);
-  Body spawn;
-  spawn.box = {{0.6, 0.3, 0.75 + 0.005 + 0.001}, {}, body.halfExtents};
-  spawn.hull = body.hull;
-  spawn.collider = body.collider;
-  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
-  const SettleResult r = world.settle(spawn);
-  EXPECT_TRUE(r.rested);
-  EXPECT_GT(r.lineMargin, 0.05) << "its centre lies well within its 0.18 line of support";
-  spawn.collider.mayLie = false;
-  EXPECT_EQ(world.settle(spawn).lineMargin, 0.0);
-}
-
-TEST(PhysicsCylinder, AStandingCylinderIsRoundNotItsBox) {
-  // A can (r 0.04) and a small box by its box's corner, outside its circle, in the air.
-  Library lib;
-  const ItemMesh can = test::prism(32, 0.04, 0.1);
-  const int item = lib.addItem(Library::kRoot, "can", test::shapeOf(can), {}, can);
-  const ItemBody body = itemBody(lib, item, 1.0);
-  ASSERT_EQ(body.collider.kind, ColliderKind::Cylinder);
-  for (CollisionShape shape : {CollisionShape::Auto, CollisionShape::Box}) {
-    PhysicsSettings settings;
-    settings.shape = shape;
-    PhysicsWorld world(test::deskScene(), settings);
-    Body b;
-    b.box = {{0.6, 0.3, 1.2}, {}, body.halfExtents};
-    b.hull = body.hull;
-    b.collider = body.collider;
-    const int id = freeze(world, b);
-    freeze(world, boxBody({0.6 + 0.045, 0.3 + 0.045, 1.2}, {0.01, 0.01, 0.01}));
-    if (shape == CollisionShape::Auto)
-      EXPECT_LT(world.contactDepth(id, {}), 0.0) << "a cylinder does not reach its box's corners";
-    else
-      EXPECT_GT(world.contactDepth(id, {}), 0.0) << "a box collider does";
-  }
-}
-
-TEST(PhysicsCylinder, ALyingCylinderRestsAsItsHullOnAFace) {
-  // A 12-gon can lying on its side, rolled 10 degrees off a face: its hull rolls onto a face (a
-  // true cylinder would stay as put, nothing pushing it).
-  Library lib;
-  const ItemMesh can = test::prism(12, 0.04, 0.1, 0);
-  const int item = lib.addItem(Library::kRoot, "can", test::shapeOf(can), {}, can);
-  const ItemBody body = itemBody(lib, item, 1.0);
-  ASSERT_EQ(body.collider.kind, ColliderKind::Cylinder);
-  ASSERT_EQ(body.collider.axis, 0);
-  // The 12-gon's faces face 15 + 30k degrees about X; turn one down (-Z), then 10 degrees more.
-  const double down = -M_PI / 2 - 15 * M_PI / 180;
-  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
-  Body b;
-  b.box = {{0.6, 0.3, 0.75 + 0.041}, Quat::fromAxisAngle({1, 0, 0}, down + 10 * M_PI / 180), body.halfExtents};
-  b.hull = body.hull;
-  b.collider = body.collider;
-  const SettleResult r = world.settle(b);
-  ASSERT_TRUE(r.rested);
-  const Vec3 up = r.pose.rotation.rotate({0, 0, 1});  // the item's Z in the world
-  const double roll = std::atan2(up.z, up.y) * 180 / M_PI;
-  const double offFace = std::fabs(std::remainder(roll - 15, 30.0));
-  EXPECT_LT(offFace, 2.0) << "rolled to " << roll << " degrees";
-}
-
-TEST(PhysicsGrid, ItemsAndQueriesWiderThanTheGridAreStillFound) {
-  // A placed slab 2 km wide among small items, with the grid's cell at 5 cm: the slab covers
-  // 1.6e9 cells, so it lives in the oversized list, and a query as wide scans the items instead.
-  PhysicsSettings settings;
-  settings.gridCell = 0.05;
-  PhysicsWorld world(test::deskScene(), settings);
-  const int slab = freeze(world, boxBody({0.6, 0.3, 0.77}, {1000, 1000, 0.01}));
-  const int small = freeze(world, boxBody({0.3, 0.3, 0.80}, {0.02, 0.02, 0.02}));
-  EXPECT_NEAR(world.placedSurfaceBelow(400.0, -300.0, 1.0, 0.7), 0.78, 1e-9);  // far out on the slab
-  EXPECT_NEAR(world.placedSurfaceBelow(0.3, 0.3, 1.0, 0.7), 0.82, 1e-9);       // the small one on top
-  EXPECT_NEAR(world.highestItemUnder({{0.3, 0.3, 0.9}, {}, {5000, 5000, 0.01}}, 1.0), 0.82, 1e-9);
-  // A candidate dropped far out on the slab has it in its settle (and, of the small ones, nothing).
-  const SettleResult r = world.settle(boxBody({-200.0, 100.0, 0.80}, kBook));
-  EXPECT_EQ(r.woken, std::vector<int>{slab});
-  world.remove(slab);
-  EXPECT_EQ(world.placedSurfaceBelow(400.0, -300.0, 1.0, 0.7), -INFINITY);
-  EXPECT_NEAR(world.placedSurfaceBelow(0.3, 0.3, 1.0, 0.7), 0.82, 1e-9);
-  (void)small;
-}
-
-TEST(PhysicsGrid, ACellThatIsNotPositiveIsRefused) {
-  PhysicsSettings settings;
-  settings.gridCell = 0;
-  EXPECT_THROW(PhysicsWorld(test::deskScene(), settings), InvalidInput);
-}
-
-TEST(PhysicsRemove, ARemovedItemIsNoLongerThere) {
-  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
-  const int kept = freeze(world, boxBody({0.3, 0.3, 0.77}, {0.05, 0.05, 0.02}));
-  const int gone = freeze(world, boxBody({0.6, 0.3, 0.77}, {0.05, 0.05, 0.02}));
-  EXPECT_NEAR(world.placedSurfaceBelow(0.6, 0.3, 1.0, 0.7), 0.79, 1e-9);
-  world.remove(gone);
-  world.remove(gone);  // twice is harmless
-  EXPECT_EQ(world.placedSurfaceBelow(0.6, 0.3, 1.0, 0.7), -INFINITY);
-  EXPECT_EQ(world.highestItemUnder({{0.6, 0.3, 0.9}, {}, kBook}, 1.0), -INFINITY);
-  EXPECT_NEAR(world.placedSurfaceBelow(0.3, 0.3, 1.0, 0.7), 0.79, 1e-9);
-  // A drop there falls to the desk, touching nothing placed.
-  const SettleResult r = world.settle(boxBody({0.6, 0.3, 0.80}, kBook));
-  EXPECT_NEAR(r.pose.position.z, 0.76, 0.002);
-  EXPECT_FALSE(r.onClutter);
-  EXPECT_TRUE(r.woken.empty());
-  // The final settle leaves it out and moves the rest as before.
-  EXPECT_TRUE(world.finalSettle(0.5, 0.01).empty());
-  EXPECT_NEAR(world.itemPose(kept).position.z, 0.77, 0.002);
-  EXPECT_EQ(world.itemCount(), 2u);  // its id stays unused
 }
 
 // ------------------------------------------------------------------------------- the job
