@@ -72,9 +72,7 @@ py::object analyse(const py::object& objectsArg, const py::object& tagsArg, cons
   return wrapAnalysis(std::move(result), objects, seed);
 }
 
-}  // namespace
-
-void bindAnalysis(py::module_& m) {
+void bindRegion(py::module_& m) {
   py::class_<PyRegion, std::shared_ptr<PyRegion>>(m, "Region",
                                                   "A connected set of upward-facing polygons of one object.")
       .def_property_readonly("object_index", [](const PyRegion& r) { return r.data.region.objectIndex; })
@@ -116,7 +114,30 @@ void bindAnalysis(py::module_& m) {
                " visibility=" + std::to_string(r.data.visibility) + " weight=" + std::to_string(r.data.score.weight) +
                (r.data.score.dropReason.empty() ? "" : " dropped: " + r.data.score.dropReason) + ">";
       });
+}
 
+// SceneAnalysis.sample_points.
+py::array_t<double> samplePoints(const PyAnalysis& a, const py::object& regionArg, const py::object& countArg,
+                                 const py::object& seedArg) {
+  const py::int_ index = toInteger(regionArg, "region");
+  if (index < py::int_(0) || index >= py::int_(a.regions.size()))
+    throw InvalidInput("region " + py::repr(index).cast<std::string>() + " is out of range: there are " +
+                       std::to_string(a.regions.size()) + " kept regions");
+  const std::size_t region = index.cast<std::size_t>();
+  const std::size_t count = toWhole(countArg, "count", 0, 100000000);
+  const std::uint64_t seed = toSeed(seedArg);
+  const RegionSampler& sampler = *a.regions[region]->data.sampler;
+  if (!(sampler.area() > 0)) throw InvalidInput("region " + std::to_string(region) + " has no area");
+  std::vector<Vec3> points(count);
+  {
+    py::gil_scoped_release release;
+    Random random(seed);
+    for (Vec3& p : points) p = sampler.sample(random);
+  }
+  return pointsArray(points);
+}
+
+void bindSceneAnalysis(py::module_& m) {
   py::class_<PyAnalysis>(m, "SceneAnalysis")
       .def_readonly("regions", &PyAnalysis::regions, "Regions kept, ordered by object then first polygon.")
       .def_readonly("dropped", &PyAnalysis::dropped, "Regions dismissed, each with its drop_reason.")
@@ -126,29 +147,11 @@ void bindAnalysis(py::module_& m) {
       .def_readonly("floor_level", &PyAnalysis::floorLevel,
                     "Height of the room shells' floor, else of the scene's lowest point.")
       .def_readonly("seed", &PyAnalysis::seed)
-      .def(
-          "sample_points",
-          [](const PyAnalysis& a, const py::object& regionArg, const py::object& countArg, const py::object& seedArg) {
-            const py::int_ index = toInteger(regionArg, "region");
-            if (index < py::int_(0) || index >= py::int_(a.regions.size()))
-              throw InvalidInput("region " + py::repr(index).cast<std::string>() + " is out of range: there are " +
-                                 std::to_string(a.regions.size()) + " kept regions");
-            const std::size_t region = index.cast<std::size_t>();
-            const std::size_t count = toWhole(countArg, "count", 0, 100000000);
-            const std::uint64_t seed = toSeed(seedArg);
-            const RegionSampler& sampler = *a.regions[region]->data.sampler;
-            if (!(sampler.area() > 0)) throw InvalidInput("region " + std::to_string(region) + " has no area");
-            std::vector<Vec3> points(count);
-            {
-              py::gil_scoped_release release;
-              Random random(seed);
-              for (Vec3& p : points) p = sampler.sample(random);
-            }
-            return pointsArray(points);
-          },
-          py::arg("region"), py::arg("count"), py::arg("seed") = 0,
-          "Uniform random points (count, 3) on kept region number `region`.");
+      .def("sample_points", &samplePoints, py::arg("region"), py::arg("count"), py::arg("seed") = 0,
+           "Uniform random points (count, 3) on kept region number `region`.");
+}
 
+void bindAnalyseScene(py::module_& m) {
   // The defaults in the docstring are the settings' own, so they cannot drift.
   std::string defaults;
   for (const auto& kv : analysisKeywords(AnalysisSettings{}))
@@ -172,6 +175,14 @@ Raises ValueError for bad input and Cancelled when the context is cancelled.)doc
   m.def("analyse_scene", &analyse, py::arg("objects"), py::kw_only(), py::arg("tags") = py::none(),
         py::arg("library") = py::none(), py::arg("seed") = AnalysisSettings{}.seed, py::arg("context") = py::none(),
         doc.c_str());
+}
+
+}  // namespace
+
+void bindAnalysis(py::module_& m) {
+  bindRegion(m);
+  bindSceneAnalysis(m);
+  bindAnalyseScene(m);
 }
 
 }  // namespace clutter::bindings
