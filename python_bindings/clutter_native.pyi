@@ -232,7 +232,7 @@ def place_clutter(
 
     objects: as for analyse_scene.
     library: one mapping per node, parents before children:
-      path        "class/sub/item" (str)
+      path        "class/sub/item" (str); its last part is the node's name
       item        bool; items also need size (3,), centre_offset (3,), and
                   optionally hull (n, 3) points and mesh_vertices (n, 3) with
                   mesh_triangles (m, 3), all in the item's local frame; the

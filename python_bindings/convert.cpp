@@ -330,6 +330,13 @@ const std::map<std::string, int> kAxes = [] {
   return axes;
 }();
 
+// "+x -x +y -y +z -z", for the error message.
+const std::string kAxisList = [] {
+  std::string list;
+  for (const char* axis : kFacingAxes) list += (list.empty() ? "" : " ") + std::string(axis);
+  return list;
+}();
+
 Composition toComposition(const py::handle& v, const std::string& what) {
   Composition out;
   for (const auto& kv : asDict(v, what)) {
@@ -350,6 +357,44 @@ Tag toTag(const py::handle& v, const std::string& what) {
   return tag;
 }
 
+// A library entry's class parameters (its own, before inheritance).
+ClassParams toClassParams(const py::dict& d, const std::string& what) {
+  ClassParams params;
+  if (d.contains("edge_weight")) params.edgeWeight = toFinite(d["edge_weight"], what + " edge_weight");
+  if (d.contains("neatness")) params.neatness = toFinite(d["neatness"], what + " neatness");
+  if (d.contains("batch_likelihood"))
+    params.batchLikelihood = toFinite(d["batch_likelihood"], what + " batch_likelihood");
+  if (d.contains("notional_scale")) params.notionalScale = toFinite(d["notional_scale"], what + " notional_scale");
+  if (d.contains("facing_axis")) {
+    const std::string axis = py::str(d["facing_axis"]).cast<std::string>();
+    if (!kAxes.count(axis)) throw InvalidInput(what + ": facing_axis must be one of " + kAxisList);
+    params.facingAxis = kAxes.at(axis);
+  }
+  if (d.contains("carries") && !d["carries"].is_none()) {
+    if (!py::isinstance<py::bool_>(d["carries"]) &&
+        !py::isinstance(d["carries"], py::module_::import("numpy").attr("bool_")))
+      throw InvalidInput(what + ": carries must be True, False or None (inferred from the mesh)");
+    params.carries = py::bool_(d["carries"]).cast<bool>();
+  }
+  for (const auto& [key, range] :
+       {std::pair{"scale_range", &params.scaleRange}, std::pair{"yaw_range", &params.yawRange}})
+    if (d.contains(key) && !d[key].is_none()) {  // checked by the library, which names the class
+      const std::vector<double> r = toDoubles(d[key], what + " " + key);
+      if (r.size() != 2) throw InvalidInput(what + ": " + key + " must be (low, high)");
+      *range = std::array<double, 2>{r[0], r[1]};
+    }
+  if (d.contains("patterns")) {
+    const py::dict p = asDict(d["patterns"], what + " patterns");
+    for (const auto& kv : p) {
+      const std::string key = py::str(kv.first).cast<std::string>();
+      auto it = kPatternNames.find(key);
+      if (it == kPatternNames.end()) throw InvalidInput(what + ": unknown pattern '" + key + "'");
+      params.patterns.*(it->second) = toFinite(kv.second, what + " pattern " + key);
+    }
+  }
+  return params;
+}
+
 }  // namespace
 
 Library toLibrary(const py::handle& value) {
@@ -362,49 +407,19 @@ Library toLibrary(const py::handle& value) {
       throw InvalidInput("each library entry needs a 'path' string");
     const std::string path = d["path"].cast<std::string>();
     const std::string what = "library entry '" + path + "'";
-    checkKeys(d,
-              {"path", "item", "size", "centre_offset", "hull", "mesh_vertices", "mesh_triangles", "edge_weight",
-               "neatness", "batch_likelihood", "notional_scale", "facing_axis", "carries", "patterns", "name",
-               "scale_range", "yaw_range"},
-              what);
+    if (d.contains("name"))  // the core never read it; a node is named by its path alone
+      throw InvalidInput(what + ": unknown key 'name' (a node's name is the last part of its path)");
+    checkKeys(
+        d,
+        {"path", "item", "size", "centre_offset", "hull", "mesh_vertices", "mesh_triangles", "edge_weight", "neatness",
+         "batch_likelihood", "notional_scale", "facing_axis", "carries", "patterns", "scale_range", "yaw_range"},
+        what);
     const auto slash = path.rfind('/');
     const std::string parentPath = slash == std::string::npos ? "" : path.substr(0, slash);
     const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
     const int parent = library.find(parentPath);
     if (parent < 0) throw InvalidInput(what + ": its parent class '" + parentPath + "' comes later or is missing");
-    ClassParams params;
-    if (d.contains("edge_weight")) params.edgeWeight = toFinite(d["edge_weight"], what + " edge_weight");
-    if (d.contains("neatness")) params.neatness = toFinite(d["neatness"], what + " neatness");
-    if (d.contains("batch_likelihood"))
-      params.batchLikelihood = toFinite(d["batch_likelihood"], what + " batch_likelihood");
-    if (d.contains("notional_scale")) params.notionalScale = toFinite(d["notional_scale"], what + " notional_scale");
-    if (d.contains("facing_axis")) {
-      const std::string axis = py::str(d["facing_axis"]).cast<std::string>();
-      if (!kAxes.count(axis)) throw InvalidInput(what + ": facing_axis must be one of +x -x +y -y +z -z");
-      params.facingAxis = kAxes.at(axis);
-    }
-    if (d.contains("carries") && !d["carries"].is_none()) {
-      if (!py::isinstance<py::bool_>(d["carries"]) &&
-          !py::isinstance(d["carries"], py::module_::import("numpy").attr("bool_")))
-        throw InvalidInput(what + ": carries must be True, False or None (inferred from the mesh)");
-      params.carries = py::bool_(d["carries"]).cast<bool>();
-    }
-    for (const auto& [key, range] :
-         {std::pair{"scale_range", &params.scaleRange}, std::pair{"yaw_range", &params.yawRange}})
-      if (d.contains(key) && !d[key].is_none()) {  // checked by the library, which names the class
-        const std::vector<double> r = toDoubles(d[key], what + " " + key);
-        if (r.size() != 2) throw InvalidInput(what + ": " + key + " must be (low, high)");
-        *range = std::array<double, 2>{r[0], r[1]};
-      }
-    if (d.contains("patterns")) {
-      const py::dict p = asDict(d["patterns"], what + " patterns");
-      for (const auto& kv : p) {
-        const std::string key = py::str(kv.first).cast<std::string>();
-        auto it = kPatternNames.find(key);
-        if (it == kPatternNames.end()) throw InvalidInput(what + ": unknown pattern '" + key + "'");
-        params.patterns.*(it->second) = toFinite(kv.second, what + " pattern " + key);
-      }
-    }
+    const ClassParams params = toClassParams(d, what);
     const bool item = d.contains("item") && toBool(d["item"], what + " item");
     if (item) {
       if (!d.contains("size")) throw InvalidInput(what + ": an item needs a size");
