@@ -1,9 +1,10 @@
 """Find, weigh and filter the clutter regions of a small procedural room, and print them.
 
-    /usr/bin/python3 examples/region_demo.py [--rays N] [--hemisphere local|furniture|scene]
+    /usr/bin/python3 examples/region_demo.py [--rays N] [--hemisphere NAME] [--seed S]
 
 The room has a desk, an open bookcase with three shelves, and a closed cabinet whose inner shelf
-must be dismissed as hidden. Run scripts/build.sh first (scripts/demo.sh does both).
+must be dismissed as hidden. --hemisphere takes the module's choices (clutter_native.CHOICES), its
+default is the module's. Run scripts/build.sh first: it builds the module into addon/clutter_panel/.
 """
 
 import argparse
@@ -60,17 +61,19 @@ def room():
 
 
 def main():
+    try:
+        native = load()
+    except ImportError as exc:
+        sys.exit(str(exc))
+    hemisphere = native.defaults()["settings"]["hemisphere"]
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rays", type=int, default=100, help="visibility rays per region (default 100)")
-    parser.add_argument("--hemisphere", default="furniture", choices=("local", "furniture", "scene"))
+    parser.add_argument("--hemisphere", default=hemisphere, choices=native.CHOICES["hemisphere"],
+                        help=f"the hemisphere of each region's visibility rays (default {hemisphere})")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
 
-    native = load()
-    objects = room()
-    for o in objects:
-        if o["name"] == "floor":
-            o["attraction"] = 0.0  # clutter belongs on furniture here, not on the floor
+    objects = room()  # the floor is recognised as the room's, and carries no region
     analysis = native.analyse_scene(objects, visibility_rays=args.rays, hemisphere=args.hemisphere, seed=args.seed)
     counts = native.allocate_counts([r.weight for r in analysis.regions], 30) if analysis.regions else []
 
