@@ -1,6 +1,7 @@
 #pragma once
-// Region weights (paper 3.3): area over the largest area, times visibility when it is trusted,
-// times the furniture's attraction F_A; regions below the area or visibility thresholds drop out.
+// Region weights (paper 3.3): area over the largest kept area, times visibility when it is
+// trusted, times the region's attraction; regions below the area or visibility thresholds, or of
+// attraction 0, drop out. Tags weigh again with F_A, then scale by region overrides (applyTags).
 #include <string>
 #include <vector>
 
@@ -30,8 +31,8 @@ struct WeightingSettings {
 struct RegionScore {
   double area = 0;
   double visibility = 1;
-  double attraction = 1;  // the object's base (1, or 0 for an obstacle), times its tag's F_A
-  double weight = 0;
+  double attraction = 1;   // the object's (1 for furniture, 0 for an obstacle), times its tag's F_A
+  double weight = 0;       // a region override's weight_scale multiplies it afterwards
   std::string dropReason;  // empty while kept
 };
 
