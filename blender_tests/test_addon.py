@@ -33,6 +33,20 @@ def test_register_unregister_twice():
         assert registered() == (False,) * 5
 
 
+def test_scene_operators_wait_while_augment_runs(addon_enabled):
+    """Find Regions, Augment, Clear and Redo share one poll: a scene, and no run going."""
+    ops = (bpy.ops.clutter.find_regions, bpy.ops.clutter.augment, bpy.ops.clutter.clear, bpy.ops.clutter.redo)
+    props = bpy.context.scene.clutter
+    assert [op.poll() for op in ops] == [True] * 4
+    props.running = True
+    try:
+        assert [op.poll() for op in ops] == [False] * 4
+    finally:
+        props.running = False
+    assert [op.poll() for op in ops] == [True] * 4
+    assert bpy.ops.clutter.composition_add.poll()  # the list editors stay usable during a run
+
+
 def test_bl_info_and_manifest_agree():
     info = clutter_panel.bl_info
     assert info["blender"] <= (3, 4, 0)

@@ -1,4 +1,5 @@
-"""Operators: Find Regions, Augment (a modal job), Clear, and the list editors.
+"""Operators: Find Regions and the region list, Augment (a modal job), Clear, Redo, the
+composition and variation editors, and Build Demo Room.
 
 Augment's native work runs on a worker thread with the GIL released; the
 modal timer polls its progress and touches bpy only on the main thread. Esc
@@ -43,20 +44,24 @@ def _report_warnings(op, warnings, limit=8):
         op.report({"WARNING"}, f"... and {len(warnings) - limit} more warnings")
 
 
-class CLUTTER_OT_find_regions(bpy.types.Operator):
-    """Find the furniture's clutter regions and show them, green (attractive) to red; grey is dismissed"""
-    bl_idname = "clutter.find_regions"
-    bl_label = "Find Regions"
-    bl_options = {"REGISTER", "UNDO"}
+class _WhileIdle:
+    """For the operators that read or change the scene's clutter: they wait while Augment runs."""
 
     @classmethod
     def poll(cls, context):
         return context.scene is not None and not _props(context).running
 
+
+class CLUTTER_OT_find_regions(_WhileIdle, bpy.types.Operator):
+    """Find the furniture's clutter regions and show them, green (attractive) to red; grey is dismissed"""
+    bl_idname = "clutter.find_regions"
+    bl_label = "Find Regions"
+    bl_options = {"REGISTER", "UNDO"}
+
     def execute(self, context):
         warnings = []
         try:
-            analysis, _ = pipeline.find_regions(context, warnings=warnings)
+            pipeline.find_regions(context, warnings=warnings)
         except (ValueError, ImportError, RuntimeError) as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
@@ -105,7 +110,7 @@ class CLUTTER_OT_clear_regions(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class CLUTTER_OT_augment(bpy.types.Operator):
+class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
     """Place clutter from the library on the furniture, in the background with progress; Esc cancels and keeps
     the previous result"""
     bl_idname = "clutter.augment"
@@ -114,11 +119,6 @@ class CLUTTER_OT_augment(bpy.types.Operator):
 
     _timer = None
     _job = None
-
-    @classmethod
-    def poll(cls, context):
-        return context.scene is not None and not _props(context).running
-
     _steps = None  # the job's prepare_steps while a folder library is imported
 
     def _warn_capacity(self, context):
@@ -249,15 +249,11 @@ class CLUTTER_OT_augment(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class CLUTTER_OT_clear(bpy.types.Operator):
+class CLUTTER_OT_clear(_WhileIdle, bpy.types.Operator):
     """Remove the generated clutter from the output collection, and the last run's summary"""
     bl_idname = "clutter.clear"
     bl_label = "Clear"
     bl_options = {"REGISTER", "UNDO"}
-
-    @classmethod
-    def poll(cls, context):
-        return context.scene is not None and not _props(context).running
 
     def execute(self, context):
         props = _props(context)
@@ -278,7 +274,8 @@ TARGETS = [
 
 
 def composition_owner(context, target, create=False):
-    """(owner with .composition and .composition_index) for a list target, or None."""
+    """(rows, owner, index name) for a list target: its composition rows, what holds them and the name
+    of the owner's property that holds the selected row; None when the target has nothing."""
     props = _props(context)
     if target == "DEFAULT":
         return props.default_composition, props, "default_composition_index"
@@ -358,7 +355,7 @@ class CLUTTER_OT_region_override_clear(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class CLUTTER_OT_redo(bpy.types.Operator):
+class CLUTTER_OT_redo(_WhileIdle, bpy.types.Operator):
     """Place the selected clutter items again (or the active region's), keeping every other item where it is"""
     bl_idname = "clutter.redo"
     bl_label = "Redo"
@@ -373,10 +370,6 @@ class CLUTTER_OT_redo(bpy.types.Operator):
         if properties.scope == "REGION":
             return "Place the items of the region selected in the list again; every other item stays"
         return "Place the selected clutter items again, each on its own region; every other item stays"
-
-    @classmethod
-    def poll(cls, context):
-        return context.scene is not None and not _props(context).running
 
     def execute(self, context):
         props = _props(context)
