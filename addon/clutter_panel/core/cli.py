@@ -45,14 +45,17 @@ def _on_off(flag: bool) -> str:
     return "on" if flag else "off"
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The options. Each setting of core.settings is --NAME (its name with dashes, as in the panel,
-    the module and the README), and its help says what it does, its default (the core's, through
-    Settings) and its unit. Needs the compiled module, which owns the defaults and the choices."""
-    d = Settings()
+def _add_setting(group, d: Settings, name: str, **kwargs) -> None:
+    """--NAME for the setting NAME: its default is d's, its help Settings.HELP's with that default."""
+    default = getattr(d, name)
+    shown = _on_off(default) if isinstance(default, bool) else default
+    group.add_argument("--" + name.replace("_", "-"), default=default, help=f"{Settings.HELP[name]} (default {shown})",
+                       **kwargs)
+
+
+def _add_run_options(p, d: Settings) -> None:
+    """What to place, how much, and where the scene goes."""
     h = Settings.HELP
-    p = _Parser(prog=PROG, description=DESCRIPTION, epilog=EPILOG,
-                formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--library", metavar="PATH_OR_COLLECTION",
                    help="a folder of models (sub-folders are classes) or the name of a collection in the scene "
                         "(default: none; required with a scene, the demo has its own)")
@@ -60,12 +63,16 @@ def build_parser() -> argparse.ArgumentParser:
     amount.add_argument("--count", type=int, metavar="N", help=f"{h['count']} (default {d.count})")
     amount.add_argument("--volume", type=float, metavar="V",
                         help=f"{h['volume']}; instead of --count (default: --count {d.count})")
-    p.add_argument("--seed", type=int, default=d.seed, metavar="S", help=f"{h['seed']} (default {d.seed})")
+    _add_setting(p, d, "seed", type=int, metavar="S")
     p.add_argument("--output", metavar="OUT.blend",
                    help="where to save the augmented scene (no default: required, except with no arguments at "
                         f"all, which mean {' '.join(DEMO_ARGV)})")
     p.add_argument("--overwrite", action="store_true",
                    help="allow --output to be the input .blend (default off: the input is never overwritten)")
+
+
+def _add_picture_options(p) -> None:
+    """The renders, the report and the labels written beside the output."""
     p.add_argument("--render", metavar="OUT.png",
                    help="render OUT_before.png, OUT_after.png and OUT_regions.png from the scene's camera (one is "
                         "placed when there is none) (default: no renders)")
@@ -84,6 +91,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--instance-pass", metavar="IDS.png",
                    help="render the instance ids (Cycles object index) from the camera as a 16-bit grey PNG "
                         "(default: none)")
+
+
+def _add_scene_options(p) -> None:
+    """Which collections are furniture, output and tags."""
     p.add_argument("--furniture", metavar="COLL",
                    help="the collection whose meshes get clutter (default: every visible mesh outside the "
                         "library and the output)")
@@ -93,27 +104,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tags", metavar="TAGS.json",
                    help="tags: default, objects, collections, regions, as the README shows (default: none, the "
                         "scene's own tags)")
+
+
+def _add_region_options(p, d: Settings) -> None:
     g = p.add_argument_group("regions")
-    g.add_argument("--phi-degrees", type=float, default=d.phi_degrees, metavar="DEG",
-                   help=f"{h['phi_degrees']} (default {d.phi_degrees})")
-    g.add_argument("--min-area", type=float, default=d.min_area, metavar="M2",
-                   help=f"{h['min_area']} (default {d.min_area})")
-    g.add_argument("--scene-scale", type=float, default=d.scene_scale, metavar="S",
-                   help=f"{h['scene_scale']} (default {d.scene_scale})")
-    g.add_argument("--visibility-rays", type=int, default=d.visibility_rays, metavar="N",
-                   help=f"{h['visibility_rays']} (default {d.visibility_rays})")
-    g.add_argument("--visibility-threshold", type=float, default=d.visibility_threshold, metavar="F",
-                   help=f"{h['visibility_threshold']} (default {d.visibility_threshold})")
-    g.add_argument("--visibility-use", choices=choices("visibility_use"), default=d.visibility_use,
-                   help=f"{h['visibility_use']} (default {d.visibility_use})")
-    g.add_argument("--hemisphere", choices=choices("hemisphere"), default=d.hemisphere,
-                   help=f"{h['hemisphere']} (default {d.hemisphere})")
-    g.add_argument("--clearance-rays", type=int, default=d.clearance_rays, metavar="N",
-                   help=f"{h['clearance_rays']} (default {d.clearance_rays})")
-    g.add_argument("--floor-regions", action=argparse.BooleanOptionalAction, default=d.floor_regions,
-                   help=f"{h['floor_regions']} (default {_on_off(d.floor_regions)})")
-    g.add_argument("--min-height-above-floor", type=float, default=d.min_height_above_floor, metavar="M",
-                   help=f"{h['min_height_above_floor']} (default {d.min_height_above_floor})")
+    _add_setting(g, d, "phi_degrees", type=float, metavar="DEG")
+    _add_setting(g, d, "min_area", type=float, metavar="M2")
+    _add_setting(g, d, "scene_scale", type=float, metavar="S")
+    _add_setting(g, d, "visibility_rays", type=int, metavar="N")
+    _add_setting(g, d, "visibility_threshold", type=float, metavar="F")
+    _add_setting(g, d, "visibility_use", choices=choices("visibility_use"))
+    _add_setting(g, d, "hemisphere", choices=choices("hemisphere"))
+    _add_setting(g, d, "clearance_rays", type=int, metavar="N")
+    _add_setting(g, d, "floor_regions", action=argparse.BooleanOptionalAction)
+    _add_setting(g, d, "min_height_above_floor", type=float, metavar="M")
+
+
+def _add_placement_options(p, d: Settings) -> None:
     g = p.add_argument_group("placement")
     g.add_argument("--population", type=int, nargs=2, metavar=("MIN", "MAX"),
                    default=(d.population_min, d.population_max),
@@ -123,9 +130,22 @@ def build_parser() -> argparse.ArgumentParser:
                    default=(d.generations_min, d.generations_max),
                    help=f"generations of the genetic search, for the untidiest and the neatest batches "
                         f"(default {d.generations_min} {d.generations_max})")
-    g.add_argument("--collision-shape", choices=choices("collision_shape"), default=d.collision_shape,
-                   help=f"{h['collision_shape']} (default {d.collision_shape})")
-    g.add_argument("--threads", type=int, default=d.threads, metavar="N", help=f"{h['threads']} (default {d.threads})")
+    _add_setting(g, d, "collision_shape", choices=choices("collision_shape"))
+    _add_setting(g, d, "threads", type=int, metavar="N")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The options. Each setting of core.settings is --NAME (its name with dashes, as in the panel,
+    the module and the README), and its help says what it does, its default (the core's, through
+    Settings) and its unit. Needs the compiled module, which owns the defaults and the choices."""
+    d = Settings()
+    p = _Parser(prog=PROG, description=DESCRIPTION, epilog=EPILOG,
+                formatter_class=argparse.RawDescriptionHelpFormatter)
+    _add_run_options(p, d)
+    _add_picture_options(p)
+    _add_scene_options(p)
+    _add_region_options(p, d)
+    _add_placement_options(p, d)
     return p
 
 
