@@ -76,10 +76,7 @@ def remove() -> None:
     coll = collection()
     if coll is not None:
         for obj in list(coll.objects):
-            data = obj.data
-            bpy.data.objects.remove(obj)
-            if data is not None and data.users == 0:
-                bpy.data.meshes.remove(data)
+            _remove_object(obj)
         bpy.data.collections.remove(coll)
     for mat in [m for m in bpy.data.materials if m.name.startswith(MATERIAL_PREFIX)]:
         if mat.users == 0:
@@ -88,6 +85,98 @@ def remove() -> None:
 
 def region_colour(weight: float, max_weight: float, dismissed: bool):
     return colors.DISMISSED if dismissed else colors.weight_color(weight, max_weight)
+
+
+def _bucket_material(weight: float, max_weight: float, dismissed: bool) -> Tuple[str, Tuple[float, ...]]:
+    """The name and viewport colour of the bucket material a region's faces use."""
+    if dismissed:
+        return MATERIAL_PREFIX + "dismissed", colors.DISMISSED
+    bucket = colors.bucket(weight, max_weight)
+    return MATERIAL_PREFIX + f"{bucket:02d}", colors.bucket_color(bucket)
+
+
+def _polygon_mesh(name: str, verts: np.ndarray, totals: np.ndarray) -> "bpy.types.Mesh":
+    """A mesh of polygons with one vertex per corner: polygon i takes the next totals[i] of verts."""
+    mesh = bpy.data.meshes.new(name)
+    mesh.vertices.add(len(verts))
+    mesh.vertices.foreach_set("co", verts.astype(np.float32).ravel())
+    mesh.loops.add(len(verts))
+    mesh.loops.foreach_set("vertex_index", np.arange(len(verts), dtype=np.int32))
+    mesh.polygons.add(len(totals))
+    mesh.polygons.foreach_set("loop_start", np.concatenate([[0], np.cumsum(totals)[:-1]]).astype(np.int32))
+    mesh.polygons.foreach_set("loop_total", totals)
+    mesh.update(calc_edges=True)
+    return mesh
+
+
+def _link_marked(coll, name: str, mesh) -> "bpy.types.Object":
+    """A viewport-only object of `mesh` in the preview's collection: wired, never selected or rendered."""
+    obj = bpy.data.objects.new(name, mesh)
+    obj[MARK] = True
+    obj.show_wire = True
+    obj.hide_select = True
+    obj.hide_render = True
+    coll.objects.link(obj)
+    return obj
+
+
+def _remove_object(obj) -> None:
+    """Delete `obj`, and its mesh once nothing else uses it."""
+    data = obj.data
+    bpy.data.objects.remove(obj)
+    if data is not None and data.users == 0:
+        bpy.data.meshes.remove(data)
+
+
+class _RegionFaces:
+    """The preview's faces gathered region by region: corners, loop totals, and per face its row,
+    colour and material slot."""
+
+    def __init__(self):
+        self.verts: List[np.ndarray] = []
+        self.loop_totals: List[np.ndarray] = []
+        self.face_region: List[int] = []
+        self.face_colour: List[Tuple[float, ...]] = []
+        self.face_material: List[int] = []
+        self.materials: List = []
+        self._slot_of: Dict[str, int] = {}
+
+    def add(self, row: int, d: dict, polys: np.ndarray, rgba, material: Tuple[str, Tuple[float, ...]],
+            lift: float) -> None:
+        starts, totals = d["loop_start"][polys], d["loop_total"][polys]
+        idx = np.concatenate([d["loops"][s:s + t] for s, t in zip(starts, totals)])
+        v = d["vertices"][idx].copy()
+        v[:, 2] += lift
+        self.verts.append(v)
+        self.loop_totals.append(totals)
+        name, colour = material
+        if name not in self._slot_of:
+            self._slot_of[name] = len(self.materials)
+            self.materials.append(_material(name, colour))
+        self.face_region += [row] * len(polys)
+        self.face_colour += [rgba] * len(polys)
+        self.face_material += [self._slot_of[name]] * len(polys)
+
+    def mesh(self) -> "bpy.types.Mesh":
+        """The preview mesh, with its materials, colour attribute and region index."""
+        if not self.verts:
+            return bpy.data.meshes.new(OBJECT_NAME)
+        totals = np.concatenate(self.loop_totals).astype(np.int32)
+        mesh = _polygon_mesh(OBJECT_NAME, np.concatenate(self.verts), totals)
+        for mat in self.materials:
+            mesh.materials.append(mat)
+        mesh.polygons.foreach_set("material_index", np.array(self.face_material, dtype=np.int32))
+        col = mesh.color_attributes.new(COLOR_ATTRIBUTE, "FLOAT_COLOR", "CORNER")
+        corner_rgba = np.repeat(np.array(self.face_colour, dtype=np.float32), totals, axis=0)
+        col.data.foreach_set("color", corner_rgba.ravel())
+        try:
+            mesh.color_attributes.active_color = col
+            mesh.color_attributes.render_color_index = mesh.color_attributes.active_color_index
+        except (AttributeError, TypeError):  # pragma: no cover - older API
+            pass
+        ia = mesh.attributes.new(INDEX_ATTRIBUTE, "INT", "FACE")
+        ia.data.foreach_set("value", np.array(self.face_region, dtype=np.int32))
+        return mesh
 
 
 def build(scene, exported: Sequence[dict], rows: Sequence[Tuple[str, int, Sequence[int], float, bool]],
@@ -101,76 +190,18 @@ def build(scene, exported: Sequence[dict], rows: Sequence[Tuple[str, int, Sequen
     remove()
     by_name = {d["name"]: d for d in exported}
     max_w = max([w for (_, _, _, w, dis) in rows if not dis] or [1.0])
-
-    verts: List[np.ndarray] = []
-    loop_totals: List[np.ndarray] = []
-    face_region: List[int] = []
-    face_colour: List[Tuple[float, ...]] = []
-    face_material: List[int] = []
-    n_verts = 0
-    bucket_of_material: Dict[str, int] = {}
-    materials: List = []
+    faces = _RegionFaces()
     for row, (name, _first, polys, weight, dismissed) in enumerate(rows):
         d = by_name.get(name)
         if d is None or len(polys) == 0:
             continue
-        polys = np.asarray(polys, dtype=np.int64)
-        starts, totals = d["loop_start"][polys], d["loop_total"][polys]
-        idx = np.concatenate([d["loops"][s:s + t] for s, t in zip(starts, totals)])
-        v = d["vertices"][idx].copy()
-        v[:, 2] += lift
-        verts.append(v)
-        loop_totals.append(totals)
-        rgba = region_colour(weight, max_w, dismissed)
-        key = "dismissed" if dismissed else f"{colors.bucket(weight, max_w):02d}"
-        if key not in bucket_of_material:
-            colour = colors.DISMISSED if dismissed else colors.bucket_color(colors.bucket(weight, max_w))
-            bucket_of_material[key] = len(materials)
-            materials.append(_material(MATERIAL_PREFIX + key, colour))
-        for _ in range(len(polys)):
-            face_region.append(row)
-            face_colour.append(rgba)
-            face_material.append(bucket_of_material[key])
-        n_verts += len(v)
-
-    mesh = bpy.data.meshes.new(OBJECT_NAME)
-    if verts:
-        all_v = np.concatenate(verts)
-        totals = np.concatenate(loop_totals).astype(np.int32)
-        starts = np.concatenate([[0], np.cumsum(totals)[:-1]]).astype(np.int32)
-        mesh.vertices.add(len(all_v))
-        mesh.vertices.foreach_set("co", all_v.astype(np.float32).ravel())
-        mesh.loops.add(len(all_v))
-        mesh.loops.foreach_set("vertex_index", np.arange(len(all_v), dtype=np.int32))
-        mesh.polygons.add(len(totals))
-        mesh.polygons.foreach_set("loop_start", starts)
-        mesh.polygons.foreach_set("loop_total", totals)
-        mesh.update(calc_edges=True)
-        for mat in materials:
-            mesh.materials.append(mat)
-        mesh.polygons.foreach_set("material_index", np.array(face_material, dtype=np.int32))
-        col = mesh.color_attributes.new(COLOR_ATTRIBUTE, "FLOAT_COLOR", "CORNER")
-        corner_rgba = np.repeat(np.array(face_colour, dtype=np.float32), totals, axis=0)
-        col.data.foreach_set("color", corner_rgba.ravel())
-        try:
-            mesh.color_attributes.active_color = col
-            mesh.color_attributes.render_color_index = mesh.color_attributes.active_color_index
-        except (AttributeError, TypeError):  # pragma: no cover - older API
-            pass
-        ia = mesh.attributes.new(INDEX_ATTRIBUTE, "INT", "FACE")
-        ia.data.foreach_set("value", np.array(face_region, dtype=np.int32))
-
+        faces.add(row, d, np.asarray(polys, dtype=np.int64), region_colour(weight, max_w, dismissed),
+                  _bucket_material(weight, max_w, dismissed), lift)
     coll = bpy.data.collections.new(COLLECTION_NAME)
     coll[MARK] = True
     coll.hide_render = True  # a viewport aid: F12 renders never show it
     scene.collection.children.link(coll)
-    obj = bpy.data.objects.new(OBJECT_NAME, mesh)
-    obj[MARK] = True
-    obj.show_wire = True
-    obj.hide_select = True
-    obj.hide_render = True
-    coll.objects.link(obj)
-    return obj
+    return _link_marked(coll, OBJECT_NAME, faces.mesh())
 
 
 def _preview_object():
@@ -208,10 +239,8 @@ def refresh_from_rows(props) -> None:
         dismissed = row is None or row.dropped or not row.enabled
         weight = 0.0 if row is None else row.weight
         colours[i] = region_colour(weight, max_w, dismissed)
-        key = "dismissed" if dismissed else f"{colors.bucket(weight, max_w):02d}"
-        name = MATERIAL_PREFIX + key
+        name, colour = _bucket_material(weight, max_w, dismissed)
         if name not in slots:
-            colour = colors.DISMISSED if dismissed else colors.bucket_color(colors.bucket(weight, max_w))
             mesh.materials.append(_material(name, colour))
             slots[name] = len(mesh.materials) - 1
         materials[i] = slots[name]
@@ -228,10 +257,7 @@ def highlight(props) -> "bpy.types.Object":
         return None
     old = coll.objects.get(HIGHLIGHT_NAME)
     if old is not None:
-        data = old.data
-        bpy.data.objects.remove(old)
-        if data is not None and data.users == 0:
-            bpy.data.meshes.remove(data)
+        _remove_object(old)
     src = _preview_object()
     if src is None or not (0 <= props.region_index < len(props.regions)):
         return None
@@ -249,22 +275,8 @@ def highlight(props) -> "bpy.types.Object":
     idx = np.concatenate([np.arange(starts[f], starts[f] + totals[f]) for f in faces])
     verts = co[idx].copy()  # the preview has one vertex per corner, so corners index vertices
     verts[:, 2] += LIFT
-    sub_totals = totals[faces]
-    out = bpy.data.meshes.new(HIGHLIGHT_NAME)
-    out.vertices.add(len(verts))
-    out.vertices.foreach_set("co", verts.ravel())
-    out.loops.add(len(verts))
-    out.loops.foreach_set("vertex_index", np.arange(len(verts), dtype=np.int32))
-    out.polygons.add(len(faces))
-    out.polygons.foreach_set("loop_start", np.concatenate([[0], np.cumsum(sub_totals)[:-1]]).astype(np.int32))
-    out.polygons.foreach_set("loop_total", sub_totals)
-    out.update(calc_edges=True)
+    out = _polygon_mesh(HIGHLIGHT_NAME, verts, totals[faces])
     out.materials.append(_material(MATERIAL_PREFIX + "selected", HIGHLIGHT_COLOUR))
-    obj = bpy.data.objects.new(HIGHLIGHT_NAME, out)
-    obj[MARK] = True
+    obj = _link_marked(coll, HIGHLIGHT_NAME, out)
     obj.show_in_front = True
-    obj.show_wire = True
-    obj.hide_select = True
-    obj.hide_render = True
-    coll.objects.link(obj)
     return obj
