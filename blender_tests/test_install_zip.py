@@ -38,11 +38,12 @@ BUILD_ZIP = os.path.join(ADDON_DIR, "build_zip.py")
 SYSTEM_PYTHON = "/usr/bin/python3"
 NAME = "clutter_panel"
 
-# Classes the add-on registers (operators.py, panels.py, properties.py).
+# Classes the add-on registers (operators.py, panels.py), and the properties properties.py hangs
+# on Blender's types: written out here, so that one the add-on stops registering fails the test.
 OPERATORS = ("CLUTTER_OT_find_regions", "CLUTTER_OT_clear_regions", "CLUTTER_OT_augment", "CLUTTER_OT_clear",
              "CLUTTER_OT_composition_add", "CLUTTER_OT_composition_remove", "CLUTTER_OT_region_override_clear",
-             "CLUTTER_OT_build_demo", "CLUTTER_OT_region_select")
-PANELS = ("CLUTTER_PT_main", "CLUTTER_PT_regions", "CLUTTER_PT_tags", "CLUTTER_PT_advanced",
+             "CLUTTER_OT_build_demo", "CLUTTER_OT_region_select", "CLUTTER_OT_redo", "CLUTTER_OT_variation_set")
+PANELS = ("CLUTTER_PT_main", "CLUTTER_PT_regions", "CLUTTER_PT_tags", "CLUTTER_PT_variation", "CLUTTER_PT_advanced",
           "CLUTTER_UL_composition", "CLUTTER_UL_regions")
 RNA_PROPS = ((bpy.types.Scene, "clutter"), (bpy.types.Collection, "clutter_tag"),
              (bpy.types.Object, "clutter_tag"), (bpy.types.Object, "clutter_regions"))
@@ -116,13 +117,8 @@ def isolated(tmp_path):
         importlib.invalidate_caches()
 
 
-def test_install_enable_run_remove_zip(tmp_path, isolated, clutter_native):
-    addons = isolated
-    repo_clutter = sys.modules.get("clutter_native")
-    assert repo_clutter is clutter_native
-    assert not any(registered()), "the add-on is already registered before the test"
-
-    # 1. Build the zip with the project's script, as a user would.
+def _build_zip(tmp_path):
+    """Step 1: the zip, built with the project's script as a user would."""
     zip_path = tmp_path / "dist" / "clutter_panel.zip"
     proc = subprocess.run([SYSTEM_PYTHON, BUILD_ZIP, "--output", str(zip_path)],
                           capture_output=True, text=True, timeout=120)
@@ -135,8 +131,12 @@ def test_install_enable_run_remove_zip(tmp_path, isolated, clutter_native):
     assert any(n.startswith(f"{NAME}/clutter_native.") and n.endswith(".so") for n in names), names
     assert not any("__pycache__" in n or n.endswith(".pyc") for n in names), names
     assert f"{NAME}/augment.py" in names  # the CLI comes with the add-on
+    return zip_path
 
-    # 2. Install it with Blender's operator into <tmp>/scripts/addons (target='PREFS').
+
+def _install(zip_path, addons, clutter_native):
+    """Step 2: installed with Blender's operator into <tmp>/scripts/addons (target='PREFS');
+    returns the installed folder and its .so."""
     assert bpy.ops.preferences.addon_install(filepath=str(zip_path), overwrite=True, target='PREFS') == {"FINISHED"}
     installed = os.path.join(addons, NAME)
     assert os.path.isfile(os.path.join(installed, "__init__.py"))
@@ -147,13 +147,19 @@ def test_install_enable_run_remove_zip(tmp_path, isolated, clutter_native):
     assert not os.path.exists(os.path.join(os.path.expanduser("~"), ".config", "blender", "3.4", "scripts",
                                            "addons", NAME))
     assert addons in sys.path  # Blender's refresh_script_paths() added the new folder
-    # The CLI runs from the installed add-on, as the README says, with no checkout.
+    return installed, installed_so
+
+
+def _run_installed_cli(installed, tmp_path):
+    """The CLI runs from the installed add-on, as the README says, with no checkout."""
     proc = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "-P", os.path.join(installed, "augment.py"),
                            "--", "--help"], capture_output=True, text=True, timeout=120, cwd=str(tmp_path))
     assert proc.returncode == 0 and "usage: blender -b [scene.blend] -P augment.py" in proc.stdout, proc.stderr
     assert NAME in {m.__name__ for m in addon_utils.modules()}
 
-    # 3. Enable it the way the preferences checkbox does.
+
+def _enable(installed):
+    """Step 3: enabled the way the preferences checkbox does; every class of the installed copy registered."""
     mod = addon_utils.enable(NAME, default_set=True, handle_error=reraise)
     assert mod is not None
     assert under(mod.__file__, installed) and not under(mod.__file__, ADDON_DIR), mod.__file__
@@ -170,11 +176,13 @@ def test_install_enable_run_remove_zip(tmp_path, isolated, clutter_native):
     scene = bpy.context.scene
     assert scene.clutter.count == 30 and len(scene.clutter.regions) == 0  # the installed defaults
 
-    # The installed loader finds the installed build; in this process it shares the loaded module (see top).
+
+def _check_installed_loader(addons, installed, installed_so, repo_clutter, tmp_path):
+    """The installed loader finds the installed build; in this process it shares the loaded module
+    (see top), and in a fresh system Python the installed .so loads on its own."""
     inst_native = sys.modules[f"{NAME}.native"]
     assert inst_native.compatible_file() == installed_so
     assert inst_native.load() is repo_clutter
-    # The installed .so loads on its own with the installed loader in a fresh system Python.
     code = ("import sys; sys.path.insert(0, sys.argv[1]); from clutter_panel import native; "
             "m = native.load(); print(m.__file__); print(native.__file__)")
     proc = subprocess.run([SYSTEM_PYTHON, "-B", "-c", code, addons], capture_output=True, text=True, timeout=120,
@@ -183,7 +191,9 @@ def test_install_enable_run_remove_zip(tmp_path, isolated, clutter_native):
     so_file, loader_file = proc.stdout.split()[-2:]
     assert so_file == installed_so and under(loader_file, installed), proc.stdout
 
-    # 4. Find Regions on a cube as furniture, through the installed pipeline.
+
+def _find_regions_on_a_cube():
+    """Step 4: Find Regions on a cube as furniture, through the installed pipeline."""
     calls = []
     inst_pipeline = sys.modules[f"{NAME}.pipeline"]
     real_find = inst_pipeline.find_regions
@@ -201,6 +211,7 @@ def test_install_enable_run_remove_zip(tmp_path, isolated, clutter_native):
     finally:
         inst_pipeline.find_regions = real_find
     assert calls == [1]
+    scene = bpy.context.scene
     rows = [r for r in scene.clutter.regions if r.object_name == cube.name]
     assert rows, [(r.object_name, r.area) for r in scene.clutter.regions]
     top = max(rows, key=lambda r: r.area)
@@ -210,7 +221,9 @@ def test_install_enable_run_remove_zip(tmp_path, isolated, clutter_native):
     assert bpy.ops.clutter.clear_regions() == {"FINISHED"}
     assert preview.OBJECT_NAME not in bpy.data.objects
 
-    # 5. Disable, then remove with Blender's operator (it redraws an area, so give it one).
+
+def _disable_and_remove(installed):
+    """Step 5: disabled, then removed with Blender's operator (it redraws an area, so give it one)."""
     addon_utils.disable(NAME, default_set=True, handle_error=reraise)
     assert not any(registered())
     assert NAME not in bpy.context.preferences.addons
@@ -220,6 +233,19 @@ def test_install_enable_run_remove_zip(tmp_path, isolated, clutter_native):
         assert bpy.ops.preferences.addon_remove(module=NAME) == {"FINISHED"}
     assert not os.path.exists(installed)
     assert NAME not in {m.__name__ for m in addon_utils.modules()}
+
+
+def test_install_enable_run_remove_zip(tmp_path, isolated, clutter_native):
+    addons = isolated
+    assert sys.modules.get("clutter_native") is clutter_native
+    assert not any(registered()), "the add-on is already registered before the test"
+    zip_path = _build_zip(tmp_path)
+    installed, installed_so = _install(zip_path, addons, clutter_native)
+    _run_installed_cli(installed, tmp_path)
+    _enable(installed)
+    _check_installed_loader(addons, installed, installed_so, clutter_native, tmp_path)
+    _find_regions_on_a_cube()
+    _disable_and_remove(installed)
 
 
 def test_repo_package_is_back_after_install_test():
