@@ -157,6 +157,54 @@ std::vector<std::vector<Region>> findSceneRegions(const std::vector<SceneObject>
   return perObject;
 }
 
+namespace {
+
+// What measuring the regions sees: every object for clearance, the objects less the room
+// shells for visibility, and which objects' bounds join a region's hemisphere.
+struct RegionViews {
+  const RayScene& rays;
+  const RayScene& seen;
+  const std::vector<Bounds>& objectBounds;
+  const std::vector<bool>& joins;
+};
+
+// Each kept region's sampler, visibility and clearance, on `settings.threads` threads.
+void measureRegions(std::vector<AnalysedRegion>& all, std::vector<RegionScore>& scores,
+                    const std::vector<SceneObject>& objects, const RegionViews& views, const AnalysisSettings& settings,
+                    Context* context) {
+  const Bounds& sceneBounds = views.seen.bounds().empty() ? views.rays.bounds() : views.seen.bounds();
+  const double offset = 1e-5 * std::max(sceneBounds.diagonal(), 1e-9);
+  const std::vector<Vec3> spiral = hemisphereSpiral(settings.weighting.visibilityRays);
+  std::atomic<std::size_t> done{0};
+  detail::parallelFor(all.size(), settings.threads, [&](std::size_t i) {
+    if (!scores[i].dropReason.empty()) return;
+    checkCancelled(context);
+    AnalysedRegion& a = all[i];
+    auto sampler = std::make_shared<RegionSampler>(objects[a.region.objectIndex].mesh, a.region, context);
+    // Each region's stream depends on its stable id alone, not on scheduling.
+    Random random(
+        deriveSeed(settings.seed, (static_cast<std::uint64_t>(a.region.objectIndex) << 32) | a.region.firstPolygon));
+    if (sampler->area() > 0) {
+      const VisibilityQuery query{
+          a.region.centroid,
+          std::max(hemisphereRadius(a.region, hemisphereBounds(settings.hemisphere, a.region, views.objectBounds,
+                                                               views.joins, sceneBounds)),
+                   10 * offset),
+          settings.weighting.visibilityRays, offset};
+      a.visibility = regionVisibility(views.seen, *sampler, a.region.normal, query, spiral, random);
+      a.clearance = regionClearance(views.rays, *sampler, settings.clearanceRays, offset, random);
+    } else {
+      a.visibility = 0;
+    }
+    if (settings.clearanceRays == 0) a.clearance = std::numeric_limits<double>::infinity();
+    scores[i].visibility = a.visibility;
+    a.sampler = std::move(sampler);
+    setProgress(context, 0.5 + 0.5 * static_cast<double>(++done) / static_cast<double>(all.size()));
+  });
+}
+
+}  // namespace
+
 SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const AnalysisSettings& settings,
                            Context* context) {
   settings.validate();
@@ -207,39 +255,9 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
       if (!shell[i]) addToRays(*seen, objects[i]);
     seen->commit(context);
   }
-  const RayScene& rays = *scene;
   checkCancelled(context);
   setProgress(context, 0.5);
-
-  const Bounds& sceneBounds = seen->bounds().empty() ? rays.bounds() : seen->bounds();
-  const double offset = 1e-5 * std::max(sceneBounds.diagonal(), 1e-9);
-  const std::vector<Vec3> spiral = hemisphereSpiral(settings.weighting.visibilityRays);
-  std::atomic<std::size_t> done{0};
-  detail::parallelFor(all.size(), settings.threads, [&](std::size_t i) {
-    if (!scores[i].dropReason.empty()) return;
-    checkCancelled(context);
-    AnalysedRegion& a = all[i];
-    auto sampler = std::make_shared<RegionSampler>(objects[a.region.objectIndex].mesh, a.region, context);
-    // Each region's stream depends on its stable id alone, not on scheduling.
-    Random random(
-        deriveSeed(settings.seed, (static_cast<std::uint64_t>(a.region.objectIndex) << 32) | a.region.firstPolygon));
-    if (sampler->area() > 0) {
-      const VisibilityQuery query{
-          a.region.centroid,
-          std::max(hemisphereRadius(a.region,
-                                    hemisphereBounds(settings.hemisphere, a.region, objectBounds, joins, sceneBounds)),
-                   10 * offset),
-          settings.weighting.visibilityRays, offset};
-      a.visibility = regionVisibility(*seen, *sampler, a.region.normal, query, spiral, random);
-      a.clearance = regionClearance(rays, *sampler, settings.clearanceRays, offset, random);
-    } else {
-      a.visibility = 0;
-    }
-    if (settings.clearanceRays == 0) a.clearance = std::numeric_limits<double>::infinity();
-    scores[i].visibility = a.visibility;
-    a.sampler = std::move(sampler);
-    setProgress(context, 0.5 + 0.5 * static_cast<double>(++done) / static_cast<double>(all.size()));
-  });
+  measureRegions(all, scores, objects, {*scene, *seen, objectBounds, joins}, settings, context);
   checkCancelled(context);
   weighRegions(scores, settings.weighting);
 

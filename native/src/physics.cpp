@@ -136,6 +136,29 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
     }
   }
 
+  // The placed items a settle from `box` takes part with: those it may touch wake as bodies;
+  // those just beyond hold them up as static context. Both sorted.
+  void participants(const OrientedBox& box, std::vector<int>& woken, std::vector<int>& context) {
+    const Bounds spawnBounds = boxBounds(box);
+    // Items the candidate may touch take part; those just beyond hold them up as static context.
+    Bounds reach = expanded(spawnBounds, settings.wakeMargin);
+    reach.min.z -= box.halfExtents.x + box.halfExtents.y + box.halfExtents.z;
+    woken = near(reach);
+    // Deep in a pile, items are held by those above them: they are context, not part of the settle.
+    woken.erase(std::remove_if(woken.begin(), woken.end(),
+                               [&](int id) {
+                                 return items[static_cast<std::size_t>(id)].bounds.max.z <
+                                        spawnBounds.min.z - settings.wakeDepth;
+                               }),
+                woken.end());
+    // Context reaches as far as anything moving can: a woken item, or the candidate tipping over.
+    double largest = 2.0 * length(box.halfExtents);
+    for (int id : woken) largest = std::max(largest, items[static_cast<std::size_t>(id)].bounds.diagonal());
+    context = near(expanded(reach, largest + settings.wakeMargin));
+  }
+  // The contacts of the final state, for the candidate's penetration and support.
+  void readFinalContacts(dBodyID body, const Item& candidate, SettleResult& result);
+
   static void nearCallback(void* data, dGeomID a, dGeomID b) {
     auto* self = static_cast<Impl*>(data);
     if (dGeomIsSpace(a) || dGeomIsSpace(b)) {
@@ -296,26 +319,33 @@ double lineMargin(const std::vector<std::array<double, 2>>& points, const std::a
 
 }  // namespace
 
+void PhysicsWorld::Impl::readFinalContacts(dBodyID body, const Item& candidate, SettleResult& result) {
+  watched = body;
+  support.clear();
+  supportHeights.clear();
+  supportOnClutter = supportOnNonCarrier = false;
+  collide();  // contacts of the final state, for penetration and support
+  watched = nullptr;
+  dJointGroupEmpty(contacts);
+  result.pose = boxPose(body, candidate);
+  const dReal* c = dBodyGetPosition(body);
+  result.supportMargin = convexHullMargin2D(support, {c[0], c[1]});
+  double lowest = INFINITY;
+  for (double z : supportHeights) lowest = std::min(lowest, z);
+  result.supportHeight = std::isfinite(lowest) ? c[2] - lowest : 0;
+  if (candidate.collider.mayLie)
+    result.lineMargin =
+        lineMargin(support, {c[0], c[1]}, result.pose.rotation.rotate(unitAxis(candidate.collider.axis)));
+  result.onClutter = supportOnClutter;
+  result.onNonCarrier = supportOnNonCarrier;
+}
+
 SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const Context* cancel, const LostTest& lost) {
   Impl& w = *impl_;
   const OdeCall call(w.ode);
   initPhysicsForThread();
-  const Bounds spawnBounds = boxBounds(spawn.box);
-  // Items the candidate may touch take part; those just beyond hold them up as static context.
-  Bounds reach = expanded(spawnBounds, w.settings.wakeMargin);
-  reach.min.z -= spawn.box.halfExtents.x + spawn.box.halfExtents.y + spawn.box.halfExtents.z;
-  std::vector<int> woken = w.near(reach);
-  // Deep in a pile, items are held by those above them: they are context, not part of the settle.
-  woken.erase(std::remove_if(woken.begin(), woken.end(),
-                             [&](int id) {
-                               return w.items[static_cast<std::size_t>(id)].bounds.max.z <
-                                      spawnBounds.min.z - w.settings.wakeDepth;
-                             }),
-              woken.end());
-  // Context reaches as far as anything moving can: a woken item, or the candidate tipping over.
-  double largest = 2.0 * length(spawn.box.halfExtents);
-  for (int id : woken) largest = std::max(largest, w.items[static_cast<std::size_t>(id)].bounds.diagonal());
-  const std::vector<int> context = w.near(expanded(reach, largest + w.settings.wakeMargin));
+  std::vector<int> woken, context;
+  w.participants(spawn.box, woken, context);
 
   std::vector<dGeomID> lent;
   std::vector<dBodyID> bodies;
@@ -347,27 +377,7 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const C
   w.stats.woken += static_cast<std::int64_t>(woken.size());
   w.stats.context += static_cast<std::int64_t>(lent.size() + 1 - bodies.size());
   w.stats.unrested += rested ? 0 : 1;
-  w.watched = bodies[0];
-  w.support.clear();
-  w.supportHeights.clear();
-  w.supportOnClutter = w.supportOnNonCarrier = false;
-  w.collide();  // contacts of the final state, for penetration and support
-  w.watched = nullptr;
-  dJointGroupEmpty(w.contacts);
-  result.pose = boxPose(bodies[0], candidate);
-  {
-    const dReal* c = dBodyGetPosition(bodies[0]);
-    result.supportMargin = convexHullMargin2D(w.support, {c[0], c[1]});
-    double lowest = INFINITY;
-    for (double z : w.supportHeights) lowest = std::min(lowest, z);
-    result.supportHeight = std::isfinite(lowest) ? c[2] - lowest : 0;
-    if (candidate.collider.mayLie) {
-      result.lineMargin =
-          lineMargin(w.support, {c[0], c[1]}, result.pose.rotation.rotate(unitAxis(candidate.collider.axis)));
-    }
-  }
-  result.onClutter = w.supportOnClutter;
-  result.onNonCarrier = w.supportOnNonCarrier;
+  w.readFinalContacts(bodies[0], candidate, result);
   result.penetration = w.deepest;
   result.woken = woken;
   for (std::size_t k = 0; k < woken.size(); ++k) {

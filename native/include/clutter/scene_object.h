@@ -10,7 +10,7 @@ namespace clutter {
 struct SceneObject {
   std::string name;
   PolygonMesh mesh;
-  double attraction = 1.0;  // F_A
+  double attraction = 1.0;  // 0: an obstacle, never a region; its tag's F_A multiplies it
 };
 
 }  // namespace clutter
