@@ -410,54 +410,6 @@ ConvexHull convexHull(const std::vector<Vec3>& points) {
   return withoutFlatVertices(hull, kRelativeEpsilon * b.diagonal());
 }
 
-std::vector<Vec3> simplifiedHull(const std::vector<Vec3>& points, double tolerance, std::size_t maxPoints) {
-  checkFinite(points);
-  if (!(convexHullVolume(points) > 0)) return points;
-  const std::vector<Vec3> all = convexHull(points).vertices;
-  // Seeded with the farthest vertex along the axes and the box's diagonals.
-  std::vector<char> taken(all.size(), 0);
-  std::vector<Vec3> kept;
-  const auto take = [&](std::size_t i) {
-    if (!taken[i]) kept.push_back(all[i]);
-    taken[i] = 1;
-  };
-  for (int x = -1; x <= 1; ++x)
-    for (int y = -1; y <= 1; ++y)
-      for (int z = -1; z <= 1; ++z) {
-        if (x == 0 && y == 0 && z == 0) continue;
-        const Vec3 d{static_cast<double>(x), static_cast<double>(y), static_cast<double>(z)};
-        std::size_t best = 0;
-        for (std::size_t i = 1; i < all.size(); ++i)
-          if (dot(all[i], d) > dot(all[best], d)) best = i;
-        take(best);
-      }
-  while (kept.size() < std::min(maxPoints, all.size())) {
-    if (!(convexHullVolume(kept) > 0)) break;  // too few extremes yet: take the farthest below
-    const ConvexHull hull = convexHull(kept);
-    std::vector<std::pair<Vec3, double>> planes;  // outward unit normal, offset
-    for (const auto& t : hull.triangles) {
-      const Vec3& a = hull.vertices[static_cast<std::size_t>(t[0])];
-      const Vec3 n = normalized(
-          cross(hull.vertices[static_cast<std::size_t>(t[1])] - a, hull.vertices[static_cast<std::size_t>(t[2])] - a));
-      planes.emplace_back(n, dot(n, a));
-    }
-    double farthest = 0;
-    std::size_t worst = all.size();
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      if (taken[i]) continue;
-      double outside = -INFINITY;
-      for (const auto& [n, offset] : planes) outside = std::max(outside, dot(all[i], n) - offset);
-      if (outside > farthest) {
-        farthest = outside;
-        worst = i;
-      }
-    }
-    if (worst == all.size() || farthest <= tolerance) break;
-    take(worst);
-  }
-  return convexHullVolume(kept) > 0 ? kept : all;
-}
-
 std::vector<std::array<double, 2>> convexHull2D(std::vector<std::array<double, 2>> pts) {
   for (std::size_t i = 0; i < pts.size(); ++i)
     if (!std::isfinite(pts[i][0]) || !std::isfinite(pts[i][1]))

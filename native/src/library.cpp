@@ -1,6 +1,5 @@
 #include "clutter/library.h"
 
-#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -10,21 +9,6 @@
 namespace clutter {
 
 namespace {
-
-// An item's hull keeps the vertices that bring every point within kHullTolerance of its largest
-// side, or kHullThinTolerance of its smallest (a pen's facets are what it rolls on), and at
-// most kHullPoints: each contact test walks them all. Measured on the shared room, 200 items: a
-// solver step 10-23% cheaper; keeping 48 within 0.2% of the largest side rolled pens off their
-// faces in Bullet.
-constexpr double kHullTolerance = 0.002;
-constexpr double kHullThinTolerance = 0.01;
-constexpr std::size_t kHullPoints = 64;
-
-std::vector<Vec3> collisionHull(const ItemShape& shape) {
-  const double largest = std::max({shape.size.x, shape.size.y, shape.size.z});
-  const double smallest = std::min({shape.size.x, shape.size.y, shape.size.z});
-  return simplifiedHull(shape.hull, std::min(kHullTolerance * largest, kHullThinTolerance * smallest), kHullPoints);
-}
 
 std::string displayPath(const std::string& path) { return path.empty() ? "the library root" : "'" + path + "'"; }
 
@@ -163,10 +147,8 @@ int Library::addItem(int parent, const std::string& name, const ItemShape& shape
   node.item = true;
   node.shape = shape;
   // Hull points that span no volume (a sheet of paper's outline) leave the item its box, as
-  // measureShape judged: a hull collider could not be built from them. The shape was measured
-  // on the whole hull; settles and predictions use the simplified one.
-  if (!shape.hull.empty())
-    node.shape.hull = convexHullVolume(shape.hull) > 0 ? collisionHull(shape) : std::vector<Vec3>{};
+  // measureShape judged: a hull collider could not be built from them.
+  if (!shape.hull.empty() && !(convexHullVolume(shape.hull) > 0)) node.shape.hull.clear();
   node.facts = facts;
   for (int n = id; n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) ++nodes_[static_cast<std::size_t>(n)].items;
   return id;

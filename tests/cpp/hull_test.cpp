@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 
 #include "clutter/errors.h"
@@ -231,63 +230,6 @@ TEST(Hull2D, CounterClockwiseWithoutDuplicatesOrCollinearPoints) {
   }
   EXPECT_LT(convexHull2D({{0, 0}, {1, 1}, {2, 2}}).size(), 3u) << "a line spans no area";
   EXPECT_THROW(convexHull2D({{0, 0}, {NAN, 1}, {1, 0}}), InvalidInput);
-}
-
-// How far the farthest of `points` lies outside the hull of `kept`.
-double farthestOutside(const std::vector<Vec3>& points, const std::vector<Vec3>& kept) {
-  const ConvexHull hull = convexHull(kept);
-  double farthest = 0;
-  for (const Vec3& p : points) {
-    double outside = -INFINITY;  // outside a convex hull: the largest distance past its planes
-    for (const auto& t : hull.triangles) {
-      const Vec3& a = hull.vertices[static_cast<std::size_t>(t[0])];
-      const Vec3 n = normalized(
-          cross(hull.vertices[static_cast<std::size_t>(t[1])] - a, hull.vertices[static_cast<std::size_t>(t[2])] - a));
-      outside = std::max(outside, dot(p - a, n));
-    }
-    farthest = std::max(farthest, outside);
-  }
-  return farthest;
-}
-
-// A can's rim: two rings of 100 points, 5 cm across and 10 cm tall.
-std::vector<Vec3> canPoints() {
-  std::vector<Vec3> points;
-  for (int i = 0; i < 100; ++i)
-    for (double z : {0.0, 0.1}) {
-      const double a = 2 * M_PI * i / 100;
-      points.push_back({0.025 * std::cos(a), 0.025 * std::sin(a), z});
-    }
-  return points;
-}
-
-TEST(SimplifiedHull, KeepsFewVerticesWithinTheTolerance) {
-  const std::vector<Vec3> points = canPoints();
-  const std::vector<Vec3> kept = simplifiedHull(points, 0.0005, 64);
-  EXPECT_LT(kept.size(), 64u);
-  EXPECT_GE(kept.size(), 32u);  // a 25 mm ring within 0.5 mm needs 16 corners
-  EXPECT_LE(farthestOutside(points, kept), 0.0005 + 1e-12);
-  for (const Vec3& k : kept)  // a subset: the simplified hull lies inside the item
-    EXPECT_TRUE(std::any_of(points.begin(), points.end(), [&](const Vec3& p) { return length(p - k) == 0; }));
-}
-
-TEST(SimplifiedHull, StopsAtTheMostPointsAsked) {
-  const std::vector<Vec3> points = canPoints();
-  const std::vector<Vec3> kept = simplifiedHull(points, 0.0, 30);
-  EXPECT_EQ(kept.size(), 30u);
-  EXPECT_GT(farthestOutside(points, kept), 0.0);
-  EXPECT_LT(farthestOutside(points, simplifiedHull(points, 0.0, 60)), farthestOutside(points, kept));
-}
-
-TEST(SimplifiedHull, ACubeWithInnerPointsIsItsCornersAndFlatPointsStayAsGiven) {
-  std::vector<Vec3> points = cubeCorners();
-  points.push_back({0.5, 0.5, 0.5});
-  points.push_back({0.5, 0.5, 1.0});
-  const std::vector<Vec3> kept = simplifiedHull(points, 0.0, 48);
-  EXPECT_EQ(kept.size(), 8u);
-  EXPECT_DOUBLE_EQ(convexHullVolume(kept), 1.0);
-  const std::vector<Vec3> sheet{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 0}};
-  EXPECT_EQ(simplifiedHull(sheet, 0.0, 48).size(), sheet.size());
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -327,24 +326,6 @@ TEST(Library, ScaleAndYawRangesAreCheckedNamingTheClassAndInherited) {
   EXPECT_EQ(*lib.resolve(novel).scaleRange, (std::array<double, 2>{0.9, 1.1}));
   EXPECT_FALSE(lib.resolve(atlas).scaleRange.has_value());
   EXPECT_FALSE(lib.resolve(Library::kRoot).yawRange.has_value());
-}
-
-TEST(Library, AnItemsHullIsSimplifiedForContactsAndItsFactsMeasuredOnTheWhole) {
-  // A can, 6 cm across and 12 cm tall, as two rings of 150 points.
-  ItemShape can{{0.06, 0.06, 0.12}, {0, 0, 0.06}, {}};
-  for (int i = 0; i < 150; ++i)
-    for (double z : {0.0, 0.12}) {
-      const double a = 2 * M_PI * i / 150;
-      can.hull.push_back({0.03 * std::cos(a), 0.03 * std::sin(a), z});
-    }
-  Library lib;
-  const int item = lib.addItem(Library::kRoot, "can", can);
-  const std::vector<Vec3>& hull = lib.shape(item).hull;
-  EXPECT_LE(hull.size(), 64u);
-  EXPECT_GE(hull.size(), 16u);
-  for (const Vec3& p : hull)  // corners of the given hull, none made up
-    EXPECT_TRUE(std::any_of(can.hull.begin(), can.hull.end(), [&](const Vec3& q) { return length(p - q) == 0; }));
-  EXPECT_EQ(lib.facts(item).collider.kind, ColliderKind::Cylinder);  // judged on every point
 }
 
 }  // namespace

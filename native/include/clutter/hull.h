@@ -18,12 +18,6 @@ struct ConvexHull {
 // Throws InvalidInput when the points span no volume.
 ConvexHull convexHull(const std::vector<Vec3>& points);
 
-// A subset of the hull's vertices whose hull every point lies within `tolerance` of, grown
-// from the extremes by the farthest point outside; at most `maxPoints` (then the tolerance may
-// be missed). Contact cost grows with a hull's vertices. The points themselves when they span
-// no volume.
-std::vector<Vec3> simplifiedHull(const std::vector<Vec3>& points, double tolerance, std::size_t maxPoints);
-
 // The 2D convex hull of points (x, y), counter-clockwise, collinear points dropped; fewer than 3
 // corners when the points span no area. Throws InvalidInput for a non-finite point.
 std::vector<std::array<double, 2>> convexHull2D(std::vector<std::array<double, 2>> points);
