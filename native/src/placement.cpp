@@ -48,6 +48,11 @@ Placer::~Placer() = default;
 
 namespace {
 
+// A candidate is settled only when its prediction beats the best settled pose by more than this
+// (of fitness, in [0, 1]): closer, the settle cannot change which pose is placed by a margin
+// anyone would see, and each costs a physics run.
+constexpr double kWorthSettling = 0.01;
+
 // What the GA's callbacks reach through the genome's user data.
 struct Search {
   Placer* placer;
@@ -245,15 +250,13 @@ class Settles {
         giveUpAfter_(giveUpAfter),
         near_(0.3 * std::min(item.halfExtents.x, item.halfExtents.y) + 0.002) {}
 
-  // Settles a candidate predicted at `predicted`, keeping the best acceptable result; returns
-  // its settled fitness.
-  double settle(const Genome& candidate, const Body& spawn, double predicted) {
+  // Settles a candidate, keeping the best acceptable result; returns its settled fitness.
+  double settle(const Genome& candidate, const Body& spawn) {
     tried_.push_back(candidate);
     ++out_.candidatesSettled;
     SettleResult settled;
     const Evaluation e = placer_.settleAndScore(item_, site_, batch_, spawn, settled);
     if (e.acceptable && (!out_.placed || e.fitness > out_.evaluation.fitness)) {
-      bestPredicted_ = predicted;
       out_.placed = true;
       out_.genome = candidate;
       out_.spawn = spawn;
@@ -272,9 +275,6 @@ class Settles {
     });
   }
   bool hopeless() const { return !out_.placed && out_.candidatesSettled >= giveUpAfter_; }
-  bool worthSettling(double predicted) const {
-    return !out_.placed || clutter::worthSettling(predicted, out_.evaluation.fitness, bestPredicted_);
-  }
 
  private:
   Placer& placer_;
@@ -285,7 +285,6 @@ class Settles {
   const int giveUpAfter_;
   const double near_;
   std::vector<Genome> tried_;
-  double bestPredicted_ = 0;  // the best settled pose's prediction
 };
 
 // After the GA: fill the quota with the best predictions not yet settled; when nothing settled
@@ -304,9 +303,9 @@ void settleBestPredictions(std::vector<Search::Seen>& seen, Settles& settles, Pl
     checkCancelled(context);
     // Predictions come best first: once one settled acceptably at least as well as the best
     // prediction left, no later one can do better, as far as predictions tell.
-    if (!settles.worthSettling(seen[next].evaluation.fitness)) break;
+    if (out.placed && out.evaluation.fitness + kWorthSettling >= seen[next].evaluation.fitness) break;
     if (settles.alreadyTried(seen[next].genome) || !seen[next].evaluation.acceptable) continue;  // see stands
-    settles.settle(seen[next].genome, seen[next].spawn, seen[next].evaluation.fitness);
+    settles.settle(seen[next].genome, seen[next].spawn);
     if (out.candidatesSettled == limit && !out.placed && limit == fill) limit += std::max(1, fill / 2);
   }
 }
@@ -327,13 +326,6 @@ void takeBestSettled(const std::vector<Search::Seen>& seen, PlacementOutcome& ou
 }
 
 }  // namespace
-
-bool worthSettling(double predicted, double bestSettled, double bestPredicted) {
-  // Below this (of fitness, in [0, 1]) a settle cannot change which pose is placed by a margin
-  // anyone would see, and each costs a physics run.
-  constexpr double kVisible = 0.01;
-  return predicted - std::max(0.0, bestPredicted - bestSettled) > bestSettled + kVisible;
-}
 
 PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, const BatchState& batch,
                                const Budget& budget, std::uint64_t seed, const Context* context, int giveUpAfter) {
@@ -375,12 +367,12 @@ PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, co
     if (!settings_.screening || out.candidatesSettled >= quota - 2 || settles.hopeless()) continue;
     auto& best = static_cast<GARealGenome&>(ga.population().best());
     // A prediction not clearly better than what has settled acceptably cannot improve on it.
-    if (!settles.worthSettling(best.score())) continue;
+    if (out.placed && best.score() <= out.evaluation.fitness + kWorthSettling) continue;
     const Genome g = decode(best);
     if (settles.alreadyTried(g)) continue;
     const std::optional<Landing> landing = land(item, site, g);
     if (!landing || !stands(*landing, site)) continue;
-    best.score(static_cast<float>(settles.settle(g, landing->body, best.score())));
+    best.score(static_cast<float>(settles.settle(g, landing->body)));
     const_cast<GAPopulation&>(ga.population()).touch();
   }
   out.candidatesEvaluated = search.evaluations;

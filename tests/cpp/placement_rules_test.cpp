@@ -204,14 +204,6 @@ TEST_F(PlacementRules, AnItemGivesTheRegionUpAfterTheFailedSettlesAsked) {
   EXPECT_EQ(asked.reason, "cuts into something");
 }
 
-TEST(WorthSettling, APredictionIsDiscountedByHowFarTheBestOnesFellShort) {
-  EXPECT_TRUE(worthSettling(0.95, 0.90, 0.90));    // an exact surrogate: 0.95 may beat 0.90
-  EXPECT_FALSE(worthSettling(0.905, 0.90, 0.90));  // not by a visible margin
-  EXPECT_FALSE(worthSettling(0.95, 0.90, 0.98));   // the best was predicted 0.08 too high: 0.87
-  EXPECT_TRUE(worthSettling(1.0, 0.90, 0.98));     // 0.92 would still beat it
-  EXPECT_TRUE(worthSettling(0.95, 0.90, 0.85));    // a surrogate too low is not trusted more
-}
-
 // ------------------------------------------------------------------------------- the job
 
 // A small table: top 0.3 x 0.3 at 0.75 on four legs.

@@ -112,12 +112,6 @@ struct PlacementOutcome {
   double scale = 1;             // the world scale placed: the item's, times its class's scale range's draw
 };
 
-// Whether a candidate predicted at `predicted` may still beat the best settled pose, which
-// scored `bestSettled` and was predicted at `bestPredicted`, by a visible margin. An item's
-// predictions err alike, so each is discounted by how far the best one's fell short. Measured
-// on the shared room (200 asked, seeds 1 and 2): 7% fewer settles, the same mean fitness.
-bool worthSettling(double predicted, double bestSettled, double bestPredicted);
-
 class Placer {
  public:
   Placer(PhysicsWorld& world, const RayScene& rays, const PlacementSettings& settings);
