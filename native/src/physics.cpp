@@ -140,7 +140,6 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
   // those just beyond hold them up as static context. Both sorted.
   void participants(const OrientedBox& box, std::vector<int>& woken, std::vector<int>& context) {
     const Bounds spawnBounds = boxBounds(box);
-    // Items the candidate may touch take part; those just beyond hold them up as static context.
     Bounds reach = expanded(spawnBounds, settings.wakeMargin);
     reach.min.z -= box.halfExtents.x + box.halfExtents.y + box.halfExtents.z;
     woken = near(reach);
@@ -324,7 +323,7 @@ void PhysicsWorld::Impl::readFinalContacts(dBodyID body, const Item& candidate, 
   support.clear();
   supportHeights.clear();
   supportOnClutter = supportOnNonCarrier = false;
-  collide();  // contacts of the final state, for penetration and support
+  collide();
   watched = nullptr;
   dJointGroupEmpty(contacts);
   result.pose = boxPose(body, candidate);
