@@ -125,7 +125,7 @@ std::int64_t holdingCapacity(const std::vector<double>& areas, const Library& li
   for (std::size_t node = 0; node < library.nodeCount(); ++node) {
     const int n = static_cast<int>(node);
     if (!library.isItem(n)) continue;
-    const Vec3 s = library.shape(n).size * (sceneScale / library.resolve(n).notionalScale);
+    const Vec3 s = library.shape(n).size * library.worldScale(n, sceneScale);
     const double lo = std::fmin(s.x, std::fmin(s.y, s.z)), hi = std::fmax(s.x, std::fmax(s.y, s.z));
     smallestFace = std::fmin(smallestFace, lo * (s.x + s.y + s.z - lo - hi));
     thinnest = std::fmin(thinnest, lo);

@@ -94,7 +94,7 @@ void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObjec
     const double along =
         std::hypot(r.region.bounds.max.x - r.region.bounds.min.x, r.region.bounds.max.y - r.region.bounds.min.y);
     const bool fits = std::any_of(items.begin(), items.end(), [&](int item) {
-      Vec3 s = library.shape(item).size * (settings.weighting.sceneScale / library.resolve(item).notionalScale);
+      Vec3 s = library.shape(item).size * library.worldScale(item, settings.weighting.sceneScale);
       std::array<double, 3> d{s.x, s.y, s.z};
       std::sort(d.begin(), d.end());
       return d[0] < r.clearance && d[1] <= across && d[2] <= along;
@@ -123,7 +123,7 @@ SceneAnalysis analyseInNotionalUnits(const std::vector<SceneObject>& objects, co
 struct ItemScale {
   const Library& library;
   double sceneScale;
-  double operator()(int item) const { return sceneScale / library.resolve(item).notionalScale; }
+  double operator()(int item) const { return library.worldScale(item, sceneScale); }
   // An item fits under a clearance when it can lie on its thinnest side there.
   bool fitsUnder(int item, double clearance) const {
     const Vec3& s = library.shape(item).size;
