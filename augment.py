@@ -168,22 +168,15 @@ def main(argv):
 
 
 def _run(args, input_path, interrupt):
-    from clutter_panel import demo
-    from clutter_panel.core import cli
-
-    scene, props, built = _configure(args, input_path)
-    scene.render.resolution_x, scene.render.resolution_y = args.resolution
-    if args.render:
-        engine = "CYCLES" if args.engine == "cycles" else "BLENDER_WORKBENCH"
-        demo.render_settings(scene, tuple(args.resolution), engine)
-    paths = cli.render_paths(args.render) if args.render else {}
+    scene, props, built, paths = _configure(args, input_path)
     t0 = time.perf_counter()
     job = _augment(args, scene, props, paths, interrupt)
     return _write_results(args, input_path, scene, job, paths, built, t0)
 
 
 def _configure(args, input_path):
-    """The scene to augment, set up as the options say: returns (scene, props, the demo built or None)."""
+    """The scene to augment, set up as the options say: returns (scene, props, the demo built or None,
+    the render paths)."""
     import bpy
 
     from clutter_panel.core import cli
@@ -237,7 +230,12 @@ def _configure(args, input_path):
             _apply_tags(scene, props, tags)
         except (ValueError, OSError) as exc:  # json.JSONDecodeError is a ValueError
             _fail(f"--tags {args.tags}: {exc}", cli.EXIT_USAGE)
-    return scene, props, built
+    scene.render.resolution_x, scene.render.resolution_y = args.resolution
+    if args.render:
+        engine = "CYCLES" if args.engine == "cycles" else "BLENDER_WORKBENCH"
+        demo.render_settings(scene, tuple(args.resolution), engine)
+    paths = cli.render_paths(args.render) if args.render else {}
+    return scene, props, built, paths
 
 
 def _augment(args, scene, props, paths, interrupt):

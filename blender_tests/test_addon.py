@@ -41,10 +41,10 @@ def test_scene_operators_wait_while_augment_runs(addon_enabled):
     props.running = True
     try:
         assert [op.poll() for op in ops] == [False] * 4
+        assert bpy.ops.clutter.composition_add.poll()  # the list editors stay usable during a run
     finally:
         props.running = False
     assert [op.poll() for op in ops] == [True] * 4
-    assert bpy.ops.clutter.composition_add.poll()  # the list editors stay usable during a run
 
 
 def test_bl_info_and_manifest_agree():

@@ -73,7 +73,7 @@ def main():
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
 
-    objects = room()  # the floor is recognised as the room's, and carries no region
+    objects = room()  # the floor is a room shell: its region is dismissed
     analysis = native.analyse_scene(objects, visibility_rays=args.rays, hemisphere=args.hemisphere, seed=args.seed)
     counts = native.allocate_counts([r.weight for r in analysis.regions], 30) if analysis.regions else []
 

@@ -28,6 +28,7 @@ from clutter_meshes import box, polygons  # noqa: E402
 
 LATENCY = 0.1  # seconds from cancel() to Cancelled in the caller
 MOMENTS = 20
+RETURNING = 0.05  # a call that ends normally this soon after the cancel may have been past its last poll
 
 LIBRARY = [
     {"path": "books", "batch_likelihood": 0.7},
@@ -78,7 +79,7 @@ def digest(result):
 
 def cancel_at(call, moment):
     """Cancels call(ctx) `moment` seconds in; returns the latency (to Cancelled, or to the call's
-    normal end), or None when it ended first."""
+    normal end just after), or None when it ended first."""
     ctx = cn.Context()
     cancelled_at = []
     done = threading.Event()
@@ -92,15 +93,18 @@ def cancel_at(call, moment):
     thread.start()
     try:
         call(ctx)
+        outcome = "returned"
     except cn.Cancelled:
-        pass
+        outcome = "cancelled"
     ended = time.perf_counter()
     done.set()
     thread.join(10)
     if not cancelled_at:
         return None
-    # A cancel that came after the call's last poll lets it finish normally: that is honoured too,
-    # as long as it ends as soon. A call that never polls shows in its latency.
+    # Only a cancel in the call's last moments, after its last poll, may let it end normally: the
+    # canceller can fire as the call is returning.
+    assert outcome == "cancelled" or ended - cancelled_at[0] < RETURNING, \
+        "the call returned normally after its context was cancelled"
     return ended - cancelled_at[0]
 
 

@@ -77,6 +77,7 @@ def test_find_regions_answers_in_the_scenes_units(scale, offset):
     np.testing.assert_allclose((b.bounds_max - shift) / scale, a.bounds_max, atol=1e-9)
     np.testing.assert_allclose((b.boundary_loops[0] - shift) / scale, a.boundary_loops[0], atol=1e-9)
     assert b.plane_offset == pytest.approx(float(np.dot(b.normal, b.centroid)), abs=1e-9 * scale)
+    assert b.plane_offset == pytest.approx(a.plane_offset * scale + float(np.dot(b.normal, shift)), abs=1e-9 * scale)
     assert scene.floor_level == pytest.approx(metres.floor_level * scale, abs=1e-9 * scale)
     points = (scene.sample_points(0, 200, seed=2) - shift) / scale
     assert points[:, 0].min() >= -1e-6 and points[:, 0].max() <= 1.2 + 1e-6
