@@ -478,6 +478,20 @@ double convexHullMargin2D(const std::vector<std::array<double, 2>>& points, cons
   return std::isfinite(margin) ? margin : 0;
 }
 
+double lineMargin2D(const std::vector<std::array<double, 2>>& points, const std::array<double, 2>& p,
+                    const Vec3& axis) {
+  const double h = std::hypot(axis.x, axis.y);
+  if (points.size() < 2 || h < 0.98) return 0;  // tilted more than about 11 degrees
+  const double ux = axis.x / h, uy = axis.y / h;
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& q : points) {
+    const double t = (q[0] - p[0]) * ux + (q[1] - p[1]) * uy;
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+  return std::min(-lo, hi);
+}
+
 // Separating-axis test.
 bool convexPolygonsOverlap2D(const std::vector<std::array<double, 2>>& a, const std::vector<std::array<double, 2>>& b) {
   for (const auto* poly : {&a, &b}) {

@@ -298,26 +298,6 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
 
 PhysicsWorld::~PhysicsWorld() = default;
 
-namespace {
-
-// How far p lies inside the span of the support points along a lying cylinder's axis (its
-// horizontal part): a round item resting on a line rests when its centre is well within it.
-// 0 when the axis stands up.
-double lineMargin(const std::vector<std::array<double, 2>>& points, const std::array<double, 2>& p, const Vec3& axis) {
-  const double h = std::hypot(axis.x, axis.y);
-  if (points.size() < 2 || h < 0.98) return 0;  // tilted more than about 11 degrees
-  const double ux = axis.x / h, uy = axis.y / h;
-  double lo = INFINITY, hi = -INFINITY;
-  for (const auto& q : points) {
-    const double t = (q[0] - p[0]) * ux + (q[1] - p[1]) * uy;
-    lo = std::min(lo, t);
-    hi = std::max(hi, t);
-  }
-  return std::min(-lo, hi);
-}
-
-}  // namespace
-
 void PhysicsWorld::Impl::readFinalContacts(dBodyID body, const Item& candidate, SettleResult& result) {
   watched = body;
   support.clear();
@@ -334,7 +314,7 @@ void PhysicsWorld::Impl::readFinalContacts(dBodyID body, const Item& candidate, 
   result.supportHeight = std::isfinite(lowest) ? c[2] - lowest : 0;
   if (candidate.collider.mayLie)
     result.lineMargin =
-        lineMargin(support, {c[0], c[1]}, result.pose.rotation.rotate(unitAxis(candidate.collider.axis)));
+        lineMargin2D(support, {c[0], c[1]}, result.pose.rotation.rotate(unitAxis(candidate.collider.axis)));
   result.onClutter = supportOnClutter;
   result.onNonCarrier = supportOnNonCarrier;
 }

@@ -20,6 +20,18 @@
 
 namespace clutter {
 
+namespace {
+
+void scaleRests(std::array<FaceRest, 6>& rests, double factor) {
+  for (FaceRest& r : rests) {
+    r.inside *= factor;
+    r.lying *= factor;
+    r.height *= factor;
+  }
+}
+
+}  // namespace
+
 ItemBody itemBody(const Library& library, int item, double scale) {
   const ItemShape& shape = library.shape(item);
   ItemBody body;
@@ -32,6 +44,8 @@ ItemBody itemBody(const Library& library, int item, double scale) {
   body.collider.radius *= scale;
   body.collider.massCentre = body.collider.massCentre * scale;
   for (std::size_t face = 0; face < 6; ++face) body.carries[face] = body.params.carries.value_or(facts.carries[face]);
+  body.rests = facts.rests;
+  scaleRests(body.rests, scale);
   return body;
 }
 
@@ -200,6 +214,7 @@ std::optional<ItemBody> sizedForPlacement(const ItemBody& item, std::uint64_t se
   for (Vec3& p : out.hull) p = p * factor;
   out.collider.radius *= factor;
   out.collider.massCentre = item.collider.massCentre * factor;
+  scaleRests(out.rests, factor);
   out.scale = item.scale * factor;
   return out;
 }
@@ -371,7 +386,7 @@ PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, co
     const Genome g = decode(best);
     if (settles.alreadyTried(g)) continue;
     const std::optional<Landing> landing = land(item, site, g);
-    if (!landing || !stands(*landing, site)) continue;
+    if (!landing || !stands(*landing, site) || !restsOn(item, g.face)) continue;
     best.score(static_cast<float>(settles.settle(g, landing->body)));
     const_cast<GAPopulation&>(ga.population()).touch();
   }

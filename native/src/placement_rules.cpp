@@ -45,6 +45,11 @@ Quat rotationOf(const Genome& g) {
   return Quat::fromAxisAngle(kWorldUp, g.yawDegrees * M_PI / 180.0) * dieFaceRotation(g.face);
 }
 
+// A die face that rolls further than this to rest (FaceRest) is not a rest on that face: a plate
+// on its rim falls flat, somewhere else. On the shared room (200 asked), settles of faces that
+// roll 3 to 15 degrees were acceptable 14 times in 381, and of those that roll further never;
+// of those that roll less, 311 in 894.
+constexpr double kMaxRestTilt = 3 * M_PI / 180;
 // An item that is not a box is turned this much about its longest axis at spawn: put down
 // exactly on an edge of its hull (a pencil's hexagon, a can's polygon), it would balance there in
 // ODE, where the slightest push, and Bullet, roll it onto a face.
@@ -292,8 +297,8 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
       const Quat rotation = rotationOf(g, item);
       scoreHow(item, batch, rotation, away, e.scores);
       e.fitness = weightedFitness(e.scores, item.params.patterns);
-      e.acceptable = stable;
-      if (!stable) e.fitness *= 0.5;  // may tip or fall: keep it, but behind stable poses
+      e.acceptable = stable && restsOn(item, face);
+      if (!e.acceptable) e.fitness *= 0.5;  // may tip or fall: keep it, but behind stable poses
       ++predictions_;
       // Ties go to the lower face, as if the faces were tried in order.
       if (best && !(e.fitness > best->evaluation.fitness ||
@@ -321,6 +326,20 @@ bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const
   // millimetres inside is not enough: a can 7 mm inside a storage box's edge fell in Bullet.
   const double onClutter = settled.onClutter ? kClutterMargin : 0.0;
   return support >= std::max({margin, onClutter, std::tan(kMinTipDegrees * M_PI / 180) * settled.supportHeight});
+}
+
+bool Placer::restsOn(const ItemBody& item, int face) const {
+  const auto rests = [&](int f) {
+    const FaceRest& r = item.rests[static_cast<std::size_t>(f)];
+    const OrientedBox box{{0, 0, 0}, dieFaceRotation(f), item.halfExtents};
+    const double margin = std::min(settings_.minSupportMargin, kNarrowMargin * narrowestHalfWidth(box));
+    return r.tilt <= kMaxRestTilt &&
+           (r.lying >= margin || r.inside >= std::max(margin, std::tan(kMinTipDegrees * M_PI / 180) * r.height));
+  };
+  if (rests(face)) return true;
+  for (int f = 0; f < 6; ++f)
+    if (rests(f)) return false;
+  return true;
 }
 
 double Placer::baseMargin(const ItemBody& item, const Pose& pose) {

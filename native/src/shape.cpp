@@ -80,6 +80,77 @@ double topCover(const Vec3& size, const std::vector<Vec3>& vertices, const std::
   return static_cast<double>(std::count(covered.begin(), covered.end(), 1)) / (kCoverGrid * kCoverGrid);
 }
 
+// A base is the corners this near the lowest (as the placement rules see it on a level).
+constexpr double kBaseBand = 0.001;
+// Small steps, so that it does not roll over a low ridge that it would rest behind: whether such
+// a rest survives a tilt is for the placement rules to judge.
+constexpr double kFirstRoll = 0.5 * M_PI / 180, kLastRoll = 0.01 * M_PI / 180;
+
+// The centre of mass's height over a level under `down` (a unit direction in the item's frame).
+double heightOver(const std::vector<Vec3>& points, const Vec3& centre, const Vec3& down) {
+  double low = -INFINITY;
+  for (const Vec3& p : points) low = std::max(low, dot(p, down));
+  return low - dot(centre, down);
+}
+
+// Rolls `down` to a local least height of the centre of mass: steps about the current direction,
+// taking the lowest, and halving the step when none is lower.
+Vec3 rollToRest(const std::vector<Vec3>& points, const Vec3& centre, Vec3 down) {
+  double height = heightOver(points, centre, down);
+  for (double step = kFirstRoll; step >= kLastRoll;) {
+    const Vec3 side = std::fabs(down.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    const Vec3 t1 = normalized(cross(down, side)), t2 = cross(down, t1);
+    Vec3 best = down;
+    double lowest = height;
+    for (int k = 0; k < 8; ++k) {
+      const double a = k * M_PI / 4;
+      const Vec3 d = normalized(down * std::cos(step) + (t1 * std::cos(a) + t2 * std::sin(a)) * std::sin(step));
+      const double h = heightOver(points, centre, d);
+      if (h < lowest - 1e-12) lowest = h, best = d;
+    }
+    if (lowest < height) {
+      down = best, height = lowest;
+    } else {
+      step *= 0.5;
+    }
+  }
+  return down;
+}
+
+// Per die face, where `points` (the collider's corners) come to rest on a level: see FaceRest.
+std::array<FaceRest, 6> faceRests(const std::vector<Vec3>& points, const Collider& collider) {
+  static const int axes[6] = {2, 2, 0, 0, 1, 1};
+  std::array<FaceRest, 6> rests;
+  for (int face = 0; face < 6; ++face) {
+    const Vec3 start = unitAxis(axes[face]) * (face % 2 == 0 ? -1.0 : 1.0);  // the die face up, its opposite down
+    const Vec3 down = rollToRest(points, collider.massCentre, start);
+    const Vec3 side = std::fabs(down.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    const Vec3 e1 = normalized(cross(down, side)), e2 = cross(down, e1);
+    double low = -INFINITY;
+    for (const Vec3& p : points) low = std::max(low, dot(p, down));
+    std::vector<std::array<double, 2>> base;
+    for (const Vec3& p : points)
+      if (dot(p, down) > low - kBaseBand) base.push_back({dot(p, e1), dot(p, e2)});
+    const std::array<double, 2> centre{dot(collider.massCentre, e1), dot(collider.massCentre, e2)};
+    FaceRest& r = rests[static_cast<std::size_t>(face)];
+    r.tilt = std::acos(std::clamp(dot(down, start), -1.0, 1.0));
+    r.inside = convexHullMargin2D(base, centre);
+    r.height = low - dot(collider.massCentre, down);
+    if (collider.mayLie) {
+      const Vec3 axis = unitAxis(collider.axis);
+      r.lying = lineMargin2D(base, centre, {dot(axis, e1), dot(axis, e2), dot(axis, down)});
+    }
+  }
+  return rests;
+}
+
+std::vector<Vec3> boxCorners(const Vec3& size) {
+  std::vector<Vec3> corners;
+  for (int i = 0; i < 8; ++i)
+    corners.push_back({(i & 1 ? 0.5 : -0.5) * size.x, (i & 2 ? 0.5 : -0.5) * size.y, (i & 4 ? 0.5 : -0.5) * size.z});
+  return corners;
+}
+
 }  // namespace
 
 int faceUp(const Vec3& localUp) {
@@ -93,6 +164,7 @@ int faceUp(const Vec3& localUp) {
 ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hullPoints, const std::vector<Vec3>& meshVertices,
                         const std::vector<Triangle>& meshTriangles) {
   ShapeFacts facts;
+  facts.rests = faceRests(boxCorners(size), facts.collider);
   if (hullPoints.size() < 4) return facts;
   ConvexHull hull;
   try {
@@ -148,6 +220,7 @@ ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hullPoints, c
                                                     facts.topCover[static_cast<std::size_t>(opposite)] >= kCarryCover &&
                                                     size[up] <= std::min(size[(up + 1) % 3], size[(up + 2) % 3]);
   }
+  facts.rests = faceRests(facts.collider.kind == ColliderKind::Box ? boxCorners(size) : hull.vertices, facts.collider);
   return facts;
 }
 

@@ -45,16 +45,27 @@ TEST(Job, Figure8DeskClutterFormsLoosePilesOnTheDesk) {
   const Library lib = test::deskLibrary();
   TagSet tags;
   tags.defaultTag.composition = {{"books", 0.5}, {"papers", 0.4}, {"pens", 0.1}};
-  const JobResult piled = placeClutter(scene, lib, tags, deskSettings(14));
-  ASSERT_GE(piled.placed.size(), 12u);
-  for (const PlacedRecord& p : piled.placed) {
-    EXPECT_GE(p.pose.position.x, 0.0);
-    EXPECT_LE(p.pose.position.x, 1.2);
-    EXPECT_GE(p.pose.position.y, 0.0);
-    EXPECT_LE(p.pose.position.y, 0.6);
-    EXPECT_GT(p.pose.position.z, 0.75) << p.itemPath << " is off the desk";
+  // Over four seeds: an item that will not rest in the final settle is taken out, as 4 pads of
+  // a pile were at seed 3 (the one kept for the comparison below).
+  std::size_t placed = 0;
+  JobResult piled;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    JobSettings settings = deskSettings(14);
+    settings.analysis.seed = seed;
+    JobResult r = placeClutter(scene, lib, tags, settings);
+    EXPECT_GE(r.placed.size(), 10u) << "seed " << seed;
+    placed += r.placed.size();
+    for (const PlacedRecord& p : r.placed) {
+      EXPECT_GE(p.pose.position.x, 0.0);
+      EXPECT_LE(p.pose.position.x, 1.2);
+      EXPECT_GE(p.pose.position.y, 0.0);
+      EXPECT_LE(p.pose.position.y, 0.6);
+      EXPECT_GT(p.pose.position.z, 0.75) << p.itemPath << " is off the desk";
+    }
+    test::expectPlausible(scene, lib, r);
+    if (seed == 3) piled = std::move(r);
   }
-  test::expectPlausible(scene, lib, piled);
+  EXPECT_GE(placed, 50u) << "of 56";
 
   // A random scatter of the same items: only containment counts.
   TagSet same = tags;

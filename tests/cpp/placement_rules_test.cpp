@@ -164,6 +164,23 @@ TEST_F(PlacementRules, AnItemHangingOverTheRegionsEdgeIsRejected) {
   EXPECT_TRUE(score(boxItem(half), boxBody({1.11, 0.3, 0.761}, half)).acceptable);
 }
 
+TEST_F(PlacementRules, AThinBoardRestsOnlyFlat) {
+  PlacementSettings settings;
+  settings.threads = 1;
+  const Placer placer(*world, *analysis.rays, settings);
+  ItemBody board = boxItem({0.1, 0.1, 0.004});
+  board.rests = measureShape({0.2, 0.2, 0.008}, {}, {}, {}).rests;
+  EXPECT_TRUE(placer.restsOn(board, 0));
+  EXPECT_TRUE(placer.restsOn(board, 1));
+  for (int face = 2; face < 6; ++face) EXPECT_FALSE(placer.restsOn(board, face)) << face;
+  // A thick book rests on its spine too.
+  ItemBody book = boxItem({0.1, 0.03, 0.1});
+  book.rests = measureShape({0.2, 0.06, 0.2}, {}, {}, {}).rests;
+  for (int face = 0; face < 6; ++face) EXPECT_TRUE(placer.restsOn(book, face)) << face;
+  // An item that rests on no face (here one whose rests are unknown) may be tried on any.
+  for (int face = 0; face < 6; ++face) EXPECT_TRUE(placer.restsOn(boxItem({0.1, 0.1, 0.1}), face)) << face;
+}
+
 TEST_F(PlacementRules, AThinBoardOnItsEdgeBalancesAndIsRejected) {
   // Standing on a face 12 mm wide with its centre 0.1 up: a 5 degree tilt would tip it.
   const Vec3 thin{0.1, 0.006, 0.1};

@@ -222,6 +222,38 @@ TEST(ShapeCarries, AClosedCanCarriesOnlyWhenNoTallerThanWide) {
   EXPECT_FALSE(measure(test::prism(32, 0.04, 0.1)).carries[1]);
 }
 
+// ------------------------------------------------------------------------------- resting faces
+
+TEST(ShapeRests, ABoardRestsFlatAndOnItsEdgeWithItsCentreHigh) {
+  const ShapeFacts f = measure(test::closedBox({0.2, 0.2, 0.008}));
+  const FaceRest& flat = f.rests[0];
+  EXPECT_NEAR(flat.tilt, 0, 1e-9);
+  EXPECT_NEAR(flat.inside, 0.1, 1e-9);
+  EXPECT_NEAR(flat.height, 0.004, 1e-9);
+  const FaceRest& edge = f.rests[2];  // +X up: on its 0.2 x 0.008 side
+  EXPECT_NEAR(edge.tilt, 0, 1e-9);
+  EXPECT_NEAR(edge.inside, 0.004, 1e-9);
+  EXPECT_NEAR(edge.height, 0.1, 1e-9);
+}
+
+TEST(ShapeRests, AHexagonalPencilOnACornerRollsOntoAFlat) {
+  // The prism's corners point along Y, its flats face Z: put down with a corner under it (+Y up),
+  // it rolls a twelfth of a turn onto a flat; on a flat it stays.
+  const ShapeFacts f = measure(test::prism(6, 0.004, 0.18, 0));
+  EXPECT_NEAR(f.rests[0].tilt, 0, 1e-6);
+  EXPECT_NEAR(f.rests[0].height, 0.004 * std::cos(M_PI / 6), 1e-6);
+  EXPECT_NEAR(f.rests[0].inside, 0.002, 1e-6);  // half its flat's width
+  EXPECT_NEAR(f.rests[4].tilt, M_PI / 6, 0.01);
+  EXPECT_NEAR(f.rests[4].height, 0.004 * std::cos(M_PI / 6), 1e-5);
+}
+
+TEST(ShapeRests, WithoutAHullTheBoxRests) {
+  const ShapeFacts f = measureShape({0.1, 0.2, 0.3}, {}, {}, {});
+  EXPECT_NEAR(f.rests[0].inside, 0.05, 1e-9);
+  EXPECT_NEAR(f.rests[0].height, 0.15, 1e-9);
+  EXPECT_NEAR(f.rests[5].height, 0.1, 1e-9);
+}
+
 TEST(ShapeFaceUp, MapsTheLocalUpToItsDieFace) {
   EXPECT_EQ(faceUp({0, 0, 1}), 0);
   EXPECT_EQ(faceUp({0, 0, -1}), 1);

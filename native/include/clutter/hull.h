@@ -27,6 +27,10 @@ bool convexHullContains2D(std::vector<std::array<double, 2>> points, const std::
 // Signed distance from p to the boundary of the convex hull of points (x, y), positive inside;
 // 0 for a hull of no area.
 double convexHullMargin2D(const std::vector<std::array<double, 2>>& points, const std::array<double, 2>& p);
+// How far p lies inside the span of points (x, y) along the horizontal part of `axis`: a round
+// item resting on a line rests when its centre is well within it. 0 when the axis is tilted more
+// than about 11 degrees from level.
+double lineMargin2D(const std::vector<std::array<double, 2>>& points, const std::array<double, 2>& p, const Vec3& axis);
 // Area of the 2D convex hull of points (x, y).
 double convexHullArea2D(const std::vector<std::array<double, 2>>& points);
 // Whether two convex polygons (x, y) overlap by more than a touch along an edge or a corner.

@@ -34,6 +34,7 @@ struct ItemBody {
   std::vector<Vec3> hull;
   Collider collider;                                                // scaled
   std::array<bool, 6> carries{true, true, true, true, true, true};  // per die face up
+  std::array<FaceRest, 6> rests;                                    // per die face up, scaled
   ResolvedParams params;
   double scale = 1;  // world size over library size
 };
@@ -133,6 +134,10 @@ class Placer {
   // Whether a landing stands: its centre over the region and inside its support, and more than
   // a third of its footprint held. Only those are settled.
   static bool stands(const Landing& landing, const RegionSite& site);
+  // Whether put down on die face `face` it comes to rest near that face, by stablyHeld's rule on
+  // a level (FaceRest); any face of an item that rests on none (its settles then decide).
+  // Predictions on other faces are not settled.
+  bool restsOn(const ItemBody& item, int face) const;
   // The screening fitness: the genome's position and yaw scored on the predicted rest pose (no
   // physics) of every die face; the best face, with its spawn and scores. nullopt when no face fits.
   struct Prediction {

@@ -37,9 +37,20 @@ struct Collider {
   Vec3 massCentre;      // the volume centre, relative to the bounding box's centre
 };
 
+// How an item rests on a level when put down on a die face (see dieFaceRotation): rolled, as if
+// slowly, to where its centre of mass lies lowest, as a hull corner or a rim would tip it.
+// Lengths in the item's units.
+struct FaceRest {
+  double tilt = 0;    // how far it turned from the die face to that rest (radians)
+  double inside = 0;  // how far its centre of mass lies inside its base there
+  double lying = 0;   // a long round item's centre inside its line of support, along its axis
+  double height = 0;  // its centre of mass over its base
+};
+
 struct ShapeFacts {
   Collider collider;
-  double hullFill = 1;  // hull volume over box volume (1 without a hull)
+  std::array<FaceRest, 6> rests;  // per die face up, on its collider's shape
+  double hullFill = 1;            // hull volume over box volume (1 without a hull)
   // Per die face (see dieFaceRotation: 0 +Z up, 1 -Z, 2 +X, 3 -X, 4 +Y, 5 -Y), the share of the
   // footprint that a flat face of the mesh covers at the top.
   std::array<double, 6> topCover{1, 1, 1, 1, 1, 1};
