@@ -42,9 +42,12 @@ struct PhysicsSettings {
                               // over restSteps, a body rests
   double restAngular = 0.01;  // rad/s
   int restSteps = 20;         // judged by drift, not speed: over 10, a slow tip read as rest
-  double wakeMargin = 0.05;   // placed items this close to a candidate's box join its settle (m)
-  double wakeDepth = 0.02;    // unless their tops lie this far below its spawn (m)
-  double gridCell = 0.25;     // of the placed items' neighbourhood grid (m); the job sets it from the items' size
+  // Placed items this close to a candidate's box join its settle (m). On the shared room at 1,000
+  // asked (seeds 1 to 3), 2 cm against 5 cm: 2.7 bodies a settle, not 3.6, a third less time,
+  // 650 placed against 659, and Bullet moved 8, not 16.
+  double wakeMargin = 0.02;
+  double wakeDepth = 0.02;  // unless their tops lie this far below its spawn (m)
+  double gridCell = 0.25;   // of the placed items' neighbourhood grid (m); the job sets it from the items' size
   // Measured on the whole shared library in a room (blender_tests/test_real_room.py): boxes
   // leave round items rolling and items perched on glasses' boxes; shapes that follow the item
   // rest as Bullet leaves them.
