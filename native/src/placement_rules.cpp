@@ -38,7 +38,6 @@ constexpr double kNarrowMargin = 0.4;
 // its long axis each way after its settle, and must come back: a pen balanced on its clip's edge
 // rested in ODE, and Bullet rolled it 87 degrees.
 constexpr double kSlender = 4, kNudgeDegrees = 3;
-constexpr double kRestBand = 0.001;      // m: hull corners this near its lowest are its base on a flat
 constexpr double kClutterMargin = 0.01;  // m: on clutter, how far the centre of mass lies inside its support
 
 Quat rotationOf(const Genome& g) {
@@ -105,6 +104,15 @@ double narrowestHalfWidth(const OrientedBox& b) {
   const int vertical = b.verticalAxis();
   return std::min(b.halfExtents[(vertical + 1) % 3], b.halfExtents[(vertical + 2) % 3]);
 }
+
+// The least a centre of mass may lie inside its support: kNarrowMargin of a narrow item's half
+// width, at most `setting` (minSupportMargin).
+double leastMargin(const OrientedBox& box, double setting) {
+  return std::min(setting, kNarrowMargin * narrowestHalfWidth(box));
+}
+// How far inside its support a centre of mass this high must lie for a tilt of kMinTipDegrees
+// not to tip it.
+double tipMargin(double height) { return std::tan(kMinTipDegrees * M_PI / 180) * height; }
 
 // Points over the box's footprint on a grid in its two most horizontal axes, with grid offsets.
 struct FootprintPoint {
@@ -312,7 +320,7 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
 }
 
 bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) const {
-  const double margin = std::min(settings_.minSupportMargin, kNarrowMargin * narrowestHalfWidth(box));
+  const double margin = leastMargin(box, settings_.minSupportMargin);
   // A long round item on its side rests along its line of support, and rolls nowhere on a level
   // (furniture, not a pile, whose tops lean).
   if (!settled.onClutter && settled.lineMargin >= margin) return true;
@@ -325,16 +333,15 @@ bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const
   // On clutter, whose tops are boxes that real lids round off at their edges, a centre some
   // millimetres inside is not enough: a can 7 mm inside a storage box's edge fell in Bullet.
   const double onClutter = settled.onClutter ? kClutterMargin : 0.0;
-  return support >= std::max({margin, onClutter, std::tan(kMinTipDegrees * M_PI / 180) * settled.supportHeight});
+  return support >= std::max({margin, onClutter, tipMargin(settled.supportHeight)});
 }
 
 bool Placer::restsOn(const ItemBody& item, int face) const {
   const auto rests = [&](int f) {
     const FaceRest& r = item.rests[static_cast<std::size_t>(f)];
     const OrientedBox box{{0, 0, 0}, dieFaceRotation(f), item.halfExtents};
-    const double margin = std::min(settings_.minSupportMargin, kNarrowMargin * narrowestHalfWidth(box));
-    return r.tilt <= kMaxRestTilt &&
-           (r.lying >= margin || r.inside >= std::max(margin, std::tan(kMinTipDegrees * M_PI / 180) * r.height));
+    const double margin = leastMargin(box, settings_.minSupportMargin);
+    return r.tilt <= kMaxRestTilt && (r.lying >= margin || r.inside >= std::max(margin, tipMargin(r.height)));
   };
   if (rests(face)) return true;
   for (int f = 0; f < 6; ++f)

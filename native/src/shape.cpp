@@ -80,8 +80,6 @@ double topCover(const Vec3& size, const std::vector<Vec3>& vertices, const std::
   return static_cast<double>(std::count(covered.begin(), covered.end(), 1)) / (kCoverGrid * kCoverGrid);
 }
 
-// A base is the corners this near the lowest (as the placement rules see it on a level).
-constexpr double kBaseBand = 0.001;
 // Small steps, so that it does not roll over a low ridge that it would rest behind: whether such
 // a rest survives a tilt is for the placement rules to judge.
 constexpr double kFirstRoll = 0.5 * M_PI / 180, kLastRoll = 0.01 * M_PI / 180;
@@ -130,7 +128,7 @@ std::array<FaceRest, 6> faceRests(const std::vector<Vec3>& points, const Collide
     for (const Vec3& p : points) low = std::max(low, dot(p, down));
     std::vector<std::array<double, 2>> base;
     for (const Vec3& p : points)
-      if (dot(p, down) > low - kBaseBand) base.push_back({dot(p, e1), dot(p, e2)});
+      if (dot(p, down) > low - kRestBand) base.push_back({dot(p, e1), dot(p, e2)});
     const std::array<double, 2> centre{dot(collider.massCentre, e1), dot(collider.massCentre, e2)};
     FaceRest& r = rests[static_cast<std::size_t>(face)];
     r.tilt = std::acos(std::clamp(dot(down, start), -1.0, 1.0));

@@ -37,6 +37,10 @@ struct Collider {
   Vec3 massCentre;      // the volume centre, relative to the bounding box's centre
 };
 
+// Hull corners this near the lowest (m) are an item's base on a level: for FaceRest here, and for
+// the placement rules' margin of a settled item.
+constexpr double kRestBand = 0.001;
+
 // How an item rests on a level when put down on a die face (see dieFaceRotation): rolled, as if
 // slowly, to where its centre of mass lies lowest, as a hull corner or a rim would tip it.
 // Lengths in the item's units.
