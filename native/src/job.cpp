@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,9 +47,11 @@ double neighbourhoodCell(const Library& library, const Scale& worldScale) {
 }
 
 using Clock = std::chrono::steady_clock;
-constexpr int kFullAfter = 3;          // items in a row with no pose before a region counts as full
-constexpr int kFinalPasses = 2;        // settles after the first final settle
-constexpr int kFitSamples = 64;        // points that find a region's widest inscribed circle
+constexpr int kFullAfter = 3;    // items in a row with no pose before a region counts as full
+constexpr int kFinalPasses = 2;  // settles after the first final settle
+constexpr int kFitSamples = 64;  // points that find a region's widest inscribed circle
+// Top-up draws (PlacementPass::topUp) number their batches from here: each is a batch of its own.
+constexpr int kTopUpBatch = 1 << 24;
 constexpr std::size_t kFallbacks = 4;  // other regions an item may go to (see the placement loop)
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
@@ -213,6 +216,7 @@ class PlacementPass {
         placement_(placement),
         furniture_(furniture),
         library_(library),
+        tags_(tags),
         settings_(settings),
         scale_(scale) {
     const std::vector<AnalysedRegion>& regions = result.analysis.regions;
@@ -224,7 +228,8 @@ class PlacementPass {
     classes_.resize(regions.size());
     for (std::size_t r = 0; r < classes_.size(); ++r) {
       const Region& region = regions[r].region;
-      classes_[r] = tags.compositionFor(furniture[region.objectIndex].name, region.firstPolygon, library).nodes;
+      compositions_.push_back(tags.compositionFor(furniture[region.objectIndex].name, region.firstPolygon, library));
+      classes_[r] = compositions_.back().nodes;
     }
   }
 
@@ -261,9 +266,56 @@ class PlacementPass {
     }
   }
 
+  // 6b: each item rejected so far is drawn again, from the composition of the freest region not
+  // yet full, until every region is full: a full shelf's share goes where there is room. A placed
+  // one takes its rejection's place, so that placed and rejected still add up to the count.
+  void topUp(std::size_t drawn, Context* context) {
+    std::vector<RejectedRecord> rejected = std::move(result_.rejected);
+    result_.rejected.clear();
+    std::vector<bool> drawable(freeArea_.size(), true);  // false: nothing of its composition fits
+    std::size_t k = 0;
+    for (; k < rejected.size(); ++k) {
+      checkCancelled(context);
+      std::optional<ItemJob> job;
+      while (!job) {
+        std::optional<std::size_t> freest;
+        for (std::size_t r = 0; r < freeArea_.size(); ++r)
+          if (drawable[r] && misses_[r] < kFullAfter && (!freest || freeArea_[r] > freeArea_[*freest])) freest = r;
+        if (!freest) break;
+        job = topUpJob(*freest, drawn + k);
+        if (!job) drawable[*freest] = false;
+      }
+      if (!job) break;  // every region is full
+      std::string reason;
+      const bool placed = placeOn(drawn + k, *job, 0, job->region, reason, context);
+      if (placed) {
+        misses_[job->region] = foreignMisses_[job->region] = 0;
+      } else {
+        result_.rejected.push_back(rejected[k]);
+        ++misses_[job->region];
+      }
+    }
+    result_.rejected.insert(result_.rejected.end(), rejected.begin() + static_cast<std::ptrdiff_t>(k), rejected.end());
+  }
+
   const std::vector<int>& worldIds() const { return worldIds_; }
 
  private:
+  // One item drawn for region r, in a batch of its own, as drawJobs would; nullopt when nothing of
+  // the composition fits its clearance.
+  std::optional<ItemJob> topUpJob(std::size_t r, std::size_t j) const {
+    const AnalysedRegion& region = result_.analysis.regions[r];
+    Random random(deriveSeed(settings_.analysis.seed, 0x70900000ull + j));
+    const std::vector<Draw> draws = drawItems(compositions_[r], library_, 1, random,
+                                              [&](int item) { return scale_.fitsUnder(item, region.clearance); });
+    if (draws.empty()) return std::nullopt;
+    Draw draw = draws[0];
+    draw.batch = kTopUpBatch + static_cast<int>(j);
+    const double neatness =
+        library_.resolve(draw.item).neatness * tags_.tagFor(furniture_[region.region.objectIndex].name).neatness;
+    return ItemJob{r, draw, budgetFor(neatness, settings_.minimumBudget, settings_.maximumBudget)};
+  }
+
   // Whether region r's composition holds the item's class.
   bool holds(std::size_t r, int item) const {
     for (int n = item; n >= 0; n = library_.parent(n))
@@ -333,6 +385,7 @@ class PlacementPass {
   const PlacementSettings& placement_;
   const std::vector<SceneObject>& furniture_;
   const Library& library_;
+  const TagSet& tags_;
   const JobSettings& settings_;
   const ItemScale& scale_;
   std::vector<RegionSite> sites_;
@@ -346,7 +399,8 @@ class PlacementPass {
   // hold its class, the freest first (area less the footprints placed on it): a shelf's
   // clearance or a full desk is no reason to drop it.
   std::vector<double> freeArea_;
-  std::vector<std::vector<int>> classes_;  // composition nodes per region
+  std::vector<ResolvedComposition> compositions_;  // per region
+  std::vector<std::vector<int>> classes_;          // their nodes
 };
 
 // 7: a final settle of everything confirms it rests; the output takes its final poses. What
@@ -434,6 +488,7 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
     result.itemSeconds.push_back(seconds(itemStart));
     setProgress(context, 0.05 + 0.9 * static_cast<double>(j + 1) / static_cast<double>(jobs.size()));
   }
+  pass.topUp(jobs.size(), context);
   result.timings["placement"] = seconds(start);
   result.physics = world.stats();
 

@@ -363,5 +363,36 @@ TEST(PlacementJob, ATinyRegionFillsAndTheRestIsRejectedAsFull) {
   for (const RejectedRecord& x : r.rejected) EXPECT_EQ(x.itemPath, "things/book");
 }
 
+TEST(PlacementJob, WhatAFullRegionCannotHoldGoesWhereThereIsRoom) {
+  // A small table for books draws most of the count (F_A 20) and holds two in one layer; a large
+  // table for boxes, which no book may go to, was allocated few. What the small one cannot hold
+  // is drawn again, as boxes, for the large one.
+  std::vector<SceneObject> scene = smallTable(0.2);
+  scene[0].name = "small";
+  std::vector<SceneObject> large = smallTable(0.8);
+  for (Vec3& v : large[0].mesh.vertices) v.x += 2;
+  large[0].name = "large";
+  scene.push_back(large[0]);
+  Library lib;
+  const ItemMesh book = test::closedBox({0.12, 0.16, 0.025}), box = test::closedBox({0.1, 0.1, 0.025});
+  lib.addItem(lib.addClass(Library::kRoot, "books"), "book", test::shapeOf(book), {}, book);
+  lib.addItem(lib.addClass(Library::kRoot, "boxes"), "box", test::shapeOf(box), {}, box);
+  TagSet tags;
+  tags.objectTags["small"].attraction = 20;
+  tags.objectTags["small"].composition = {{"books", 1.0}};
+  tags.objectTags["large"].composition = {{"boxes", 1.0}};
+  JobSettings s = smallJob(12);
+  s.placement.maxPileHeight = 0.03;  // one layer
+  const JobResult r = placeClutter(scene, lib, tags, s);
+  EXPECT_EQ(r.placed.size() + r.rejected.size(), 12u);
+  std::size_t books = 0, boxes = 0;
+  for (const PlacedRecord& p : r.placed) {
+    EXPECT_EQ(p.itemPath == "books/book", p.regionObject == "small") << p.itemPath << " on " << p.regionObject;
+    ++(p.itemPath == "books/book" ? books : boxes);
+  }
+  EXPECT_LE(books, 4u);
+  EXPECT_EQ(r.placed.size(), 12u);
+}
+
 }  // namespace
 }  // namespace clutter
