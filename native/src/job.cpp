@@ -47,11 +47,9 @@ double neighbourhoodCell(const Library& library, const Scale& worldScale) {
 }
 
 using Clock = std::chrono::steady_clock;
-constexpr int kFullAfter = 3;    // items in a row with no pose before a region counts as full
-constexpr int kFinalPasses = 2;  // settles after the first final settle
-constexpr int kFitSamples = 64;  // points that find a region's widest inscribed circle
-// Top-up draws (PlacementPass::topUp) number their batches from here: each is a batch of its own.
-constexpr int kTopUpBatch = 1 << 24;
+constexpr int kFullAfter = 3;          // items in a row with no pose before a region counts as full
+constexpr int kFinalPasses = 2;        // settles after the first final settle
+constexpr int kFitSamples = 64;        // points that find a region's widest inscribed circle
 constexpr std::size_t kFallbacks = 4;  // other regions an item may go to (see the placement loop)
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
@@ -253,11 +251,7 @@ class PlacementPass {
         continue;
       }
       placed = placeOn(j, job, t, r, lastReason, context);
-      // Its own items fill a region; others that fail there only stop it taking more others.
-      if (placed)
-        misses_[r] = foreignMisses_[r] = 0;
-      else
-        ++(t == 0 ? misses_[r] : foreignMisses_[r]);
+      countTry(r, t == 0, placed);
     }
     if (!placed) {
       const Region& home = result_.analysis.regions[job.region].region;
@@ -288,12 +282,8 @@ class PlacementPass {
       if (!job) break;  // every region is full
       std::string reason;
       const bool placed = placeOn(drawn + k, *job, 0, job->region, reason, context);
-      if (placed) {
-        misses_[job->region] = foreignMisses_[job->region] = 0;
-      } else {
-        result_.rejected.push_back(rejected[k]);
-        ++misses_[job->region];
-      }
+      countTry(job->region, true, placed);
+      if (!placed) result_.rejected.push_back(rejected[k]);
     }
     result_.rejected.insert(result_.rejected.end(), rejected.begin() + static_cast<std::ptrdiff_t>(k), rejected.end());
   }
@@ -301,8 +291,16 @@ class PlacementPass {
   const std::vector<int>& worldIds() const { return worldIds_; }
 
  private:
-  // One item drawn for region r, in a batch of its own, as drawJobs would; nullopt when nothing of
-  // the composition fits its clearance.
+  // A try on region r: its own items fill it; others that fail there only stop it taking more others.
+  void countTry(std::size_t r, bool own, bool placed) {
+    if (placed)
+      misses_[r] = foreignMisses_[r] = 0;
+    else
+      ++(own ? misses_[r] : foreignMisses_[r]);
+  }
+
+  // One item drawn for region r, in a batch of its own (after the region's last), as drawJobs
+  // would; nullopt when nothing of the composition fits its clearance.
   std::optional<ItemJob> topUpJob(std::size_t r, std::size_t j) const {
     const AnalysedRegion& region = result_.analysis.regions[r];
     Random random(deriveSeed(settings_.analysis.seed, 0x70900000ull + j));
@@ -310,7 +308,9 @@ class PlacementPass {
                                               [&](int item) { return scale_.fitsUnder(item, region.clearance); });
     if (draws.empty()) return std::nullopt;
     Draw draw = draws[0];
-    draw.batch = kTopUpBatch + static_cast<int>(j);
+    draw.batch = 0;
+    for (const auto& [key, members] : batchMembers_)
+      if (key.first == r) draw.batch = std::max(draw.batch, key.second + 1);
     const double neatness =
         library_.resolve(draw.item).neatness * tags_.tagFor(furniture_[region.region.objectIndex].name).neatness;
     return ItemJob{r, draw, budgetFor(neatness, settings_.minimumBudget, settings_.maximumBudget)};

@@ -6,6 +6,7 @@
 
 #include "clutter/errors.h"
 #include "clutter/hull.h"
+#include "clutter/pose.h"
 
 namespace clutter {
 
@@ -80,34 +81,44 @@ double topCover(const Vec3& size, const std::vector<Vec3>& vertices, const std::
   return static_cast<double>(std::count(covered.begin(), covered.end(), 1)) / (kCoverGrid * kCoverGrid);
 }
 
+// Per die face (see dieFaceRotation), the item axis that points up: 0 +Z, 1 -Z, 2 +X, 3 -X, 4 +Y, 5 -Y.
+constexpr int kFaceAxis[6] = {2, 2, 0, 0, 1, 1};
+
 // Small steps, so that it does not roll over a low ridge that it would rest behind: whether such
 // a rest survives a tilt is for the placement rules to judge.
 constexpr double kFirstRoll = 0.5 * M_PI / 180, kLastRoll = 0.01 * M_PI / 180;
 
-// The centre of mass's height over a level under `down` (a unit direction in the item's frame).
-double heightOver(const std::vector<Vec3>& points, const Vec3& centre, const Vec3& down) {
+// How far the points reach along `down`: where the level lies under them.
+double lowest(const std::vector<Vec3>& points, const Vec3& down) {
   double low = -INFINITY;
   for (const Vec3& p : points) low = std::max(low, dot(p, down));
-  return low - dot(centre, down);
+  return low;
 }
 
-// Rolls `down` to a local least height of the centre of mass: steps about the current direction,
-// taking the lowest, and halving the step when none is lower.
+// Two unit directions square to `down` and to each other.
+void across(const Vec3& down, Vec3& e1, Vec3& e2) {
+  e1 = normalized(cross(down, std::fabs(down.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0}));
+  e2 = cross(down, e1);
+}
+
+// Rolls `down` (a unit direction in the item's frame) to a local least height of the centre of
+// mass over the level: steps about the current direction, taking the lowest, and halving the
+// step when none is lower.
 Vec3 rollToRest(const std::vector<Vec3>& points, const Vec3& centre, Vec3 down) {
-  double height = heightOver(points, centre, down);
+  double height = lowest(points, down) - dot(centre, down);
   for (double step = kFirstRoll; step >= kLastRoll;) {
-    const Vec3 side = std::fabs(down.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-    const Vec3 t1 = normalized(cross(down, side)), t2 = cross(down, t1);
+    Vec3 t1, t2;
+    across(down, t1, t2);
     Vec3 best = down;
-    double lowest = height;
+    double least = height;
     for (int k = 0; k < 8; ++k) {
       const double a = k * M_PI / 4;
       const Vec3 d = normalized(down * std::cos(step) + (t1 * std::cos(a) + t2 * std::sin(a)) * std::sin(step));
-      const double h = heightOver(points, centre, d);
-      if (h < lowest - 1e-12) lowest = h, best = d;
+      const double h = lowest(points, d) - dot(centre, d);
+      if (h < least - 1e-12) least = h, best = d;
     }
-    if (lowest < height) {
-      down = best, height = lowest;
+    if (least < height) {
+      down = best, height = least;
     } else {
       step *= 0.5;
     }
@@ -117,15 +128,13 @@ Vec3 rollToRest(const std::vector<Vec3>& points, const Vec3& centre, Vec3 down) 
 
 // Per die face, where `points` (the collider's corners) come to rest on a level: see FaceRest.
 std::array<FaceRest, 6> faceRests(const std::vector<Vec3>& points, const Collider& collider) {
-  static const int axes[6] = {2, 2, 0, 0, 1, 1};
   std::array<FaceRest, 6> rests;
   for (int face = 0; face < 6; ++face) {
-    const Vec3 start = unitAxis(axes[face]) * (face % 2 == 0 ? -1.0 : 1.0);  // the die face up, its opposite down
+    const Vec3 start = unitAxis(kFaceAxis[face]) * (face % 2 == 0 ? -1.0 : 1.0);  // its opposite down
     const Vec3 down = rollToRest(points, collider.massCentre, start);
-    const Vec3 side = std::fabs(down.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-    const Vec3 e1 = normalized(cross(down, side)), e2 = cross(down, e1);
-    double low = -INFINITY;
-    for (const Vec3& p : points) low = std::max(low, dot(p, down));
+    Vec3 e1, e2;
+    across(down, e1, e2);
+    const double low = lowest(points, down);
     std::vector<std::array<double, 2>> base;
     for (const Vec3& p : points)
       if (dot(p, down) > low - kRestBand) base.push_back({dot(p, e1), dot(p, e2)});
@@ -142,11 +151,10 @@ std::array<FaceRest, 6> faceRests(const std::vector<Vec3>& points, const Collide
   return rests;
 }
 
-std::vector<Vec3> boxCorners(const Vec3& size) {
-  std::vector<Vec3> corners;
-  for (int i = 0; i < 8; ++i)
-    corners.push_back({(i & 1 ? 0.5 : -0.5) * size.x, (i & 2 ? 0.5 : -0.5) * size.y, (i & 4 ? 0.5 : -0.5) * size.z});
-  return corners;
+// The rests of the item's box: for an item without a hull, or with a box for its collider.
+std::array<FaceRest, 6> boxRests(const Vec3& size, const Collider& collider) {
+  const std::array<Vec3, 8> c = OrientedBox{{}, Quat{}, size * 0.5}.corners();
+  return faceRests({c.begin(), c.end()}, collider);
 }
 
 }  // namespace
@@ -162,13 +170,16 @@ int faceUp(const Vec3& localUp) {
 ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hullPoints, const std::vector<Vec3>& meshVertices,
                         const std::vector<Triangle>& meshTriangles) {
   ShapeFacts facts;
-  facts.rests = faceRests(boxCorners(size), facts.collider);
-  if (hullPoints.size() < 4) return facts;
   ConvexHull hull;
   try {
-    hull = convexHull(hullPoints);
+    if (hullPoints.size() >= 4) hull = convexHull(hullPoints);
   } catch (const InvalidInput&) {
-    return facts;  // a flat item: its box is its shape
+    hull = {};  // a flat item's points span no volume
+  }
+  // Without a hull, or with a flat one, its box is its shape.
+  if (hull.vertices.empty()) {
+    facts.rests = boxRests(size, facts.collider);
+    return facts;
   }
   const double boxVolume = size.x * size.y * size.z;
   const double hullVolume = convexHullVolume(hull.vertices);
@@ -205,20 +216,20 @@ ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hullPoints, c
       facts.hullFill >= kBoxFill ? ColliderKind::Box : (cylinder ? ColliderKind::Cylinder : ColliderKind::Hull);
   // Which sides are flat: the mesh's own faces where it has them, else its hull's.
   const bool meshed = !meshTriangles.empty();
-  static const int axes[6] = {2, 2, 0, 0, 1, 1};
   for (int face = 0; face < 6; ++face) {
     const double sign = face % 2 == 0 ? 1.0 : -1.0;
     facts.topCover[static_cast<std::size_t>(face)] =
-        meshed ? topCover(size, meshVertices, meshTriangles, axes[face], sign)
-               : topCover(size, hull.vertices, hullTriangles, axes[face], sign);
+        meshed ? topCover(size, meshVertices, meshTriangles, kFaceAxis[face], sign)
+               : topCover(size, hull.vertices, hullTriangles, kFaceAxis[face], sign);
   }
   for (int face = 0; face < 6; ++face) {
-    const int up = axes[face], opposite = face % 2 == 0 ? face + 1 : face - 1;
+    const int up = kFaceAxis[face], opposite = face % 2 == 0 ? face + 1 : face - 1;
     facts.carries[static_cast<std::size_t>(face)] = facts.topCover[static_cast<std::size_t>(face)] >= kCarryCover &&
                                                     facts.topCover[static_cast<std::size_t>(opposite)] >= kCarryCover &&
                                                     size[up] <= std::min(size[(up + 1) % 3], size[(up + 2) % 3]);
   }
-  facts.rests = faceRests(facts.collider.kind == ColliderKind::Box ? boxCorners(size) : hull.vertices, facts.collider);
+  facts.rests = facts.collider.kind == ColliderKind::Box ? boxRests(size, facts.collider)
+                                                         : faceRests(hull.vertices, facts.collider);
   return facts;
 }
 
