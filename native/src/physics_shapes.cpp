@@ -191,6 +191,13 @@ void addFurnitureMesh(const SceneObject& o, FurnitureMeshes& meshes, dSpaceID sp
       }
       idx.push_back(s);
     }
+  // ODE builds no AABB tree for a one-triangle trimesh, yet its convex-trimesh test walks that tree
+  // (a null one): split the triangle at a side's midpoint, which leaves the surface as it was.
+  if (idx.size() == 3) {
+    const dTriIndex a = idx[0], b = idx[1], c = idx[2], m = static_cast<dTriIndex>(v.size() / 3);
+    for (int k = 0; k < 3; ++k) v.push_back(0.5 * (v[3 * a + k] + v[3 * b + k]));
+    idx = {a, m, c, m, b, c};
+  }
   const int vertexCount = static_cast<int>(v.size() / 3);
   meshes.vertices.push_back(std::move(v));
   meshes.indices.push_back(std::move(idx));

@@ -195,6 +195,21 @@ TEST(Physics, HullOnTheDeskRestsOnItsFaceNotOnAPoint) {
   EXPECT_LT(r.penetration, 0.002);
 }
 
+TEST(Physics, AHullSettlesOnAOneTriangleObject) {
+  // ODE's convex-trimesh test reads the mesh's AABB tree, which a one-triangle trimesh lacks: it crashed.
+  PolygonMesh tri;
+  tri.vertices = {{0, 0, 0.5}, {1, 0, 0.5}, {0, 1, 0.5}};
+  test::addPolygon(tri, {0, 1, 2});
+  PhysicsSettings hulls;
+  hulls.shape = CollisionShape::ConvexHull;
+  PhysicsWorld world({{"tri", tri, 1.0}}, hulls);
+  Body b = flatBox({0.25, 0.25, 0.5 + 0.015 + 0.001}, {0.075, 0.11, 0.015});
+  b.hull = test::chamferedBox({0.15, 0.22, 0.03}, {0, 0, 0});
+  const SettleResult r = world.settle(b);
+  EXPECT_TRUE(r.rested) << r.steps << " steps";
+  EXPECT_NEAR(r.pose.position.z, 0.515, 0.002) << "it rests on the triangle";
+}
+
 TEST(Physics, FinalSettleOfAnEmptyWorldMovesNothing) {
   PhysicsWorld world(test::deskScene(), PhysicsSettings{});
   EXPECT_TRUE(world.finalSettle(0.5, 0.01).empty());
