@@ -152,6 +152,32 @@ def _attempt(job, run, folder, log, attempt) -> Dict[str, Any]:
     return _check_outputs(folder, job)
 
 
+def _moved(value: Any, tmp: str, final: str) -> Any:
+    """``value`` with every path inside the folder ``tmp`` named inside ``final`` instead."""
+    if isinstance(value, str):
+        return final + value[len(tmp):] if value == tmp or value.startswith(tmp + os.sep) else value
+    if isinstance(value, dict):
+        return {k: _moved(v, tmp, final) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_moved(v, tmp, final) for v in value]
+    return value
+
+
+def _name_final_files(tmp: str, final: str) -> None:
+    """augment.py records where it wrote (report: output, renders; annotations: run); it wrote into
+    the attempt's folder, which the rename makes disappear, so point those paths at the job's own."""
+    tmp, final = os.path.abspath(tmp), os.path.abspath(final)  # augment.py writes absolute paths
+    for rel in (FILES["report"], FILES["annotations"]):
+        path = os.path.join(tmp, rel)
+        with open(path, "r", encoding="utf-8") as fh:
+            doc = json.load(fh)
+        moved = _moved(doc, tmp, final)
+        if moved != doc:
+            with open(path + TMP_MARK, "w", encoding="utf-8") as fh:
+                json.dump(moved, fh, indent=1)
+            os.replace(path + TMP_MARK, path)
+
+
 class _ExitError(RuntimeError):
     def __init__(self, code: int):
         super().__init__(f"Blender exited with code {code}")
@@ -202,6 +228,7 @@ def run_job(job: Dict[str, Any], run: Dict[str, Any]) -> Dict[str, Any]:
         tmp = os.path.join(os.path.dirname(final), f".{job['name']}{TMP_MARK}{uuid.uuid4().hex[:8]}")
         try:
             report = _attempt(job, run, tmp, log, attempts)
+            _name_final_files(tmp, final)
             seconds = time.monotonic() - t0
             files = {rel: os.path.getsize(os.path.join(tmp, rel)) for rel in expected_files(job)}
             record = dict(row, outcome="done", placed=len(report["placed"]), rejected=len(report["rejected"]),

@@ -37,13 +37,17 @@ if mode == "usage":
 with open(opts["--output"], "wb") as fh:
     fh.write(b"BLENDER-v304" + os.urandom(64))
 placed = [{"item": "books/novel"}] * 2
-with open(opts["--report"], "w") as fh:
-    json.dump({"placed": placed, "rejected": [{"reason": "full"}], "summary": "placed 2, rejected 1"}, fh)
+renders = {k: os.path.abspath(opts["--render"][:-4] + f"_{k}.png") for k in ("before", "regions", "after")
+           if "--render" in opts}
+ids = os.path.abspath(opts["--instance-pass"]) if "--instance-pass" in opts else None
+with open(opts["--report"], "w") as fh:  # the paths as augment.py writes them: absolute
+    json.dump({"placed": placed, "rejected": [{"reason": "full"}], "summary": "placed 2, rejected 1",
+               "output": os.path.abspath(opts["--output"]), "renders": renders}, fh)
 if mode != "partial":
     with open(opts["--annotations"], "w") as fh:
-        json.dump({"items": placed, "seed": int(opts["--seed"])}, fh)
-if "--render" in opts:
-    for k in ("before", "regions", "after"):
-        open(opts["--render"][:-4] + f"_{k}.png", "wb").write(b"png")
+        json.dump({"items": placed, "seed": int(opts["--seed"]),
+                   "run": {"output": os.path.abspath(opts["--output"]), "instance_pass": ids}}, fh)
+for path in renders.values():
+    open(path, "wb").write(b"png")
 if "--instance-pass" in opts:
     open(opts["--instance-pass"], "wb").write(b"png")

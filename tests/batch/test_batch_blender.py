@@ -86,9 +86,17 @@ def test_demo_batch_completes_skips_on_rerun_and_matches_augment(tmp_path, blend
     direct_doc = json.loads(direct.read_text())
     assert batch_doc["items"] and core.comparable(batch_doc) == core.comparable(direct_doc)
     assert batch_doc["run"]["output"] != direct_doc["run"]["output"]
+    # Its paths name the job's folder, not the attempt's, which is gone.
+    folder = worker.job_dir(man.output, job.name)
+    assert batch_doc["run"]["output"] == os.path.join(folder, "scene.blend")
+    assert batch_doc["run"]["instance_pass"] == os.path.join(folder, "instance_ids.png")
+    with open(os.path.join(folder, "report.json")) as fh:
+        report = json.load(fh)
+    assert report["output"] == os.path.join(folder, "scene.blend")
+    renders = [os.path.join(folder, f"render_{k}.png") for k in ("after", "before", "regions")]
+    assert sorted(report["renders"].values()) == renders
 
     # The saved .blend carries the ids and the id pass labels each object's own pixels.
-    folder = worker.job_dir(man.output, job.name)
     p = subprocess.run([blender, "-b", "--factory-startup", os.path.join(folder, "scene.blend"), "-P",
                         os.path.join(HERE, "instance_pass_check.py"), "--", os.path.join(folder, "instance_ids.png")],
                        capture_output=True, text=True, timeout=120, env=ENV)

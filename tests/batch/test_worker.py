@@ -50,6 +50,30 @@ def test_a_finished_job_is_its_named_folder(tmp_path, mode):
     assert os.stat(folder / "scene.blend").st_mtime_ns == stamp
 
 
+def _strings(value):
+    if isinstance(value, dict):
+        return [s for v in value.values() for s in _strings(v)]
+    if isinstance(value, list):
+        return [s for v in value for s in _strings(v)]
+    return [value] if isinstance(value, str) else []
+
+
+def test_the_labels_name_the_final_files(tmp_path, mode):
+    """augment.py wrote into the attempt's folder; once renamed, the JSON names the job's own."""
+    mode("ok")
+    job = make_job(images=True)
+    worker.run_job(job, make_run(tmp_path))
+    folder = tmp_path / "out" / "jobs" / job["name"]
+    report = json.loads((folder / "report.json").read_text())
+    labels = json.loads((folder / "annotations.json").read_text())
+    assert labels["run"] == {"output": str(folder / "scene.blend"), "instance_pass": str(folder / "instance_ids.png")}
+    assert report["output"] == str(folder / "scene.blend")
+    assert report["renders"]["after"] == str(folder / "render_after.png")
+    paths = [s for s in _strings(report) + _strings(labels) if s.startswith("/")]
+    assert len(paths) == 6 and all(os.path.isfile(p) for p in paths)
+    assert worker.finished(str(folder), job) is not None  # the sizes recorded are the rewritten files'
+
+
 def test_a_failing_attempt_is_retried(tmp_path, mode):
     mode("fail-once")
     row = worker.run_job(make_job(), make_run(tmp_path, retries=1))
