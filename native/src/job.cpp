@@ -12,6 +12,7 @@
 #include "clutter/batches.h"
 #include "clutter/errors.h"
 #include "clutter/scene_units.h"
+#include "detail/format.h"
 
 namespace clutter {
 
@@ -65,6 +66,26 @@ std::array<double, 16> originMatrix(const Pose& pose, const Vec3& centreOffset, 
 double footprintArea(const OrientedBox& b) {
   const int vertical = b.verticalAxis();
   return 4 * b.halfExtents[(vertical + 1) % 3] * b.halfExtents[(vertical + 2) % 3];
+}
+
+// Fixed clutter stands on the scene: one farther than this from every object is a mistake (a
+// matrix in other units), and beyond about 3e8 m it is past the integer cells of ODE's hash space.
+constexpr double kFixedReach = 1000;  // m
+
+void checkFixedReach(const std::vector<SceneObject>& furniture, const JobSettings& settings) {
+  Bounds scene;
+  for (const SceneObject& o : furniture)
+    for (const Vec3& v : o.mesh.vertices) scene.extend(v);
+  for (std::size_t i = 0; i < settings.fixed.size(); ++i) {
+    const Vec3& c = settings.fixed[i].first.box.centre;
+    double gap = 0;
+    for (int k = 0; k < 3; ++k) gap = std::max({gap, scene.min[k] - c[k], c[k] - scene.max[k]});
+    if (!(gap <= kFixedReach))
+      throw InvalidInput(
+          "fixed item " + std::to_string(i) +
+          detail::format(" lies %g m from the scene's objects; fixed clutter must lie within %g m of them", gap,
+                         kFixedReach));
+  }
 }
 
 // Items of a class's subtree.
@@ -449,6 +470,7 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
   result.seed = settings.analysis.seed;
   tags.validate(&library, result.warnings);
   if (library.itemCount(Library::kRoot) == 0) throw InvalidInput("the clutter library has no items");
+  checkFixedReach(furniture, settings);
   if (context) context->restartProgress();
 
   // 1-4: regions and weights, then the tags' attraction and overrides (once, as Find Regions).

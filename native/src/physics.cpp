@@ -17,18 +17,26 @@ namespace clutter {
 
 namespace {
 
-// What an ODE error does to the world whose call is under way on this thread (see OdeCall). Raised
-// while its spaces collide or its world steps, it may leave a space locked, and destroying that
-// would raise again inside a destructor and end the process: that one world is then leaked.
-// Every other world, before or after, is destroyed as usual.
+// What an ODE error does to the world whose call is under way on this thread (see OdeCall). ODE
+// locks a space while it collides it and cannot destroy a locked space, nor take a geom out of one
+// or off its body, without raising again, which inside a destructor ends the process. An error
+// unwound mid-collide leaves those spaces locked for good: they are leaked, with their geoms, and
+// the world when a body's geom is among them; everything else is destroyed as usual. An error
+// mid-step leaks the world and its bodies alone.
 struct OdeState {
-  bool locked = false;  // inside a collide or a step
-  bool broken = false;  // an error came while locked
+  std::vector<dSpaceID> colliding;  // spaces inside a collide now, innermost last
+  bool stepping = false;
+  std::vector<dSpaceID> locked;  // left locked by an error
+  bool stepBroken = false;       // an error came mid-step
+  bool isLocked(dSpaceID s) const { return s && std::find(locked.begin(), locked.end(), s) != locked.end(); }
 };
 thread_local OdeState* odeCaller = nullptr;
 
 [[noreturn]] void odeFailure(int errnum, const char* msg, va_list ap) {
-  if (odeCaller && odeCaller->locked) odeCaller->broken = true;
+  if (odeCaller) {
+    odeCaller->locked.insert(odeCaller->locked.end(), odeCaller->colliding.begin(), odeCaller->colliding.end());
+    odeCaller->stepBroken |= odeCaller->stepping;
+  }
   char text[512];
   std::vsnprintf(text, sizeof text, msg ? msg : "", ap);
   throw Error("ODE error " + std::to_string(errnum) + ": " + text);
@@ -47,14 +55,28 @@ class OdeCall {
   OdeState* previous_;
 };
 
-// Marks a collide or a step; left by an exception, the mark stays, as the lock it stands for may.
-struct OdeLocked {
-  explicit OdeLocked(OdeState& state) : state_(state) { state_.locked = true; }
-  ~OdeLocked() {
-    if (!state_.broken) state_.locked = false;
-  }
-  OdeLocked(const OdeLocked&) = delete;
-  OdeLocked& operator=(const OdeLocked&) = delete;
+// Marks the space ODE locks for the length of a collide.
+class OdeColliding {
+ public:
+  OdeColliding(OdeState& state, dSpaceID space) : state_(state) { state_.colliding.push_back(space); }
+  ~OdeColliding() { state_.colliding.pop_back(); }
+  OdeColliding(const OdeColliding&) = delete;
+  OdeColliding& operator=(const OdeColliding&) = delete;
+
+ private:
+  OdeState& state_;
+};
+
+// The space dSpaceCollide2 locks, of two top-level spaces: it tests the geoms of the one with
+// fewer against the other, which it locks.
+dSpaceID lockedByCollide2(dSpaceID a, dSpaceID b) { return dSpaceGetNumGeoms(a) < dSpaceGetNumGeoms(b) ? b : a; }
+
+// Marks a step for the length of it.
+struct OdeStepping {
+  explicit OdeStepping(OdeState& state) : state_(state) { state_.stepping = true; }
+  ~OdeStepping() { state_.stepping = false; }
+  OdeStepping(const OdeStepping&) = delete;
+  OdeStepping& operator=(const OdeStepping&) = delete;
 
  private:
   OdeState& state_;
@@ -95,15 +117,26 @@ constexpr int kLostEvery = 8;  // steps between asking a settle's `lost` test: i
 struct PhysicsWorld::Impl : detail::PlacedItems {
   using Item = detail::PlacedItem;
   ~Impl() {
-    if (ode.broken) return;  // leaked: see OdeState
+    // See OdeState for what an error leaves that cannot be destroyed.
+    const auto freeable = [&](dGeomID g) { return !ode.isLocked(dGeomGetSpace(g)); };
     for (Item& item : items)
-      if (item.geom) dGeomDestroy(item.geom);
-    if (contextSpace) dSpaceDestroy(contextSpace);
-    if (dynamicSpace) dSpaceDestroy(dynamicSpace);
-    if (furnitureSpace) dSpaceDestroy(furnitureSpace);  // destroys the trimesh geoms it holds
-    for (dTriMeshDataID d : meshes.data) dGeomTriMeshDataDestroy(d);
+      if (item.geom && freeable(item.geom)) dGeomDestroy(item.geom);
+    bool bodiesHeld = ode.stepBroken;  // a body whose geom stays in a locked space
+    for (dSpaceID s : ode.locked)
+      for (int i = 0; i < dSpaceGetNumGeoms(s) && !bodiesHeld; ++i) bodiesHeld = dGeomGetBody(dSpaceGetGeom(s, i));
+    for (dSpaceID s : {contextSpace, dynamicSpace})
+      if (s && !ode.isLocked(s)) dSpaceDestroy(s);
+    if (furnitureSpace && !ode.isLocked(furnitureSpace)) {
+      dSpaceDestroy(furnitureSpace);  // destroys the trimesh geoms it holds
+      for (dTriMeshDataID d : meshes.data) dGeomTriMeshDataDestroy(d);
+    }
+    if (!world) return;
+    if (bodiesHeld) {
+      if (!ode.stepBroken) dWorldCleanupWorkingMemory(world);  // the step memory, idle between steps
+      return;
+    }
     if (contacts) dJointGroupDestroy(contacts);
-    if (world) dWorldDestroy(world);
+    dWorldDestroy(world);
   }
   OdeState ode;
   PhysicsSettings settings;
@@ -161,6 +194,8 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
   static void nearCallback(void* data, dGeomID a, dGeomID b) {
     auto* self = static_cast<Impl*>(data);
     if (dGeomIsSpace(a) || dGeomIsSpace(b)) {
+      const OdeColliding first(self->ode, reinterpret_cast<dSpaceID>(dGeomIsSpace(a) ? a : b));
+      const OdeColliding second(self->ode, reinterpret_cast<dSpaceID>(dGeomIsSpace(b) ? b : a));
       dSpaceCollide2(a, b, data, nearCallback);
       return;
     }
@@ -199,14 +234,16 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
   }
 
   void collide() {
-    const OdeLocked lock(ode);
     deepest = 0;
-    dSpaceCollide(dynamicSpace, this, nearCallback);
-    dSpaceCollide2(reinterpret_cast<dGeomID>(dynamicSpace), reinterpret_cast<dGeomID>(furnitureSpace), this,
-                   nearCallback);
-    if (dSpaceGetNumGeoms(contextSpace) > 0)
-      dSpaceCollide2(reinterpret_cast<dGeomID>(dynamicSpace), reinterpret_cast<dGeomID>(contextSpace), this,
-                     nearCallback);
+    {
+      const OdeColliding lock(ode, dynamicSpace);
+      dSpaceCollide(dynamicSpace, this, nearCallback);
+    }
+    for (dSpaceID other : {furnitureSpace, contextSpace}) {
+      if (other == contextSpace && dSpaceGetNumGeoms(contextSpace) == 0) continue;
+      const OdeColliding lock(ode, lockedByCollide2(dynamicSpace, other));
+      dSpaceCollide2(reinterpret_cast<dGeomID>(dynamicSpace), reinterpret_cast<dGeomID>(other), this, nearCallback);
+    }
   }
 
   // Steps until every body rests, the first body falls below `giveUpBelow` or is `lost`, or the
@@ -233,7 +270,7 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
       // QuickStep, not dWorldStep: the exact LCP fails on the redundant contacts of piles
       // ("LCP internal error") and its garbage lets whole piles sink through furniture.
       {
-        const OdeLocked lock(ode);
+        const OdeStepping lock(ode);
         dWorldQuickStep(world, settings.timeStep);
       }
       dJointGroupEmpty(contacts);

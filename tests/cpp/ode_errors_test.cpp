@@ -28,6 +28,24 @@ double residentMB() {
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
+// How much resident memory 100 calls of `call` add, in MB, after a warm-up of the allocator.
+template <class Call>
+double growthOver100(const char* what, Call&& call) {
+  for (int i = 0; i < 5; ++i) call();
+  const double before = residentMB();
+  for (int i = 0; i < 100; ++i) call();
+  const double after = residentMB();
+  std::printf("resident memory over 100 %s: %.1f MB -> %.1f MB\n", what, before, after);
+  return after - before;
+}
+
+// A large furniture mesh, so that a leaked world shows: its trimesh and tree are megabytes.
+std::vector<SceneObject> largeFurniture() {
+  std::vector<SceneObject> furniture = test::deskScene();
+  furniture.push_back({"floor", test::grid(80, 3.0, 0.0, false), 1.0});
+  return furniture;
+}
+
 TEST(OdeInput, LooseVerticesAndPartialTrianglesMakeAWorkingTrimesh) {
   // More vertices than three times the triangles: ODE asserts numVertices <= numEdges unless the
   // trimesh holds only the vertices its triangles use.
@@ -49,9 +67,7 @@ TEST(OdeInput, MemoryStaysFlatAfterAnOdeError) {
   // LeakSanitizer checks for leaks instead (scripts/test.sh --sanitize).
   GTEST_SKIP() << "resident memory is not measurable under AddressSanitizer";
 #endif
-  // A large furniture mesh, so that a leaked world shows: its trimesh and tree are megabytes.
-  std::vector<SceneObject> furniture = test::deskScene();
-  furniture.push_back({"floor", test::grid(80, 3.0, 0.0, false), 1.0});
+  const std::vector<SceneObject> furniture = largeFurniture();
   // A body with no size has no mass: ODE's dBodySetMass raises, which the world reports.
   {
     PhysicsWorld broken(furniture, PhysicsSettings{});
@@ -62,17 +78,39 @@ TEST(OdeInput, MemoryStaysFlatAfterAnOdeError) {
       EXPECT_NE(std::string(e.what()).find("ODE error"), std::string::npos) << e.what();
     }
   }
-  auto oneCall = [&] {
-    PhysicsWorld world(furniture, PhysicsSettings{});
-    const SettleResult r = world.settle(flatBox({0.6, 0.3, 0.766}, {0.075, 0.11, 0.015}));
-    EXPECT_TRUE(r.rested);
-  };
-  for (int i = 0; i < 5; ++i) oneCall();  // allocator warm-up
-  const double before = residentMB();
-  for (int i = 0; i < 100; ++i) oneCall();
-  const double after = residentMB();
-  std::printf("resident memory over 100 worlds after an ODE error: %.1f MB -> %.1f MB\n", before, after);
-  EXPECT_LT(after - before, 5.0);
+  EXPECT_LT(growthOver100("worlds after an ODE error",
+                          [&] {
+                            PhysicsWorld world(furniture, PhysicsSettings{});
+                            EXPECT_TRUE(world.settle(flatBox({0.6, 0.3, 0.766}, {0.075, 0.11, 0.015})).rested);
+                          }),
+            5.0);
+}
+
+TEST(OdeInput, AnErrorWhileSpacesCollideLeaksNoFurniture) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "resident memory is not measurable under AddressSanitizer";
+#endif
+  // An item 1e9 m out is past the integer cells of ODE's hash space: it asserts mid-collide, which
+  // leaves that space locked. What that space holds may be leaked, with the world (some 20 kB); the
+  // furniture's trimeshes (600 kB here), the other spaces and the world's step memory may not.
+  const std::vector<SceneObject> furniture = largeFurniture();
+  EXPECT_LT(growthOver100("worlds broken mid-collide",
+                          [&] {
+                            PhysicsWorld world(furniture, PhysicsSettings{});
+                            const Body near = flatBox({0.6, 0.3, 0.766}, {0.075, 0.11, 0.015});
+                            world.commit(near, world.settle(near));
+                            const Body far = flatBox({1e9, 0.3, 0.766}, {0.075, 0.11, 0.015});
+                            SettleResult where;
+                            where.pose = {far.box.centre, far.box.rotation};
+                            world.commit(far, where);
+                            try {
+                              world.finalSettle(0.1, 0.01);
+                              ADD_FAILURE() << "an item 1e9 m out should make ODE raise";
+                            } catch (const Error& e) {
+                              EXPECT_NE(std::string(e.what()).find("aabbBound"), std::string::npos) << e.what();
+                            }
+                          }),
+            3.0);
 }
 
 }  // namespace

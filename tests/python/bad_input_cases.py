@@ -100,7 +100,13 @@ def namespace():
         a.update(changes)
         return [a]
 
-    return dict(cn=cn, np=np, math=math, box=box, polygons=polygons, desk=desk, lib=lib, lib_with=lib_with,
+    def moved(x):
+        """A fixed item's matrix: the novel lying flat at x along the desk's length, above it."""
+        m = np.eye(4)
+        m[:3, 3] = (x, 0.3, 0.8)
+        return m
+
+    return dict(cn=cn, np=np, moved=moved, math=math, box=box, polygons=polygons, desk=desk, lib=lib, lib_with=lib_with,
                 place=place, analyse=analyse, sample=sample, tag=tag, override=override, verts=verts,
                 loose_vertices=loose_vertices, partial_triangles=partial_triangles, attractors=attractors)
 
@@ -503,6 +509,14 @@ CASES += [
     ("sample seed -1", "sample(seed=-1)", r"ValueError: seed must be a whole number in \[0, 2\*\*64\)"),
     ("sample seed 'x'", "sample(seed='x')", r"ValueError: seed must be a whole number"),
     ("sample 4 points", "sample(count=4).shape", "ok: r == (4, 3)"),
+]
+
+# --- the core's faults of issue 22 ----------------------------------------------------------------
+CASES += [
+    ("fixed 1e9 m out", "place(fixed=[{'item_path': 'books/novel', 'matrix': moved(1e9)}])",
+     r"ValueError: fixed item 0 lies 1e\+09 m from the scene's objects; fixed clutter must lie within 1000 m"),
+    ("fixed beside the desk", "len(place(fixed=[{'item_path': 'books/novel', 'matrix': moved(2.0)}]).placed)",
+     "ok: r == 2"),
 ]
 
 
