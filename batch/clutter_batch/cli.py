@@ -47,6 +47,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except manifest.ManifestError as exc:
         print(f"batch: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
+    except ImportError as exc:  # the settings are checked by the core's module: it is not built
+        print(f"batch: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
     if args.blender:
         man.blender = args.blender
     if args.dry_run:

@@ -26,9 +26,11 @@ with augment.py's own parser before anything runs, so a typo fails the batch at 
 
 from __future__ import annotations
 
+import functools
 import glob
 import hashlib
 import json
+import math
 import os
 import re
 import sys
@@ -45,6 +47,9 @@ RENDER_KEYS = {"images", "instance_pass", "resolution", "engine", "side_by_side"
 # Options the batch sets itself (file names, threads) or takes only at the top of the manifest.
 OWN_OPTIONS = {"output", "report", "annotations", "render", "instance-pass", "side-by-side", "resolution",
                "engine", "overwrite", "threads", "library", "tags", "help", "seed"}
+# The most jobs one manifest expands to: more is a typo in a seed range, not a batch (and a list of
+# them would fill the memory before anything ran).
+MAX_JOBS = 100_000
 
 
 class ManifestError(ValueError):
@@ -75,6 +80,8 @@ class Manifest:
     threads: int
     blender: str
     augment: str
+    collection: Optional[str] = None  # the library when it is no folder: a collection every scene must hold
+    cycles: bool = False               # some job renders with Cycles (engine or instance pass)
 
 
 def load(path: str) -> Manifest:
@@ -141,7 +148,11 @@ def _seeds(path, value) -> List[int]:
             raise ManifestError(f"{path}: seeds as a range is {{start = A, stop = B}} (B excluded), not {value!r}")
         args = [_field(path, f"seeds.{k}", value.get(k, d), int, "an integer")
                 for k, d in (("start", 0), ("stop", None), ("step", 1))]
-        seeds = list(range(*args)) if args[2] else []
+        span = range(*args) if args[2] else range(0)
+        if len(span) > MAX_JOBS:  # measured before it is listed
+            raise ManifestError(f"{path}: seeds: {len(span):,} seeds is more than a batch runs "
+                                f"({MAX_JOBS:,} jobs at most); split it into several manifests")
+        seeds = list(span)
     else:
         seeds = _field(path, "seeds", value, list, "a list of integers or {start, stop}")
         for s in seeds:
@@ -174,17 +185,41 @@ def option_args(setting: Dict[str, Any], where: str) -> List[str]:
     return args
 
 
-def _check_with_augment(args: List[str], scene: Optional[str], where: str) -> None:
-    """Parse the arguments with augment.py's own parser (no Blender needed), so errors come now."""
+def _addon():
     addon = os.path.join(REPO, "addon")
     if addon not in sys.path:
         sys.path.insert(0, addon)
+
+
+def _check_with_augment(args: List[str], scene: Optional[str], where: str) -> None:
+    """Parse the arguments with augment.py's own parser (no Blender needed), then let the core judge
+    the amount, so errors come now."""
+    _addon()
     from clutter_panel.core import cli  # the add-on's parser: one owner for what an option accepts
 
     try:
-        cli.parse(args + ["--output", "check.blend"], scene or "")
+        settings = cli.parse(args + ["--output", "check.blend"], scene or "").settings
     except cli.UsageError as exc:
         raise ManifestError(f"{where}: {exc}") from exc
+    kw = settings.placement_kwargs()
+    refused = _core_error(tuple((k, kw[k]) for k in ("count", "volume") if k in kw))
+    if refused != _core_error((("count", 0),)):
+        raise ManifestError(f"{where}: {refused}")
+
+
+@functools.lru_cache(maxsize=None)
+def _core_error(amount) -> Optional[str]:
+    """What the core's place_clutter says to no scene and this amount. It checks the amount before
+    the scene, so the answer differs from a count of 0's only where the amount is refused: the core
+    keeps the largest count (kMaxItemCount) to itself."""
+    _addon()
+    from clutter_panel import native
+
+    try:
+        native.load().place_clutter(None, None, None, **dict(amount))
+    except (ValueError, TypeError) as exc:
+        return str(exc)
+    return None
 
 
 def _label(scene: Optional[str]) -> str:
@@ -217,6 +252,13 @@ def from_dict(data: Dict[str, Any], base: str, path: str = "manifest") -> Manife
     output = _resolve(base, _field(path, "output", data["output"], str, "a folder"))
     scenes = _scenes(path, base, data["scenes"])
     seeds = _seeds(path, data["seeds"])
+    timeout = _field(path, "timeout", data.get("timeout", 1800), (int, float), "seconds")
+    retries = _field(path, "retries", data.get("retries", 1), int, "a count")
+    threads = _field(path, "threads", data.get("threads", 1), int, "a count")
+    if not (math.isfinite(timeout) and timeout > 0) or retries < 0:
+        raise ManifestError(f"{path}: timeout must be a finite number of seconds above 0, retries not negative")
+    for seed in {min(seeds), max(seeds)}:  # augment.py's parser owns the seed's and the threads' range
+        _check_with_augment(["--seed", str(seed), "--threads", str(threads)], None, path)
     if "count" in data and "volume" in data:
         raise ManifestError(f"{path}: give count or volume, not both")
     common: Dict[str, Any] = {}
@@ -225,9 +267,16 @@ def from_dict(data: Dict[str, Any], base: str, path: str = "manifest") -> Manife
             common[key] = data[key]
     top: List[str] = []
     inputs: Dict[str, Any] = {}
+    collection = None
     if "library" in data:
         lib = _field(path, "library", data["library"], str, "a folder or a collection name")
-        lib = _resolve(base, lib) if os.path.isdir(_resolve(base, lib)) else lib
+        if os.path.isdir(_resolve(base, lib)):
+            lib = _resolve(base, lib)
+        elif None in scenes:
+            raise ManifestError(f"{path}: library: no folder {lib!r}; the demo takes a folder (a collection "
+                                "name is for scenes that hold one)")
+        else:
+            collection = lib  # the runner looks for it in each scene
         top += ["--library", lib]
         inputs["library"] = lib
     if "tags" in data:
@@ -253,6 +302,9 @@ def from_dict(data: Dict[str, Any], base: str, path: str = "manifest") -> Manife
     if isinstance(settings, dict):
         settings = [settings]
     _field(path, "settings", settings, list, "a table or a list of tables")
+    if len(scenes) * len(seeds) * len(settings) > MAX_JOBS:
+        raise ManifestError(f"{path}: {len(scenes):,} scenes x {len(seeds):,} seeds x {len(settings):,} settings "
+                            f"is more than a batch runs ({MAX_JOBS:,} jobs at most); split it into several manifests")
     jobs: List[Job] = []
     for i, setting in enumerate(settings):
         where = f"{path}: settings[{i}]"
@@ -273,15 +325,11 @@ def from_dict(data: Dict[str, Any], base: str, path: str = "manifest") -> Manife
     names = [j.name for j in jobs]
     if len(set(names)) != len(names):
         raise ManifestError(f"{path}: two settings entries are the same")
-    timeout = _field(path, "timeout", data.get("timeout", 1800), (int, float), "seconds")
-    retries = _field(path, "retries", data.get("retries", 1), int, "a count")
-    threads = _field(path, "threads", data.get("threads", 1), int, "a count")
-    if timeout <= 0 or retries < 0 or threads < 0:
-        raise ManifestError(f"{path}: timeout must be positive, retries and threads not negative")
     return Manifest(
         path=path, output=output, jobs=jobs, timeout=float(timeout), retries=retries, threads=threads,
         blender=str(_field(path, "blender", data.get("blender", "blender"), str, "a program")),
         augment=_resolve(base, data["augment"]) if "augment" in data else os.path.join(REPO, "augment.py"),
+        collection=collection, cycles=ids or render.get("engine") == "cycles",
     )
 
 

@@ -13,11 +13,12 @@ import logging
 import os
 import shutil
 import sys
+import tempfile
 import time
 from typing import Any, Dict, List, Optional, TextIO
 
 from . import manifest as manifest_mod
-from . import summary, worker
+from . import probe, summary, worker
 
 POLL_SECONDS = 0.5
 
@@ -73,8 +74,15 @@ def run_settings(man: manifest_mod.Manifest) -> Dict[str, Any]:
 
 
 def _lock(output: str):
-    os.makedirs(output, exist_ok=True)
-    fh = open(os.path.join(output, ".batch.lock"), "w")
+    """Lock the output folder, once it and the folders the jobs write to take files."""
+    try:
+        fh = None
+        for folder in (output, os.path.join(output, "jobs"), os.path.join(output, "logs")):
+            os.makedirs(folder, exist_ok=True)
+            tempfile.TemporaryFile(dir=folder).close()  # writable, whatever the mode bits say to root
+        fh = open(os.path.join(output, ".batch.lock"), "w")
+    except OSError as exc:
+        raise BatchError(f"cannot write to the output folder {output}: {exc.strerror or exc}") from exc
     try:
         fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except OSError:
@@ -130,6 +138,13 @@ def local_cluster(workers: Optional[int] = None):
 def run(man: manifest_mod.Manifest, scheduler: Optional[str] = None, workers: Optional[int] = None,
         client=None, out: TextIO = sys.stderr) -> Dict[str, Any]:
     """Run the batch; returns the summary (its counts and rows). ``client`` reuses a Dask client."""
+    local = client is None and scheduler is None
+    if local:
+        if shutil.which(man.blender) is None:
+            raise BatchError(f"Blender not found: {man.blender!r} (set blender in the manifest or --blender)")
+        if not os.path.isfile(man.augment):
+            raise BatchError(f"augment.py not found: {man.augment}")
+    _refuse_what_cannot_render(man)
     lock = _lock(man.output)
     try:
         return _run_locked(man, scheduler, workers, client, out)
@@ -137,13 +152,32 @@ def run(man: manifest_mod.Manifest, scheduler: Optional[str] = None, workers: Op
         lock.close()
 
 
+def _refuse_what_cannot_render(man: manifest_mod.Manifest) -> None:
+    """Cycles asked of a Blender without it, or a library collection a scene lacks, would fail every
+    job: one look at Blender finds them first. Skipped where this machine has no such Blender (a
+    cluster's workers may have theirs)."""
+    scenes = sorted({j.scene for j in man.jobs if j.scene and os.path.isfile(j.scene)})
+    needs_scenes = man.collection is not None and scenes
+    if not (man.cycles or needs_scenes) or shutil.which(man.blender) is None:
+        return
+    try:
+        found = probe.look(man.blender, scenes if needs_scenes else [])
+    except probe.ProbeError as exc:
+        raise BatchError(str(exc)) from exc
+    if man.cycles and not found["cycles"]:
+        raise BatchError(f"Blender {man.blender!r} has no Cycles, which render.engine = \"cycles\" and "
+                         "render.instance_pass need")
+    if needs_scenes:
+        held = found["collections"]  # None: Blender cannot open it, the job's own failure
+        lacking = [s for s in scenes if held.get(s) is not None and man.collection not in held[s]]
+        if lacking:
+            raise BatchError(f"library {man.collection!r} is neither a folder nor a collection in "
+                             f"{len(lacking)} of {len(scenes)} scenes ({', '.join(lacking[:3])}"
+                             f"{', ...' if len(lacking) > 3 else ''})")
+
+
 def _run_locked(man, scheduler, workers, client, out) -> Dict[str, Any]:
     settings = run_settings(man)
-    if client is None and scheduler is None:
-        if shutil.which(man.blender) is None:
-            raise BatchError(f"Blender not found: {man.blender!r} (set blender in the manifest or --blender)")
-        if not os.path.isfile(man.augment):
-            raise BatchError(f"augment.py not found: {man.augment}")
     t0 = time.monotonic()
     removed = _remove_temporaries(man.output)
     if removed:

@@ -4,7 +4,8 @@ in a fraction of a second, so the worker's retries, time limit and publishing ar
 
 FAKE_BLENDER_MODE picks a behaviour: "ok"; "fail-once" (exit 1 on the first attempt of a job,
 counted in FAKE_BLENDER_STATE); "fail" (always exit 1); "usage" (exit 2); "hang" (sleep); "partial"
-(exit 0 having written no annotations).
+(exit 0 having written no annotations). The batch's probe is answered from FAKE_BLENDER_CYCLES
+("0": no Cycles) and FAKE_BLENDER_COLLECTIONS (the collections every scene holds, comma-separated).
 """
 
 import json
@@ -12,6 +13,16 @@ import os
 import sys
 import time
 
+if "--python-expr" in sys.argv:  # the batch's first look (clutter_batch.probe): answer as told
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                                    "batch"))
+    from clutter_batch import probe
+
+    held = os.environ.get("FAKE_BLENDER_COLLECTIONS", "").split(",")
+    scenes = json.loads(sys.argv[-1])
+    print(probe.MARK + json.dumps({"cycles": os.environ.get("FAKE_BLENDER_CYCLES", "1") == "1",
+                                   "collections": {s: held for s in scenes}}))
+    sys.exit(0)
 args = sys.argv[sys.argv.index("--") + 1:]
 opts = {}
 for i, a in enumerate(args):

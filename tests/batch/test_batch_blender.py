@@ -16,7 +16,7 @@ import time
 import pytest
 from conftest import HERE, REPO
 
-from clutter_batch import manifest, runner, worker
+from clutter_batch import manifest, probe, runner, worker
 from clutter_panel.core import annotations as core
 
 AUGMENT = os.path.join(REPO, "augment.py")
@@ -181,6 +181,14 @@ def room_scene(tmp_path_factory, blender):
                        capture_output=True, text=True, timeout=120, env=ENV)
     assert p.returncode == 0 and path.is_file(), p.stdout + p.stderr
     return path
+
+
+def test_the_first_look_finds_cycles_and_each_scenes_collections(tmp_path, blender, room_scene):
+    """This Blender renders with Cycles, so a Cycles batch is not refused here."""
+    missing = str(tmp_path / "missing.blend")
+    found = probe.look(blender, [str(room_scene), missing])
+    assert found["cycles"] is True
+    assert "Clutter Library" in found["collections"][str(room_scene)] and found["collections"][missing] is None
 
 
 def test_a_missing_scene_fails_while_the_others_finish(tmp_path, blender, room_scene):

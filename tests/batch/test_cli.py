@@ -6,7 +6,8 @@ from __future__ import annotations
 import os
 import subprocess
 
-from conftest import REPO
+import pytest
+from conftest import FAKE_BLENDER, REPO
 
 BATCH = os.path.join(REPO, "scripts", "batch.sh")
 
@@ -45,3 +46,51 @@ def test_a_scheduler_that_does_not_answer_exits_2(tmp_path):
     p = subprocess.run([BATCH, "b.toml", "--scheduler", "tcp://127.0.0.1:1"], cwd=tmp_path, env=env,
                        capture_output=True, text=True, timeout=60)
     assert p.returncode == 2 and "cannot reach the Dask scheduler tcp://127.0.0.1:1" in p.stderr
+
+
+@pytest.fixture
+def read_only(tmp_path):
+    """A folder nothing can be written to, even by root (who ignores the mode bits)."""
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    folder.chmod(0o555)
+    immutable = os.geteuid() == 0
+    if immutable and subprocess.run(["chattr", "+i", str(folder)], capture_output=True).returncode:
+        pytest.skip("root, and no chattr +i here to make a folder read-only")
+    yield folder
+    if immutable:
+        subprocess.run(["chattr", "-i", str(folder)], check=True)
+    folder.chmod(0o755)
+
+
+FAKE = f'blender = "{FAKE_BLENDER}"\n'
+DEMO = 'scenes = ["@demo"]\nseeds = [1]\n' + FAKE
+
+
+@pytest.mark.parametrize("toml, env, message", [
+    (f'scenes = ["@demo"]\nseeds = [2, -1]\n{FAKE}', {}, "seed must be a whole number >= 0, not -1"),
+    (f"{DEMO}threads = 100000\n", {}, "threads must be a whole number in "),
+    (f"{DEMO}count = 2000000\n", {}, "count must be a whole number in "),
+    (f'scenes = ["@demo"]\nseeds = {{start = 0, stop = 1000000000000}}\n{FAKE}', {}, "seeds is more than a batch runs"),
+    (f"{DEMO}timeout = nan\n", {}, "timeout must be a finite number"),
+    (f"{DEMO}timeout = inf\n", {}, "timeout must be a finite number"),
+    (f'{DEMO}library = "no-such-models"\n', {}, "library: no folder 'no-such-models'"),
+    (f'scenes = ["room.blend"]\nseeds = [1]\nlibrary = "Clutter Library"\n{FAKE}',
+     {"FAKE_BLENDER_COLLECTIONS": "Furniture"},
+     "library 'Clutter Library' is neither a folder nor a collection in 1 of 1"),
+    (f'{DEMO}[render]\nengine = "cycles"\nimages = true\n', {"FAKE_BLENDER_CYCLES": "0"}, "has no Cycles"),
+    (f"{DEMO}[render]\ninstance_pass = true\n", {"FAKE_BLENDER_CYCLES": "0"}, "has no Cycles"),
+    (f'{DEMO}output = "ro"\n', {}, "cannot write to the output folder"),
+], ids=["negative-seed", "threads", "count", "huge-seed-range", "timeout-nan", "timeout-inf", "demo-no-library",
+        "scene-lacks-collection", "no-cycles-engine", "no-cycles-instance-pass", "read-only-output"])
+def test_what_would_fail_every_job_is_refused_first(tmp_path, read_only, toml, env, message):
+    """Exit 2, one line, nothing run and nothing written."""
+    (tmp_path / "room.blend").write_bytes(b"BLENDER")
+    if "output" not in toml:
+        toml = 'output = "out"\n' + toml
+    (tmp_path / "b.toml").write_text(toml)
+    p = subprocess.run([BATCH, "b.toml"], cwd=tmp_path, env=dict(os.environ, **env), capture_output=True, text=True,
+                       timeout=60)
+    assert p.returncode == 2 and p.stderr.count("\n") == 1 and p.stdout == "", p.stdout + p.stderr
+    assert p.stderr.startswith("batch: error: ") and message in p.stderr, p.stderr
+    assert not (tmp_path / "out").exists() and os.listdir(read_only) == []

@@ -123,7 +123,17 @@ def test_same_file_name_in_two_folders_gets_distinct_jobs(folder):
     ({"settings": [{"phi": 3}, {"phi": 3}]}, "two settings entries are the same"),
     ({"render": {"colour": True}}, "render: unknown field colour"),
     ({"render": {"side_by_side": True}}, "side_by_side needs render.images"),
-    ({"timeout": 0}, "timeout must be positive"),
+    ({"timeout": 0}, "timeout must be a finite number of seconds above 0"),
+    ({"timeout": float("nan")}, "timeout must be a finite number"),
+    ({"timeout": float("inf")}, "timeout must be a finite number"),
+    ({"seeds": [3, -1]}, "seed must be a whole number >= 0, not -1"),
+    ({"seeds": {"start": -2, "stop": 2}}, "seed must be a whole number >= 0, not -2"),
+    ({"threads": 100000}, "threads must be a whole number in .*, not 100000"),
+    ({"count": 2000000}, "count must be a whole number in .*, got 2000000"),
+    ({"settings": [{}, {"count": 2000000}]}, "settings\\[1\\]: count must be a whole number in .*, got 2000000"),
+    ({"seeds": {"start": 0, "stop": 10**12}}, "1,000,000,000,000 seeds is more than a batch runs"),
+    ({"seeds": {"start": 0, "stop": 60000}, "settings": [{"phi": 10}, {"phi": 20}]},
+     "1 scenes x 60,000 seeds x 2 settings is more than a batch runs"),
     ({"scenes": ["x.blend"]}, "--library is required with a scene"),
 ])
 def test_bad_manifests_name_the_field(folder, change, message):
