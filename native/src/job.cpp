@@ -432,20 +432,38 @@ void settleAndWrite(JobResult& result, PhysicsWorld& world, const std::vector<in
   checkCancelled(context);
   std::vector<int> moved = world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance, context);
   const std::vector<int> unsettledIds = moved;
-  std::vector<char> removed(world.itemCount(), 0);
-  for (int pass = 0; pass < kFinalPasses && !moved.empty(); ++pass) {
+  std::vector<char> removed(world.itemCount(), 0);  // 1: did not come to rest, 2: turned out of its range
+  // A settle may push an item out of its class's yaw range: it is taken out, and the next pass
+  // settles what it held.
+  const auto removeTurned = [&] {
+    bool any = false;
+    for (std::size_t i = 0; i < result.placed.size(); ++i) {
+      const int id = worldIds[i];
+      if (removed[static_cast<std::size_t>(id)] ||
+          withinYawRange(library.resolve(result.placed[i].item).yawRange, world.itemPose(id).rotation))
+        continue;
+      world.remove(id);
+      removed[static_cast<std::size_t>(id)] = 2;
+      any = true;
+    }
+    return any;
+  };
+  bool changed = removeTurned() || !moved.empty();
+  for (int pass = 0; pass < kFinalPasses && changed; ++pass) {
     moved = world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance, context);
     for (int id : moved) {
       world.remove(id);
       removed[static_cast<std::size_t>(id)] = 1;
     }
+    changed = removeTurned() || !moved.empty();
   }
   std::vector<PlacedRecord> written;
   for (std::size_t i = 0; i < result.placed.size(); ++i) {
     PlacedRecord& record = result.placed[i];
-    if (removed[static_cast<std::size_t>(worldIds[i])]) {
-      result.rejected.push_back(
-          {record.itemPath, record.regionObject, record.regionPolygon, "did not come to rest in the final settle"});
+    if (const char why = removed[static_cast<std::size_t>(worldIds[i])]) {
+      result.rejected.push_back({record.itemPath, record.regionObject, record.regionPolygon,
+                                 why == 1 ? "did not come to rest in the final settle"
+                                          : "turned out of its class's yaw range in the final settle"});
       continue;
     }
     record.pose = world.itemPose(worldIds[i]);
@@ -462,6 +480,10 @@ void settleAndWrite(JobResult& result, PhysicsWorld& world, const std::vector<in
   if (dropped)
     result.warnings.push_back(std::to_string(dropped) +
                               " items did not come to rest in the final settle and were removed");
+  const std::size_t turned = std::count(removed.begin(), removed.end(), 2);
+  if (turned)
+    result.warnings.push_back(std::to_string(turned) +
+                              " items were turned out of their class's yaw range in the final settle and were removed");
 }
 
 JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const Library& library, const TagSet& tags,

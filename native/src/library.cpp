@@ -103,6 +103,11 @@ int Library::add(int parent, const std::string& name, const ClassParams& params)
   node.name = name;
   node.parent = parent;
   node.params = params;
+  // A yaw range is of headings: its low end is taken to [-180, 180), so (720, 740) is (0, 20).
+  if (auto& yaw = node.params.yawRange) {
+    const double turns = std::floor(((*yaw)[0] + 180.0) / 360.0) * 360.0;
+    *yaw = {(*yaw)[0] - turns, (*yaw)[1] - turns};
+  }
   const int id = static_cast<int>(nodes_.size());
   nodes_.push_back(std::move(node));
   nodes_[static_cast<std::size_t>(parent)].children.push_back(id);

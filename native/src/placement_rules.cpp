@@ -84,21 +84,6 @@ std::vector<std::array<double, 2>> basePoints(const ItemBody& item, const Pose& 
   return base;
 }
 
-// Whether a settled item's yaw lies in its class's yaw range, give or take kYawSlack (a settle
-// turns items a little, and the search keeps them at the range's ends when the patterns prefer a
-// yaw outside it). rotationOf turns die faces about X (0, 1, 4, 5) or Y (2, 3), so one of those
-// local axes stays level and its heading is the yaw (less a quarter turn for Y).
-constexpr double kYawSlack = 1.0;  // degrees
-bool withinYawRange(const ItemBody& item, const Quat& rotation) {
-  const auto& range = item.params.yawRange;
-  if (!range) return true;
-  const Vec3 x = rotation.rotate({1, 0, 0}), y = rotation.rotate({0, 1, 0});
-  const double yaw = std::fabs(x.z) < 0.5 ? std::atan2(x.y, x.x) * 180 / M_PI : std::atan2(y.y, y.x) * 180 / M_PI - 90;
-  for (const double turn : {-360.0, 0.0, 360.0})
-    if (yaw + turn >= (*range)[0] - kYawSlack && yaw + turn <= (*range)[1] + kYawSlack) return true;
-  return false;
-}
-
 // The smaller of the box's half extents along its two most horizontal axes.
 double narrowestHalfWidth(const OrientedBox& b) {
   const int vertical = b.verticalAxis();
@@ -142,6 +127,18 @@ bool centreSupported(const std::vector<std::pair<int, int>>& supported) {
 }
 
 }  // namespace
+
+// rotationOf turns die faces about X (0, 1, 4, 5) or Y (2, 3), so one of those local axes stays
+// level and its heading is the yaw (less a quarter turn for Y).
+bool withinYawRange(const std::optional<std::array<double, 2>>& range, const Quat& rotation) {
+  if (!range) return true;
+  const Vec3 x = rotation.rotate({1, 0, 0}), y = rotation.rotate({0, 1, 0});
+  const double yaw = std::fabs(x.z) < 0.5 ? std::atan2(x.y, x.x) * 180 / M_PI : std::atan2(y.y, y.x) * 180 / M_PI - 90;
+  // How far past the range's low end the heading lies, in [0, 360).
+  const double past = yaw - (*range)[0] - 360.0 * std::floor((yaw - (*range)[0]) / 360.0);
+  return past <= (*range)[1] - (*range)[0] + kYawSlack || past >= 360.0 - kYawSlack;
+}
+
 double Placer::surfaceBelow(double x, double y, double top, double bottom, bool* carries) {
   const double reach = top - bottom;
   const double d = rays_.firstHit({x, y, top}, {0, 0, -1});
@@ -394,7 +391,7 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "ended off its region";
   else if (std::isfinite(site.clearance) && top > site.shape.height + site.clearance)
     e.problem = "does not fit under what is above";
-  else if (!withinYawRange(item, box.rotation))
+  else if (!withinYawRange(item.params.yawRange, box.rotation))
     e.problem = "turned out of its class's yaw range";
   if (e.problem.empty() && !staysPut(item, settled, fallen)) e.problem = "rolls over when nudged";
   e.acceptable = e.problem.empty();

@@ -326,6 +326,8 @@ TEST(Library, ScaleAndYawRangesAreCheckedNamingTheClassAndInherited) {
   EXPECT_EQ(*lib.resolve(novel).scaleRange, (std::array<double, 2>{0.9, 1.1}));
   EXPECT_FALSE(lib.resolve(atlas).scaleRange.has_value());
   EXPECT_FALSE(lib.resolve(Library::kRoot).yawRange.has_value());
+  const int maps = lib.addClass(Library::kRoot, "maps", withYaw(720, 740));
+  EXPECT_EQ(*lib.resolve(maps).yawRange, (std::array<double, 2>{0, 20})) << "a range is of headings: one turn";
 }
 
 }  // namespace

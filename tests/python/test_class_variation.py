@@ -56,6 +56,20 @@ def test_yaw_stays_within_the_range():
         assert yaws and all(lo - 1.0 <= y <= hi + 1.0 for y in yaws), yaws
 
 
+def test_a_range_is_of_headings_whatever_its_turn():
+    yaws = [yaw_of(p.matrix) for p in run(books(yaw_range=(720.0, 740.0))).placed]
+    assert yaws and all(-1.0 <= y <= 21.0 for y in yaws), yaws
+
+
+def test_a_narrow_range_holds_after_the_final_settle_of_a_pile():
+    # 40 books on the desk pile up; the final settle turned some of them 3-46 degrees out of range.
+    result = run(books(yaw_range=(10.0, 12.0)), count=40, seed=2)
+    yaws = [yaw_of(p.matrix) for p in result.placed]
+    assert len(yaws) >= 25 and all(9.0 <= y <= 13.0 for y in yaws), yaws
+    turned = [r for r in result.rejected if r.reason == "turned out of its class's yaw range in the final settle"]
+    assert turned and any("yaw range in the final settle" in w for w in result.warnings), result.warnings
+
+
 def test_no_range_and_a_one_point_scale_range_give_the_same_result_bit_for_bit():
     plain = run(books())
     assert matrices(run(books(scale_range=(1.0, 1.0)))) == matrices(plain)

@@ -41,6 +41,12 @@ struct ItemBody {
 // Library item `item` at `scale` times its library size.
 ItemBody itemBody(const Library& library, int item, double scale);
 
+// Whether a pose's yaw lies in a class's yaw range (degrees about world up, any turn of them), give
+// or take kYawSlack: a settle turns items a little, and the search keeps them at the range's ends
+// when the patterns prefer a yaw outside it. No range: any yaw.
+constexpr double kYawSlack = 1.0;  // degrees
+bool withinYawRange(const std::optional<std::array<double, 2>>& range, const Quat& rotation);
+
 struct Genome {
   double x = 0, y = 0;  // world position of the box centre over the region
   int face = 0;         // die face up, 0..5 (dieFaceRotation)
