@@ -13,6 +13,7 @@ failed, 2 bad arguments, 130 interrupted (Ctrl-C cancels at once); only 0 leaves
 new files.
 """
 
+import errno
 import json
 import os
 import signal
@@ -47,62 +48,87 @@ def _reason(exc):
 
 
 class _Interrupt:
-    """Ctrl-C: cancels the running job at once (from the signal handler, so no wait for the next
-    poll of the main loop) and raises KeyboardInterrupt in the main thread."""
+    """Ctrl-C: the first cancels the running job at once (from the signal handler, so no wait for the
+    next poll of the main loop) and raises KeyboardInterrupt in the main thread; later ones only
+    cancel again, so that they cannot cut short the cleanup the first one started. Code that Blender
+    runs for us may swallow the KeyboardInterrupt (an importer's operator, Cycles' render engine):
+    check() raises it again after such a step."""
 
     def __init__(self):
         self.job = None
-        self.previous = signal.signal(signal.SIGINT, self._handle)
+        self.requested = False
+        signal.signal(signal.SIGINT, self._handle)
 
     def _handle(self, signum, frame):
         if self.job is not None:
             self.job.cancel()
-        raise KeyboardInterrupt
+        if not self.requested:
+            self.requested = True
+            raise KeyboardInterrupt
+
+    def check(self):
+        if self.requested:
+            raise KeyboardInterrupt
 
     def restore(self):
-        # None: Blender's own C handler was there, which Python cannot put back; the default then.
-        signal.signal(signal.SIGINT, signal.SIG_DFL if self.previous is None else self.previous)
+        # Blender's own C handler was there, which Python cannot put back; ignoring Ctrl-C for the
+        # moment Blender takes to exit is the nearest (the default would kill it, exit -2, not 130).
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _temporary(path):
-    """A name beside `path` for writing it, renamed onto it once whole."""
-    folder, name = os.path.split(os.path.abspath(path))
-    stem, ext = os.path.splitext(name)
-    return os.path.join(folder, f".{stem}.partial-{os.getpid()}{ext}")
+class _Outputs:
+    """Every file of the run, written under a temporary name beside it until commit() renames them all
+    into place. reserve() makes each temporary file (and the folders it needs) before the run starts,
+    so an output that cannot be written fails it at once; discard() removes them and those folders."""
 
+    def __init__(self, files):
+        self.files = files  # what names the file ("--report") -> its path
+        self.temporary = {}  # final path -> temporary path
+        self.folders = []  # made by reserve(), outermost first
 
-def _write_outputs(output, report):
-    """Saves the scene to `output` and `report` (a dict or None) as JSON, each under a temporary
-    name first; both are renamed into place only when both are whole, so a failure or Ctrl-C
-    leaves neither half-written nor one without the other."""
-    import bpy
+    def reserve(self):
+        for name, path in self.files.items():
+            final = os.path.abspath(path)
+            folder, base = os.path.split(final)
+            stem, ext = os.path.splitext(base)
+            temporary = os.path.join(folder, f".{stem}.partial-{os.getpid()}{ext}")
+            try:
+                self._make_folders(folder)
+                open(temporary, "w").close()
+            except OSError as exc:
+                _fail(f"could not write the output {name} {path}: {_reason(exc)}", EXIT_FAILED)
+            self.temporary[final] = temporary
 
-    temporaries = []
-    try:
-        for path in (output, report and report["_path"]):
-            if path:
-                folder = os.path.dirname(os.path.abspath(path))
-                os.makedirs(folder, exist_ok=True)
-                if not os.access(folder, os.W_OK):
-                    raise PermissionError(13, "cannot write to the folder", folder)
-        blend = _temporary(output)
-        temporaries.append((blend, output))
-        result = bpy.ops.wm.save_as_mainfile(filepath=blend, copy=True)
-        if "FINISHED" not in result or not os.path.isfile(blend):
-            raise OSError(f"Blender could not save {output}")
-        if report:
-            path = report.pop("_path")
-            text = _temporary(path)
-            temporaries.append((text, path))
-            with open(text, "w", encoding="utf-8") as fh:
-                json.dump(report, fh, indent=1)
-        for temporary, final in temporaries:
+    def _make_folders(self, folder):
+        missing = []
+        while not os.path.isdir(folder):
+            if os.path.lexists(folder):
+                raise NotADirectoryError(errno.ENOTDIR, "Not a directory", folder)
+            missing.append(folder)
+            folder = os.path.dirname(folder)
+        for f in reversed(missing):
+            os.mkdir(f)
+            self.folders.append(f)
+
+    def __getitem__(self, path):
+        """Where to write the output ``path`` for now."""
+        return self.temporary[os.path.abspath(path)]
+
+    def commit(self):
+        for final, temporary in self.temporary.items():
             os.replace(temporary, final)
-        temporaries.clear()
-    finally:
-        for temporary, _ in temporaries:
+        self.temporary.clear()
+        self.folders.clear()
+
+    def discard(self):
+        for temporary in self.temporary.values():
             if os.path.exists(temporary):
                 os.remove(temporary)
+        for folder in reversed(self.folders):
+            try:
+                os.rmdir(folder)
+            except OSError:  # not empty: something else wrote there meanwhile
+                pass
 
 
 def _apply_tags(scene, props, tags):
@@ -151,8 +177,10 @@ def main(argv):
     except ImportError as exc:  # the options' defaults and choices are the compiled module's
         _fail(str(exc), EXIT_FAILED)
     interrupt = _Interrupt()
+    outputs = _Outputs(cli.outputs(args))
     try:
-        return _run(args, input_path, interrupt)
+        outputs.reserve()
+        return _run(args, input_path, interrupt, outputs)
     except KeyboardInterrupt:
         if interrupt.job is not None:
             interrupt.job.cancel()
@@ -164,19 +192,40 @@ def main(argv):
     except BaseException as exc:  # noqa: BLE001 (Blender's -P would print it and exit 0)
         _fail(_reason(exc), EXIT_FAILED)
     finally:
+        outputs.discard()
         interrupt.restore()
 
 
-def _run(args, input_path, interrupt):
-    scene, props, built, paths = _configure(args, input_path)
+def _run(args, input_path, interrupt, outputs):
+    scene, props, built = _configure(args, input_path)
     t0 = time.perf_counter()
-    job = _augment(args, scene, props, paths, interrupt)
-    return _write_results(args, input_path, scene, job, paths, built, t0)
+    picture = _pictures(args, scene, props, outputs, interrupt)
+    job = _augment(args, scene, props, interrupt, picture)
+    return _write_results(args, input_path, scene, job, built, t0, outputs, interrupt, picture)
+
+
+def _pictures(args, scene, props, outputs, interrupt):
+    """picture(kind, show_clutter, show_regions) renders --render's picture of that kind."""
+    import bpy
+
+    from clutter_panel import pipeline, render
+
+    from clutter_panel.core import cli
+
+    paths = cli.render_paths(args.render) if args.render else {}
+    engine = "CYCLES" if args.engine == "cycles" else "BLENDER_WORKBENCH"
+
+    def picture(kind, show_clutter, show_regions):
+        furniture, _ = pipeline.gather_furniture(scene, bpy.context.view_layer, props)
+        render.render_still(scene, outputs[paths[kind]], furniture, args.resolution, engine, show_clutter,
+                            show_regions)
+        interrupt.check()
+
+    return picture
 
 
 def _configure(args, input_path):
-    """The scene to augment, set up as the options say: returns (scene, props, the demo built or None,
-    the render paths)."""
+    """The scene to augment, set up as the options say: returns (scene, props, the demo built or None)."""
     import bpy
 
     from clutter_panel.core import cli
@@ -230,28 +279,27 @@ def _configure(args, input_path):
             _apply_tags(scene, props, tags)
         except (ValueError, OSError) as exc:  # json.JSONDecodeError is a ValueError
             _fail(f"--tags {args.tags}: {exc}", cli.EXIT_USAGE)
-    scene.render.resolution_x, scene.render.resolution_y = args.resolution
-    if args.render:
-        engine = "CYCLES" if args.engine == "cycles" else "BLENDER_WORKBENCH"
-        demo.render_settings(scene, tuple(args.resolution), engine)
-    paths = cli.render_paths(args.render) if args.render else {}
-    return scene, props, built, paths
+    return scene, props, built
 
 
-def _augment(args, scene, props, paths, interrupt):
+def _augment(args, scene, props, interrupt, picture):
     """Runs Augment (and the before and regions renders); returns the finished job."""
     import bpy
 
-    from clutter_panel import pipeline, render
+    from clutter_panel import pipeline
 
     try:
         job = pipeline.AugmentJob(bpy.context, props)
         interrupt.job = job
+        steps = job.prepare_steps()
         try:
-            job.prepare()
+            for _ in steps:  # a step is a file of a folder library, whose importer may swallow Ctrl-C
+                interrupt.check()
         except Exception:
             job.discard()
             raise
+        finally:
+            steps.close()  # an interrupt: the import removes what it made
         job.start()
         last = -1.0
         while not job.done:
@@ -271,10 +319,8 @@ def _augment(args, scene, props, paths, interrupt):
         print(f"Clutter: {len(analysis.regions)} regions kept, {len(analysis.dropped)} dismissed")
         pipeline.show_regions(bpy.context, props, job.settings, analysis, job.objects, build_preview=bool(args.render))
         if args.render:
-            furniture, _ = pipeline.gather_furniture(scene, bpy.context.view_layer, props)
-            render.ensure_camera(scene, furniture)
-            render.render_still(scene, paths["before"], show_clutter=False, show_regions=False)
-            render.render_still(scene, paths["regions"], show_clutter=False, show_regions=True)
+            picture("before", show_clutter=False, show_regions=False)
+            picture("regions", show_clutter=False, show_regions=True)
             from clutter_panel import preview
             preview.remove()
     except Exception as exc:  # any failure of the run exits 1, never 0 with a traceback
@@ -282,40 +328,59 @@ def _augment(args, scene, props, paths, interrupt):
     return job
 
 
-def _write_results(args, input_path, scene, job, paths, built, t0):
-    """The after render, the annotations, the report and the output file; returns 0."""
+def _write_results(args, input_path, scene, job, built, t0, outputs, interrupt, picture):
+    """The after render, the annotations, the report and the output file, all under their temporary
+    names, then renamed into place together; returns 0."""
     import bpy
 
-    from clutter_panel import render
+    from clutter_panel import pipeline
+
+    from clutter_panel.core import cli
 
     print("Clutter: " + job.summary)
     for w in job.warnings:
         print("warning: " + w)
-
+    paths = cli.render_paths(args.render) if args.render else {}
     if args.render:
-        render.render_still(scene, paths["after"], show_clutter=True, show_regions=False)
+        picture("after", show_clutter=True, show_regions=False)
         if args.side_by_side:
-            render.side_by_side(paths["before"], paths["after"], paths["side_by_side"])
+            from clutter_panel import render
+            render.side_by_side(outputs[paths["before"]], outputs[paths["after"]], outputs[args.render])
     if args.annotations or args.instance_pass:  # ids go into the saved .blend: label before saving
         from clutter_panel import annotations
         try:
-            annotations.label(bpy.context, job, input_path, args.annotations, args.instance_pass,
-                              {"output": os.path.abspath(args.output), "seconds": job.seconds})
+            annotations.label(bpy.context, job, input_path, args.annotations and outputs[args.annotations],
+                              args.instance_pass and outputs[args.instance_pass],
+                              {"output": os.path.abspath(args.output), "seconds": job.seconds,
+                               "instance_pass": args.instance_pass and os.path.abspath(args.instance_pass)},
+                              args.resolution)
         except (OSError, RuntimeError) as exc:
             _fail(f"could not write the annotations: {_reason(exc)}", EXIT_FAILED)
-    report = None
-    if args.report:
-        report = job.report_dict()
-        report.update({
-            "input": input_path or None,
-            "output": os.path.abspath(args.output),
-            "renders": {k: os.path.abspath(v) for k, v in paths.items() if k != "side_by_side" or args.side_by_side},
-            "demo": built is not None,
-            "total_seconds": time.perf_counter() - t0,
-            "_path": args.report,
-        })
+        interrupt.check()  # Cycles' engine swallows a Ctrl-C during the instance pass
+    if args.pack_textures:
+        from clutter_panel import library_io
+        library, _ = pipeline.library_collection(job.props, create=False)
+        if library is not None:
+            library_io.pack_images(library)
     try:
-        _write_outputs(args.output, report)
+        if args.report:
+            report = job.report_dict()
+            report.update({
+                "input": input_path or None,
+                "output": os.path.abspath(args.output),
+                "renders": {k: os.path.abspath(v) for k, v in paths.items()
+                            if k != "side_by_side" or args.side_by_side},
+                "demo": built is not None,
+                "total_seconds": time.perf_counter() - t0,
+            })
+            with open(outputs[args.report], "w", encoding="utf-8") as fh:
+                json.dump(report, fh, indent=1)
+        os.remove(outputs[args.output])  # else Blender keeps the reserved empty file as a .blend1
+        result = bpy.ops.wm.save_as_mainfile(filepath=outputs[args.output], copy=True)
+        if "FINISHED" not in result:
+            raise OSError(f"Blender could not save {args.output}")
+        interrupt.check()
+        outputs.commit()
     except (OSError, RuntimeError) as exc:  # Blender's save raises RuntimeError
         _fail(f"could not write the output: {_reason(exc)}", EXIT_FAILED)
     print(f"Clutter: saved {args.output}")

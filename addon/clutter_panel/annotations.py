@@ -37,9 +37,11 @@ def _source(src, props, item_path: str) -> dict:
 
 
 def label(context, job, scene_path: str, annotations_path: Optional[str], instance_pass_path: Optional[str],
-          run: dict) -> dict:
-    """Give the furniture and the placed items their instance ids, then render the id pass and write
-    annotations.json if asked. Returns the object name -> id map."""
+          run: dict, resolution) -> dict:
+    """Give the furniture and the placed items their instance ids, then render the id pass (at
+    ``resolution``) and write annotations.json if asked. The paths are where to write now (the CLI
+    gives temporary names); ``run`` says where the files will be: "output", "instance_pass" (None
+    for none). Returns the object name -> id map."""
     scene = context.scene
     items = [bpy.data.objects[n] for n in job.object_names]
     furniture = [bpy.data.objects[n] for n in job.furniture_names]
@@ -49,8 +51,7 @@ def label(context, job, scene_path: str, annotations_path: Optional[str], instan
         obj[core.ID_PROP] = ids[obj.name]
     context.view_layer.update()  # bound_box and matrix_world of the new objects
     if instance_pass_path:
-        render.ensure_camera(scene, furniture)
-        render_instance_pass(scene, instance_pass_path, set(furniture + items))
+        render_instance_pass(scene, instance_pass_path, set(furniture + items), furniture, resolution)
     if annotations_path:
         props = job.props
         item_entries = []
@@ -64,32 +65,27 @@ def label(context, job, scene_path: str, annotations_path: Optional[str], instan
         library = ({"folder": bpy.path.abspath(props.library_folder)} if props.library_source == "FOLDER"
                    else {"collection": props.library_collection.name if props.library_collection else None})
         doc = core.document(scene_path or None, job.settings.seed, job.settings.to_dict(), library,
-                            furniture_entries, item_entries, len(job.result.rejected),
-                            dict(run, instance_pass=os.path.abspath(instance_pass_path) if instance_pass_path
-                                 else None))
-        write_json(annotations_path, doc)
+                            furniture_entries, item_entries, len(job.result.rejected), run)
+        with open(annotations_path, "w", encoding="utf-8") as fh:
+            json.dump(doc, fh, indent=1)
     return ids
 
 
-def write_json(path: str, doc: dict) -> None:
-    """Write through a temporary name and rename, so a reader never sees half a file."""
-    path = os.path.abspath(path)
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w", encoding="utf-8") as fh:
-        json.dump(doc, fh, indent=1)
-    os.replace(tmp, path)
-
-
-def render_instance_pass(scene, path: str, labelled) -> str:
-    """Render Cycles' object index from the scene's camera into a 16-bit grey PNG (id / 65535).
+def render_instance_pass(scene, path: str, labelled, furniture, resolution) -> str:
+    """Render Cycles' object index into a 16-bit grey PNG (id / 65535), from the camera and at the
+    resolution the CLI's renders use (see :func:`render.scene_copy`), so its pixels are theirs.
 
     It renders a temporary linked copy of the scene, so the scene's engine, compositor and colour
     settings are never touched; objects that carry no instance id render as 0 for the pass.
     """
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     others = {o: o.pass_index for o in scene.objects if o not in labelled and o.pass_index}
-    copy = scene.copy()
+    with render.scene_copy(scene, resolution, furniture) as copy:
+        _render_ids(copy, path, others)
+    return path
+
+
+def _render_ids(copy, path, others):
+    """Set the copy up for the id pass and render it, with the ``others`` (object -> id) at 0 meanwhile."""
     try:
         for o in others:
             o.pass_index = 0
@@ -123,7 +119,5 @@ def render_instance_pass(scene, path: str, labelled) -> str:
         copy.render.filepath = os.path.abspath(path)
         bpy.ops.render.render(write_still=True, scene=copy.name)
     finally:
-        bpy.data.scenes.remove(copy)
         for o, index in others.items():
             o.pass_index = index
-    return path

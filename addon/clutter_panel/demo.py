@@ -259,16 +259,17 @@ def build_library(scene, name="Clutter Library"):
 # camera and render settings
 
 
-def frame_camera(scene, objects, direction=(0.75, -1.0, 0.8), lens=35.0, margin=1.05):
-    """A camera looking along -direction at the objects, at the least distance that shows them all."""
+def frame_camera(scene, objects, direction=(0.75, -1.0, 0.8), lens=35.0, margin=1.05, new=False):
+    """A camera looking along -direction at the objects, at the least distance that shows them all:
+    the "Clutter Camera" (made if missing), or with ``new`` one of its own, which touches no other."""
     pts = [o.matrix_world @ Vector(c) for o in objects for c in o.bound_box]
     lo = Vector((min(p.x for p in pts), min(p.y for p in pts), min(p.z for p in pts)))
     hi = Vector((max(p.x for p in pts), max(p.y for p in pts), max(p.z for p in pts)))
     centre = (lo + hi) / 2
-    cam_data = bpy.data.cameras.get("Clutter Camera") or bpy.data.cameras.new("Clutter Camera")
+    cam_data = (None if new else bpy.data.cameras.get("Clutter Camera")) or bpy.data.cameras.new("Clutter Camera")
     cam_data.lens = lens
     cam_data.sensor_fit = "AUTO"
-    cam = bpy.data.objects.get("Clutter Camera")
+    cam = None if new else bpy.data.objects.get("Clutter Camera")
     if cam is None:
         cam = bpy.data.objects.new("Clutter Camera", cam_data)
         scene.collection.objects.link(cam)
@@ -291,14 +292,27 @@ def frame_camera(scene, objects, direction=(0.75, -1.0, 0.8), lens=35.0, margin=
     return cam
 
 
+def cycles_can_denoise() -> bool:
+    """Whether Cycles can denoise a CPU render: it needs OpenImageDenoise, which Debian's Blender 3.4
+    is built without, and a render that asks for it then fails ("Build without OpenImageDenoiser")."""
+    try:
+        import _cycles  # Cycles' own module; what its add-on asks to offer the denoiser
+    except ImportError:
+        return False
+    return bool(getattr(_cycles, "with_openimagedenoise", False))
+
+
 def render_settings(scene, resolution=(960, 600), engine="BLENDER_WORKBENCH"):
+    """Render ``scene`` as the demo's pictures are made. Returns the world it made when the scene had
+    none (a scene's own world is used as it is), else None."""
     scene.render.engine = engine
     scene.render.resolution_x, scene.render.resolution_y = resolution
     scene.render.resolution_percentage = 100
     scene.render.image_settings.file_format = "PNG"
-    world = scene.world or bpy.data.worlds.new("Clutter World")
-    scene.world = world
-    world.color = (0.62, 0.64, 0.68)
+    made = None
+    if scene.world is None:
+        made = scene.world = bpy.data.worlds.new("Clutter World")
+        made.color = (0.62, 0.64, 0.68)
     if engine == "BLENDER_WORKBENCH":
         shading = scene.display.shading
         shading.light = "STUDIO"
@@ -309,6 +323,10 @@ def render_settings(scene, resolution=(960, 600), engine="BLENDER_WORKBENCH"):
     elif engine == "CYCLES":
         scene.cycles.samples = 32
         scene.cycles.device = "CPU"
+        scene.cycles.use_denoising = cycles_can_denoise()
+        if scene.cycles.use_denoising:
+            scene.cycles.denoiser = "OPENIMAGEDENOISE"
+    return made
 
 
 def build(scene=None, with_library=True):

@@ -177,12 +177,49 @@ def ensure_x3d_open_shim() -> None:
 
 
 def _import_file(path: str) -> List["bpy.types.Object"]:
-    """Import one model file; return the objects it created."""
-    ext = os.path.splitext(path)[1].lower()
+    """Import one model file; return the objects it created. An importer that fails (or is
+    interrupted) leaves nothing of what it made so far."""
     before = set(bpy.data.objects)
+    images = set(bpy.data.images)
+    try:
+        _run_importer(path, before)
+    except BaseException:
+        for obj in [o for o in bpy.data.objects if o not in before]:
+            _remove_object(obj)
+        raise
+    _relative_images(images)
+    return [o for o in bpy.data.objects if o not in before]
+
+
+def _relative_images(before) -> None:
+    """Give the images an import loaded from files a path relative to the saved .blend, as the glTF
+    importer does, so that saving elsewhere rebases them (an unsaved file's become relative as it
+    is saved): the output links the library's textures, and may move with the library."""
+    if not bpy.data.is_saved:
+        return
+    for image in bpy.data.images:
+        if image not in before and image.source == "FILE" and image.packed_file is None and image.filepath:
+            image.filepath = bpy.path.relpath(bpy.path.abspath(image.filepath))
+
+
+def pack_images(coll) -> int:
+    """Pack the image textures of the materials of ``coll``'s objects into the .blend; returns how
+    many were packed."""
+    images = {node.image for obj in coll.all_objects for slot in obj.material_slots
+              if slot.material is not None and slot.material.node_tree is not None
+              for node in slot.material.node_tree.nodes if node.type == "TEX_IMAGE" and node.image is not None}
+    packed = [im for im in images if im.packed_file is None and im.source == "FILE"]
+    for image in packed:
+        image.pack()
+    return len(packed)
+
+
+def _run_importer(path: str, before) -> None:
+    ext = os.path.splitext(path)[1].lower()
     if ext in (".glb", ".gltf"):
         scene_io.ensure_numpy_bool_shim()
-        bpy.ops.import_scene.gltf(filepath=path)
+        # Linked, not packed (the importer's default): packed, every output would carry a copy.
+        bpy.ops.import_scene.gltf(filepath=path, import_pack_images=False)
     elif ext == ".obj":
         if _operator_exists("wm.obj_import"):
             bpy.ops.wm.obj_import(filepath=path, forward_axis="NEGATIVE_Z", up_axis="Y")
@@ -209,7 +246,6 @@ def _import_file(path: str) -> List["bpy.types.Object"]:
                 bpy.context.scene.collection.objects.link(obj)
     else:
         raise ValueError(f"{path}: not a model file ({', '.join(core_library.MODEL_EXTENSIONS)})")
-    return [o for o in bpy.data.objects if o not in before]
 
 
 def _merge_to_item(name: str, new_objects, coll) -> Optional["bpy.types.Object"]:
@@ -242,10 +278,7 @@ def _merge_to_item(name: str, new_objects, coll) -> Optional["bpy.types.Object"]
         bm.from_mesh(mesh)
         bpy.data.meshes.remove(mesh)
     for obj in new_objects:
-        data = obj.data
-        bpy.data.objects.remove(obj)
-        if isinstance(data, bpy.types.Mesh) and data.users == 0:
-            bpy.data.meshes.remove(data)
+        _remove_object(obj)
     if not len(bm.faces):
         bm.free()
         return None
@@ -324,6 +357,7 @@ def import_folder_steps(folder: str, reuse: bool = True, warnings: Optional[List
     root.hide_viewport = True
     root.hide_render = True
     snap = scene_state.snapshot(scene, view_layer)
+    objects_before = set(bpy.data.objects)
     finished = False
     try:
         def walk(path: str, coll):
@@ -369,6 +403,8 @@ def import_folder_steps(folder: str, reuse: bool = True, warnings: Optional[List
         scene_state.restore(snap, scene, view_layer)
         if not finished:  # an error, or the generator closed by a cancel
             remove_collection_tree(root)
+            for obj in [o for o in bpy.data.objects if o not in objects_before]:
+                _remove_object(obj)  # a file's objects not yet merged into its item
     return root
 
 
@@ -377,8 +413,13 @@ def remove_collection_tree(coll) -> None:
     for child in list(coll.children):
         remove_collection_tree(child)
     for obj in list(coll.objects):
-        data = obj.data
-        bpy.data.objects.remove(obj)
-        if isinstance(data, bpy.types.Mesh) and data.users == 0:
-            bpy.data.meshes.remove(data)
+        _remove_object(obj)
     bpy.data.collections.remove(coll)
+
+
+def _remove_object(obj) -> None:
+    """Delete an object, and its mesh when nothing else uses it."""
+    data = obj.data
+    bpy.data.objects.remove(obj)
+    if isinstance(data, bpy.types.Mesh) and data.users == 0:
+        bpy.data.meshes.remove(data)

@@ -291,6 +291,10 @@ class AugmentJob:
         self.cancelled = False
         self.seconds = 0.0
         self.thread: Optional[threading.Thread] = None
+        # run() sets it as it ends. Thread.join is no witness: a KeyboardInterrupt during join marks
+        # a running thread dead (CPython issue 90882), and a process that then exits while the thread
+        # is still in the native call aborts ("terminate called without an active exception").
+        self._finished = threading.Event()
         self.ctx = None
         self._created_library = None
         self._data_before = None
@@ -345,7 +349,9 @@ class AugmentJob:
             self.cancelled = True
         except BaseException as exc:  # reported on the main thread
             self.error = exc
-        self.seconds = time.perf_counter() - t0
+        finally:
+            self.seconds = time.perf_counter() - t0
+            self._finished.set()
 
     def start(self) -> None:
         self.thread = threading.Thread(target=self.run, name="clutter-augment", daemon=True)
@@ -357,7 +363,7 @@ class AugmentJob:
 
     @property
     def done(self) -> bool:
-        return self.thread is not None and not self.thread.is_alive()
+        return self.thread is not None and self._finished.is_set()
 
     @property
     def importing(self) -> bool:
@@ -382,7 +388,7 @@ class AugmentJob:
 
     def wait(self, timeout: Optional[float] = None) -> None:
         if self.thread is not None:
-            self.thread.join(timeout)
+            self._finished.wait(timeout)
 
     # main thread
     def discard(self) -> None:

@@ -1,7 +1,9 @@
-"""Still renders for the CLI and the README: before, regions, after (Workbench or Cycles)."""
+"""Still renders for the CLI and the README: before, regions, after (Workbench or Cycles), each made
+from a temporary copy of the scene, so that the scene keeps its own render settings."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 
 import bpy
@@ -10,32 +12,50 @@ import numpy as np
 from . import demo, pipeline, preview
 
 
-def render_still(scene, path: str, show_clutter: bool, show_regions: bool) -> str:
-    """Render the scene's camera to ``path``, with the clutter and the region preview shown or not."""
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+@contextlib.contextmanager
+def scene_copy(scene, resolution, furniture):
+    """A temporary linked copy of ``scene`` to render at ``resolution`` (W, H) from the scene's camera
+    or, when it has none, from one of the copy's own that frames ``furniture``. The copy shares the
+    scene's objects, collections and world, so what a render changes on it stays off the scene."""
+    copy = scene.copy()
+    camera = None
+    try:
+        copy.render.resolution_x, copy.render.resolution_y = resolution
+        copy.render.resolution_percentage = 100
+        if copy.camera is None:
+            camera = demo.frame_camera(copy, furniture, new=True)
+        yield copy
+    finally:
+        bpy.data.scenes.remove(copy)
+        if camera is not None:
+            data = camera.data
+            bpy.data.objects.remove(camera)
+            bpy.data.cameras.remove(data)
+
+
+def render_still(scene, path: str, furniture, resolution, engine: str, show_clutter: bool,
+                 show_regions: bool) -> str:
+    """Render the scene to ``path`` with ``engine`` (a render.engine name), the clutter and the region
+    preview shown or not."""
     out = pipeline.output_collection(scene, scene.clutter, create=False)
     saved_out = out.hide_render if out is not None else None
-    shading = scene.display.shading
-    saved_colour = shading.color_type
     saved_prev = preview.set_rendered(show_regions)
-    try:
-        if out is not None:
-            out.hide_render = not show_clutter
-        if show_regions and scene.render.engine == "BLENDER_WORKBENCH":
-            shading.color_type = "VERTEX"  # the preview's colour attribute; furniture shows plain
-        scene.render.filepath = path
-        bpy.ops.render.render(write_still=True)
-    finally:
-        if out is not None:
-            out.hide_render = saved_out
-        preview.set_rendered(saved_prev)
-        shading.color_type = saved_colour
+    with scene_copy(scene, resolution, furniture) as copy:
+        world = demo.render_settings(copy, resolution, engine)
+        try:
+            if out is not None:
+                out.hide_render = not show_clutter
+            if show_regions and engine == "BLENDER_WORKBENCH":
+                copy.display.shading.color_type = "VERTEX"  # the preview's colour attribute; furniture shows plain
+            copy.render.filepath = os.path.abspath(path)
+            bpy.ops.render.render(write_still=True, scene=copy.name)
+        finally:
+            if out is not None:
+                out.hide_render = saved_out
+            preview.set_rendered(saved_prev)
+            if world is not None:
+                bpy.data.worlds.remove(world)
     return path
-
-
-def ensure_camera(scene, furniture) -> None:
-    if scene.camera is None:
-        demo.frame_camera(scene, furniture)
 
 
 def side_by_side(left: str, right: str, path: str) -> str:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 import os
-from typing import Sequence
+from typing import Dict, Sequence
 
 from .settings import Settings, choices
 
@@ -69,6 +69,9 @@ def _add_run_options(p, d: Settings) -> None:
                         f"all, which mean {' '.join(DEMO_ARGV)})")
     p.add_argument("--overwrite", action="store_true",
                    help="allow --output to be the input .blend (default off: the input is never overwritten)")
+    p.add_argument("--pack-textures", action="store_true",
+                   help="pack the library's image textures into --output (default off: the output links them by "
+                        "a path relative to itself, so it stays small and needs the library where it was)")
 
 
 def _add_picture_options(p) -> None:
@@ -190,10 +193,38 @@ def _same_file(a: str, b: str) -> bool:
         return False
 
 
+def outputs(args) -> Dict[str, str]:
+    """Every file the run will write, by what names it: "--report", "--render's after picture"..."""
+    files = {"--output": args.output, "--report": args.report, "--annotations": args.annotations}
+    if args.render:
+        for kind, path in render_paths(args.render).items():
+            if kind != "side_by_side":
+                files[f"--render's {kind} picture"] = path
+        if args.side_by_side:
+            files["--render"] = args.render
+    files["--instance-pass"] = args.instance_pass
+    return {name: path for name, path in files.items() if path}
+
+
+def _check_outputs(args) -> None:
+    """No output is a folder, and no two name the same file (by any path), which would leave the
+    last one written in place of the other."""
+    files = list(outputs(args).items())
+    for i, (name, path) in enumerate(files):
+        if os.path.isdir(path):
+            raise UsageError(f"{name} {path} is a folder; it must name a file")
+        for other, other_path in files[:i]:
+            if _same_file(path, other_path):
+                raise UsageError(f"{name} and {other} name the same file: {path}")
+
+
 def parse(argv: Sequence[str], input_path: str = "") -> argparse.Namespace:
     """Options from the arguments after ``--``; ``input_path`` is the loaded .blend ("" for none)."""
     argv = list(argv) if argv or input_path else list(DEMO_ARGV)
     args = build_parser().parse_args(argv)
+    for name in ("report", "annotations", "instance_pass", "render"):
+        if getattr(args, name) is not None and not getattr(args, name).strip():
+            raise UsageError(f"--{name.replace('_', '-')} must name a file, not {getattr(args, name)!r}")
     if not args.output:
         raise UsageError("--output is required (it may be left out only with no arguments at all, which "
                          "runs the demo into out/)")
@@ -212,6 +243,7 @@ def parse(argv: Sequence[str], input_path: str = "") -> argparse.Namespace:
             raise UsageError(f"--{name.replace('_', '-')} must name a .png file, not {path!r}")
     if args.side_by_side and not args.render:
         raise UsageError("--side-by-side needs --render")
+    _check_outputs(args)
     if args.tags and not os.path.isfile(args.tags):
         raise UsageError(f"--tags file not found: {args.tags}")
     if input_path and not args.library:
