@@ -3,20 +3,25 @@
 from __future__ import annotations
 
 import argparse
+import os
+import signal
 import sys
+import traceback
 from typing import Optional, Sequence
 
 from . import manifest, runner
 
 EXIT_FAILED = 1  # some job failed (the others finished); see the summary
 EXIT_USAGE = 2   # bad arguments or manifest: nothing ran
+EXIT_INTERRUPTED = 130
 
 EPILOG = """\
 examples:
   scripts/batch.sh batch.toml                       # a LocalCluster, one worker per core
   scripts/batch.sh batch.toml --dry-run             # list the jobs and whether each is done
   scripts/batch.sh batch.toml --scheduler tcp://10.0.0.5:8786
-exit codes: 0 every job done (now or before), 1 some job failed, 2 bad arguments or manifest."""
+exit codes: 0 every job done (now or before), 1 some job failed, 2 bad arguments or manifest or a batch
+  refused (nothing ran), 130 stopped by Ctrl-C (the summary says which jobs were done)."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -54,11 +59,42 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         man.blender = args.blender
     if args.dry_run:
         return runner.dry_run(man, sys.stdout)
+    return _in_own_session(lambda: _run(man, args))
+
+
+def _run(man: manifest.Manifest, args) -> int:
     try:
         result = runner.run(man, scheduler=args.scheduler, workers=args.workers)
     except runner.BatchError as exc:
         print(f"batch: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     if result["interrupted"]:
-        return 130
+        return EXIT_INTERRUPTED
     return EXIT_FAILED if result["counts"]["failed"] else 0
+
+
+def _in_own_session(run) -> int:
+    """``run()`` in a child process in a session of its own, and its exit code. A terminal's Ctrl-C
+    goes to its whole foreground process group: the local Dask workers, in it, would die mid-job
+    with tracebacks. In their own session they never see it; this process passes Ctrl-C (and
+    SIGTERM, SIGHUP) on to the child alone, whose runner stops the batch cleanly."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    pid = os.fork()  # one thread so far (the manifest check starts none)
+    if pid == 0:
+        code = 1
+        try:
+            os.setsid()
+            signal.signal(signal.SIGINT, runner.stop)
+            code = run()
+        except BaseException:  # noqa: BLE001 - the child must end in os._exit, having said why
+            traceback.print_exc()
+        finally:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(code)
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, lambda *_: os.kill(pid, signal.SIGINT))
+    _, status = os.waitpid(pid, 0)  # resumed after each handler (PEP 475)
+    code = os.waitstatus_to_exitcode(status)
+    return code if code >= 0 else 128 - code

@@ -14,6 +14,7 @@ import os
 import shutil
 import sys
 import tempfile
+import threading
 import time
 from typing import Any, Dict, List, Optional, TextIO
 
@@ -98,10 +99,26 @@ def _remove_temporaries(output: str) -> int:
     return len(found)
 
 
-def _skipped_row(job: manifest_mod.Job, record: Dict[str, Any], output: str) -> Dict[str, Any]:
+def _recorded_row(job: manifest_mod.Job, record: Dict[str, Any], output: str, outcome: str) -> Dict[str, Any]:
+    """The row of a job found done on disk: before the run (skipped), or when it was stopped (done)."""
     row = {k: record.get(k) for k in summary.COLUMNS}
-    row.update(outcome="skipped", folder=worker.job_dir(output, job.name), error="")
+    row.update(outcome=outcome, folder=worker.job_dir(output, job.name), error="")
     return row
+
+
+_STOP = threading.Event()
+
+
+def stop(*_signal) -> None:
+    """Stop the running batch as Ctrl-C does; the command makes it its SIGINT handler (cli), so that
+    Ctrl-C is taken at one safe point (_ctrl_c), never raised inside Dask. In-process callers that
+    leave SIGINT alone get a KeyboardInterrupt, which stops the batch the same way."""
+    _STOP.set()
+
+
+def _ctrl_c(wait: float) -> bool:
+    """Whether the batch was asked to stop, waiting up to ``wait`` seconds."""
+    return _STOP.wait(wait)
 
 
 def _lost_row(job: manifest_mod.Job, output: str, exc: BaseException) -> Dict[str, Any]:
@@ -131,8 +148,10 @@ def local_cluster(workers: Optional[int] = None):
     """A LocalCluster on 127.0.0.1, one single-threaded worker process per core by default."""
     from distributed import LocalCluster
 
+    # The scheduler's HTTP server listens whatever dashboard_address says (None is port 8787, with a
+    # warning when another cluster has it): a free loopback port instead.
     return LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                        host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
+                        host="127.0.0.1", dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
 
 
 def run(man: manifest_mod.Manifest, scheduler: Optional[str] = None, workers: Optional[int] = None,
@@ -187,17 +206,18 @@ def _run_locked(man, scheduler, workers, client, out) -> Dict[str, Any]:
     for job in man.jobs:
         record = worker.finished(worker.job_dir(man.output, job.name), job.to_dict())
         if record is not None:
-            rows.append(_skipped_row(job, record, man.output))
+            rows.append(_recorded_row(job, record, man.output, "skipped"))
         else:
             todo.append(job)
     progress = Progress(out, len(man.jobs), len(rows))
-    done = failed = 0
     interrupted = False
     futures: Dict[Any, manifest_mod.Job] = {}
     address = scheduler or (client.scheduler.address if client is not None else "local")
     if todo:
         own_cluster = own_client = None
         try:
+            if _ctrl_c(0):  # pressed during the checks
+                raise KeyboardInterrupt
             if client is None:
                 from distributed import Client
 
@@ -206,41 +226,42 @@ def _run_locked(man, scheduler, workers, client, out) -> Dict[str, Any]:
                     own_client = client = Client(own_cluster if own_cluster is not None else scheduler)
                 except OSError as exc:  # a scheduler that does not answer: distributed's TimeoutError is one
                     raise BatchError(f"cannot reach the Dask scheduler {scheduler}: {exc}") from exc
+            if _ctrl_c(0):  # pressed while the cluster started
+                raise KeyboardInterrupt
             _ship_worker_module()
             futures = {client.submit(worker.run_job, job.to_dict(), settings, pure=False,
                                      key=f"clutter-{job.name}-{os.urandom(4).hex()}"): job for job in todo}
             progress.show(0, 0)
             while futures:
-                time.sleep(POLL_SECONDS)
+                if _ctrl_c(POLL_SECONDS):
+                    raise KeyboardInterrupt
                 for fut in [f for f in futures if f.done()]:
-                    job = futures.pop(fut)
-                    try:
-                        row = fut.result()
-                    except Exception as exc:  # noqa: BLE001 - Dask gave up on the task: record it, go on
-                        row = _lost_row(job, man.output, exc)
-                    rows.append(row)
-                    if row["outcome"] == "failed":
-                        failed += 1
-                    else:
-                        done += 1
-                progress.show(done, failed)
+                    rows.append(_collect(fut, futures.pop(fut), man.output))
+                progress.show(*_finished(rows, progress.skipped))
         except KeyboardInterrupt:
             interrupted = True
-            for fut in futures:
-                fut.cancel()
-            reported = {r["name"] for r in rows}
-            for job in todo:
-                if job.name not in reported:
-                    lost = _lost_row(job, man.output, KeyboardInterrupt("interrupted"))
-                    rows.append(dict(lost, outcome="interrupted"))
+            for fut, job in futures.items():
+                if fut.done():  # finished since the last look
+                    rows.append(_collect(fut, job, man.output))
+                else:
+                    fut.cancel()
         finally:
             if own_client is not None:
                 own_client.close()
             if own_cluster is not None:
                 own_cluster.close()
-        if not interrupted:
+        if interrupted:  # with the cluster closed, what is on disk now is final
+            reported = {r["name"] for r in rows}
+            for job in (j for j in todo if j.name not in reported):
+                record = worker.finished(worker.job_dir(man.output, job.name), job.to_dict())
+                if record is not None:  # done, though its result had not come back yet
+                    rows.append(_recorded_row(job, record, man.output, "done"))
+                else:
+                    row = _lost_row(job, man.output, KeyboardInterrupt("stopped by Ctrl-C before it finished"))
+                    rows.append(dict(row, outcome="interrupted"))
+        else:
             _remove_temporaries(man.output)  # attempts cut short by a dead worker: their job ran again
-    progress.show(done, failed, final=True)
+    progress.show(*_finished(rows, progress.skipped), final=True)
     meta = {"manifest": man.path, "output": man.output, "seconds": time.monotonic() - t0,
             "scheduler": address}
     for r in rows:
@@ -249,8 +270,25 @@ def _run_locked(man, scheduler, workers, client, out) -> Dict[str, Any]:
     for r in rows:
         if r["outcome"] == "failed":
             out.write(f"batch: FAILED {r['name']}: {r['error']} (log {r['log']})\n")
+    stopped = summary.counts(rows)["interrupted"]
+    if stopped:
+        out.write(f"batch: interrupted: {stopped} job(s) not finished; run the batch again to go on\n")
     out.write(f"batch: summary {paths['csv']} and {paths['json']}\n")
     return {"counts": summary.counts(rows), "rows": rows, "paths": paths, "interrupted": interrupted}
+
+
+def _collect(fut, job: manifest_mod.Job, output: str) -> Dict[str, Any]:
+    try:
+        return fut.result()
+    except Exception as exc:  # noqa: BLE001 - Dask gave up on the task: record it, go on
+        return _lost_row(job, output, exc)
+
+
+def _finished(rows: List[Dict[str, Any]], skipped: int) -> tuple:
+    """(done, failed) of the jobs run now, the first ``skipped`` rows being those done before: the
+    progress line's counts (a task Dask ran twice comes back skipped, and is done)."""
+    counts = summary.counts(rows)
+    return len(rows) - skipped - counts["failed"] - counts["interrupted"], counts["failed"]
 
 
 def _ship_worker_module() -> None:

@@ -3,9 +3,10 @@
 in a fraction of a second, so the worker's retries, time limit and publishing are tested fast.
 
 FAKE_BLENDER_MODE picks a behaviour: "ok"; "fail-once" (exit 1 on the first attempt of a job,
-counted in FAKE_BLENDER_STATE); "fail" (always exit 1); "usage" (exit 2); "hang" (sleep); "partial"
-(exit 0 having written no annotations). The batch's probe is answered from FAKE_BLENDER_CYCLES
-("0": no Cycles) and FAKE_BLENDER_COLLECTIONS (the collections every scene holds, comma-separated).
+counted in FAKE_BLENDER_STATE); "fail" (always exit 1); "usage" (exit 2); "hang" (sleep); "hang-odd"
+(sleep for odd seeds); "partial" (exit 0 having written no annotations). The batch's probe is
+answered from FAKE_BLENDER_CYCLES ("0": no Cycles) and FAKE_BLENDER_COLLECTIONS (the collections
+every scene holds, comma-separated).
 """
 
 import json
@@ -30,7 +31,7 @@ for i, a in enumerate(args):
         opts[a] = args[i + 1]
 mode = os.environ.get("FAKE_BLENDER_MODE", "ok")
 print("fake blender", " ".join(sys.argv[1:]), flush=True)
-if mode == "hang":
+if mode == "hang" or mode == "hang-odd" and int(opts["--seed"]) % 2:
     time.sleep(60)
 if mode == "fail-once":
     job = os.path.basename(os.path.dirname(opts["--output"])).split(".tmp-")[0]

@@ -3,11 +3,18 @@ arguments or manifests exit 2 with a message."""
 
 from __future__ import annotations
 
+import glob
+import json
 import os
+import re
+import signal
 import subprocess
+import time
 
 import pytest
 from conftest import FAKE_BLENDER, REPO
+
+from clutter_batch import summary
 
 BATCH = os.path.join(REPO, "scripts", "batch.sh")
 
@@ -94,3 +101,33 @@ def test_what_would_fail_every_job_is_refused_first(tmp_path, read_only, toml, e
     assert p.returncode == 2 and p.stderr.count("\n") == 1 and p.stdout == "", p.stdout + p.stderr
     assert p.stderr.startswith("batch: error: ") and message in p.stderr, p.stderr
     assert not (tmp_path / "out").exists() and os.listdir(read_only) == []
+
+
+def test_ctrl_c_stops_cleanly_and_keeps_what_finished(tmp_path):
+    """Ctrl-C as a terminal sends it, to the whole foreground process group, just after one job
+    finished while the other runs: exit 130, no traceback, the finished job done."""
+    (tmp_path / "b.toml").write_text(f'output = "out"\nscenes = ["@demo"]\nseeds = [0, 1]\nretries = 0\n{FAKE}')
+
+    def as_a_terminal_starts_it():  # a shell's background job would ignore SIGINT
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+    p = subprocess.Popen([BATCH, "b.toml", "--workers", "2"], cwd=tmp_path, start_new_session=True,
+                         env=dict(os.environ, FAKE_BLENDER_MODE="hang-odd"), stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, preexec_fn=as_a_terminal_starts_it)
+    deadline = time.monotonic() + 60
+    while not glob.glob(str(tmp_path / "out" / "jobs" / "demo_s0_*")) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    os.killpg(p.pid, signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    assert p.returncode == 130 and "Traceback" not in err, err
+    assert all(line.startswith("batch: ") for line in err.splitlines()), err
+    doc = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert {r["seed"]: r["outcome"] for r in doc["jobs"]} == {0: "done", 1: "interrupted"}
+    assert doc["counts"]["done"] == 1 and doc["counts"]["interrupted"] == 1
+
+
+def test_the_readme_lists_the_outcomes_the_summary_records():
+    with open(os.path.join(REPO, "README.md"), encoding="utf-8") as fh:
+        text = fh.read()
+    listed = re.search(r"list every job: outcome \(([^)]*)\)", text).group(1)
+    assert tuple(re.findall(r"`(\w+)`", listed)) == summary.OUTCOMES
