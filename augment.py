@@ -380,6 +380,7 @@ def _write_results(args, input_path, scene, job, built, t0, outputs, interrupt, 
         if "FINISHED" not in result:
             raise OSError(f"Blender could not save {args.output}")
         interrupt.check()
+        interrupt.restore()  # the run now ends 0: a Ctrl-C would exit 130 with the outputs in place
         outputs.commit()
     except (OSError, RuntimeError) as exc:  # Blender's save raises RuntimeError
         _fail(f"could not write the output: {_reason(exc)}", EXIT_FAILED)

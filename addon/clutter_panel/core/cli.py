@@ -82,10 +82,11 @@ def _add_picture_options(p) -> None:
     p.add_argument("--side-by-side", action="store_true",
                    help="also write before|after as one image at --render (default off)")
     p.add_argument("--engine", choices=("workbench", "cycles"), default="workbench",
-                   help="render engine of --render: workbench (about a second) or cycles (32 samples, CPU) "
-                        "(default workbench)")
+                   help="render engine of --render: workbench (about a second) or cycles (32 samples, CPU, "
+                        "denoised where Blender has OpenImageDenoise) (default workbench)")
     p.add_argument("--resolution", type=int, nargs=2, metavar=("W", "H"), default=(960, 600),
-                   help="size of the --render pictures, in pixels (default 960 600)")
+                   help="size of the --render pictures and the --instance-pass, in pixels; the saved scene keeps "
+                        "its own (default 960 600)")
     p.add_argument("--report", metavar="REPORT.json",
                    help="write the full result as JSON: settings, regions, each item's pose, rejections and timings "
                         "(default: none)")
