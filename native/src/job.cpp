@@ -160,6 +160,12 @@ struct ItemJob {
   Budget budget;
 };
 
+// The warning for an amount beyond what the regions can hold, which is capped there.
+std::string beyondCapacity(const std::string& amount, std::int64_t capacity) {
+  return amount + " is more than the regions can hold (at most " + std::to_string(capacity) +
+         " of this library's items), so " + std::to_string(capacity) + " are placed at most";
+}
+
 // 5a: how much each kept region gets by weight: a count each (capped at what the regions can
 // hold), or with a volume, a volume each.
 void allocateAmounts(JobResult& result, const Library& library, const JobSettings& settings,
@@ -175,9 +181,7 @@ void allocateAmounts(JobResult& result, const Library& library, const JobSetting
     const std::int64_t capacity = holdingCapacity(areas, library, scale, settings.placement.maxPileHeight * scale);
     std::int64_t count = *settings.count;
     if (count > capacity) {
-      result.warnings.push_back("count " + std::to_string(count) + " is more than the regions can hold (at most " +
-                                std::to_string(capacity) + " of this library's items), so " + std::to_string(capacity) +
-                                " are placed at most");
+      result.warnings.push_back(beyondCapacity("count " + std::to_string(count), capacity));
       count = capacity;
     }
     counts = allocateCounts(weights, count);
@@ -192,6 +196,8 @@ std::vector<ItemJob> drawJobs(JobResult& result, const std::vector<SceneObject>&
                               const TagSet& tags, const JobSettings& settings, const ItemScale& scale,
                               const std::vector<std::int64_t>& counts, const std::vector<double>& volumes) {
   std::vector<ItemJob> jobs;
+  std::int64_t capacity = 0;  // with a volume: the regions' own, at which each region's draws are capped
+  bool capped = false;
   for (std::size_t r = 0; r < result.analysis.regions.size(); ++r) {
     const AnalysedRegion& region = result.analysis.regions[r];
     const std::string& object = furniture[region.region.objectIndex].name;
@@ -199,9 +205,19 @@ std::vector<ItemJob> drawJobs(JobResult& result, const std::vector<SceneObject>&
     const ResolvedComposition composition = tags.compositionFor(object, region.region.firstPolygon, library);
     auto fits = [&](int item) { return scale.fitsUnder(item, region.clearance); };
     Random random(deriveSeed(settings.analysis.seed, 0x5EED0000ull + r));
-    const std::vector<Draw> draws =
-        counts.empty() ? drawItemsByVolume(composition, library, volumes[r], random, fits)
-                       : drawItems(composition, library, static_cast<std::size_t>(counts[r]), random, fits);
+    std::vector<Draw> draws = counts.empty()
+                                  ? drawItemsByVolume(composition, library, volumes[r], random, fits)
+                                  : drawItems(composition, library, static_cast<std::size_t>(counts[r]), random, fits);
+    if (counts.empty()) {
+      const double sceneScale = settings.analysis.weighting.sceneScale;
+      const std::int64_t holds =
+          holdingCapacity({region.region.area}, library, sceneScale, settings.placement.maxPileHeight * sceneScale);
+      capacity += holds;
+      if (static_cast<std::int64_t>(draws.size()) > holds) {
+        draws.resize(static_cast<std::size_t>(holds));
+        capped = true;
+      }
+    }
     const std::size_t wanted = counts.empty() ? draws.size() : static_cast<std::size_t>(counts[r]);
     for (std::size_t k = draws.size(); k < wanted; ++k)
       result.rejected.push_back(
@@ -219,6 +235,8 @@ std::vector<ItemJob> drawJobs(JobResult& result, const std::vector<SceneObject>&
           {r, d, budgetFor(n.first / n.second * tag.neatness, settings.minimumBudget, settings.maximumBudget)});
     }
   }
+  if (capped)
+    result.warnings.push_back(beyondCapacity(detail::format("a volume of %g", *settings.volume, 0), capacity));
   return jobs;
 }
 
@@ -291,6 +309,7 @@ class PlacementPass {
     std::size_t k = 0;
     for (; k < rejected.size(); ++k) {
       checkCancelled(context);
+      setProgress(context, static_cast<double>(k) / static_cast<double>(rejected.size()));
       std::optional<ItemJob> job;
       while (!job) {
         std::optional<std::size_t> freest;
@@ -430,7 +449,13 @@ class PlacementPass {
 void settleAndWrite(JobResult& result, PhysicsWorld& world, const std::vector<int>& worldIds, const Library& library,
                     const JobSettings& settings, Context* context) {
   checkCancelled(context);
-  std::vector<int> moved = world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance, context);
+  // Progress from 0.8 to 1: a final settle steps every item, which takes minutes for many thousands.
+  const auto settle = [&](int pass) {
+    constexpr double kFrom = 0.8, kEach = 0.2 / (1 + kFinalPasses);
+    const ProgressSpan span(context, kFrom + pass * kEach, kFrom + (pass + 1) * kEach);
+    return world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance, context);
+  };
+  std::vector<int> moved = settle(0);
   const std::vector<int> unsettledIds = moved;
   std::vector<char> removed(world.itemCount(), 0);  // 1: did not come to rest, 2: turned out of its range
   // A settle may push an item out of its class's yaw range: it is taken out, and the next pass
@@ -450,7 +475,7 @@ void settleAndWrite(JobResult& result, PhysicsWorld& world, const std::vector<in
   };
   bool changed = removeTurned() || !moved.empty();
   for (int pass = 0; pass < kFinalPasses && changed; ++pass) {
-    moved = world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance, context);
+    moved = settle(pass + 1);
     for (int id : moved) {
       world.remove(id);
       removed[static_cast<std::size_t>(id)] = 1;
@@ -530,9 +555,12 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
     const auto itemStart = Clock::now();
     pass.place(j, jobs[j], context);
     result.itemSeconds.push_back(seconds(itemStart));
-    setProgress(context, 0.05 + 0.9 * static_cast<double>(j + 1) / static_cast<double>(jobs.size()));
+    setProgress(context, 0.05 + 0.7 * static_cast<double>(j + 1) / static_cast<double>(jobs.size()));
   }
-  pass.topUp(jobs.size(), context);
+  {
+    const ProgressSpan span(context, 0.75, 0.8);
+    pass.topUp(jobs.size(), context);
+  }
   result.timings["placement"] = seconds(start);
   result.physics = world.stats();
 

@@ -111,6 +111,7 @@ using detail::poseOf;
 using detail::setGeomPose;
 
 constexpr int kItemContacts = 4;
+constexpr int kProgressEvery = 8;  // steps between progress reports of a final settle, which steps every item
 constexpr int kLostEvery = 8;  // steps between asking a settle's `lost` test: it may cost a polygon test
 
 // The world: the furniture's trimeshes, the placed items (the base) and what one settle steps.
@@ -253,7 +254,7 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
   // zero while it goes nowhere, and a speed test then never sees it rest.
   std::pair<int, bool> run(const std::vector<dBodyID>& bodies, int maxSteps, double giveUpBelow = -INFINITY,
                            const Context* context = nullptr, const PhysicsWorld::LostTest& lost = {},
-                           bool* wasLost = nullptr) {
+                           bool* wasLost = nullptr, Context* progress = nullptr) {
     // QuickStep shuffles constraints with ODE's global generator: reseed it, so that a settle
     // depends on its inputs alone, and hold it for the whole settle, so that one running at the
     // same time in another world (another call, another thread) cannot draw from it meanwhile.
@@ -266,6 +267,7 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
     int calm = 0, step = 0;
     for (; step < maxSteps; ++step) {
       checkCancelled(context);  // a step on a fine trimesh can take tens of milliseconds
+      if (progress && step % kProgressEvery == 0) progress->setProgress(static_cast<double>(step) / maxSteps);
       collide();
       // QuickStep, not dWorldStep: the exact LCP fails on the redundant contacts of piles
       // ("LCP internal error") and its garbage lets whole piles sink through furniture.
@@ -463,7 +465,7 @@ std::size_t PhysicsWorld::itemCount() const { return impl_->items.size(); }
 Pose PhysicsWorld::itemPose(int id) const { return poseOf(impl_->items.at(static_cast<std::size_t>(id)).box); }
 const OrientedBox& PhysicsWorld::itemBox(int id) const { return impl_->items.at(static_cast<std::size_t>(id)).box; }
 
-std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, const Context* context) {
+std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, Context* context) {
   Impl& w = *impl_;
   const OdeCall call(w.ode);
   initPhysicsForThread();
@@ -488,7 +490,7 @@ std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, con
   }
   const int steps = std::max(1, static_cast<int>(std::lround(seconds / w.settings.timeStep)));
   try {
-    w.run(bodies, steps, -INFINITY, context);
+    w.run(bodies, steps, -INFINITY, context, {}, nullptr, context);
   } catch (const Cancelled&) {
     dJointGroupEmpty(w.contacts);
     Impl::release(lent, nullptr, bodies);  // the placed items keep their poses from before the settle
@@ -502,6 +504,7 @@ std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, con
     w.move(id, after);
   }
   Impl::release(lent, nullptr, bodies);
+  setProgress(context, 1.0);
   return moved;
 }
 

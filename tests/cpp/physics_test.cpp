@@ -210,6 +210,18 @@ TEST(Physics, AHullSettlesOnAOneTriangleObject) {
   EXPECT_NEAR(r.pose.position.z, 0.515, 0.002) << "it rests on the triangle";
 }
 
+TEST(Physics, FinalSettleReportsItsProgress) {
+  // It steps every placed item at once: with thousands, minutes passed with no progress shown.
+  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
+  freeze(world, flatBox({0.6, 0.3, 0.765}, {0.075, 0.11, 0.015}));
+  Context context;
+  {
+    const ProgressSpan half(&context, 0.0, 0.5);
+    world.finalSettle(0.5, 0.01, &context);
+  }
+  EXPECT_EQ(context.progress(), 0.5) << "the whole of its span";
+}
+
 TEST(Physics, FinalSettleOfAnEmptyWorldMovesNothing) {
   PhysicsWorld world(test::deskScene(), PhysicsSettings{});
   EXPECT_TRUE(world.finalSettle(0.5, 0.01).empty());

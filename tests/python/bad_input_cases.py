@@ -517,6 +517,8 @@ CASES += [
      r"ValueError: fixed item 0 lies 1e\+09 m from the scene's objects; fixed clutter must lie within 1000 m"),
     ("fixed beside the desk", "len(place(fixed=[{'item_path': 'books/novel', 'matrix': moved(2.0)}]).placed)",
      "ok: r == 2"),
+    ("volume beyond capacity", "place(volume=90.0, library=lib_with(carries=False))",
+     r"warning: a volume of 90 is more than the regions can hold \(at most \d+ of this library's items\)"),
     ("yaw_range (720, 740)", "len(place(library=lib_with(yaw_range=(720, 740))).placed)", "ok: r == 2"),
 ]
 

@@ -139,8 +139,8 @@ class PhysicsWorld {
 
   // Steps every placed item as a dynamic body for `seconds`; returns the ids of those that moved
   // more than `tolerance` metres, and leaves all at their final poses. Polls `context` and throws
-  // Cancelled, leaving the items where they were.
-  std::vector<int> finalSettle(double seconds, double tolerance, const Context* context = nullptr);
+  // Cancelled, leaving the items where they were; reports its steps as its progress, 0 to 1.
+  std::vector<int> finalSettle(double seconds, double tolerance, Context* context = nullptr);
 
  private:
   struct Impl;
