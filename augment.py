@@ -96,7 +96,8 @@ class _Outputs:
                 self._make_folders(folder)
                 open(temporary, "w").close()
             except OSError as exc:
-                _fail(f"could not write the output {name} {path}: {_reason(exc)}", EXIT_FAILED)
+                where = f" ({exc.filename})" if exc.filename and exc.filename != temporary else ""
+                _fail(f"could not write the output {name} {path}: {exc.strerror or exc}{where}", EXIT_FAILED)
             self.temporary[final] = temporary
 
     def _make_folders(self, folder):
