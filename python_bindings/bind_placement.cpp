@@ -150,7 +150,7 @@ py::object place(const py::object& objectsArg, const py::object& libraryArg, con
   JobSettings settings;
   setAmount(settings, countArg, volumeArg);
   if (!py::isinstance<py::str>(shapeArg)) throw InvalidInput("collision_shape must be " + choiceList(kCollisionShapes));
-  const std::string shape = shapeArg.cast<std::string>();
+  const std::string shape = toText(shapeArg, "collision_shape");
   const std::vector<SceneObject> objects = toObjects(objectsArg);
   const Library library = toLibrary(libraryArg);
   const TagSet tags = toTags(tagsArg);

@@ -81,13 +81,30 @@ std::vector<Index> toIndices(const py::handle& value, const std::string& what, i
   return out;
 }
 
+std::string toText(const py::handle& value, const std::string& what) {
+  Py_ssize_t size = 0;
+  const char* text = PyUnicode_AsUTF8AndSize(py::str(value).ptr(), &size);
+  if (!text) {
+    PyErr_Clear();
+    throw InvalidInput(what + " " + py::repr(value).cast<std::string>() +
+                       " holds a lone surrogate, which is not text that UTF-8 can hold");
+  }
+  return std::string(text, static_cast<std::size_t>(size));
+}
+
 double toReal(const py::handle& value, const std::string& what) {
   PyObject* v = value.ptr();
   const bool scalar = PyFloat_Check(v) || PyLong_Check(v) ||
                       (PyObject_HasAttrString(v, "__float__") &&
                        (!PyObject_HasAttrString(v, "ndim") || py::getattr(value, "ndim").cast<int>() == 0));
   if (PyBool_Check(v) || PyUnicode_Check(v) || !scalar) throw InvalidInput(what + " must be a number");
-  return py::float_(py::reinterpret_borrow<py::object>(value)).cast<double>();
+  PyObject* real = PyNumber_Float(v);
+  if (!real) {
+    if (!PyErr_ExceptionMatches(PyExc_OverflowError)) throw py::error_already_set();
+    PyErr_Clear();
+    return PyNumber_Check(v) && PyObject_RichCompareBool(v, py::int_(0).ptr(), Py_LT) == 1 ? -INFINITY : INFINITY;
+  }
+  return py::reinterpret_steal<py::float_>(real).cast<double>();
 }
 
 std::vector<double> toDoubles(const py::handle& value, const std::string& what) {
@@ -189,9 +206,9 @@ SceneObject toObject(const py::handle& item, std::size_t index) {
   SceneObject o;
   if (!d.contains("name") || !py::isinstance<py::str>(d["name"]))
     throw InvalidInput("objects[" + std::to_string(index) + "] needs a 'name' string");
-  o.name = d["name"].cast<std::string>();
+  o.name = toText(d["name"], "the name of objects[" + std::to_string(index) + "]");
   for (const auto& kv : d) {
-    const std::string key = py::str(kv.first).cast<std::string>();
+    const std::string key = toText(kv.first, "a key of object '" + o.name + "'");
     if (!kObjectKeys.count(key)) throw InvalidInput("object '" + o.name + "': unknown key '" + key + "'");
   }
   const std::string prefix = "object '" + o.name + "': ";
@@ -233,12 +250,12 @@ std::vector<SceneObject> toObjects(const py::object& objectsArg) {
 AnalysisSettings toAnalysisSettings(const py::kwargs& kwargs) {
   AnalysisSettings s;
   for (const auto& kv : kwargs) {
-    const std::string key = py::str(kv.first).cast<std::string>();
+    const std::string key = toText(kv.first, "a keyword");
     const py::handle v = kv.second;
     auto real = [&] { return toReal(v, key); };
     auto text = [&] {
       if (!py::isinstance<py::str>(v)) throw InvalidInput(key + " must be a string");
-      return v.cast<std::string>();
+      return toText(v, key);
     };
     auto whole = [&] { return static_cast<int>(toWhole(v, key, 0, 1000000000)); };
     if (key == "phi_degrees")
@@ -311,7 +328,7 @@ py::dict asDict(const py::handle& v, const std::string& what) {
 
 void checkKeys(const py::dict& d, const std::set<std::string>& allowed, const std::string& what) {
   for (const auto& kv : d) {
-    const std::string key = py::str(kv.first).cast<std::string>();
+    const std::string key = toText(kv.first, "a key of " + what);
     if (!allowed.count(key)) throw InvalidInput(what + ": unknown key '" + key + "'");
   }
 }
@@ -341,8 +358,8 @@ Composition toComposition(const py::handle& v, const std::string& what) {
   Composition out;
   for (const auto& kv : asDict(v, what)) {
     if (!py::isinstance<py::str>(kv.first)) throw InvalidInput(what + ": class paths must be strings");
-    out.emplace_back(kv.first.cast<std::string>(),
-                     toFinite(kv.second, what + " weight of '" + kv.first.cast<std::string>() + "'"));
+    const std::string path = toText(kv.first, what + " class path");
+    out.emplace_back(path, toFinite(kv.second, what + " weight of '" + path + "'"));
   }
   return out;
 }
@@ -366,7 +383,7 @@ ClassParams toClassParams(const py::dict& d, const std::string& what) {
     params.batchLikelihood = toFinite(d["batch_likelihood"], what + " batch_likelihood");
   if (d.contains("notional_scale")) params.notionalScale = toFinite(d["notional_scale"], what + " notional_scale");
   if (d.contains("facing_axis")) {
-    const std::string axis = py::str(d["facing_axis"]).cast<std::string>();
+    const std::string axis = toText(d["facing_axis"], what + " facing_axis");
     if (!kAxes.count(axis)) throw InvalidInput(what + ": facing_axis must be one of " + kAxisList);
     params.facingAxis = kAxes.at(axis);
   }
@@ -386,7 +403,7 @@ ClassParams toClassParams(const py::dict& d, const std::string& what) {
   if (d.contains("patterns")) {
     const py::dict p = asDict(d["patterns"], what + " patterns");
     for (const auto& kv : p) {
-      const std::string key = py::str(kv.first).cast<std::string>();
+      const std::string key = toText(kv.first, what + " pattern name");
       auto it = kPatternNames.find(key);
       if (it == kPatternNames.end()) throw InvalidInput(what + ": unknown pattern '" + key + "'");
       params.patterns.*(it->second) = toFinite(kv.second, what + " pattern " + key);
@@ -405,7 +422,7 @@ Library toLibrary(const py::handle& value) {
     const py::dict d = asDict(entry, "each library entry");
     if (!d.contains("path") || !py::isinstance<py::str>(d["path"]))
       throw InvalidInput("each library entry needs a 'path' string");
-    const std::string path = d["path"].cast<std::string>();
+    const std::string path = toText(d["path"], "library entry path");
     const std::string what = "library entry '" + path + "'";
     if (d.contains("name"))  // the core never read it; a node is named by its path alone
       throw InvalidInput(what + ": unknown key 'name' (a node's name is the last part of its path)");
@@ -414,6 +431,10 @@ Library toLibrary(const py::handle& value) {
         {"path", "item", "size", "centre_offset", "hull", "mesh_vertices", "mesh_triangles", "edge_weight", "neatness",
          "batch_likelihood", "notional_scale", "facing_axis", "carries", "patterns", "scale_range", "yaw_range"},
         what);
+    // "/mugs" would otherwise be read as "mugs", and "a//b" as a missing class.
+    if (!path.empty() && (path.front() == '/' || path.find("//") != std::string::npos))
+      throw InvalidInput(what +
+                         ": the path has an empty class name (a path is names joined by '/', such as 'mugs/tall')");
     const auto slash = path.rfind('/');
     const std::string parentPath = slash == std::string::npos ? "" : path.substr(0, slash);
     const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
@@ -453,7 +474,7 @@ TagSet toTags(const py::handle& v) {
   if (d.contains("objects"))
     for (const auto& kv : asDict(d["objects"], "tags['objects']")) {
       if (!py::isinstance<py::str>(kv.first)) throw InvalidInput("tags['objects'] keys must be object names (str)");
-      const std::string name = kv.first.cast<std::string>();
+      const std::string name = toText(kv.first, "tags['objects'] key");
       tags.objectTags[name] = toTag(kv.second, "the tag of '" + name + "'");
     }
   if (d.contains("regions")) {
@@ -465,7 +486,7 @@ TagSet toTags(const py::handle& v) {
         throw InvalidInput("a region override needs 'object' and 'polygon'");
       RegionOverride r;
       if (!py::isinstance<py::str>(o["object"])) throw InvalidInput("a region override's object must be a name (str)");
-      r.object = o["object"].cast<std::string>();
+      r.object = toText(o["object"], "a region override's object");
       r.firstPolygon = static_cast<Index>(
           toWhole(o["polygon"], "the polygon of a region override of '" + r.object + "'", 0, kNoIndex - 1));
       const std::string what = "the override of region " + r.object + ":" + std::to_string(r.firstPolygon);
@@ -488,7 +509,7 @@ std::vector<std::pair<Body, SettleResult>> toFixed(const py::handle& value, cons
     checkKeys(d, {"item_path", "matrix"}, what);
     if (!d.contains("item_path") || !py::isinstance<py::str>(d["item_path"]) || !d.contains("matrix"))
       throw InvalidInput(what + " needs an item_path string and a matrix");
-    const std::string path = d["item_path"].cast<std::string>();
+    const std::string path = toText(d["item_path"], what + " item_path");
     what += " ('" + path + "')";
     const std::vector<double> flat = toDoubles(
         py::module_::import("numpy").attr("asarray")(d["matrix"], "float64").attr("ravel")(), what + " matrix");

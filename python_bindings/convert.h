@@ -27,6 +27,8 @@ std::vector<Vec3> toPoints(const py::handle& value, const std::string& what);
 // Any array-like of an integer dtype, of `ndim` dimensions (and `columns` columns when 2-D), to
 // indices in [0, 2^32 - 1).
 std::vector<Index> toIndices(const py::handle& value, const std::string& what, int ndim, int columns = 0);
+// A Python str as UTF-8; one holding a lone surrogate, which UTF-8 cannot encode, raises ValueError.
+std::string toText(const py::handle& value, const std::string& what);
 // A real scalar, Python's or numpy's (0-d); not a bool, a string or an array.
 double toReal(const py::handle& value, const std::string& what);
 // Any array-like of a real dtype, 1-D.
@@ -42,7 +44,7 @@ std::uint64_t toSeed(const py::handle& value, const std::string& what = "seed");
 bool toBool(const py::handle& value, const std::string& what);
 // None or a clutter_native.Context.
 Context* toContext(const py::handle& value);
-// A finite real scalar.
+// A finite real scalar; one too large for a double (10**400) is not finite.
 double toFinite(const py::handle& value, const std::string& what);
 // Three finite reals.
 Vec3 toVec3(const py::handle& value, const std::string& what);

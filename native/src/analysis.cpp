@@ -203,6 +203,57 @@ void measureRegions(std::vector<AnalysedRegion>& all, std::vector<RegionScore>& 
   });
 }
 
+// Where the ray tracer's 32-bit floats resolve a millimetre: beyond 2^14 m from the scene's centre
+// they step 2 mm or more, and at 3e7 m, 4 m, so clutter floats, cuts in or finds no pose.
+constexpr double kRayReach = 16384;  // m
+
+// What the analysis can tell the caller of its input before it runs: objects beyond the ray
+// tracer's reach, and given triangles that leave part of the polygons open (clutter finds no
+// surface there: the triangles are what the rays and the physics see).
+void warnOfInput(const std::vector<SceneObject>& objects, std::vector<std::string>& warnings) {
+  std::size_t beyond = 0;
+  double farthest = 0;
+  const SceneObject* far = nullptr;
+  for (const SceneObject& o : objects) {
+    const Bounds b = o.mesh.bounds();
+    if (b.empty()) continue;
+    double reach = 0;
+    for (int k = 0; k < 3; ++k) reach = std::max({reach, std::fabs(b.min[k]), std::fabs(b.max[k])});
+    if (reach < kRayReach) continue;
+    ++beyond;
+    if (reach > farthest) {
+      farthest = reach;
+      far = &o;
+    }
+  }
+  if (far)
+    warnings.push_back(
+        std::to_string(beyond) + " objects lie beyond " +
+        detail::format("%g m of the scene's centre (the farthest, '", kRayReach, 0) + far->name +
+        detail::format("', %g m out), where the ray tracer resolves only %g m: clutter on them may float, "
+                       "cut in or find no pose",
+                       farthest, std::ldexp(1.0, std::ilogb(farthest) - 23)));
+  for (const SceneObject& o : objects) {
+    const PolygonMesh& m = o.mesh;
+    if (m.triangles.empty()) continue;
+    const auto area = [&](const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * length(cross(b - a, c - a)); };
+    double polygons = 0, triangles = 0;
+    for (std::size_t p = 0; p < m.loopStart.size(); ++p) {
+      Vec3 twice;  // Newell's sum: twice the vector area of a planar polygon
+      for (Index i = 0; i < m.loopTotal[p]; ++i)
+        twice = twice + cross(m.vertices[m.corner(p, i)], m.vertices[m.corner(p, (i + 1) % m.loopTotal[p])]);
+      polygons += 0.5 * length(twice);
+    }
+    for (const Triangle& t : m.triangles) triangles += area(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]);
+    if (triangles < 0.99 * polygons)
+      warnings.push_back(
+          "object '" + o.name +
+          detail::format("': its triangles cover %.0f%% of its polygons' area (%.0f%% left open): clutter "
+                         "finds no surface there",
+                         100 * triangles / polygons, 100 - 100 * triangles / polygons));
+  }
+}
+
 }  // namespace
 
 SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const AnalysisSettings& settings,
@@ -275,6 +326,7 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
       result.dropped.push_back(std::move(all[i]));
     }
   }
+  warnOfInput(objects, result.warnings);
   if (result.regions.empty()) result.warnings.push_back("no region passed the area and visibility thresholds");
   setProgress(context, 1.0);
   return result;

@@ -102,8 +102,8 @@ void initPhysicsForThread() {
 using detail::bodyPose;
 using detail::boxBounds;
 using detail::boxPose;
-using detail::cylinderTurn;
 using detail::expanded;
+using detail::geomPose;
 using detail::makeBody;
 using detail::makeGeom;
 using detail::makeItem;
@@ -112,7 +112,7 @@ using detail::setGeomPose;
 
 constexpr int kItemContacts = 4;
 constexpr int kProgressEvery = 8;  // steps between progress reports of a final settle, which steps every item
-constexpr int kLostEvery = 8;  // steps between asking a settle's `lost` test: it may cost a polygon test
+constexpr int kLostEvery = 8;      // steps between asking a settle's `lost` test: it may cost a polygon test
 
 // The world: the furniture's trimeshes, the placed items (the base) and what one settle steps.
 struct PhysicsWorld::Impl : detail::PlacedItems {
@@ -158,7 +158,7 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
   // Lends placed item `id`'s geom to `space`, posed where the item is.
   dGeomID lend(int id, dSpaceID space) {
     Item& item = items[static_cast<std::size_t>(id)];
-    setGeomPose(item.geom, {item.box.centre, item.box.rotation * cylinderTurn(item)});
+    setGeomPose(item.geom, geomPose(item));
     dSpaceAdd(space, item.geom);
     return item.geom;
   }
@@ -453,7 +453,7 @@ double PhysicsWorld::contactDepth(int id, const Vec3& offset) {
   for (int other : w.near(expanded(boxBounds(shifted.box), 0.01))) {
     if (other == id) continue;
     const Impl::Item& o = w.items[static_cast<std::size_t>(other)];
-    setGeomPose(o.geom, {o.box.centre, o.box.rotation * cylinderTurn(o)});
+    setGeomPose(o.geom, geomPose(o));
     touch(o.geom);
   }
   dGeomDestroy(probe);

@@ -54,12 +54,29 @@ PlacedItem makeItem(const Body& body, const Pose& at, CollisionShape shape) {
   if (item.kind == ColliderKind::Hull && body.hull.size() < 4) item.kind = ColliderKind::Box;
   if (item.kind == ColliderKind::Hull) {
     const ConvexHull hull = convexHull(body.hull);
-    for (const Vec3& v : hull.vertices) item.points.insert(item.points.end(), {v.x, v.y, v.z});
+    std::vector<Vec3> normals;
+    bool centreInside = true;
     for (const auto& t : hull.triangles) {
-      const Vec3 &a = hull.vertices[static_cast<std::size_t>(t[0])], &b = hull.vertices[static_cast<std::size_t>(t[1])],
-                 &c = hull.vertices[static_cast<std::size_t>(t[2])];
-      const Vec3 n = normalized(cross(b - a, c - a));
-      item.planes.insert(item.planes.end(), {n.x, n.y, n.z, dot(n, a)});
+      const Vec3& a = hull.vertices[static_cast<std::size_t>(t[0])];
+      normals.push_back(normalized(
+          cross(hull.vertices[static_cast<std::size_t>(t[1])] - a, hull.vertices[static_cast<std::size_t>(t[2])] - a)));
+      centreInside &= dot(normals.back(), a) > 0;
+    }
+    // ODE's convex geom wants its origin inside (it warns on stdout for each face otherwise, and
+    // libccd starts from it): a hull that does not hold the box's centre gets its vertices' mean.
+    if (!centreInside) {
+      for (const Vec3& v : hull.vertices) item.geomOrigin = item.geomOrigin + v;
+      item.geomOrigin = item.geomOrigin * (1.0 / static_cast<double>(hull.vertices.size()));
+    }
+    for (const Vec3& v : hull.vertices) {
+      const Vec3 p = v - item.geomOrigin;
+      item.points.insert(item.points.end(), {p.x, p.y, p.z});
+    }
+    for (std::size_t k = 0; k < hull.triangles.size(); ++k) {
+      const auto& t = hull.triangles[k];
+      const Vec3& n = normals[k];
+      item.planes.insert(item.planes.end(),
+                         {n.x, n.y, n.z, dot(n, hull.vertices[static_cast<std::size_t>(t[0])] - item.geomOrigin)});
       item.polygons.insert(item.polygons.end(),
                            {3u, static_cast<unsigned>(t[0]), static_cast<unsigned>(t[1]), static_cast<unsigned>(t[2])});
     }
@@ -70,6 +87,10 @@ PlacedItem makeItem(const Body& body, const Pose& at, CollisionShape shape) {
 Quat cylinderTurn(const PlacedItem& item) {
   if (item.kind != ColliderKind::Cylinder || item.collider.axis == 2) return {};
   return item.collider.axis == 0 ? Quat::fromAxisAngle({0, 1, 0}, M_PI / 2) : Quat::fromAxisAngle({1, 0, 0}, -M_PI / 2);
+}
+
+Pose geomPose(const PlacedItem& item) {
+  return {item.box.centre + item.box.rotation.rotate(item.geomOrigin), item.box.rotation * cylinderTurn(item)};
 }
 
 dGeomID makeGeom(const PlacedItem& item, dSpaceID space) {
@@ -84,7 +105,7 @@ dGeomID makeGeom(const PlacedItem& item, dSpaceID space) {
     g = dCreateBox(space, 2 * h.x, 2 * h.y, 2 * h.z);
   }
   dGeomSetData(g, const_cast<PlacedItem*>(&item));
-  setGeomPose(g, {item.box.centre, item.box.rotation * cylinderTurn(item)});
+  setGeomPose(g, geomPose(item));
   return g;
 }
 
@@ -100,7 +121,7 @@ dBodyID makeBody(dWorldID world, const PhysicsSettings& settings, dGeomID g, con
   const Quat turn = cylinderTurn(item);
   dQuaternion q{turn.w, turn.x, turn.y, turn.z};
   dGeomSetOffsetQuaternion(g, q);
-  const Vec3 back = item.collider.massCentre * -1.0;
+  const Vec3 back = item.geomOrigin - item.collider.massCentre;
   dGeomSetOffsetPosition(g, back.x, back.y, back.z);
   return b;
 }

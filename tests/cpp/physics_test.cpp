@@ -222,6 +222,22 @@ TEST(Physics, FinalSettleReportsItsProgress) {
   EXPECT_EQ(context.progress(), 0.5) << "the whole of its span";
 }
 
+TEST(Physics, AHullAwayFromItsBoxCentreMakesODEPrintNothing) {
+  // ODE checks each face of a convex against the geom's origin and prints a warning on stdout for
+  // each that does not face away from it: 3,000 lines a call for a hull that missed its box centre.
+  PhysicsSettings hulls;
+  hulls.shape = CollisionShape::ConvexHull;
+  PhysicsWorld world(test::deskScene(), hulls);
+  Body b = flatBox({0.6, 0.3, 0.75 + 0.05 + 0.001}, {0.075, 0.11, 0.05});
+  b.hull = test::chamferedBox({0.15, 0.22, 0.03}, {0, 0, 0.035});  // all above the box's centre
+  testing::internal::CaptureStdout();
+  const SettleResult r = world.settle(b);
+  const std::string printed = testing::internal::GetCapturedStdout();
+  EXPECT_EQ(printed, "");
+  EXPECT_TRUE(r.rested) << r.steps << " steps";
+  EXPECT_NEAR(r.pose.position.z, 0.75 - 0.02, 0.002) << "the hull's bottom, 2 cm above the box's centre, rests on it";
+}
+
 TEST(Physics, FinalSettleOfAnEmptyWorldMovesNothing) {
   PhysicsWorld world(test::deskScene(), PhysicsSettings{});
   EXPECT_TRUE(world.finalSettle(0.5, 0.01).empty());

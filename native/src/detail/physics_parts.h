@@ -54,7 +54,8 @@ struct PlacedItem {
   Bounds bounds;
   ColliderKind kind = ColliderKind::Box;
   Collider collider;
-  std::vector<dReal> planes, points;  // convex hull data, when the shape is a hull
+  std::vector<dReal> planes, points;  // convex hull data, when the shape is a hull, about geomOrigin
+  Vec3 geomOrigin;                    // of the geom's frame, in the box's (see makeItem)
   std::vector<unsigned> polygons;
   std::array<bool, 6> carriesByFace{true, true, true, true, true, true};
   bool carries = true;  // in its pose: whether its side up carries
@@ -70,6 +71,8 @@ void poseItem(PlacedItem& item, const Pose& pose);
 PlacedItem makeItem(const Body& body, const Pose& at, CollisionShape shape);
 // ODE's cylinder lies along its local Z: this turns Z onto the item's round axis.
 Quat cylinderTurn(const PlacedItem& item);
+// Where an item's geom lies when the item is at its box's pose.
+Pose geomPose(const PlacedItem& item);
 // A fresh geom for an item, posed, in `space` (or none). Its data points at the item, which
 // outlives the geom, for hullManifold and for what supports a candidate.
 dGeomID makeGeom(const PlacedItem& item, dSpaceID space);
