@@ -163,7 +163,7 @@ def run(man: manifest_mod.Manifest, scheduler: Optional[str] = None, workers: Op
             raise BatchError(f"Blender not found: {man.blender!r} (set blender in the manifest or --blender)")
         if not os.path.isfile(man.augment):
             raise BatchError(f"augment.py not found: {man.augment}")
-    _refuse_what_cannot_render(man)
+        _refuse_what_cannot_render(man, lambda scenes: probe.look(man.blender, scenes))
     lock = _lock(man.output)
     try:
         return _run_locked(man, scheduler, workers, client, out)
@@ -171,16 +171,15 @@ def run(man: manifest_mod.Manifest, scheduler: Optional[str] = None, workers: Op
         lock.close()
 
 
-def _refuse_what_cannot_render(man: manifest_mod.Manifest) -> None:
+def _refuse_what_cannot_render(man: manifest_mod.Manifest, look) -> None:
     """Cycles asked of a Blender without it, or a library collection a scene lacks, would fail every
-    job: one look at Blender finds them first. Skipped where this machine has no such Blender (a
-    cluster's workers may have theirs)."""
-    scenes = sorted({j.scene for j in man.jobs if j.scene and os.path.isfile(j.scene)})
-    needs_scenes = man.collection is not None and scenes
-    if not (man.cycles or needs_scenes) or shutil.which(man.blender) is None:
+    job: one look at Blender (``look(scenes)``, where the jobs run) finds them first."""
+    scenes = sorted({j.scene for j in man.jobs if j.scene})
+    needs_scenes = man.collection is not None and bool(scenes)
+    if not (man.cycles or needs_scenes):
         return
     try:
-        found = probe.look(man.blender, scenes if needs_scenes else [])
+        found = look(scenes if needs_scenes else [])
     except probe.ProbeError as exc:
         raise BatchError(str(exc)) from exc
     if man.cycles and not found["cycles"]:
@@ -229,6 +228,8 @@ def _run_locked(man, scheduler, workers, client, out) -> Dict[str, Any]:
             if _ctrl_c(0):  # pressed while the cluster started
                 raise KeyboardInterrupt
             _ship_worker_module()
+            if own_cluster is None:  # a cluster's Blender is its workers': look there
+                _refuse_what_cannot_render(man, lambda scenes: _look_on(client, man.blender, scenes))
             futures = {client.submit(worker.run_job, job.to_dict(), settings, pure=False,
                                      key=f"clutter-{job.name}-{os.urandom(4).hex()}"): job for job in todo}
             progress.show(0, 0)
@@ -277,6 +278,13 @@ def _run_locked(man, scheduler, workers, client, out) -> Dict[str, Any]:
     return {"counts": summary.counts(rows), "rows": rows, "paths": paths, "interrupted": interrupted}
 
 
+def _look_on(client, blender: str, scenes: List[str]) -> Dict[str, Any]:
+    try:
+        return client.submit(probe.look, blender, scenes, pure=False).result()
+    except Exception as exc:  # noqa: BLE001 - ProbeError comes back as a class rebuilt from its code
+        raise BatchError(f"on the cluster: {exc}") from exc
+
+
 def _collect(fut, job: manifest_mod.Job, output: str) -> Dict[str, Any]:
     try:
         return fut.result()
@@ -292,7 +300,9 @@ def _finished(rows: List[Dict[str, Any]], skipped: int) -> tuple:
 
 
 def _ship_worker_module() -> None:
-    """Send the worker module's code with each task, so a cluster needs no copy of this package."""
+    """Send the worker's and the probe's code with each task, so a cluster needs no copy of this
+    package."""
     import cloudpickle
 
     cloudpickle.register_pickle_by_value(worker)
+    cloudpickle.register_pickle_by_value(probe)

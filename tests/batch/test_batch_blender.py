@@ -14,7 +14,7 @@ import threading
 import time
 
 import pytest
-from conftest import HERE, REPO
+from conftest import FAKE_BLENDER, HERE, REPO
 
 from clutter_batch import manifest, probe, runner, worker
 from clutter_panel.core import annotations as core
@@ -189,6 +189,20 @@ def test_the_first_look_finds_cycles_and_each_scenes_collections(tmp_path, blend
     found = probe.look(blender, [str(room_scene), missing])
     assert found["cycles"] is True
     assert "Clutter Library" in found["collections"][str(room_scene)] and found["collections"][missing] is None
+
+
+def test_on_a_cluster_the_first_look_is_taken_by_a_worker(tmp_path, cluster_client):
+    """The workers' Blender is the one that renders: a cluster whose Blender lacks Cycles is refused
+    before any job, though the submitting machine's has it (the stand-in, without Cycles only when
+    a Dask worker process runs it)."""
+    no_cycles = tmp_path / "blender"
+    no_cycles.write_text("#!/bin/sh\ngrep -q spawn_main /proc/$PPID/cmdline && export FAKE_BLENDER_CYCLES=0\n"
+                         f"exec {FAKE_BLENDER} \"$@\"\n")
+    no_cycles.chmod(0o755)
+    man = demo_manifest(tmp_path, str(no_cycles))
+    with pytest.raises(runner.BatchError, match="blender.* has no Cycles"):
+        runner.run(man, client=cluster_client, out=io.StringIO())
+    assert os.listdir(os.path.join(man.output, "jobs")) == []
 
 
 def test_a_missing_scene_fails_while_the_others_finish(tmp_path, blender, room_scene):
