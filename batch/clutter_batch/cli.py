@@ -40,6 +40,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:  # before the batch started (see _in_own_session): nothing ran
+        return EXIT_INTERRUPTED
+
+
+def _main(argv: Optional[Sequence[str]]) -> int:
     args = build_parser().parse_args(argv)
     if args.workers is not None and args.workers < 1:
         print("batch: error: --workers must be at least 1", file=sys.stderr)
@@ -80,12 +87,15 @@ def _in_own_session(run) -> int:
     SIGTERM, SIGHUP) on to the child alone, whose runner stops the batch cleanly."""
     sys.stdout.flush()
     sys.stderr.flush()
+    forwarded = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+    signal.pthread_sigmask(signal.SIG_BLOCK, forwarded)  # held until each side has its handlers
     pid = os.fork()  # one thread so far (the manifest check starts none)
     if pid == 0:
         code = 1
         try:
             os.setsid()
             signal.signal(signal.SIGINT, runner.stop)
+            signal.pthread_sigmask(signal.SIG_UNBLOCK, forwarded)
             code = run()
         except BaseException:  # noqa: BLE001 - the child must end in os._exit, having said why
             traceback.print_exc()
@@ -93,8 +103,9 @@ def _in_own_session(run) -> int:
             sys.stdout.flush()
             sys.stderr.flush()
             os._exit(code)
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+    for sig in forwarded:
         signal.signal(sig, lambda *_: os.kill(pid, signal.SIGINT))
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, forwarded)
     _, status = os.waitpid(pid, 0)  # resumed after each handler (PEP 475)
     code = os.waitstatus_to_exitcode(status)
     return code if code >= 0 else 128 - code
