@@ -52,6 +52,9 @@ constexpr int kFullAfter = 3;          // items in a row with no pose before a r
 constexpr int kFinalPasses = 2;        // settles after the first final settle
 constexpr int kFitSamples = 64;        // points that find a region's widest inscribed circle
 constexpr std::size_t kFallbacks = 4;  // other regions an item may go to (see the placement loop)
+// Where each stage's progress ends. The final settle's share is small, since on a few hundred items
+// it takes a moment and a pass it skips jumps to its end; on many thousands it reports its steps.
+constexpr double kAnalysisDone = 0.05, kPlacementDone = 0.9, kTopUpDone = 0.92;
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 std::array<double, 16> originMatrix(const Pose& pose, const Vec3& centreOffset, double scale) {
@@ -449,10 +452,9 @@ class PlacementPass {
 void settleAndWrite(JobResult& result, PhysicsWorld& world, const std::vector<int>& worldIds, const Library& library,
                     const JobSettings& settings, Context* context) {
   checkCancelled(context);
-  // Progress from 0.8 to 1: a final settle steps every item, which takes minutes for many thousands.
   const auto settle = [&](int pass) {
-    constexpr double kFrom = 0.8, kEach = 0.2 / (1 + kFinalPasses);
-    const ProgressSpan span(context, kFrom + pass * kEach, kFrom + (pass + 1) * kEach);
+    constexpr double kEach = (1 - kTopUpDone) / (1 + kFinalPasses);
+    const ProgressSpan span(context, kTopUpDone + pass * kEach, kTopUpDone + (pass + 1) * kEach);
     return world.finalSettle(settings.finalSettleSeconds, settings.finalTolerance, context);
   };
   std::vector<int> moved = settle(0);
@@ -523,11 +525,11 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
   // 1-4: regions and weights, then the tags' attraction and overrides (once, as Find Regions).
   auto start = Clock::now();
   {
-    const ProgressSpan first(context, 0.0, 0.05);  // the analysis reports its own 0 to 1
+    const ProgressSpan first(context, 0.0, kAnalysisDone);  // the analysis reports its own 0 to 1
     result.analysis = analyseInNotionalUnits(furniture, tags, &library, settings.analysis, result.warnings, context);
   }
   result.timings["regions"] = seconds(start);
-  setProgress(context, 0.05);
+  setProgress(context, kAnalysisDone);
 
   // 5: allocation, then draws and batches per region.
   start = Clock::now();
@@ -555,10 +557,11 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
     const auto itemStart = Clock::now();
     pass.place(j, jobs[j], context);
     result.itemSeconds.push_back(seconds(itemStart));
-    setProgress(context, 0.05 + 0.7 * static_cast<double>(j + 1) / static_cast<double>(jobs.size()));
+    setProgress(context, kAnalysisDone + (kPlacementDone - kAnalysisDone) * static_cast<double>(j + 1) /
+                             static_cast<double>(jobs.size()));
   }
   {
-    const ProgressSpan span(context, 0.75, 0.8);
+    const ProgressSpan span(context, kPlacementDone, kTopUpDone);
     pass.topUp(jobs.size(), context);
   }
   result.timings["placement"] = seconds(start);
