@@ -558,7 +558,7 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
     pass.place(j, jobs[j], context);
     result.itemSeconds.push_back(seconds(itemStart));
     setProgress(context, kAnalysisDone + (kPlacementDone - kAnalysisDone) * static_cast<double>(j + 1) /
-                             static_cast<double>(jobs.size()));
+                                             static_cast<double>(jobs.size()));
   }
   {
     const ProgressSpan span(context, kPlacementDone, kTopUpDone);
