@@ -74,11 +74,11 @@ Bounds hemisphereBounds(HemisphereMode mode, const Region& region, const std::ve
   return scene;
 }
 
-void addToRays(RayScene& rays, const SceneObject& o) {
+void addToRays(RayScene& rays, const SceneObject& o, const Context* context) {
   if (o.mesh.triangles.empty())
-    rays.addMesh(o.mesh.vertices, triangulate(o.mesh));
+    rays.addMesh(o.mesh.vertices, triangulate(o.mesh, context), context);
   else
-    rays.addMesh(o.mesh.vertices, o.mesh.triangles);  // not through ?:, which would copy them
+    rays.addMesh(o.mesh.vertices, o.mesh.triangles, context);  // not through ?:, which would copy them
 }
 
 // The shells' floor: their highest region no higher than the lowest furniture, else the scene's
@@ -297,13 +297,13 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
   // One ray scene of ALL geometry, so that one object can hide another's regions, for clearance
   // and later queries. Visibility leaves the room shells out, so that a room changes no verdict.
   auto scene = std::make_shared<RayScene>();
-  for (const SceneObject& o : objects) addToRays(*scene, o);
+  for (const SceneObject& o : objects) addToRays(*scene, o, context);
   scene->commit(context);
   std::shared_ptr<RayScene> seen = scene;
   if (std::find(shell.begin(), shell.end(), true) != shell.end()) {
     seen = std::make_shared<RayScene>();
     for (std::size_t i = 0; i < objects.size(); ++i)
-      if (!shell[i]) addToRays(*seen, objects[i]);
+      if (!shell[i]) addToRays(*seen, objects[i], context);
     seen->commit(context);
   }
   checkCancelled(context);

@@ -425,8 +425,11 @@ EdgeMesh::EdgeMesh(const PolygonMesh& mesh, double relativeWeldTolerance, const 
   for (std::size_t e = 0; e < counts.size(); ++e) edgeOffset_[e + 1] = edgeOffset_[e] + counts[e];
   edgeHalfEdges_.resize(edgeOffset_.back());
   std::vector<Index> fill(edgeOffset_.begin(), edgeOffset_.end() - 1);
-  for (Index h = 0; h < total; ++h)
+  CancelPoll poll(context);
+  for (Index h = 0; h < total; ++h) {
+    poll();
     if (halfEdgeEdge_[h] != kNoIndex) edgeHalfEdges_[fill[halfEdgeEdge_[h]]++] = h;
+  }
 }
 
 }  // namespace clutter

@@ -13,10 +13,12 @@ namespace {
 // (by area projected on XY) first.
 std::vector<std::vector<Vec3>> boundaryLoops(const PolygonMesh& mesh, const EdgeMesh& edges,
                                              const std::vector<Index>& polygons, const std::vector<int>& regionOfFace,
-                                             int region) {
+                                             int region, const Context* context) {
   std::vector<Index> boundary;
+  CancelPoll poll(context);
   for (Index p : polygons)
     for (Index h = edges.firstHalfEdge(p); h < edges.faceEnd(p); ++h) {
+      poll();
       const Index e = edges.halfEdgeEdge(h);
       if (e == kNoIndex) continue;
       int inRegion = 0;
@@ -116,10 +118,15 @@ std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, 
         }
       }
     }
-    std::sort(region.polygons.begin(), region.polygons.end());
+    CancelPoll poll(context);  // a region may hold millions of polygons
+    std::sort(region.polygons.begin(), region.polygons.end(), [&](Index a, Index b) {
+      poll();
+      return a < b;
+    });
     region.firstPolygon = region.polygons.front();
     Vec3 normalSum, centroidSum;
     for (Index p : region.polygons) {
+      poll();
       const double a = 0.5 * length(newell[p]);
       region.area += a;
       normalSum += newell[p];
@@ -133,7 +140,8 @@ std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, 
   }
   for (std::size_t r = 0; r < regions.size(); ++r) {
     if (r % 1024 == 0) checkCancelled(context);
-    regions[r].boundaryLoops = boundaryLoops(mesh, edges, regions[r].polygons, regionOfFace, static_cast<int>(r));
+    regions[r].boundaryLoops =
+        boundaryLoops(mesh, edges, regions[r].polygons, regionOfFace, static_cast<int>(r), context);
   }
   return regions;
 }
@@ -170,11 +178,14 @@ RegionSampler::RegionSampler(const PolygonMesh& mesh, const Region& region, cons
   alias_.resize(n);
   std::vector<double> scaled(n);
   std::vector<Index> small, large;
+  CancelPoll poll(context);
   for (std::size_t i = 0; i < n; ++i) {
+    poll();
     scaled[i] = areas[i] * static_cast<double>(n) / area_;
     (scaled[i] < 1.0 ? small : large).push_back(static_cast<Index>(i));
   }
   while (!small.empty() && !large.empty()) {
+    poll();
     const Index s = small.back(), l = large.back();
     small.pop_back();
     alias_[s] = {static_cast<float>(scaled[s]), l};

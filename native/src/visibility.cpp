@@ -67,7 +67,8 @@ RayScene::~RayScene() {
   if (impl_->device) rtcReleaseDevice(impl_->device);
 }
 
-void RayScene::addMesh(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles) {
+void RayScene::addMesh(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles,
+                       const Context* context) {
   if (triangles.empty()) return;
   RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
@@ -79,14 +80,18 @@ void RayScene::addMesh(const std::vector<Vec3>& vertices, const std::vector<Tria
     impl_->check("allocating Embree buffers");
     throw Error("allocating Embree buffers failed");
   }
+  CancelPoll poll(context);
   for (std::size_t i = 0; i < vertices.size(); ++i) {
+    poll();
     v[3 * i] = static_cast<float>(vertices[i].x);
     v[3 * i + 1] = static_cast<float>(vertices[i].y);
     v[3 * i + 2] = static_cast<float>(vertices[i].z);
     impl_->bounds.extend(vertices[i]);
   }
-  for (std::size_t i = 0; i < triangles.size(); ++i)
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    poll();
     for (int k = 0; k < 3; ++k) t[3 * i + k] = triangles[i][k];
+  }
   rtcCommitGeometry(geometry);
   rtcAttachGeometry(impl_->scene, geometry);
   rtcReleaseGeometry(geometry);

@@ -24,7 +24,8 @@ for path in (os.path.join(os.path.dirname(os.path.dirname(HERE)), "addon", "clut
         sys.path.insert(0, path)
 
 import clutter_native as cn  # noqa: E402
-from clutter_meshes import box, polygons  # noqa: E402
+from cancel_check import cancel_during  # noqa: E402
+from clutter_meshes import box, grid, polygons  # noqa: E402
 
 LATENCY = 0.1  # seconds from cancel() to Cancelled in the caller
 MOMENTS = 20
@@ -144,6 +145,17 @@ def test_a_cancel_at_any_moment_is_honoured_within_100_ms(scenario):
     fresh = subprocess.run([sys.executable, __file__, scenario], capture_output=True, text=True, timeout=300)
     assert fresh.returncode == 0, fresh.stderr
     assert here == fresh.stdout.strip()
+
+
+@pytest.mark.threads
+def test_a_cancel_as_two_million_polygons_go_to_the_ray_tracer_is_honoured_within_100_ms():
+    # Region finding ends at progress 0.3; the polygons are then triangulated for the rays, which
+    # polled nothing: 0.5 s on 2.56M quads (issue 22), as a region's sort and sums had before.
+    top = grid(1400, name="top", z=0.75, size=1.2)  # 1.96M quads
+    run = cancel_during(lambda ctx: cn.analyse_scene([top], visibility_rays=8, clearance_rays=4, threads=2,
+                                                     context=ctx), at_progress=0.3)
+    assert run.outcome == "cancelled"
+    assert run.latency < LATENCY, f"{1000 * run.latency:.0f} ms, {run.into:.2f} s into the call at {run.progress}"
 
 
 if __name__ == "__main__":

@@ -34,13 +34,28 @@ class Context {
   double from_ = 0.0, span_ = 1.0;
 };
 
-// How many elements a long loop handles between two polls of the cancel flag.
-constexpr unsigned kCancelPollInterval = 1u << 16;
+// How many elements a long loop handles between two polls of the cancel flag: a poll is one
+// relaxed load, and 2^16 welded vertices took 30 ms on a 5M-triangle scene.
+constexpr unsigned kCancelPollInterval = 1u << 12;
 
 // Lets the core take an optional context without null checks everywhere.
 inline void checkCancelled(const Context* ctx) {
   if (ctx) ctx->checkCancelled();
 }
+
+// Polls the cancel flag once every kCancelPollInterval calls, for a loop of cheap steps (or a
+// sort's comparisons) over millions of elements.
+class CancelPoll {
+ public:
+  explicit CancelPoll(const Context* context) : context_(context) {}
+  void operator()() {
+    if (++steps_ % kCancelPollInterval == 0) checkCancelled(context_);
+  }
+
+ private:
+  const Context* context_;
+  unsigned steps_ = 0;
+};
 inline void setProgress(Context* ctx, double fraction) {
   if (ctx) ctx->setProgress(fraction);
 }

@@ -26,7 +26,8 @@ class RayScene {
   RayScene(const RayScene&) = delete;
   RayScene& operator=(const RayScene&) = delete;
 
-  void addMesh(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles);
+  void addMesh(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles,
+               const Context* context = nullptr);
   // Builds the BVH; throws Error on an Embree failure, and Cancelled (polled during the build)
   // when the context is cancelled.
   void commit(const Context* context = nullptr);
