@@ -117,7 +117,9 @@ def analyse_scene(
       loop_start  (P,) integer, first loop of each polygon
       loop_total  (P,) integer, corner count of each polygon (>= 3)
       loops       (L,) integer, vertex index of each loop
-      triangles   optional (T, 3) integer vertex indices; else triangulated
+      triangles   optional (T, 3) integer vertex indices; else triangulated. What
+                  the rays and the physics see: triangles that leave part of
+                  the polygons open get a warning
       attraction  optional real number >= 0: 1 (the default) for furniture, 0 for
                   an obstacle, which blocks rays but has no regions; a tag's F_A
                   multiplies it
@@ -245,14 +247,16 @@ def place_clutter(
       scale_range optional (low, high), both > 0: each placement of an item
                   is scaled by a factor drawn uniformly in it (from the seed)
       yaw_range   optional (low, high) degrees about world up, at most 360
-                  wide: the search turns items only within it
+                  wide, any turn of them ((720, 740) is (0, 20)): the search
+                  turns items only within it, and an item a settle turns out
+                  of it is not placed
     tags: {"default": TAG, "objects": {name: TAG}, "regions": [OVERRIDE]}
       TAG         {"composition": {class path: weight}, "attraction": float,
                    "neatness": float}
       OVERRIDE    {"object": str, "polygon": int, "enabled": bool,
                    "composition": {...}, "weight_scale": float}
-    Exactly one of count (a whole number in [0, 1000000]; beyond what the regions can hold it
-    is capped, with a warning) and volume. seed is a whole number in [0, 2**64) and context a
+    Exactly one of count (a whole number in [0, 1000000]) and volume; beyond what the regions
+    can hold either is capped, with a warning. seed is a whole number in [0, 2**64) and context a
     Context or None; any other value raises ValueError naming it. A tag or region override
     that matches no object or region gets a warning. population and generations are the
     (minimum, maximum) budget, interpolated by each batch's neatness.
@@ -265,7 +269,7 @@ def place_clutter(
       at a matrix as placed[i].matrix gives it: a rotation times a uniform scale, then the
       origin), in the physics world as placed clutter before anything is placed, and never in
       the result. Items rest on them and do not cut into them; regions and clearance are
-      measured without them.
+      measured without them. Each must lie within 1 km (notional) of the scene's objects.
     analysis_settings: any keyword of analyse_scene; threads also sets the threads that
       predict the GA's candidates (settles stay on one: ODE's solver draws from a process-wide
       generator). Results do not depend on it.
