@@ -44,12 +44,48 @@ def _report_warnings(op, warnings, limit=8):
         op.report({"WARNING"}, f"... and {len(warnings) - limit} more warnings")
 
 
+RUNNING = []  # the Augment operators running now, for the handlers below and the poll
+
+
+def _interrupter(why):
+    """A handler that stops every running Augment before ``why`` replaces the scene it reads."""
+
+    @bpy.app.handlers.persistent
+    def handler(*_args):
+        for op in list(RUNNING):
+            op._job.interrupt(why)
+
+    return handler
+
+
+# An undo from the Edit menu or a file load cannot be refused: the run stops, with a message.
+HANDLERS = {"undo_pre": _interrupter("an undo"), "redo_pre": _interrupter("a redo"),
+            "load_pre": _interrupter("a file load")}
+UNDO_OPERATORS = ("ed.undo", "ed.redo", "ed.undo_history")
+UNDO_REFUSED = "Undo waits until Augment ends (Esc cancels the run)"
+# Blender's own keys for them, where no key map is loaded (background mode): (key, ctrl, shift).
+DEFAULT_UNDO_KEYS = (("Z", True, False), ("Z", True, True))
+
+
+def is_undo_key(context, event) -> bool:
+    """Whether ``event`` runs undo, redo or undo history in the user's key map."""
+    if event.value != "PRESS":
+        return False
+    keymap = context.window_manager.keyconfigs.user.keymaps.get("Screen")
+    items = [i for i in keymap.keymap_items if i.idname in UNDO_OPERATORS and i.active] if keymap else []
+    if not items:
+        return (event.type, bool(event.ctrl), bool(event.shift)) in DEFAULT_UNDO_KEYS
+    return any(i.type == event.type and bool(i.ctrl) == bool(event.ctrl) and bool(i.shift) == bool(event.shift)
+               and bool(i.alt) == bool(event.alt) and bool(i.oskey) == bool(event.oskey) for i in items)
+
+
 class _WhileIdle:
     """For the operators that read or change the scene's clutter: they wait while Augment runs."""
 
     @classmethod
     def poll(cls, context):
-        return context.scene is not None and not _props(context).running
+        # RUNNING too: an undo during a run restores ``running`` to False before the run has ended.
+        return context.scene is not None and not _props(context).running and not RUNNING
 
 
 class CLUTTER_OT_find_regions(_WhileIdle, bpy.types.Operator):
@@ -151,6 +187,7 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
         self._timer = wm.event_timer_add(0.05, window=context.window)
         wm.modal_handler_add(self)
         wm.progress_begin(0, 1000)
+        RUNNING.append(self)
         return {"RUNNING_MODAL"}
 
     def _prepare_some(self):
@@ -167,21 +204,46 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
             if time.perf_counter() >= deadline:
                 return False
 
+    def _close_steps(self):
+        """Stop an import under way; it removes what it made, unless an undo or a load already did."""
+        if self._steps is not None:
+            steps, self._steps = self._steps, None
+            try:
+                steps.close()
+            except ReferenceError:
+                pass
+
+    def _lost(self, context):
+        """Why the run must stop now (see AugmentJob.lost, and a switch to another scene), or None."""
+        job = self._job
+        if job.scene_alive() and context.scene is not None and context.scene != job.scene:
+            return f"the window switched to scene {context.scene.name!r} during the run"
+        return job.lost()
+
     def modal(self, context, event):
         job = self._job
-        props = _props(context)
         if event.type == "ESC" and event.value == "PRESS":
             if self._steps is not None:  # still importing: stop, and remove what was imported
-                self._steps.close()
-                self._steps = None
+                self._close_steps()
                 job.cancelled = True
                 self._end(context)
                 return self._finish(context, job)
             job.cancel()
-            props.status = "Cancelling"
+            self._props(context).status = "Cancelling"
             return {"RUNNING_MODAL"}
+        if is_undo_key(context, event):
+            self.report({"WARNING"}, UNDO_REFUSED)
+            return {"RUNNING_MODAL"}  # eaten: the run goes on
         if event.type != "TIMER":
             return {"PASS_THROUGH"}
+        lost = self._lost(context)
+        if lost:
+            self._close_steps()
+            job.cancel()
+            job.wait()
+            job.interrupted = job.interrupted or lost
+            self._end(context)
+            return self._finish(context, job)
         if self._steps is not None:
             try:
                 self._prepare_some()
@@ -192,6 +254,7 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
                 return self._finish(context, job)
         if self._steps is not None or not job.done:
             p = job.progress
+            props = self._props(context)
             props.progress = p
             props.status = f"{job.status} (Esc to cancel)"
             context.window_manager.progress_update(int(p * 1000))
@@ -202,7 +265,15 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
         self._end(context)
         return self._finish(context, job)
 
+    def _props(self, context):
+        """The settings of the scene the run started in while it is there, else the context's."""
+        if self._job is not None and self._job.scene_alive():
+            return self._job.props
+        return _props(context) if context.scene is not None else None
+
     def _end(self, context):
+        if self in RUNNING:
+            RUNNING.remove(self)
         wm = context.window_manager
         if self._timer is not None:
             wm.event_timer_remove(self._timer)
@@ -210,23 +281,33 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
         wm.progress_end()
         if context.workspace is not None:
             context.workspace.status_text_set(None)
-        props = _props(context)
-        props.running, props.status = False, ""
+        props = self._props(context)
+        if props is not None:
+            props.running, props.status = False, ""
         _redraw(context)
 
     def cancel(self, context):
         """Blender calls this when the operator is aborted (file load, window close)."""
-        if self._steps is not None:
-            self._steps.close()
-            self._steps = None
+        self._close_steps()
         if self._job is not None:
             self._job.cancel()
             self._job.wait()
             self._job.discard()
+            why = self._job.lost()
+            if why:
+                self.report({"WARNING"}, f"Clutter: cancelled: {why}")
         self._end(context)
 
     def _finish(self, context, job):
-        props = _props(context)
+        props = self._props(context)
+        lost = job.lost()
+        if lost:
+            job.discard()
+            message = f"Cancelled: {lost}. Nothing was written"
+            if props is not None:
+                props.last_summary = message
+            self.report({"WARNING"}, message)
+            return {"CANCELLED"}
         if job.cancelled:
             job.discard()
             props.last_summary = CANCELLED
@@ -455,4 +536,17 @@ CLASSES = (
     CLUTTER_OT_build_demo,
 )
 
-register, unregister = bpy.utils.register_classes_factory(CLASSES)
+_register, _unregister = bpy.utils.register_classes_factory(CLASSES)
+
+
+def register():
+    _register()
+    for name, handler in HANDLERS.items():
+        getattr(bpy.app.handlers, name).append(handler)
+
+
+def unregister():
+    for name, handler in HANDLERS.items():
+        if handler in getattr(bpy.app.handlers, name):
+            getattr(bpy.app.handlers, name).remove(handler)
+    _unregister()

@@ -174,7 +174,7 @@ class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
         row.operator("clutter.redo", text="Redo Region").scope = "REGION"
         if props.running:
             layout.prop(props, "progress", text=props.status or "Running", slider=True)
-            layout.label(text="Esc cancels", icon="CANCEL")
+            layout.label(text="Esc cancels; undo waits", icon="CANCEL")
         if props.last_summary:
             _labels(layout, props.last_summary, "INFO")
         if props.region_summary:

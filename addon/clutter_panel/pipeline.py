@@ -299,6 +299,8 @@ class AugmentJob:
         self._created_library = None
         self._data_before = None
         self._import = None  # (files done, files) while a folder library is imported
+        self.interrupted: Optional[str] = None  # why the run must stop (an undo, a file load), once known
+        self._needs: List[Tuple[str, str, int, str]] = []  # what finish writes with: see lost()
 
     # main thread
     def prepare(self) -> None:
@@ -337,6 +339,13 @@ class AugmentJob:
             self.furniture_names = [o.name for o in furniture]
             self.tags = gather_tags(self.scene, self.props, furniture, known, self.warnings)
             self.objects = export_scene(furniture, obstacles, depsgraph)
+            out = output_collection(self.scene, self.props, create=False)
+        needs = [("scenes", self.scene, "the scene")]
+        needs += [("objects", o, f"the furniture {o.name!r}") for o in furniture]
+        needs += [("objects", o, f"the library item {o.name!r}") for o in self.item_objects.values()]
+        needs += [("collections", out, f"the output collection {out.name!r}")] if out is not None else []
+        # By name and address: a block deleted in the UI may leave a Python reference that is unsafe to touch.
+        self._needs = [(table, b.name, b.as_pointer(), what) for table, b, what in needs]
         self.kwargs = self.settings.placement_kwargs()
         self.ctx = self.cn.Context()
 
@@ -352,6 +361,32 @@ class AugmentJob:
         finally:
             self.seconds = time.perf_counter() - t0
             self._finished.set()
+
+    def interrupt(self, why: str) -> None:
+        """Stop the run because the scene is about to be replaced (an undo, a redo, a file load)."""
+        self.interrupted = self.interrupted or f"{why} came during the run"
+        self.cancel()
+
+    def scene_alive(self) -> bool:
+        """False once an undo or a file load has freed the scene the job read (its references too)."""
+        try:
+            self.scene.name
+        except ReferenceError:
+            return False
+        return True
+
+    def lost(self) -> Optional[str]:
+        """Why the result can no longer be written (an undo; the scene, furniture, a library item or
+        the output collection deleted or renamed since prepare), else None."""
+        if self.interrupted:
+            return self.interrupted
+        if not self.scene_alive():
+            return "the scene was replaced during the run (an undo or a file load)"
+        for table, name, pointer, what in self._needs:
+            block = getattr(bpy.data, table).get(name)
+            if block is None or block.as_pointer() != pointer:
+                return f"{what} was deleted or renamed during the run"
+        return None
 
     def start(self) -> None:
         self.thread = threading.Thread(target=self.run, name="clutter-augment", daemon=True)
@@ -393,6 +428,9 @@ class AugmentJob:
     # main thread
     def discard(self) -> None:
         """Undo what prepare did (a folder import), leaving the scene as it was."""
+        if not self.scene_alive():  # an undo or a load replaced the scene, and took the import with it
+            self._created_library = self._data_before = None
+            return
         if self._created_library is not None:
             if self._created_library.get(asset_catalog.CATALOG_PROP):
                 asset_catalog.remove_tree(self._created_library)  # this file's own assets stay
@@ -412,6 +450,9 @@ class AugmentJob:
             raise self.error
         if self.result is None:
             raise RuntimeError("the job has no result")
+        lost = self.lost()
+        if lost:
+            raise RuntimeError(lost)
         with scene_state.kept(self.scene, self.view_layer):
             coll = output_collection(self.scene, self.props)
             made = write_result(self.result, coll, self.item_objects, self.settings.seed)

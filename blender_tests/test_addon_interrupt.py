@@ -1,0 +1,111 @@
+"""A run that the scene changes under: the undo keys are refused while Augment runs; an undo from
+the menu, a file load, a switch to another scene, or deleting the furniture or the output
+collection cancels it with a message, never with a traceback or a result lost without a word."""
+
+import types
+
+import pytest
+
+bpy = pytest.importorskip("bpy")
+
+import helpers  # noqa: E402
+from clutter_panel import operators  # noqa: E402
+
+pytestmark = pytest.mark.usefixtures("addon_enabled")
+
+TIMER = types.SimpleNamespace(type="TIMER", value="NOTHING")
+
+
+def started(count=12):
+    """A modal run on the demo, one tick in, registered as running (as invoke does)."""
+    op = helpers.modal_operator()
+    operators.RUNNING.append(op)
+    assert op.modal(bpy.context, TIMER) == {"RUNNING_MODAL"}
+    return op
+
+
+def run_out(op):
+    while True:
+        state = op.modal(bpy.context, TIMER)
+        if state != {"RUNNING_MODAL"}:
+            return state
+        op._job.wait(0.05)
+
+
+def test_the_undo_keys_are_refused_and_the_run_goes_on():
+    helpers.build_demo(count=12)
+    op = started()
+    for shift in (False, True):  # undo, redo
+        key = types.SimpleNamespace(type="Z", value="PRESS", ctrl=True, shift=shift, alt=False, oskey=False)
+        assert op.modal(bpy.context, key) == {"RUNNING_MODAL"}  # eaten, not passed to Blender
+    assert op.reports.count(({"WARNING"}, operators.UNDO_REFUSED)) == 2
+    plain = types.SimpleNamespace(type="Z", value="PRESS", ctrl=False, shift=False, alt=False, oskey=False)
+    assert op.modal(bpy.context, plain) == {"PASS_THROUGH"}
+    assert run_out(op) == {"FINISHED"} and len(helpers.clutter_objects()) == 12
+    assert not operators.RUNNING
+
+
+def test_an_undo_from_the_menu_cancels_the_run_with_a_message():
+    helpers.build_demo(count=40)
+    win = bpy.context.window_manager.windows[0]
+    area = next(a for a in win.screen.areas if a.type == "VIEW_3D")
+    with bpy.context.temp_override(window=win, area=area, screen=win.screen):
+        bpy.ops.ed.undo_push(message="demo")
+        bpy.context.scene.clutter.seed = 3
+        bpy.ops.ed.undo_push(message="seed")
+        op = started()
+        assert not operators.CLUTTER_OT_augment.poll(bpy.context)
+        bpy.ops.ed.undo()  # Edit > Undo: no key to refuse; the scene the job read is freed
+        assert run_out(op) == {"CANCELLED"}
+    props = bpy.context.scene.clutter
+    assert props.seed == 0 and not props.running  # the undo was done
+    assert props.last_summary == "Cancelled: an undo came during the run. Nothing was written"
+    assert ({"WARNING"}, props.last_summary) in op.reports
+    assert helpers.clutter_objects() == [] and not operators.RUNNING
+    assert operators.CLUTTER_OT_augment.poll(bpy.context)
+
+
+def test_a_file_load_cancels_the_run():
+    helpers.build_demo(count=40)
+    op = started()
+    operators.HANDLERS["load_pre"]()  # as Blender calls it before reading the file
+    op.cancel(bpy.context)  # then aborts the operator
+    assert ({"WARNING"}, "Clutter: cancelled: a file load came during the run") in op.reports
+    assert op._job.done and op._job.cancelled and not operators.RUNNING
+    assert not bpy.context.scene.clutter.running
+
+
+def test_a_switch_to_another_scene_cancels_the_run():
+    helpers.build_demo(count=40)
+    first = bpy.context.scene
+    op = started()
+    bpy.context.window.scene = bpy.data.scenes.new("Other")
+    assert run_out(op) == {"CANCELLED"}
+    assert first.clutter.last_summary == ("Cancelled: the window switched to scene 'Other' during the run. "
+                                          "Nothing was written")
+    assert not first.clutter.running and not any(helpers.clutter_objects(first))
+
+
+@pytest.mark.parametrize("what", ["furniture", "library item", "output collection"])
+def test_deleting_what_the_result_needs_cancels_the_run(what):
+    helpers.build_demo(count=6)
+    assert bpy.ops.clutter.augment() == {"FINISHED"}
+    before = [o.name for o in helpers.clutter_objects()]
+    props = bpy.context.scene.clutter
+    props.count = 40
+    op = started()
+    if what == "furniture":
+        name = "desk"
+        bpy.data.objects.remove(bpy.data.objects[name])
+    elif what == "library item":
+        name = next(iter(op._job.item_objects.values())).name
+        bpy.data.objects.remove(bpy.data.objects[name])
+    else:
+        name = props.output_collection.name
+        bpy.data.collections.remove(props.output_collection)
+    assert run_out(op) == {"CANCELLED"}
+    assert props.last_summary == f"Cancelled: the {what} {name!r} was deleted or renamed during the run. " \
+                                 "Nothing was written"
+    assert not props.running and not operators.RUNNING
+    if what != "output collection":  # the previous result is still there
+        assert [o.name for o in helpers.clutter_objects()] == before
