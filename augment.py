@@ -296,11 +296,13 @@ def _augment(args, scene, props, interrupt, picture):
         try:
             for _ in steps:  # a step is a file of a folder library, whose importer may swallow Ctrl-C
                 interrupt.check()
+                print(f"Clutter: {job.stage}", flush=True)  # a line a file: a long import is not silent
         except Exception:
             job.discard()
             raise
         finally:
             steps.close()  # an interrupt: the import removes what it made
+        print(f"Clutter: placing clutter on {len(job.furniture_names)} furniture objects", flush=True)
         job.start()
         last = -1.0
         while not job.done:
@@ -313,6 +315,7 @@ def _augment(args, scene, props, interrupt, picture):
             job.discard()
             raise job.error or RuntimeError("cancelled")
         interrupt.job = None  # the job has written its result into the scene: nothing to cancel
+        print("Clutter: writing the result", flush=True)
         job.finish()
         # The regions are the result's own analysis: the list the saved file's panel shows, and the
         # picture's colours (taken now with the clutter hidden, so it is what the scene was before).

@@ -100,3 +100,25 @@ def test_no_arguments_run_the_demo_into_out(tmp_path):
     report = json.loads((out / "demo_report.json").read_text())
     assert report["demo"] is True and report["placed"]
     assert re.search(r"Clutter: placed \d+", proc.stdout)
+
+
+def test_a_folder_import_prints_a_line_per_file_and_per_stage(assets_dir, tmp_path):
+    from test_cli_exits import FAST, run
+    from test_library_io import real_library_folder
+
+    from clutter_panel import demo
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    built = demo.build(bpy.context.scene)
+    scene = tmp_path / "room.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(scene), copy=True)
+    lib = real_library_folder(assets_dir, tmp_path)
+    code, out, err = run(scene, "--library", lib, "--furniture", built["furniture"].name, *FAST,
+                         "--output", tmp_path / "out.blend")
+    assert code == 0, out + err
+    lines = [line for line in out.splitlines() if line.startswith("Clutter: ")]
+    files = [f"Clutter: Importing {i} of 5 files" for i in range(6)]
+    assert [line for line in lines if line.startswith("Clutter: Importing")] == files
+    stages = ["Clutter: placing clutter on", "Clutter: 100%", "Clutter: writing the result", "Clutter: placed"]
+    at = [next(i for i, line in enumerate(lines) if line.startswith(s)) for s in stages]
+    assert lines.index(files[-1]) < at[0] and at == sorted(at), lines

@@ -56,8 +56,8 @@ def test_progress_is_monotonic_and_smooth_with_a_folder_import(assets_dir, tmp_p
     finally:
         operators.IMPORT_BUDGET = budget
     check_smooth(seen)
-    importing = [s for s in statuses if s.startswith("Importing the library")]
-    assert importing and "5 of 5 files" in importing[-1]
+    importing = [s for s in statuses if s.startswith("Importing")]
+    assert importing and importing[-1] == "Importing 5 of 5 files"
     assert any(s.startswith("Placing clutter") for s in statuses)
     # The import has its share, then placement takes over from it.
     assert pipeline.AugmentJob.IMPORT_SHARE in [round(p, 6) for p in seen]
@@ -149,3 +149,29 @@ def test_capacity_arithmetic():
     assert capacity.estimate([2.0], []) is None
     assert capacity.shortfall(5, 5) is None and capacity.shortfall(6, None) is None
     assert "about 5 side by side" in capacity.shortfall(6, 5)
+
+
+def test_the_progress_label_is_the_stage_and_its_percent():
+    """Blender draws a slider as "text: value": the text is the stage alone, the value a percent."""
+    from test_addon_panel import draw_panel
+
+    from clutter_panel import panels
+
+    helpers.build_demo(count=40)
+    op = helpers.modal_operator()
+    props = bpy.context.scene.clutter
+    props.running = True
+    timer = types.SimpleNamespace(type="TIMER", value="NOTHING")
+    assert op.modal(bpy.context, timer) == {"RUNNING_MODAL"}
+    op._job.wait(0.3)
+    assert op.modal(bpy.context, timer) == {"RUNNING_MODAL"}
+    bar = [x for x in draw_panel(panels.CLUTTER_PT_main) if x[0] == "prop" and "progress" in x[1]]
+    assert len(bar) == 1
+    _, name, text, _ = bar[0]
+    assert text == "Placing clutter"  # no percent of its own, no hint that the bar would cut
+    rna = type(props).bl_rna.properties[name]
+    assert rna.subtype == "PERCENTAGE" and rna.precision == 0
+    assert getattr(props, name) == pytest.approx(100 * props.progress) and props.progress > 0
+    op._job.cancel()
+    op._job.wait()
+    op.modal(bpy.context, timer)

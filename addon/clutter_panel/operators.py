@@ -256,10 +256,10 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
             p = job.progress
             props = self._props(context)
             props.progress = p
-            props.status = f"{job.status} (Esc to cancel)"
+            props.status = job.stage
             context.window_manager.progress_update(int(p * 1000))
             if context.workspace is not None:
-                context.workspace.status_text_set(props.status)
+                context.workspace.status_text_set(f"{job.status} (Esc to cancel)")
             _redraw(context)
             return {"RUNNING_MODAL"}
         self._end(context)

@@ -173,7 +173,8 @@ class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
         row.operator("clutter.redo", icon="FILE_REFRESH", text="Redo").scope = "SELECTED"
         row.operator("clutter.redo", text="Redo Region").scope = "REGION"
         if props.running:
-            layout.prop(props, "progress", text=props.status or "Running", slider=True)
+            # Blender adds ": 18%" to the text: the stage alone, or the label reads "18% (0.18".
+            layout.prop(props, "progress_percent", text=props.status or "Running", slider=True)
             layout.label(text="Esc cancels; undo waits", icon="CANCEL")
         if props.last_summary:
             _labels(layout, props.last_summary, "INFO")

@@ -414,12 +414,17 @@ class AugmentJob:
         return share + (1.0 - share) * float(self.ctx.progress)
 
     @property
-    def status(self) -> str:
-        """What the run is doing, for the status bar."""
+    def stage(self) -> str:
+        """What the run is doing, short enough for the panel's progress bar (which adds the percent)."""
         if self.importing:
             done, total = self._import
-            return f"Importing the library: {done} of {total} files"
-        return f"Placing clutter: {self.progress:.0%}"
+            return f"Importing {done} of {total} files"
+        return "Placing clutter"
+
+    @property
+    def status(self) -> str:
+        """The stage and the whole run's progress, for the status bar and the command line."""
+        return f"{self.stage}: {self.progress:.0%}"
 
     def wait(self, timeout: Optional[float] = None) -> None:
         if self.thread is not None:
