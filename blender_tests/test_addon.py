@@ -151,7 +151,7 @@ def test_panels_draw(addon):
     log = draw_all(ctx)
     assert ("list", "regions") in log
     drawn = {x[1] for x in log if x[0] == "prop"}
-    assert {"library_folder", "volume", "weight_scale", "attraction", "neatness", "progress"} <= drawn
+    assert {"library_folder", "volume", "weight_scale", "attraction", "neatness", "progress_percent"} <= drawn
     props.running = False
 
 

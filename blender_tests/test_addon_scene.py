@@ -70,14 +70,17 @@ def test_find_regions_augment_cancel_and_clear_keep_the_settings(assets_dir, tmp
     props.library_source = "FOLDER"
     props.library_folder = str(real_library_folder(assets_dir, tmp_path))
     before = scene_state.settings_hash()
-    op_run("find_regions")
+    op_run("find_regions")  # imports the folder, to measure the capacity
     assert scene_state.settings_hash() == before
-    # A cancelled run (folder imported, then Esc) keeps the settings and removes the import.
+    imported = library_io.find_imported(props.library_folder)
+    assert imported is not None
+    # A cancelled run keeps the settings, and the import it did not make (a cancel while importing
+    # removes its own: test_cancel_while_importing_removes_the_import_and_keeps_the_settings).
     job = helpers.run_job(cancel_after=0.0)
     assert job.cancelled
     job.discard()
     assert scene_state.settings_hash() == before
-    assert library_io.find_imported(props.library_folder) is None
+    assert library_io.find_imported(props.library_folder) == imported
     op_run("augment")  # imports the folder, runs, writes
     assert helpers.clutter_objects()
     assert scene_state.settings_hash() == before
@@ -93,15 +96,10 @@ def test_cancel_while_importing_removes_the_import_and_keeps_the_settings(assets
     props.library_folder = str(real_library_folder(assets_dir, tmp_path))
     bpy.context.view_layer.update()  # matrices evaluated, as the hash reads them
     before_settings, before_scene = scene_state.settings_hash(), helpers.scene_hash()
-    op = types.SimpleNamespace(_timer=None, reports=[])
-    op.report = lambda kind, msg: op.reports.append((kind, msg))
-    for name in ("_prepare_some", "_end", "_finish", "modal", "cancel"):
-        setattr(op, name, types.MethodType(getattr(operators.CLUTTER_OT_augment, name), op))
-    op._job = pipeline.AugmentJob(bpy.context)
-    op._steps = op._job.prepare_steps()
+    op = helpers.modal_operator()
     next(op._steps)  # the file count
     next(op._steps)  # one file imported
-    assert op._job.importing and op._job.status.startswith("Importing the library: 1 of 5")
+    assert op._job.importing and op._job.stage == "Importing 1 of 5 files"
     esc = types.SimpleNamespace(type="ESC", value="PRESS")
     assert op.modal(bpy.context, esc) == {"CANCELLED"}
     assert ({"WARNING"}, operators.CANCELLED) in op.reports

@@ -160,12 +160,13 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
     def _warn_capacity(self, context):
         props = _props(context)
         if props.amount_mode == "COUNT":
-            warning = core_capacity.shortfall(props.count, None if props.capacity < 0 else props.capacity)
+            warning = core_capacity.shortfall(props.count, pipeline.known_capacity(props))
             if warning:
                 self.report({"WARNING"}, warning)
 
     def execute(self, context):
         """Blocking run (scripts, the CLI): the same job, waited for on this thread."""
+        _props(context).last_warnings = ""
         job = pipeline.AugmentJob(context)
         try:
             job.prepare()
@@ -182,7 +183,7 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
         self._steps = job.prepare_steps()
         self._warn_capacity(context)
         props = _props(context)
-        props.running, props.progress, props.status = True, 0.0, "Starting"
+        props.running, props.progress, props.status, props.last_warnings = True, 0.0, "Starting", ""
         wm = context.window_manager
         self._timer = wm.event_timer_add(0.05, window=context.window)
         wm.modal_handler_add(self)
@@ -326,6 +327,7 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
             self.report({"ERROR"}, props.last_summary)
             return {"CANCELLED"}
         _report_warnings(self, job.warnings)
+        props.last_warnings = "\n".join(job.warnings)  # the status bar shows a report for a moment only
         self.report({"INFO"}, "Clutter: " + job.summary)
         return {"FINISHED"}
 
@@ -341,7 +343,7 @@ class CLUTTER_OT_clear(_WhileIdle, bpy.types.Operator):
         coll = pipeline.output_collection(context.scene, props, create=False)
         with pipeline.scene_state.kept(context.scene, context.view_layer):
             n = pipeline.clear_output(coll)
-        props.last_summary = ""
+        props.last_summary = props.last_warnings = ""
         self.report({"INFO"}, f"Removed {n} clutter objects")
         return {"FINISHED"}
 

@@ -5,7 +5,10 @@ from __future__ import annotations
 import bpy
 
 from . import native, pipeline, preview, scene_io
+from .core import capacity as core_capacity
 from .core import variation as core_variation
+
+WARNINGS_SHOWN = 3  # the last run's warnings in the panel; all of them are in the Info editor
 
 
 class ClutterPanelMixin:
@@ -178,8 +181,17 @@ class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
             layout.label(text="Esc cancels; undo waits", icon="CANCEL")
         if props.last_summary:
             _labels(layout, props.last_summary, "INFO")
+        warnings = props.last_warnings.splitlines()
+        for w in warnings[:WARNINGS_SHOWN]:
+            _labels(layout, w, "ERROR")
+        if len(warnings) > WARNINGS_SHOWN:
+            layout.label(text=f"and {len(warnings) - WARNINGS_SHOWN} more (Info editor)", icon="BLANK1")
         if props.region_summary:
             _labels(layout, props.region_summary, "SNAP_FACE")
+        if props.amount_mode == "COUNT" and not props.running:
+            shortfall = core_capacity.shortfall(props.count, pipeline.known_capacity(props))
+            if shortfall:
+                _labels(layout, shortfall, "ERROR")
 
 
 class CLUTTER_PT_regions(ClutterPanelMixin, bpy.types.Panel):

@@ -494,10 +494,12 @@ def _find_regions(context, props, build_preview, warnings):
     cn = native.load()
     warnings = warnings if warnings is not None else []
     lib = None
-    try:
-        lib, _ = library_collection(props, warnings, create=False)
+    try:  # a folder or catalog not yet imported is imported now, for the capacity; Augment reuses it
+        lib, _ = library_collection(props, warnings)
     except ValueError:
         pass  # regions need no library
+    except (ImportError, RuntimeError) as exc:
+        warnings.append(f"the library could not be read, so no capacity is shown: {exc}")
     furniture, obstacles = gather_furniture(scene, context.view_layer, props, lib)
     if not furniture:
         raise ValueError("no furniture: no visible mesh outside the library and the output")
@@ -545,13 +547,36 @@ def _show_regions(scene, props, settings, analysis, exported, footprints, build_
         rows.append((r.object_name, int(r.first_polygon), list(r.polygons), row.weight, dropped))
     _number_levels(props.regions)
     props.region_index = 0
-    kept_area = sum(float(r.area) for r in analysis.regions)
     props.capacity = -1 if footprints is None else core_capacity.estimate(
         [r.area for r in analysis.regions], footprints) or 0
-    props.region_summary = core_capacity.summary(
-        len(analysis.regions), len(props.regions) - len(analysis.regions), kept_area,
-        None if props.capacity < 0 else props.capacity)
+    props.capacity_library = library_key(props)
+    refresh_region_summary(props)
     return preview.build(scene, exported, rows, preview.LIFT * settings.scene_scale) if build_preview else None
+
+
+def known_capacity(props) -> Optional[int]:
+    """The items the listed regions hold side by side, or None when not known (no library measured)."""
+    return None if props.capacity < 0 else props.capacity
+
+
+def library_key(props) -> str:
+    """Which library the settings name, to tell when it changes."""
+    source = props.library_source
+    if source == "COLLECTION":
+        return f"{source}:{props.library_collection.name if props.library_collection else ''}"
+    if source == "FOLDER":
+        return f"{source}:{bpy.path.abspath(props.library_folder) if props.library_folder else ''}"
+    return f"{source}:{props.asset_library}:{props.asset_catalog}"
+
+
+def refresh_region_summary(props, library_changed: bool = False) -> None:
+    """The panel's line on the listed regions; a library changed since Find Regions has no capacity yet."""
+    if library_changed:
+        props.capacity = -1
+    kept = [r for r in props.regions if not r.dropped]
+    text = core_capacity.summary(len(kept), len(props.regions) - len(kept), sum(r.area for r in kept),
+                                 known_capacity(props))
+    props.region_summary = text + (core_capacity.LIBRARY_CHANGED if library_changed else "")
 
 
 def _number_levels(rows) -> None:

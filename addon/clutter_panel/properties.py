@@ -193,6 +193,14 @@ def _library_collection(self, coll):
     return pipeline.internal_collection(coll) in (None, "an imported folder library")
 
 
+def _library_update(self, context):
+    """A new library: the region summary's capacity was the old one's."""
+    from . import pipeline
+
+    if self.region_summary and self.capacity_library != pipeline.library_key(self):
+        pipeline.refresh_region_summary(self, library_changed=True)
+
+
 def _region_index_update(self, context):
     from . import preview
 
@@ -219,24 +227,29 @@ class ClutterSettings(bpy.types.PropertyGroup):
                ("FOLDER", "Folder", "A folder: sub-folders are classes, model files are items"),
                ("CATALOG", "Catalog", "An Asset Browser catalog: catalogs below it are classes, object assets items")],
         default="COLLECTION",
+        update=_library_update,
     )
     library_collection: PointerProperty(
         name="Library", type=bpy.types.Collection, poll=_library_collection,
         description="The clutter's models: child collections are classes, their mesh objects the items",
+        update=_library_update,
     )
     library_folder: StringProperty(
         name="Folder", subtype="DIR_PATH",
         description="A folder of models: sub-folders are classes, .glb .obj .ply .stl .blend files the items",
+        update=_library_update,
     )
     asset_library: StringProperty(
         name="Assets", subtype="DIR_PATH",
         description="An asset library: a folder of .blend files with its blender_assets.cats.txt "
                     "(as in Preferences > File Paths > Asset Libraries). Empty: this file's own assets, "
                     "with the catalogs of the asset library it is saved in",
+        update=_library_update,
     )
     asset_catalog: StringProperty(
         name="Catalog", description="The catalog whose object assets are the clutter, such as Clutter; "
                                     "its sub-catalogs are the classes. Empty: the whole library",
+        update=_library_update,
     )
     asset_catalog_choice: EnumProperty(name="Catalog", description="Pick a catalog of the asset library",
                                        items=_catalog_items, get=_get_catalog_choice, set=_set_catalog_choice)
@@ -285,6 +298,8 @@ class ClutterSettings(bpy.types.PropertyGroup):
     region_summary: StringProperty(name="Regions", default="", description="What the last Find Regions found")
     capacity: IntProperty(name="Capacity", default=-1,
                           description="Items the kept regions hold side by side (-1: not known, no library)")
+    capacity_library: StringProperty(name="Capacity Library", default="",
+                                     description="The library the capacity was measured with (see library_key)")
 
     running: BoolProperty(default=False, options={"SKIP_SAVE"})
     progress: FloatProperty(name="Progress", default=0.0, min=0.0, max=1.0, subtype="FACTOR", options={"SKIP_SAVE"})
@@ -292,6 +307,8 @@ class ClutterSettings(bpy.types.PropertyGroup):
                                     get=lambda self: 100.0 * self.progress, description="How far the run is")
     status: StringProperty(default="", options={"SKIP_SAVE"}, description="The run's stage")
     last_summary: StringProperty(name="Last Run", default="")
+    last_warnings: StringProperty(name="Warnings", default="",
+                                  description="The last run's warnings, one a line, shown until the next run")
 
     def to_settings(self) -> Settings:
         """The bpy-free settings record of these properties."""

@@ -44,6 +44,9 @@ def estimate(region_areas: Iterable[float], footprints: Iterable[float]) -> Opti
     return int(sum(float(a) for a in region_areas) / mean)
 
 
+LIBRARY_CHANGED = "; the library changed: Find Regions again for its capacity"
+
+
 def summary(kept: int, dismissed: int, area: float, capacity: Optional[int]) -> str:
     """One line for the panel: regions, their area in m², and the capacity when a library is set."""
     text = f"{kept} regions ({dismissed} dismissed), {area:.2f} m\u00b2"
