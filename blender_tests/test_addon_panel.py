@@ -77,7 +77,9 @@ def test_rows_are_named_by_height_and_object_with_weight_and_visibility():
     log = draw_row(props, i)
     row = props.regions[i]
     name = next(x for x in log if x[0] == "operator")
-    assert name[1] == "clutter.region_select" and name[2] == f"{row.height:.2f} m {row.object_name}"
+    assert name[1] == "clutter.region_select"
+    assert name[2] == panels.region_short_name(row, panels.row_width(bpy.context))
+    assert name[2].startswith(row.object_name)
     assert name[4] is True  # drawn active
     assert name[3] in panels.WEIGHT_ICONS  # the weight's colour chip
     assert ("label", f"{row.visibility:.0%}", "NONE", True) in log
@@ -228,3 +230,35 @@ def test_the_demo_button_is_where_a_new_user_looks():
     assert not any(x[0] == "operator" and x[1] == "clutter.build_demo" for x in draw_panel(panels.CLUTTER_PT_main))
     assert any(x[0] == "operator" and x[1] == "clutter.build_demo" for x in draw_panel(panels.CLUTTER_PT_advanced))
     assert "DEFAULT_CLOSED" in panels.CLUTTER_PT_advanced.bl_options
+
+
+LONG_NAMES = {"bookcase": "painted_wooden_bookcase_with_five_shelves_01", "desk": "painted_wooden_writing_desk_02",
+              "chest_of_drawers": "painted_wooden_cabinet_with_drawers_03"}
+
+
+def test_rows_are_told_apart_at_the_default_width_on_long_names():
+    helpers.build_demo(count=20)
+    for old, new in LONG_NAMES.items():
+        bpy.data.objects[old].name = new  # as real assets are named
+    assert bpy.ops.clutter.find_regions() == {"FINISHED"}
+    props = bpy.context.scene.clutter
+    width = panels.row_width(bpy.context)  # no region drawing: the default sidebar's width
+    assert width == panels.SIDEBAR_PX - panels.ROW_FIXED_PX
+    names = {}
+    for i, row in enumerate(props.regions):
+        text = next(x for x in draw_row(props, i) if x[0] == "operator")[2]
+        assert panels.text_width(text) <= width, text
+        assert text[:3] == row.object_name[:3], text
+        names.setdefault(text, []).append(row.object_name)
+    assert all(len(objects) == 1 for objects in names.values()), names  # no two rows read the same
+    shelves = sorted((r for r in props.regions if r.object_name == LONG_NAMES["bookcase"]), key=lambda r: r.level)
+    assert panels.region_short_name(shelves[-1], width).endswith(" top")
+    assert panels.region_short_name(shelves[1], width).endswith(" 2")
+    assert panels.shorten(LONG_NAMES["desk"], 12) == "painte\u2026sk_02"  # both ends kept
+    # The box below names the selected row in full, wrapped rather than cut.
+    props.region_index = props.regions[:].index(shelves[1])
+    box = [x for x in draw_panel(panels.CLUTTER_PT_regions) if x[0] == "label"]
+    first = next(i for i, x in enumerate(box) if x[2] == "RESTRICT_SELECT_OFF")
+    lines = [box[first][1]] + [x[1] for x in box[first + 1:] if x[2] == "BLANK1"]
+    assert all(panels.text_width(line) <= 115 for line in lines), lines  # the box's width, with its icon
+    assert "".join(lines).replace(" ", "") == panels.region_name(shelves[1]).replace(" ", "")

@@ -18,6 +18,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(REPO, "addon"))
 OUT = os.path.join(REPO, "docs")
+CHECKS = os.path.join(REPO, "out", "screenshots")  # whole-window pictures that the checks look at
 SHOTS = ("panel_new", "panel_before", "panel_regions", "panel_after")  # and viewport_regions.png
 drawn = {"main": False}
 
@@ -110,10 +111,10 @@ def _grab():
     return px.reshape(h, w, 4)
 
 
-def _save(name, pixels):
+def _save(name, pixels, folder=OUT):
     out = bpy.data.images.new(name, pixels.shape[1], pixels.shape[0], alpha=True)
     out.pixels.foreach_set(pixels.ravel())
-    out.filepath_raw = path = os.path.join(OUT, name + ".png")
+    out.filepath_raw = path = os.path.join(folder, name + ".png")
     out.file_format = "PNG"
     out.save()
     bpy.data.images.remove(out)
@@ -135,18 +136,23 @@ def _panel_bottom(sidebar_pixels) -> int:
     return last + 6
 
 
-def shot(name, viewport=False):
-    """A step that takes the sidebar (or the 3D view beside it, at half size) as ``name``.png."""
+def shot(name, viewport=False, window=False, folder=OUT):
+    """A step that takes the sidebar (or the 3D view beside it, at half size) as ``name``.png, or
+    with ``window`` the whole window into out/screenshots/."""
 
     def take():
         px = _grab()
+        if window:
+            _save(name, px, CHECKS)
+            return
         _win, area, sidebar = window_area()
+        print(f"screenshot_panel: the sidebar is {sidebar.width} px wide")
         if viewport:
             view = next(r for r in area.regions if r.type == "WINDOW")
             _save(name, px[view.y:view.y + view.height, view.x:sidebar.x][::2, ::2])
             return
         crop = px[sidebar.y:sidebar.y + sidebar.height, sidebar.x:sidebar.x + sidebar.width]
-        _save(name, crop[max(len(crop) - _panel_bottom(crop), 0):])
+        _save(name, crop[max(len(crop) - _panel_bottom(crop), 0):], folder)
 
     return [take]
 
@@ -183,10 +189,52 @@ def augment():
         bpy.ops.clutter.augment("EXEC_DEFAULT")
 
 
+def augment_in_background():
+    """Augment as the button starts it: modal, with progress, events passed through."""
+    win, area, _ = window_area()
+    with bpy.context.temp_override(window=win, area=area, screen=win.screen):
+        bpy.ops.ed.undo_push(message="Augment")  # the steps a person's clicks would have left to undo
+        bpy.context.scene.clutter.count = 200
+        bpy.ops.ed.undo_push(message="Count")
+    with _override():
+        bpy.ops.clutter.augment("INVOKE_DEFAULT")
+
+
+def press_undo_key():
+    _xdotool("key", "ctrl+z")  # refused while the run goes on
+
+
+def undo_from_the_menu():
+    win, area, _ = window_area()
+    with bpy.context.temp_override(window=win, area=area, screen=win.screen):
+        bpy.ops.ed.undo()  # Edit > Undo: the run is cancelled, with a message
+    print(f"screenshot_panel: after the undo: {bpy.context.scene.clutter.last_summary!r}")
+
+
+LONG_NAMES = {"bookcase": "painted_wooden_bookcase_with_five_shelves_01", "desk": "painted_wooden_writing_desk_02",
+              "chest_of_drawers": "painted_wooden_cabinet_with_drawers_03"}
+
+
+def long_names():
+    """The furniture named as real assets are, then Find Regions, with a shelf selected."""
+    for old, new in LONG_NAMES.items():
+        bpy.data.objects[old].name = new
+    with _override():
+        bpy.ops.clutter.find_regions()
+    props = bpy.context.scene.clutter
+    props.region_index = next(i for i, r in enumerate(props.regions)
+                              if r.object_name == LONG_NAMES["bookcase"] and r.level == 2)
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
+    os.makedirs(CHECKS, exist_ok=True)
     steps.extend(shot(SHOTS[0]) + [build_demo, lambda: None] + shot(SHOTS[1]) + [find_regions, lambda: None]
-                 + shot(SHOTS[2]) + shot("viewport_regions", True) + [augment, lambda: None] + shot(SHOTS[3]))
+                 + shot(SHOTS[2]) + shot("viewport_regions", True) + [augment, lambda: None] + shot(SHOTS[3])
+                 # Checks, not README pictures: an undo during a run (issue 23).
+                 + [augment_in_background, press_undo_key] + shot("running_undo_key", window=True)
+                 + [undo_from_the_menu] + shot("running_undone", window=True)
+                 + [long_names, lambda: None] + shot("panel_regions_long_names", folder=CHECKS))
 
     def after_tab():
         if not drawn["main"]:

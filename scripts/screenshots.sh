@@ -9,4 +9,4 @@ xvfb=$!
 trap 'kill "$xvfb" 2>/dev/null || true' EXIT
 sleep 1
 DISPLAY="$display" blender --factory-startup -p 0 0 1280 1500 -P scripts/screenshot_panel.py
-ls -l docs/panel_*.png
+ls -l docs/panel_*.png out/screenshots/*.png

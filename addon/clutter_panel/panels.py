@@ -37,10 +37,47 @@ def region_name(row) -> str:
     return f"{row.object_name}{where} \u00b7 {row.height:.2f} m"
 
 
-def region_short_name(row) -> str:
-    """A region row's name in the list, where the sidebar is narrow: its height first (what tells an
-    object's shelves apart when the name is cut), then its object."""
-    return f"{row.height:.2f} m {row.object_name}"
+# The region list's row at UI scale 1, in pixels: what the sidebar's tabs and margins, the list's
+# scroll bar, the row's checkbox, colour chip and visibility column take (measured on screenshots of
+# the default sidebar), the sidebar's width when no region is drawing (tests), and the UI font's size.
+ROW_FIXED_PX, SIDEBAR_PX, FONT_PX = 162, 229, 11
+VISIBILITY_UNITS = 1.6  # the visibility column's width in UI units, enough for "100%"
+
+
+def row_width(context) -> float:
+    """The pixels a region row's name has at UI scale 1 in the sidebar as it is now."""
+    region = getattr(context, "region", None)
+    scale = context.preferences.system.ui_scale or 1.0  # 0 in background mode
+    width = region.width / scale if region is not None and region.type == "UI" else SIDEBAR_PX
+    return max(width - ROW_FIXED_PX, 40.0)
+
+
+def text_width(text: str) -> float:
+    """``text``'s width in the UI font at scale 1, in pixels."""
+    import blf
+
+    blf.size(0, FONT_PX)
+    return blf.dimensions(0, text)[0]
+
+
+def shorten(text: str, chars: int) -> str:
+    """``text`` in at most ``chars`` characters, its middle cut: asset names differ at both ends
+    (painted_wooden_cabinet_01, _02)."""
+    if len(text) <= chars:
+        return text
+    head = chars // 2
+    return text[:head] + "\u2026" + text[len(text) - (chars - 1 - head):]
+
+
+def region_short_name(row, width: float = 1e9) -> str:
+    """A region row's name in the list, in ``width`` pixels: its object, shortened in the middle, then
+    which of the object's regions it is (what tells an object's shelves apart); the height and the
+    full name are in the box below."""
+    level = "" if row.levels <= 1 else (" top" if row.level == row.levels else f" {row.level}")
+    chars = len(row.object_name)
+    while chars > 3 and text_width(shorten(row.object_name, chars) + level) > width:
+        chars -= 1
+    return shorten(row.object_name, chars) + level
 
 
 def region_visibility(row) -> str:
@@ -92,11 +129,14 @@ class CLUTTER_UL_regions(bpy.types.UIList):
         else:
             row.prop(item, "enabled", text="")
         max_w = max((r.weight for r in data.regions if not r.dropped), default=1.0)
-        split = row.split(factor=0.78, align=True)
-        split.active = item.enabled and not item.dropped
-        split.operator("clutter.region_select", text=region_short_name(item), emboss=False,
-                       icon=weight_icon(item, max_w)).index = index
-        split.label(text=region_visibility(item))
+        sub = row.row(align=True)
+        sub.active = item.enabled and not item.dropped
+        sub.operator("clutter.region_select", text=region_short_name(item, row_width(context)), emboss=False,
+                     icon=weight_icon(item, max_w)).index = index
+        vis = sub.row(align=True)
+        vis.ui_units_x = VISIBILITY_UNITS  # a fixed column: "100%" is never cut to "1..."
+        vis.alignment = "RIGHT"
+        vis.label(text=region_visibility(item))
 
 
 def _composition_list(layout, data, prop, index_prop, target, list_id):
@@ -213,7 +253,7 @@ class CLUTTER_PT_regions(ClutterPanelMixin, bpy.types.Panel):
             return
         item = props.regions[props.region_index]
         box = layout.box()
-        box.label(text=region_name(item), icon="RESTRICT_SELECT_OFF")
+        _labels(box, region_name(item), "RESTRICT_SELECT_OFF")  # wrapped: a long object name is not cut
         if item.dropped:
             _labels(box, f"Dismissed: {item.drop_reason}", "ERROR")
         clear = "free" if item.clearance > 1e30 else ("\u2013" if item.clearance < 0 else f"{item.clearance:.2f} m")
@@ -357,7 +397,12 @@ class CLUTTER_PT_advanced(ClutterPanelMixin, bpy.types.Panel):
 
 
 def _wrap(text, width):
-    words, lines, line = text.split(), [], ""
+    """Lines of at most ``width`` characters, broken at spaces, and inside words longer than a line."""
+    part = width * 3 // 4  # a long name, of underscores and wide letters, is cut shorter than a line
+    words = []
+    for w in text.split():
+        words += [w] if len(w) <= width else [w[i:i + part] for i in range(0, len(w), part)]
+    lines, line = [], ""
     for w in words:
         if len(line) + len(w) + 1 > width and line:
             lines.append(line)

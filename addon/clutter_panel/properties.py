@@ -304,7 +304,8 @@ class ClutterSettings(bpy.types.PropertyGroup):
     running: BoolProperty(default=False, options={"SKIP_SAVE"})
     progress: FloatProperty(name="Progress", default=0.0, min=0.0, max=1.0, subtype="FACTOR", options={"SKIP_SAVE"})
     progress_percent: FloatProperty(name="Progress", subtype="PERCENTAGE", min=0.0, max=100.0, precision=0,
-                                    get=lambda self: 100.0 * self.progress, description="How far the run is")
+                                    get=lambda self: 100.0 * self.progress, set=lambda self, value: None,
+                                    description="How far the run is")  # a setter: read-only bars are drawn dim
     status: StringProperty(default="", options={"SKIP_SAVE"}, description="The run's stage")
     last_summary: StringProperty(name="Last Run", default="")
     last_warnings: StringProperty(name="Warnings", default="",
