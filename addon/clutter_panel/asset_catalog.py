@@ -154,7 +154,7 @@ def _class_collection(classes, path: str):
     if path in classes:
         return classes[path]
     parent, _, name = path.rpartition("/")
-    coll = bpy.data.collections.new(name)
+    coll = bpy.data.collections.new(library_io.imported_name(name, "catalog"))
     coll["clutter_name"] = name
     if classes[""].get(LINKED_PROP):
         coll[LINKED_PROP] = True

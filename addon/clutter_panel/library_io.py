@@ -106,6 +106,12 @@ def params_of(idblock) -> Dict:
     return core_params.parse_params(raw, f"{type(idblock).__name__} {idblock.name!r}", strict=False)
 
 
+def imported_name(name: str, source: str) -> str:
+    """The name of a class collection an import makes: not the plain class name, which a collection
+    the user makes later would then lose to a ".001" (the class keeps its name in "clutter_name")."""
+    return f"{name} ({source})"
+
+
 def class_name(coll) -> str:
     """A class's name: the collection's "clutter_name" property (set by imports, since Blender
     renames clashing collections to "books.001"), else the collection's name."""
@@ -351,7 +357,8 @@ def import_folder_steps(folder: str, reuse: bool = True, warnings: Optional[List
     done = 0
     scene = bpy.context.scene
     view_layer = bpy.context.view_layer
-    root = bpy.data.collections.new(f"Clutter Library ({os.path.basename(folder) or folder})")
+    label = os.path.basename(folder) or folder
+    root = bpy.data.collections.new(f"Clutter Library ({label})")
     root[LIBRARY_PROP] = folder
     scene.collection.children.link(root)
     root.hide_viewport = True
@@ -369,7 +376,7 @@ def import_folder_steps(folder: str, reuse: bool = True, warnings: Optional[List
             for entry in sorted(os.listdir(path)):
                 full = os.path.join(path, entry)
                 if os.path.isdir(full):
-                    child = bpy.data.collections.new(entry)
+                    child = bpy.data.collections.new(imported_name(entry, label))
                     child["clutter_name"] = entry
                     coll.children.link(child)
                     n = yield from walk(full, child)

@@ -15,7 +15,7 @@ import time
 import bpy
 from bpy.props import BoolProperty, EnumProperty, IntProperty
 
-from . import panels, pipeline, preview, redo
+from . import panels, pipeline, preview, properties, redo
 from .core import capacity as core_capacity
 from .core import tags as core_tags
 from .core import variation as core_variation
@@ -498,7 +498,7 @@ class CLUTTER_OT_variation_set(bpy.types.Operator):
 
     def execute(self, context):
         props = _props(context)
-        coll = pipeline.class_collection(props, props.variation_class)
+        coll = pipeline.class_collection(props, properties.variation_path(props))
         if coll is None or props.library_source != "COLLECTION":
             self.report({"ERROR"}, "Pick a class of a collection library (a folder's ranges are in its clutter.json)")
             return {"CANCELLED"}

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import bpy
 
-from . import native, pipeline, preview, scene_io
+from . import native, pipeline, preview, properties, scene_io
 from .core import capacity as core_capacity
 from .core import variation as core_variation
 
@@ -335,7 +335,7 @@ class CLUTTER_PT_variation(ClutterPanelMixin, bpy.types.Panel):
         layout = self.layout
         props = context.scene.clutter
         layout.prop(props, "variation_class")
-        coll = pipeline.class_collection(props, props.variation_class)
+        coll = pipeline.class_collection(props, properties.variation_path(props))
         if coll is None:
             _labels(layout, "No library yet: pick a library collection, or run a folder once.", "INFO")
             return

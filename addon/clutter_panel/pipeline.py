@@ -15,6 +15,7 @@ from mathutils import Matrix
 
 from . import asset_catalog, library_io, native, preview, scene_io, scene_state
 from .core import capacity as core_capacity
+from .core import reasons as core_reasons
 from .core import report as core_report
 from .core import tags as core_tags
 from .core.library import to_native as library_to_native
@@ -543,7 +544,7 @@ def _show_regions(scene, props, settings, analysis, exported, footprints, build_
         row.weight = float(r.weight)
         row.height = float(r.centroid[2]) - floor
         row.dropped = dropped
-        row.drop_reason = r.drop_reason or ""
+        row.drop_reason = core_reasons.readable(r.drop_reason or "", settings.scene_scale)
         rows.append((r.object_name, int(r.first_polygon), list(r.polygons), row.weight, dropped))
     _number_levels(props.regions)
     props.region_index = 0

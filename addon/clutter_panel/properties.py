@@ -40,12 +40,22 @@ def _core_default(kind, name):
     return {} if _CORE is None else {"default": _CORE[kind][name]}
 
 
+# The pickers' first choice. Blender takes an item with the identifier "" for a heading, which cannot be
+# picked, and draws a value that matches no item blank (and warns of it on every read): so the whole
+# library is "/", which no class path is (class names hold no "/"), and stands for the path "".
+WHOLE = "/"
+
+
+def _from_choice(identifier: str) -> str:
+    return "" if identifier == WHOLE else identifier
+
+
 def _class_path_items(self, context):
     """The library's class paths, for the composition rows' picker (the whole library first)."""
     from . import pipeline
 
     paths = pipeline.library_class_paths(context.scene.clutter) if context and context.scene else []
-    items = [("", "Whole Library", "Every class of the library")]
+    items = [(WHOLE, "Whole Library", "Every class of the library")]
     items += [(p, p, f"The library class {p}") for p in paths]
     _class_path_items.cache = items  # Blender needs the strings kept alive while the menu is open
     return items
@@ -53,7 +63,7 @@ def _class_path_items(self, context):
 
 def _get_class_choice(self):
     for i, (path, _name, _desc) in enumerate(_class_path_items(self, bpy.context)):
-        if path == self.class_path:
+        if _from_choice(path) == self.class_path:
             return i
     return 0
 
@@ -61,27 +71,33 @@ def _get_class_choice(self):
 def _set_class_choice(self, index):
     items = _class_path_items(self, bpy.context)
     if 0 <= index < len(items):
-        self.class_path = items[index][0]
+        self.class_path = _from_choice(items[index][0])
 
 
 def _catalog_items(self, context):
     """The asset library's catalogs, for the Catalog picker (the whole library first)."""
     from . import asset_catalog
 
-    items = [("", "Whole Library", "Every object asset of the asset library")]
+    items = [(WHOLE, "Whole Library", "Every object asset of the asset library")]
     items += [(p, p, f"The catalog {p}") for p in asset_catalog.catalog_choices(self.asset_library)]
     _catalog_items.cache = items  # Blender needs the strings kept alive while the menu is open
     return items
 
 
 def _get_catalog_choice(self):
-    return next((i for i, item in enumerate(_catalog_items(self, bpy.context)) if item[0] == self.asset_catalog), 0)
+    return next((i for i, item in enumerate(_catalog_items(self, bpy.context))
+                 if _from_choice(item[0]) == self.asset_catalog), 0)
 
 
 def _set_catalog_choice(self, index):
     items = _catalog_items(self, bpy.context)
     if 0 <= index < len(items):
-        self.asset_catalog = items[index][0]
+        self.asset_catalog = _from_choice(items[index][0])
+
+
+def variation_path(props) -> str:
+    """The class path the Variation panel edits ("" the whole library)."""
+    return _from_choice(props.variation_class)
 
 
 class ClutterCompositionRow(bpy.types.PropertyGroup):
