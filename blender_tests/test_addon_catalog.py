@@ -73,7 +73,7 @@ def test_a_catalog_and_its_sub_catalogs_are_the_library(tmp_path):
         coll.clutter_tag.use = False  # the demo's tags name the demo library's classes
     props = use_catalog(lib)
     assert [p for p, _, _ in properties._catalog_items(props, bpy.context)] == [
-        "", "Clutter", "Clutter/kitchen", "Clutter/stationery", "Clutter/stationery/books", "Props"]
+        properties.WHOLE, "Clutter", "Clutter/kitchen", "Clutter/stationery", "Clutter/stationery/books", "Props"]
     settings = scene_state.settings_hash()
     job = helpers.run_job()
     made = job.finish()

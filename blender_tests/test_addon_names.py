@@ -29,7 +29,7 @@ def test_drop_reasons_are_in_units():
         reasons.readable("area 0.00591108461 is below the minimum area 0.00999999978") == \
         "area 59 cm\u00b2 is below the minimum 100 cm\u00b2"
     assert reasons.readable("visibility 0.0625 is below the threshold 0.1") == \
-        "seen by 6% of the rays, below the threshold 10%"
+        "visibility 6% is below the threshold 10%"
 
 
 def test_imports_leave_plain_collection_names_to_the_user(assets_dir, tmp_path):

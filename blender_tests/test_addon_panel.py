@@ -194,7 +194,7 @@ def test_class_paths_are_picked_from_the_library():
     paths = pipeline.library_class_paths(props)
     assert "stationery/books" in paths and "" not in paths
     choices = properties._class_path_items(row, bpy.context)
-    assert [c[0] for c in choices] == [""] + paths
+    assert [c[0] for c in choices] == [properties.WHOLE] + paths
     row.class_choice = "stationery/books"
     assert row.class_path == "stationery/books" and row.class_choice == "stationery/books"
     log = []

@@ -35,9 +35,9 @@ def readable(reason: str, scene_scale: float = 1.0) -> str:
     m = _HEIGHT.fullmatch(reason)
     if m:
         h, least = (float(x) / scene_scale for x in m.groups())
-        return f"{length_text(h)} above the floor, below the minimum height {length_text(least)}"
+        return f"height {length_text(h)} above the floor is below the minimum {length_text(least)}"
     m = _VISIBILITY.fullmatch(reason)
     if m:
         seen, least = (float(x) for x in m.groups())
-        return f"seen by {seen:.0%} of the rays, below the threshold {least:.0%}"
+        return f"visibility {seen:.0%} is below the threshold {least:.0%}"
     return reason
