@@ -10,6 +10,7 @@ bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
 from clutter_panel import operators  # noqa: E402
+from test_library_io import real_library_folder  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("addon_enabled")
 
@@ -45,8 +46,15 @@ def test_the_undo_keys_are_refused_and_the_run_goes_on():
     assert not operators.RUNNING
 
 
-def test_an_undo_from_the_menu_cancels_the_run_with_a_message():
+@pytest.mark.parametrize("when", ["placing", "importing"])
+def test_an_undo_from_the_menu_cancels_the_run_with_a_message(when, assets_dir, tmp_path, monkeypatch):
     helpers.build_demo(count=40)
+    if when == "importing":  # a folder library, a file a tick: the undo comes between two files
+        for coll in bpy.data.collections:
+            coll.clutter_tag.use = False
+        props = bpy.context.scene.clutter
+        props.library_source, props.library_folder = "FOLDER", str(real_library_folder(assets_dir, tmp_path))
+        monkeypatch.setattr(operators, "IMPORT_BUDGET", 0.0)
     win = bpy.context.window_manager.windows[0]
     area = next(a for a in win.screen.areas if a.type == "VIEW_3D")
     with bpy.context.temp_override(window=win, area=area, screen=win.screen):
@@ -54,6 +62,7 @@ def test_an_undo_from_the_menu_cancels_the_run_with_a_message():
         bpy.context.scene.clutter.seed = 3
         bpy.ops.ed.undo_push(message="seed")
         op = started()
+        assert op._job.importing == (when == "importing")
         assert not operators.CLUTTER_OT_augment.poll(bpy.context)
         bpy.ops.ed.undo()  # Edit > Undo: no key to refuse; the scene the job read is freed
         assert run_out(op) == {"CANCELLED"}
