@@ -256,7 +256,7 @@ def modal_operator():
     """The modal Augment operator's methods on a stand-in, as invoke leaves it (no window timer)."""
     op = types.SimpleNamespace(_timer=None, reports=[])
     op.report = lambda kind, msg: op.reports.append((kind, msg))
-    for name in ("_prepare_some", "_close_steps", "_lost", "_props", "_end", "_finish", "modal", "cancel",
+    for name in ("_prepare_some", "_close_steps", "_lost", "_props", "_end", "_finish", "modal", "_modal", "cancel",
                  "_warn_capacity"):
         setattr(op, name, types.MethodType(getattr(operators.CLUTTER_OT_augment, name), op))
     op._job = pipeline.AugmentJob(bpy.context)

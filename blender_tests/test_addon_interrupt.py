@@ -118,3 +118,13 @@ def test_deleting_what_the_result_needs_cancels_the_run(what):
     assert not props.running and not operators.RUNNING
     if what != "output collection":  # the previous result is still there
         assert [o.name for o in helpers.clutter_objects()] == before
+
+
+def test_an_unexpected_error_ends_the_run_and_frees_the_buttons(monkeypatch):
+    helpers.build_demo(count=40)
+    op = started()
+    monkeypatch.setattr(type(op._job), "lost", lambda job: job.no_such_attribute)  # any bug, mid-run
+    assert op.modal(bpy.context, TIMER) == {"CANCELLED"}
+    assert any(kind == {"ERROR"} and "no_such_attribute" in m for kind, m in op.reports)
+    assert not operators.RUNNING and not bpy.context.scene.clutter.running
+    assert operators.CLUTTER_OT_augment.poll(bpy.context)

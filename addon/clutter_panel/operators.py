@@ -222,6 +222,18 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
         return job.lost()
 
     def modal(self, context, event):
+        try:
+            return self._modal(context, event)
+        except Exception as exc:  # never a traceback with the run left going and the buttons locked
+            self._close_steps()
+            self._job.cancel()
+            self._job.wait()
+            self._job.discard()
+            self._end(context)
+            self.report({"ERROR"}, f"Clutter: the run stopped: {exc}")
+            return {"CANCELLED"}
+
+    def _modal(self, context, event):
         job = self._job
         if event.type == "ESC" and event.value == "PRESS":
             if self._steps is not None:  # still importing: stop, and remove what was imported
