@@ -120,7 +120,8 @@ void BM_Visibility(benchmark::State& state) {
   for (auto _ : state) {
     Random random(1);
     for (std::size_t i = 0; i < f.regions.size(); ++i)
-      sum += regionVisibility(f.scene, f.samplers[i], f.regions[i].normal, f.query(f.regions[i]), f.spiral, random);
+      sum +=
+          regionSight(f.scene, f.samplers[i], f.regions[i].normal, f.query(f.regions[i]), f.spiral, random).visibility;
   }
   benchmark::DoNotOptimize(sum);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * f.regions.size() * kRaysPerRegion));

@@ -181,9 +181,9 @@ void measureRegions(std::vector<AnalysedRegion>& all, std::vector<RegionScore>& 
     checkCancelled(context);
     AnalysedRegion& a = all[i];
     auto sampler = std::make_shared<RegionSampler>(objects[a.region.objectIndex].mesh, a.region, context);
-    // Each region's stream depends on its stable id alone, not on scheduling.
-    Random random(
-        deriveSeed(settings.seed, (static_cast<std::uint64_t>(a.region.objectIndex) << 32) | a.region.firstPolygon));
+    // Each region's streams depend on its stable id alone, not on scheduling.
+    const std::uint64_t id = (static_cast<std::uint64_t>(a.region.objectIndex) << 32) | a.region.firstPolygon;
+    Random random(deriveSeed(settings.seed, id));
     if (sampler->area() > 0) {
       const VisibilityQuery query{
           a.region.centroid,
@@ -191,8 +191,12 @@ void measureRegions(std::vector<AnalysedRegion>& all, std::vector<RegionScore>& 
                                                                views.joins, sceneBounds)),
                    10 * offset),
           settings.weighting.visibilityRays, offset};
-      a.visibility = regionVisibility(views.seen, *sampler, a.region.normal, query, spiral, random);
+      a.visibility = regionSight(views.seen, *sampler, a.region.normal, query, spiral, random).visibility;
       a.clearance = regionClearance(views.rays, *sampler, settings.clearanceRays, offset, random);
+      // A stream of its own, so the visibility and clearance draws stay as they were; against the
+      // room too, which blocks the view from behind a wall that the visibility leaves out.
+      Random sideRandom(deriveSeed(settings.seed, ~id));
+      a.seenFrom = regionSight(views.rays, *sampler, a.region.normal, query, spiral, sideRandom).seenFrom;
     } else {
       a.visibility = 0;
     }

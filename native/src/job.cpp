@@ -261,7 +261,7 @@ class PlacementPass {
         scale_(scale) {
     const std::vector<AnalysedRegion>& regions = result.analysis.regions;
     for (const AnalysedRegion& r : regions)
-      sites_.push_back({&r.region, r.sampler.get(), regionShape(r.region), r.clearance});
+      sites_.push_back({&r.region, r.sampler.get(), regionShape(r.region), r.clearance, r.seenFrom});
     misses_.assign(regions.size(), 0);
     foreignMisses_ = misses_;
     for (const AnalysedRegion& r : regions) freeArea_.push_back(r.region.area);

@@ -21,6 +21,9 @@ constexpr double kFallAllowance = 0.01;  // an item this far below its region ha
 // region, and its settle stops there. At density 27% of the solver steps went to candidates
 // falling off; stopping them here saved a fifth of those, with the same placements.
 constexpr double kOffRegion = 0.01;
+// The least horizontal length of a region's seenFrom (a mean of unit vectors) that names a side: a
+// region seen from one open side scores about 0.5, one seen alike from all round near 0.
+constexpr double kOneSided = 0.1;
 // Footprint samples this much lower per metre from the centre still support: an item over a
 // small step (a pile's edge) comes to rest tilted, not tipped. tan(7 degrees); measured on the
 // desk piles, the fixed 2 mm alone predicted 69% of the landings on clutter that settled well to tip.
@@ -236,18 +239,10 @@ PatternScores Placer::scoreWhere(const ItemBody& item, const RegionSite& site, c
   s.disruption = patterns::disruption(moved, 2.0 * length(item.halfExtents));
   if (w.attractor > 0) s.attractor = patterns::attraction(box.centre, settings_.attractors);
   away.reset();
-  if (w.facing > 0 && item.params.facingAxis >= 0) {
-    // The nearest vertical surface around the item, by horizontal rays at its centre's height.
-    double nearest = settings_.wallDistance;
-    for (int k = 0; k < 16; ++k) {
-      const Vec3 dir{std::cos(k * M_PI / 8), std::sin(k * M_PI / 8), 0};
-      const double d = rays_.firstHit(box.centre, dir);
-      if (d < nearest) {
-        nearest = d;
-        away = dir * -1.0;
-      }
-    }
-  }
+  // The side the region is seen from, where it is seen from one side more than the others; a
+  // region seen alike from all round (a table in the open) asks no way.
+  const Vec3 open{site.seenFrom.x, site.seenFrom.y, 0};
+  if (w.facing > 0 && item.params.facingAxis >= 0 && length(open) > kOneSided) away = open;
   return s;
 }
 

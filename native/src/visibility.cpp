@@ -137,10 +137,10 @@ double RayScene::firstHit(const Vec3& origin, const Vec3& direction) const {
   return hit.ray.tfar * length(direction);
 }
 
-double regionVisibility(const RayScene& scene, const RegionSampler& sampler, const Vec3& normal,
-                        const VisibilityQuery& query, const std::vector<Vec3>& spiral, Random& random) {
+Sight regionSight(const RayScene& scene, const RegionSampler& sampler, const Vec3& normal, const VisibilityQuery& query,
+                  const std::vector<Vec3>& spiral, Random& random) {
   const std::size_t rays = static_cast<std::size_t>(std::clamp<int>(query.rays, 0, static_cast<int>(spiral.size())));
-  if (rays == 0) return 1.0;
+  if (rays == 0) return {};
   thread_local std::vector<RTCRay> stream;
   stream.resize(rays);
   const Vec3 lift = normal * query.surfaceOffset;
@@ -166,8 +166,14 @@ double regionVisibility(const RayScene& scene, const RegionSampler& sampler, con
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   rtcOccluded1M(scene.impl_->scene, &context, stream.data(), static_cast<unsigned>(rays), sizeof(RTCRay));
   std::size_t visible = 0;
-  for (const RTCRay& r : stream) visible += r.tfar >= 0.0f;
-  return static_cast<double>(visible) / static_cast<double>(rays);
+  Vec3 back{0, 0, 0};
+  for (const RTCRay& r : stream) {
+    if (!(r.tfar >= 0.0f)) continue;  // Embree sets tfar to -inf on an occluded ray
+    ++visible;
+    back = back - normalized(Vec3{r.dir_x, r.dir_y, r.dir_z});
+  }
+  const double n = static_cast<double>(rays);
+  return {static_cast<double>(visible) / n, back * (1.0 / n)};
 }
 
 double regionClearance(const RayScene& scene, const RegionSampler& sampler, int rays, double surfaceOffset,

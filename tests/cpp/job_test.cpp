@@ -120,6 +120,28 @@ TEST(Job, Figure7BooksStandInARowWithSpinesOut) {
   test::expectPlausible(scene, lib, r);
 }
 
+TEST(Job, Figure7SpinesFaceTheRoomBesideASideWall) {
+  // At the shelf's end, by the side wall, the nearest wall is the side one: the spines must face
+  // the side the shelf is seen from (-y), not away from that wall (-x).
+  const auto scene = test::cornerShelfScene();
+  const Library lib = test::rowLibrary();
+  JobSettings s;
+  s.count = 10;
+  s.minimumBudget = {35, 30};
+  s.maximumBudget = {35, 30};
+  s.analysis.seed = 7;
+  s.placement.attractors = {{{1.2, 2.35, 1.0}, 0.0, 0.15}};
+  const JobResult r = placeClutter(scene, lib, TagSet{}, s);
+  ASSERT_EQ(r.placed.size(), 10u) << (r.rejected.empty() ? "" : r.rejected[0].reason);
+  for (const PlacedRecord& p : r.placed) {
+    const Vec3 up = p.pose.rotation.rotate({0, 0, 1}), spine = p.pose.rotation.rotate({0, -1, 0});
+    EXPECT_GT(up.z, 0.95) << "standing";
+    const double off = std::acos(std::clamp(-spine.y / std::hypot(spine.x, spine.y), -1.0, 1.0));
+    EXPECT_LT(off * 180 / M_PI, 20.0) << "spine facing the room, at x = " << p.pose.position.x;
+  }
+  test::expectPlausible(scene, lib, r);
+}
+
 TEST(Job, ScreenedSearchIsNearSettlingEveryCandidate) {
   // One run's items depend on each other (each lands among the earlier ones), so a single run's
   // mean is noisy: compare over several seeds. A rejected item counts as fitness 0.

@@ -69,6 +69,19 @@ inline std::vector<SceneObject> shelfScene() {
   return {{"shelf", shelf, 1.0}, {"wall", wall, 0.0}};
 }
 
+// Issue 24's figure 7: a 1.2 x 0.3 m board against a back wall (at +y) with a side wall at its +x
+// end, in a room shell. The side wall is nearer to a book at that end than the back wall is.
+inline std::vector<SceneObject> cornerShelfScene() {
+  PolygonMesh room;
+  addBox(room, {-2.5, -2.5, 0}, {2.5, 2.5, 2.7}, true);
+  PolygonMesh shelf;
+  addBox(shelf, {0, 2.2, 0.98}, {1.2, 2.5, 1.0});  // board, top at 1.0, back at the room's wall
+  PolygonMesh walls;
+  addBox(walls, {1.2, 2.2, 0.98}, {1.22, 2.5, 1.4});   // the side wall, at the board's +x end
+  addBox(walls, {-0.2, 2.48, 1.0}, {1.22, 2.5, 1.4});  // a back board above the shelf
+  return {{"room", room, 0.0}, {"shelf", shelf, 1.0}, {"walls", walls, 0.0}};
+}
+
 // Books modelled standing: x is the thickness, y the depth (spine at -y), z the height.
 inline Library rowLibrary() {
   Library lib;

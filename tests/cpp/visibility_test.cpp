@@ -101,6 +101,31 @@ TEST(Visibility, LocalHemisphereSeesTheShelfFromInside) {
   EXPECT_EQ(a.regions.size(), 2u);
 }
 
+TEST(Visibility, AShelfIsSeenFromTheRoomNotFromBehindItsWall) {
+  // A board against a wall at +y, in a room shell (which the visibility leaves out, but which
+  // blocks the view from outside it), and a table in the open: the board is seen from -y, the
+  // table alike from all round, so it names no side.
+  PolygonMesh room;
+  test::addBox(room, {-3, -3, -0.1}, {3, 3, 2.6}, true);
+  const std::vector<SceneObject> objects{{"room", room, 0.0},
+                                         {"shelf", test::box({0, 2.7, 0.98}, {1.2, 3.0, 1.0}), 1.0},
+                                         {"table", test::box({-0.5, -0.5, 0}, {0.5, 0.5, 0.7}), 1.0}};
+  AnalysisSettings s;
+  s.weighting.visibilityRays = 64;
+  const SceneAnalysis a = analyseScene(objects, s);
+  ASSERT_EQ(a.regions.size(), 2u);
+  for (const AnalysedRegion& r : a.regions) {
+    const Vec3 side{r.seenFrom.x, r.seenFrom.y, 0};
+    if (objects[r.region.objectIndex].name == "shelf") {
+      EXPECT_GT(length(side), 0.2);
+      EXPECT_LT(normalized(side).y, -0.9) << "seen from the room";
+    } else {
+      EXPECT_LT(length(side), 0.1) << "seen alike from all round";
+    }
+    EXPECT_GT(r.seenFrom.z, 0.2) << "and from above";
+  }
+}
+
 TEST(Visibility, ClearanceIsTheGapToTheNextSurfaceAbove) {
   RayScene scene;
   PolygonMesh floor = test::grid(2, 1.0, 0.0, false);

@@ -41,6 +41,9 @@ struct AnalysedRegion {
   // NaN where not measured (regions dropped for their area before any ray was cast).
   double visibility = std::numeric_limits<double>::quiet_NaN();
   double clearance = std::numeric_limits<double>::quiet_NaN();
+  // Where the region is seen from against every object, room shells included (regionSight's
+  // seenFrom): the side that clutter facing out faces.
+  Vec3 seenFrom{0, 0, 0};
   RegionScore score;
   std::shared_ptr<const RegionSampler> sampler;  // kept regions only
 };

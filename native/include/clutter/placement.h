@@ -24,7 +24,8 @@ struct RegionSite {
   const Region* region = nullptr;
   const RegionSampler* sampler = nullptr;
   RegionShape shape;
-  double clearance = 0;  // free height above the region (+infinity when open)
+  double clearance = 0;    // free height above the region (+infinity when open)
+  Vec3 seenFrom{0, 0, 0};  // AnalysedRegion::seenFrom: the side items with a facing axis face
 };
 
 // An item scaled into the world: its box half extents and, optionally, hull points around the
@@ -95,7 +96,6 @@ struct PlacementSettings {
   // At least this share of the footprint over its region (paper 4.2's containment floor): a box
   // a third over a table's corner held in ODE and toppled in Bullet, and no one puts it there.
   double minContainment = 0.75;
-  double wallDistance = 0.6;  // vertical surfaces farther than this do not count for facing
   std::vector<Attractor> attractors;
 };
 

@@ -40,8 +40,8 @@ class RayScene {
 
  private:
   // Builds its ray stream straight into Embree's layout, with no intermediate copy.
-  friend double regionVisibility(const RayScene&, const RegionSampler&, const Vec3&, const VisibilityQuery&,
-                                 const std::vector<Vec3>&, Random&);
+  friend struct Sight regionSight(const RayScene&, const RegionSampler&, const Vec3&, const VisibilityQuery&,
+                                  const std::vector<Vec3>&, Random&);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
@@ -53,10 +53,15 @@ struct VisibilityQuery {
   double surfaceOffset;  // targets are lifted this far along the normal to skip the region itself
 };
 
-// The fraction of rays from the hemisphere's spiral points to random points of the region that
-// arrive unoccluded.
-double regionVisibility(const RayScene& scene, const RegionSampler& sampler, const Vec3& normal,
-                        const VisibilityQuery& query, const std::vector<Vec3>& spiral, Random& random);
+// What rays from the hemisphere's spiral points to random points of the region see of it.
+struct Sight {
+  double visibility = 1;  // the fraction of rays that arrive unoccluded
+  // The mean of the unit directions from the region back to where those rays came from, over all
+  // rays (so zero when none arrives): its horizontal part points to the side it is seen from.
+  Vec3 seenFrom{0, 0, 0};
+};
+Sight regionSight(const RayScene& scene, const RegionSampler& sampler, const Vec3& normal, const VisibilityQuery& query,
+                  const std::vector<Vec3>& spiral, Random& random);
 
 // Free height above the region: the least distance that `rays` upward rays from random region
 // points travel before a hit (+infinity when nothing is above).
