@@ -226,6 +226,11 @@ def long_names():
                               if r.object_name == LONG_NAMES["bookcase"] and r.level == 2)
 
 
+def catalog_source():
+    """A catalog library not yet chosen: its picker reads "Whole Library", not blank."""
+    bpy.context.scene.clutter.library_source = "CATALOG"
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     os.makedirs(CHECKS, exist_ok=True)
@@ -234,7 +239,8 @@ def main():
                  # Checks, not README pictures: an undo during a run (issue 23).
                  + [augment_in_background, press_undo_key] + shot("running_undo_key", window=True)
                  + [undo_from_the_menu] + shot("running_undone", window=True)
-                 + [long_names, lambda: None] + shot("panel_regions_long_names", folder=CHECKS))
+                 + [long_names, lambda: None] + shot("panel_regions_long_names", folder=CHECKS)
+                 + [catalog_source, lambda: None] + shot("panel_catalog", folder=CHECKS))
 
     def after_tab():
         if not drawn["main"]:
