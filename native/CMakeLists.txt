@@ -15,6 +15,7 @@ add_library(clutter_core STATIC
   src/placement.cpp
   src/placement_rules.cpp
   src/pose.cpp
+  src/region_map.cpp
   src/region_shape.cpp
   src/regions.cpp
   src/scene_units.cpp

@@ -67,6 +67,36 @@ std::vector<std::int64_t> allocateCounts(const std::vector<double>& rawWeights, 
   return shares;
 }
 
+std::vector<std::int64_t> allocateCountsCapped(const std::vector<double>& weights, std::int64_t total,
+                                               const std::vector<std::int64_t>& caps) {
+  if (caps.size() != weights.size()) throw InvalidInput("one cap per weight is needed");
+  std::int64_t room = 0;
+  for (std::size_t i = 0; i < caps.size(); ++i)
+    if (weights[i] > 0) room += std::max<std::int64_t>(0, caps[i]);
+  if (total > room)
+    throw InvalidInput("the total " + std::to_string(total) + " is more than the caps hold (" + std::to_string(room) +
+                       ")");
+  std::vector<double> open = weights;  // the weights of the shares not yet at their caps
+  std::vector<std::int64_t> shares(weights.size(), 0);
+  for (std::int64_t left = total;;) {
+    const std::vector<std::int64_t> split = allocateCounts(open, left);
+    bool capped = false;
+    for (std::size_t i = 0; i < split.size(); ++i)
+      if (open[i] > 0 && split[i] >= caps[i]) {
+        shares[i] = std::max<std::int64_t>(0, caps[i]);
+        left -= shares[i];
+        open[i] = 0;
+        capped = true;
+      }
+    if (!capped) {
+      for (std::size_t i = 0; i < split.size(); ++i)
+        if (open[i] > 0) shares[i] = split[i];
+      return shares;
+    }
+    if (left == 0) return shares;
+  }
+}
+
 std::vector<double> allocateVolume(const std::vector<double>& rawWeights, double total) {
   if (!std::isfinite(total) || total < 0) throw InvalidInput("the volume to allocate must be finite and >= 0");
   const std::vector<double> weights = normalisedWeights(rawWeights, total > 0);

@@ -119,24 +119,6 @@ std::vector<Draw> drawItemsByVolume(const ResolvedComposition& composition, cons
   return out;
 }
 
-std::int64_t holdingCapacity(const std::vector<double>& areas, const Library& library, double sceneScale,
-                             double pileHeight) {
-  double smallestFace = INFINITY, thinnest = INFINITY;
-  for (std::size_t node = 0; node < library.nodeCount(); ++node) {
-    const int n = static_cast<int>(node);
-    if (!library.isItem(n)) continue;
-    const Vec3 s = library.shape(n).size * library.worldScale(n, sceneScale);
-    const double lo = std::fmin(s.x, std::fmin(s.y, s.z)), hi = std::fmax(s.x, std::fmax(s.y, s.z));
-    smallestFace = std::fmin(smallestFace, lo * (s.x + s.y + s.z - lo - hi));
-    thinnest = std::fmin(thinnest, lo);
-  }
-  if (!(smallestFace > 0)) return 0;
-  const double layers = std::fmax(1.0, std::floor(pileHeight / thinnest));
-  double total = 0;
-  for (double a : areas) total += std::floor(std::fmax(0.0, a) / smallestFace) * layers;
-  return total >= static_cast<double>(INT64_MAX / 2) ? INT64_MAX / 2 : static_cast<std::int64_t>(total);
-}
-
 Budget budgetFor(double neatness, const Budget& minimum, const Budget& maximum) {
   if (minimum.population < 1 || minimum.generations < 1 || maximum.population < 1 || maximum.generations < 1)
     throw InvalidInput("GA budget populations and generations must be at least 1");

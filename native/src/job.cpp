@@ -11,8 +11,10 @@
 #include "clutter/allocation.h"
 #include "clutter/batches.h"
 #include "clutter/errors.h"
+#include "clutter/region_map.h"
 #include "clutter/scene_units.h"
 #include "detail/format.h"
+#include "detail/parallel.h"
 
 namespace clutter {
 
@@ -48,7 +50,9 @@ double neighbourhoodCell(const Library& library, const Scale& worldScale) {
 }
 
 using Clock = std::chrono::steady_clock;
-constexpr int kFullAfter = 3;          // items in a row with no pose before a region counts as full
+// Items in a row with no pose before a region counts as full, where its map still shows room.
+constexpr int kFullAfter = 3;
+constexpr const char* kNoRoom = "region full: its map has no room for it";
 constexpr int kFinalPasses = 2;        // settles after the first final settle
 constexpr int kFitSamples = 64;        // points that find a region's widest inscribed circle
 constexpr std::size_t kFallbacks = 4;  // other regions an item may go to (see the placement loop)
@@ -149,6 +153,11 @@ struct ItemScale {
   const Library& library;
   double sceneScale;
   double operator()(int item) const { return library.worldScale(item, sceneScale); }
+  // Its box in the world at the least of its class's scale range, the smallest it is placed.
+  Vec3 leastSize(int item) const {
+    const auto& range = library.resolve(item).scaleRange;
+    return library.shape(item).size * ((*this)(item) * (range ? (*range)[0] : 1.0));
+  }
   // An item fits under a clearance when it can lie on its thinnest side there.
   bool fitsUnder(int item, double clearance) const {
     const Vec3& s = library.shape(item).size;
@@ -169,25 +178,95 @@ std::string beyondCapacity(const std::string& amount, std::int64_t capacity) {
          " of this library's items), so " + std::to_string(capacity) + " are placed at most";
 }
 
-// 5a: how much each kept region gets by weight: a count each (capped at what the regions can
-// hold), or with a volume, a volume each.
-void allocateAmounts(JobResult& result, const Library& library, const JobSettings& settings,
+// 4b: each kept region's map (region_map.h) with the fixed clutter on it, and the items of its
+// composition that fit under its clearance, which are all it is ever drawn.
+class RegionMaps {
+ public:
+  RegionMaps(const SceneAnalysis& analysis, const std::vector<SceneObject>& furniture, const Library& library,
+             const TagSet& tags, const JobSettings& settings, const ItemScale& scale, const PhysicsWorld& world,
+             const std::vector<std::pair<Body, SettleResult>>& fixed)
+      : scale_(scale) {
+    std::vector<Vec3> sizes;
+    for (std::size_t n = 0; n < library.nodeCount(); ++n)
+      if (library.isItem(static_cast<int>(n))) sizes.push_back(scale.leastSize(static_cast<int>(n)));
+    const std::vector<AnalysedRegion>& regions = analysis.regions;
+    items_.resize(regions.size());
+    maps_.resize(regions.size());
+    // Rays where the analysis measured clearance; none where it was told not to.
+    const RayScene* rays = settings.analysis.clearanceRays > 0 ? analysis.rays.get() : nullptr;
+    const double offset = rays ? 1e-5 * std::max(rays->bounds().diagonal(), 1e-9) : 0;
+    const double pile = settings.placement.maxPileHeight * settings.analysis.weighting.sceneScale;
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+      const Region& region = regions[r].region;
+      std::vector<int> all;
+      for (int node : tags.compositionFor(furniture[region.objectIndex].name, region.firstPolygon, library).nodes)
+        itemsUnder(library, node, all);
+      for (int item : all)
+        if (scale.fitsUnder(item, regions[r].clearance)) items_[r].push_back(item);
+    }
+    detail::parallelFor(regions.size(), settings.analysis.threads, [&](std::size_t r) {
+      const AnalysedRegion& a = regions[r];
+      double margin = 0;  // the widest square roomFor looks for, which may hang over the edge
+      for (int item : items_[r]) margin = std::max(margin, RegionMap::squareFor(scale.leastSize(item)));
+      maps_[r].emplace(regionShape(a.region), a.region.bounds, regionMapCell(sizes, a.region.bounds), margin,
+                       a.clearance, pile, rays, offset);
+    });
+    for (std::size_t id = 0; id < fixed.size(); ++id) commit(world, static_cast<int>(id), fixed[id].first.hull);
+  }
+
+  // What region r holds, of the items it may be drawn.
+  std::int64_t capacity(std::size_t r) const {
+    std::vector<Vec3> sizes;
+    for (int item : items_[r]) sizes.push_back(scale_.leastSize(item));
+    return maps_[r]->capacity(sizes);
+  }
+  bool roomFor(std::size_t r, int item) const { return maps_[r]->roomFor(scale_.leastSize(item)); }
+  // Whether any item region r may be drawn still has room on it.
+  bool anyRoom(std::size_t r) const {
+    return std::any_of(items_[r].begin(), items_[r].end(), [&](int item) { return roomFor(r, item); });
+  }
+  // A committed item, with its local `hull` (else its box), into every map it stands in: its
+  // region's, and any it reaches over.
+  void commit(const PhysicsWorld& world, int id, const std::vector<Vec3>& hull) {
+    const OrientedBox& box = world.itemBox(id);
+    std::vector<Vec3> points;
+    for (const Vec3& p : hull) points.push_back(box.centre + box.rotation.rotate(p));
+    if (hull.size() < 4) {
+      const std::array<Vec3, 8> corners = box.corners();
+      points.assign(corners.begin(), corners.end());
+    }
+    const bool carries = world.itemCarries(id);
+    for (std::optional<RegionMap>& map : maps_) map->commit(points, id, carries);
+  }
+
+ private:
+  const ItemScale& scale_;
+  std::vector<std::optional<RegionMap>> maps_;
+  std::vector<std::vector<int>> items_;
+};
+
+// 5a: how much each kept region gets by weight: a count each, capped at what each region's map
+// says it holds (a capped region's excess goes to the others by weight), or with a volume, a
+// volume each.
+void allocateAmounts(JobResult& result, const JobSettings& settings, const RegionMaps& maps,
                      std::vector<std::int64_t>& counts, std::vector<double>& volumes) {
   std::vector<double> weights;
   for (const AnalysedRegion& r : result.analysis.regions) weights.push_back(r.score.weight);
   if (weights.empty()) {
     result.warnings.push_back("no region can take clutter, so nothing was placed");
   } else if (settings.count) {
-    std::vector<double> areas;
-    for (const AnalysedRegion& r : result.analysis.regions) areas.push_back(r.region.area);
-    const double scale = settings.analysis.weighting.sceneScale;
-    const std::int64_t capacity = holdingCapacity(areas, library, scale, settings.placement.maxPileHeight * scale);
+    std::vector<std::int64_t> caps;
+    std::int64_t capacity = 0;
+    for (std::size_t r = 0; r < weights.size(); ++r) {
+      caps.push_back(weights[r] > 0 ? maps.capacity(r) : 0);
+      capacity += caps.back();
+    }
     std::int64_t count = *settings.count;
     if (count > capacity) {
       result.warnings.push_back(beyondCapacity("count " + std::to_string(count), capacity));
       count = capacity;
     }
-    counts = allocateCounts(weights, count);
+    counts = allocateCountsCapped(weights, count, caps);
   } else {
     volumes = allocateVolume(weights, *settings.volume);
   }
@@ -197,7 +276,8 @@ void allocateAmounts(JobResult& result, const Library& library, const JobSetting
 // cannot be drawn under a region's clearance is rejected here.
 std::vector<ItemJob> drawJobs(JobResult& result, const std::vector<SceneObject>& furniture, const Library& library,
                               const TagSet& tags, const JobSettings& settings, const ItemScale& scale,
-                              const std::vector<std::int64_t>& counts, const std::vector<double>& volumes) {
+                              const RegionMaps& maps, const std::vector<std::int64_t>& counts,
+                              const std::vector<double>& volumes) {
   std::vector<ItemJob> jobs;
   std::int64_t capacity = 0;  // with a volume: the regions' own, at which each region's draws are capped
   bool capped = false;
@@ -212,9 +292,7 @@ std::vector<ItemJob> drawJobs(JobResult& result, const std::vector<SceneObject>&
                                   ? drawItemsByVolume(composition, library, volumes[r], random, fits)
                                   : drawItems(composition, library, static_cast<std::size_t>(counts[r]), random, fits);
     if (counts.empty()) {
-      const double sceneScale = settings.analysis.weighting.sceneScale;
-      const std::int64_t holds =
-          holdingCapacity({region.region.area}, library, sceneScale, settings.placement.maxPileHeight * sceneScale);
+      const std::int64_t holds = maps.capacity(r);
       capacity += holds;
       if (static_cast<std::int64_t>(draws.size()) > holds) {
         draws.resize(static_cast<std::size_t>(holds));
@@ -249,7 +327,7 @@ class PlacementPass {
  public:
   PlacementPass(JobResult& result, PhysicsWorld& world, Placer& placer, const PlacementSettings& placement,
                 const std::vector<SceneObject>& furniture, const Library& library, const TagSet& tags,
-                const JobSettings& settings, const ItemScale& scale)
+                const JobSettings& settings, const ItemScale& scale, RegionMaps& maps)
       : result_(result),
         world_(world),
         placer_(placer),
@@ -258,7 +336,8 @@ class PlacementPass {
         library_(library),
         tags_(tags),
         settings_(settings),
-        scale_(scale) {
+        scale_(scale),
+        maps_(maps) {
     const std::vector<AnalysedRegion>& regions = result.analysis.regions;
     for (const AnalysedRegion& r : regions)
       sites_.push_back({&r.region, r.sampler.get(), regionShape(r.region), r.clearance, r.seenFrom});
@@ -292,6 +371,7 @@ class PlacementPass {
         lastReason = "region full";
         continue;
       }
+      if (mapRefuses(r, job.draw.item, lastReason)) continue;
       placed = placeOn(j, job, t, r, lastReason, context);
       countTry(r, t == 0, placed);
     }
@@ -324,6 +404,10 @@ class PlacementPass {
       }
       if (!job) break;  // every region is full
       std::string reason;
+      if (mapRefuses(job->region, job->draw.item, reason)) {
+        result_.rejected.push_back(rejected[k]);
+        continue;
+      }
       const bool placed = placeOn(drawn + k, *job, 0, job->region, reason, context);
       countTry(job->region, true, placed);
       if (!placed) result_.rejected.push_back(rejected[k]);
@@ -334,6 +418,15 @@ class PlacementPass {
   const std::vector<int>& worldIds() const { return worldIds_; }
 
  private:
+  // Whether region r's map has no room for the item, so that it spends no search there; with no
+  // room for any item it may be drawn, the region is full for everyone.
+  bool mapRefuses(std::size_t r, int item, std::string& lastReason) {
+    if (maps_.roomFor(r, item)) return false;
+    lastReason = kNoRoom;
+    if (!maps_.anyRoom(r)) misses_[r] = foreignMisses_[r] = kFullAfter;
+    return true;
+  }
+
   // A try on region r: its own items fill it; others that fail there only stop it taking more others.
   void countTry(std::size_t r, bool own, bool placed) {
     if (placed)
@@ -398,6 +491,7 @@ class PlacementPass {
         continue;
       }
       const int id = world_.commit(outcome.spawn, outcome.settled);
+      maps_.commit(world_, id, outcome.spawn.hull);
       batchMembers_[{r, job.draw.batch}].push_back(id);
       freeArea_[r] -= footprintArea(world_.itemBox(id));
       result_.placed.push_back(record(item, object, region, job, outcome));
@@ -431,6 +525,7 @@ class PlacementPass {
   const TagSet& tags_;
   const JobSettings& settings_;
   const ItemScale& scale_;
+  RegionMaps& maps_;
   std::vector<RegionSite> sites_;
   std::vector<int> worldIds_;                                             // per placed record
   std::map<std::pair<std::size_t, int>, std::vector<int>> batchMembers_;  // (region, batch) -> world ids
@@ -531,27 +626,28 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
   result.timings["regions"] = seconds(start);
   setProgress(context, kAnalysisDone);
 
-  // 5: allocation, then draws and batches per region.
+  // 5: the world with the fixed clutter, the regions' maps, then allocation, draws and batches.
   start = Clock::now();
-  std::vector<std::int64_t> counts;
-  std::vector<double> volumes;
-  allocateAmounts(result, library, settings, counts, volumes);
   const double sceneScale = settings.analysis.weighting.sceneScale;
   const ItemScale scale{library, sceneScale};
-  const std::vector<ItemJob> jobs = drawJobs(result, furniture, library, tags, settings, scale, counts, volumes);
+  PhysicsSettings physics = settings.physics;
+  physics.gridCell = neighbourhoodCell(library, scale);
+  PhysicsWorld world(furniture, physics);
+  for (const auto& [spawn, settled] : settings.fixed) world.commit(spawn, settled);
+  RegionMaps maps(result.analysis, furniture, library, tags, settings, scale, world, settings.fixed);
+  std::vector<std::int64_t> counts;
+  std::vector<double> volumes;
+  allocateAmounts(result, settings, maps, counts, volumes);
+  const std::vector<ItemJob> jobs = drawJobs(result, furniture, library, tags, settings, scale, maps, counts, volumes);
   result.timings["allocation"] = seconds(start);
 
   // 6: placement, one item at a time.
   start = Clock::now();
   const RayScene& rays = *result.analysis.rays;  // the analysis's, of the same geometry
-  PhysicsSettings physics = settings.physics;
-  physics.gridCell = neighbourhoodCell(library, scale);
-  PhysicsWorld world(furniture, physics);
   PlacementSettings placement = settings.placement;
   placement.maxPileHeight *= sceneScale;
   Placer placer(world, rays, placement);
-  for (const auto& [spawn, settled] : settings.fixed) world.commit(spawn, settled);
-  PlacementPass pass(result, world, placer, placement, furniture, library, tags, settings, scale);
+  PlacementPass pass(result, world, placer, placement, furniture, library, tags, settings, scale, maps);
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     checkCancelled(context);
     const auto itemStart = Clock::now();

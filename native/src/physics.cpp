@@ -464,6 +464,7 @@ const PhysicsStats& PhysicsWorld::stats() const { return impl_->stats; }
 std::size_t PhysicsWorld::itemCount() const { return impl_->items.size(); }
 Pose PhysicsWorld::itemPose(int id) const { return poseOf(impl_->items.at(static_cast<std::size_t>(id)).box); }
 const OrientedBox& PhysicsWorld::itemBox(int id) const { return impl_->items.at(static_cast<std::size_t>(id)).box; }
+bool PhysicsWorld::itemCarries(int id) const { return impl_->items.at(static_cast<std::size_t>(id)).carries; }
 
 std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, Context* context) {
   Impl& w = *impl_;

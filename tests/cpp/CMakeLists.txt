@@ -14,6 +14,7 @@ add_executable(clutter_tests
   physics_test.cpp
   placement_rules_test.cpp
   pose_test.cpp
+  region_map_test.cpp
   region_shape_test.cpp
   regions_test.cpp
   scene_units_test.cpp

@@ -36,6 +36,18 @@ TEST(Allocation, TotalsAreExactForManyRandomWeights) {
   }
 }
 
+TEST(Allocation, CappedSharesPassTheirExcessOn) {
+  // The first region holds 1: the other two split the rest by weight.
+  EXPECT_EQ(allocateCountsCapped({1, 1, 1}, 9, {1, 10, 10}), (std::vector<std::int64_t>{1, 4, 4}));
+  // Caps far above the shares change nothing.
+  EXPECT_EQ(allocateCountsCapped({0.5, 0.3, 0.2}, 7, {100, 100, 100}), allocateCounts({0.5, 0.3, 0.2}, 7));
+  // Excess passed on can fill a second region to its cap.
+  EXPECT_EQ(allocateCountsCapped({4, 2, 1}, 12, {2, 3, 100}), (std::vector<std::int64_t>{2, 3, 7}));
+  EXPECT_EQ(allocateCountsCapped({1, 1}, 5, {2, 3}), (std::vector<std::int64_t>{2, 3}));
+  EXPECT_THROW(allocateCountsCapped({1, 1}, 6, {2, 3}), InvalidInput);
+  EXPECT_THROW(allocateCountsCapped({1, 0}, 3, {2, 3}), InvalidInput);  // a weightless share takes nothing
+}
+
 TEST(Allocation, VolumeSharesSumToTotal) {
   const auto v = allocateVolume({0.1, 0.7, 0.2}, 0.3);
   EXPECT_DOUBLE_EQ(v[0] + v[1] + v[2], 0.3);

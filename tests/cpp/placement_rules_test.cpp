@@ -348,13 +348,15 @@ TEST(PlacementJob, ATinyRegionFillsAndTheRestIsRejectedAsFull) {
   JobSettings s = smallJob(30);
   s.placement.maxPileHeight = 0.03;  // one layer
   const JobResult r = placeClutter(smallTable(0.2), lib, TagSet{}, s);
-  // 30 is more than the table could ever hold: the count is capped first, with a warning.
-  const auto capacity = static_cast<std::size_t>(holdingCapacity({0.2 * 0.2}, lib, 1.0, 0.03));
-  ASSERT_LT(capacity, 30u);
-  EXPECT_EQ(r.placed.size() + r.rejected.size(), capacity);
-  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
+  // 30 is more than the table could ever hold: the count is capped first, with a warning, at
+  // what its map holds side by side, 13 books on their spines (0.04 m2 over 0.12 x 0.025 m).
+  const auto warning = std::find_if(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
     return w.find("more than the regions can hold") != std::string::npos;
-  }));
+  });
+  ASSERT_NE(warning, r.warnings.end());
+  const std::size_t capacity = std::stoul(warning->substr(warning->find("at most ") + 8));
+  EXPECT_NEAR(static_cast<double>(capacity), 13, 1);
+  EXPECT_EQ(r.placed.size() + r.rejected.size(), capacity);
   const auto full = std::count_if(r.rejected.begin(), r.rejected.end(),
                                   [](const RejectedRecord& x) { return x.reason == "region full"; });
   EXPECT_GT(full, 0);

@@ -26,13 +26,6 @@ std::vector<Draw> drawItems(const ResolvedComposition& composition, const Librar
 std::vector<Draw> drawItemsByVolume(const ResolvedComposition& composition, const Library& library, double volume,
                                     Random& random, const std::function<bool(int)>& eligible);
 
-// An upper bound on how many items regions of these areas can hold, so that a count beyond it is
-// capped at once rather than searched item by item: each region's area over the smallest face of
-// any item of the library, times the layers of its thinnest item that fit in `pileHeight`. Item
-// sizes are scaled by sceneScale / notional scale, as they are placed.
-std::int64_t holdingCapacity(const std::vector<double>& areas, const Library& library, double sceneScale,
-                             double pileHeight);
-
 // The processing budget between [minimum, maximum] from a batch's neatness O_N = mean(C_N) * F_N.
 struct Budget {
   int population = 12;

@@ -136,6 +136,7 @@ class PhysicsWorld {
   std::size_t itemCount() const;
   Pose itemPose(int id) const;
   const OrientedBox& itemBox(int id) const;
+  bool itemCarries(int id) const;  // whether, lying as it lies, it carries others
 
   // Steps every placed item as a dynamic body for `seconds`; returns the ids of those that moved
   // more than `tolerance` metres, and leaves all at their final poses. Polls `context` and throws
