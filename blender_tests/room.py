@@ -5,7 +5,7 @@ Used by test_real_room.py, test_room_regions.py and bench/room_bench.py (issues 
 * :func:`build_room` builds a procedural room shell (one object named :data:`ROOM_NAME`: floor,
   four walls and a ceiling, 5 x 5 x 2.7 m, faces pointing inward) and imports seven pieces of the
   shared furniture into it, each put on the floor by its bounding box (several models' origins are
-  not at their base).
+  not at their base); :func:`add_trim` adds baseboards, a door frame, a sill and a picture rail.
 * :func:`load_library` imports the 42 clutter models of ``../shared/assets``' README ("Clutter"
   list), or some of them, as a folder library through the add-on's own folder import (symlinks in
   a temporary folder, never copies), sorted into sensible classes.
@@ -108,6 +108,70 @@ def room_shell(name: str = ROOM_NAME, size: Tuple[float, float, float] = ROOM_SI
     return obj
 
 
+# Room trim (issue 21, item 4), as separate objects a room model brings: name -> boxes (lo, hi).
+# Named after ROOM_NAME so that they sort after every furniture object, as the room does. The
+# baseboards are 9 mm thick (the furniture stands 1 cm off its wall) with a 5 mm step, so each top
+# is two strips a region finder sees; the door frame and door stand in the east wall (3 cm out of
+# both of its sides), the sill in the south wall, 5 cm into the room; the picture rail runs along
+# the north wall at 2.3 m.
+def _trim_boxes(size=ROOM_SIZE):
+    hx, hy = size[0] / 2, size[1] / 2
+
+    def baseboard(axis, face, inward, lo, hi):
+        boxes = []
+        for depth, height in ((0.009, 0.08), (0.004, 0.1)):
+            a, b = sorted((face, face + inward * depth))
+            boxes.append(((a, lo, 0), (b, hi, height)) if axis == 0 else ((lo, a, 0), (hi, b, height)))
+        return boxes
+
+    door = (0.6, 1.5)  # its opening along y in the east wall
+    jamb = 0.06
+    return {
+        "walls_baseboard_n": baseboard(1, hy, -1, -hx, hx),
+        "walls_baseboard_s": baseboard(1, -hy, 1, -hx, hx),
+        "walls_baseboard_w": baseboard(0, -hx, 1, -hy, hy),
+        "walls_baseboard_e1": baseboard(0, hx, -1, -hy, door[0] - jamb),
+        "walls_baseboard_e2": baseboard(0, hx, -1, door[1] + jamb, hy),
+        "walls_door_frame": [((hx - 0.03, door[0] - jamb, 0), (hx + 0.03, door[0], 2.1)),
+                             ((hx - 0.03, door[1], 0), (hx + 0.03, door[1] + jamb, 2.1)),
+                             ((hx - 0.03, door[0], 2.04), (hx + 0.03, door[1], 2.1))],
+        "walls_door": [((hx, door[0], 0), (hx + 0.04, door[1], 2.04))],
+        "walls_sill": [((-0.6, -hy - 0.05, 0.9), (0.6, -hy + 0.05, 0.93))],
+        "walls_picture_rail": [((-hx, hy - 0.02, 2.3), (hx, hy, 2.34))],
+    }
+
+
+def boxes_object(name: str, boxes):
+    """One mesh object of axis-aligned boxes (6 outward quads each)."""
+    verts, faces = [], []
+    for lo, hi in boxes:
+        k = len(verts)
+        verts += [(x, y, z) for z in (lo[2], hi[2]) for y in (lo[1], hi[1]) for x in (lo[0], hi[0])]
+        faces += [(k + a, k + b, k + c, k + d) for a, b, c, d in
+                  ((0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5))]
+    me = bpy.data.meshes.new(name)
+    me.from_pydata(verts, [], faces)
+    me.update()
+    return bpy.data.objects.new(name, me)
+
+
+def add_trim(scene=None, size=ROOM_SIZE):
+    """Baseboards, a door frame and its door, a window sill and a picture rail on the walls of
+    :func:`room_shell`, in the "Room" collection (made if missing); the new objects."""
+    scene = scene or bpy.context.scene
+    coll = bpy.data.collections.get("Room")
+    if coll is None:
+        coll = bpy.data.collections.new("Room")
+        scene.collection.children.link(coll)
+    out = []
+    for name, boxes in _trim_boxes(size).items():
+        obj = boxes_object(name, boxes)
+        coll.objects.link(obj)
+        out.append(obj)
+    bpy.context.view_layer.update()
+    return out
+
+
 def _world_bounds(objects) -> Tuple[Vector, Vector]:
     pts = [o.matrix_world @ Vector(c) for o in objects if o.type in scene_io.MESH_LIKE_TYPES for c in o.bound_box]
     lo = Vector([min(p[i] for p in pts) for i in range(3)])
@@ -116,9 +180,9 @@ def _world_bounds(objects) -> Tuple[Vector, Vector]:
 
 
 def _place_on_floor(roots, objects, yaw_deg: float, xy: Tuple[float, float], wall: Optional[str],
-                    size=ROOM_SIZE) -> None:
+                    size=ROOM_SIZE, gap: float = WALL_GAP) -> None:
     """Turn the model about Z, then move it so its bounding box stands on z = 0 at ``xy``
-    (backed onto ``wall`` 1 cm away, when given)."""
+    (backed onto ``wall`` ``gap`` away, when given)."""
     turn = Matrix.Rotation(math.radians(yaw_deg), 4, "Z")
     for r in roots:
         r.matrix_world = turn @ r.matrix_world
@@ -128,13 +192,13 @@ def _place_on_floor(roots, objects, yaw_deg: float, xy: Tuple[float, float], wal
     target = Vector((xy[0], xy[1], 0.0))
     hx, hy = size[0] / 2, size[1] / 2
     if wall == "N":
-        target.y = hy - WALL_GAP - (hi.y - lo.y) / 2
+        target.y = hy - gap - (hi.y - lo.y) / 2
     elif wall == "S":
-        target.y = -hy + WALL_GAP + (hi.y - lo.y) / 2
+        target.y = -hy + gap + (hi.y - lo.y) / 2
     elif wall == "E":
-        target.x = hx - WALL_GAP - (hi.x - lo.x) / 2
+        target.x = hx - gap - (hi.x - lo.x) / 2
     elif wall == "W":
-        target.x = -hx + WALL_GAP + (hi.x - lo.x) / 2
+        target.x = -hx + gap + (hi.x - lo.x) / 2
     shift = Vector((target.x - centre.x, target.y - centre.y, -lo.z))
     for r in roots:
         r.matrix_world = Matrix.Translation(shift) @ r.matrix_world

@@ -112,3 +112,63 @@ def test_room_regions_on_real_furniture(assets_dir):
         assert alone[key][0] == kept, f"{describe(kept, r)}\n  without the room: {describe(*alone[key])}"
         if not kept:
             assert alone[key][1].drop_reason.split(" ")[0] == r.drop_reason.split(" ")[0]
+
+
+def test_room_trim_belongs_to_the_room(assets_dir):
+    """Issue 21, item 4: baseboards, a door frame and door, a sill and a picture rail, as separate
+    objects with no furniture collection, are room shells that carry no region, and the
+    furniture's verdicts are those of the bare room."""
+    room, furniture = room_builder.build_room(assets_dir)
+    bare = verdicts(find_regions(), furniture)
+    trim = room_builder.add_trim()
+    analysis = find_regions()
+    for r in analysis.dropped:
+        if r.object_name.startswith("walls_"):
+            print(describe(False, r))
+    assert sorted(analysis.shells) == sorted([room.name] + [o.name for o in trim])
+    trim_names = {o.name for o in trim}
+    assert [describe(True, r) for r in analysis.regions if r.object_name in trim_names] == []
+    # Each baseboard's top, the sill and the door's top were regions to drop, and are dropped as the room's.
+    on_trim = [r for r in analysis.dropped if r.object_name in trim_names and r.area >= 0.01]
+    wanted = {"walls_baseboard_n", "walls_baseboard_s", "walls_baseboard_w", "walls_door_frame", "walls_sill"}
+    assert {r.object_name for r in on_trim} >= wanted
+    assert all("room shell" in r.drop_reason for r in on_trim), [describe(False, r) for r in on_trim]
+    found = verdicts(analysis, furniture)
+    assert found.keys() == bare.keys()
+    for key, (kept, r) in bare.items():
+        assert found[key][0] == kept, f"{describe(kept, r)}\n  with the trim: {describe(*found[key])}"
+
+
+# Every furniture model of ../shared/assets/README.md; the wall shelves hang at 1.2 m.
+FURNITURE_MODELS = ("office_desk", "writing_desk", "square_table", "coffee_table", "coffee_table_02",
+                    "stem_bar_table", "medieval_bookcase", "storage_shelving_01", "shelving_unit",
+                    "industrial_shelving_01", "chest_of_drawers_01", "bedside_table_01", "filing_cabinet",
+                    "organizer_drawers_01", "dining_chair_01", "office_chair", "lounge_chair_01")
+WALL_SHELVES = ("corner_shelf_01", "honeycomb_shelving")
+
+
+@pytest.mark.parametrize("yaw, wall", [(0.0, "N"), (90.0, "W")])
+def test_no_furniture_model_is_room_trim(assets_dir, yaw, wall):
+    """Each furniture model backed flush onto a wall of the trimmed room, by its back and by its
+    side, stays furniture: the trim rule takes no shallow, tall or long piece of it."""
+    from mathutils import Matrix
+
+    from clutter_panel import scene_io
+    room = room_builder.room_shell()
+    trim = room_builder.add_trim()
+    bpy.context.scene.collection.objects.link(room)
+    for name in FURNITURE_MODELS + WALL_SHELVES:
+        new = scene_io.import_gltf(room_builder.model_path(assets_dir, name))
+        roots = [o for o in new if o.parent is None]
+        room_builder._place_on_floor(roots, new, yaw, (0.0, 0.0), wall, gap=0.0)
+        if name in WALL_SHELVES:
+            for r in roots:
+                r.matrix_world = Matrix.Translation((0, 0, 1.2)) @ r.matrix_world
+        meshes = [o for o in new if o.type in scene_io.MESH_LIKE_TYPES]
+        analysis = find_regions()
+        shells = set(analysis.shells)
+        taken = [o.name for o in meshes if o.name in shells]
+        assert not taken, f"{name}: {taken} taken for room parts"
+        assert shells == {room.name} | {o.name for o in trim}, f"{name}: shells {sorted(shells)}"
+        for o in new:
+            bpy.data.objects.remove(o)

@@ -18,6 +18,7 @@ add_executable(clutter_tests
   region_shape_test.cpp
   regions_test.cpp
   scene_units_test.cpp
+  shells_test.cpp
   shape_test.cpp
   tags_test.cpp
   visibility_test.cpp

@@ -17,6 +17,12 @@ namespace clutter {
 //  - ceiling: the same from above, over a recognised floor;
 //  - wall: a thin slab from the floor up to the ceiling (or the scene's top), at least twice as
 //    long as the median other object is wide (a carcass's side or back panel is not).
+// Thin objects as long as the candidate along a side (walls, baseboards) count neither way. Then
+// room trim: an object backed onto a wall's face or set into it, standing out of it at most 4% of
+// the wall's height and a tenth of its own length or height, that runs along a quarter of the
+// wall, is skirting (on the floor, at most a tenth of the wall tall), is set into the wall, or
+// rises from the floor to a door's height (over 60% of the wall): baseboards, picture rails, door
+// frames and doors, sills, windows. One inside a furniture object's bounds is a part of it.
 // `tolerance` is the contact slack in scene units (feet sunk into a floor, gaps under a ceiling).
 std::vector<bool> findRoomShells(const std::vector<Bounds>& objects, double tolerance);
 
