@@ -12,10 +12,12 @@ collision shape, whatever it is today) and any of the shape names; a shape that 
 already listed is run once. Per count and shape it prints:
 
 * items asked and placed, and the rejections by reason;
+* the regions that had items rejected as full, by their map (no room for the item) or after
+  misses in a row;
 * the native placement seconds (result.timings["placement"]) and the whole native time (every
   phase of result.timings), medians of the repeats;
-* ms per item asked: the whole native time divided by the items asked, median of the repeats
-  (issue 12's measure; the target is 10 ms an item);
+* ms per placed item (RUN), and per item asked: the whole native time divided by the items asked,
+  median of the repeats (issue 12's measure; the target is 10 ms an item);
 * what placement cost (result.counters): candidates, predictions and settles per item asked, and
   steps, bodies, woken and context items per settle;
 * the ratio of that cost at the largest count to the cost at the smallest (60 by default; issue
@@ -99,9 +101,13 @@ def run_once(props, count, shape, seed, threads):
     r = job.result
     timings = {k: float(v) for k, v in dict(r.timings).items()}
     reasons = {}
+    full = {"map": set(), "misses": set()}  # the regions called full, by how (the core's reasons)
     for x in r.rejected:
         reasons[x.reason] = reasons.get(x.reason, 0) + 1
+        if x.reason.startswith("region full"):
+            full["map" if ":" in x.reason else "misses"].add(f"{x.region[0]}/{x.region[1]}")
     return {"asked": count, "placed": len(r.placed), "rejected": len(r.rejected), "reasons": reasons,
+            "full": {k: sorted(v) for k, v in full.items()},
             "placement_s": timings.get("placement", float("nan")), "native_s": sum(timings.values()),
             "timings": timings, "counters": dict(r.counters),
             "poses": [(p.item_path, tuple(tuple(row) for row in p.matrix)) for p in r.placed],
@@ -149,10 +155,13 @@ def main():
                 runs.append(run)
                 print(f"RUN shape={shape} asked={count} repeat={k} placed={run['placed']} "
                       f"placement_s={run['placement_s']:.2f} native_s={run['native_s']:.2f} "
-                      f"wall_s={run['wall_s']:.2f} fitness={run['mean_fitness']:.3f} unsettled={run['unsettled']} "
+                      f"wall_s={run['wall_s']:.2f} ms_per_placed={1000 * run['native_s'] / max(1, run['placed']):.1f} "
+                      f"fitness={run['mean_fitness']:.3f} unsettled={run['unsettled']} "
                       f"rejected={run['reasons']}",
                       flush=True)
                 print(f"COST shape={shape} asked={count} repeat={k} " + cost_line(run), flush=True)
+                print(f"FULL shape={shape} asked={count} repeat={k} regions whose items the map refused "
+                      f"{run['full']['map']}; rejected as full after misses {run['full']['misses']}", flush=True)
                 if k == 0 and not args.no_judge and count <= args.judge_max:
                     after = os.path.join(tmp, f"after_{shape}_{count}.blend")
                     room.save_copy(after)
