@@ -245,3 +245,27 @@ def test_chest_of_drawers_top_kept_drawer_bottoms_hidden(clutter_native, assets_
         assert r.area == pytest.approx(0.741 * 0.287, rel=0.05), describe(r)
         assert r.drop_reason and "visib" in r.drop_reason.lower(), describe(r)
         assert r.visibility < SETTINGS["visibility_threshold"], describe(r)
+
+
+# --------------------------------------------------------------------------
+# soft and curved seats (issue 21, item 2)
+
+# Each table top and seat of the shared furniture (../shared/assets/README.md), at its height: one
+# region, not crumbs. office_chair's dished seat was three (0.062, 0.034 and 0.013 m²) before
+# gentle faces that curve on smoothly joined a region.
+TOPS_AND_SEATS = (
+    ("writing_desk", 0.75), ("square_table", 0.72), ("coffee_table", 0.467), ("coffee_table_02", 0.40),
+    ("stem_bar_table", 1.10), ("dining_chair_01", 0.471), ("office_chair", 0.472), ("lounge_chair_01", 0.479),
+)
+
+
+@pytest.mark.parametrize("name, z", TOPS_AND_SEATS)
+def test_a_top_or_seat_is_one_region(clutter_native, assets_dir, name, z):
+    analysis = analyse_model(clutter_native, assets_dir, name)
+    pieces = [r for r in analysis.regions + analysis.dropped if abs(z_of(r) - z) < 0.03 and r.area >= 0.005]
+    kept = [r for r in pieces if r.drop_reason is None]
+    assert len(kept) == 1, [describe(r) for r in pieces]
+    # Nothing of a useful size beside it, kept or dropped, save what lies hidden under it.
+    others = [r for r in pieces if r is not kept[0] and "visib" not in (r.drop_reason or "")]
+    assert not others, [describe(r) for r in others]
+    assert kept[0].area >= 0.1, describe(kept[0])

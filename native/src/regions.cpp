@@ -9,6 +9,14 @@ namespace clutter {
 
 namespace {
 
+// A face steeper than phi still joins a region (a soft or curved seat) when it tilts less than
+// what friction holds an item on (0.5 in the physics: 26 degrees, with margin) and bends from its
+// neighbour smoothly: by less than a crease, and no tighter than a cushion's radius of curvature
+// (an office chair's dished seat; not a chair base's rounded legs, nor a table's rounded edge).
+constexpr double kRestTilt = 20.0 * M_PI / 180.0;
+constexpr double kCrease = 10.0 * M_PI / 180.0;
+constexpr double kMinRadius = 0.3;  // metres, as regions are found in notional units
+
 // Chains a region's boundary half-edges into closed loops of vertex positions, the largest
 // (by area projected on XY) first.
 std::vector<std::vector<Vec3>> boundaryLoops(const PolygonMesh& mesh, const EdgeMesh& edges,
@@ -80,17 +88,33 @@ std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, 
                                 const Context* context) {
   if (!(phiRadians > 0 && phiRadians < M_PI / 2)) throw InvalidInput("phi must lie strictly between 0 and 90 degrees");
   const std::size_t faces = mesh.polygonCount();
-  const double cosPhi = std::cos(phiRadians);
+  const double cosPhi = std::cos(phiRadians), cosRest = std::cos(std::max(phiRadians, kRestTilt)),
+               cosCrease = std::cos(kCrease);
   // acos(n . up) < phi  <=>  n.z > cos(phi), for a unit normal n.
-  std::vector<Vec3> newell(faces);
+  std::vector<Vec3> newell(faces), unit(faces);
   std::vector<int> regionOfFace(faces, -1);
-  constexpr int kCandidate = -2;
+  std::vector<char> flat(faces, 0);            // within phi of up: a region's core
+  constexpr int kCandidate = -2, kLoose = -3;  // kLoose: a gentle patch with no flat face
   for (std::size_t p = 0; p < faces; ++p) {
     if (p % kCancelPollInterval == 0) checkCancelled(context);
     newell[p] = newellVector(mesh, p);
     const double len = length(newell[p]);
-    if (len > 0 && newell[p].z / len > cosPhi) regionOfFace[p] = kCandidate;
+    if (!(len > 0)) continue;
+    unit[p] = newell[p] / len;
+    if (unit[p].z > cosRest) regionOfFace[p] = kCandidate;
+    flat[p] = unit[p].z > cosPhi;
   }
+  // Flat faces join across any shared edge; a gentler face (under what friction holds) joins a
+  // neighbour only across a smooth bend, so a cushion's crown is one region but a table's
+  // chamfer or a sloping board beyond a crease is not.
+  std::vector<Vec3> centre(faces);
+  for (std::size_t p = 0; p < faces; ++p)
+    if (regionOfFace[p] == kCandidate) centre[p] = polygonCentroid(mesh, p);
+  auto joins = [&](Index p, Index q) {
+    if (flat[p] && flat[q]) return true;
+    const double c = dot(unit[p], unit[q]);
+    return c > cosCrease && std::acos(std::min(1.0, c)) * kMinRadius <= length(centre[p] - centre[q]);
+  };
   std::vector<Region> regions;
   std::vector<Index> stack;
   for (std::size_t seed = 0; seed < faces; ++seed) {
@@ -101,22 +125,28 @@ std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, 
     region.objectIndex = objectIndex;
     regionOfFace[seed] = id;
     stack.assign(1, static_cast<Index>(seed));
+    bool cored = false;
     for (std::size_t visited = 1; !stack.empty(); ++visited) {
       if (visited % kCancelPollInterval == 0) checkCancelled(context);
       const Index p = stack.back();
       stack.pop_back();
       region.polygons.push_back(p);
+      cored = cored || flat[p];
       for (Index h = edges.firstHalfEdge(p); h < edges.faceEnd(p); ++h) {
         const Index e = edges.halfEdgeEdge(h);
         if (e == kNoIndex) continue;
         for (const Index* o = edges.edgeHalfEdgesBegin(e); o != edges.edgeHalfEdgesEnd(e); ++o) {
           const Index q = edges.halfEdgeFace(*o);
-          if (regionOfFace[q] == kCandidate) {
+          if (regionOfFace[q] == kCandidate && joins(p, q)) {
             regionOfFace[q] = id;
             stack.push_back(q);
           }
         }
       }
+    }
+    if (!cored) {  // a slope alone is no surface to put things on
+      for (Index p : region.polygons) regionOfFace[p] = kLoose;
+      continue;
     }
     CancelPoll poll(context);  // a region may hold millions of polygons
     std::sort(region.polygons.begin(), region.polygons.end(), [&](Index a, Index b) {

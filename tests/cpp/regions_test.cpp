@@ -121,13 +121,9 @@ TEST(Regions, PhiBoundaryJustInsideAndJustOutside) {
   EXPECT_THROW(regionsOf(tilted(0), M_PI / 2), InvalidInput);
 }
 
-TEST(Regions, SameRegionsWhateverThePolygonOrder) {
-  // A bumpy grid: some quads tilted past phi split the flat area into several regions.
-  PolygonMesh m = test::grid(12, 1.0, 0.0, false);
-  for (std::size_t v = 0; v < m.vertices.size(); ++v)
-    if (v % 17 == 0 || v % 29 == 3) m.vertices[v].z += 0.05;
+// The regions of `m` are the same sets of polygons however its polygons and corners are ordered.
+void expectOrderFree(const PolygonMesh& m) {
   const auto reference = regionsOf(m);
-  ASSERT_GT(reference.size(), 1u);
   auto asSets = [](const std::vector<Region>& rs, const std::vector<Index>& originalOf) {
     std::set<std::set<Index>> out;
     for (const Region& r : rs) {
@@ -159,6 +155,102 @@ TEST(Regions, SameRegionsWhateverThePolygonOrder) {
     for (const Region& r : reference) b += r.area;
     EXPECT_NEAR(a, b, 1e-12);
   }
+}
+
+TEST(Regions, SameRegionsWhateverThePolygonOrder) {
+  // A bumpy grid: some quads tilted past phi split the flat area into several regions.
+  PolygonMesh m = test::grid(12, 1.0, 0.0, false);
+  for (std::size_t v = 0; v < m.vertices.size(); ++v)
+    if (v % 17 == 0 || v % 29 == 3) m.vertices[v].z += 0.05;
+  ASSERT_GT(regionsOf(m).size(), 1u);
+  expectOrderFree(m);
+}
+
+// ---- Soft and curved seats (issue 21, item 2) ----
+
+// A seat pan 0.5 m square on a 20 x 20 grid that tilts back 9.5 degrees, as chair seats do, and
+// is dished across (z rises 0.3 x² from its centre line, a radius of 1.7 m): it tilts 9.5 to 13
+// degrees. Each vertex is raised by up to 0.5 mm, as a real export's tessellation is uneven, so
+// faces near phi fall either side of it.
+PolygonMesh dishedSeat() {
+  PolygonMesh m = test::grid(20, 0.5, 0.0, false);
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    Vec3& p = m.vertices[v];
+    const double x = p.x - 0.25;
+    p.z =
+        0.45 - std::tan(9.5 * M_PI / 180.0) * p.y + 0.3 * x * x + 0.0005 * static_cast<double>((v * 7919u) % 11) / 10.0;
+  }
+  return m;
+}
+
+TEST(Regions, ADishedSeatIsOneRegionNotCrumbs) {
+  const PolygonMesh seat = dishedSeat();
+  const auto r = regionsOf(seat);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].polygons.size(), seat.polygonCount());
+  EXPECT_GT(r[0].area, 0.25);
+  ASSERT_EQ(r[0].boundaryLoops.size(), 1u);
+  EXPECT_EQ(r[0].boundaryLoops[0].size(), 80u);
+  expectOrderFree(seat);
+  // A phi above the rest tilt takes what it always took: every face within phi.
+  EXPECT_EQ(regionsOf(seat, 30.0 * M_PI / 180.0).size(), 1u);
+}
+
+TEST(Regions, ACrownedSeatCushionIsOneRegionToItsEdges) {
+  // A cushion 0.6 x 0.55 m on a 12 x 12 grid whose top crowns 4 cm: it tilts up to 15 degrees
+  // beside its edges' middles, curving with a radius over 1 m.
+  PolygonMesh m = test::grid(12, 1.0, 0.0, false);
+  for (Vec3& p : m.vertices) {
+    const double u = p.x, v = p.y;
+    p = {0.6 * u, 0.55 * v, 0.56 + 0.04 * (1 - (2 * u - 1) * (2 * u - 1)) * (1 - (2 * v - 1) * (2 * v - 1))};
+  }
+  const auto r = regionsOf(m);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].polygons.size(), m.polygonCount());
+}
+
+TEST(Regions, ASlopeAloneOrBeyondACreaseIsNoPartOfARegion) {
+  EXPECT_TRUE(regionsOf(tilted(15)).empty());  // gentle enough to hold things, but no surface
+  // A board and, beyond a 15 degree crease on its edge y = 1, a ramp as gentle.
+  PolygonMesh m;
+  const double a = 15.0 * M_PI / 180.0;
+  m.vertices = {
+      {0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, 1 + std::cos(a), std::sin(a)}, {0, 1 + std::cos(a), std::sin(a)}};
+  test::addPolygon(m, {0, 1, 2, 3});
+  test::addPolygon(m, {3, 2, 4, 5});
+  const auto r = regionsOf(m);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].polygons, std::vector<Index>{0});
+}
+
+TEST(Regions, ATableTopStopsAtItsRoundedEdge) {
+  // A top 1 x 0.6 m whose long edges round down in 16 steps of 5.6 degrees over 1 cm: the
+  // steps within phi were always part of it, the steeper ones bend too tightly for a seat.
+  PolygonMesh m;
+  const double radius = 0.01;
+  const int steps = 16;
+  auto add = [&](double y0, double z0, double y1, double z1) {
+    const Index b = static_cast<Index>(m.vertices.size());
+    m.vertices.push_back({0, y0, z0});
+    m.vertices.push_back({1, y0, z0});
+    m.vertices.push_back({1, y1, z1});
+    m.vertices.push_back({0, y1, z1});
+    test::addPolygon(m, {b, b + 1, b + 2, b + 3});
+  };
+  add(0, 0.75, 0.6, 0.75);
+  for (int side : {-1, 1})
+    for (int k = 0; k < steps; ++k) {
+      const double a0 = M_PI / 2 * k / steps, a1 = M_PI / 2 * (k + 1) / steps;
+      const double c = side > 0 ? 0.6 : 0.0;
+      double y0 = c + side * radius * std::sin(a0), y1 = c + side * radius * std::sin(a1);
+      const double z0 = 0.75 - radius * (1 - std::cos(a0)), z1 = 0.75 - radius * (1 - std::cos(a1));
+      if (side < 0) std::swap(y0, y1);
+      side > 0 ? add(y0, z0, y1, z1) : add(y0, z1, y1, z0);
+    }
+  const auto r = regionsOf(m);
+  ASSERT_EQ(r.size(), 1u);
+  // The top and the two steps each side within 10 degrees (2.8 and 8.4).
+  EXPECT_EQ(r[0].polygons.size(), 5u);
 }
 
 TEST(Regions, SamplerIsUniformOverAnLShape) {

@@ -1,5 +1,6 @@
 #pragma once
-// Regions (paper 3.2): connected sets of polygons whose normals lie within phi of world up.
+// Regions (paper 3.2): connected sets of polygons whose normals lie within phi of world up, grown
+// over gentler faces that curve on smoothly (a soft or curved seat).
 #include <vector>
 
 #include "clutter/context.h"
@@ -21,9 +22,10 @@ struct Region {
   std::vector<std::vector<Vec3>> boundaryLoops;
 };
 
-// Finds every region of one object. Faces are joined across shared (welded) edges only when both
-// qualify, so the result is the set of connected components and does not depend on where a fill
-// starts. phiRadians must lie in (0, pi/2).
+// Finds every region of one object. Faces within phi join across shared (welded) edges; a face
+// tilted under the rest tilt joins a neighbour across a smooth bend (regions.cpp says how smooth);
+// a set with no face within phi is none. The result is the set of connected components and does
+// not depend on where a fill starts. phiRadians must lie in (0, pi/2). Lengths are in metres.
 std::vector<Region> findRegions(const PolygonMesh& mesh, const EdgeMesh& edges, Index objectIndex, double phiRadians,
                                 const Context* context = nullptr);
 
