@@ -191,12 +191,16 @@ void measureRegions(std::vector<AnalysedRegion>& all, std::vector<RegionScore>& 
                                                                views.joins, sceneBounds)),
                    10 * offset),
           settings.weighting.visibilityRays, offset};
-      a.visibility = regionSight(views.seen, *sampler, a.region.normal, query, spiral, random).visibility;
+      const Sight sight = regionSight(views.seen, *sampler, a.region.normal, query, spiral, random);
+      a.visibility = sight.visibility;
       a.clearance = regionClearance(views.rays, *sampler, settings.clearanceRays, offset, random);
-      // A stream of its own, so the visibility and clearance draws stay as they were; against the
-      // room too, which blocks the view from behind a wall that the visibility leaves out.
-      Random sideRandom(deriveSeed(settings.seed, ~id));
-      a.seenFrom = regionSight(views.rays, *sampler, a.region.normal, query, spiral, sideRandom).seenFrom;
+      a.seenFrom = sight.seenFrom;
+      if (&views.seen != &views.rays) {
+        // Against the room too, which blocks the view from behind a wall that the visibility
+        // leaves out; on a stream of its own, so the visibility and clearance draw as before.
+        Random sideRandom(deriveSeed(settings.seed, ~id));
+        a.seenFrom = regionSight(views.rays, *sampler, a.region.normal, query, spiral, sideRandom).seenFrom;
+      }
     } else {
       a.visibility = 0;
     }

@@ -210,16 +210,16 @@ double attraction(const Vec3& position, const std::vector<Attractor>& attractors
   return clamp01(best);
 }
 
-// (1 + cos of the horizontal angle between the item's local axis and the away-from-wall
-// direction) / 2; 0.5 when the axis points straight up or down.
-double facing(const Quat& rotation, const Vec3& localAxis, const std::optional<Vec3>& awayFromWall) {
-  if (!awayFromWall) return 1.0;
-  const Vec3 away = normalized(Vec3{awayFromWall->x, awayFromWall->y, 0});
-  if (!(length(away) > 0)) return 1.0;  // no horizontal direction given: treat as no wall
+// (1 + cos of the horizontal angle between the item's local axis and the open side) / 2; 0.5 when
+// the axis points straight up or down.
+double facing(const Quat& rotation, const Vec3& localAxis, const std::optional<Vec3>& openSide) {
+  if (!openSide) return 1.0;
+  const Vec3 open = normalized(Vec3{openSide->x, openSide->y, 0});
+  if (!(length(open) > 0)) return 1.0;  // no horizontal direction given: no side
   const Vec3 a = rotation.rotate(localAxis);
   const Vec3 horizontal{a.x, a.y, 0};
   if (!(length(horizontal) > kTiny)) return 0.5;
-  return clamp01(0.5 * (1.0 + dot(normalized(horizontal), away)));
+  return clamp01(0.5 * (1.0 + dot(normalized(horizontal), open)));
 }
 
 }  // namespace patterns

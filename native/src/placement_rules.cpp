@@ -22,7 +22,7 @@ constexpr double kFallAllowance = 0.01;  // an item this far below its region ha
 // falling off; stopping them here saved a fifth of those, with the same placements.
 constexpr double kOffRegion = 0.01;
 // The least horizontal length of a region's seenFrom (a mean of unit vectors) that names a side: a
-// region seen from one open side scores about 0.5, one seen alike from all round near 0.
+// board seen from the room in front of it measures about 0.5, a table in the open near 0.
 constexpr double kOneSided = 0.1;
 // Footprint samples this much lower per metre from the centre still support: an item over a
 // small step (a pile's edge) comes to rest tilted, not tipped. tan(7 degrees); measured on the
@@ -229,8 +229,7 @@ bool Placer::stands(const Landing& landing, const RegionSite& site) {
 }
 
 PatternScores Placer::scoreWhere(const ItemBody& item, const RegionSite& site, const BatchState& batch,
-                                 const OrientedBox& box, const std::vector<Movement>& moved,
-                                 std::optional<Vec3>& away) {
+                                 const OrientedBox& box, const std::vector<Movement>& moved) {
   const PatternWeights& w = item.params.patterns;
   PatternScores s;
   s.containment = patterns::containment(box, site.shape);
@@ -238,23 +237,22 @@ PatternScores Placer::scoreWhere(const ItemBody& item, const RegionSite& site, c
   if (w.boundaryAlignment > 0) s.boundaryAlignment = patterns::boundaryAlignment(box, site.shape);
   s.disruption = patterns::disruption(moved, 2.0 * length(item.halfExtents));
   if (w.attractor > 0) s.attractor = patterns::attraction(box.centre, settings_.attractors);
-  away.reset();
-  // The side the region is seen from, where it is seen from one side more than the others; a
-  // region seen alike from all round (a table in the open) asks no way.
-  const Vec3 open{site.seenFrom.x, site.seenFrom.y, 0};
-  if (w.facing > 0 && item.params.facingAxis >= 0 && length(open) > kOneSided) away = open;
   return s;
 }
 
-void Placer::scoreHow(const ItemBody& item, const BatchState& batch, const Quat& rotation,
-                      const std::optional<Vec3>& away, PatternScores& s) {
+void Placer::scoreHow(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Quat& rotation,
+                      PatternScores& s) {
   const PatternWeights& w = item.params.patterns;
   s.defaultOrientation = patterns::defaultOrientation(rotation);
   if (w.orientationConformity > 0)
     s.orientationConformity = patterns::orientationConformity(rotation, batch.orientation());
   if (w.facing > 0 && item.params.facingAxis >= 0) {
     static const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-    s.facing = patterns::facing(rotation, axes[item.params.facingAxis], away);
+    // The side the region is seen from, where it is seen from one side more than the others; a
+    // region seen alike from all round (a table in the open) asks no way.
+    const Vec3 open{site.seenFrom.x, site.seenFrom.y, 0};
+    s.facing = patterns::facing(rotation, axes[item.params.facingAxis],
+                                length(open) > kOneSided ? std::optional<Vec3>(open) : std::nullopt);
   }
 }
 
@@ -263,14 +261,14 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
   std::optional<Prediction> best;
   // Opposite faces (0-1, 2-3, 4-5) differ by a half turn about a box axis: the same box in the
   // world, so one landing and one set of where-scores serve both. A pair's fitness cannot exceed
-  // its bound (where-scores and facing at 1), so pairs are tried best bound first, and a pair
+  // its bound (where-scores at 1), so pairs are tried best bound first, and a pair
   // whose bound is below the best face found is not landed at all: same result, fewer rays.
   std::array<std::pair<double, int>, 3> pairs;
   for (int k = 0; k < 3; ++k) {
     double bound = 0;
     for (int face = 2 * k; face < 2 * k + 2; ++face) {
       PatternScores s;
-      scoreHow(item, batch, rotationOf({genome.x, genome.y, face, genome.yawDegrees}), std::nullopt, s);
+      scoreHow(item, site, batch, rotationOf({genome.x, genome.y, face, genome.yawDegrees}), s);
       bound = std::max(bound, weightedFitness(s, item.params.patterns));
     }
     pairs[static_cast<std::size_t>(k)] = {-bound, 2 * k};
@@ -284,8 +282,7 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
     if (!landing) continue;
     OrientedBox rest = landing->body.box;
     rest.centre.z -= kSpawnGap;
-    std::optional<Vec3> away;
-    PatternScores where = scoreWhere(item, site, batch, rest, {}, away);
+    PatternScores where = scoreWhere(item, site, batch, rest, {});
     // Landing on placed clutter may push it; the settle will tell how much, the prediction can
     // only expect some, so that undisturbing poses rank first among otherwise equal ones.
     if (landing->onClutter) where.disruption = kExpectedDisruption;
@@ -295,7 +292,7 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
       Evaluation e;
       e.scores = where;
       const Quat rotation = rotationOf(g, item);
-      scoreHow(item, batch, rotation, away, e.scores);
+      scoreHow(item, site, batch, rotation, e.scores);
       e.fitness = weightedFitness(e.scores, item.params.patterns);
       e.acceptable = stable && restsOn(item, face);
       if (!e.acceptable) e.fitness *= 0.5;  // may tip or fall: keep it, but behind stable poses
@@ -361,9 +358,8 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
   settled = world_.settle(body, fallen, context_, offRegion);
   OrientedBox box{settled.pose.position, settled.pose.rotation, item.halfExtents};
   Evaluation e;
-  std::optional<Vec3> away;
-  e.scores = scoreWhere(item, site, batch, box, settled.moved, away);
-  scoreHow(item, batch, box.rotation, away, e.scores);
+  e.scores = scoreWhere(item, site, batch, box, settled.moved);
+  scoreHow(item, site, batch, box.rotation, e.scores);
   e.fitness = weightedFitness(e.scores, item.params.patterns);
   const double bottom = box.centre.z - verticalHalfExtent(box), top = box.centre.z + verticalHalfExtent(box);
   if (bottom < fallen || settled.lost)

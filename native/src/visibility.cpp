@@ -172,8 +172,8 @@ Sight regionSight(const RayScene& scene, const RegionSampler& sampler, const Vec
     ++visible;
     back = back - normalized(Vec3{r.dir_x, r.dir_y, r.dir_z});
   }
-  const double n = static_cast<double>(rays);
-  return {static_cast<double>(visible) / n, back * (1.0 / n)};
+  return {static_cast<double>(visible) / static_cast<double>(rays),
+          visible ? back * (1.0 / static_cast<double>(visible)) : back};
 }
 
 double regionClearance(const RayScene& scene, const RegionSampler& sampler, int rays, double surfaceOffset,

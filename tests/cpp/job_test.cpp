@@ -85,16 +85,21 @@ TEST(Job, Figure8DeskClutterFormsLoosePilesOnTheDesk) {
   EXPECT_GT(ga, random);
 }
 
-TEST(Job, Figure7BooksStandInARowWithSpinesOut) {
-  const auto scene = test::shelfScene();
-  const Library lib = test::rowLibrary();
+// Figure 7: ten books of test::rowLibrary on a shelf, drawn to an attractor at `end`.
+JobResult figure7(const std::vector<SceneObject>& scene, const Library& lib, const Vec3& end) {
   JobSettings s;
   s.count = 10;
   s.minimumBudget = {35, 30};
   s.maximumBudget = {35, 30};
   s.analysis.seed = 7;
-  s.placement.attractors = {{{0.0, 0.15, 1.0}, 0.0, 0.15}};
-  const JobResult r = placeClutter(scene, lib, TagSet{}, s);
+  s.placement.attractors = {{end, 0.0, 0.15}};
+  return placeClutter(scene, lib, TagSet{}, s);
+}
+
+TEST(Job, Figure7BooksStandInARowWithSpinesOut) {
+  const auto scene = test::shelfScene();
+  const Library lib = test::rowLibrary();
+  const JobResult r = figure7(scene, lib, {0.0, 0.15, 1.0});
   ASSERT_EQ(r.placed.size(), 10u) << (r.rejected.empty() ? "" : r.rejected[0].reason);
   std::vector<double> xs, yaws;
   for (const PlacedRecord& p : r.placed) {
@@ -125,13 +130,7 @@ TEST(Job, Figure7SpinesFaceTheRoomBesideASideWall) {
   // the side the shelf is seen from (-y), not away from that wall (-x).
   const auto scene = test::cornerShelfScene();
   const Library lib = test::rowLibrary();
-  JobSettings s;
-  s.count = 10;
-  s.minimumBudget = {35, 30};
-  s.maximumBudget = {35, 30};
-  s.analysis.seed = 7;
-  s.placement.attractors = {{{1.2, 2.35, 1.0}, 0.0, 0.15}};
-  const JobResult r = placeClutter(scene, lib, TagSet{}, s);
+  const JobResult r = figure7(scene, lib, {1.2, 2.35, 1.0});
   ASSERT_EQ(r.placed.size(), 10u) << (r.rejected.empty() ? "" : r.rejected[0].reason);
   for (const PlacedRecord& p : r.placed) {
     const Vec3 up = p.pose.rotation.rotate({0, 0, 1}), spine = p.pose.rotation.rotate({0, -1, 0});

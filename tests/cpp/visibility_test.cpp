@@ -102,27 +102,34 @@ TEST(Visibility, LocalHemisphereSeesTheShelfFromInside) {
 }
 
 TEST(Visibility, AShelfIsSeenFromTheRoomNotFromBehindItsWall) {
-  // A board against a wall at +y, in a room shell (which the visibility leaves out, but which
-  // blocks the view from outside it), and a table in the open: the board is seen from -y, the
-  // table alike from all round, so it names no side.
-  PolygonMesh room;
+  // Boards against a wall at +y, in a room shell (which the visibility leaves out, but which
+  // blocks the view from outside it), and a table in the open: the boards are seen from -y, the
+  // table alike from all round, so it names no side. The lower board of the cubby, 12 cm under
+  // the upper one, is seen by few rays, but from the room alone: its side is as clear.
+  PolygonMesh room, cubby;
   test::addBox(room, {-3, -3, -0.1}, {3, 3, 2.6}, true);
+  test::addBox(cubby, {1.5, 2.7, 0.40}, {2.7, 3.0, 0.42});
+  test::addBox(cubby, {1.5, 2.7, 0.54}, {2.7, 3.0, 0.56});
   const std::vector<SceneObject> objects{{"room", room, 0.0},
                                          {"shelf", test::box({0, 2.7, 0.98}, {1.2, 3.0, 1.0}), 1.0},
+                                         {"cubby", cubby, 1.0},
                                          {"table", test::box({-0.5, -0.5, 0}, {0.5, 0.5, 0.7}), 1.0}};
   AnalysisSettings s;
   s.weighting.visibilityRays = 64;
+  s.weighting.visibilityThreshold = 0.01;
   const SceneAnalysis a = analyseScene(objects, s);
-  ASSERT_EQ(a.regions.size(), 2u);
+  ASSERT_EQ(a.regions.size(), 4u);
   for (const AnalysedRegion& r : a.regions) {
     const Vec3 side{r.seenFrom.x, r.seenFrom.y, 0};
-    if (objects[r.region.objectIndex].name == "shelf") {
-      EXPECT_GT(length(side), 0.2);
-      EXPECT_LT(normalized(side).y, -0.9) << "seen from the room";
-    } else {
+    const std::string& name = objects[r.region.objectIndex].name;
+    if (name == "table") {
       EXPECT_LT(length(side), 0.1) << "seen alike from all round";
+      continue;
     }
-    EXPECT_GT(r.seenFrom.z, 0.2) << "and from above";
+    const bool under = r.region.centroid.z < 0.5;
+    EXPECT_GT(length(side), under ? 0.5 : 0.2) << name;
+    EXPECT_LT(normalized(side).y, -0.9) << name << " seen from the room";
+    EXPECT_GT(r.seenFrom.z, 0.1) << name << " and from above";
   }
 }
 

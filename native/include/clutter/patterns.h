@@ -80,10 +80,9 @@ double boundaryAlignment(const OrientedBox& box, const RegionShape& region);
 double disruption(const std::vector<Movement>& moved, double itemScale);
 // 1 at an attractor (or inside its radius), falling with distance; 1 when there is none.
 double attraction(const Vec3& position, const std::vector<Attractor>& attractors);
-// 1 when the item's local axis `localAxis` points straight away from the nearest vertical surface
-// (`awayFromWall`: horizontal unit vector from the wall towards the item), 0 when it points at
-// it; 1 when no wall is near.
-double facing(const Quat& rotation, const Vec3& localAxis, const std::optional<Vec3>& awayFromWall);
+// 1 when the item's local axis `localAxis` points straight to `openSide` (the side its region is
+// seen from, horizontal), 0 when it points the other way; 1 when there is no such side.
+double facing(const Quat& rotation, const Vec3& localAxis, const std::optional<Vec3>& openSide);
 
 }  // namespace patterns
 }  // namespace clutter

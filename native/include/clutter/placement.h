@@ -178,11 +178,10 @@ class Placer {
   bool staysPut(const ItemBody& item, const SettleResult& settled, double fallen);
   // How far its centre of mass lies inside the base of its hull in `pose` (m).
   static double baseMargin(const ItemBody& item, const Pose& pose);
-  // The scores that depend on where the box lies (and the direction away from the nearest wall,
-  // for facing), then those that depend on which way it is turned.
+  // The scores that depend on where the box lies, then those that depend on which way it is turned.
   PatternScores scoreWhere(const ItemBody& item, const RegionSite& site, const BatchState& batch,
-                           const OrientedBox& box, const std::vector<Movement>& moved, std::optional<Vec3>& away);
-  void scoreHow(const ItemBody& item, const BatchState& batch, const Quat& rotation, const std::optional<Vec3>& away,
+                           const OrientedBox& box, const std::vector<Movement>& moved);
+  void scoreHow(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Quat& rotation,
                 PatternScores& scores);
   PhysicsWorld& world_;
   const RayScene& rays_;

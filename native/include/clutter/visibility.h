@@ -56,8 +56,9 @@ struct VisibilityQuery {
 // What rays from the hemisphere's spiral points to random points of the region see of it.
 struct Sight {
   double visibility = 1;  // the fraction of rays that arrive unoccluded
-  // The mean of the unit directions from the region back to where those rays came from, over all
-  // rays (so zero when none arrives): its horizontal part points to the side it is seen from.
+  // The mean of the unit directions from the region back to where the arriving rays came from
+  // (zero when none arrives): its horizontal part points to the side it is seen from, and is the
+  // longer the more it is seen from that side alone.
   Vec3 seenFrom{0, 0, 0};
 };
 Sight regionSight(const RayScene& scene, const RegionSampler& sampler, const Vec3& normal, const VisibilityQuery& query,
