@@ -57,6 +57,8 @@ class _Interrupt:
     def __init__(self):
         self.job = None
         self.requested = False
+
+    def install(self):
         signal.signal(signal.SIGINT, self._handle)
 
     def _handle(self, signum, frame):
@@ -69,6 +71,10 @@ class _Interrupt:
     def check(self):
         if self.requested:
             raise KeyboardInterrupt
+
+    def hold(self):
+        """From now on Ctrl-C only cancels: the cleanup of a failed or interrupted run must finish."""
+        self.requested = True
 
     def restore(self):
         # Blender's own C handler was there, which Python cannot put back; ignoring Ctrl-C for the
@@ -116,8 +122,16 @@ class _Outputs:
         return self.temporary[os.path.abspath(path)]
 
     def commit(self):
-        for final, temporary in self.temporary.items():
-            os.replace(temporary, final)
+        """Renames every output into place, or none: those renamed before one that fails are removed."""
+        renamed = []
+        try:
+            for final, temporary in self.temporary.items():
+                os.replace(temporary, final)
+                renamed.append(final)
+        except OSError:
+            for final in renamed:
+                os.remove(final)
+            raise
         self.temporary.clear()
         self.folders.clear()
 
@@ -180,19 +194,24 @@ def main(argv):
     interrupt = _Interrupt()
     outputs = _Outputs(cli.outputs(args))
     try:
+        interrupt.install()
         outputs.reserve()
         return _run(args, input_path, interrupt, outputs)
     except KeyboardInterrupt:
+        interrupt.hold()
         if interrupt.job is not None:
             interrupt.job.cancel()
             interrupt.job.wait()
             interrupt.job.discard()
         _fail("interrupted: nothing was written", EXIT_INTERRUPTED)
     except SystemExit:
+        interrupt.hold()
         raise
     except BaseException as exc:  # noqa: BLE001 (Blender's -P would print it and exit 0)
+        interrupt.hold()
         _fail(_reason(exc), EXIT_FAILED)
     finally:
+        interrupt.hold()
         outputs.discard()
         interrupt.restore()
 
@@ -213,7 +232,7 @@ def _pictures(args, scene, props, outputs, interrupt):
 
     from clutter_panel.core import cli
 
-    paths = cli.render_paths(args.render) if args.render else {}
+    paths = cli.render_paths(args.render)
     engine = "CYCLES" if args.engine == "cycles" else "BLENDER_WORKBENCH"
 
     def picture(kind, show_clutter, show_regions):
@@ -314,7 +333,7 @@ def _augment(args, scene, props, interrupt, picture):
         if job.cancelled or job.error is not None:
             job.discard()
             raise job.error or RuntimeError("cancelled")
-        interrupt.job = None  # the job has written its result into the scene: nothing to cancel
+        interrupt.job = None  # the core has finished: nothing left to cancel
         print("Clutter: writing the result", flush=True)
         job.finish()
         # The regions are the result's own analysis: the list the saved file's panel shows, and the
@@ -344,7 +363,7 @@ def _write_results(args, input_path, scene, job, built, t0, outputs, interrupt, 
     print("Clutter: " + job.summary)
     for w in job.warnings:
         print("warning: " + w)
-    paths = cli.render_paths(args.render) if args.render else {}
+    paths = cli.render_paths(args.render)
     if args.render:
         picture("after", show_clutter=True, show_regions=False)
         if args.side_by_side:

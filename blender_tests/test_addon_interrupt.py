@@ -128,3 +128,18 @@ def test_an_unexpected_error_ends_the_run_and_frees_the_buttons(monkeypatch):
     assert any(kind == {"ERROR"} and "no_such_attribute" in m for kind, m in op.reports)
     assert not operators.RUNNING and not bpy.context.scene.clutter.running
     assert operators.CLUTTER_OT_augment.poll(bpy.context)
+
+
+def test_a_cleanup_that_fails_too_still_frees_the_buttons(monkeypatch):
+    helpers.build_demo(count=40)
+    op = started()
+    monkeypatch.setattr(type(op._job), "lost", lambda job: job.no_such_attribute)
+
+    def discard(job):
+        raise ReferenceError("StructRNA of type Collection has been removed")
+
+    monkeypatch.setattr(type(op._job), "discard", discard)
+    assert op.modal(bpy.context, TIMER) == {"CANCELLED"}
+    assert any(kind == {"ERROR"} and "has been removed" in m for kind, m in op.reports)
+    assert not operators.RUNNING and not bpy.context.scene.clutter.running
+    assert operators.CLUTTER_OT_augment.poll(bpy.context)

@@ -223,3 +223,42 @@ def test_a_folder_librarys_textures_are_linked_by_a_relative_path_unless_packing
         assert image.packed_file is None
         assert image.filepath.startswith("//"), image.filepath  # the output and the library may move together
         assert os.path.samefile(bpy.path.abspath(image.filepath), textured_library / "tiles" / "tex.png")
+
+
+def test_packing_reaches_textures_inside_node_groups(tmp_path):
+    from clutter_panel import library_io
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    image = bpy.data.images.new("grouped", 8, 8)
+    image.filepath_raw, image.file_format = str(tmp_path / "grouped.png"), "PNG"
+    image.save()
+    group = bpy.data.node_groups.new("textured", "ShaderNodeTree")
+    group.nodes.new("ShaderNodeTexImage").image = image
+    mat = bpy.data.materials.new("grouped")
+    mat.use_nodes = True
+    mat.node_tree.nodes.new("ShaderNodeGroup").node_tree = group
+    plain = bpy.data.materials.new("plain")  # its own tree has the same name as mat's
+    plain.use_nodes = True
+    coll = bpy.data.collections.new("lib")
+    for m in (plain, mat):
+        mesh = bpy.data.meshes.new(m.name)
+        mesh.materials.append(m)
+        coll.objects.link(bpy.data.objects.new(m.name, mesh))
+    assert library_io.pack_images(coll) == 1
+    assert image.packed_file is not None
+
+
+def test_outputs_are_renamed_into_place_all_or_none(tmp_path):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "augment", os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "augment.py"))
+    augment = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(augment)
+    outputs = augment._Outputs({"--output": str(tmp_path / "a.blend"), "--report": str(tmp_path / "r.json")})
+    outputs.reserve()
+    (tmp_path / "r.json").mkdir()  # the report's rename, the second, fails
+    with pytest.raises(OSError):
+        outputs.commit()
+    outputs.discard()
+    assert os.listdir(tmp_path) == ["r.json"]

@@ -211,9 +211,19 @@ def _relative_images(before) -> None:
 def pack_images(coll) -> int:
     """Pack the image textures of the materials of ``coll``'s objects into the .blend; returns how
     many were packed."""
-    images = {node.image for obj in coll.all_objects for slot in obj.material_slots
-              if slot.material is not None and slot.material.node_tree is not None
-              for node in slot.material.node_tree.nodes if node.type == "TEX_IMAGE" and node.image is not None}
+    images, trees = set(), [slot.material.node_tree for obj in coll.all_objects for slot in obj.material_slots
+                            if slot.material is not None and slot.material.node_tree is not None]
+    seen = set()
+    while trees:  # the materials' trees and the node groups inside them
+        tree = trees.pop()
+        if tree.as_pointer() in seen:  # a material's own tree is named alike in every material
+            continue
+        seen.add(tree.as_pointer())
+        for node in tree.nodes:
+            if node.type == "TEX_IMAGE" and node.image is not None:
+                images.add(node.image)
+            elif node.type == "GROUP" and node.node_tree is not None:
+                trees.append(node.node_tree)
     packed = [im for im in images if im.packed_file is None and im.source == "FILE"]
     for image in packed:
         image.pack()

@@ -225,11 +225,15 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
         try:
             return self._modal(context, event)
         except Exception as exc:  # never a traceback with the run left going and the buttons locked
-            self._close_steps()
-            self._job.cancel()
-            self._job.wait()
-            self._job.discard()
-            self._end(context)
+            try:
+                self._close_steps()
+                self._job.cancel()
+                self._job.wait()
+                self._job.discard()
+            except Exception as cleanup:  # noqa: BLE001 (e.g. the user deleted what it would remove)
+                exc = f"{exc}; and its cleanup: {cleanup}"
+            finally:
+                self._end(context)
             self.report({"ERROR"}, f"Clutter: the run stopped: {exc}")
             return {"CANCELLED"}
 

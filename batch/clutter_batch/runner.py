@@ -169,6 +169,7 @@ def run(man: manifest_mod.Manifest, scheduler: Optional[str] = None, workers: Op
         return _run_locked(man, scheduler, workers, client, out)
     finally:
         lock.close()
+        _STOP.clear()  # a stop ends this batch, not the next one run in this process
 
 
 def _refuse_what_cannot_render(man: manifest_mod.Manifest, look) -> None:

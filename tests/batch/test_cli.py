@@ -117,8 +117,10 @@ def test_ctrl_c_stops_cleanly_and_keeps_what_finished(tmp_path):
     deadline = time.monotonic() + 60
     while not glob.glob(str(tmp_path / "out" / "jobs" / "demo_s0_*")) and time.monotonic() < deadline:
         time.sleep(0.01)
+    finished = bool(glob.glob(str(tmp_path / "out" / "jobs" / "demo_s0_*")))
     os.killpg(p.pid, signal.SIGINT)
     out, err = p.communicate(timeout=60)
+    assert finished, "job 0 did not finish within 60 s"
     assert p.returncode == 130 and "Traceback" not in err, err
     assert all(line.startswith("batch: ") for line in err.splitlines()), err
     doc = json.loads((tmp_path / "out" / "summary.json").read_text())

@@ -8,7 +8,7 @@ import json
 
 import pytest
 
-from clutter_batch import runner, summary
+from clutter_batch import manifest, runner, summary
 
 
 def test_progress_line_counts_and_eta():
@@ -70,3 +70,11 @@ def test_one_batch_at_a_time_on_an_output_folder(tmp_path):
         runner._lock(str(tmp_path))
     lock.close()
     runner._lock(str(tmp_path)).close()
+
+
+def test_a_stop_ends_only_the_batch_it_stopped(tmp_path, monkeypatch):
+    man = manifest.from_dict({"output": "o", "scenes": ["@demo"], "seeds": [0], "count": 4}, str(tmp_path))
+    monkeypatch.setattr(runner, "_run_locked", lambda *args: runner._ctrl_c(0))  # whether it was stopped
+    runner.stop()
+    assert runner.run(man, client=object()) is True
+    assert runner.run(man, client=object()) is False

@@ -254,7 +254,10 @@ def parse(argv: Sequence[str], input_path: str = "") -> argparse.Namespace:
     return args
 
 
-def render_paths(render: str) -> dict:
+def render_paths(render) -> dict:
+    """The pictures --render asks for, by kind (none without it)."""
+    if not render:
+        return {}
     stem = render[:-4] if render.lower().endswith(".png") else render
     return {"before": stem + "_before.png", "after": stem + "_after.png", "regions": stem + "_regions.png",
             "side_by_side": render}
