@@ -192,14 +192,9 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
   // The contacts of the final state, for the candidate's penetration and support.
   void readFinalContacts(dBodyID body, const Item& candidate, SettleResult& result);
 
+  // Both are geoms: the three spaces are top level and hold geoms only (none holds a space).
   static void nearCallback(void* data, dGeomID a, dGeomID b) {
     auto* self = static_cast<Impl*>(data);
-    if (dGeomIsSpace(a) || dGeomIsSpace(b)) {
-      const OdeColliding first(self->ode, reinterpret_cast<dSpaceID>(dGeomIsSpace(a) ? a : b));
-      const OdeColliding second(self->ode, reinterpret_cast<dSpaceID>(dGeomIsSpace(b) ? b : a));
-      dSpaceCollide2(a, b, data, nearCallback);
-      return;
-    }
     dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
     if ((!ba || !dBodyIsEnabled(ba)) && (!bb || !dBodyIsEnabled(bb))) return;  // nothing awake
     if (ba && bb && dAreConnectedExcluding(ba, bb, dJointTypeContact)) return;
