@@ -37,8 +37,9 @@ bool smallBeside(const Bounds& inner, const Bounds& outer) {
   return true;
 }
 
-bool holdsXY(const Bounds& outer, const Bounds& inner, double tolerance) {
-  for (int k = 0; k < 2; ++k)
+// Whether `inner` lies within `outer` grown by `tolerance`, over its first `axes` axes (2: in plan).
+bool holds(const Bounds& outer, const Bounds& inner, double tolerance, int axes = 3) {
+  for (int k = 0; k < axes; ++k)
     if (inner.min[k] < outer.min[k] - tolerance || inner.max[k] > outer.max[k] + tolerance) return false;
   return true;
 }
@@ -65,12 +66,6 @@ bool trimOf(const Bounds& b, const WallFace& w, double tolerance) {
     for (int a = 0; a < 3; ++a) setIn = setIn && b.max[a] > w.slab.min[a] && b.min[a] < w.slab.max[a];
   }
   return strip || door || setIn;
-}
-
-bool containsGrown(const Bounds& outer, const Bounds& inner, double tolerance) {
-  for (int k = 0; k < 3; ++k)
-    if (inner.min[k] < outer.min[k] - tolerance || inner.max[k] > outer.max[k] + tolerance) return false;
-  return true;
 }
 
 }  // namespace
@@ -114,7 +109,7 @@ std::vector<bool> findRoomShells(const std::vector<Bounds>& objects, double tole
       return true;
     });
     const bool floor = s.min.z <= scene.min.z + tolerance && holdsMost(i, [&](const Bounds& b) {
-                         return b.min.z >= s.max.z - tolerance && holdsXY(s, b, tolerance);
+                         return b.min.z >= s.max.z - tolerance && holds(s, b, tolerance, 2);
                        });
     shell[i] = enclosure || floor;
     if (enclosure) enclosures.push_back(i);
@@ -129,9 +124,9 @@ std::vector<bool> findRoomShells(const std::vector<Bounds>& objects, double tole
     const Bounds& s = objects[i];
     if (s.empty() || shell[i]) continue;
     const bool overFloor =
-        std::any_of(floors.begin(), floors.end(), [&](std::size_t f) { return holdsXY(s, objects[f], tolerance); });
+        std::any_of(floors.begin(), floors.end(), [&](std::size_t f) { return holds(s, objects[f], tolerance, 2); });
     if (overFloor &&
-        holdsMost(i, [&](const Bounds& b) { return b.max.z <= s.min.z + tolerance && holdsXY(s, b, tolerance); })) {
+        holdsMost(i, [&](const Bounds& b) { return b.max.z <= s.min.z + tolerance && holds(s, b, tolerance, 2); })) {
       shell[i] = true;
       ceilingBottom = std::min(ceilingBottom, s.min.z);
     }
@@ -181,7 +176,7 @@ std::vector<bool> findRoomShells(const std::vector<Bounds>& objects, double tole
     if (!trim[i]) continue;
     bool part = false;
     for (std::size_t j = 0; j < n && !part; ++j)
-      part = j != i && !shell[j] && !trim[j] && !objects[j].empty() && containsGrown(objects[j], objects[i], tolerance);
+      part = j != i && !shell[j] && !trim[j] && !objects[j].empty() && holds(objects[j], objects[i], tolerance);
     shell[i] = !part;
   }
   return shell;
