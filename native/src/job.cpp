@@ -236,7 +236,8 @@ class RegionMaps {
       points.assign(corners.begin(), corners.end());
     }
     const bool carries = world.itemCarries(id);
-    for (std::optional<RegionMap>& map : maps_) map->commit(points, id, carries);
+    const RegionMap::Footprint footprint = RegionMap::Footprint::of(points);
+    for (std::optional<RegionMap>& map : maps_) map->commit(footprint, id, carries);
   }
 
  private:

@@ -64,25 +64,28 @@ const RegionMap::Cell* RegionMap::cellAt(double x, double y) const {
   return &at(column, row);
 }
 
-void RegionMap::commit(const std::vector<Vec3>& points, int id, bool carries) {
+RegionMap::Footprint RegionMap::Footprint::of(const std::vector<Vec3>& points) {
+  Footprint f;
   std::vector<std::array<double, 2>> corners;
-  double top = -INFINITY, bottom = INFINITY;
   for (const Vec3& p : points) {
     corners.push_back({p.x, p.y});
-    top = std::max(top, p.z);
-    bottom = std::min(bottom, p.z);
+    f.top = std::max(f.top, p.z);
+    f.bottom = std::min(f.bottom, p.z);
   }
-  const std::vector<std::array<double, 2>> hull = convexHull2D(corners);
+  f.hull = convexHull2D(corners);
+  for (const auto& p : f.hull) f.plan.extend({p[0], p[1], 0});
+  return f;
+}
+
+void RegionMap::commit(const Footprint& footprint, int id, bool carries) {
+  const auto& hull = footprint.hull;
+  const double top = footprint.top, bottom = footprint.bottom;
   if (hull.size() < 3) return;  // covers no area
-  double xMin = INFINITY, xMax = -INFINITY, yMin = INFINITY, yMax = -INFINITY;
-  for (const auto& p : hull) {
-    xMin = std::min(xMin, p[0]), xMax = std::max(xMax, p[0]);
-    yMin = std::min(yMin, p[1]), yMax = std::max(yMax, p[1]);
-  }
-  const int c0 = std::max(0, static_cast<int>(std::floor((xMin - x0_) / cell_ - 0.5)));
-  const int c1 = std::min(columns_ - 1, static_cast<int>(std::ceil((xMax - x0_) / cell_ - 0.5)));
-  const int r0 = std::max(0, static_cast<int>(std::floor((yMin - y0_) / cell_ - 0.5)));
-  const int r1 = std::min(rows_ - 1, static_cast<int>(std::ceil((yMax - y0_) / cell_ - 0.5)));
+  const Bounds& plan = footprint.plan;
+  const int c0 = std::max(0, static_cast<int>(std::floor((plan.min.x - x0_) / cell_ - 0.5)));
+  const int c1 = std::min(columns_ - 1, static_cast<int>(std::ceil((plan.max.x - x0_) / cell_ - 0.5)));
+  const int r0 = std::max(0, static_cast<int>(std::floor((plan.min.y - y0_) / cell_ - 0.5)));
+  const int r1 = std::min(rows_ - 1, static_cast<int>(std::ceil((plan.max.y - y0_) / cell_ - 0.5)));
   for (int row = r0; row <= r1; ++row)
     for (int column = c0; column <= c1; ++column) {
       Cell& c = cells_[static_cast<std::size_t>(row * columns_ + column)];

@@ -27,9 +27,9 @@ Bounds squareBounds(double side, double z) {
 OrientedBox boxAt(double x, double y, double bottom, const Vec3& half) {
   return {{x, y, bottom + half.z}, Quat{}, half};
 }
-std::vector<Vec3> cornersOf(const OrientedBox& box) {
+RegionMap::Footprint footprintOf(const OrientedBox& box) {
   const std::array<Vec3, 8> c = box.corners();
-  return {c.begin(), c.end()};
+  return RegionMap::Footprint::of({c.begin(), c.end()});
 }
 
 TEST(RegionMap, CellsUnderACommittedBoxTakeItsTop) {
@@ -38,7 +38,7 @@ TEST(RegionMap, CellsUnderACommittedBoxTakeItsTop) {
   EXPECT_EQ(map.cellAt(0.5, 0.5)->standing, RegionMap::kFurniture);
   EXPECT_DOUBLE_EQ(map.cellAt(0.5, 0.5)->support, 0.5);
   EXPECT_DOUBLE_EQ(map.cellAt(0.5, 0.5)->ceiling, 0.9);  // the clearance, without rays
-  map.commit(cornersOf(boxAt(0.5, 0.5, 0.5, {0.1, 0.1, 0.05})), 7, false);
+  map.commit(footprintOf(boxAt(0.5, 0.5, 0.5, {0.1, 0.1, 0.05})), 7, false);
   const RegionMap::Cell* under = map.cellAt(0.55, 0.45);
   EXPECT_EQ(under->standing, 7);
   EXPECT_NEAR(under->support, 0.6, 1e-12);
@@ -47,9 +47,9 @@ TEST(RegionMap, CellsUnderACommittedBoxTakeItsTop) {
   EXPECT_DOUBLE_EQ(map.cellAt(0.65, 0.5)->support, 0.5);
   // A lower item under the first leaves the top as it was; one above the ceiling (on the shelf
   // over this region) leaves the cells alone.
-  map.commit(cornersOf(boxAt(0.5, 0.5, 0.5, {0.05, 0.05, 0.02})), 8, true);
+  map.commit(footprintOf(boxAt(0.5, 0.5, 0.5, {0.05, 0.05, 0.02})), 8, true);
   EXPECT_EQ(map.cellAt(0.5, 0.5)->standing, 7);
-  map.commit(cornersOf(boxAt(0.3, 0.3, 0.95, {0.05, 0.05, 0.02})), 9, true);
+  map.commit(footprintOf(boxAt(0.3, 0.3, 0.95, {0.05, 0.05, 0.02})), 9, true);
   EXPECT_EQ(map.cellAt(0.3, 0.3)->standing, RegionMap::kFurniture);
 }
 
@@ -57,7 +57,7 @@ TEST(RegionMap, TurnedBoxCoversItsFootprintOnly) {
   RegionMap map(square(1, 0), squareBounds(1, 0), 0.01, 0, INFINITY, 0.5);
   OrientedBox b = boxAt(0.5, 0.5, 0, {0.2, 0.02, 0.02});
   b.rotation = Quat::fromAxisAngle(kWorldUp, M_PI / 4);
-  map.commit(cornersOf(b), 0, true);
+  map.commit(footprintOf(b), 0, true);
   EXPECT_EQ(map.cellAt(0.6, 0.6)->standing, 0);                      // along its diagonal
   EXPECT_EQ(map.cellAt(0.6, 0.4)->standing, RegionMap::kFurniture);  // across it
 }
@@ -90,7 +90,7 @@ TEST(RegionMap, RegionFilledWithBoxesIsFull) {
       for (int i = 0; i < 5; ++i)
         for (int j = 0; j < 5; ++j) {
           EXPECT_TRUE(map.roomFor(size));
-          map.commit(cornersOf(boxAt(0.05 + 0.1 * i, 0.05 + 0.1 * j, 0, half)), id++, carries);
+          map.commit(footprintOf(boxAt(0.05 + 0.1 * i, 0.05 + 0.1 * j, 0, half)), id++, carries);
         }
       // On boxes that carry, one more layer fits under a 0.5 m pile, not under 3 cm.
       EXPECT_EQ(map.roomFor(size), carries && pile > 0.1) << "carries " << carries << ", pile " << pile;
@@ -101,8 +101,8 @@ TEST(RegionMap, RegionFilledWithBoxesIsFull) {
 TEST(RegionMap, ANarrowGapIsNoRoom) {
   // Two boxes leave a 4 cm gap: no room for a 10 cm item, room for a 2 cm pencil box.
   RegionMap map(square(0.24, 0), squareBounds(0.24, 0), 0.005, 0, INFINITY, 0.5);
-  map.commit(cornersOf(boxAt(0.05, 0.12, 0, {0.05, 0.12, 0.02})), 0, false);
-  map.commit(cornersOf(boxAt(0.19, 0.12, 0, {0.05, 0.12, 0.02})), 1, false);
+  map.commit(footprintOf(boxAt(0.05, 0.12, 0, {0.05, 0.12, 0.02})), 0, false);
+  map.commit(footprintOf(boxAt(0.19, 0.12, 0, {0.05, 0.12, 0.02})), 1, false);
   EXPECT_FALSE(map.roomFor({0.1, 0.1, 0.05}));
   EXPECT_TRUE(map.roomFor({0.02, 0.15, 0.02}));
 }
@@ -128,7 +128,7 @@ TEST(RegionMap, CapacityIsWhatAPackingFits) {
   EXPECT_NEAR(static_cast<double>(low.capacity({{0.1, 0.05, 0.2}})), 100, 2);
   EXPECT_EQ(RegionMap(square(1, 0), squareBounds(1, 0), 0.01, 0, 0.04, 0.5).capacity({{0.1, 0.05, 0.2}}), 0);
   // With half of it covered by an item that carries nothing, half as many.
-  map.commit(cornersOf(boxAt(0.25, 0.5, 0, {0.25, 0.5, 0.3})), 0, false);
+  map.commit(footprintOf(boxAt(0.25, 0.5, 0, {0.25, 0.5, 0.3})), 0, false);
   EXPECT_NEAR(static_cast<double>(map.capacity({{0.1, 0.05, 0.2}})), capacity / 2.0, 2);
 }
 

@@ -3,6 +3,8 @@
 // the support height, the ceiling above it and what stands there, kept as items are committed.
 // It answers whether an item can still find room on the region, and how many items it holds,
 // without a physics step.
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -32,10 +34,18 @@ class RegionMap {
   RegionMap(const RegionShape& shape, const Bounds& bounds, double cell, double margin, double clearance,
             double maxPileHeight, const RayScene* rays = nullptr, double offset = 0);
 
-  // A committed item, from the points of its settled hull (or box) in the world: the cells under
-  // its footprint take its top as their support where it is higher, and the item as what stands
-  // there. An item wholly above a cell's ceiling (on the shelf over this one) leaves it alone.
-  void commit(const std::vector<Vec3>& points, int id, bool carries);
+  // A committed item's outline in plan and its height span, from the points of its settled hull
+  // (or box) in the world: made once, and given to every map it may stand in.
+  struct Footprint {
+    std::vector<std::array<double, 2>> hull;  // counter-clockwise; fewer than 3 points: no area
+    double top = -INFINITY, bottom = INFINITY;
+    Bounds plan;  // the hull's bounds (z unused)
+    static Footprint of(const std::vector<Vec3>& points);
+  };
+  // The cells under the footprint take its top as their support where it is higher, and the item
+  // as what stands there. An item wholly above a cell's ceiling (on the shelf over this one)
+  // leaves it alone.
+  void commit(const Footprint& footprint, int id, bool carries);
 
   // Whether an item of box `size` may still find room here, lying on its largest side as the
   // analysis's fit test has it (dropRegionsNoItemFits): a square of cells, some of them open
