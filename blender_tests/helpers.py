@@ -252,6 +252,10 @@ def rigid_body_motion(clutter, furniture, seconds=2.0, margin=0.0005):
     return moved
 
 
+# The event a running modal operator's timer sends it.
+TIMER = types.SimpleNamespace(type="TIMER", value="NOTHING")
+
+
 def modal_operator():
     """The modal Augment operator's methods on a stand-in, as invoke leaves it (no window timer)."""
     op = types.SimpleNamespace(_timer=None, reports=[])

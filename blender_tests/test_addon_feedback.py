@@ -23,7 +23,7 @@ def progress_of_a_run(poll=0.005):
     """The progress the panel shows, tick by tick, through a whole modal run."""
     op = helpers.modal_operator()
     props = bpy.context.scene.clutter
-    timer = types.SimpleNamespace(type="TIMER", value="NOTHING")
+    timer = helpers.TIMER
     seen, statuses = [0.0], []
     while True:
         state = op.modal(bpy.context, timer)
@@ -77,7 +77,7 @@ def test_cancel_says_the_previous_result_was_kept():
     first = [(o.name, tuple(map(tuple, o.matrix_world))) for o in helpers.clutter_objects()]
     assert props.last_summary.startswith("placed 12")
     op = helpers.modal_operator()
-    timer = types.SimpleNamespace(type="TIMER", value="NOTHING")
+    timer = helpers.TIMER
     esc = types.SimpleNamespace(type="ESC", value="PRESS")
     op.modal(bpy.context, timer)
     op.modal(bpy.context, esc)
@@ -100,7 +100,7 @@ def test_failure_says_so_and_keeps_the_result():
     assert props.last_summary == "Failed: no library collection is set. The previous result was kept"
     props.last_summary = ""
     op = helpers.modal_operator()  # the modal path reports a failed preparation the same way
-    assert op.modal(bpy.context, types.SimpleNamespace(type="TIMER", value="NOTHING")) == {"CANCELLED"}
+    assert op.modal(bpy.context, helpers.TIMER) == {"CANCELLED"}
     assert props.last_summary.startswith("Failed: no library collection is set")
     assert props.last_summary.endswith("The previous result was kept")
 
@@ -161,7 +161,7 @@ def test_the_progress_label_is_the_stage_and_its_percent():
     op = helpers.modal_operator()
     props = bpy.context.scene.clutter
     props.running = True
-    timer = types.SimpleNamespace(type="TIMER", value="NOTHING")
+    timer = helpers.TIMER
     assert op.modal(bpy.context, timer) == {"RUNNING_MODAL"}
     op._job.wait(0.3)
     assert op.modal(bpy.context, timer) == {"RUNNING_MODAL"}

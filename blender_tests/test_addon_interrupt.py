@@ -14,20 +14,18 @@ from test_library_io import real_library_folder  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("addon_enabled")
 
-TIMER = types.SimpleNamespace(type="TIMER", value="NOTHING")
-
 
 def started(count=12):
     """A modal run on the demo, one tick in, registered as running (as invoke does)."""
     op = helpers.modal_operator()
     operators.RUNNING.append(op)
-    assert op.modal(bpy.context, TIMER) == {"RUNNING_MODAL"}
+    assert op.modal(bpy.context, helpers.TIMER) == {"RUNNING_MODAL"}
     return op
 
 
 def run_out(op):
     while True:
-        state = op.modal(bpy.context, TIMER)
+        state = op.modal(bpy.context, helpers.TIMER)
         if state != {"RUNNING_MODAL"}:
             return state
         op._job.wait(0.05)
@@ -124,7 +122,7 @@ def test_an_unexpected_error_ends_the_run_and_frees_the_buttons(monkeypatch):
     helpers.build_demo(count=40)
     op = started()
     monkeypatch.setattr(type(op._job), "lost", lambda job: job.no_such_attribute)  # any bug, mid-run
-    assert op.modal(bpy.context, TIMER) == {"CANCELLED"}
+    assert op.modal(bpy.context, helpers.TIMER) == {"CANCELLED"}
     assert any(kind == {"ERROR"} and "no_such_attribute" in m for kind, m in op.reports)
     assert not operators.RUNNING and not bpy.context.scene.clutter.running
     assert operators.CLUTTER_OT_augment.poll(bpy.context)
@@ -139,7 +137,7 @@ def test_a_cleanup_that_fails_too_still_frees_the_buttons(monkeypatch):
         raise ReferenceError("StructRNA of type Collection has been removed")
 
     monkeypatch.setattr(type(op._job), "discard", discard)
-    assert op.modal(bpy.context, TIMER) == {"CANCELLED"}
+    assert op.modal(bpy.context, helpers.TIMER) == {"CANCELLED"}
     assert any(kind == {"ERROR"} and "has been removed" in m for kind, m in op.reports)
     assert not operators.RUNNING and not bpy.context.scene.clutter.running
     assert operators.CLUTTER_OT_augment.poll(bpy.context)

@@ -79,7 +79,7 @@ def test_modal_operator_esc_cancels_and_scene_is_unchanged():
     before = helpers.scene_hash()
     op = helpers.modal_operator()
     esc = types.SimpleNamespace(type="ESC", value="PRESS")
-    timer = types.SimpleNamespace(type="TIMER", value="NOTHING")
+    timer = helpers.TIMER
     assert op.modal(bpy.context, timer) == {"RUNNING_MODAL"}  # prepared, and running
     assert op.modal(bpy.context, esc) == {"RUNNING_MODAL"}
     op._job.wait()
@@ -93,7 +93,7 @@ def test_modal_operator_polls_progress_then_finishes():
     op = helpers.modal_operator()
     props = bpy.context.scene.clutter
     props.running = True
-    timer = types.SimpleNamespace(type="TIMER", value="NOTHING")
+    timer = helpers.TIMER
     states = []
     while True:
         r = op.modal(bpy.context, timer)
