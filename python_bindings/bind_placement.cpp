@@ -127,9 +127,15 @@ py::object wrapJobResult(JobResult result, const std::vector<SceneObject>& objec
     rejected.append(simpleNamespace(py::dict(py::arg("item_path") = r.itemPath,
                                              py::arg("region") = py::make_tuple(r.regionObject, r.regionPolygon),
                                              py::arg("reason") = r.reason)));
+  py::list full;
+  for (const FullRegion& f : result.fullRegions)
+    full.append(simpleNamespace(py::dict(py::arg("object") = f.regionObject, py::arg("polygon") = f.regionPolygon,
+                                         py::arg("item") = f.item, py::arg("placed") = f.placed,
+                                         py::arg("why") = f.why)));
   py::dict out;
   out["placed"] = placed;
   out["rejected"] = rejected;
+  out["full_regions"] = full;
   out["warnings"] = result.warnings;
   out["unsettled"] = result.unsettled;
   out["timings"] = result.timings;
@@ -185,7 +191,8 @@ void bindPlaceClutter(py::module_& m) {
         R"doc(Place clutter on the scene's regions; see clutter_native.pyi for the input formats.
 
 Returns a namespace with placed (records with item_path, matrix, position, rotation, region, batch,
-fitness, terms, settle_steps, scale), rejected (item_path, region, reason), warnings, unsettled,
+fitness, terms, settle_steps, scale), rejected (item_path, region, reason), full_regions (object,
+polygon, item, placed, why: each region declared full, in order), warnings, unsettled,
 timings, counters (what placement cost: candidates, settles, solver steps), seed and analysis. Raises ValueError for bad input and Cancelled when cancelled.)doc");
 }
 

@@ -189,9 +189,22 @@ class RejectedItem:
     region: Tuple[str, int]
     reason: str
 
+class FullRegion:
+    object: str
+    polygon: int
+    """The region, as PlacedItem.region names it."""
+    item: int
+    """Index, in placement order (top-up after the drawn items), of the item at which it was
+    declared full."""
+    placed: int
+    """Items placed in all by then."""
+    why: str
+
 class PlacementResult:
     placed: list[PlacedItem]
     rejected: list[RejectedItem]
+    full_regions: list[FullRegion]
+    """Regions declared full during placement, in that order."""
     warnings: list[str]
     unsettled: list[int]
     """Indices into placed of items that still moved in the final settle."""

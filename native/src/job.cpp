@@ -355,6 +355,7 @@ class PlacementPass {
 
   // Places drawn item `j` on its region, or on a fallback, or rejects it with the last reason.
   void place(std::size_t j, const ItemJob& job, Context* context) {
+    current_ = j;
     std::vector<std::size_t> freest(freeArea_.size());
     for (std::size_t r = 0; r < freest.size(); ++r) freest[r] = r;
     std::stable_sort(freest.begin(), freest.end(),
@@ -404,6 +405,7 @@ class PlacementPass {
         if (!job) drawable[*freest] = false;
       }
       if (!job) break;  // every region is full
+      current_ = drawn + k;
       std::string reason;
       if (mapRefuses(job->region, job->draw.item, reason)) {
         result_.rejected.push_back(rejected[k]);
@@ -424,16 +426,30 @@ class PlacementPass {
   bool mapRefuses(std::size_t r, int item, std::string& lastReason) {
     if (maps_.roomFor(r, item)) return false;
     lastReason = kNoRoom;
-    if (!maps_.anyRoom(r)) misses_[r] = foreignMisses_[r] = kFullAfter;
+    if (!maps_.anyRoom(r)) {
+      declareFull(r, "its map has room for none of its items");
+      misses_[r] = foreignMisses_[r] = kFullAfter;
+    }
     return true;
   }
 
   // A try on region r: its own items fill it; others that fail there only stop it taking more others.
   void countTry(std::size_t r, bool own, bool placed) {
-    if (placed)
+    if (placed) {
       misses_[r] = foreignMisses_[r] = 0;
-    else
-      ++(own ? misses_[r] : foreignMisses_[r]);
+      return;
+    }
+    if (own && misses_[r] + 1 == kFullAfter)
+      declareFull(r, std::to_string(kFullAfter) + " of its items in a row found no pose");
+    ++(own ? misses_[r] : foreignMisses_[r]);
+  }
+
+  // Records region r as full (once), before its misses say so.
+  void declareFull(std::size_t r, std::string why) {
+    if (misses_[r] >= kFullAfter) return;
+    const Region& region = result_.analysis.regions[r].region;
+    result_.fullRegions.push_back({furniture_[region.objectIndex].name, region.firstPolygon, current_,
+                                   result_.placed.size(), std::move(why)});
   }
 
   // One item drawn for region r, in a batch of its own (after the region's last), as drawJobs
@@ -529,6 +545,7 @@ class PlacementPass {
   RegionMaps& maps_;
   std::vector<RegionSite> sites_;
   std::vector<int> worldIds_;                                             // per placed record
+  std::size_t current_ = 0;                                               // the item being placed
   std::map<std::pair<std::size_t, int>, std::vector<int>> batchMembers_;  // (region, batch) -> world ids
   // Its own items in a row that found no pose, per region: at kFullAfter the region is full, and
   // the rest of its items go elsewhere or are rejected at once instead of each spending a search

@@ -363,6 +363,14 @@ TEST(PlacementJob, ATinyRegionFillsAndTheRestIsRejectedAsFull) {
   // Full only after kFullAfter (3) misses in a row, each with its own reason.
   EXPECT_GE(r.rejected.size(), static_cast<std::size_t>(full) + 3);
   for (const RejectedRecord& x : r.rejected) EXPECT_EQ(x.itemPath, "things/book");
+  // It is declared full once, after what it took and before the items it then refused.
+  ASSERT_EQ(r.fullRegions.size(), 1u);
+  const FullRegion& f = r.fullRegions[0];
+  EXPECT_EQ(f.regionObject, r.placed.at(0).regionObject);
+  EXPECT_EQ(f.placed, r.placed.size());
+  EXPECT_LT(f.item + static_cast<std::size_t>(full), capacity + 1);
+  EXPECT_GE(f.item, r.placed.size());
+  EXPECT_FALSE(f.why.empty());
 }
 
 TEST(PlacementJob, WhatAFullRegionCannotHoldGoesWhereThereIsRoom) {

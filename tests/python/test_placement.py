@@ -593,3 +593,11 @@ def test_hull_collision_shape_places_items(hull):
         assert p.region == ("desk", BOX_TOP)
         assert p.position[2] > DESK_TOP
     _physics_checks(result, shapes(lib), DESK_TOP)
+
+
+def test_full_regions_say_when_a_region_filled():
+    assert place(count=2, seed=3).full_regions == []
+    result = place(count=400, seed=3)
+    assert [(f.object, f.polygon) for f in result.full_regions] == [("desk", BOX_TOP)]
+    full = result.full_regions[0]
+    assert 0 < full.placed <= full.item < 400 and full.why

@@ -52,9 +52,20 @@ struct RejectedRecord {
   std::string reason;
 };
 
+// A region declared full during placement: at which drawn item (its index in placement order,
+// top-up after the drawn ones), with how many items placed in all by then, and why.
+struct FullRegion {
+  std::string regionObject;
+  Index regionPolygon = 0;
+  std::size_t item = 0;
+  std::size_t placed = 0;
+  std::string why;
+};
+
 struct JobResult {
   std::vector<PlacedRecord> placed;
   std::vector<RejectedRecord> rejected;
+  std::vector<FullRegion> fullRegions;  // in the order they were declared full
   std::vector<std::string> warnings;
   std::vector<int> unsettled;             // indices into placed that still moved in the final settle
   std::map<std::string, double> timings;  // seconds per phase
