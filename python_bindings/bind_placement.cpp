@@ -129,9 +129,9 @@ py::object wrapJobResult(JobResult result, const std::vector<SceneObject>& objec
                                              py::arg("reason") = r.reason)));
   py::list full;
   for (const FullRegion& f : result.fullRegions)
-    full.append(simpleNamespace(py::dict(py::arg("object") = f.regionObject, py::arg("polygon") = f.regionPolygon,
-                                         py::arg("item") = f.item, py::arg("placed") = f.placed,
-                                         py::arg("why") = f.why)));
+    full.append(
+        simpleNamespace(py::dict(py::arg("object") = f.regionObject, py::arg("polygon") = f.regionPolygon,
+                                 py::arg("item") = f.item, py::arg("placed") = f.placed, py::arg("why") = f.why)));
   py::dict out;
   out["placed"] = placed;
   out["rejected"] = rejected;

@@ -448,8 +448,8 @@ class PlacementPass {
   void declareFull(std::size_t r, std::string why) {
     if (misses_[r] >= kFullAfter) return;
     const Region& region = result_.analysis.regions[r].region;
-    result_.fullRegions.push_back({furniture_[region.objectIndex].name, region.firstPolygon, current_,
-                                   result_.placed.size(), std::move(why)});
+    result_.fullRegions.push_back(
+        {furniture_[region.objectIndex].name, region.firstPolygon, current_, result_.placed.size(), std::move(why)});
   }
 
   // One item drawn for region r, in a batch of its own (after the region's last), as drawJobs
