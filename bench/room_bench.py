@@ -1,11 +1,13 @@
 """Placement cost and plausibility on a real room, in Blender (issues 8 and 12).
 
-    blender -b --factory-startup -P bench/room_bench.py -- [--counts 60 200 1000] [--repeats 3]
-        [--shapes default box] [--seed 1] [--threads 0] [--thread-check 100] [--judge-max 1000] [--no-judge]
-        [--report out.json]
+    blender -b --factory-startup -P bench/room_bench.py -- [--scene room|shop] [--counts 60 200 1000]
+        [--repeats 3] [--shapes default box] [--seed 1] [--threads 0] [--thread-check 100] [--judge-max 1000]
+        [--no-judge] [--report out.json]
 
 It builds the room of blender_tests/room.py (a 5 x 5 x 2.7 m shell with seven pieces of
-../shared/assets furniture) and the whole clutter library (42 models), then runs the add-on's
+../shared/assets furniture) or, with ``--scene shop``, its shop (issue 20's big scene: a 10 x 8 x 3 m
+shell with 14 shelving units and bookcases and three desks and tables, room for over 1,200 items),
+and the whole clutter library (42 models), then runs the add-on's
 Augment job with default settings and no furniture collection, at each count and collision shape,
 ``--repeats`` times with the same seed. ``--shapes`` takes ``default`` (the add-on's default
 collision shape, whatever it is today) and any of the shape names; a shape that resolves to one
@@ -14,10 +16,14 @@ already listed is run once. Per count and shape it prints:
 * items asked and placed, and the rejections by reason;
 * the regions that had items rejected as full, by their map (no room for the item) or after
   misses in a row;
+* when each region was declared full (result.full_regions: the drawn item's index, also as a share
+  of the count, past 100% in the re-draws of items not placed, the items placed by then, and why),
+  or "n/a" from a core that does not report it;
 * the native placement seconds (result.timings["placement"]) and the whole native time (every
   phase of result.timings), medians of the repeats;
-* ms per placed item (RUN), and per item asked: the whole native time divided by the items asked,
-  median of the repeats (issue 12's measure; the target is 10 ms an item);
+* ms per placed item and per item asked (RUN): the whole native time divided by the items placed,
+  and by the items asked (issue 12's measure, median of the repeats in the table; the target is
+  10 ms an item), and the share of settles that never came to rest (counters["unrested"]);
 * what placement cost (result.counters): candidates, predictions and settles per item asked, and
   steps, bodies, woken and context items per settle;
 * the ratio of that cost at the largest count to the cost at the smallest (60 by default; issue
@@ -59,6 +65,8 @@ ASSETS = os.path.normpath(os.path.join(REPO, "..", "shared", "assets", "base_mes
 def parse():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     ap = argparse.ArgumentParser(prog="blender -b --factory-startup -P bench/room_bench.py --")
+    ap.add_argument("--scene", choices=("room", "shop"), default="room",
+                    help="room: the 5 x 5 m room of seven pieces; shop: the 10 x 8 m shop (issue 20)")
     ap.add_argument("--counts", type=int, nargs="+", default=[60, 200, 1000])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--shapes", nargs="+", default=["default", "box"],
@@ -106,8 +114,12 @@ def run_once(props, count, shape, seed, threads):
         reasons[x.reason] = reasons.get(x.reason, 0) + 1
         if x.reason.startswith("region full"):
             full["map" if ":" in x.reason else "misses"].add(f"{x.region[0]}/{x.region[1]}")
+    declared = getattr(r, "full_regions", None)  # None from a core that does not report it
+    if declared is not None:
+        declared = [{"region": f"{f.object}/{int(f.polygon)}", "item": int(f.item), "placed": int(f.placed),
+                     "why": str(f.why)} for f in declared]
     return {"asked": count, "placed": len(r.placed), "rejected": len(r.rejected), "reasons": reasons,
-            "full": {k: sorted(v) for k, v in full.items()},
+            "full": {k: sorted(v) for k, v in full.items()}, "full_regions": declared,
             "placement_s": timings.get("placement", float("nan")), "native_s": sum(timings.values()),
             "timings": timings, "counters": dict(r.counters),
             "poses": [(p.item_path, tuple(tuple(row) for row in p.matrix)) for p in r.placed],
@@ -127,13 +139,51 @@ def cost_line(run):
             f"{100 * c['unrested'] / settles:.0f}% never rested")
 
 
+def unrested_pct(run):
+    c = run["counters"]
+    return 100 * c["unrested"] / max(1, c["settles"])
+
+
+def full_lines(run):
+    """The regions declared full, in order: when (drawn item, items placed by then) and why."""
+    declared = run["full_regions"]
+    if declared is None:
+        return ["n/a (core has no full_regions yet)"]
+    out = [f"{len(declared)} regions declared full"]
+    out += [f"  {f['region']} at item {f['item']} ({100 * f['item'] / max(1, run['asked']):.0f}% of the count), "
+            f"{f['placed']} placed by then: {f['why']}" for f in declared]
+    return out
+
+
+def layout_sanity(scene, size, furniture):
+    """The furniture's world bounds against the room's, one line each (and the whole), so a layout
+    that stands outside its walls or floats shows."""
+    hx, hy, h = size[0] / 2, size[1] / 2, size[2]
+    print(f"LAYOUT scene={scene} room [{-hx:.2f}, {hx:.2f}] x [{-hy:.2f}, {hy:.2f}] x [0, {h:.2f}] m, "
+          f"{len(furniture)} pieces", flush=True)
+    allb = []
+    for key, meshes in sorted(furniture.items()):
+        lo, hi = room._world_bounds(meshes)
+        allb += [lo, hi]
+        print(f"LAYOUT   {key:26} x [{lo.x:6.2f}, {hi.x:6.2f}] y [{lo.y:6.2f}, {hi.y:6.2f}] "
+              f"z [{lo.z:5.2f}, {hi.z:5.2f}]")
+    lo = [min(b[i] for b in allb) for i in range(3)]
+    hi = [max(b[i] for b in allb) for i in range(3)]
+    inside = -hx < lo[0] and hi[0] < hx and -hy < lo[1] and hi[1] < hy and abs(lo[2]) < 1e-4 and hi[2] < h
+    print(f"LAYOUT all furniture x [{lo[0]:.2f}, {hi[0]:.2f}] y [{lo[1]:.2f}, {hi[1]:.2f}] "
+          f"z [{lo[2]:.3f}, {hi[2]:.2f}]: {'inside the walls, on the floor' if inside else 'OUTSIDE THE ROOM'} "
+          f"(overlaps checked by room._check_layout)", flush=True)
+
+
 def main():
     args = parse()
     tmp = tempfile.mkdtemp(prefix="clutter_room_bench_")
     bpy.ops.wm.read_factory_settings(use_empty=True)
     helpers.setup_addon()
     t0 = time.perf_counter()
-    room.build_room(args.assets)
+    layout, size = (room.SHOP, room.SHOP_SIZE) if args.scene == "shop" else (room.FURNITURE, room.ROOM_SIZE)
+    _, furniture = room.build_room(args.assets, layout, size=size)
+    layout_sanity(args.scene, size, furniture)
     lib = room.load_library(args.assets, folder=os.path.join(tmp, "lib"))
     props = bpy.context.scene.clutter
     props.library_source = "COLLECTION"
@@ -141,7 +191,7 @@ def main():
     props.furniture_collection = None
     before = os.path.join(tmp, "before.blend")
     room.save_copy(before)
-    print(f"ROOM built with the library in {time.perf_counter() - t0:.1f} s; files in {tmp}")
+    print(f"ROOM scene {args.scene} built with the library in {time.perf_counter() - t0:.1f} s; files in {tmp}")
     print(f"ROOM default collision shape: {args.default_shape}; shapes run: {args.shape_names}; "
           f"seed {args.seed}; threads {args.threads}; repeats {args.repeats}")
 
@@ -156,12 +206,14 @@ def main():
                 print(f"RUN shape={shape} asked={count} repeat={k} placed={run['placed']} "
                       f"placement_s={run['placement_s']:.2f} native_s={run['native_s']:.2f} "
                       f"wall_s={run['wall_s']:.2f} ms_per_placed={1000 * run['native_s'] / max(1, run['placed']):.1f} "
+                      f"ms_per_asked={1000 * run['native_s'] / count:.1f} unrested_pct={unrested_pct(run):.1f} "
                       f"fitness={run['mean_fitness']:.3f} unsettled={run['unsettled']} "
                       f"rejected={run['reasons']}",
                       flush=True)
                 print(f"COST shape={shape} asked={count} repeat={k} " + cost_line(run), flush=True)
                 print(f"FULL shape={shape} asked={count} repeat={k} regions whose items the map refused "
                       f"{run['full']['map']}; rejected as full after misses {run['full']['misses']}", flush=True)
+                print(f"FULL_AT shape={shape} asked={count} repeat={k} " + "\n".join(full_lines(run)), flush=True)
                 if k == 0 and not args.no_judge and count <= args.judge_max:
                     after = os.path.join(tmp, f"after_{shape}_{count}.blend")
                     room.save_copy(after)
@@ -175,10 +227,13 @@ def main():
                 "placement_s": statistics.median(r["placement_s"] for r in runs),
                 "native_s": statistics.median(r["native_s"] for r in runs),
                 "ms_per_item": statistics.median(1000 * r["native_s"] / count for r in runs),
+                "ms_per_placed": statistics.median(1000 * r["native_s"] / max(1, r["placed"]) for r in runs),
+                "unrested_pct": statistics.median(unrested_pct(r) for r in runs),
                 "judge": judge, "runs": runs})
 
     print()
-    print(f"{'shape':6} {'asked':>6} {'placed':>6} {'place s':>8} {'native s':>9} {'ms/item':>8} {'x cost':>7}  judge")
+    print(f"{'shape':6} {'asked':>6} {'placed':>6} {'place s':>8} {'native s':>9} {'ms/item':>8} {'x cost':>7} "
+          f"{'ms/plcd':>8} {'unrest%':>7}  judge")
     for shape in args.shape_names:
         mine = [r for r in rows if r["shape"] == shape]
         base = min(mine, key=lambda r: r["asked"])
@@ -190,12 +245,13 @@ def main():
                   " ".join(f"{k}={j[k]}" for k in ("cutting_in", "floating", "perched", "unstable_bullet", "on_floor")))
             label = shape + ("*" if shape == args.default_shape else "")
             print(f"{label:6} {r['asked']:6d} {r['placed']:6.0f} {r['placement_s']:8.2f} {r['native_s']:9.2f} "
-                  f"{r['ms_per_item']:8.1f} {ratio:7.2f}  {jt}")
+                  f"{r['ms_per_item']:8.1f} {ratio:7.2f} {r['ms_per_placed']:8.1f} {r['unrested_pct']:7.1f}  {jt}")
         big = max(mine, key=lambda r: r["asked"])
         print(f"SUMMARY shape={shape} ms_per_item_at_{big['asked']}={big['ms_per_item']:.1f} (target 10) "
               f"cost_ratio_{big['asked']}_to_{base['asked']}={big['cost_ratio_to_smallest']:.2f} (target 1.5)")
     print("* the default shape; ms/item = whole native time / items asked, median of repeats; "
-          "x cost = ms/item against the smallest count; judge on the first repeat")
+          "x cost = ms/item against the smallest count; ms/plcd = whole native time / items placed; "
+          "unrest% = settles that never came to rest; judge on the first repeat")
     thread_check = None
     if args.thread_check:
         one, two = (run_once(props, args.thread_check, args.default_shape, args.seed, t) for t in (1, 2))
@@ -206,7 +262,8 @@ def main():
         thread_check = {"asked": args.thread_check, "one": one, "two": two, "identical": same}
     if args.report:
         with open(args.report, "w") as f:
-            json.dump({"default_shape": args.default_shape, "seed": args.seed, "threads": args.threads,
+            json.dump({"scene": args.scene, "default_shape": args.default_shape, "seed": args.seed,
+                       "threads": args.threads,
                        "rows": rows, "thread_check": thread_check}, f, indent=1)
 
 

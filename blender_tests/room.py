@@ -6,6 +6,9 @@ Used by test_real_room.py, test_room_regions.py and bench/room_bench.py (issues 
   four walls and a ceiling, 5 x 5 x 2.7 m, faces pointing inward) and imports seven pieces of the
   shared furniture into it, each put on the floor by its bounding box (several models' origins are
   not at their base); :func:`add_trim` adds baseboards, a door frame, a sill and a picture rail.
+  ``build_room(assets_dir, SHOP, size=SHOP_SIZE)`` builds the shop instead (issue 20's big scene:
+  a 10 x 8 x 3 m shell, 14 shelving units and bookcases along the walls and in two free-standing
+  rows, three desks and tables; room for well over 1,200 items).
 * :func:`load_library` imports the 42 clutter models of ``../shared/assets``' README ("Clutter"
   list), or some of them, as a folder library through the add-on's own folder import (symlinks in
   a temporary folder, never copies), sorted into sensible classes.
@@ -53,6 +56,35 @@ FURNITURE: Sequence[Tuple[str, float, Tuple[float, float], Optional[str]]] = (
     ("bedside_table_01", -90.0, (0.0, -0.5), "E"),
     ("office_desk", 0.0, (0.6, -1.6), None),
     ("coffee_table", 0.0, (-0.8, -0.3), None),
+)
+
+# The shop of issue 20's benchmark: the same form as FURNITURE, in a room of SHOP_SIZE (the floor
+# spans [-5, 5] x [-4, 4]). A model may come more than once; build_room names the copies after the
+# first name_2, name_3, ... Every name must sort before ROOM_NAME ("walls"), so no writing_desk.
+SHOP_SIZE = (10.0, 8.0, 3.0)
+SHOP: Sequence[Tuple[str, float, Tuple[float, float], Optional[str]]] = (
+    # along the north wall, fronts to the room
+    ("industrial_shelving_01", 0.0, (-3.9, 0.0), "N"),
+    ("medieval_bookcase", 0.0, (-2.3, 0.0), "N"),
+    ("storage_shelving_01", 0.0, (-1.1, 0.0), "N"),
+    ("industrial_shelving_01", 0.0, (0.6, 0.0), "N"),
+    ("medieval_bookcase", 0.0, (2.2, 0.0), "N"),
+    # along the south wall
+    ("industrial_shelving_01", 180.0, (-3.6, 0.0), "S"),
+    ("shelving_unit", 180.0, (-1.6, 0.0), "S"),
+    ("storage_shelving_01", 180.0, (1.2, 0.0), "S"),
+    # the west and east walls
+    ("medieval_bookcase", 90.0, (0.0, 1.6), "W"),
+    ("honeycomb_shelving", -90.0, (0.0, 0.6), "E"),
+    # two free-standing rows across the middle, each of two open racks facing opposite ways
+    ("industrial_shelving_01", 0.0, (-2.4, 1.3), None),
+    ("industrial_shelving_01", 180.0, (0.2, 1.3), None),
+    ("industrial_shelving_01", 180.0, (-2.4, -1.2), None),
+    ("industrial_shelving_01", 0.0, (0.2, -1.2), None),
+    # the counter and tables, in the east part
+    ("office_desk", 0.0, (2.8, 1.0), None),
+    ("square_table", 0.0, (2.8, -1.2), None),
+    ("coffee_table_02", 0.0, (2.6, -2.6), None),
 )
 
 # The assets README's "Clutter" list, in sensible classes (class path -> models).
@@ -205,23 +237,30 @@ def _place_on_floor(roots, objects, yaw_deg: float, xy: Tuple[float, float], wal
     bpy.context.view_layer.update()
 
 
-def build_room(assets_dir: str, layout=FURNITURE, scene=None):
-    """The room shell and its furniture in the current scene: (room object, furniture).
+def build_room(assets_dir: str, layout=FURNITURE, scene=None, size=ROOM_SIZE):
+    """The room shell (``size``: x, y, z in metres) and its furniture in the current scene:
+    (room object, furniture).
 
     ``furniture`` maps each model name of ``layout`` to its mesh objects, the carcass first, then
-    its drawers by name. The room goes into a "Room" collection, the furniture into "Furniture" (its
-    drawers are separate objects, parented as the models have them). Neither collection is meant
+    its drawers by name. A model's second, third, ... copy is keyed ``name_2``, ``name_3``, ...,
+    and its carcass and root are named so (the first copy keeps the model's names). The room goes
+    into a "Room" collection, the furniture into "Furniture" (its drawers are separate objects,
+    parented as the models have them). Neither collection is meant
     to be given to the add-on as its furniture: the tests run with no furniture collection set.
     """
     scene = scene or bpy.context.scene
     room_coll = bpy.data.collections.new("Room")
     scene.collection.children.link(room_coll)
-    room = room_shell()
+    room = room_shell(size=size)
     room_coll.objects.link(room)
     furn_coll = bpy.data.collections.new("Furniture")
     scene.collection.children.link(furn_coll)
     furniture: Dict[str, List] = {}
+    copies: Dict[str, int] = {}
     for name, yaw, xy, wall in layout:
+        copies[name] = copies.get(name, 0) + 1
+        key = name if copies[name] == 1 else f"{name}_{copies[name]}"
+        assert key not in furniture, f"layout key {key!r} twice"
         path = model_path(assets_dir, name)
         if not os.path.isfile(path):
             raise FileNotFoundError(f"furniture model missing: {path}")
@@ -233,12 +272,15 @@ def build_room(assets_dir: str, layout=FURNITURE, scene=None):
         roots = [o for o in new if o.parent is None]
         for r in roots:
             if r.type == "EMPTY":
-                r.name = name + "_root"  # "RootNode", "RootNode.001", ... says nothing
-        _place_on_floor(roots, new, yaw, xy, wall)
+                r.name = key + "_root"  # "RootNode", "RootNode.001", ... says nothing
+        _place_on_floor(roots, new, yaw, xy, wall, size=size)
         meshes = [o for o in new if o.type in scene_io.MESH_LIKE_TYPES]
-        furniture[name] = sorted(meshes, key=lambda o: (_mesh_depth(o), o.name))
+        meshes = sorted(meshes, key=lambda o: (_mesh_depth(o), o.name))
+        if key != name and meshes and _mesh_depth(meshes[0]) == 0:
+            meshes[0].name = key  # "industrial_shelving_01.001" would say less than its layout key
+        furniture[key] = meshes
     bpy.context.view_layer.update()
-    _check_layout(room, furniture)
+    _check_layout(room, furniture, size)
     return room, furniture
 
 
@@ -251,10 +293,10 @@ def _mesh_depth(obj) -> int:
     return n
 
 
-def _check_layout(room, furniture) -> None:
-    """Every piece inside the room, on the floor, and no two pieces' boxes overlapping; each model
-    one carcass, and the room sorting after every furniture object."""
-    hx, hy, h = ROOM_SIZE[0] / 2, ROOM_SIZE[1] / 2, ROOM_SIZE[2]
+def _check_layout(room, furniture, size=ROOM_SIZE) -> None:
+    """Every piece inside the room (of ``size``), on the floor, and no two pieces' boxes
+    overlapping; each model one carcass, and the room sorting after every furniture object."""
+    hx, hy, h = size[0] / 2, size[1] / 2, size[2]
     for k, meshes in furniture.items():
         assert [_mesh_depth(o) for o in meshes].count(0) == 1, f"{k} has no single carcass"
         late = [o.name for o in meshes if o.name >= room.name]
