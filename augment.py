@@ -233,7 +233,7 @@ def _pictures(args, scene, props, outputs, interrupt):
     from clutter_panel.core import cli
 
     paths = cli.render_paths(args.render)
-    engine = "CYCLES" if args.engine == "cycles" else "BLENDER_WORKBENCH"
+    engine = {"cycles": "CYCLES", "eevee": "BLENDER_EEVEE"}.get(args.engine, "BLENDER_WORKBENCH")
 
     def picture(kind, show_clutter, show_regions):
         furniture, _ = pipeline.gather_furniture(scene, bpy.context.view_layer, props)

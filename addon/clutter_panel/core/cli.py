@@ -81,8 +81,9 @@ def _add_picture_options(p) -> None:
                         "placed when there is none) (default: no renders)")
     p.add_argument("--side-by-side", action="store_true",
                    help="also write before|after as one image at --render (default off)")
-    p.add_argument("--engine", choices=("workbench", "cycles"), default="workbench",
-                   help="render engine of --render: workbench (about a second) or cycles (32 samples, CPU, "
+    p.add_argument("--engine", choices=("workbench", "eevee", "cycles"), default="workbench",
+                   help="render engine of --render: workbench (about a second), eevee (32 samples, soft "
+                        "shadows; the README's demo pictures) or cycles (32 samples, CPU, "
                         "denoised where Blender has OpenImageDenoise) (default workbench)")
     p.add_argument("--resolution", type=int, nargs=2, metavar=("W", "H"), default=(960, 600),
                    help="size of the --render pictures and the --instance-pass, in pixels; the saved scene keeps "
