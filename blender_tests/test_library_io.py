@@ -61,10 +61,11 @@ pytestmark = pytest.mark.usefixtures("addon_enabled")
 def test_collection_tree_classes_items_and_params():
     parts = helpers.build_demo()
     tree, objs = library_io.from_collection(parts["library"])
-    assert tree.class_paths() == ["kitchen", "kitchen/mugs", "stationery", "stationery/books", "stationery/paper",
-                                  "stationery/pens", "storage", "storage/boxes"]
+    assert tree.class_paths() == ["kitchen", "kitchen/bottles", "kitchen/bowls", "kitchen/mugs", "kitchen/plates",
+                                  "stationery", "stationery/books", "stationery/paper", "stationery/pens", "storage",
+                                  "storage/boxes"]
     items = tree.item_paths()
-    assert set(objs) == set(items) and len(items) == 11
+    assert set(objs) == set(items) and len(items) == 20
     books = [c for c in tree.classes if c.name == "stationery"][0].classes[0]
     assert books.params["batch_likelihood"] == 0.7 and books.params["patterns"]["boundary_alignment"] == 1.5
     # The novel's origin is at its centre: the box is measured from the mesh, not the origin.
@@ -77,7 +78,7 @@ def test_collection_tree_classes_items_and_params():
     mug = items["kitchen/mugs/mug"]
     hull = np.asarray(mug.hull)
     assert hull[:, 0].max() == pytest.approx(0.04 + 0.025 - 0.002 + 0.002, abs=0.003)
-    assert 8 <= len(hull) <= 100
+    assert 8 <= len(hull) <= 150  # the mug is round in 32 sides, its handle a tube of 10
     native = core_library.to_native(tree)
     assert [n["path"] for n in native if n["item"]] == sorted(items, key=[n["path"] for n in native].index)
 

@@ -27,6 +27,10 @@ from . import procedural as pm
 
 Box = Tuple[Tuple[float, float, float], Tuple[float, float, float]]
 
+# How many items the demo asks for (scripts/demo.sh passes it, the panel's Build Demo sets it): at
+# 40 the judge finds none cutting in, floating, perched or moved over seeds 0 to 3.
+COUNT = 40
+
 # Tags of the furniture collections: composition, F_A, F_N.
 TAGS = {
     "Desk": ({"stationery/books": 0.25, "stationery/paper": 0.25, "stationery/pens": 0.2, "kitchen/mugs": 0.2,
@@ -415,7 +419,7 @@ def build(scene=None, with_library=True):
         if library is not None:
             props.library_collection = library
         props.furniture_collection = furniture
-        props.count = 40
+        props.count = COUNT
     render_settings(scene)
     frame_camera(scene, list(furniture.all_objects))
     return {"room": room, "furniture": furniture, "library": library}
