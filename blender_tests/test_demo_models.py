@@ -95,7 +95,8 @@ def test_books_have_covers_and_page_blocks_in_several_sizes_and_colours(built):
         lo, hi = co.min(axis=0), co.max(axis=0)
         plo, phi = co[pages].min(axis=0), co[pages].max(axis=0)
         assert (plo >= lo - 1e-9).all() and (phi <= hi + 1e-9).all(), b.name
-        assert phi[0] < hi[0] - 0.0004 and phi[1] < hi[1] - 0.0004, b.name  # the pages sit in from the fore-edge and head
+        # the pages sit in from the fore-edge and the head
+        assert phi[0] < hi[0] - 0.0004 and phi[1] < hi[1] - 0.0004, b.name
         assert plo[0] > lo[0] + 0.0005, b.name  # and from the spine, inside it (at -X)
         assert np.allclose((lo + hi) / 2, 0, atol=1e-6), b.name  # the origin at the centre
     novel = items["novel"]
@@ -184,8 +185,7 @@ def perched(clutter, others, share=0.2):
             continue
 
         def inside(q):
-            s = [(hull[i].x - hull[i - 1].x) * (q.y - hull[i - 1].y) - (hull[i].y - hull[i - 1].y) * (q.x - hull[i - 1].x)
-                 for i in range(len(hull))]
+            s = [(a.x - b.x) * (q.y - b.y) - (a.y - b.y) * (q.x - b.x) for a, b in zip(hull, hull[-1:] + hull[:-1])]
             return all(x >= 0 for x in s) or all(x <= 0 for x in s)
 
         pts = [Vector((lo[0] + (hi[0] - lo[0]) * (i + 0.5) / 9, lo[1] + (hi[1] - lo[1]) * (j + 0.5) / 9))

@@ -93,8 +93,10 @@ LIBRARY = {
           ("graphite", (0.08, 0.08, 0.08), 0.4)]),
     ],
     "kitchen/mugs": [
-        ("mug", pm.mug, (0.04, 0.095), {}, [("mug glaze", (0.88, 0.87, 0.83), 0.25), ("mug inside", (0.80, 0.79, 0.75), 0.3)]),
-        ("cup", pm.mug, (0.035, 0.08), {}, [("cup glaze", (0.62, 0.14, 0.12), 0.25), ("cup inside", (0.85, 0.83, 0.78), 0.3)]),
+        ("mug", pm.mug, (0.04, 0.095), {},
+         [("mug glaze", (0.88, 0.87, 0.83), 0.25), ("mug inside", (0.80, 0.79, 0.75), 0.3)]),
+        ("cup", pm.mug, (0.035, 0.08), {},
+         [("cup glaze", (0.62, 0.14, 0.12), 0.25), ("cup inside", (0.85, 0.83, 0.78), 0.3)]),
     ],
     "kitchen/bottles": [
         ("wine_bottle", pm.bottle, (0.037, 0.30, 0.013), {},
@@ -109,7 +111,8 @@ LIBRARY = {
         ("side_plate", pm.plate, (0.09,), {"h": 0.018}, [("china blue", (0.35, 0.50, 0.68), 0.2)]),
     ],
     "kitchen/bowls": [
-        ("bowl", pm.bowl, (0.075, 0.06), {}, [("bowl glaze", (0.55, 0.30, 0.18), 0.3), ("bowl inside", (0.90, 0.86, 0.78), 0.3)]),
+        ("bowl", pm.bowl, (0.075, 0.06), {},
+         [("bowl glaze", (0.55, 0.30, 0.18), 0.3), ("bowl inside", (0.90, 0.86, 0.78), 0.3)]),
     ],
     "storage/boxes": [
         ("small_box", pm.storage_box, (0.15, 0.10, 0.08), {"lid": 0.015},
@@ -167,12 +170,15 @@ def build_room(scene):
     _object("wall_back", room, [WALL], [((-3.0, 2.5, 0.0), (3.5, 2.6, wz0)), ((-3.0, 2.5, wz1), (3.5, 2.6, 2.6)),
                                         ((-3.0, 2.5, wz0), (wx0, 2.6, wz1)), ((wx1, 2.5, wz0), (3.5, 2.6, wz1))])
     f = 0.05
-    _object("window", room, [FRAME], [((wx0, 2.52, wz0), (wx1, 2.58, wz0 + f)), ((wx0, 2.52, wz1 - f), (wx1, 2.58, wz1)),
-                                      ((wx0, 2.52, wz0), (wx0 + f, 2.58, wz1)), ((wx1 - f, 2.52, wz0), (wx1, 2.58, wz1)),
-                                      (((wx0 + wx1) / 2 - 0.02, 2.53, wz0), ((wx0 + wx1) / 2 + 0.02, 2.57, wz1)),
-                                      ((wx0 - 0.05, 2.44, wz0 - 0.03), (wx1 + 0.05, 2.52, wz0))])
+    xm = (wx0 + wx1) / 2
+    _object("window", room, [FRAME], [
+        ((wx0, 2.52, wz0), (wx1, 2.58, wz0 + f)), ((wx0, 2.52, wz1 - f), (wx1, 2.58, wz1)),  # frame
+        ((wx0, 2.52, wz0), (wx0 + f, 2.58, wz1)), ((wx1 - f, 2.52, wz0), (wx1, 2.58, wz1)),
+        ((xm - 0.02, 2.53, wz0), (xm + 0.02, 2.57, wz1)),  # mullion
+        ((wx0 - 0.05, 2.44, wz0 - 0.03), (wx1 + 0.05, 2.52, wz0))])  # sill
     _object("wall_left", room, [WALL], [((-3.1, -2.5, 0.0), (-3.0, 2.6, 2.6))])
-    _object("skirting", room, [PAINTED], [((-3.0, 2.485, 0.0), (3.5, 2.5, 0.08)), ((-3.0, -2.5, 0.0), (-2.985, 2.485, 0.08))])
+    _object("skirting", room, [PAINTED], [((-3.0, 2.485, 0.0), (3.5, 2.5, 0.08)),
+                                          ((-3.0, -2.5, 0.0), (-2.985, 2.485, 0.08))])
 
     furniture = _collection("Furniture", scene.collection)
     colls = {name: _collection(name, furniture) for name in TAGS}
