@@ -1,7 +1,7 @@
 """Ctrl-C of augment.py wherever it lands, in fresh Blender processes: in the folder library's glTF
-import (whose operator swallows the KeyboardInterrupt), in the instance pass's Cycles render (whose
-engine swallows it too), and twice in quick succession; each exits 130 and writes nothing. And an
-importer that fails half way leaves none of what it made."""
+import, in the instance pass's Cycles render (whose engine swallows the KeyboardInterrupt), and twice
+in quick succession; each exits 130 and writes nothing. And an importer that fails half way leaves
+none of what it made."""
 
 import os
 import signal
@@ -88,9 +88,11 @@ def test_two_ctrl_c_50_ms_apart_exit_130(scene, tmp_path, attempt):
     assert_interrupted(*interrupt(cmd, ready, delays=(0.0, 0.05)), tmp_path)
 
 
-def test_an_import_that_fails_half_way_leaves_nothing_it_made(tmp_path, monkeypatch):
-    """The glTF importer fails (or takes a KeyboardInterrupt, which its operator turns into an error)
-    after it has made an object: that object is gone with the failed file."""
+@pytest.mark.parametrize("failure", [ValueError, KeyboardInterrupt])
+def test_an_import_that_fails_half_way_leaves_nothing_it_made(tmp_path, monkeypatch, failure):
+    """The glTF importer fails after it has made an object: that object is gone with the failed
+    file, whose failure is a warning. A KeyboardInterrupt (a Ctrl-C) there stops the whole import,
+    which leaves nothing either: the importer runs through its module, no operator swallows it."""
     from io_scene_gltf2.blender.imp import gltf2_blender_gltf
 
     bpy.ops.mesh.primitive_plane_add()
@@ -100,15 +102,20 @@ def test_an_import_that_fails_half_way_leaves_nothing_it_made(tmp_path, monkeypa
         warnings.simplefilter("ignore")
         bpy.ops.export_scene.gltf(filepath=str(lib / "plane.glb"))
     bpy.ops.object.delete()
-    before = set(bpy.data.objects)
+    before, collections = set(bpy.data.objects), set(bpy.data.collections)
 
     def half_way(gltf):
         bpy.context.scene.collection.objects.link(bpy.data.objects.new("half", bpy.data.meshes.new("half")))
-        raise KeyboardInterrupt
+        raise failure("half way")
 
     monkeypatch.setattr(gltf2_blender_gltf.BlenderGlTF, "create", staticmethod(half_way))
     told = []
-    root = library_io.import_folder(str(tmp_path / "lib"), warnings=told)
-    assert any("import failed" in w for w in told), told
+    if failure is KeyboardInterrupt:
+        with pytest.raises(KeyboardInterrupt):
+            library_io.import_folder(str(tmp_path / "lib"), warnings=told)
+        assert set(bpy.data.collections) == collections  # the library's collections too
+    else:
+        root = library_io.import_folder(str(tmp_path / "lib"), warnings=told)
+        assert any("import failed" in w and "half way" in w for w in told), told
+        library_io.remove_collection_tree(root)
     assert set(bpy.data.objects) == before and "half" not in bpy.data.meshes
-    library_io.remove_collection_tree(root)

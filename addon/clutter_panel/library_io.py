@@ -231,11 +231,15 @@ def pack_images(coll) -> int:
 
 
 def _run_importer(path: str, before) -> None:
+    """Import one file. Whatever Blender would write to the Info log is kept out of it: glTF, the
+    usual library format, is imported through its module rather than its operator, and nothing is
+    selected for the other importers' select_all to deselect (the import_folder_steps put the
+    selection back). Only the OBJ and STL importers, in C++ with no Python module, still log a line."""
     ext = os.path.splitext(path)[1].lower()
+    scene_io.deselect_all()
     if ext in (".glb", ".gltf"):
-        scene_io.ensure_numpy_bool_shim()
         # Linked, not packed (the importer's default): packed, every output would carry a copy.
-        bpy.ops.import_scene.gltf(filepath=path, import_pack_images=False)
+        scene_io.run_gltf_importer(path, import_pack_images=False)
     elif ext == ".obj":
         if _operator_exists("wm.obj_import"):
             bpy.ops.wm.obj_import(filepath=path, forward_axis="NEGATIVE_Z", up_axis="Y")

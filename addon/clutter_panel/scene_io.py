@@ -8,12 +8,14 @@ meshes are freed with ``to_mesh_clear``.
 
 :func:`import_gltf` imports a .glb/.gltf file and returns the new objects,
 after installing the ``numpy.bool`` alias that Debian's Blender 3.4 glTF
-importer needs with numpy >= 1.24.
+importer needs with numpy >= 1.24. It calls the importer's module, not its
+operator, which Blender would write to the Info log (:func:`run_gltf_importer`).
 """
 
 from __future__ import annotations
 
 import os
+import time
 import warnings
 from typing import Callable, Iterable, List, Mapping, Optional, Union
 
@@ -157,10 +159,93 @@ def import_gltf(path: str) -> List["bpy.types.Object"]:
     path = os.fspath(path)
     if not os.path.isfile(path):
         raise FileNotFoundError(f"glTF file not found: {path}")
-    ensure_numpy_bool_shim()
     scene = bpy.context.scene
     before = {o.as_pointer() for o in scene.objects}
-    result = bpy.ops.import_scene.gltf(filepath=path)
-    if "FINISHED" not in result:
-        raise RuntimeError(f"glTF import of {path} failed: {sorted(result)}")
+    run_gltf_importer(path)
     return [o for o in scene.objects if o.as_pointer() not in before]
+
+
+def deselect_all(view_layer=None) -> None:
+    """Deselect every object of the view layer, through the data API.
+
+    Importers start with ``bpy.ops.object.select_all(action='DESELECT')``, which Blender writes to
+    the Info log whenever it deselects something; with nothing selected it changes nothing and is
+    not logged.
+    """
+    view_layer = view_layer or bpy.context.view_layer
+    for obj in list(view_layer.objects.selected):
+        obj.select_set(False, view_layer=view_layer)
+
+
+def _gltf_settings(path: str, options) -> dict:
+    """The settings the glTF importer operator hands its importer when called with ``options``:
+    its properties' defaults (what ``as_keywords`` gives), the log level it derives from the debug
+    value, and the user extensions of the enabled add-ons."""
+    import logging
+    import sys
+
+    settings = {}
+    for prop in bpy.ops.import_scene.gltf.get_rna_type().properties:
+        key = prop.identifier
+        if key == "rna_type":
+            continue
+        if prop.type == "COLLECTION":
+            settings[key] = []  # "files": one file, from filepath
+        elif prop.type == "ENUM":
+            settings[key] = set(prop.default_flag) if prop.is_enum_flag else prop.default
+        elif getattr(prop, "is_array", False):
+            settings[key] = tuple(prop.default_array)
+        else:
+            settings[key] = prop.default
+    unknown = set(options) - set(settings)
+    if unknown:
+        raise TypeError(f"the glTF importer has no option {', '.join(sorted(unknown))}")
+    settings.update(options, filepath=path)
+    debug = bpy.app.debug_value  # as the operator's set_debug_log
+    levels = {0: logging.CRITICAL, 1: logging.ERROR, 2: logging.WARNING, 3: logging.INFO}
+    settings["loglevel"] = levels.get(debug, logging.NOTSET)
+    extensions = []
+    for name in bpy.context.preferences.addons.keys():
+        module = sys.modules.get(name)
+        if module is not None and hasattr(module, "glTF2ImportUserExtension"):
+            extensions.append(module.glTF2ImportUserExtension())
+    settings["import_user_extensions"] = extensions
+    return settings
+
+
+def run_gltf_importer(path: str, **options) -> None:
+    """Import a .glb/.gltf file as ``bpy.ops.import_scene.gltf(filepath=path, **options)`` does, by
+    calling the importer's module as that operator's execute() does.
+
+    Run through bpy.ops in a window, the import is written to the Info log (one line a file,
+    with the importer's own select_all); called directly it is not: the importer's
+    select_all finds nothing to deselect (see :func:`deselect_all`). A failed import raises
+    RuntimeError, as the operator's error report would; a KeyboardInterrupt is no longer
+    swallowed by the operator.
+    """
+    ensure_numpy_bool_shim()
+    try:
+        from io_scene_gltf2.blender.imp import gltf2_blender_gltf
+        from io_scene_gltf2.io.imp import gltf2_io_gltf
+    except ImportError:  # pragma: no cover - a Blender without the importer's module layout
+        deselect_all()
+        result = bpy.ops.import_scene.gltf(filepath=path, **options)
+        if "FINISHED" not in result:
+            raise RuntimeError(f"glTF import of {path} failed: {sorted(result)}")
+        return
+    settings = _gltf_settings(path, options)
+    deselect_all()
+    importer = gltf2_io_gltf.glTFImporter(path, settings)
+    try:
+        importer.read()
+        importer.checks()
+        print("Data are loaded, start creating Blender stuff")  # the operator's lines, which the CLI shows
+        start = time.time()
+        gltf2_blender_gltf.BlenderGlTF.create(importer)
+        print(f"glTF import finished in {time.time() - start:.2f}s")
+    except gltf2_io_gltf.ImportError as exc:
+        raise RuntimeError(f"glTF import of {path} failed: {exc.args[0] if exc.args else exc}") from exc
+    except Exception as exc:  # as the operator's report of a Python error would
+        raise RuntimeError(f"glTF import of {path} failed: {type(exc).__name__}: {exc}") from exc
+    finally:
+        importer.log.removeHandler(importer.log_handler)
