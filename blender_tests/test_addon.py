@@ -124,6 +124,12 @@ def draw_all(context):
     return log
 
 
+def draw_main(context):
+    log = []
+    panels.CLUTTER_PT_main.draw(type("P", (), {"layout": FakeLayout(log)})(), context)
+    return log
+
+
 def test_panels_draw(addon):
     bpy.ops.mesh.primitive_cube_add()
     ctx = bpy.context
@@ -153,6 +159,30 @@ def test_panels_draw(addon):
     drawn = {x[1] for x in log if x[0] == "prop"}
     assert {"library_folder", "volume", "weight_scale", "attraction", "neatness", "progress_percent"} <= drawn
     props.running = False
+
+
+@pytest.mark.parametrize("source, hint, demo", [
+    ("COLLECTION", "New here? Try the demo:", True),
+    ("FOLDER", "Pick a folder of models below", False),
+    ("CATALOG", "Pick an asset library and a catalog below", False),
+])
+def test_the_hint_without_a_library_fits_the_chosen_source(addon, source, hint, demo):
+    props = bpy.context.scene.clutter
+    props.library_source = source
+    log = draw_main(bpy.context)
+    labels = " ".join(x[1] for x in log if x[0] == "label")
+    assert hint in labels
+    assert (("operator", "clutter.build_demo") in log) == demo
+    assert demo or "demo" not in labels.lower()  # a source the user chose: no "New here?"
+    if source == "CATALOG":
+        props.asset_catalog = "Clutter"
+    elif source == "FOLDER":
+        props.library_folder = "//models"
+    else:
+        props.library_collection = bpy.data.collections.new("Lib")
+    log = draw_main(bpy.context)
+    assert hint not in " ".join(x[1] for x in log if x[0] == "label")  # a library named: no hint
+    assert ("operator", "clutter.build_demo") not in log  # (the Advanced panel keeps one)
 
 
 def test_module_missing_message(addon, tmp_path, monkeypatch):

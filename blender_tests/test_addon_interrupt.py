@@ -2,6 +2,7 @@
 the menu, a file load, a switch to another scene, or deleting the furniture or the output
 collection cancels it with a message, never with a traceback or a result lost without a word."""
 
+import time
 import types
 
 import pytest
@@ -9,7 +10,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
-from clutter_panel import operators  # noqa: E402
+from clutter_panel import operators, pipeline  # noqa: E402
 from test_library_io import real_library_folder  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("addon_enabled")
@@ -118,10 +119,63 @@ def test_deleting_what_the_result_needs_cancels_the_run(what):
         assert [o.name for o in helpers.clutter_objects()] == before
 
 
+def test_what_the_result_needs_is_looked_up_a_few_times_a_second(monkeypatch):
+    """The timer ticks 20 times a second; the furniture and library items are looked up at most
+    every LOST_EVERY seconds of it, and a deletion is still found: at the next look, or at once
+    when the run ends."""
+    helpers.build_demo(count=40)
+    now, looks, real = [100.0], [], pipeline._pointers_by_name
+    monkeypatch.setattr(pipeline, "_clock", lambda: now[0])
+    monkeypatch.setattr(pipeline, "_pointers_by_name", lambda table: looks.append(table) or real(table))
+    op = started()
+    while op._job.importing or not op._job._needs:
+        op.modal(bpy.context, helpers.TIMER)
+    now[0] += pipeline.LOST_EVERY
+    assert op.modal(bpy.context, helpers.TIMER) == {"RUNNING_MODAL"} and looks
+    del looks[:]
+    for _ in range(5):  # within LOST_EVERY: no look
+        now[0] += pipeline.LOST_EVERY / 10
+        assert op.modal(bpy.context, helpers.TIMER) == {"RUNNING_MODAL"} or op._job.done
+    assert looks == []
+    bpy.data.objects.remove(bpy.data.objects["desk"])
+    now[0] += pipeline.LOST_EVERY
+    assert run_out(op) == {"CANCELLED"} and looks
+    assert bpy.context.scene.clutter.last_summary.startswith("Cancelled: the furniture 'desk' was deleted")
+
+
+def test_a_deletion_the_ticks_have_not_looked_for_is_found_when_the_run_ends(monkeypatch):
+    helpers.build_demo(count=12)
+    monkeypatch.setattr(pipeline, "LOST_EVERY", 1e9)  # the ticks look once, then never again
+    op = started()
+    while op._job.importing or not op._job._needs:
+        op.modal(bpy.context, helpers.TIMER)
+    bpy.data.objects.remove(bpy.data.objects["desk"])
+    assert run_out(op) == {"CANCELLED"}
+    assert bpy.context.scene.clutter.last_summary.startswith("Cancelled: the furniture 'desk' was deleted")
+    assert helpers.clutter_objects() == []
+
+
+def test_a_look_is_one_pass_over_a_big_scene():
+    """4000 furniture objects among 8000: a look took a walk of the table per name (about 0.5 s
+    at 20 looks a second); it is one pass per table now."""
+    helpers.build_demo(count=6)
+    job = pipeline.AugmentJob(bpy.context)
+    mesh = bpy.data.meshes.new("m")
+    blocks = [bpy.data.objects.new(f"furniture_{i:05d}", mesh) for i in range(8000)]
+    job._needs = [("objects", b.name, b.as_pointer(), f"the furniture {b.name!r}") for b in blocks[::2]]
+    start = time.perf_counter()
+    assert job.lost() is None
+    assert time.perf_counter() - start < 0.05
+    bpy.data.objects.remove(blocks[-2])
+    assert job.lost() == "the furniture 'furniture_07998' was deleted or renamed during the run"
+    blocks[0].name = "renamed"
+    assert job.lost() == "the furniture 'furniture_00000' was deleted or renamed during the run"
+
+
 def test_an_unexpected_error_ends_the_run_and_frees_the_buttons(monkeypatch):
     helpers.build_demo(count=40)
     op = started()
-    monkeypatch.setattr(type(op._job), "lost", lambda job: job.no_such_attribute)  # any bug, mid-run
+    monkeypatch.setattr(type(op._job), "lost", lambda job, **_: job.no_such_attribute)  # any bug, mid-run
     assert op.modal(bpy.context, helpers.TIMER) == {"CANCELLED"}
     assert any(kind == {"ERROR"} and "no_such_attribute" in m for kind, m in op.reports)
     assert not operators.RUNNING and not bpy.context.scene.clutter.running
@@ -131,7 +185,7 @@ def test_an_unexpected_error_ends_the_run_and_frees_the_buttons(monkeypatch):
 def test_a_cleanup_that_fails_too_still_frees_the_buttons(monkeypatch):
     helpers.build_demo(count=40)
     op = started()
-    monkeypatch.setattr(type(op._job), "lost", lambda job: job.no_such_attribute)
+    monkeypatch.setattr(type(op._job), "lost", lambda job, **_: job.no_such_attribute)
 
     def discard(job):
         raise ReferenceError("StructRNA of type Collection has been removed")

@@ -219,7 +219,7 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
         job = self._job
         if job.scene_alive() and context.scene is not None and context.scene != job.scene:
             return f"the window switched to scene {context.scene.name!r} during the run"
-        return job.lost()
+        return job.lost(every=pipeline.LOST_EVERY)  # _finish looks again, at once, before writing
 
     def modal(self, context, event):
         try:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Optional
+
 import bpy
 
 from . import native, pipeline, preview, properties, scene_io
@@ -159,6 +161,18 @@ def _library_set(props) -> bool:
     return props.library_collection is not None if props.library_source == "COLLECTION" else bool(props.library_folder)
 
 
+LIBRARY_HINTS = {
+    "COLLECTION": "New here? Try the demo:",  # what a new user sees first: the demo sets a library
+    "FOLDER": "Pick a folder of models below: its sub-folders are the classes",
+    "CATALOG": "Pick an asset library and a catalog below (empty: this file's own assets)",
+}
+
+
+def library_hint(props) -> Optional[str]:
+    """What the top of the panel suggests while the chosen source names no library, else None."""
+    return None if _library_set(props) else LIBRARY_HINTS[props.library_source]
+
+
 class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
     bl_label = "Clutter"
     bl_idname = "CLUTTER_PT_main"
@@ -173,10 +187,12 @@ class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
             box.label(text="Native module not loaded:", icon="ERROR")
             for line in _wrap(problem, 24):
                 box.label(text=line)
-        if not _library_set(props):
+        hint = library_hint(props)
+        if hint is not None:
             box = layout.box()
-            box.label(text="New here? Try the demo:", icon="INFO")
-            box.operator("clutter.build_demo", icon="HOME")
+            _labels(box, hint, "INFO")
+            if props.library_source == "COLLECTION":
+                box.operator("clutter.build_demo", icon="HOME")
 
         # Collection wider than the others, so that its name is not cut at the default width.
         split = layout.split(factor=0.4, align=True)

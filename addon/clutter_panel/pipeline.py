@@ -266,6 +266,17 @@ def write_item(p, coll, item_objects: Dict[str, Any], seed: int, index: int):
 # the job
 
 
+LOST_EVERY = 0.25  # seconds between a running job's looks for what its result needs (AugmentJob.lost)
+_clock = time.perf_counter
+
+
+def _pointers_by_name(table: str) -> Dict[str, int]:
+    """Name -> address of each block of ``bpy.data.<table>``, the first of a name as ``get`` finds
+    it: one pass, where a ``get`` per name walks the table each time."""
+    blocks = getattr(bpy.data, table)
+    return dict(zip(reversed(blocks.keys()), reversed([b.as_pointer() for b in blocks])))
+
+
 class AugmentJob:
     """One Augment run: :meth:`prepare` (main thread), :meth:`run` (any thread), :meth:`finish` (main).
 
@@ -302,6 +313,7 @@ class AugmentJob:
         self._import = None  # (files done, files) while a folder library is imported
         self.interrupted: Optional[str] = None  # why the run must stop (an undo, a file load), once known
         self._needs: List[Tuple[str, str, int, str]] = []  # what finish writes with: see lost()
+        self._needs_checked = float("-inf")  # when lost() last looked them up
 
     # main thread
     def prepare(self) -> None:
@@ -376,16 +388,26 @@ class AugmentJob:
             return False
         return True
 
-    def lost(self) -> Optional[str]:
+    def lost(self, every: float = 0.0) -> Optional[str]:
         """Why the result can no longer be written (an undo; the scene, furniture, a library item or
-        the output collection deleted or renamed since prepare), else None."""
+        the output collection deleted or renamed since prepare), else None.
+
+        With ``every``, what the result needs is looked up only when that many seconds have passed
+        since the last look (the running operator asks 20 times a second); an undo, a load or a
+        replaced scene is seen at every call. Each look is one pass over each table it needs."""
         if self.interrupted:
             return self.interrupted
         if not self.scene_alive():
             return "the scene was replaced during the run (an undo or a file load)"
+        now = _clock()
+        if every > 0.0 and now - self._needs_checked < every:
+            return None
+        self._needs_checked = now
+        tables: Dict[str, Dict[str, int]] = {}
         for table, name, pointer, what in self._needs:
-            block = getattr(bpy.data, table).get(name)
-            if block is None or block.as_pointer() != pointer:
+            if table not in tables:
+                tables[table] = _pointers_by_name(table)
+            if tables[table].get(name) != pointer:
                 return f"{what} was deleted or renamed during the run"
         return None
 
