@@ -170,7 +170,20 @@ struct ItemJob {
   std::size_t region;
   Draw draw;
   Budget budget;
+  double neatness;  // its batch's O_N
 };
+
+// The batch's neatness O_N sets its budget (paper 4.3) and how much its conformity patterns weigh:
+// in proportion to O_N, at the class's weights for the default O_N (C_N 0.5 of an untagged F_N 1),
+// so a batch of neatness 0 is a scatter and one of neatness 1 keeps together twice as hard.
+ItemBody neatBody(ItemBody body, double neatness) {
+  const double k = neatness / (ResolvedParams{}.neatness * Tag{}.neatness);
+  PatternWeights& w = body.params.patterns;
+  w.positional *= k;
+  w.orientationConformity *= k;
+  w.boundaryAlignment *= k;
+  return body;
+}
 
 // The warning for an amount beyond what the regions can hold, which is capped there.
 std::string beyondCapacity(const std::string& amount, std::int64_t capacity) {
@@ -313,8 +326,8 @@ std::vector<ItemJob> drawJobs(JobResult& result, const std::vector<SceneObject>&
     }
     for (const Draw& d : draws) {
       const auto& n = neatness[d.batch];
-      jobs.push_back(
-          {r, d, budgetFor(n.first / n.second * tag.neatness, settings.minimumBudget, settings.maximumBudget)});
+      const double o = n.first / n.second * tag.neatness;
+      jobs.push_back({r, d, budgetFor(o, settings.minimumBudget, settings.maximumBudget), o});
     }
   }
   if (capped)
@@ -466,7 +479,7 @@ class PlacementPass {
       if (key.first == r) draw.batch = std::max(draw.batch, key.second + 1);
     const double neatness =
         library_.resolve(draw.item).neatness * tags_.tagFor(furniture_[region.region.objectIndex].name).neatness;
-    return ItemJob{r, draw, budgetFor(neatness, settings_.minimumBudget, settings_.maximumBudget)};
+    return ItemJob{r, draw, budgetFor(neatness, settings_.minimumBudget, settings_.maximumBudget), neatness};
   }
 
   // Whether region r's composition holds the item's class.
@@ -485,7 +498,7 @@ class PlacementPass {
     int item = job.draw.item;
     const int retries = t == 0 ? settings_.retries : 0;  // elsewhere, the item itself once
     for (int attempt = 0; attempt <= retries && item >= 0; ++attempt) {
-      const ItemBody body = itemBody(library_, item, scale_(item));
+      const ItemBody body = neatBody(itemBody(library_, item, scale_(item)), job.neatness);
       std::vector<OrientedBox> mates;
       for (int id : batchMembers_[{r, job.draw.batch}]) mates.push_back(world_.itemBox(id));
       const BatchState batch(std::move(mates));

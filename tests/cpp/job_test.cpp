@@ -85,6 +85,26 @@ TEST(Job, Figure8DeskClutterFormsLoosePilesOnTheDesk) {
   EXPECT_GT(ga, random);
 }
 
+TEST(Job, ANeaterBatchKeepsCloserTogether) {
+  const auto scene = test::deskScene();
+  const Library lib = test::deskLibrary();
+  const auto conformity = [&](double neatness) {
+    TagSet tags;
+    tags.defaultTag.composition = {{"books", 0.5}, {"papers", 0.4}, {"pens", 0.1}};
+    tags.defaultTag.neatness = neatness;
+    double sum = 0;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      JobSettings settings = deskSettings(14);
+      settings.analysis.seed = seed;
+      sum += meanBatchConformity(lib, placeClutter(scene, lib, tags, settings)) / 4;
+    }
+    return sum;
+  };
+  const double scatter = conformity(0), neat = conformity(1);
+  std::printf("batch conformity over 4 seeds: neatness 0 %.3f, neatness 1 %.3f\n", scatter, neat);
+  EXPECT_GT(neat, scatter + 0.05);
+}
+
 // Figure 7: ten books of test::rowLibrary on a shelf, drawn to an attractor at `end`.
 JobResult figure7(const std::vector<SceneObject>& scene, const Library& lib, const Vec3& end) {
   JobSettings s;
