@@ -32,7 +32,6 @@ constexpr int kFootprintSamples = 5;  // per side
 // The base, as the judge sees it: the item's lowest 3 mm, held where something lies within 5 mm.
 constexpr double kBaseBand = 0.003, kBaseGap = 0.005;
 constexpr int kBaseSamples = 7;       // per side
-constexpr int kRingRays = 16;         // round a centre of mass on clutter (ringHeld)
 constexpr double kMinTipDegrees = 5;  // the judge's Bullet tilt allowance
 // A narrow item's centre this share of its half width inside its support (minSupportMargin where
 // that is less): a pencil on its hexagon's face rests 2.6 mm inside; a pen on its clip and body
@@ -309,21 +308,7 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
   return best;
 }
 
-bool Placer::ringHeld(const ItemBody& item, const Pose& pose, double need) {
-  if (baseMargin(item, pose) < need) return false;
-  double low = 0;
-  basePoints(item, pose, kBaseBand, low);
-  const Vec3 centre = pose.position + pose.rotation.rotate(item.collider.massCentre);
-  for (int k = 0; k < kRingRays; ++k) {
-    const double a = 2 * M_PI * k / kRingRays;
-    if (surfaceBelow(centre.x + need * std::cos(a), centre.y + need * std::sin(a), low + 0.001, low - kBaseGap) ==
-        -INFINITY)
-      return false;
-  }
-  return true;
-}
-
-bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) {
+bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) const {
   const double margin = leastMargin(box, settings_.minSupportMargin);
   // A long round item on its side rests along its line of support, and rolls nowhere on a level
   // (furniture, not a pile, whose tops lean).
@@ -337,12 +322,7 @@ bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const
   // On clutter, whose tops are boxes that real lids round off at their edges, a centre some
   // millimetres inside is not enough: a can 7 mm inside a storage box's edge fell in Bullet.
   const double onClutter = settled.onClutter ? kClutterMargin : 0.0;
-  const double need = std::max({margin, onClutter, tipMargin(settled.supportHeight)});
-  if (support >= need) return true;
-  // On clutter ODE gives a hull a contact or two, whose span says little of what holds it (a
-  // book flat on a book rests on a line of them): its own base holding its centre by that
-  // margin, with the carrier found under all round the margin, holds it as well.
-  return settled.onClutter && ringHeld(item, settled.pose, need);
+  return support >= std::max({margin, onClutter, tipMargin(settled.supportHeight)});
 }
 
 bool Placer::restsOn(const ItemBody& item, int face) const {

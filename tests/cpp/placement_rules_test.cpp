@@ -109,29 +109,6 @@ TEST_F(PlacementRules, RestingOnACarrierIsAccepted) {
   EXPECT_TRUE(e.acceptable) << e.problem;
 }
 
-// A book as a hull of its eight corners.
-ItemBody hullBook() {
-  ItemBody item = boxItem(kBook);
-  for (const Vec3& c : OrientedBox{{}, {}, kBook}.corners()) item.hull.push_back(c);
-  return item;
-}
-
-TEST_F(PlacementRules, OnClutterABaseHeldAllRoundItsCentreHolds) {
-  freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.08, 0.08, 0.02}));  // a carrier 16 cm square, top at 0.79
-  PlacementSettings settings;
-  settings.threads = 1;
-  Placer placer(*world, *analysis.rays, settings);
-  const ItemBody book = hullBook();
-  const double z = 0.79 + kBook.z;
-  EXPECT_TRUE(placer.ringHeld(book, {{0.6, 0.3, z}, {}}, 0.01));
-  // Its centre 5 mm from the carrier's edge: the ring finds air past it.
-  EXPECT_FALSE(placer.ringHeld(book, {{0.6 + 0.075, 0.3, z}, {}}, 0.01));
-  // A margin wider than its own base's half width.
-  EXPECT_FALSE(placer.ringHeld(book, {{0.6, 0.3, z}, {}}, std::min(kBook.x, kBook.y) + 0.001));
-  // A box, with no hull, is judged by its contacts alone.
-  EXPECT_FALSE(placer.ringHeld(boxItem(kBook), {{0.6, 0.3, z}, {}}, 0.01));
-}
-
 TEST_F(PlacementRules, ABoardOnASmallBlockIsPerched) {
   const Vec3 board{0.12, 0.12, 0.005};
   const Body spawn = boxBody({0.6, 0.3, 0.79 + 0.005 + 0.001}, board);

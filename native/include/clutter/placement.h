@@ -144,9 +144,6 @@ class Placer {
   // a level (FaceRest); any face of an item that rests on none (its settles then decide).
   // Predictions on other faces are not settled.
   bool restsOn(const ItemBody& item, int face) const;
-  // Whether in `pose` its hull's base holds its centre of mass by `need` and something lies under
-  // the base all round its centre at that distance (stablyHeld's rule on clutter).
-  bool ringHeld(const ItemBody& item, const Pose& pose, double need);
   // The screening fitness: the genome's position and yaw scored on the predicted rest pose (no
   // physics) of every die face; the best face, with its spawn and scores. nullopt when no face fits.
   struct Prediction {
@@ -176,7 +173,7 @@ class Placer {
   // The share of the item's base, in `pose`, that has something right under it.
   double baseSupport(const ItemBody& item, const Pose& pose);
   // Whether a settled item is held: see kMinTipDegrees.
-  bool stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box);
+  bool stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) const;
   // For a slender item, whether nudged about its long axis it settles back (see kSlender).
   bool staysPut(const ItemBody& item, const SettleResult& settled, double fallen);
   // How far its centre of mass lies inside the base of its hull in `pose` (m).
