@@ -183,16 +183,7 @@ def off_square(yaw, edge):
 
 def world_geometry(obj, depsgraph):
     """(z min, z max, plan hull (k, 2), plan bounds) of an object's evaluated mesh in world space."""
-    ev = obj.evaluated_get(depsgraph)
-    me = ev.to_mesh()
-    try:
-        co = np.empty(len(me.vertices) * 3, dtype=np.float64)
-        me.vertices.foreach_get("co", co)
-        co = co.reshape(-1, 3)
-    finally:
-        ev.to_mesh_clear()
-    mw = np.array(obj.matrix_world, dtype=np.float64)
-    w = co @ mw[:3, :3].T + mw[:3, 3]
+    w, _ = helpers.world_mesh(obj, depsgraph)
     plan = [Vector((float(x), float(y))) for x, y in w[:, :2]]
     hull = np.array([tuple(plan[i]) for i in geometry.convex_hull_2d(plan)], dtype=np.float64)
     return float(w[:, 2].min()), float(w[:, 2].max()), hull, (w[:, :2].min(axis=0), w[:, :2].max(axis=0))
