@@ -53,9 +53,13 @@ using Clock = std::chrono::steady_clock;
 // Items in a row with no pose before a region counts as full, where its map still shows room.
 constexpr int kFullAfter = 3;
 constexpr const char* kNoRoom = "region full: its map has no room for it";
-constexpr int kFinalPasses = 2;        // settles after the first final settle
-constexpr int kFitSamples = 64;        // points that find a region's widest inscribed circle
-constexpr std::size_t kFallbacks = 4;  // other regions an item may go to (see the placement loop)
+constexpr int kFinalPasses = 2;  // settles after the first final settle
+constexpr int kFitSamples = 64;  // points that find a region's widest inscribed circle
+// Narrower than this a region is a shelf's lip or rail: a pen fits on it, but no one puts one
+// there, and Bullet rolls it off. The shared furniture's surfaces are 8 cm across or more, its
+// lips and rails under 4 cm (116 of the shop's 178 regions), which took 45% of its settles.
+constexpr double kMinSurfaceWidth = 0.05;  // m
+constexpr std::size_t kFallbacks = 4;      // other regions an item may go to (see the placement loop)
 // Where each stage's progress ends. The final settle's share is small, since on a few hundred items
 // it takes a moment and a pass it skips jumps to its end; on many thousands it reports its steps.
 constexpr double kAnalysisDone = 0.05, kPlacementDone = 0.9, kTopUpDone = 0.92;
@@ -128,7 +132,12 @@ void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObjec
       std::sort(d.begin(), d.end());
       return d[0] < r.clearance && d[1] <= across && d[2] <= along;
     });
-    if (!fits) r.score.dropReason = "no item of its composition fits on it";
+    const double metres = settings.weighting.sceneScale;  // notional units per metre
+    if (across < kMinSurfaceWidth * metres)
+      r.score.dropReason = detail::format("%g cm across, under %g cm: a lip or a rail, not a surface",
+                                          std::round(1000 * across / metres) / 10, 100 * kMinSurfaceWidth);
+    else if (!fits)
+      r.score.dropReason = "no item of its composition fits on it";
   }
   moveDropped(analysis);
 }

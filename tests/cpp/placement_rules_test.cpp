@@ -373,6 +373,33 @@ TEST(PlacementJob, ATinyRegionFillsAndTheRestIsRejectedAsFull) {
   EXPECT_FALSE(f.why.empty());
 }
 
+TEST(PlacementJob, ARailIsNoSurface) {
+  // A 3 cm rail holds a pencil, but it is a lip, not a place for clutter: it is dropped, and
+  // says why, in the scene's units too.
+  for (const double unit : {1.0, 100.0}) {
+    std::vector<SceneObject> scene = smallTable(0.5);
+    PolygonMesh rail;
+    test::addBox(rail, {2, 0, 0.6}, {2.6, 0.03, 0.62});
+    scene.push_back({"rail", rail, 1.0});
+    for (SceneObject& o : scene)
+      for (Vec3& v : o.mesh.vertices) v = v * unit;
+    const ItemMesh pencil = test::closedBox({0.18 * unit, 0.008 * unit, 0.008 * unit});
+    const Library lib = libraryOf("pencil", pencil);
+    JobSettings s = smallJob(4);
+    s.analysis.weighting.sceneScale = unit;
+    const JobResult r = placeClutter(scene, lib, TagSet{}, s);
+    bool dropped = false;
+    for (const AnalysedRegion& a : r.analysis.dropped)
+      if (scene[a.region.objectIndex].name == "rail") {
+        dropped = true;
+        EXPECT_NE(a.score.dropReason.find("a lip or a rail"), std::string::npos) << a.score.dropReason;
+        EXPECT_NE(a.score.dropReason.find("under 5 cm"), std::string::npos) << a.score.dropReason;
+      }
+    EXPECT_TRUE(dropped) << "unit " << unit;
+    for (const PlacedRecord& p : r.placed) EXPECT_EQ(p.regionObject, "table");
+  }
+}
+
 TEST(PlacementJob, WhatAFullRegionCannotHoldGoesWhereThereIsRoom) {
   // A small table for books draws most of the count (F_A 20) and holds two in one layer; a large
   // table for boxes, which no book may go to, was allocated few. What the small one cannot hold
