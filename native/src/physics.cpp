@@ -310,9 +310,9 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
   Impl& w = *impl_;
   w.settings = settings;
   const OdeCall call(w.ode);
-  if (!(settings.timeStep > 0) || settings.maxSteps < 1 || settings.contactsPerPair < 1 || !(settings.gridCell > 0) ||
-      !std::isfinite(settings.gridCell))
-    throw InvalidInput("physics settings: time step, step limit, contacts per pair and grid cell must be positive");
+  if (!(settings.timeStep > 0) || settings.maxSteps < 1 || settings.crowdedSteps < 1 || settings.contactsPerPair < 1 ||
+      !(settings.gridCell > 0) || !std::isfinite(settings.gridCell))
+    throw InvalidInput("physics settings: time step, step limits, contacts per pair and grid cell must be positive");
   w.world = dWorldCreate();
   dWorldSetGravity(w.world, 0, 0, -9.81);
   dWorldSetERP(w.world, 0.4);
@@ -375,7 +375,9 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const C
   SettleResult result;
   std::pair<int, bool> ran;
   try {
-    ran = w.run(bodies, w.settings.maxSteps, giveUpBelow, cancel, lost, &result.lost);
+    ran =
+        w.run(bodies, bodies.size() > 1 ? std::min(w.settings.maxSteps, w.settings.crowdedSteps) : w.settings.maxSteps,
+              giveUpBelow, cancel, lost, &result.lost);
   } catch (const Cancelled&) {
     dJointGroupEmpty(w.contacts);
     Impl::release(lent, own, bodies);  // the snapshot itself was never touched

@@ -48,6 +48,25 @@ TEST(Physics, SettleLeavesTheWorldAsItWas) {
   EXPECT_EQ(before.rotation.w, after.rotation.w);
 }
 
+TEST(Physics, ASettleThatWakesItemsHasTheShorterStepLimit) {
+  // Dropped half over a book, a book tips and pushes it for longer than 10 steps: with the
+  // crowded limit at 10 it is stopped there, unrested; alone on the desk it runs past it.
+  PhysicsSettings settings;
+  settings.crowdedSteps = 10;
+  PhysicsWorld world(test::deskScene(), settings);
+  freeze(world, flatBox({0.6, 0.3, 0.765}, {0.075, 0.11, 0.015}));
+  const SettleResult crowded = world.settle(flatBox({0.68, 0.3, 0.80}, {0.075, 0.11, 0.015}));
+  ASSERT_EQ(crowded.woken.size(), 1u);
+  EXPECT_EQ(crowded.steps, 10);
+  EXPECT_FALSE(crowded.rested);
+  const SettleResult alone = world.settle(flatBox({0.3, 0.3, 0.80}, {0.075, 0.11, 0.015}));
+  EXPECT_TRUE(alone.woken.empty());
+  EXPECT_GT(alone.steps, 10);
+  EXPECT_TRUE(alone.rested);
+  settings.crowdedSteps = 0;
+  EXPECT_THROW(PhysicsWorld(test::deskScene(), settings), InvalidInput);
+}
+
 TEST(Physics, CommitTakesTheDisturbanceToEarlierItems) {
   PhysicsWorld world(test::deskScene(), PhysicsSettings{});
   const int under = freeze(world, flatBox({0.6, 0.3, 0.765}, {0.075, 0.11, 0.015}));

@@ -25,6 +25,10 @@ struct PhysicsSettings {
   // of the steps, but Bullet then moved 3 of 141 items of the shared library (seed 3) and a
   // pencil in 10; at 240, 1 of 145 and 1 in 80 pens (seeds 1 to 8).
   int maxSteps = 240;
+  // The same for a candidate that wakes placed items: one that has not come to rest with them in
+  // half a second jitters on a pile or against a neighbour to the step limit (a quarter of the
+  // steps in a shop of 1,000 items), and is refused there all the same.
+  int crowdedSteps = 120;
   int contactsPerPair = 16;   // with furniture; fewer let a box on a fine trimesh spin forever
   int solverIterations = 40;  // of dWorldQuickStep
   double friction = 0.5;      // below Bullet's checks (0.8), so what rests here rests there
