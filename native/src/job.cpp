@@ -57,7 +57,7 @@ constexpr int kFinalPasses = 2;  // settles after the first final settle
 constexpr int kFitSamples = 64;  // points that find a region's widest inscribed circle
 // Narrower than this a region is a shelf's lip or rail: a pen fits on it, but no one puts one
 // there, and Bullet rolls it off. The shared furniture's surfaces are 8 cm across or more, its
-// lips and rails under 4 cm (116 of the shop's 178 regions), which took 45% of its settles.
+// lips and rails under 4 cm: 116 of the shop's 178 regions, which took 45% of its settle steps.
 constexpr double kMinSurfaceWidth = 0.05;  // m
 constexpr std::size_t kFallbacks = 4;      // other regions an item may go to (see the placement loop)
 // Where each stage's progress ends. The final settle's share is small, since on a few hundred items
