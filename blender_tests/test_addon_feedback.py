@@ -157,14 +157,17 @@ def test_the_progress_label_is_the_stage_and_its_percent():
 
     from clutter_panel import panels
 
-    helpers.build_demo(count=40)
+    helpers.build_demo(count=400)  # seconds of work: still running when placement has begun
     op = helpers.modal_operator()
     props = bpy.context.scene.clutter
     props.running = True
     timer = helpers.TIMER
     assert op.modal(bpy.context, timer) == {"RUNNING_MODAL"}
-    op._job.wait(0.3)
-    assert op.modal(bpy.context, timer) == {"RUNNING_MODAL"}
+    deadline = time.monotonic() + 60
+    while props.progress <= 0.1:  # past the analysis, into placement
+        assert time.monotonic() < deadline, "the job never got to placing"
+        op._job.wait(0.05)
+        assert op.modal(bpy.context, timer) == {"RUNNING_MODAL"}
     bar = [x for x in draw_panel(panels.CLUTTER_PT_main) if x[0] == "prop" and "progress" in x[1]]
     assert len(bar) == 1
     _, name, text, _ = bar[0]

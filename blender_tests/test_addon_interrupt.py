@@ -123,7 +123,7 @@ def test_what_the_result_needs_is_looked_up_a_few_times_a_second(monkeypatch):
     """The timer ticks 20 times a second; the furniture and library items are looked up at most
     every LOST_EVERY seconds of it, and a deletion is still found: at the next look, or at once
     when the run ends."""
-    helpers.build_demo(count=40)
+    helpers.build_demo(count=400)  # seconds of work, so the ticks below find it running
     now, looks, real = [100.0], [], pipeline._pointers_by_name
     monkeypatch.setattr(pipeline, "_clock", lambda: now[0])
     monkeypatch.setattr(pipeline, "_pointers_by_name", lambda table: looks.append(table) or real(table))
