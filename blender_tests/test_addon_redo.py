@@ -84,6 +84,8 @@ def test_redo_of_a_region_replaces_only_its_items_and_a_second_redo_moves_them_a
     first = {o.name: matrix_bytes(o) for o in helpers.clutter_objects() if o.name not in others}
     assert {o.name: matrix_bytes(o) for o in helpers.clutter_objects() if o.name in others} == others
     assert len(first) == counts[key]
+    # All on their own region: a region that only the call's own draw of rays kept took one before.
+    assert {o["clutter_region"] for o in helpers.clutter_objects() if o.name not in others} == {key}
     assert bpy.ops.clutter.redo(scope="REGION") == {"FINISHED"}
     second = {o.name: matrix_bytes(o) for o in helpers.clutter_objects() if o.name not in others}
     assert sorted(second.values()) != sorted(first.values())  # a new draw each time

@@ -136,7 +136,6 @@ def _redo(context, selected, props) -> RedoOutcome:
     kwargs.pop("count", None), kwargs.pop("volume", None)
     kwargs["visibility_threshold"] = 0.0
     analysis_kwargs = {k: v for k, v in kwargs.items() if k not in ("population", "generations", "collision_shape")}
-    regions = [r.id for r in cn.analyse_scene(objects, tags=tags, library=library, **analysis_kwargs).regions]
 
     outcome = RedoOutcome(warnings=warnings)
     outcome.perched = rested_on([o for o in items if o not in chosen], chosen)
@@ -152,13 +151,17 @@ def _redo(context, selected, props) -> RedoOutcome:
             region = core_tags.parse_region_key(key)
         except ValueError:
             region = None
+        # The regions of the call's own analysis (its seed draws the rays), so that every one but
+        # this is switched off: with another seed's, a region kept only by this draw took items.
+        seed = (int(settings.seed) * 1_000_003 + count * 7_919 + g) % 2**63
+        analysis = cn.analyse_scene(objects, tags=tags, library=library, **dict(analysis_kwargs, seed=seed))
+        regions = [r.id for r in analysis.regions]
         if region not in regions:
             outcome.kept += [f"{o.name}: its region {key or '(none)'} is no region now" for o in objs]
             fixed += [{"item_path": item_path, "matrix": core_matrix(o, sources[item_path])} for o in objs]
             continue
         overrides = [core_tags.make_override(region[0], region[1], True, {item_path: 1.0})]
         overrides += [core_tags.make_override(r[0], r[1], False) for r in regions if r != region]
-        seed = (int(settings.seed) * 1_000_003 + count * 7_919 + g) % 2**63
         result = cn.place_clutter(objects, library, core_tags.make_tags(tags["default"], tags["objects"], overrides),
                                   count=len(objs), fixed=fixed, **dict(kwargs, seed=seed))
         # Every item asked for and not placed is named: by its region's drop reason (the item alone

@@ -243,6 +243,7 @@ class RegionMaps {
     return maps_[r]->capacity(sizes);
   }
   bool roomFor(std::size_t r, int item) const { return maps_[r]->roomFor(scale_.leastSize(item)); }
+  const RegionMap& map(std::size_t r) const { return *maps_[r]; }
   // Whether any item region r may be drawn still has room on it.
   bool anyRoom(std::size_t r) const {
     return std::any_of(items_[r].begin(), items_[r].end(), [&](int item) { return roomFor(r, item); });
@@ -362,8 +363,10 @@ class PlacementPass {
         scale_(scale),
         maps_(maps) {
     const std::vector<AnalysedRegion>& regions = result.analysis.regions;
-    for (const AnalysedRegion& r : regions)
-      sites_.push_back({&r.region, r.sampler.get(), regionShape(r.region), r.clearance, r.seenFrom});
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+      const AnalysedRegion& a = regions[r];
+      sites_.push_back({&a.region, a.sampler.get(), regionShape(a.region), a.clearance, a.seenFrom, &maps.map(r)});
+    }
     misses_.assign(regions.size(), 0);
     foreignMisses_ = misses_;
     for (const AnalysedRegion& r : regions) freeArea_.push_back(r.region.area);

@@ -152,9 +152,15 @@ double Placer::surfaceBelow(double x, double y, double top, double bottom, bool*
   return std::max(furniture, item);
 }
 
-double Placer::ceiling(const RegionSite& site, double halfHeight) const {
-  const double pile = site.shape.height + std::max(settings_.maxPileHeight, 2 * halfHeight + 0.01);
-  return std::isfinite(site.clearance) ? std::min(pile, site.shape.height + site.clearance - 1e-4) : pile;
+double Placer::ceiling(const RegionSite& site, double halfHeight,
+                       const std::vector<std::array<double, 2>>& points) const {
+  double top = site.shape.height + std::max(settings_.maxPileHeight, 2 * halfHeight + 0.01);
+  if (std::isfinite(site.clearance)) top = std::min(top, site.shape.height + site.clearance - 1e-4);
+  if (site.map)
+    for (const auto& p : points)
+      if (const RegionMap::Cell* c = site.map->cellAt(p[0], p[1]); c && c->standing != RegionMap::kOutside)
+        top = std::min(top, c->ceiling - 1e-4);
+  return top;
 }
 
 double Placer::baseSupport(const ItemBody& item, const Pose& pose) {
@@ -185,8 +191,10 @@ std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSi
   body.carries = item.carries;
   const double hz = verticalHalfExtent(body.box);
   const double base = site.shape.height;
-  const double ceiling = this->ceiling(site, hz);
   const std::vector<FootprintPoint> points = footprint(body.box);
+  std::vector<std::array<double, 2>> plan;
+  for (const FootprintPoint& p : points) plan.push_back({p.x, p.y});
+  const double ceiling = this->ceiling(site, hz, plan);
   std::vector<double> heights(points.size());
   double support = -std::numeric_limits<double>::infinity();
   bool carried = true;  // by what lies highest under it

@@ -178,12 +178,12 @@ Sight regionSight(const RayScene& scene, const RegionSampler& sampler, const Vec
 
 double regionClearance(const RayScene& scene, const RegionSampler& sampler, int rays, double surfaceOffset,
                        Random& random) {
-  double least = std::numeric_limits<double>::infinity();
+  double most = rays > 0 ? 0 : std::numeric_limits<double>::infinity();
   for (int i = 0; i < rays; ++i) {
     const Vec3 origin = sampler.sample(random) + kWorldUp * surfaceOffset;
-    least = std::min(least, scene.firstHit(origin, kWorldUp) + surfaceOffset);
+    most = std::max(most, scene.firstHit(origin, kWorldUp) + surfaceOffset);
   }
-  return least;
+  return most;
 }
 
 }  // namespace clutter

@@ -7,6 +7,7 @@
 
 #include "clutter/errors.h"
 #include "clutter/hull.h"
+#include "clutter/region_map.h"
 #include "scenes.h"
 
 namespace clutter {
@@ -356,6 +357,127 @@ TEST(Job, ItemsTallerThanTheClearanceAreNeverChosen) {
     }
   }
   EXPECT_GT(under, 0) << "something must be placed under the lid for the test to say anything";
+}
+
+// Issue 21's table: 1.5 x 2.2 m at 1 m, with two open bins (0.56 x 0.42 x 0.21 m, 1 cm walls)
+// standing on it, and two shelves elsewhere; and a library of cans.
+constexpr double kBinWidth = 0.56, kBinDepth = 0.42;
+const std::array<std::array<double, 2>, 2> kBinCorners{{{0.2, 0.2}, {0.8, 1.2}}};
+std::vector<SceneObject> tableWithTwoBins() {
+  std::vector<SceneObject> scene{{"table", test::box({0, 0, 0}, {1.5, 2.2, 1.0}), 1.0}};
+  for (std::size_t k = 0; k < kBinCorners.size(); ++k) {
+    const double x = kBinCorners[k][0], y = kBinCorners[k][1], z = 1.0, h = 0.21, t = 0.01;
+    PolygonMesh bin;
+    test::addBox(bin, {x, y, z}, {x + kBinWidth, y + kBinDepth, z + t});
+    test::addBox(bin, {x, y, z}, {x + t, y + kBinDepth, z + h});
+    test::addBox(bin, {x + kBinWidth - t, y, z}, {x + kBinWidth, y + kBinDepth, z + h});
+    test::addBox(bin, {x, y, z}, {x + kBinWidth, y + t, z + h});
+    test::addBox(bin, {x, y + kBinDepth - t, z}, {x + kBinWidth, y + kBinDepth, z + h});
+    scene.push_back({"bin" + std::to_string(k), bin, 1.0});
+  }
+  scene.push_back({"shelf", test::box({3, 0, 0}, {3.8, 0.3, 1.0}), 1.0});
+  scene.push_back({"shelf2", test::box({5, 0, 0}, {5.8, 0.3, 1.0}), 1.0});
+  return scene;
+}
+Library cans() {
+  Library lib;
+  lib.addItem(lib.addClass(Library::kRoot, "food"), "can", {{0.07, 0.07, 0.1}, {0, 0, 0.05}, {}});
+  return lib;
+}
+bool inABin(double x, double y) {
+  return std::any_of(kBinCorners.begin(), kBinCorners.end(), [&](const auto& c) {
+    return x > c[0] && x < c[0] + kBinWidth && y > c[1] && y < c[1] + kBinDepth;
+  });
+}
+
+TEST(Job, ATableWithTwoOpenBinsOnItKeepsItsFreeTop) {
+  // One number of clearance, the least of its rays, dropped the whole top as "no item fits" once
+  // a ray started under a bin. The region's map keeps the free height per cell instead.
+  const std::vector<SceneObject> scene = tableWithTwoBins();
+  const Library lib = cans();
+  JobSettings s = deskSettings(0);
+  std::vector<std::string> warnings;
+  const SceneAnalysis a = analyseForClutter(scene, TagSet{}, &lib, s.analysis, warnings);
+  const auto top = std::find_if(a.regions.begin(), a.regions.end(), [](const AnalysedRegion& r) {
+    return r.region.objectIndex == 0 && std::fabs(r.region.centroid.z - 1.0) < 1e-6;
+  });
+  ASSERT_NE(top, a.regions.end()) << "the table top is dropped";
+  // Its free part (the top less the bins' footprints) is open on the map: room for a can lying
+  // down, on the table itself, over at least 80% of it.
+  const RegionMap map(regionShape(top->region), top->region.bounds,
+                      regionMapCell({{0.07, 0.07, 0.1}}, top->region.bounds), 0, top->clearance, 0.5, a.rays.get(),
+                      1e-5 * a.rays->bounds().diagonal());
+  double open = 0;
+  for (int row = 0; row < map.rows(); ++row)
+    for (int column = 0; column < map.columns(); ++column) {
+      const RegionMap::Cell& c = map.at(column, row);
+      if (c.standing != RegionMap::kOutside && std::fabs(c.support - 1.0) < 1e-3 && c.ceiling - c.support > 0.07)
+        open += map.cellSize() * map.cellSize();
+    }
+  const double free = 1.5 * 2.2 - 2 * kBinWidth * kBinDepth;
+  EXPECT_GE(open, 0.8 * free);
+  EXPECT_LE(open, 1.01 * free) << "cells under a bin count as open";
+}
+
+TEST(Job, ItemsGoOnATableBesideTheBinsOnItAndNeverUnderThem) {
+  const std::vector<SceneObject> scene = tableWithTwoBins();
+  const Library lib = cans();
+  const JobResult r = placeClutter(scene, lib, TagSet{}, deskSettings(40));
+  int beside = 0;
+  for (const PlacedRecord& p : r.placed) {
+    if (p.regionObject != "table") continue;
+    const Vec3& c = p.pose.position;
+    if (inABin(c.x, c.y))
+      EXPECT_GT(c.z, 1.01) << "a can stands under a bin";
+    else
+      beside += c.z < 1.06;
+  }
+  EXPECT_GE(beside, 10) << "of " << r.placed.size() << " placed";
+  test::expectPlausible(scene, lib, r);
+}
+
+// A sofa's three seat cushions (0.6 x 0.55 m, crowned 4 cm over 0.56 m) on a base, and a back
+// cushion behind each whose front bulges 10 cm over the seat's rear, from 1 mm over its edge to
+// 3 cm over the seat.
+std::vector<SceneObject> sofa() {
+  std::vector<SceneObject> scene{{"base", test::box({0, 0, 0.3}, {1.8, 0.8, 0.52}), 1.0}};
+  for (int k = 0; k < 3; ++k) {
+    PolygonMesh seat = test::grid(12, 1.0, 0.0, false);
+    for (Vec3& p : seat.vertices) {
+      const double u = p.x, v = p.y;
+      p = {0.6 * (k + u), 0.55 * v, 0.56 + 0.04 * (1 - (2 * u - 1) * (2 * u - 1)) * (1 - (2 * v - 1) * (2 * v - 1))};
+    }
+    scene.push_back({"cushion" + std::to_string(k), seat, 1.0});
+    const double x0 = 0.6 * k + 0.01, x1 = 0.6 * (k + 1) - 0.01;
+    PolygonMesh back = test::box({x0, 0.55, 0.561}, {x1, 0.8, 0.95});
+    // The bulge: addBox's corners (bit 0 x, bit 1 y, bit 2 z) with its underside sloping up forward.
+    const Index b = static_cast<Index>(back.vertices.size());
+    for (int i = 0; i < 8; ++i) {
+      const bool rear = i & 2;
+      back.vertices.push_back({(i & 1) ? x1 : x0, rear ? 0.55 : 0.45, (i & 4) ? 0.95 : (rear ? 0.561 : 0.59)});
+    }
+    for (const auto& f :
+         {std::array<Index, 4>{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {1, 3, 7, 5}, {3, 2, 6, 7}, {2, 0, 4, 6}})
+      test::addPolygon(back, {b + f[0], b + f[1], b + f[2], b + f[3]});
+    scene.push_back({"back" + std::to_string(k), back, 1.0});
+  }
+  return scene;
+}
+
+TEST(Job, EachSeatOfASofaUnderItsLeaningBackGetsItems) {
+  // Under one number of clearance, the least of 16 rays, a ray that started under the back's
+  // bulge dropped the seat as "no item fits" (a clearance of a few mm).
+  const std::vector<SceneObject> scene = sofa();
+  const Library lib = test::deskLibrary();
+  TagSet tags;
+  tags.defaultTag.composition = {{"books", 0.6}, {"pens", 0.4}};
+  JobSettings s = deskSettings(24);
+  s.analysis.weighting.visibilityThreshold = 0;
+  const JobResult r = placeClutter(scene, lib, tags, s);
+  std::map<std::string, int> on;
+  for (const PlacedRecord& p : r.placed) ++on[p.regionObject];
+  for (const char* seat : {"cushion0", "cushion1", "cushion2"}) EXPECT_GE(on[seat], 1) << seat;
+  test::expectPlausible(scene, lib, r);
 }
 
 }  // namespace

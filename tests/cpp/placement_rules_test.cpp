@@ -287,6 +287,37 @@ int stacked(const std::vector<OrientedBox>& boxes) {
   return n;
 }
 
+TEST(PlacementLanding, UnderABackLeaningOverASeatOnlyWhatFitsLands) {
+  // A seat of 1 x 0.6 at 0.45, its back's cushion 5 cm over its rear quarter, up to 0.8.
+  const std::vector<SceneObject> scene{{"seat", test::box({0, 0, 0}, {1, 0.6, 0.45}), 1.0},
+                                       {"back", test::box({0, 0.45, 0.5}, {1, 0.6, 0.8}), 1.0}};
+  AnalysisSettings a;
+  a.weighting.visibilityThreshold = 0;
+  const SceneAnalysis analysis = analyseScene(scene, a);
+  const auto seat = std::find_if(analysis.regions.begin(), analysis.regions.end(),
+                                 [](const AnalysedRegion& r) { return r.region.objectIndex == 0; });
+  ASSERT_NE(seat, analysis.regions.end());
+  EXPECT_TRUE(std::isinf(seat->clearance)) << "the front of the seat is open";
+  const RegionMap map(regionShape(seat->region), seat->region.bounds, 0.01, 0, seat->clearance, 0.5,
+                      analysis.rays.get(), 1e-5);
+  const RegionSite site{&seat->region, seat->sampler.get(), regionShape(seat->region), seat->clearance, {}, &map};
+  PhysicsWorld world(scene, PhysicsSettings{});
+  PlacementSettings settings;
+  settings.threads = 1;
+  Placer placer(world, *analysis.rays, settings);
+  const ItemBody cube = boxItem({0.05, 0.05, 0.05}), pad = boxItem({0.05, 0.05, 0.01});
+  // In front, the cube stands on the seat; under the back it does not fit, and it never lands on
+  // the back's top from the seat, as it did when the seat had one ceiling.
+  const auto front = placer.land(cube, site, {0.5, 0.2, 0, 0});
+  ASSERT_TRUE(front.has_value());
+  EXPECT_NEAR(front->body.box.centre.z, 0.45 + 0.05 + 0.001, 1e-6);
+  EXPECT_FALSE(placer.land(cube, site, {0.5, 0.52, 0, 0}).has_value());
+  // A pad fits under it.
+  const auto under = placer.land(pad, site, {0.5, 0.52, 0, 0});
+  ASSERT_TRUE(under.has_value());
+  EXPECT_NEAR(under->body.box.centre.z, 0.45 + 0.01 + 0.001, 1e-6);
+}
+
 TEST(PlacementJob, CupsAreNeverPlacedOnCups) {
   const ItemMesh tumbler = test::cup(24, 0.035, 0.06, 0.004);
   const Library lib = libraryOf("tumbler", tumbler);

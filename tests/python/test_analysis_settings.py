@@ -181,11 +181,15 @@ def test_visibility_use_modes(use, rays, weighted):
         assert r.weight == pytest.approx(expected, rel=1e-12)
 
 
-def test_clearance_is_the_free_height_above_the_region():
+def test_clearance_is_the_most_free_height_above_the_region():
     kept = by_id(cn.analyse_scene(_table_under_plate()).regions)
-    # The plate's underside is 0.5 above the table top.
-    assert kept[("table", BOX_TOP)].clearance == pytest.approx(0.5, abs=1e-4)
+    # The plate covers 0.6 of the table's width: the rest is open (the job's region map keeps
+    # the free height per cell).
+    assert kept[("table", BOX_TOP)].clearance == float("inf")
     assert kept[("plate", BOX_TOP)].clearance == float("inf")
+    # Over all of it, the plate's underside is 0.5 above the table top.
+    covered = [box((0, 0, 0), (1, 1, 0.5), name="table"), box((-0.2, -1, 1.0), (1.2, 2, 1.05), name="plate")]
+    assert by_id(cn.analyse_scene(covered).regions)[("table", BOX_TOP)].clearance == pytest.approx(0.5, abs=1e-4)
 
 
 def test_visibility_threshold_one_keeps_only_fully_visible_regions():

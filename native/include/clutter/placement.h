@@ -12,6 +12,7 @@
 #include "clutter/batches.h"
 #include "clutter/patterns.h"
 #include "clutter/physics.h"
+#include "clutter/region_map.h"
 #include "clutter/visibility.h"
 
 namespace clutter {
@@ -24,8 +25,11 @@ struct RegionSite {
   const Region* region = nullptr;
   const RegionSampler* sampler = nullptr;
   RegionShape shape;
-  double clearance = 0;    // free height above the region (+infinity when open)
+  double clearance = 0;    // the most free height above the region (+infinity when open)
   Vec3 seenFrom{0, 0, 0};  // AnalysedRegion::seenFrom: the side items with a facing axis face
+  // The free height per cell, where the job keeps the region's map: a lamp, a bin or a sofa's back
+  // over part of the region lowers it there only.
+  const RegionMap* map = nullptr;
 };
 
 // An item scaled into the world: its box half extents and, optionally, hull points around the
@@ -168,8 +172,9 @@ class Placer {
   // The first surface, furniture or placed clutter, below (x, y) between top and bottom.
   // `carries`, when given, says whether what is there carries others (furniture always does).
   double surfaceBelow(double x, double y, double top, double bottom, bool* carries = nullptr);
-  // The highest an item of that half height may reach over the site: its clearance, or the pile limit.
-  double ceiling(const RegionSite& site, double halfHeight) const;
+  // The highest an item of that half height may reach over the site at these points: the least
+  // free height of the map's cells under them (else the site's clearance), or the pile limit.
+  double ceiling(const RegionSite& site, double halfHeight, const std::vector<std::array<double, 2>>& points) const;
   // The share of the item's base, in `pose`, that has something right under it.
   double baseSupport(const ItemBody& item, const Pose& pose);
   // Whether a settled item is held: see kMinTipDegrees.

@@ -64,8 +64,10 @@ struct Sight {
 Sight regionSight(const RayScene& scene, const RegionSampler& sampler, const Vec3& normal, const VisibilityQuery& query,
                   const std::vector<Vec3>& spiral, Random& random);
 
-// Free height above the region: the least distance that `rays` upward rays from random region
-// points travel before a hit (+infinity when nothing is above).
+// Free height above the region where it has the most: the farthest that `rays` upward rays from
+// random region points travel before a hit (+infinity when one meets nothing). A lamp or a bin on
+// a table, or a sofa's back leaning over its seat, covers only part of it: the job's region map
+// (region_map.h) holds the free height per cell.
 double regionClearance(const RayScene& scene, const RegionSampler& sampler, int rays, double surfaceOffset,
                        Random& random);
 
