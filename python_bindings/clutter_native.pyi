@@ -69,7 +69,9 @@ class Region:
     visibility: float
     """Fraction of rays that arrived; NaN when dropped for area before any ray."""
     clearance: float
-    """Free height above the region (inf when open); NaN when not measured."""
+    """The most free height above the region (inf where a ray meets nothing); NaN when not measured.
+
+    place_clutter measures it again per cell of the region's map."""
     weight: float
     drop_reason: Optional[str]
 
