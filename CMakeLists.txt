@@ -1,5 +1,13 @@
 cmake_minimum_required(VERSION 3.20)
-project(clutter VERSION 0.1.0 LANGUAGES CXX)
+# One version: the add-on's manifest owns it (Blender reads it, and bl_info must be a literal, which
+# blender_tests/test_addon.py holds to it); the project, and through it the module, read it here.
+set(CLUTTER_MANIFEST "${CMAKE_CURRENT_SOURCE_DIR}/addon/clutter_panel/blender_manifest.toml")
+file(STRINGS "${CLUTTER_MANIFEST}" CLUTTER_VERSION_LINE REGEX "^version = \"[0-9]+\\.[0-9]+\\.[0-9]+\"$")
+if(NOT CLUTTER_VERSION_LINE MATCHES "\"([0-9.]+)\"")
+  message(FATAL_ERROR "${CLUTTER_MANIFEST} has no line version = \"X.Y.Z\"")
+endif()
+project(clutter VERSION ${CMAKE_MATCH_1} LANGUAGES CXX)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CLUTTER_MANIFEST}")
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -9,7 +9,7 @@ namespace py = pybind11;
 
 PYBIND11_MODULE(clutter_native, m) {
   m.doc() = "Native core of the Clutter add-on: regions, visibility, weights, allocation and placement.";
-  m.attr("__version__") = "0.1.0";
+  m.attr("__version__") = CLUTTER_VERSION;  // the project's, from the add-on's manifest (CMakeLists.txt)
 
   static py::exception<clutter::Cancelled> cancelled(m, "Cancelled");
   py::register_exception_translator([](std::exception_ptr p) {

@@ -9,7 +9,7 @@ plain pytest); :func:`register` imports the bpy parts.
 bl_info = {
     "name": "Clutter",
     "author": "Clutter project",
-    "version": (0, 2, 0),
+    "version": (0, 2, 0),  # blender_manifest.toml's, which owns it (a literal: Blender parses bl_info)
     "blender": (3, 4, 0),
     "location": "View3D > Sidebar > Clutter",
     "description": "Augment furniture scenes with plausible, physically settled clutter",
