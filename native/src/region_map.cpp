@@ -40,7 +40,8 @@ RegionMap::RegionMap(const RegionShape& shape, const Bounds& bounds, double cell
   cells_.resize(static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_));
   // The surface where it lies within this of the region's plane (a real top is not flat), so
   // that the upward ray does not start under it and find it; below half the clearance, so that
-  // the downward ray starts under what is over the region.
+  // the downward ray starts under what is over all the region. Over part of it (the clearance is
+  // the most the rays found), the ray may start inside what is there, which it tells.
   const double lift = std::min(2 * cell, 0.5 * clearance);
   for (int row = 0; row < rows_; ++row)
     for (int column = 0; column < columns_; ++column) {
@@ -51,8 +52,15 @@ RegionMap::RegionMap(const RegionShape& shape, const Bounds& bounds, double cell
       c.support = surface_;
       c.ceiling = surface_ + clearance;
       if (!rays) continue;
-      const double down = rays->firstHit({x, y, surface_ + lift}, {0, 0, -1});
+      bool inside = false;
+      const double down = rays->firstHit({x, y, surface_ + lift}, {0, 0, -1}, &inside);
       if (down <= 2 * lift) c.support = surface_ + lift - down;
+      // Started inside what stands on the surface or leans low over it (a bin's wall, a lamp's
+      // base, a sofa's back): no room here. The upward ray would find that object's top.
+      if (down <= 2 * lift && inside) {
+        c.ceiling = c.support;
+        continue;
+      }
       c.ceiling = std::min(c.ceiling, c.support + offset + rays->firstHit({x, y, c.support + offset}, kWorldUp));
     }
 }

@@ -6,7 +6,9 @@
 
 #include <cmath>
 
+#include "clutter/mesh.h"
 #include "clutter/visibility.h"
+#include "shapes.h"
 
 namespace clutter {
 namespace {
@@ -60,6 +62,23 @@ TEST(RegionMap, TurnedBoxCoversItsFootprintOnly) {
   map.commit(footprintOf(b), 0, true);
   EXPECT_EQ(map.cellAt(0.6, 0.6)->standing, 0);                      // along its diagonal
   EXPECT_EQ(map.cellAt(0.6, 0.4)->standing, RegionMap::kFurniture);  // across it
+}
+
+TEST(RegionMap, NoCellUnderWhatStandsOnTheRegionIsOpen) {
+  // A closed box 0.1 high standing on the region's left half: the rays from its cells start inside
+  // it, and its top, which they meet, is no ceiling of open room under it.
+  const PolygonMesh box = test::box({0, 0, 0}, {0.5, 1, 0.1});
+  RayScene scene;
+  scene.addMesh(box.vertices, triangulate(box));
+  scene.commit();
+  RegionMap map(square(1, 0), squareBounds(1, 0), 0.02, 0, INFINITY, 0.5, &scene, 1e-6);
+  const RegionMap::Cell* under = map.cellAt(0.25, 0.5);
+  EXPECT_LE(under->ceiling - under->support, 1e-9);
+  EXPECT_TRUE(std::isinf(map.cellAt(0.75, 0.5)->ceiling));
+  // An item whose square (0.57 m) fits on the region but not on its open half has no room.
+  EXPECT_TRUE(RegionMap(square(1, 0), squareBounds(1, 0), 0.02, 0, INFINITY, 0.5).roomFor({0.8, 0.8, 0.05}));
+  EXPECT_FALSE(map.roomFor({0.8, 0.8, 0.05}));
+  EXPECT_TRUE(map.roomFor({0.6, 0.6, 0.05}));
 }
 
 TEST(RegionMap, CeilingFollowsTheSceneAboveEachCell) {

@@ -60,6 +60,20 @@ std::vector<SceneObject> cabinet(bool shelfSeparate) {
   return {shell, SceneObject{"shelf", shelf, 1.0}};
 }
 
+TEST(Visibility, ARaySaysWhetherItLeavesAClosedObject) {
+  const PolygonMesh box = test::box({0, 0, 0}, {1, 1, 1});
+  RayScene scene;
+  scene.addMesh(box.vertices, triangulate(box));
+  scene.commit();
+  bool leaving = true;
+  EXPECT_NEAR(scene.firstHit({0.5, 0.5, 2}, {0, 0, -1}, &leaving), 1, 1e-6);
+  EXPECT_FALSE(leaving) << "onto its top from above";
+  EXPECT_NEAR(scene.firstHit({0.5, 0.5, 0.5}, {0, 0, -1}, &leaving), 0.5, 1e-6);
+  EXPECT_TRUE(leaving) << "onto its bottom from inside";
+  EXPECT_NEAR(scene.firstHit({0.5, 0.5, 0.5}, {0, 0, 1}, &leaving), 0.5, 1e-6);
+  EXPECT_TRUE(leaving) << "onto its top from inside";
+}
+
 TEST(Visibility, ShelfInsideClosedBoxIsHiddenAndTopIsSeen) {
   // As one object, and as a separate shelf object that only the carcass around it hides.
   for (bool separate : {false, true})

@@ -33,8 +33,9 @@ class RayScene {
   void commit(const Context* context = nullptr);
   const Bounds& bounds() const;
 
-  // Distance to the first hit, or +infinity.
-  double firstHit(const Vec3& origin, const Vec3& direction) const;
+  // Distance to the first hit, or +infinity. `leaving`, when given, says whether the ray hit the
+  // back of an outward (counter-clockwise) face: it started inside a closed object.
+  double firstHit(const Vec3& origin, const Vec3& direction, bool* leaving = nullptr) const;
   // The Embree scene, for benchmarks that measure Embree alone on the same geometry.
   void* embreeScene() const;
 
