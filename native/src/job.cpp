@@ -513,7 +513,7 @@ class PlacementPass {
       const ItemBody body = neatBody(itemBody(library_, item, scale_(item)), job.neatness);
       std::vector<OrientedBox> mates;
       for (int id : batchMembers_[{r, job.draw.batch}]) mates.push_back(world_.itemBox(id));
-      const BatchState batch(std::move(mates));
+      const BatchState batch(std::move(mates), job.neatness);
       const std::uint64_t seed = deriveSeed(
           settings_.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt) | (t << 48));
       // A fallback, or a region where the last item found no pose, is a second chance: it gets

@@ -49,7 +49,8 @@ ItemBody itemBody(const Library& library, int item, double scale) {
   return body;
 }
 
-BatchState::BatchState(std::vector<OrientedBox> boxes) : boxes_(std::move(boxes)), hull_(patterns::batchHull(boxes_)) {
+BatchState::BatchState(std::vector<OrientedBox> boxes, double neatness)
+    : boxes_(std::move(boxes)), neatness_(neatness), hull_(patterns::batchHull(boxes_)) {
   std::vector<Quat> rotations;
   for (const OrientedBox& b : boxes_) rotations.push_back(b.rotation);
   orientation_ = patterns::batchOrientation(rotations);
@@ -219,17 +220,48 @@ std::optional<ItemBody> sizedForPlacement(const ItemBody& item, std::uint64_t se
   return out;
 }
 
-// Initial genomes: positions uniform in the region (paper figure 5), any face, any yaw (in the
-// class's yaw range, when it has one).
+// An initial genome anywhere: a position uniform in the region (paper figure 5), any face, any
+// yaw (in the class's yaw range, when it has one).
+void initialiseAnywhere(GARealGenome& g, Search& s) {
+  const Vec3 p = s.site->sampler->sample(*s.random);
+  g.gene(0, static_cast<float>(p.x - s.area.min.x));
+  g.gene(1, static_cast<float>(p.y - s.area.min.y));
+  g.gene(2, static_cast<float>(s.random->below(6)));
+  const auto& range = s.item->params.yawRange;
+  g.gene(3, static_cast<float>(range ? s.random->uniform((*range)[0], (*range)[1]) : s.random->uniform(0, 360)));
+}
+
+// Of the initial genomes at neatness 1, the share that start from a preset pattern (presetGenome),
+// where the batch has mates placed; the presets go on from its latest kPresetMates.
+constexpr double kPresetShare = 0.5;
+constexpr std::size_t kPresetMates = 3;
+
+// Initial genomes: anywhere, or a preset pattern from one of the batch's latest mates.
 void initialise(GAGenome& genome) {
   auto& g = static_cast<GARealGenome&>(genome);
   auto* s = static_cast<Search*>(g.userData());
-  const Vec3 p = s->site->sampler->sample(*s->random);
-  g.gene(0, static_cast<float>(p.x - s->area.min.x));
-  g.gene(1, static_cast<float>(p.y - s->area.min.y));
-  g.gene(2, static_cast<float>(s->random->below(6)));
   const auto& range = s->item->params.yawRange;
-  g.gene(3, static_cast<float>(range ? s->random->uniform((*range)[0], (*range)[1]) : s->random->uniform(0, 360)));
+  const std::vector<OrientedBox>& mates = s->batch->boxes();
+  // A batch of neatness 0 draws as it did before there were presets.
+  const double share = kPresetShare * s->batch->neatness();
+  const std::size_t latest = std::min(kPresetMates, mates.size());
+  if (latest > 0 && share > 0 && s->random->uniform() < share) {
+    const OrientedBox& mate = mates[mates.size() - 1 - s->random->below(static_cast<int>(latest))];
+    const std::vector<Preset> presets = presetsFor(*s->item, mate);
+    if (presets.empty()) return initialiseAnywhere(g, *s);
+    const Preset preset = presets[static_cast<std::size_t>(s->random->below(static_cast<int>(presets.size())))];
+    Genome p = presetGenome(preset, *s->item, mate, s->random->uniform() < 0.5 ? 1 : -1);
+    const Bounds& a = s->area;
+    g.gene(0, static_cast<float>(std::clamp(p.x - a.min.x, 0.0, a.max.x - a.min.x)));
+    g.gene(1, static_cast<float>(std::clamp(p.y - a.min.y, 0.0, a.max.y - a.min.y)));
+    g.gene(2, static_cast<float>(p.face));
+    if (range)  // the heading is in [0, 360), a range's low end may be below 0
+      p.yawDegrees =
+          std::min((*range)[0] + std::fmod(std::fmod(p.yawDegrees - (*range)[0], 360.0) + 360.0, 360.0), (*range)[1]);
+    g.gene(3, static_cast<float>(p.yawDegrees));
+    return;
+  }
+  initialiseAnywhere(g, *s);
 }
 
 }  // namespace

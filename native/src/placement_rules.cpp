@@ -131,6 +131,48 @@ bool centreSupported(const std::vector<std::pair<int, int>>& supported) {
 
 }  // namespace
 
+namespace {
+constexpr double kFlat = 0.35;        // thinnest side over the next, under which an item is flat (a pad, a plate)
+constexpr double kPresetGap = 0.005;  // m between a row's or a grid's item and its mate
+constexpr double kFanDegrees = 20.0;  // the turn of a fan's next sheet
+}  // namespace
+
+std::vector<Preset> presetsFor(const ItemBody& item, const OrientedBox& mate) {
+  std::array<double, 3> d{item.halfExtents.x, item.halfExtents.y, item.halfExtents.z};
+  std::sort(d.begin(), d.end());
+  // Pens and pencils side by side: Bullet rolled 2 of 10 in the shared room (test_real_room.py).
+  if (d[2] >= kSlender * d[1]) return {};
+  if (d[0] >= kFlat * d[1]) return {Preset::Row, Preset::Grid};
+  // A row of books standing free: Bullet toppled 6 of one on the shared room at 400 items.
+  const double up = mate.halfExtents[mate.verticalAxis()];
+  const bool lying = up <= std::min({mate.halfExtents.x, mate.halfExtents.y, mate.halfExtents.z});
+  return lying ? std::vector<Preset>{Preset::Stack, Preset::Fan, Preset::Row} : std::vector<Preset>{};
+}
+
+Genome presetGenome(Preset preset, const ItemBody& item, const OrientedBox& mate, int side) {
+  const int face = faceUp(mate.rotation.conjugate().rotate(kWorldUp));
+  // The mate's heading: its turn less its die face, as rotationOf composes them.
+  const Vec3 heading = (mate.rotation * dieFaceRotation(face).conjugate()).rotate({1, 0, 0});
+  Genome g{mate.centre.x, mate.centre.y, face, std::fmod(std::atan2(heading.y, heading.x) * 180 / M_PI + 360.0, 360.0)};
+  if (preset == Preset::Stack) return g;
+  // The mate's two level axes, the narrower first; the item turned alike spans its own half
+  // extents along them.
+  const int vertical = mate.verticalAxis();
+  int narrow = (vertical + 1) % 3, wide = (vertical + 2) % 3;
+  if (mate.halfExtents[narrow] > mate.halfExtents[wide]) std::swap(narrow, wide);
+  Vec3 offset;
+  if (preset == Preset::Fan) {
+    offset = mate.axis(wide) * (0.5 * mate.halfExtents[wide] * side);
+    g.yawDegrees = std::fmod(g.yawDegrees + side * kFanDegrees + 360.0, 360.0);
+  } else {
+    const int along = preset == Preset::Row ? narrow : wide;
+    offset = mate.axis(along) * ((mate.halfExtents[along] + item.halfExtents[along] + kPresetGap) * side);
+  }
+  g.x += offset.x;
+  g.y += offset.y;
+  return g;
+}
+
 // rotationOf turns die faces about X (0, 1, 4, 5) or Y (2, 3), so one of those local axes stays
 // level and its heading is the yaw (less a quarter turn for Y).
 bool withinYawRange(const std::optional<std::array<double, 2>>& range, const Quat& rotation) {

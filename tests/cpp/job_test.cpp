@@ -159,6 +159,15 @@ TEST(Job, Figure7SpinesFaceTheRoomBesideASideWall) {
     const double off = std::acos(std::clamp(-spine.y / std::hypot(spine.x, spine.y), -1.0, 1.0));
     EXPECT_LT(off * 180 / M_PI, 20.0) << "spine facing the room, at x = " << p.pose.position.x;
   }
+  // Issue 24's figure 7: a row with a mean gap of at most 1 cm (6 mm today), at the shelf's end by
+  // the side wall (x = 1.2; the last book's centre 3.7 cm from it today, the books 3 cm thick).
+  std::vector<double> xs;
+  for (const PlacedRecord& p : r.placed) xs.push_back(p.pose.position.x);
+  std::sort(xs.begin(), xs.end());
+  EXPECT_LE((xs.back() - xs.front() - 0.03 * static_cast<double>(xs.size() - 1)) / static_cast<double>(xs.size() - 1),
+            0.01)
+      << "mean gap between neighbours";
+  EXPECT_GT(xs.back(), 1.2 - 0.05) << "the row ends by the side wall";
   test::expectPlausible(scene, lib, r);
 }
 

@@ -318,6 +318,39 @@ TEST(PlacementLanding, UnderABackLeaningOverASeatOnlyWhatFitsLands) {
   EXPECT_NEAR(under->body.box.centre.z, 0.45 + 0.01 + 0.001, 1e-6);
 }
 
+TEST(Presets, GoOnFromAMateAsARowAStackAGridOrAFan) {
+  // A book 0.15 x 0.22 x 0.03 standing on its spine's end (+Y up), turned 30 degrees.
+  const ItemBody book = boxItem({0.075, 0.11, 0.015});
+  const OrientedBox mate{
+      {0.5, 0.3, 0.86}, Quat::fromAxisAngle(kWorldUp, M_PI / 6) * dieFaceRotation(4), book.halfExtents};
+  const Genome stack = presetGenome(Preset::Stack, book, mate, 1);
+  EXPECT_EQ(stack.face, 4);
+  EXPECT_NEAR(stack.yawDegrees, 30, 1e-9);
+  EXPECT_NEAR(stack.x, 0.5, 1e-12);
+  // A row goes along its thickness (local z), cover to cover with a 5 mm gap, turned alike.
+  const Genome row = presetGenome(Preset::Row, book, mate, -1);
+  EXPECT_EQ(row.face, 4);
+  EXPECT_NEAR(row.yawDegrees, 30, 1e-9);
+  const Vec3 thickness = mate.axis(2);
+  EXPECT_NEAR(row.x - 0.5, -thickness.x * 0.035, 1e-9);
+  EXPECT_NEAR(row.y - 0.3, -thickness.y * 0.035, 1e-9);
+  // A grid goes along its width; a fan goes a quarter of its width along it, turned 20 degrees.
+  const Genome grid = presetGenome(Preset::Grid, book, mate, 1);
+  EXPECT_NEAR(std::hypot(grid.x - 0.5, grid.y - 0.3), 0.155, 1e-9);
+  const Genome fan = presetGenome(Preset::Fan, book, mate, 1);
+  EXPECT_NEAR(fan.yawDegrees, 50, 1e-9);
+  EXPECT_NEAR(std::hypot(fan.x - 0.5, fan.y - 0.3), 0.0375, 1e-9);
+  // Flat items stack, fan and row from a mate lying flat, and take none from one standing (a row
+  // of books standing free is what Bullet topples); pens none; others row and grid.
+  const OrientedBox lying{{0.5, 0.3, 0.765}, Quat{}, book.halfExtents};
+  EXPECT_EQ(presetsFor(book, lying), (std::vector<Preset>{Preset::Stack, Preset::Fan, Preset::Row}));
+  EXPECT_TRUE(presetsFor(book, mate).empty());
+  const ItemBody mug = boxItem({0.04, 0.04, 0.05});
+  EXPECT_EQ(presetsFor(mug, {{0, 0, 0.8}, Quat{}, mug.halfExtents}), (std::vector<Preset>{Preset::Row, Preset::Grid}));
+  const ItemBody pen = boxItem({0.004, 0.004, 0.07});
+  EXPECT_TRUE(presetsFor(pen, {{0, 0, 0.8}, Quat{}, pen.halfExtents}).empty());
+}
+
 TEST(PlacementJob, CupsAreNeverPlacedOnCups) {
   const ItemMesh tumbler = test::cup(24, 0.035, 0.06, 0.004);
   const Library lib = libraryOf("tumbler", tumbler);

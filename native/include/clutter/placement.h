@@ -58,16 +58,19 @@ struct Genome {
   double yawDegrees = 0;
 };
 
-// The batch an item belongs to: the boxes of its batch-mates already placed, and their hull.
+// The batch an item belongs to: the boxes of its batch-mates already placed, their hull, and the
+// batch's neatness O_N (paper 4.3), which sets how many searches start from a preset pattern.
 class BatchState {
  public:
-  explicit BatchState(std::vector<OrientedBox> boxes = {});
+  explicit BatchState(std::vector<OrientedBox> boxes = {}, double neatness = 0);
   const std::vector<OrientedBox>& boxes() const { return boxes_; }
   const patterns::BatchHull& hull() const { return hull_; }
   const patterns::BatchOrientation& orientation() const { return orientation_; }
+  double neatness() const { return neatness_; }
 
  private:
   std::vector<OrientedBox> boxes_;
+  double neatness_;
   patterns::BatchHull hull_;
   patterns::BatchOrientation orientation_;
 };
@@ -122,6 +125,17 @@ struct PlacementOutcome {
   int posesPredicted = 0;       // poses scored by prediction (screening tries every face of a genome)
   double scale = 1;             // the world scale placed: the item's, times its class's scale range's draw
 };
+
+// The paper's preset patterns (its future work), as genomes that go on from a placed batch-mate:
+// on it (a stack), beside it along its narrower side (a row: books cover to cover) or its wider
+// one (a grid: mugs in a cluster), and a quarter of its width along it, turned a little (a fan of
+// papers). Flat items (thinnest side under kFlat of the next) take stacks, fans and rows from a
+// mate lying flat and none from one standing; slender ones (pens) take none; others rows and
+// grids. The GA starts a share of its population from them, in proportion to the batch's
+// neatness, and still decides.
+enum class Preset { Stack, Row, Grid, Fan };
+std::vector<Preset> presetsFor(const ItemBody& item, const OrientedBox& mate);
+Genome presetGenome(Preset preset, const ItemBody& item, const OrientedBox& mate, int side);
 
 class Placer {
  public:
