@@ -108,9 +108,11 @@ std::vector<bool> findRoomShells(const std::vector<Bounds>& objects, double tole
         if (c[k] < s.min[k] - tolerance || c[k] > s.max[k] + tolerance) return false;
       return true;
     });
-    const bool floor = s.min.z <= scene.min.z + tolerance && holdsMost(i, [&](const Bounds& b) {
-                         return b.min.z >= s.max.z - tolerance && holds(s, b, tolerance, 2);
-                       });
+    // A floor is thin, as a wall is: a lone table with a lamp and a bowl on it holds most others
+    // on its top just the same.
+    const bool floor =
+        s.min.z <= scene.min.z + tolerance && s.max.z - s.min.z <= kWallThinness * widest(s) &&
+        holdsMost(i, [&](const Bounds& b) { return b.min.z >= s.max.z - tolerance && holds(s, b, tolerance, 2); });
     shell[i] = enclosure || floor;
     if (enclosure) enclosures.push_back(i);
     if (floor) {

@@ -130,5 +130,20 @@ TEST(RoomTrim, WallShelvesShallowBookcasesCountersAndBackPanelsStayFurniture) {
   }
 }
 
+// A floor is thin: a lone table in a room, with a lamp and a bowl standing on it, holds most
+// others on its top within its extent as a floor does, and was taken for one (its top dropped as
+// "the room's floor").
+TEST(RoomShells, ALoneTableWithThingsOnItIsNoFloor) {
+  Bounds room, floor, table, lamp, bowl;
+  room.extend({-2.5, -2.5, 0}), room.extend({2.5, 2.5, 2.7});
+  floor.extend({-2.5, -2.5, -0.02}), floor.extend({2.5, 2.5, 0});
+  table.extend({-0.45, -0.45, 0}), table.extend({0.45, 0.45, 0.72});
+  lamp.extend({-0.3, 0.05, 0.72}), lamp.extend({-0.1, 0.25, 1.2});
+  bowl.extend({0.05, -0.3, 0.72}), bowl.extend({0.35, 0, 0.84});
+  EXPECT_EQ(findRoomShells({room, table, lamp, bowl}, 1e-3), (std::vector<bool>{true, false, false, false}));
+  // A floor slab under them is still the floor.
+  EXPECT_EQ(findRoomShells({floor, table, lamp, bowl}, 1e-3), (std::vector<bool>{true, false, false, false}));
+}
+
 }  // namespace
 }  // namespace clutter

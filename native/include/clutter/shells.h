@@ -12,8 +12,8 @@ namespace clutter {
 // objects lie inside the candidate and are at most half as wide and deep as it, since furniture
 // parts (drawers, shelves, doors) span most of their carcass while a room's contents do not:
 //  - enclosure: its bounds hold the others' centres (a single room object);
-//  - floor: at the scene's lowest level, with the others standing on or above its top, within
-//    its XY extent;
+//  - floor: a thin slab (as a wall is) at the scene's lowest level, with the others standing on
+//    or above its top, within its XY extent;
 //  - ceiling: the same from above, over a recognised floor;
 //  - wall: a thin slab from the floor up to the ceiling (or the scene's top), at least twice as
 //    long as the median other object is wide (a carcass's side or back panel is not).

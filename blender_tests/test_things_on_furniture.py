@@ -1,0 +1,85 @@
+"""Furniture as it is found (issue 21, item 1): a table of ../shared/assets with a desk lamp and a
+fruit bowl standing on it, as furniture. Its top was dropped as "no item of its composition fits
+on it" whenever one of its 16 clearance rays started under the lamp's shade or the bowl; the
+clearance is now the most free height, and the region map keeps it per cell, so clutter goes beside
+what stands there. Judged by ../shared/tools/judge.py."""
+
+import os
+from collections import Counter
+
+import pytest
+
+bpy = pytest.importorskip("bpy")
+from mathutils import Matrix, Vector  # noqa: E402
+
+import helpers  # noqa: E402
+import room  # noqa: E402
+from clutter_panel import scene_io  # noqa: E402
+
+pytestmark = pytest.mark.usefixtures("addon_enabled")
+
+TABLE = "square_table"
+ON_TABLE = (("desk_lamp", (-0.2, 0.15)), ("fruit_bowl_01", (0.2, -0.15)))  # offsets from its centre, m
+
+
+def _stand_on(assets_dir, name, top, centre, offset):
+    """Model ``name`` imported into the Furniture collection, standing on the height ``top``."""
+    new = scene_io.import_gltf(room.model_path(assets_dir, name))
+    furniture = bpy.data.collections["Furniture"]
+    for o in new:
+        for c in list(o.users_collection):
+            c.objects.unlink(o)
+        furniture.objects.link(o)
+    bpy.context.view_layer.update()
+    lo, hi = room._world_bounds(new)
+    shift = Vector((centre.x + offset[0] - (lo.x + hi.x) / 2, centre.y + offset[1] - (lo.y + hi.y) / 2, top - lo.z))
+    for r in (o for o in new if o.parent is None):
+        r.matrix_world = Matrix.Translation(shift) @ r.matrix_world
+    bpy.context.view_layer.update()
+    return [o for o in new if o.type in scene_io.MESH_LIKE_TYPES]
+
+
+@pytest.fixture(scope="module")
+def table_blend(tmp_path_factory, assets_dir):
+    if not os.path.isfile(room.JUDGE):
+        pytest.skip(f"judge not found: {room.JUDGE}")
+    folder = tmp_path_factory.mktemp("things_on_furniture")
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    _, furniture = room.build_room(assets_dir, layout=((TABLE, 0.0, (0.0, 0.0), None),))
+    lo, hi = room._world_bounds(furniture[TABLE])
+    for name, offset in ON_TABLE:
+        _stand_on(assets_dir, name, hi.z, (lo + hi) / 2, offset)
+    room.load_library(assets_dir, folder=str(folder / "lib")).name = "Library"
+    path = str(folder / "table.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path, check_existing=False)
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    return path, hi.z
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_a_table_with_a_lamp_and_a_fruit_bowl_on_it_takes_clutter_beside_them(table_blend, tmp_path, seed):
+    path, top = table_blend
+    bpy.ops.wm.open_mainfile(filepath=path)
+    helpers.setup_addon()
+    props = bpy.context.scene.clutter
+    props.library_source = "COLLECTION"
+    props.library_collection = bpy.data.collections["Library"]
+    props.furniture_collection = None
+    props.count, props.seed = 30, seed
+    job = helpers.run_job()
+    job.finish()
+    r = job.result
+    dropped = {d.id[0]: d.drop_reason for d in r.analysis.dropped}
+    tops = [x for x in r.analysis.regions if x.id[0] == TABLE and abs(float(x.centroid[2]) - top) < 0.01]
+    assert tops, f"the table's top is no region: {dropped.get(TABLE)}"
+    on = Counter(p.region[0] for p in r.placed)
+    assert on[TABLE] >= 5, f"{on[TABLE]} of {len(r.placed)} on the table: {job.summary}"
+    after = str(tmp_path / "after.blend")
+    room.save_copy(after)
+    report = room.run_judge(path, after, str(tmp_path / "judge.json"))
+    s = report["summary"]
+    print(f"\n[seed {seed}] {job.summary}; on the table {on[TABLE]}; judge {s}")
+    assert s["cutting_in"] == 0 and s["floating"] == 0 and s["perched"] == 0, room.judge_examples(report, "cuts")
+    # At most one moved, as for the pens: at seed 2 Bullet tips a book standing free near the
+    # table's edge 30 degrees, the fault of free-standing books that issue 24's note describes.
+    assert s["unstable_bullet"] <= 1, room.judge_examples(report, "unstable")
