@@ -1,7 +1,8 @@
 """What augment.py writes, in fresh Blender processes: the saved scene keeps its own render settings
 (the renders are made from a copy), Cycles renders without OpenImageDenoise, an output that cannot be
 written fails the run before the analysis and leaves nothing, outputs that name the same file are
-refused, and a folder library's textures are linked, not packed, unless asked."""
+refused, a folder library's textures are linked, not packed, unless asked, and a closed room is
+framed from inside."""
 
 import os
 import struct
@@ -13,6 +14,7 @@ bpy = pytest.importorskip("bpy")
 
 from test_cli_exits import FAST, error_lines, run  # noqa: E402
 
+from clutter_panel import demo  # noqa: E402
 from clutter_panel.core import cli  # noqa: E402
 
 
@@ -262,3 +264,28 @@ def test_outputs_are_renamed_into_place_all_or_none(tmp_path):
         outputs.commit()
     outputs.discard()
     assert os.listdir(tmp_path) == ["r.json"]
+
+
+def test_a_closed_room_is_framed_from_inside():
+    """With no camera, the renders frame the furniture. In a closed room the camera stood outside it,
+    and the pictures showed a grey box: it now frames the rest from inside the room, and sees it."""
+    import room  # noqa: E402  (blender_tests/room.py, beside this file)
+
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    shell = room.room_shell()
+    scene.collection.objects.link(shell)
+    table = room.boxes_object("table", [((-0.5, -0.4, 0.7), (0.5, 0.4, 0.75)),
+                                        ((-0.5, -0.4, 0.0), (-0.45, -0.35, 0.7))])
+    scene.collection.objects.link(table)
+    bpy.context.view_layer.update()
+    camera = demo.frame_camera(scene, [shell, table], new=True)
+    bpy.context.view_layer.update()
+    half = [s / 2 for s in room.ROOM_SIZE[:2]]
+    assert abs(camera.location.x) < half[0] and abs(camera.location.y) < half[1], camera.location
+    assert 0 < camera.location.z < room.ROOM_SIZE[2], camera.location
+    from mathutils import Vector
+
+    towards = (Vector((0.0, 0.0, 0.749)) - camera.location).normalized()  # into the table's top
+    hit, _, _, _, obj, _ = scene.ray_cast(bpy.context.view_layer.depsgraph, camera.location, towards)
+    assert hit and obj == table, obj

@@ -332,12 +332,31 @@ def build_lights(scene):
 # camera and render settings
 
 
+def _bounds(points):
+    return (Vector((min(p.x for p in points), min(p.y for p in points), min(p.z for p in points))),
+            Vector((max(p.x for p in points), max(p.y for p in points), max(p.z for p in points))))
+
+
+def _enclosure(objects):
+    """The object among ``objects`` whose bounds hold every other's, with room to spare (a closed
+    room), and the others; (None, objects) when there is none."""
+    boxes = {o: _bounds([o.matrix_world @ Vector(c) for c in o.bound_box]) for o in objects}
+    for o, (lo, hi) in boxes.items():
+        others = [x for x in objects if x is not o]
+        if others and all(lo.x <= b[0].x and lo.y <= b[0].y and b[1].x <= hi.x and b[1].y <= hi.y and b[1].z <= hi.z
+                          for b in (boxes[x] for x in others)):
+            return o, others
+    return None, objects
+
+
 def frame_camera(scene, objects, direction=(0.75, -1.0, 0.8), lens=35.0, margin=1.05, new=False):
     """A camera looking along -direction at the objects, at the least distance that shows them all:
-    the "Clutter Camera" (made if missing), or with ``new`` one of its own, which touches no other."""
+    the "Clutter Camera" (made if missing), or with ``new`` one of its own, which touches no other.
+    When one object holds all the others (a closed room), the camera frames the others from inside
+    it, as near as it must: from outside, its walls hid everything."""
+    room, objects = _enclosure(objects)
     pts = [o.matrix_world @ Vector(c) for o in objects for c in o.bound_box]
-    lo = Vector((min(p.x for p in pts), min(p.y for p in pts), min(p.z for p in pts)))
-    hi = Vector((max(p.x for p in pts), max(p.y for p in pts), max(p.z for p in pts)))
+    lo, hi = _bounds(pts)
     centre = (lo + hi) / 2
     cam_data = (None if new else bpy.data.cameras.get("Clutter Camera")) or bpy.data.cameras.new("Clutter Camera")
     cam_data.lens = lens
@@ -358,6 +377,12 @@ def frame_camera(scene, objects, direction=(0.75, -1.0, 0.8), lens=35.0, margin=
         q = p - centre
         x, y, z = q.dot(right), q.dot(up), q.dot(d)
         distance = max(distance, z + abs(x) * margin / tan_x, z + abs(y) * margin / tan_y)
+    if room is not None:  # no farther than 5 cm inside its bounds, along d
+        rlo, rhi = _bounds([room.matrix_world @ Vector(c) for c in room.bound_box])
+        for k in range(3):
+            if abs(d[k]) > 1e-9:
+                wall = (rhi[k] - 0.05) if d[k] > 0 else (rlo[k] + 0.05)
+                distance = min(distance, max(0.0, (wall - centre[k]) / d[k]))
     cam.location = centre + d * distance
     cam.rotation_euler = rot.to_euler()
     cam_data.clip_end = max(100.0, distance * 4)
