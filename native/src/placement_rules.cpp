@@ -129,12 +129,10 @@ bool centreSupported(const std::vector<std::pair<int, int>>& supported) {
   return convexHullContains2D(std::move(points), {0.0, 0.0});
 }
 
-}  // namespace
-
-namespace {
 constexpr double kFlat = 0.35;        // thinnest side over the next, under which an item is flat (a pad, a plate)
 constexpr double kPresetGap = 0.005;  // m between a row's or a grid's item and its mate
 constexpr double kFanDegrees = 20.0;  // the turn of a fan's next sheet
+
 }  // namespace
 
 std::vector<Preset> presetsFor(const ItemBody& item, const OrientedBox& mate) {
@@ -143,7 +141,7 @@ std::vector<Preset> presetsFor(const ItemBody& item, const OrientedBox& mate) {
   // Pens and pencils side by side: Bullet rolled 2 of 10 in the shared room (test_real_room.py).
   if (d[2] >= kSlender * d[1]) return {};
   if (d[0] >= kFlat * d[1]) return {Preset::Row, Preset::Grid};
-  // A row of books standing free: Bullet toppled 6 of one on the shared room at 400 items.
+  // Books standing free in a row: Bullet knocked over a row of six in the shared room at 400 items.
   const double up = mate.halfExtents[mate.verticalAxis()];
   const bool lying = up <= std::min({mate.halfExtents.x, mate.halfExtents.y, mate.halfExtents.z});
   return lying ? std::vector<Preset>{Preset::Stack, Preset::Fan, Preset::Row} : std::vector<Preset>{};
