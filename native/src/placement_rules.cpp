@@ -121,6 +121,17 @@ std::vector<FootprintPoint> footprint(const OrientedBox& b) {
   return points;
 }
 
+// The least free height of the site's map cells under the points (a lamp, a bin or a sofa's back
+// over part of the region lowers it there only); +infinity without a map.
+double mapCeiling(const RegionSite& site, const std::vector<FootprintPoint>& points) {
+  double top = INFINITY;
+  if (site.map)
+    for (const FootprintPoint& p : points)
+      if (const RegionMap::Cell* c = site.map->cellAt(p.x, p.y); c && c->standing != RegionMap::kOutside)
+        top = std::min(top, c->ceiling - 1e-4);
+  return top;
+}
+
 // Whether the centre (0, 0) lies in the closed convex hull of the supported grid offsets (on its
 // boundary too: over a line of support the item may rest, and its settle judges that).
 bool centreSupported(const std::vector<std::pair<int, int>>& supported) {
@@ -192,15 +203,9 @@ double Placer::surfaceBelow(double x, double y, double top, double bottom, bool*
   return std::max(furniture, item);
 }
 
-double Placer::ceiling(const RegionSite& site, double halfHeight,
-                       const std::vector<std::array<double, 2>>& points) const {
-  double top = site.shape.height + std::max(settings_.maxPileHeight, 2 * halfHeight + 0.01);
-  if (std::isfinite(site.clearance)) top = std::min(top, site.shape.height + site.clearance - 1e-4);
-  if (site.map)
-    for (const auto& p : points)
-      if (const RegionMap::Cell* c = site.map->cellAt(p[0], p[1]); c && c->standing != RegionMap::kOutside)
-        top = std::min(top, c->ceiling - 1e-4);
-  return top;
+double Placer::ceiling(const RegionSite& site, double halfHeight) const {
+  const double pile = site.shape.height + std::max(settings_.maxPileHeight, 2 * halfHeight + 0.01);
+  return std::isfinite(site.clearance) ? std::min(pile, site.shape.height + site.clearance - 1e-4) : pile;
 }
 
 double Placer::baseSupport(const ItemBody& item, const Pose& pose) {
@@ -232,9 +237,7 @@ std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSi
   const double hz = verticalHalfExtent(body.box);
   const double base = site.shape.height;
   const std::vector<FootprintPoint> points = footprint(body.box);
-  std::vector<std::array<double, 2>> plan;
-  for (const FootprintPoint& p : points) plan.push_back({p.x, p.y});
-  const double ceiling = this->ceiling(site, hz, plan);
+  const double ceiling = std::min(this->ceiling(site, hz), mapCeiling(site, points));
   std::vector<double> heights(points.size());
   double support = -std::numeric_limits<double>::infinity();
   bool carried = true;  // by what lies highest under it

@@ -186,9 +186,9 @@ class Placer {
   // The first surface, furniture or placed clutter, below (x, y) between top and bottom.
   // `carries`, when given, says whether what is there carries others (furniture always does).
   double surfaceBelow(double x, double y, double top, double bottom, bool* carries = nullptr);
-  // The highest an item of that half height may reach over the site at these points: the least
-  // free height of the map's cells under them (else the site's clearance), or the pile limit.
-  double ceiling(const RegionSite& site, double halfHeight, const std::vector<std::array<double, 2>>& points) const;
+  // The highest an item of that half height may reach over the site: its clearance, or the pile
+  // limit (land() lowers it to the map's cells under the footprint).
+  double ceiling(const RegionSite& site, double halfHeight) const;
   // The share of the item's base, in `pose`, that has something right under it.
   double baseSupport(const ItemBody& item, const Pose& pose);
   // Whether a settled item is held: see kMinTipDegrees.
