@@ -10,27 +10,29 @@ check makes every clutter item a convex hull, so what rests inside a carrier's h
 """
 
 import argparse
-import json
 import os
-import subprocess
 import sys
 import tempfile
 
 import bpy
-import numpy
 
-SHARED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared")
-MODELS = os.path.join(SHARED, "assets", "base_meshes", "models")
-JUDGE = os.path.join(SHARED, "tools", "judge.py")
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+for p in (os.path.join(REPO, "addon"), os.path.join(REPO, "blender_tests")):
+    if p not in sys.path:
+        sys.path.insert(0, p)
+sys.dont_write_bytecode = True
+
+import room  # noqa: E402
+
 PAIRS = [("bowl_01", "bowl_01"), ("plate", "plate"), ("bowl_01", "tealight")]
 TOP = 0.7  # m, the table's top
 
 
 def import_model(name, x, lift):
-    """One glb model as a single mesh object, its bottom `lift` over the table at (x, 0)."""
-    numpy.bool = bool  # Debian's Blender 3.4 glTF importer still calls numpy.bool
-    bpy.ops.import_scene.gltf(filepath=os.path.join(MODELS, name, name + ".glb"))
-    meshes = [o for o in bpy.context.selected_objects if o.type == "MESH"]
+    """One model as a single mesh object, its bottom `lift` over the table at (x, 0)."""
+    new = room.import_model(room.ASSETS, name, bpy.context.scene.collection)
+    meshes = [o for o in new if o.type == "MESH"]
     with bpy.context.temp_override(active_object=meshes[0], selected_editable_objects=meshes):
         if len(meshes) > 1:
             bpy.ops.object.join()
@@ -38,8 +40,7 @@ def import_model(name, x, lift):
     obj.parent = None
     with bpy.context.temp_override(active_object=obj, selected_editable_objects=[obj]):
         bpy.ops.object.transform_apply(location=False, rotation=True, scale=True)
-    bottom = min((obj.matrix_world @ v.co).z for v in obj.data.vertices)
-    obj.location = (x, 0, obj.location.z + TOP + lift - bottom)
+    room._place_on_floor([obj], [obj], 0.0, (x, 0.0), None, z=TOP + lift)
     return obj
 
 
@@ -92,15 +93,11 @@ def main():
     parser = argparse.ArgumentParser(prog="carrier_judge.py")
     parser.add_argument("--out", default=None, help="folder for the .blend files and the report")
     args = parser.parse_args(argv)
-    if not os.path.isdir(MODELS):
-        sys.exit(f"carrier_judge: {MODELS} is absent: it needs ../shared beside the checkout")
+    if not os.path.isdir(room.ASSETS):
+        sys.exit(f"carrier_judge: {room.ASSETS} is absent: it needs ../shared beside the checkout")
     out_dir = args.out or tempfile.mkdtemp(prefix="clutter_carrier_judge_")
     before, after, pairs = build(out_dir)
-    report = os.path.join(out_dir, "report.json")
-    subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "-P", JUDGE, "--", before, after, report],
-                   check=True, stdout=subprocess.DEVNULL)
-    with open(report) as f:
-        judged = json.load(f)
+    judged = room.run_judge(before, after, os.path.join(out_dir, "report.json"))
     print("JUDGE", " ".join(f"{k}={v}" for k, v in judged["summary"].items()))
     for lower, upper in pairs:
         for role, name in (("carrier", lower), ("held", upper)):

@@ -76,7 +76,6 @@ import helpers  # noqa: E402
 import room  # noqa: E402
 from clutter_panel import pipeline  # noqa: E402
 
-ASSETS = os.path.normpath(os.path.join(REPO, "..", "shared", "assets", "base_meshes", "models"))
 SQUARE_DEG = 5.0     # squared to an edge: within this of parallel or perpendicular
 PILE_GAP = 0.002     # a bottom within this of another item's top
 PILE_OVERLAP = 0.001  # and plan footprints overlapping by more than this
@@ -94,7 +93,7 @@ def parse():
     ap.add_argument("--draws", type=int, default=400, help="scatters drawn per batch size and region")
     ap.add_argument("--no-regions", action="store_true", help="print no per-region lines")
     ap.add_argument("--judge", action="store_true", help="also run ../shared/tools/judge.py on the first seed")
-    ap.add_argument("--assets", default=ASSETS)
+    ap.add_argument("--assets", default=room.ASSETS)
     ap.add_argument("--report", help="write every figure to this JSON file")
     args = ap.parse_args(argv)
     for n in args.neatness + ([args.class_neatness] if args.class_neatness is not None else []):

@@ -59,8 +59,6 @@ import helpers  # noqa: E402
 import room  # noqa: E402
 from clutter_panel.core.settings import COLLISION_SHAPES, Settings  # noqa: E402
 
-ASSETS = os.path.normpath(os.path.join(REPO, "..", "shared", "assets", "base_meshes", "models"))
-
 
 def parse():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
@@ -78,7 +76,7 @@ def parse():
                          "whether the results are the same bit for bit")
     ap.add_argument("--judge-max", type=int, default=1000, help="judge only counts up to this")
     ap.add_argument("--no-judge", action="store_true")
-    ap.add_argument("--assets", default=ASSETS)
+    ap.add_argument("--assets", default=room.ASSETS)
     ap.add_argument("--report", help="write every figure to this JSON file")
     args = ap.parse_args(argv)
     default = Settings().collision_shape

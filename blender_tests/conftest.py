@@ -13,8 +13,6 @@ ADDON_DIR = os.path.join(REPO, "addon")
 if ADDON_DIR not in sys.path:
     sys.path.insert(0, ADDON_DIR)
 
-ASSETS_DIR = os.path.normpath(os.path.join(REPO, "..", "shared", "assets", "base_meshes", "models"))
-
 
 @pytest.fixture(autouse=True)
 def factory_scene():
@@ -27,9 +25,11 @@ def factory_scene():
 @pytest.fixture(scope="session")
 def assets_dir():
     """Folder of the real third-party models (<repo>/../shared/assets/base_meshes/models)."""
-    if not os.path.isdir(ASSETS_DIR):
-        pytest.skip(f"real assets not found: {ASSETS_DIR} does not exist")
-    return ASSETS_DIR
+    import room  # beside this file; it needs the add-on on the path, as above
+
+    if not os.path.isdir(room.ASSETS):
+        pytest.skip(f"real assets not found: {room.ASSETS} does not exist")
+    return room.ASSETS
 
 
 @pytest.fixture(scope="session")

@@ -37,6 +37,7 @@ from clutter_panel import library_io, scene_io
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 JUDGE = os.path.normpath(os.path.join(REPO, "..", "shared", "tools", "judge.py"))
+ASSETS = os.path.normpath(os.path.join(REPO, "..", "shared", "assets", "base_meshes", "models"))
 
 ROOM_SIZE = (5.0, 5.0, 2.7)  # x, y, z in metres; the floor spans [-2.5, 2.5]^2 at z = 0
 WALL_GAP = 0.01              # furniture stands this far from the wall it backs onto
@@ -212,9 +213,9 @@ def _world_bounds(objects) -> Tuple[Vector, Vector]:
 
 
 def _place_on_floor(roots, objects, yaw_deg: float, xy: Tuple[float, float], wall: Optional[str],
-                    size=ROOM_SIZE, gap: float = WALL_GAP) -> None:
-    """Turn the model about Z, then move it so its bounding box stands on z = 0 at ``xy``
-    (backed onto ``wall`` ``gap`` away, when given)."""
+                    size=ROOM_SIZE, gap: float = WALL_GAP, z: float = 0.0) -> None:
+    """Turn the model about Z, then move it so its bounding box stands on height ``z`` (the floor,
+    else a top it stands on) at ``xy`` (backed onto ``wall`` ``gap`` away, when given)."""
     turn = Matrix.Rotation(math.radians(yaw_deg), 4, "Z")
     for r in roots:
         r.matrix_world = turn @ r.matrix_world
@@ -231,10 +232,23 @@ def _place_on_floor(roots, objects, yaw_deg: float, xy: Tuple[float, float], wal
         target.x = hx - gap - (hi.x - lo.x) / 2
     elif wall == "W":
         target.x = -hx + gap + (hi.x - lo.x) / 2
-    shift = Vector((target.x - centre.x, target.y - centre.y, -lo.z))
+    shift = Vector((target.x - centre.x, target.y - centre.y, z - lo.z))
     for r in roots:
         r.matrix_world = Matrix.Translation(shift) @ r.matrix_world
     bpy.context.view_layer.update()
+
+
+def import_model(assets_dir: str, name: str, collection) -> List:
+    """Shared model ``name`` imported into ``collection`` alone; its new objects."""
+    path = model_path(assets_dir, name)
+    if not os.path.isfile(path):
+        raise FileNotFoundError(f"model missing: {path}")
+    new = scene_io.import_gltf(path)
+    for o in new:
+        for c in list(o.users_collection):
+            c.objects.unlink(o)
+        collection.objects.link(o)
+    return new
 
 
 def build_room(assets_dir: str, layout=FURNITURE, scene=None, size=ROOM_SIZE):
@@ -261,14 +275,7 @@ def build_room(assets_dir: str, layout=FURNITURE, scene=None, size=ROOM_SIZE):
         copies[name] = copies.get(name, 0) + 1
         key = name if copies[name] == 1 else f"{name}_{copies[name]}"
         assert key not in furniture, f"layout key {key!r} twice"
-        path = model_path(assets_dir, name)
-        if not os.path.isfile(path):
-            raise FileNotFoundError(f"furniture model missing: {path}")
-        new = scene_io.import_gltf(path)
-        for o in new:
-            for c in list(o.users_collection):
-                c.objects.unlink(o)
-            furn_coll.objects.link(o)
+        new = import_model(assets_dir, name, furn_coll)
         roots = [o for o in new if o.parent is None]
         for r in roots:
             if r.type == "EMPTY":

@@ -1,8 +1,8 @@
-"""Furniture as it is found (issue 21, item 1): a table of ../shared/assets with a desk lamp and a
-fruit bowl standing on it, as furniture. Its top was dropped as "no item of its composition fits
-on it" whenever one of its 16 clearance rays started under the lamp's shade or the bowl; the
-clearance is now the most free height, and the region map keeps it per cell, so clutter goes beside
-what stands there. Judged by ../shared/tools/judge.py."""
+"""Furniture as it is found (issue 21): a table of ../shared/assets with a desk lamp and a fruit bowl
+standing on it, as furniture, takes clutter beside them. Before 3b6399d its top was dropped as "the
+room's floor" (a lone table holding most others on its top looked like one); a region's clearance
+is the most free height its rays find, and the region map keeps it per cell (8d73a8e), so what
+stands on the top removes only its own part of it. Judged by ../shared/tools/judge.py."""
 
 import os
 from collections import Counter
@@ -10,11 +10,9 @@ from collections import Counter
 import pytest
 
 bpy = pytest.importorskip("bpy")
-from mathutils import Matrix, Vector  # noqa: E402
 
 import helpers  # noqa: E402
 import room  # noqa: E402
-from clutter_panel import scene_io  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("addon_enabled")
 
@@ -22,21 +20,10 @@ TABLE = "square_table"
 ON_TABLE = (("desk_lamp", (-0.2, 0.15)), ("fruit_bowl_01", (0.2, -0.15)))  # offsets from its centre, m
 
 
-def _stand_on(assets_dir, name, top, centre, offset):
-    """Model ``name`` imported into the Furniture collection, standing on the height ``top``."""
-    new = scene_io.import_gltf(room.model_path(assets_dir, name))
-    furniture = bpy.data.collections["Furniture"]
-    for o in new:
-        for c in list(o.users_collection):
-            c.objects.unlink(o)
-        furniture.objects.link(o)
-    bpy.context.view_layer.update()
-    lo, hi = room._world_bounds(new)
-    shift = Vector((centre.x + offset[0] - (lo.x + hi.x) / 2, centre.y + offset[1] - (lo.y + hi.y) / 2, top - lo.z))
-    for r in (o for o in new if o.parent is None):
-        r.matrix_world = Matrix.Translation(shift) @ r.matrix_world
-    bpy.context.view_layer.update()
-    return [o for o in new if o.type in scene_io.MESH_LIKE_TYPES]
+def _stand_on(assets_dir, name, top, xy):
+    """Model ``name`` in the Furniture collection, standing at ``xy`` on the height ``top``."""
+    new = room.import_model(assets_dir, name, bpy.data.collections["Furniture"])
+    room._place_on_floor([o for o in new if o.parent is None], new, 0.0, xy, None, z=top)
 
 
 @pytest.fixture(scope="module")
@@ -47,8 +34,8 @@ def table_blend(tmp_path_factory, assets_dir):
     bpy.ops.wm.read_factory_settings(use_empty=True)
     _, furniture = room.build_room(assets_dir, layout=((TABLE, 0.0, (0.0, 0.0), None),))
     lo, hi = room._world_bounds(furniture[TABLE])
-    for name, offset in ON_TABLE:
-        _stand_on(assets_dir, name, hi.z, (lo + hi) / 2, offset)
+    for name, (dx, dy) in ON_TABLE:
+        _stand_on(assets_dir, name, hi.z, ((lo.x + hi.x) / 2 + dx, (lo.y + hi.y) / 2 + dy))
     room.load_library(assets_dir, folder=str(folder / "lib")).name = "Library"
     path = str(folder / "table.blend")
     bpy.ops.wm.save_as_mainfile(filepath=path, check_existing=False)
