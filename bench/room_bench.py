@@ -57,7 +57,7 @@ sys.dont_write_bytecode = True
 
 import helpers  # noqa: E402
 import room  # noqa: E402
-from clutter_panel.core.settings import COLLISION_SHAPES, Settings  # noqa: E402
+from clutter_panel.core.settings import Settings, choices  # noqa: E402
 
 
 def parse():
@@ -68,7 +68,7 @@ def parse():
     ap.add_argument("--counts", type=int, nargs="+", default=[60, 200, 1000])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--shapes", nargs="+", default=["default", "box"],
-                    help="'default' and/or " + ", ".join(COLLISION_SHAPES))
+                    help="'default' and/or " + ", ".join(choices("collision_shape")))
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--threads", type=int, default=Settings().threads)
     ap.add_argument("--thread-check", type=int, metavar="COUNT",
@@ -83,8 +83,8 @@ def parse():
     shapes = []
     for s in args.shapes:
         name = default if s == "default" else s
-        if name not in COLLISION_SHAPES:
-            ap.error(f"unknown shape {s!r}: 'default' or one of {COLLISION_SHAPES}")
+        if name not in choices("collision_shape"):
+            ap.error(f"unknown shape {s!r}: 'default' or one of {choices('collision_shape')}")
         if name not in shapes:
             shapes.append(name)
     args.shape_names = shapes

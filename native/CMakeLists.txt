@@ -1,11 +1,13 @@
 add_library(clutter_core STATIC
   src/allocation.cpp
   src/analysis.cpp
+  src/analysis_settings.cpp
   src/batches.cpp
   src/context.cpp
   src/fixed_clutter.cpp
   src/hull.cpp
   src/job.cpp
+  src/job_settings.cpp
   src/library.cpp
   src/mesh.cpp
   src/patterns.cpp

@@ -52,15 +52,13 @@ py::object wrapAnalysis(SceneAnalysis result, const std::vector<SceneObject>& ob
 namespace {
 
 py::object analyse(const py::object& objectsArg, const py::object& tagsArg, const py::object& libraryArg,
-                   const py::object& seedArg, const py::object& contextArg, const py::kwargs& kwargs) {
-  const std::uint64_t seed = toSeed(seedArg);
+                   const py::object& contextArg, const py::kwargs& kwargs) {
+  const AnalysisSettings settings = toSettings(kwargs, false).analysis;
   Context* context = toContext(contextArg);
   const std::vector<SceneObject> objects = toObjects(objectsArg);
   const TagSet tags = toTags(tagsArg);
   const std::optional<Library> library =
       libraryArg.is_none() ? std::nullopt : std::optional<Library>(toLibrary(libraryArg));
-  AnalysisSettings settings = toAnalysisSettings(kwargs);
-  settings.seed = seed;
   std::vector<std::string> warnings;
   tags.validate(library ? &*library : nullptr, warnings);
   SceneAnalysis result;
@@ -69,7 +67,7 @@ py::object analyse(const py::object& objectsArg, const py::object& tagsArg, cons
     result = analyseForClutter(objects, tags, library ? &*library : nullptr, settings, warnings, context);
   }
   result.warnings.insert(result.warnings.begin(), warnings.begin(), warnings.end());
-  return wrapAnalysis(std::move(result), objects, seed);
+  return wrapAnalysis(std::move(result), objects, settings.seed);
 }
 
 void bindRegion(py::module_& m) {
@@ -154,7 +152,7 @@ void bindSceneAnalysis(py::module_& m) {
 void bindAnalyseScene(py::module_& m) {
   // The defaults in the docstring are the settings' own, so they cannot drift.
   std::string defaults;
-  for (const auto& kv : analysisKeywords(AnalysisSettings{}))
+  for (const auto& kv : settingsKeywords(JobSettings{}, false))
     defaults += (defaults.empty() ? "" : ", ") + py::str(kv.first).cast<std::string>() + "=" +
                 py::repr(kv.second).cast<std::string>();
   static const std::string doc = R"doc(Find, weigh and filter the regions of a whole scene.
@@ -173,8 +171,7 @@ depend on it). Room shells (a room object, floor, ceiling, wall slabs) are recog
 visibility and carry no region but the floor with floor_regions.
 Raises ValueError for bad input and Cancelled when the context is cancelled.)doc";
   m.def("analyse_scene", &analyse, py::arg("objects"), py::kw_only(), py::arg("tags") = py::none(),
-        py::arg("library") = py::none(), py::arg("seed") = AnalysisSettings{}.seed, py::arg("context") = py::none(),
-        doc.c_str());
+        py::arg("library") = py::none(), py::arg("context") = py::none(), doc.c_str());
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // What the module takes when nothing is given, read from the core's own default member
-// initialisers, and the names of its choices and patterns: the add-on, the CLI and the stubs'
-// test read them here, so each default has one owner.
+// initialisers; the settings' schema and its check; and the names of the choices and patterns:
+// the add-on, the CLI and the stubs' test read them here, so each default has one owner.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -13,16 +13,6 @@
 namespace clutter::bindings {
 
 namespace {
-
-py::dict settingsDefaults() {
-  const JobSettings job;
-  py::dict d = analysisKeywords(job.analysis);
-  d["seed"] = job.analysis.seed;
-  d["population"] = py::make_tuple(job.minimumBudget.population, job.maximumBudget.population);
-  d["generations"] = py::make_tuple(job.minimumBudget.generations, job.maximumBudget.generations);
-  d["collision_shape"] = nameOf(kCollisionShapes, job.physics.shape);
-  return d;
-}
 
 py::dict classDefaults() {
   const ResolvedParams root;
@@ -39,11 +29,6 @@ py::dict classDefaults() {
   return d;
 }
 
-template <class Enum, std::size_t N>
-py::tuple names(const Choice<Enum> (&choices)[N]) {
-  return py::tuple(py::cast(choiceNames(choices)));
-}
-
 }  // namespace
 
 void bindDefaults(py::module_& m) {
@@ -51,9 +36,12 @@ void bindDefaults(py::module_& m) {
   for (const PatternField& f : kPatterns) patterns.append(f.name);
   m.attr("PATTERN_NAMES") = py::tuple(patterns);
   py::dict choices;
-  choices["visibility_use"] = names(kVisibilityUses);
-  choices["hemisphere"] = names(kHemispheres);
-  choices["collision_shape"] = names(kCollisionShapes);
+  for (const py::handle& spec : settingsSchema())
+    if (!spec["choices"].is_none()) {
+      py::list values;
+      for (const py::handle& c : spec["choices"]) values.append(c["name"]);
+      choices[spec["name"]] = py::tuple(values);
+    }
   py::list axes;
   for (const char* axis : kFacingAxes) axes.append(axis);
   choices["facing_axis"] = py::tuple(axes);
@@ -62,7 +50,7 @@ void bindDefaults(py::module_& m) {
       "defaults",
       [] {
         py::dict d;
-        d["settings"] = settingsDefaults();
+        d["settings"] = settingsKeywords(JobSettings{}, true);
         d["class"] = classDefaults();
         const Tag tag;
         d["tag"] = py::dict(py::arg("attraction") = tag.attraction, py::arg("neatness") = tag.neatness);
@@ -74,6 +62,23 @@ void bindDefaults(py::module_& m) {
 and place_clutter that has one), "class" (a library node's parameters where neither it nor its
 parents set them, with "patterns" in the paper's order), "tag" (a tag's attraction and neatness)
 and "region_override" (an override's enabled and weight_scale).)doc");
+  m.def("settings_schema", &settingsSchema,
+        R"doc(The settings of analyse_scene and place_clutter, one dict each in the core's order: name,
+type ("real", "whole", "flag", "choice" or "range": a (minimum, maximum) pair), default, min and max
+(None where unbounded; min_open and max_open when excluded), unit ("length", "area", "degrees",
+"count" or None), choices (each a dict of name, label and help; None but for a choice), label and
+help (the panel's and the CLI's), section (where the add-on offers it: "run", "surfaces",
+"placement"; None for nowhere) and scope ("analysis": both calls take it; "placement":
+place_clutter's alone).)doc");
+  m.def(
+      "check_settings",
+      [](const py::dict& settings) {
+        JobSettings job;
+        return readSettings(settings, job, true);
+      },
+      py::arg("settings"),
+      R"doc(Every problem of the settings keywords `settings` (a dict), as messages naming the setting:
+unknown names, wrong types, values out of bounds; [] when place_clutter takes them all.)doc");
 }
 
 }  // namespace clutter::bindings

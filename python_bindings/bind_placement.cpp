@@ -147,48 +147,31 @@ py::object wrapJobResult(JobResult result, const std::vector<SceneObject>& objec
 
 // The arguments are checked in this order, so that of several bad ones the first is named.
 py::object place(const py::object& objectsArg, const py::object& libraryArg, const py::object& tagsArg,
-                 const py::object& countArg, const py::object& volumeArg, const py::object& seedArg,
-                 const py::object& population, const py::object& generations, const py::object& shapeArg,
-                 const py::object& attractorsArg, const py::object& contextArg, const py::object& fixedArg,
-                 const py::kwargs& kwargs) {
-  const std::uint64_t seed = toSeed(seedArg);
+                 const py::object& countArg, const py::object& volumeArg, const py::object& attractorsArg,
+                 const py::object& contextArg, const py::object& fixedArg, const py::kwargs& kwargs) {
+  JobSettings settings = toSettings(kwargs, true);
   Context* context = toContext(contextArg);
-  JobSettings settings;
   setAmount(settings, countArg, volumeArg);
-  if (!py::isinstance<py::str>(shapeArg)) throw InvalidInput("collision_shape must be " + choiceList(kCollisionShapes));
-  const std::string shape = toText(shapeArg, "collision_shape");
   const std::vector<SceneObject> objects = toObjects(objectsArg);
   const Library library = toLibrary(libraryArg);
   const TagSet tags = toTags(tagsArg);
-  settings.analysis = toAnalysisSettings(kwargs);
-  settings.analysis.seed = seed;
   settings.placement.threads = settings.analysis.threads;  // one knob for the whole call
   settings.fixed = toFixed(fixedArg, library);
-  const auto [pMin, pMax] = toRange(population, "population");
-  const auto [gMin, gMax] = toRange(generations, "generations");
-  settings.minimumBudget = {pMin, gMin};
-  settings.maximumBudget = {pMax, gMax};
-  settings.physics.shape = parseChoice(kCollisionShapes, shape, "collision_shape");
   settings.placement.attractors = toAttractors(attractorsArg);
   JobResult result;
   {
     py::gil_scoped_release release;
     result = placeClutter(objects, library, tags, settings, context);
   }
-  return wrapJobResult(std::move(result), objects, seed);
+  return wrapJobResult(std::move(result), objects, settings.analysis.seed);
 }
 
 void bindPlaceClutter(py::module_& m) {
-  const JobSettings jobDefaults;  // the keywords' defaults are the job's own
   m.def("place_clutter", &place, py::arg("objects"), py::arg("library"), py::arg("tags") = py::none(), py::kw_only(),
-        py::arg("count") = py::none(), py::arg("volume") = py::none(), py::arg("seed") = jobDefaults.analysis.seed,
-        py::arg("population") =
-            py::make_tuple(jobDefaults.minimumBudget.population, jobDefaults.maximumBudget.population),
-        py::arg("generations") =
-            py::make_tuple(jobDefaults.minimumBudget.generations, jobDefaults.maximumBudget.generations),
-        py::arg("collision_shape") = nameOf(kCollisionShapes, jobDefaults.physics.shape),
-        py::arg("attractors") = py::tuple(), py::arg("context") = py::none(), py::arg("fixed") = py::tuple(),
-        R"doc(Place clutter on the scene's regions; see clutter_native.pyi for the input formats.
+        py::arg("count") = py::none(), py::arg("volume") = py::none(), py::arg("attractors") = py::tuple(),
+        py::arg("context") = py::none(), py::arg("fixed") = py::tuple(),
+        R"doc(Place clutter on the scene's regions; see clutter_native.pyi for the input formats. The
+settings are keywords: every one of settings_schema(), with its defaults().
 
 Returns a namespace with placed (records with item_path, matrix, position, rotation, region, batch,
 fitness, terms, settle_steps, scale), rejected (item_path, region, reason), full_regions (object,

@@ -35,6 +35,24 @@ def defaults() -> Dict[str, Dict[str, object]]:
       "region_override"  an override's enabled and weight_scale
     """
 
+def settings_schema() -> Tuple[Dict[str, object], ...]:
+    """The settings of analyse_scene and place_clutter, one dict each in the core's order (the
+    keys of defaults()["settings"]), the one owner of their names, types, defaults and bounds:
+      name, type       "real", "whole", "flag", "choice" or "range" (a (minimum, maximum) pair)
+      default          as defaults() gives it
+      min, max         the bounds (None: unbounded or none apply); min_open and max_open when
+                       the bound itself is excluded
+      unit             "length", "area", "degrees", "count" or None
+      choices          a choice's values, each {"name", "label", "help"}; else None
+      label, help      the panel's label, and the tooltip and --help text
+      section          where the add-on offers it: "run", "surfaces", "placement"; None: nowhere
+      scope            "analysis" (both calls take it) or "placement" (place_clutter alone)
+    """
+
+def check_settings(settings: Mapping[str, object]) -> list[str]:
+    """Every problem of these settings keywords, as messages naming the setting (unknown names,
+    wrong types, values out of bounds); [] when place_clutter takes them all."""
+
 class Cancelled(Exception):
     """Raised when a long call is cancelled through its Context."""
 
@@ -271,7 +289,7 @@ def place_clutter(
       OVERRIDE    {"object": str, "polygon": int, "enabled": bool,
                    "composition": {...}, "weight_scale": float}
     Exactly one of count (a whole number in [0, 1000000]) and volume; beyond what the regions
-    can hold either is capped, with a warning. seed is a whole number in [0, 2**64) and context a
+    can hold either is capped, with a warning. seed is a whole number in [0, 2**31) and context a
     Context or None; any other value raises ValueError naming it. A tag or region override
     that matches no object or region gets a warning. population and generations are the
     (minimum, maximum) budget, interpolated by each batch's neatness.

@@ -15,6 +15,7 @@
 
 #include "clutter/errors.h"
 #include "clutter/fixed_clutter.h"
+#include "clutter/job.h"
 #include "names.h"
 
 namespace py = pybind11;
@@ -247,62 +248,155 @@ std::vector<SceneObject> toObjects(const py::object& objectsArg) {
   return objects;
 }
 
-AnalysisSettings toAnalysisSettings(const py::kwargs& kwargs) {
-  AnalysisSettings s;
-  for (const auto& kv : kwargs) {
-    const std::string key = toText(kv.first, "a keyword");
-    const py::handle v = kv.second;
-    auto real = [&] { return toReal(v, key); };
-    auto text = [&] {
-      if (!py::isinstance<py::str>(v)) throw InvalidInput(key + " must be a string");
-      return toText(v, key);
-    };
-    auto whole = [&] { return static_cast<int>(toWhole(v, key, 0, 1000000000)); };
-    if (key == "phi_degrees")
-      s.phiDegrees = real();
-    else if (key == "min_area")
-      s.weighting.notionalMinArea = real();
-    else if (key == "scene_scale")
-      s.weighting.sceneScale = real();
-    else if (key == "visibility_rays")
-      s.weighting.visibilityRays = whole();
-    else if (key == "visibility_threshold")
-      s.weighting.visibilityThreshold = real();
-    else if (key == "visibility_use")
-      s.weighting.use = parseChoice(kVisibilityUses, text(), key);
-    else if (key == "hemisphere")
-      s.hemisphere = parseChoice(kHemispheres, text(), key);
-    else if (key == "clearance_rays")
-      s.clearanceRays = whole();
-    else if (key == "floor_regions") {
-      s.floorRegions = toBool(v, "floor_regions");
-    } else if (key == "min_height_above_floor")
-      s.minHeightAboveFloor = real();
-    else if (key == "weld_tolerance")
-      s.weldTolerance = real();
-    else if (key == "threads")
-      s.threads = whole();
-    else
-      throw InvalidInput("unknown setting '" + key + "'");
-  }
-  return s;
+namespace {
+
+template <class Settings>
+const SettingSpec<Settings>* findSpec(const std::vector<SettingSpec<Settings>>& schema, const std::string& name) {
+  for (const SettingSpec<Settings>& spec : schema)
+    if (name == spec.name) return &spec;
+  return nullptr;
 }
 
-py::dict analysisKeywords(const AnalysisSettings& s) {
+// "'a', 'b' or 'c'", for error messages.
+template <class Settings>
+std::string choiceList(const SettingSpec<Settings>& spec) {
+  std::string out;
+  for (std::size_t i = 0; i < spec.choices.size(); ++i)
+    out += std::string(i == 0 ? "" : i + 1 == spec.choices.size() ? " or " : ", ") + "'" + spec.choices[i].name + "'";
+  return out;
+}
+
+// One keyword into `settings` by its entry; its bounds are checked later (settingProblems), but for
+// whole numbers, which must fit before they are held.
+template <class Settings>
+void readSetting(const SettingSpec<Settings>& spec, const py::handle& v, Settings& settings) {
+  const std::string name = spec.name;
+  const auto lo = static_cast<std::uint64_t>(spec.min), hi = static_cast<std::uint64_t>(spec.max);
+  switch (spec.kind) {
+    case SettingKind::Real:
+      return spec.set(settings, 0, toReal(v, name));
+    case SettingKind::Whole:
+      return spec.set(settings, 0, static_cast<double>(toWhole(v, name, lo, hi)));
+    case SettingKind::Flag:
+      return spec.set(settings, 0, toBool(v, name));
+    case SettingKind::Range: {
+      const auto [minimum, maximum] = toRange(v, name, static_cast<int>(lo), static_cast<int>(hi));
+      spec.set(settings, 0, minimum);
+      return spec.set(settings, 1, maximum);
+    }
+    case SettingKind::Choice: {
+      if (!py::isinstance<py::str>(v)) throw InvalidInput(name + " must be a string");
+      const std::string text = toText(v, name);
+      for (const SettingChoice& c : spec.choices)
+        if (text == c.name) return spec.set(settings, 0, c.value);
+      throw InvalidInput(name + " must be " + choiceList(spec) + ", got '" + text + "'");
+    }
+  }
+}
+
+template <class Settings>
+py::object settingObject(const SettingSpec<Settings>& spec, const Settings& settings) {
+  const double v = spec.get(settings, 0);
+  switch (spec.kind) {
+    case SettingKind::Real:
+      return py::float_(v);
+    case SettingKind::Whole:
+      return py::int_(static_cast<long long>(v));
+    case SettingKind::Flag:
+      return py::bool_(v != 0);
+    case SettingKind::Range:
+      return py::make_tuple(static_cast<long long>(v), static_cast<long long>(spec.get(settings, 1)));
+    case SettingKind::Choice:
+      for (const SettingChoice& c : spec.choices)
+        if (c.value == v) return py::str(c.name);
+  }
+  throw Error(std::string("setting ") + spec.name + " holds a value its schema does not name");
+}
+
+const char* kindName(SettingKind kind) {
+  switch (kind) {
+    case SettingKind::Real:
+      return "real";
+    case SettingKind::Whole:
+      return "whole";
+    case SettingKind::Flag:
+      return "flag";
+    case SettingKind::Choice:
+      return "choice";
+    case SettingKind::Range:
+      return "range";
+  }
+  return "";
+}
+
+template <class Settings>
+py::dict specDict(const SettingSpec<Settings>& spec, const Settings& defaults, const char* scope) {
+  const bool bounded = spec.kind != SettingKind::Flag && spec.kind != SettingKind::Choice;
+  const bool whole = spec.kind == SettingKind::Whole || spec.kind == SettingKind::Range;
+  auto bound = [&](double b) -> py::object {
+    if (!bounded || std::isinf(b)) return py::none();
+    return whole ? py::object(py::int_(static_cast<long long>(b))) : py::object(py::float_(b));
+  };
+  py::object choices = py::none();
+  if (spec.kind == SettingKind::Choice) {
+    py::list list;
+    for (const SettingChoice& c : spec.choices)
+      list.append(py::dict(py::arg("name") = c.name, py::arg("label") = c.label, py::arg("help") = c.help));
+    choices = py::tuple(list);
+  }
+  auto text = [](const char* t) -> py::object { return *t ? py::object(py::str(t)) : py::object(py::none()); };
+  return py::dict(py::arg("name") = spec.name, py::arg("type") = kindName(spec.kind),
+                  py::arg("default") = settingObject(spec, defaults), py::arg("min") = bound(spec.min),
+                  py::arg("max") = bound(spec.max), py::arg("min_open") = bounded && spec.minOpen,
+                  py::arg("max_open") = bounded && spec.maxOpen, py::arg("unit") = text(spec.unit),
+                  py::arg("choices") = choices, py::arg("label") = spec.label, py::arg("help") = spec.help,
+                  py::arg("section") = text(spec.section), py::arg("scope") = scope);
+}
+
+}  // namespace
+
+std::vector<std::string> readSettings(const py::dict& keywords, JobSettings& settings, bool placement) {
+  std::vector<std::string> problems;
+  for (const auto& kv : keywords) {
+    try {
+      const std::string key = toText(kv.first, "a keyword");
+      if (const auto* spec = findSpec(analysisSchema(), key))
+        readSetting(*spec, kv.second, settings.analysis);
+      else if (const auto* job = placement ? findSpec(jobSchema(), key) : nullptr)
+        readSetting(*job, kv.second, settings);
+      else
+        throw InvalidInput("unknown setting '" + key + "'");
+    } catch (const InvalidInput& e) {
+      problems.emplace_back(e.what());
+    }
+  }
+  for (const std::string& p : settingProblems(analysisSchema(), settings.analysis)) problems.push_back(p);
+  if (placement)
+    for (const std::string& p : settingProblems(jobSchema(), settings)) problems.push_back(p);
+  return problems;
+}
+
+JobSettings toSettings(const py::dict& keywords, bool placement) {
+  JobSettings settings;
+  const std::vector<std::string> problems = readSettings(keywords, settings, placement);
+  if (!problems.empty()) throw InvalidInput(problems.front());
+  return settings;
+}
+
+py::dict settingsKeywords(const JobSettings& settings, bool placement) {
   py::dict d;
-  d["phi_degrees"] = s.phiDegrees;
-  d["min_area"] = s.weighting.notionalMinArea;
-  d["scene_scale"] = s.weighting.sceneScale;
-  d["visibility_rays"] = s.weighting.visibilityRays;
-  d["visibility_threshold"] = s.weighting.visibilityThreshold;
-  d["visibility_use"] = nameOf(kVisibilityUses, s.weighting.use);
-  d["hemisphere"] = nameOf(kHemispheres, s.hemisphere);
-  d["clearance_rays"] = s.clearanceRays;
-  d["floor_regions"] = s.floorRegions;
-  d["min_height_above_floor"] = s.minHeightAboveFloor;
-  d["weld_tolerance"] = s.weldTolerance;
-  d["threads"] = s.threads;
+  for (const auto& spec : analysisSchema()) d[spec.name] = settingObject(spec, settings.analysis);
+  if (placement)
+    for (const auto& spec : jobSchema()) d[spec.name] = settingObject(spec, settings);
   return d;
+}
+
+py::tuple settingsSchema() {
+  const JobSettings defaults;
+  py::list out;
+  for (const auto& spec : analysisSchema()) out.append(specDict(spec, defaults.analysis, "analysis"));
+  for (const auto& spec : jobSchema()) out.append(specDict(spec, defaults, "placement"));
+  return py::tuple(out);
 }
 
 // ---------------------------------------------------------------- library, tags, budgets
@@ -521,10 +615,11 @@ std::vector<std::pair<Body, SettleResult>> toFixed(const py::handle& value, cons
   return out;
 }
 
-std::pair<int, int> toRange(const py::handle& v, const std::string& what) {
+std::pair<int, int> toRange(const py::handle& v, const std::string& what, int lo, int hi) {
   const std::vector<double> d = toDoubles(v, what);
-  if (d.size() != 2 || d[0] != std::floor(d[0]) || d[1] != std::floor(d[1]) || d[0] < 1 || d[1] > 100000)
-    throw InvalidInput(what + " must be (minimum, maximum) whole numbers in [1, 100000]");
+  if (d.size() != 2 || d[0] != std::floor(d[0]) || d[1] != std::floor(d[1]) || d[0] < lo || d[1] > hi)
+    throw InvalidInput(what + " must be (minimum, maximum) whole numbers in [" + std::to_string(lo) + ", " +
+                       std::to_string(hi) + "]");
   return {static_cast<int>(d[0]), static_cast<int>(d[1])};
 }
 

@@ -13,6 +13,7 @@
 #include "clutter/analysis.h"
 #include "clutter/context.h"
 #include "clutter/geometry.h"
+#include "clutter/job.h"
 #include "clutter/library.h"
 #include "clutter/mesh.h"
 #include "clutter/physics.h"
@@ -51,8 +52,8 @@ Vec3 toVec3(const py::handle& value, const std::string& what);
 // A dict (not any mapping), and a check that it holds only the keys `allowed`.
 py::dict asDict(const py::handle& value, const std::string& what);
 void checkKeys(const py::dict& d, const std::set<std::string>& allowed, const std::string& what);
-// A GA budget's (minimum, maximum): two whole numbers in [1, 100000].
-std::pair<int, int> toRange(const py::handle& value, const std::string& what);
+// A (minimum, maximum) of two whole numbers, the minimum >= lo and the maximum <= hi.
+std::pair<int, int> toRange(const py::handle& value, const std::string& what, int lo, int hi);
 
 // place_clutter's and analyse_scene's tags (None: no tags).
 TagSet toTags(const py::handle& value);
@@ -63,10 +64,15 @@ std::vector<std::pair<Body, SettleResult>> toFixed(const py::handle& value, cons
 
 // The scene's objects (a sequence of mappings with unique names).
 std::vector<SceneObject> toObjects(const py::object& objects);
-// The analysis keywords shared by analyse_scene and place_clutter; unknown ones are errors. Its
-// inverse, analysisKeywords, gives every keyword of `settings` (the defaults of clutter_native.defaults()).
-AnalysisSettings toAnalysisSettings(const py::kwargs& kwargs);
-py::dict analysisKeywords(const AnalysisSettings& settings);
+// The settings keywords, read by the schemas: analyse_scene's (analysisSchema) and, with
+// `placement`, place_clutter's (jobSchema too). readSettings reads each into `settings` and returns
+// every problem (unknown keywords, wrong types, values out of bounds); toSettings raises the first.
+std::vector<std::string> readSettings(const py::dict& keywords, JobSettings& settings, bool placement);
+JobSettings toSettings(const py::dict& keywords, bool placement);
+// Their inverse: every keyword of `settings` (the defaults of clutter_native.defaults()).
+py::dict settingsKeywords(const JobSettings& settings, bool placement);
+// clutter_native.settings_schema(): one dict per setting, in the schemas' order.
+py::tuple settingsSchema();
 // The Python SceneAnalysis of an analysis of `objects`; in bind_analysis.cpp.
 py::object wrapAnalysis(SceneAnalysis analysis, const std::vector<SceneObject>& objects, std::uint64_t seed);
 

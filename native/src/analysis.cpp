@@ -13,24 +13,6 @@
 
 namespace clutter {
 
-void AnalysisSettings::validate() const {
-  if (!(phiDegrees > 0 && phiDegrees < 90))
-    throw InvalidInput("phi_degrees must lie strictly between 0 and 90, got " + std::to_string(phiDegrees));
-  if (!(weighting.notionalMinArea >= 0) || !std::isfinite(weighting.notionalMinArea))
-    throw InvalidInput("min_area must be finite and >= 0");
-  if (!(weighting.sceneScale > 0) || !std::isfinite(weighting.sceneScale))
-    throw InvalidInput("scene_scale must be finite and > 0");
-  if (!(weighting.visibilityThreshold >= 0 && weighting.visibilityThreshold <= 1))
-    throw InvalidInput("visibility_threshold must lie in [0, 1]");
-  if (weighting.visibilityRays < 0 || weighting.visibilityRays > 100000)
-    throw InvalidInput("visibility_rays must lie in [0, 100000]");
-  if (clearanceRays < 0 || clearanceRays > 100000) throw InvalidInput("clearance_rays must lie in [0, 100000]");
-  if (threads < 0 || threads > 1024) throw InvalidInput("threads must lie in [0, 1024] (0: one per core)");
-  if (!(weldTolerance >= 0 && weldTolerance < 0.1)) throw InvalidInput("weld_tolerance must lie in [0, 0.1)");
-  if (!(minHeightAboveFloor >= 0) || !std::isfinite(minHeightAboveFloor))
-    throw InvalidInput("min_height_above_floor must be finite and >= 0");
-}
-
 namespace {
 
 // The smallest hemisphere about the region's centroid that encloses the chosen bounds.

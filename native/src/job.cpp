@@ -20,6 +20,8 @@ namespace clutter {
 
 void JobSettings::validate() const {
   analysis.validate();
+  const std::vector<std::string> problems = settingProblems(jobSchema(), *this);
+  if (!problems.empty()) throw InvalidInput(problems.front());
   if (count.has_value() == volume.has_value()) throw InvalidInput("give exactly one of count and volume");
   if (count && (*count < 0 || *count > kMaxItemCount))
     throw InvalidInput("count is " + std::to_string(*count) + "; it must lie in [0, " + std::to_string(kMaxItemCount) +

@@ -8,6 +8,8 @@ and the names of the patterns and choices are the module's everywhere they are r
 from __future__ import annotations
 
 import ast
+import dataclasses
+import math
 import os
 import re
 
@@ -109,9 +111,61 @@ def test_settings_take_the_cores_defaults():
     for name in ("visibility_use", "hemisphere", "collision_shape"):
         assert settings.choices(name) == cn.CHOICES[name]
         assert tuple(settings.Settings.CHOICE_TEXT[name]) == cn.CHOICES[name]  # a label for each, in order
-    assert settings.COLLISION_SHAPES == cn.CHOICES["collision_shape"]
     with pytest.raises(AttributeError):
         settings.NO_SUCH_CONSTANT
+
+
+def test_the_schema_names_every_default_in_its_order():
+    schema = cn.settings_schema()
+    core = cn.defaults()["settings"]
+    assert [s["name"] for s in schema] == list(core)
+    for s in schema:
+        assert same(s["default"], core[s["name"]]), s["name"]
+        assert s["label"] and len(s["help"]) > 30, s["name"]
+        assert s["scope"] == ("placement" if s["name"] in PLACEMENT_ONLY else "analysis"), s["name"]
+        assert (s["choices"] is not None) == (s["type"] == "choice")
+        if s["choices"]:
+            assert tuple(c["name"] for c in s["choices"]) == cn.CHOICES[s["name"]]
+
+
+def outside(spec):
+    """A value just outside each bound of ``spec``."""
+    def beyond(bound, is_open, direction):
+        if spec["type"] in ("whole", "range"):
+            return bound + direction
+        return bound if is_open else math.nextafter(bound, direction * math.inf)
+    values = [beyond(spec["min"], spec["min_open"], -1)] if spec["min"] is not None else []
+    values += [beyond(spec["max"], spec["max_open"], 1)] if spec["max"] is not None else []
+    return [(v, v) if spec["type"] == "range" else v for v in values]
+
+
+def test_the_core_checks_each_bound_of_the_schema():
+    assert cn.check_settings(cn.defaults()["settings"]) == []
+    checked = 0
+    for spec in cn.settings_schema():
+        for value in outside(spec):
+            problems = cn.check_settings({spec["name"]: value})
+            assert len(problems) == 1 and problems[0].startswith(spec["name"] + " must"), (spec["name"], problems)
+            with pytest.raises(ValueError, match=spec["name"]):
+                cn.place_clutter([box()], LIBRARY, count=1, **{spec["name"]: value})
+            checked += 1
+        if spec["type"] in ("flag", "choice"):
+            assert cn.check_settings({spec["name"]: 2})[0].startswith(spec["name"] + " must")
+    assert checked >= 20
+    assert cn.check_settings({"no_such": 1}) == ["unknown setting 'no_such'"]
+    assert cn.check_settings({"population": (9, 5)}) == ["population must have minimum <= maximum, got (9, 5)"]
+    # The seed's range is what the panel's IntProperty, a C int, holds.
+    assert [s["max"] for s in cn.settings_schema() if s["name"] == "seed"] == [2**31 - 1]
+
+
+def test_settings_are_the_schemas_fields_and_the_cores_check():
+    names = [f.name for f in dataclasses.fields(settings.Settings)]
+    offered = [s for s in cn.settings_schema() if s["section"]]
+    assert names == list(settings.AMOUNT) + [f for s in offered for f in settings.fields_of(s)]
+    assert {s["name"] for s in cn.settings_schema()} - {s["name"] for s in offered} == {"weld_tolerance"}
+    s = settings.Settings(phi_degrees=90, population_min=40)
+    assert s.validate() == cn.check_settings({"phi_degrees": 90, "population": (40, 35)})
+    assert len(s.validate()) == 2
 
 
 def test_cli_options_default_to_the_cores_and_say_so():

@@ -72,14 +72,14 @@ def random_library(rng):
 
 def analyse_call(rng):
     kw = dict(visibility_rays=int(rng.integers(0, 16)), clearance_rays=int(rng.integers(1, 8)),
-              hemisphere=str(rng.choice(["local", "furniture", "scene"])), seed=int(rng.integers(0, 2**63)),
+              hemisphere=str(rng.choice(["local", "furniture", "scene"])), seed=int(rng.integers(0, 2**31)),
               scene_scale=float(10.0 ** rng.uniform(-2, 2)))
     return lambda: cn.analyse_scene(random_scene(rng), **kw)
 
 
 def place_call(rng):
     objects, library = random_scene(rng), random_library(rng)
-    kw = dict(count=int(rng.integers(0, 7)), seed=int(rng.integers(0, 2**63)), population=(3, 5), generations=(2, 4),
+    kw = dict(count=int(rng.integers(0, 7)), seed=int(rng.integers(0, 2**31)), population=(3, 5), generations=(2, 4),
               visibility_rays=4, clearance_rays=4, collision_shape=str(rng.choice(["auto", "box", "hull"])))
     return lambda: cn.place_clutter(objects, library, None, **kw)
 

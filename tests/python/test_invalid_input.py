@@ -245,7 +245,7 @@ def test_wrongly_typed_settings_raise_value_error(settings, pattern):
 
 @pytest.mark.parametrize(
     "settings, pattern",
-    [(dict(seed=-1), r"seed must be a whole number in \[0, 2\*\*64\), got -1"),
+    [(dict(seed=-1), r"seed must be a whole number in \[0, 2147483647\], got -1"),
      (dict(context="ctx"), r"context must be a clutter_native.Context or None, got 'ctx'")],
     ids=repr,
 )

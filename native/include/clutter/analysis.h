@@ -10,6 +10,7 @@
 #include "clutter/mesh.h"
 #include "clutter/regions.h"
 #include "clutter/scene_object.h"
+#include "clutter/setting_spec.h"
 #include "clutter/visibility.h"
 #include "clutter/weighting.h"
 
@@ -33,8 +34,11 @@ struct AnalysisSettings {
   std::uint64_t seed = 0;
   int threads = 0;  // 0: one per core
 
-  void validate() const;  // throws InvalidInput
+  void validate() const;  // throws InvalidInput for the first of settingProblems(analysisSchema(), *this)
 };
+
+// The schema of AnalysisSettings, the keywords analyse_scene and place_clutter both take.
+const std::vector<SettingSpec<AnalysisSettings>>& analysisSchema();
 
 struct AnalysedRegion {
   Region region;

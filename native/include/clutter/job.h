@@ -32,6 +32,9 @@ struct JobSettings {
   void validate() const;
 };
 
+// The schema of what JobSettings adds to its analysis's: the keywords only place_clutter takes.
+const std::vector<SettingSpec<JobSettings>>& jobSchema();
+
 struct PlacedRecord {
   int item = -1;
   std::string itemPath;
