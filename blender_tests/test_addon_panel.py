@@ -11,6 +11,7 @@ bpy = pytest.importorskip("bpy")
 import helpers  # noqa: E402
 from clutter_panel import operators, panels, preview  # noqa: E402
 from clutter_panel.core import colors  # noqa: E402
+from clutter_panel.core import settings as core_settings  # noqa: E402
 from clutter_panel.core.settings import Settings  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("addon_enabled")
@@ -212,6 +213,14 @@ def test_every_setting_has_its_label_and_a_tooltip_with_its_unit():
         assert rna[name].name == label, name
         assert rna[name].description == Settings.HELP[name], name
         assert len(rna[name].description) > 30, name
+    for spec in core_settings.schema():  # the core's bounds, an open one just inside (32-bit floats)
+        for name in core_settings.fields_of(spec):
+            if spec["min"] is not None:
+                assert rna[name].hard_min == pytest.approx(spec["min"], abs=1e-6), name
+                assert (rna[name].hard_min > spec["min"]) == spec["min_open"], name
+            if spec["max"] is not None:
+                assert rna[name].hard_max == pytest.approx(spec["max"], rel=1e-6), name
+                assert (rna[name].hard_max < spec["max"]) == spec["max_open"], name
     for name, unit in (("volume", "m\u00b3"), ("min_area", "m\u00b2"), ("phi_degrees", "degrees"),
                        ("min_height_above_floor", "in m")):
         assert unit in rna[name].description, name

@@ -8,6 +8,7 @@ import bpy
 
 from . import native, pipeline, preview, properties, scene_io
 from .core import capacity as core_capacity
+from .core import settings as core_settings
 from .core import variation as core_variation
 
 WARNINGS_SHOWN = 3  # the last run's warnings in the panel; all of them are in the Info editor
@@ -216,7 +217,7 @@ class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
         col = layout.column(align=True)
         col.row(align=True).prop(props, "amount_mode", expand=True)
         col.prop(props, "count" if props.amount_mode == "COUNT" else "volume")
-        col.prop(props, "seed")
+        _draw_settings(col, props, "run")
 
         col = layout.column(align=True)
         col.enabled = problem is None and not props.running
@@ -384,32 +385,29 @@ class CLUTTER_PT_advanced(ClutterPanelMixin, bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         props = context.scene.clutter
-        layout.label(text="Surfaces")
-        col = layout.column(align=True)
-        for name in ("phi_degrees", "min_area", "scene_scale", "min_height_above_floor", "clearance_rays"):
-            col.prop(props, name)
-        layout.prop(props, "floor_regions")
-        col = layout.column(align=True)
-        col.prop(props, "visibility_rays")
-        col.prop(props, "visibility_threshold")
-        layout.label(text="Visibility Use")
-        layout.row().prop(props, "visibility_use", expand=True)
-        layout.label(text="Hemisphere")
-        layout.row().prop(props, "hemisphere", expand=True)
-        layout.separator()
-        layout.label(text="Placement")
-        col = layout.column(align=True)
-        row = col.row(align=True)
-        row.prop(props, "population_min", text="Pop. Min")
-        row.prop(props, "population_max", text="Max")
-        row = col.row(align=True)
-        row.prop(props, "generations_min", text="Gen. Min")
-        row.prop(props, "generations_max", text="Max")
-        layout.label(text="Collision Shape")
-        layout.row().prop(props, "collision_shape", expand=True)
-        layout.prop(props, "threads")
+        for section in ("surfaces", "placement"):
+            layout.label(text=section.title())
+            _draw_settings(layout.column(align=True), props, section)
         if _library_set(props):
             layout.operator("clutter.build_demo", icon="HOME")
+
+
+def _draw_settings(layout, props, section):
+    """The settings of the core's schema in ``section``, in its order: a choice as a row of buttons
+    under its label, a range's minimum and maximum side by side."""
+    for spec in properties.SCHEMA:
+        if spec["section"] != section:
+            continue
+        fields = core_settings.fields_of(spec)
+        if spec["type"] == "choice":
+            layout.label(text=spec["label"])
+            layout.row().prop(props, spec["name"], expand=True)
+        elif spec["type"] == "range":
+            row = layout.row(align=True)
+            row.prop(props, fields[0], text=spec["label"][:3] + ". Min")
+            row.prop(props, fields[1], text="Max")
+        else:
+            layout.prop(props, spec["name"])
 
 
 def _wrap(text, width):

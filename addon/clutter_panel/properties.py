@@ -13,6 +13,9 @@ Every property is removed again in :func:`unregister`.
 
 from __future__ import annotations
 
+import dataclasses
+import math
+
 import bpy
 from bpy.props import (
     BoolProperty,
@@ -25,14 +28,13 @@ from bpy.props import (
 )
 
 from .core import settings as core_settings
-from .core.settings import Settings
 
-HELP = Settings.HELP
 try:
-    _D = Settings()  # the core's defaults, read from the compiled module
+    Settings = core_settings.Settings  # made from the core's schema, read from the compiled module
+    SCHEMA = core_settings.schema()  # the settings the panel offers, in the core's order
     _CORE = core_settings.core_defaults()
-except ImportError:  # no module: the add-on still registers, and the panel says what is wrong
-    _D, _CORE = None, None
+except ImportError:  # no module: the add-on still registers without them, and the panel says what is wrong
+    Settings, SCHEMA, _CORE = None, (), None
 
 
 def _core_default(kind, name):
@@ -193,7 +195,8 @@ class ClutterRegionRow(bpy.types.PropertyGroup):
 
 
 def _amount_items():
-    return [("COUNT", "Count", HELP["count"]), ("VOLUME", "Volume", HELP["volume"])]
+    amount = core_settings.AMOUNT
+    return [("COUNT", "Count", amount["count"][2]), ("VOLUME", "Volume", amount["volume"][2])]
 
 
 def _user_collection(self, coll):
@@ -223,17 +226,46 @@ def _region_index_update(self, context):
     preview.highlight(context.scene.clutter)
 
 
-def _p(name, **kw):
-    """The name, tooltip and default of setting ``name``: core.settings' tables and the core's default."""
-    if _D is not None:
-        kw.setdefault("default", getattr(_D, name))
-    return dict(name=Settings.LABELS[name], description=HELP[name], **kw)
+def _amount(name, **kw):
+    """The name, tooltip and default of the add-on's own setting ``name`` (core.settings.AMOUNT)."""
+    default, label, text = core_settings.AMOUNT[name]
+    return dict(name=label, description=text, **{"default": default, **kw})
 
 
-def _choices(name):
-    """The items of setting ``name``'s menu: the core's choices, with core.settings' labels."""
-    text = Settings.CHOICE_TEXT[name]
-    return [(c, *text[c]) for c in (text if _D is None else core_settings.choices(name))]
+# Decimals shown by unit: areas are small (0.01 m\u00b2).
+_PRECISION = {"area": 4}
+
+
+def _bound(spec, which, inward):
+    """The schema's bound ``which`` as a bpy limit: an open one moved to the next float32 inside
+    (bpy holds 32-bit floats), so the property holds only values the core takes."""
+    bound = spec[which]
+    if bound is None or not spec[which + "_open"]:
+        return {} if bound is None else {which: bound}
+    import numpy  # Blender's Python has it
+
+    return {which: float(numpy.nextafter(numpy.float32(bound), numpy.float32(inward)))}
+
+
+def _setting_property(spec, field, default):
+    """The bpy property of Settings field ``field`` of the schema entry ``spec``."""
+    kw = dict(name=Settings.LABELS[field], description=Settings.HELP[field], default=default)
+    kind = spec["type"]
+    if kind == "choice":
+        return EnumProperty(items=[(c["name"], c["label"], c["help"]) for c in spec["choices"]], **kw)
+    if kind == "flag":
+        return BoolProperty(**kw)
+    kw.update(_bound(spec, "min", math.inf), **_bound(spec, "max", -math.inf))
+    if kind == "real":
+        return FloatProperty(precision=_PRECISION.get(spec["unit"], 3), **kw)
+    return IntProperty(**kw)
+
+
+def _setting_properties():
+    """Every Settings field of the schema as a bpy property, by its name."""
+    defaults = Settings() if Settings else None
+    return {field: _setting_property(spec, field, getattr(defaults, field))
+            for spec in SCHEMA for field in core_settings.fields_of(spec)}
 
 
 class ClutterSettings(bpy.types.PropertyGroup):
@@ -279,27 +311,10 @@ class ClutterSettings(bpy.types.PropertyGroup):
         description="Where the clutter goes (made as 'Clutter' when empty); a new run replaces what it holds",
     )
 
-    amount_mode: EnumProperty(**_p("amount_mode", items=_amount_items(), default="COUNT"))
-    count: IntProperty(min=0, soft_max=500, **_p("count"))
-    volume: FloatProperty(min=0.0, precision=4, step=0.1, **_p("volume"))
-    seed: IntProperty(min=0, **_p("seed"))
-
-    phi_degrees: FloatProperty(min=0.01, max=89.99, **_p("phi_degrees"))
-    min_area: FloatProperty(min=0.0, precision=4, step=0.1, **_p("min_area"))
-    scene_scale: FloatProperty(min=1e-6, soft_max=1000.0, **_p("scene_scale"))
-    visibility_rays: IntProperty(min=0, soft_max=1024, **_p("visibility_rays"))
-    visibility_threshold: FloatProperty(min=0.0, max=1.0, **_p("visibility_threshold"))
-    visibility_use: EnumProperty(items=_choices("visibility_use"), **_p("visibility_use"))
-    hemisphere: EnumProperty(items=_choices("hemisphere"), **_p("hemisphere"))
-    clearance_rays: IntProperty(min=0, soft_max=256, **_p("clearance_rays"))
-    floor_regions: BoolProperty(**_p("floor_regions"))
-    min_height_above_floor: FloatProperty(min=0.0, soft_max=1.0, precision=3, **_p("min_height_above_floor"))
-    population_min: IntProperty(min=1, **_p("population_min"))
-    population_max: IntProperty(min=1, **_p("population_max"))
-    generations_min: IntProperty(min=1, **_p("generations_min"))
-    generations_max: IntProperty(min=1, **_p("generations_max"))
-    collision_shape: EnumProperty(items=_choices("collision_shape"), **_p("collision_shape"))
-    threads: IntProperty(min=0, max=1024, soft_max=64, **_p("threads"))
+    # The core's settings are added from its schema below the class.
+    amount_mode: EnumProperty(**_amount("amount_mode", items=_amount_items(), default="COUNT"))
+    count: IntProperty(min=0, soft_max=500, **_amount("count"))
+    volume: FloatProperty(min=0.0, precision=4, step=0.1, **_amount("volume"))
 
     variation_class: EnumProperty(name="Class", items=_class_path_items,
                                   description="The library class whose scale and yaw ranges the Variation panel edits")
@@ -329,28 +344,8 @@ class ClutterSettings(bpy.types.PropertyGroup):
 
     def to_settings(self) -> Settings:
         """The bpy-free settings record of these properties."""
-        return Settings(
-            amount_mode=self.amount_mode.lower(),
-            count=int(self.count),
-            volume=float(self.volume),
-            seed=int(self.seed),
-            phi_degrees=float(self.phi_degrees),
-            min_area=float(self.min_area),
-            scene_scale=float(self.scene_scale),
-            visibility_rays=int(self.visibility_rays),
-            visibility_threshold=float(self.visibility_threshold),
-            visibility_use=self.visibility_use,
-            hemisphere=self.hemisphere,
-            clearance_rays=int(self.clearance_rays),
-            floor_regions=bool(self.floor_regions),
-            min_height_above_floor=float(self.min_height_above_floor),
-            population_min=int(self.population_min),
-            population_max=int(self.population_max),
-            generations_min=int(self.generations_min),
-            generations_max=int(self.generations_max),
-            collision_shape=self.collision_shape,
-            threads=int(self.threads),
-        )
+        values = {f.name: f.type(getattr(self, f.name)) for f in dataclasses.fields(Settings)}
+        return Settings(**dict(values, amount_mode=self.amount_mode.lower()))
 
     def from_settings(self, s: Settings) -> None:
         for name, value in s.to_dict().items():
@@ -358,6 +353,8 @@ class ClutterSettings(bpy.types.PropertyGroup):
                 value = value.upper()
             setattr(self, name, value)
 
+
+ClutterSettings.__annotations__.update(_setting_properties())
 
 CLASSES = (
     ClutterCompositionRow,

@@ -153,7 +153,7 @@ def _redo(context, selected, props) -> RedoOutcome:
             region = None
         # The regions of the call's own analysis (its seed draws the rays), so that every one but
         # this is switched off: with another seed's, a region kept only by this draw took items.
-        seed = (int(settings.seed) * 1_000_003 + count * 7_919 + g) % 2**63
+        seed = (int(settings.seed) * 1_000_003 + count * 7_919 + g) % 2**31  # a seed the core takes (settings_schema)
         analysis = cn.analyse_scene(objects, tags=tags, library=library, **dict(analysis_kwargs, seed=seed))
         regions = [r.id for r in analysis.regions]
         if region not in regions:

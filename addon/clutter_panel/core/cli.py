@@ -11,7 +11,7 @@ import argparse
 import os
 from typing import Dict, Sequence
 
-from .settings import Settings, choices
+from . import settings as core_settings
 
 PROG = "blender -b [scene.blend] -P augment.py --"
 # What no arguments at all mean: the demo, written into out/.
@@ -45,17 +45,38 @@ def _on_off(flag: bool) -> str:
     return "on" if flag else "off"
 
 
-def _add_setting(group, d: Settings, name: str, **kwargs) -> None:
-    """--NAME for the setting NAME: its default is d's, its help Settings.HELP's with that default."""
-    default = getattr(d, name)
-    shown = _on_off(default) if isinstance(default, bool) else default
-    group.add_argument("--" + name.replace("_", "-"), default=default, help=f"{Settings.HELP[name]} (default {shown})",
-                       **kwargs)
+# An option's metavar by its setting's unit.
+_METAVARS = {"degrees": "DEG", "area": "M2", "length": "M", "count": "N"}
 
 
-def _add_run_options(p, d: Settings) -> None:
+def _add_setting(group, spec) -> None:
+    """--NAME for the core's setting NAME (settings_schema): its type, default and help, which says
+    the default; a range takes MIN MAX."""
+    default, kind = spec["default"], spec["type"]
+    shown = _on_off(default) if kind == "flag" else " ".join(map(str, default)) if kind == "range" else default
+    kw = dict(default=default, help=f"{spec['help']} (default {shown})")
+    if kind == "choice":
+        kw["choices"] = tuple(c["name"] for c in spec["choices"])
+    elif kind == "flag":
+        kw["action"] = argparse.BooleanOptionalAction
+    elif kind == "range":
+        kw.update(type=int, nargs=2, metavar=("MIN", "MAX"), help=f"{spec['help']}, for the untidiest and the neatest "
+                  f"batches (default {shown})")
+    else:
+        kw.update(type=float if kind == "real" else int,
+                  metavar=_METAVARS.get(spec["unit"], "X" if kind == "real" else "N"))
+    group.add_argument("--" + spec["name"].replace("_", "-"), **kw)
+
+
+def _add_settings(group, section: str) -> None:
+    for spec in core_settings.schema():
+        if spec["section"] == section:
+            _add_setting(group, spec)
+
+
+def _add_run_options(p, d) -> None:
     """What to place, how much, and where the scene goes."""
-    h = Settings.HELP
+    h = d.HELP
     p.add_argument("--library", metavar="PATH_OR_COLLECTION",
                    help="a folder of models (sub-folders are classes) or the name of a collection in the scene "
                         "(default: none; required with a scene, the demo has its own)")
@@ -63,7 +84,7 @@ def _add_run_options(p, d: Settings) -> None:
     amount.add_argument("--count", type=int, metavar="N", help=f"{h['count']} (default {d.count})")
     amount.add_argument("--volume", type=float, metavar="V",
                         help=f"{h['volume']}; instead of --count (default: --count {d.count})")
-    _add_setting(p, d, "seed", type=int, metavar="S")
+    _add_settings(p, "run")
     p.add_argument("--output", metavar="OUT.blend",
                    help="where to save the augmented scene (no default: required, except with no arguments at "
                         f"all, which mean {' '.join(DEMO_ARGV)})")
@@ -111,72 +132,32 @@ def _add_scene_options(p) -> None:
                         "scene's own tags)")
 
 
-def _add_region_options(p, d: Settings) -> None:
-    g = p.add_argument_group("regions")
-    _add_setting(g, d, "phi_degrees", type=float, metavar="DEG")
-    _add_setting(g, d, "min_area", type=float, metavar="M2")
-    _add_setting(g, d, "scene_scale", type=float, metavar="S")
-    _add_setting(g, d, "visibility_rays", type=int, metavar="N")
-    _add_setting(g, d, "visibility_threshold", type=float, metavar="F")
-    _add_setting(g, d, "visibility_use", choices=choices("visibility_use"))
-    _add_setting(g, d, "hemisphere", choices=choices("hemisphere"))
-    _add_setting(g, d, "clearance_rays", type=int, metavar="N")
-    _add_setting(g, d, "floor_regions", action=argparse.BooleanOptionalAction)
-    _add_setting(g, d, "min_height_above_floor", type=float, metavar="M")
-
-
-def _add_placement_options(p, d: Settings) -> None:
-    g = p.add_argument_group("placement")
-    g.add_argument("--population", type=int, nargs=2, metavar=("MIN", "MAX"),
-                   default=(d.population_min, d.population_max),
-                   help=f"candidate poses per generation of the genetic search, for the untidiest and the neatest "
-                        f"batches (default {d.population_min} {d.population_max})")
-    g.add_argument("--generations", type=int, nargs=2, metavar=("MIN", "MAX"),
-                   default=(d.generations_min, d.generations_max),
-                   help=f"generations of the genetic search, for the untidiest and the neatest batches "
-                        f"(default {d.generations_min} {d.generations_max})")
-    _add_setting(g, d, "collision_shape", choices=choices("collision_shape"))
-    _add_setting(g, d, "threads", type=int, metavar="N")
-
-
 def build_parser() -> argparse.ArgumentParser:
     """The options. Each setting of core.settings is --NAME (its name with dashes, as in the panel,
     the module and the README), and its help says what it does, its default (the core's, through
     Settings) and its unit. Needs the compiled module, which owns the defaults and the choices."""
-    d = Settings()
+    d = core_settings.Settings()
     p = _Parser(prog=PROG, description=DESCRIPTION, epilog=EPILOG,
                 formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_run_options(p, d)
     _add_picture_options(p)
     _add_scene_options(p)
-    _add_region_options(p, d)
-    _add_placement_options(p, d)
+    _add_settings(p.add_argument_group("regions"), "surfaces")
+    _add_settings(p.add_argument_group("placement"), "placement")
     return p
 
 
-def settings_from(args) -> Settings:
-    s = Settings(
-        amount_mode="volume" if args.volume is not None else "count",
-        count=args.count if args.count is not None else Settings().count,
-        volume=args.volume if args.volume is not None else Settings().volume,
-        seed=args.seed,
-        phi_degrees=args.phi_degrees,
-        min_area=args.min_area,
-        scene_scale=args.scene_scale,
-        visibility_rays=args.visibility_rays,
-        visibility_threshold=args.visibility_threshold,
-        visibility_use=args.visibility_use,
-        hemisphere=args.hemisphere,
-        clearance_rays=args.clearance_rays,
-        floor_regions=args.floor_regions,
-        min_height_above_floor=args.min_height_above_floor,
-        population_min=args.population[0],
-        population_max=args.population[1],
-        generations_min=args.generations[0],
-        generations_max=args.generations[1],
-        collision_shape=args.collision_shape,
-        threads=args.threads,
-    )
+def settings_from(args):
+    """The Settings of the options: each of the schema's by its name, a range's as NAME_min, NAME_max."""
+    d = core_settings.Settings()
+    values = dict(amount_mode="volume" if args.volume is not None else "count",
+                  count=args.count if args.count is not None else d.count,
+                  volume=args.volume if args.volume is not None else d.volume)
+    for spec in core_settings.schema():
+        value = getattr(args, spec["name"])
+        values.update(zip(core_settings.fields_of(spec), value) if spec["type"] == "range" else
+                      [(spec["name"], value)])
+    s = core_settings.Settings(**values)
     errors = s.validate()
     if errors:
         raise UsageError("; ".join(errors))
