@@ -58,7 +58,7 @@ def fields_of(spec: Dict[str, Any]) -> Tuple[str, ...]:
 
 
 def choices(name: str) -> Tuple[str, ...]:
-    """The values setting ``name`` takes, in the core's order (visibility_use, hemisphere, ...)."""
+    """The values of the choice ``name``, in the core's order (clutter_native.CHOICES)."""
     return tuple(native.load().CHOICES[name])
 
 
