@@ -25,6 +25,7 @@ struct PyAnalysis {
   std::vector<std::string> warnings;
   std::vector<std::string> shells;  // names of the objects recognised as room shells
   double floorLevel = 0;
+  std::optional<std::int64_t> capacity;
   std::uint64_t seed = 0;
 };
 
@@ -35,6 +36,7 @@ py::object wrapAnalysis(SceneAnalysis result, const std::vector<SceneObject>& ob
   out.seed = seed;
   out.warnings = result.warnings;
   out.floorLevel = result.floorLevel;
+  out.capacity = result.capacity;
   for (Index i : result.shells) out.shells.push_back(objects[i].name);
   auto wrap = [&](std::vector<AnalysedRegion>& from, std::vector<std::shared_ptr<PyRegion>>& to) {
     for (AnalysedRegion& a : from) {
@@ -144,6 +146,9 @@ void bindSceneAnalysis(py::module_& m) {
                     "Names of the objects recognised as room shells: they occlude clearance rays only.")
       .def_readonly("floor_level", &PyAnalysis::floorLevel,
                     "Height of the room shells' floor, else of the scene's lowest point.")
+      .def_readonly("capacity", &PyAnalysis::capacity,
+                    "With a library (analyse_scene): the most of its items the kept regions hold side by side, "
+                    "the count place_clutter caps a run with no fixed clutter at. None without one.")
       .def_readonly("seed", &PyAnalysis::seed)
       .def("sample_points", &samplePoints, py::arg("region"), py::arg("count"), py::arg("seed") = 0,
            "Uniform random points (count, 3) on kept region number `region`.");

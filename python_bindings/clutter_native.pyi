@@ -103,6 +103,9 @@ class SceneAnalysis:
     """Objects recognised as room shells: they occlude clearance rays only."""
     floor_level: float
     """Height of the room shells' floor, else of the scene's lowest point."""
+    capacity: Optional[int]
+    """With a library (analyse_scene): the most of its items the kept regions hold side by side,
+    the count place_clutter caps a run with no fixed clutter at. None without one."""
     seed: int
     def sample_points(
         self, region: int, count: int, seed: int = 0
@@ -179,6 +182,19 @@ def allocate_volume(
     weights: npt.ArrayLike, total: float
 ) -> npt.NDArray[np.float64]:
     """Split a volume in proportion to weights; sums to total."""
+
+def normalise_composition(
+    composition: Mapping[str, float],
+    library: Sequence[Mapping[str, object]],
+    name: str = "tag",
+) -> Tuple[Dict[str, float], list[str]]:
+    """A tag's composition checked against the library and normalised as place_clutter does:
+    (composition, warnings). Raises ValueError, naming the tag `name`, for a negative weight, an
+    unknown class path or a composition that can draw nothing."""
+
+def derive_seed(seed: int, key: int) -> int:
+    """An independent seed in [0, 2**64) from a seed and a key, both in [0, 2**64): the core's
+    derivation of its own streams (splitmix64 mixing)."""
 
 def hemisphere_spiral(count: int) -> npt.NDArray[np.float64]:
     """(count, 3) unit points on the upper (+Z) hemisphere along a spiral."""

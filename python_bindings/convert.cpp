@@ -448,16 +448,6 @@ const std::string kAxisList = [] {
   return list;
 }();
 
-Composition toComposition(const py::handle& v, const std::string& what) {
-  Composition out;
-  for (const auto& kv : asDict(v, what)) {
-    if (!py::isinstance<py::str>(kv.first)) throw InvalidInput(what + ": class paths must be strings");
-    const std::string path = toText(kv.first, what + " class path");
-    out.emplace_back(path, toFinite(kv.second, what + " weight of '" + path + "'"));
-  }
-  return out;
-}
-
 Tag toTag(const py::handle& v, const std::string& what) {
   const py::dict d = asDict(v, what);
   checkKeys(d, {"composition", "attraction", "neatness"}, what);
@@ -507,6 +497,16 @@ ClassParams toClassParams(const py::dict& d, const std::string& what) {
 }
 
 }  // namespace
+
+Composition toComposition(const py::handle& v, const std::string& what) {
+  Composition out;
+  for (const auto& kv : asDict(v, what)) {
+    if (!py::isinstance<py::str>(kv.first)) throw InvalidInput(what + ": class paths must be strings");
+    const std::string path = toText(kv.first, what + " class path");
+    out.emplace_back(path, toFinite(kv.second, what + " weight of '" + path + "'"));
+  }
+  return out;
+}
 
 Library toLibrary(const py::handle& value) {
   if (!py::isinstance<py::sequence>(value) || py::isinstance<py::str>(value))

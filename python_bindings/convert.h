@@ -55,6 +55,8 @@ void checkKeys(const py::dict& d, const std::set<std::string>& allowed, const st
 // A (minimum, maximum) of two whole numbers, the minimum >= lo and the maximum <= hi.
 std::pair<int, int> toRange(const py::handle& value, const std::string& what, int lo, int hi);
 
+// A tag's composition: a mapping of class path to finite weight.
+Composition toComposition(const py::handle& value, const std::string& what);
 // place_clutter's and analyse_scene's tags (None: no tags).
 TagSet toTags(const py::handle& value);
 // place_clutter's library: a sequence of node mappings, parents first.
@@ -84,5 +86,6 @@ void bindVisibility(py::module_& m);
 void bindAllocation(py::module_& m);
 void bindPlacement(py::module_& m);
 void bindDefaults(py::module_& m);
+void bindRules(py::module_& m);
 
 }  // namespace clutter::bindings

@@ -35,4 +35,5 @@ PYBIND11_MODULE(clutter_native, m) {
   clutter::bindings::bindAllocation(m);
   clutter::bindings::bindPlacement(m);
   clutter::bindings::bindDefaults(m);
+  clutter::bindings::bindRules(m);
 }

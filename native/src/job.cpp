@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <optional>
 #include <string>
 #include <vector>
@@ -206,9 +207,9 @@ std::string beyondCapacity(const std::string& amount, std::int64_t capacity) {
 // composition that fit under its clearance, which are all it is ever drawn.
 class RegionMaps {
  public:
+  // `maxPileHeight` in the scene's units bounds the piles on committed clutter (RegionMap).
   RegionMaps(const SceneAnalysis& analysis, const std::vector<SceneObject>& furniture, const Library& library,
-             const TagSet& tags, const JobSettings& settings, const ItemScale& scale, const PhysicsWorld& world,
-             const std::vector<std::pair<Body, SettleResult>>& fixed)
+             const TagSet& tags, const AnalysisSettings& settings, double maxPileHeight, const ItemScale& scale)
       : scale_(scale) {
     std::vector<Vec3> sizes;
     for (std::size_t n = 0; n < library.nodeCount(); ++n)
@@ -217,9 +218,8 @@ class RegionMaps {
     items_.resize(regions.size());
     maps_.resize(regions.size());
     // Rays where the analysis measured clearance; none where it was told not to.
-    const RayScene* rays = settings.analysis.clearanceRays > 0 ? analysis.rays.get() : nullptr;
+    const RayScene* rays = settings.clearanceRays > 0 ? analysis.rays.get() : nullptr;
     const double offset = rays ? 1e-5 * std::max(rays->bounds().diagonal(), 1e-9) : 0;
-    const double pile = settings.placement.maxPileHeight * settings.analysis.weighting.sceneScale;
     for (std::size_t r = 0; r < regions.size(); ++r) {
       const Region& region = regions[r].region;
       std::vector<int> all;
@@ -228,14 +228,13 @@ class RegionMaps {
       for (int item : all)
         if (scale.fitsUnder(item, regions[r].clearance)) items_[r].push_back(item);
     }
-    detail::parallelFor(regions.size(), settings.analysis.threads, [&](std::size_t r) {
+    detail::parallelFor(regions.size(), settings.threads, [&](std::size_t r) {
       const AnalysedRegion& a = regions[r];
       double margin = 0;  // the widest square roomFor looks for, which may hang over the edge
       for (int item : items_[r]) margin = std::max(margin, RegionMap::squareFor(scale.leastSize(item)));
       maps_[r].emplace(regionShape(a.region), a.region.bounds, regionMapCell(sizes, a.region.bounds), margin,
-                       a.clearance, pile, rays, offset);
+                       a.clearance, maxPileHeight, rays, offset);
     });
-    for (std::size_t id = 0; id < fixed.size(); ++id) commit(world, static_cast<int>(id), fixed[id].first.hull);
   }
 
   // What region r holds, of the items it may be drawn.
@@ -243,6 +242,13 @@ class RegionMaps {
     std::vector<Vec3> sizes;
     for (int item : items_[r]) sizes.push_back(scale_.leastSize(item));
     return maps_[r]->capacity(sizes);
+  }
+  // What each region holds, 0 where it has no weight: a count is capped at their sum.
+  std::vector<std::int64_t> capacities(const SceneAnalysis& analysis) const {
+    std::vector<std::int64_t> caps;
+    for (std::size_t r = 0; r < analysis.regions.size(); ++r)
+      caps.push_back(analysis.regions[r].score.weight > 0 ? capacity(r) : 0);
+    return caps;
   }
   bool roomFor(std::size_t r, int item) const { return maps_[r]->roomFor(scale_.leastSize(item)); }
   const RegionMap& map(std::size_t r) const { return *maps_[r]; }
@@ -271,6 +277,16 @@ class RegionMaps {
   std::vector<std::vector<int>> items_;
 };
 
+// The capacity analyseForClutter gives: the count a run with no fixed clutter is capped at.
+std::int64_t holdingCapacity(const SceneAnalysis& analysis, const std::vector<SceneObject>& furniture,
+                             const Library& library, const TagSet& tags, const AnalysisSettings& settings) {
+  const ItemScale scale{library, settings.weighting.sceneScale};
+  // With no clutter committed the pile height bounds nothing.
+  const RegionMaps maps(analysis, furniture, library, tags, settings, PlacementSettings{}.maxPileHeight, scale);
+  const std::vector<std::int64_t> caps = maps.capacities(analysis);
+  return std::accumulate(caps.begin(), caps.end(), std::int64_t{0});
+}
+
 // 5a: how much each kept region gets by weight: a count each, capped at what each region's map
 // says it holds (a capped region's excess goes to the others by weight), or with a volume, a
 // volume each.
@@ -281,12 +297,8 @@ void allocateAmounts(JobResult& result, const JobSettings& settings, const Regio
   if (weights.empty()) {
     result.warnings.push_back("no region can take clutter, so nothing was placed");
   } else if (settings.count) {
-    std::vector<std::int64_t> caps;
-    std::int64_t capacity = 0;
-    for (std::size_t r = 0; r < weights.size(); ++r) {
-      caps.push_back(weights[r] > 0 ? maps.capacity(r) : 0);
-      capacity += caps.back();
-    }
+    const std::vector<std::int64_t> caps = maps.capacities(result.analysis);
+    const std::int64_t capacity = std::accumulate(caps.begin(), caps.end(), std::int64_t{0});
     std::int64_t count = *settings.count;
     if (count > capacity) {
       result.warnings.push_back(beyondCapacity("count " + std::to_string(count), capacity));
@@ -679,7 +691,10 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
   physics.gridCell = neighbourhoodCell(library, scale);
   PhysicsWorld world(furniture, physics);
   for (const auto& [spawn, settled] : settings.fixed) world.commit(spawn, settled);
-  RegionMaps maps(result.analysis, furniture, library, tags, settings, scale, world, settings.fixed);
+  RegionMaps maps(result.analysis, furniture, library, tags, settings.analysis,
+                  settings.placement.maxPileHeight * sceneScale, scale);
+  for (std::size_t id = 0; id < settings.fixed.size(); ++id)
+    maps.commit(world, static_cast<int>(id), settings.fixed[id].first.hull);
   std::vector<std::int64_t> counts;
   std::vector<double> volumes;
   allocateAmounts(result, settings, maps, counts, volumes);
@@ -722,10 +737,14 @@ SceneAnalysis analyseForClutter(const std::vector<SceneObject>& objects, const T
                                 const AnalysisSettings& settings, std::vector<std::string>& warnings,
                                 Context* context) {
   settings.validate();
+  const auto analyse = [&](const std::vector<SceneObject>& notional, const AnalysisSettings& inNotional) {
+    SceneAnalysis analysis = analyseInNotionalUnits(notional, tags, library, inNotional, warnings, context);
+    if (library) analysis.capacity = holdingCapacity(analysis, notional, *library, tags, inNotional);
+    return analysis;
+  };
   const SceneUnits units(objects, settings.weighting.sceneScale);
-  if (units.identity()) return analyseInNotionalUnits(objects, tags, library, settings, warnings, context);
-  SceneAnalysis analysis =
-      analyseInNotionalUnits(units.toNotional(objects), tags, library, units.toNotional(settings), warnings, context);
+  if (units.identity()) return analyse(objects, settings);
+  SceneAnalysis analysis = analyse(units.toNotional(objects), units.toNotional(settings));
   units.toScene(analysis, objects);
   return analysis;
 }

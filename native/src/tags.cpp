@@ -11,7 +11,9 @@ namespace clutter {
 
 namespace {
 
-constexpr double kSumTolerance = 1e-9;
+// Weights summing to 1 within this are taken as they are: Blender's single-precision weights
+// sum to 1 only within about 1e-7, and the draw is proportional to them either way.
+constexpr double kSumTolerance = 1e-6;
 
 std::string number(double v) {
   std::ostringstream out;

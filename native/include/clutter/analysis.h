@@ -1,8 +1,10 @@
 #pragma once
 // Steps 1 to 4 of the data flow for a whole scene: regions per object, visibility and clearance
 // against every object, then weights and drops.
+#include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,6 +62,9 @@ struct SceneAnalysis {
                                          // converted back from notional units (scene_units.h)
   std::vector<Index> shells;             // objects recognised as room shells (shells.h), ascending
   double floorLevel = 0;                 // the shells' floor, else the scene's lowest point
+  // The most items of the library the kept regions hold side by side, the count placeClutter caps
+  // a run with no fixed clutter at; analyseForClutter (job.h) gives it with a library.
+  std::optional<std::int64_t> capacity;
 };
 
 // Regions of every object (welded, flood-filled), objects in parallel; result per object.

@@ -92,7 +92,8 @@ void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObjec
 // those that match nothing), and with a library the regions no item fits on. Both run in
 // notional units whatever scene_scale and wherever the scene lies (scene_units.h) and answer in
 // the scene's, so Find Regions shows the regions Augment places on. Where they converted, the
-// analysis's `rays` is null (SceneUnits::toScene).
+// analysis's `rays` is null (SceneUnits::toScene). With a library it has the capacity that
+// placeClutter caps a count at when nothing is fixed.
 SceneAnalysis analyseForClutter(const std::vector<SceneObject>& objects, const TagSet& tags, const Library* library,
                                 const AnalysisSettings& settings, std::vector<std::string>& warnings,
                                 Context* context = nullptr);
