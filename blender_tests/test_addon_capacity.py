@@ -8,6 +8,7 @@ bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
 from clutter_panel import asset_catalog, library_io, panels, pipeline  # noqa: E402
+from clutter_panel.properties import find_override  # noqa: E402
 from clutter_panel.core import capacity  # noqa: E402
 from test_addon_catalog import asset_library, use_catalog  # noqa: E402
 from test_addon_panel import draw_panel  # noqa: E402
@@ -51,10 +52,28 @@ def test_find_regions_shows_the_capacity_for_every_library_source(source, assets
     assert imported() is None
     assert bpy.ops.clutter.find_regions() == {"FINISHED"}
     assert props.capacity > 0, props.region_summary
-    assert props.region_summary.endswith(f"about {props.capacity} items fit side by side")
+    assert props.region_summary.endswith(f"at most {props.capacity} items fit side by side")
     assert imported() is not None
     job = helpers.run_job()
     assert job._created_library is None  # Augment measures the same import, and does not redo it
+    job.discard()
+
+
+def test_the_panels_capacity_is_the_count_augment_caps_at():
+    props = demo_untagged()
+    assert bpy.ops.clutter.find_regions() == {"FINISHED"}
+    kept = [r for r in props.regions if not r.dropped]
+    for r in kept[1:]:  # one region, and boxes only: a capacity small enough to place
+        find_override(bpy.data.objects[r.object_name], r.first_polygon, create=True).enabled = False
+    row = props.default_composition.add()
+    row.class_path, row.weight = "storage/boxes", 1.0
+    assert bpy.ops.clutter.find_regions() == {"FINISHED"}
+    assert 0 < props.capacity < 40, props.region_summary
+    props.count = props.capacity + 1
+    job = helpers.run_job()
+    assert job.error is None
+    assert any(f"count {props.count} is more than the regions can hold (at most {props.capacity} of" in w
+               for w in job.result.warnings), job.result.warnings
     job.discard()
 
 

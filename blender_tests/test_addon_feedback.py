@@ -118,18 +118,16 @@ def test_capacity_after_find_regions_and_before_a_run():
     helpers.build_demo(count=20)
     props = bpy.context.scene.clutter
     assert props.capacity == -1 and props.region_summary == ""
-    assert bpy.ops.clutter.find_regions() == {"FINISHED"}
-    tree, _ = pipeline.library_io.from_collection(props.library_collection)
-    prints = capacity.item_footprints(tree)
+    analysis, _ = pipeline.find_regions(bpy.context, build_preview=False)
     kept = [r.area for r in props.regions if not r.dropped]
-    assert props.capacity == int(sum(kept) / (sum(prints) / len(prints))) > 20
-    assert f"about {props.capacity} items fit side by side" in props.region_summary
+    assert props.capacity == analysis.capacity > 20  # the core's, which Augment caps the count at
+    assert f"at most {props.capacity} items fit side by side" in props.region_summary
     assert props.region_summary.startswith(f"{len(kept)} regions")
     # Asking for more than that warns before the run starts.
     props.count = props.capacity + 50
     op = helpers.modal_operator()
     op._warn_capacity(bpy.context)
-    assert any(kind == {"WARNING"} and f"about {props.capacity} side by side" in m for kind, m in op.reports)
+    assert any(kind == {"WARNING"} and f"at most {props.capacity} side by side" in m for kind, m in op.reports)
     op._steps.close()
     props.count = 10
     op.reports.clear()
@@ -137,18 +135,11 @@ def test_capacity_after_find_regions_and_before_a_run():
     assert op.reports == []
 
 
-def test_capacity_arithmetic():
-    from clutter_panel.core.library import ClassNode, ItemNode
-
-    assert capacity.footprint((0.02, 0.3, 0.2)) == pytest.approx(0.06)  # lying on its largest side
-    big = ClassNode("big", {"notional_scale": 2.0}, [], [ItemNode("a", (0.2, 0.2, 0.1), (0, 0, 0))])
-    tree = ClassNode("", {}, [big], [ItemNode("b", (0.1, 0.1, 0.1), (0, 0, 0))])
-    # notional_scale 2 halves each length: 0.1 x 0.1; scene scale 10 makes both ten times longer.
-    assert capacity.item_footprints(tree, 10.0) == pytest.approx([1.0, 1.0])
-    assert capacity.estimate([2.0, 3.0], [1.0, 1.0]) == 5
-    assert capacity.estimate([2.0], []) is None
+def test_capacity_words():
     assert capacity.shortfall(5, 5) is None and capacity.shortfall(6, None) is None
-    assert "about 5 side by side" in capacity.shortfall(6, 5)
+    assert capacity.shortfall(6, 5) == "6 items asked for, but the regions hold at most 5 side by side: " \
+        "5 are placed at most"
+    assert capacity.summary(2, 1, 1.5, 7) == "2 regions (1 dismissed), 1.50 m\u00b2: at most 7 items fit side by side"
 
 
 def test_the_progress_label_is_the_stage_and_its_percent():

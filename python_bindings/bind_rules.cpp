@@ -2,6 +2,11 @@
 // normalisation, and the derivation of one seed from another.
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cstdint>
+#include <string>
+
+#include "clutter/analysis.h"
 #include "clutter/errors.h"
 #include "clutter/random.h"
 #include "clutter/tags.h"
@@ -30,10 +35,15 @@ void bindRules(py::module_& m) {
       "a negative weight, an unknown class path or a composition that can draw nothing.");
   m.def(
       "derive_seed",
-      [](const py::object& seed, const py::object& key) { return deriveSeed(toSeed(seed), toSeed(key, "key")); },
+      [](const py::object& seed, const py::object& key) {
+        // Folded into the range the seed setting takes, so that a derived seed is one to run with.
+        const auto spec = std::find_if(analysisSchema().begin(), analysisSchema().end(),
+                                       [](const auto& s) { return std::string(s.name) == "seed"; });
+        return deriveSeed(toSeed(seed), toSeed(key, "key")) % (static_cast<std::uint64_t>(spec->max) + 1);
+      },
       py::arg("seed"), py::arg("key"),
-      "An independent seed in [0, 2**64) from a seed and a key, both in [0, 2**64): the core's\n"
-      "derivation of its own streams (splitmix64 mixing).");
+      "An independent seed, in the range the seed setting takes (settings_schema()), from a seed\n"
+      "and a key, both in [0, 2**64): the core's derivation of its own streams (splitmix64 mixing).");
 }
 
 }  // namespace clutter::bindings

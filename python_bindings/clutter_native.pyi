@@ -193,8 +193,8 @@ def normalise_composition(
     unknown class path or a composition that can draw nothing."""
 
 def derive_seed(seed: int, key: int) -> int:
-    """An independent seed in [0, 2**64) from a seed and a key, both in [0, 2**64): the core's
-    derivation of its own streams (splitmix64 mixing)."""
+    """An independent seed, in the range the seed setting takes (settings_schema()), from a seed
+    and a key, both in [0, 2**64): the core's derivation of its own streams (splitmix64 mixing)."""
 
 def hemisphere_spiral(count: int) -> npt.NDArray[np.float64]:
     """(count, 3) unit points on the upper (+Z) hemisphere along a spiral."""

@@ -258,7 +258,7 @@ def build_room(scene):
     return room, furniture
 
 
-def set_tag(tag, composition: Dict[str, float], attraction=1.0, neatness=1.0):
+def set_tag(tag, composition: Dict[str, float], attraction: float, neatness: float):
     tag.use = True
     tag.composition.clear()
     for path, w in composition.items():

@@ -153,9 +153,9 @@ def _parents(scene) -> Dict:
     return parent
 
 
-def _tag_dict(tag, where: str, known, warnings) -> Dict[str, Any]:
+def _tag_dict(tag, where: str, library, warnings) -> Dict[str, Any]:
     comp = core_tags.normalise_composition(
-        [(r.class_path, r.weight) for r in tag.composition], where, known, warnings)
+        [(r.class_path, r.weight) for r in tag.composition], where, library, warnings)
     return core_tags.make_tag(comp, tag.attraction, tag.neatness, where)
 
 
@@ -173,10 +173,11 @@ def tag_source(obj, scene, parents=None):
     return None, None
 
 
-def gather_tags(scene, props, furniture, known_classes=None, warnings=None) -> Dict[str, Any]:
-    """place_clutter's tags: the global default, each tagged furniture's tag, and region overrides."""
+def gather_tags(scene, props, furniture, library=None, warnings=None) -> Dict[str, Any]:
+    """place_clutter's tags: the global default, each tagged furniture's tag, and region overrides,
+    their compositions checked and normalised by the core against ``library`` when given."""
     parents = _parents(scene)
-    default = _tag_dict_from_rows(props.default_composition, "global composition", known_classes, warnings)
+    default = _tag_dict_from_rows(props.default_composition, "global composition", library, warnings)
     objects = {}
     regions = []
     made = {}  # by source: a collection's tag is checked, and warned about, once for all its objects
@@ -184,21 +185,21 @@ def gather_tags(scene, props, furniture, known_classes=None, warnings=None) -> D
         tag, where = tag_source(obj, scene, parents)
         if tag is not None:
             if where not in made:
-                made[where] = _tag_dict(tag, f"tag of {where}", known_classes, warnings)
+                made[where] = _tag_dict(tag, where, library, warnings)
             objects[obj.name] = made[where]
         for o in obj.clutter_regions:
             comp = None
             if o.use_composition and len(o.composition):
                 comp = core_tags.normalise_composition(
                     [(r.class_path, r.weight) for r in o.composition],
-                    f"override of region {core_tags.region_key(obj.name, o.polygon)}", known_classes, warnings)
+                    f"region override {core_tags.region_key(obj.name, o.polygon)}", library, warnings)
             regions.append(core_tags.make_override(obj.name, o.polygon, o.enabled, comp, o.weight_scale))
     return core_tags.make_tags(default, objects, regions)
 
 
-def _tag_dict_from_rows(rows, where, known, warnings):
-    comp = core_tags.normalise_composition([(r.class_path, r.weight) for r in rows], where, known, warnings)
-    return core_tags.make_tag(comp, 1.0, 1.0, where)
+def _tag_dict_from_rows(rows, where, library, warnings):
+    comp = core_tags.normalise_composition([(r.class_path, r.weight) for r in rows], where, library, warnings)
+    return core_tags.make_tag(comp, where=where)
 
 
 def export_scene(furniture, obstacles, depsgraph) -> List[dict]:
@@ -257,7 +258,7 @@ def write_item(p, coll, item_objects: Dict[str, Any], seed: int, index: int):
     obj["clutter_batch"] = int(p.batch)
     obj["clutter_fitness"] = float(p.fitness)
     obj["clutter_index"] = index
-    obj["clutter_seed"] = int(seed)
+    obj["clutter_seed"] = str(seed)  # Blender's integer properties hold 32 bits; a seed is 64
     coll.objects.link(obj)
     return obj
 
@@ -345,12 +346,11 @@ class AugmentJob:
             depsgraph = bpy.context.evaluated_depsgraph_get()
             tree, self.item_objects = library_io.from_collection(lib, depsgraph)
             self.library = library_to_native(tree)
-            known = tree.class_paths()
             furniture, obstacles = gather_furniture(self.scene, self.view_layer, self.props, lib)
             if not furniture:
                 raise ValueError("no furniture: no visible mesh outside the library and the output")
             self.furniture_names = [o.name for o in furniture]
-            self.tags = gather_tags(self.scene, self.props, furniture, known, self.warnings)
+            self.tags = gather_tags(self.scene, self.props, furniture, self.library, self.warnings)
             self.objects = export_scene(furniture, obstacles, depsgraph)
             out = output_collection(self.scene, self.props, create=False)
         needs = [("scenes", self.scene, "the scene")]
@@ -527,18 +527,17 @@ def _find_regions(context, props, build_preview, warnings):
     if not furniture:
         raise ValueError("no furniture: no visible mesh outside the library and the output")
     depsgraph = context.evaluated_depsgraph_get()
-    library = known = footprints = None
+    library = None
     if lib is not None:  # Augment drops the regions no item of the library fits on: so do these
         tree, _ = library_io.from_collection(lib, depsgraph)
         if tree.item_count():
-            library, known = library_to_native(tree), tree.class_paths()
-            footprints = core_capacity.item_footprints(tree, settings.scene_scale)
-    tags = gather_tags(scene, props, furniture, known, warnings)
+            library = library_to_native(tree)
+    tags = gather_tags(scene, props, furniture, library, warnings)
     exported = export_scene(furniture, obstacles, depsgraph)
     # With the tags the core weighs as Augment does: F_A, then region overrides.
     analysis = cn.analyse_scene(exported, tags=tags, library=library, **settings.analysis_kwargs())
     warnings += list(analysis.warnings)
-    return analysis, _show_regions(scene, props, settings, analysis, exported, footprints, build_preview)
+    return analysis, _show_regions(scene, props, settings, analysis, exported, build_preview)
 
 
 def show_regions(context, props, settings, analysis, exported, build_preview: bool = True):
@@ -546,10 +545,10 @@ def show_regions(context, props, settings, analysis, exported, build_preview: bo
     Augment result's: what Find Regions shows, without analysing again. ``exported`` are the
     objects it was made of, as export_scene gives them. Returns the preview object or None."""
     with scene_state.kept(context.scene, context.view_layer):
-        return _show_regions(context.scene, props, settings, analysis, exported, None, build_preview)
+        return _show_regions(context.scene, props, settings, analysis, exported, build_preview)
 
 
-def _show_regions(scene, props, settings, analysis, exported, footprints, build_preview):
+def _show_regions(scene, props, settings, analysis, exported, build_preview):
     props.regions.clear()
     rows = []
     obstacle_names = {o["name"] for o in exported if o["attraction"] == 0.0}  # as export_scene marks them
@@ -570,8 +569,7 @@ def _show_regions(scene, props, settings, analysis, exported, footprints, build_
         rows.append((r.object_name, int(r.first_polygon), list(r.polygons), row.weight, dropped))
     _number_levels(props.regions)
     props.region_index = 0
-    props.capacity = -1 if footprints is None else core_capacity.estimate(
-        [r.area for r in analysis.regions], footprints) or 0
+    props.capacity = -1 if analysis.capacity is None else analysis.capacity  # the count Augment caps at
     props.capacity_library = library_key(props)
     refresh_region_summary(props)
     return preview.build(scene, exported, rows, preview.LIFT * settings.scene_scale) if build_preview else None

@@ -127,7 +127,7 @@ def _redo(context, selected, props) -> RedoOutcome:
     if not furniture:
         raise ValueError("no furniture: no visible mesh outside the library and the output")
     warnings: List[str] = []
-    tags = pipeline.gather_tags(scene, props, furniture, tree.class_paths(), warnings)
+    tags = pipeline.gather_tags(scene, props, furniture, library, warnings)
     objects = pipeline.export_scene(furniture, obstacles, depsgraph)
     fixed = [{"item_path": o[pipeline.ITEM_PROP], "matrix": core_matrix(o, sources[o[pipeline.ITEM_PROP]])}
              for o in items if o not in chosen]
@@ -153,7 +153,8 @@ def _redo(context, selected, props) -> RedoOutcome:
             region = None
         # The regions of the call's own analysis (its seed draws the rays), so that every one but
         # this is switched off: with another seed's, a region kept only by this draw took items.
-        seed = (int(settings.seed) * 1_000_003 + count * 7_919 + g) % 2**31  # a seed the core takes (settings_schema)
+        # The seed is the core's stream for this group of this redo of the run's seed.
+        seed = cn.derive_seed(cn.derive_seed(settings.seed, count), g)
         analysis = cn.analyse_scene(objects, tags=tags, library=library, **dict(analysis_kwargs, seed=seed))
         regions = [r.id for r in analysis.regions]
         if region not in regions:

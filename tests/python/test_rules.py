@@ -57,9 +57,12 @@ def test_derive_seed_is_the_cores_splitmix_and_tells_streams_apart():
         z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & mask
         return z ^ (z >> 31)
 
+    top = next(s for s in cn.settings_schema() if s["name"] == "seed")["max"]
     for seed, key in ((0, 0), (3, 1), (2**64 - 1, 2**64 - 1), (12345, 7)):
-        assert cn.derive_seed(seed, key) == splitmix(seed, key)
+        assert cn.derive_seed(seed, key) == splitmix(seed, key) % (top + 1)
     assert len({cn.derive_seed(3, k) for k in range(100)}) == 100
+    # What it derives is a seed to run with.
+    cn.analyse_scene(shelf_scene(), seed=cn.derive_seed(2**64 - 1, 5), visibility_rays=8)
 
 
 def shelf_scene():

@@ -1,15 +1,16 @@
 """Furniture tags and region overrides, marshalled into place_clutter's ``tags``.
 
 A tag is ``{"composition": {class path: weight}, "attraction": F_A,
-"neatness": F_N}``. Compositions whose weights do not sum to 1 are
-normalised, with a warning; negative weights and unknown class paths are
-errors naming the tag.
+"neatness": F_N}``. The core checks and normalises compositions, with its
+warnings and errors naming the tag.
 """
 
 from __future__ import annotations
 
 import math
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
+
+from .. import native  # the compiled module's loader, bpy-free like this package
 
 REGION_KEY_SEP = ":"
 
@@ -32,41 +33,34 @@ def parse_region_key(key: str) -> Tuple[str, int]:
 def normalise_composition(
     rows: Iterable[Tuple[str, float]],
     where: str,
-    known_classes: Optional[Sequence[str]] = None,
+    library: Optional[Sequence[Mapping[str, Any]]] = None,
     warnings: Optional[List[str]] = None,
 ) -> Dict[str, float]:
-    """{class path: weight} summing to 1 (or {} for an empty composition).
+    """{class path: weight} of a composition's rows; rows with the same path add up.
 
-    Rows with the same path add up. Paths may be written with or without
-    leading/trailing slashes. An empty path means the whole library.
+    Paths may be written with or without leading/trailing slashes; an empty path means the whole
+    library. Given the library (as place_clutter takes it), the core checks the composition and
+    normalises it (clutter_native.normalise_composition, naming it ``where``), its warnings
+    appended to ``warnings``; without one the core does so when it places.
     """
     comp: Dict[str, float] = {}
     for path, weight in rows:
         path = str(path).strip().strip("/")
-        w = float(weight)
-        if not math.isfinite(w) or w < 0:
-            raise ValueError(f"{where}: weight of {path or '(whole library)'!r} must be >= 0, not {weight}")
-        if known_classes is not None and path and path not in known_classes:
-            raise ValueError(
-                f"{where}: class {path!r} is not in the library (classes: {', '.join(known_classes) or 'none'})"
-            )
-        comp[path] = comp.get(path, 0.0) + w
-    total = sum(comp.values())
-    if not comp:
-        return {}
-    if total <= 0:
-        raise ValueError(f"{where}: composition weights sum to 0")
-    if abs(total - 1.0) > 1e-6 and warnings is not None:
-        warnings.append(f"{where}: composition weights sum to {total:g}, normalised to 1")
-    # Always divide: Blender's single-precision weights sum to 1 only within ~1e-7.
-    comp = {k: v / total for k, v in comp.items()}
+        comp[path] = comp.get(path, 0.0) + float(weight)
+    if library is None or not comp:
+        return comp
+    comp, said = native.load().normalise_composition(comp, library, where)
+    if warnings is not None:
+        warnings += said
     return comp
 
 
-def make_tag(
-    composition: Mapping[str, float], attraction: float = 1.0, neatness: float = 1.0, where: str = "tag"
-) -> Dict[str, Any]:
-    a, n = float(attraction), float(neatness)
+def make_tag(composition: Mapping[str, float], attraction: Optional[float] = None,
+             neatness: Optional[float] = None, where: str = "tag") -> Dict[str, Any]:
+    """A tag; attraction and neatness not given are the core's defaults."""
+    defaults = native.load().defaults()["tag"]
+    a = float(defaults["attraction"] if attraction is None else attraction)
+    n = float(defaults["neatness"] if neatness is None else neatness)
     if not math.isfinite(a) or a < 0:
         raise ValueError(f"{where}: attraction F_A must be >= 0, not {attraction}")
     if not 0.0 <= n <= 1.0:
@@ -77,15 +71,17 @@ def make_tag(
 def make_override(
     object_name: str,
     first_polygon: int,
-    enabled: bool = True,
+    enabled: Optional[bool] = None,
     composition: Optional[Mapping[str, float]] = None,
-    weight_scale: float = 1.0,
+    weight_scale: Optional[float] = None,
 ) -> Dict[str, Any]:
+    """A region override; enabled and weight_scale not given are the core's defaults."""
+    defaults = native.load().defaults()["region_override"]
     out: Dict[str, Any] = {
         "object": object_name,
         "polygon": int(first_polygon),
-        "enabled": bool(enabled),
-        "weight_scale": float(weight_scale),
+        "enabled": bool(defaults["enabled"] if enabled is None else enabled),
+        "weight_scale": float(defaults["weight_scale"] if weight_scale is None else weight_scale),
     }
     if composition:
         out["composition"] = dict(composition)
@@ -104,7 +100,7 @@ def make_tags(
     }
 
 
-def tags_from_json(data: Mapping[str, Any], known_classes: Optional[Sequence[str]] = None,
+def tags_from_json(data: Mapping[str, Any], library: Optional[Sequence[Mapping[str, Any]]] = None,
                    warnings: Optional[List[str]] = None) -> Dict[str, Any]:
     """Tags from the CLI's --tags file.
 
@@ -129,8 +125,8 @@ def tags_from_json(data: Mapping[str, Any], known_classes: Optional[Sequence[str
         comp = raw.get("composition", {})
         if not isinstance(comp, Mapping):
             raise ValueError(f"{where}: composition must map class path -> weight")
-        comp = normalise_composition(comp.items(), where, known_classes, warnings)
-        return make_tag(comp, raw.get("attraction", 1.0), raw.get("neatness", 1.0), where)
+        comp = normalise_composition(comp.items(), where, library, warnings)
+        return make_tag(comp, raw.get("attraction"), raw.get("neatness"), where)
 
     out: Dict[str, Any] = {
         "default": tag(data.get("default", {}), "tags file: default"),
@@ -144,8 +140,8 @@ def tags_from_json(data: Mapping[str, Any], known_classes: Optional[Sequence[str
             raise ValueError(f"{where}: needs object and polygon")
         comp = r.get("composition")
         if comp is not None:
-            comp = normalise_composition(comp.items(), where, known_classes, warnings)
+            comp = normalise_composition(comp.items(), where, library, warnings)
         out["regions"].append(
-            make_override(r["object"], r["polygon"], r.get("enabled", True), comp, r.get("weight_scale", 1.0))
+            make_override(r["object"], r["polygon"], r.get("enabled"), comp, r.get("weight_scale"))
         )
     return out
