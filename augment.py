@@ -146,23 +146,19 @@ class _Outputs:
                 pass
 
 
-def _apply_tags(scene, props, tags):
-    """Write a --tags file's tags into the scene's own tag properties (so the saved file keeps them)."""
-    from clutter_panel import demo
-
+def _apply_tags(tags):
+    """Write a --tags file's collection, object and region tags onto those blocks (so the saved file
+    keeps them); its default composition goes into the run instead (see _configure)."""
     import bpy
 
-    props.default_composition.clear()
-    for path, w in tags["default"]["composition"].items():
-        row = props.default_composition.add()
-        row.class_path, row.weight = path, w
+    from clutter_panel.properties import find_override, set_tag
+
     for kind, table in (("collections", bpy.data.collections), ("objects", bpy.data.objects)):
         for name, tag in tags[kind].items():
             block = table.get(name)
             if block is None:
                 raise ValueError(f"--tags: {kind[:-1]} {name!r} is not in the scene")
-            demo.set_tag(block.clutter_tag, tag["composition"], tag["attraction"], tag["neatness"])
-    from clutter_panel.properties import find_override
+            set_tag(block.clutter_tag, tag["composition"], tag["attraction"], tag["neatness"])
     for r in tags["regions"]:
         obj = bpy.data.objects.get(r["object"])
         if obj is None:
@@ -217,18 +213,18 @@ def main(argv):
 
 
 def _run(args, input_path, interrupt, outputs):
-    scene, props, built = _configure(args, input_path)
+    scene, run, built = _configure(args, input_path)
     t0 = time.perf_counter()
-    picture = _pictures(args, scene, props, outputs, interrupt)
-    job = _augment(args, scene, props, interrupt, picture)
+    picture = _pictures(args, scene, run, outputs, interrupt)
+    job = _augment(args, scene, run, interrupt, picture)
     return _write_results(args, input_path, scene, job, built, t0, outputs, interrupt, picture)
 
 
-def _pictures(args, scene, props, outputs, interrupt):
+def _pictures(args, scene, run, outputs, interrupt):
     """picture(kind, show_clutter, show_regions) renders --render's picture of that kind."""
     import bpy
 
-    from clutter_panel import pipeline, render
+    from clutter_panel import gathering, render
 
     from clutter_panel.core import cli
 
@@ -236,16 +232,19 @@ def _pictures(args, scene, props, outputs, interrupt):
     engine = {"cycles": "CYCLES", "eevee": "BLENDER_EEVEE"}.get(args.engine, "BLENDER_WORKBENCH")
 
     def picture(kind, show_clutter, show_regions):
-        furniture, _ = pipeline.gather_furniture(scene, bpy.context.view_layer, props)
-        render.render_still(scene, outputs[paths[kind]], furniture, args.resolution, engine, show_clutter,
-                            show_regions)
+        furniture, _ = gathering.gather_furniture(scene, bpy.context.view_layer, run)
+        render.render_still(scene, outputs[paths[kind]], furniture, run.output_collection, args.resolution, engine,
+                            show_clutter, show_regions)
         interrupt.check()
 
     return picture
 
 
 def _configure(args, input_path):
-    """The scene to augment, set up as the options say: returns (scene, props, the demo built or None)."""
+    """The scene to augment and the run the options describe: returns (scene, run, the demo built or
+    None). What the options leave out is the scene's own choice (its panel's, read, never written)."""
+    import dataclasses
+
     import bpy
 
     from clutter_panel.core import cli
@@ -258,6 +257,7 @@ def _configure(args, input_path):
         clutter_panel.register()
     from clutter_panel import demo, native
     from clutter_panel.core import tags as core_tags
+    from clutter_panel.run import CompositionRow, Run
 
     try:
         native.load()
@@ -265,51 +265,51 @@ def _configure(args, input_path):
         _fail(str(exc), 1)
 
     scene = bpy.context.scene
-    props = scene.clutter
     built = None
     if not input_path:
         built = demo.build(scene, with_library=not args.library)
-    props.from_settings(args.settings)  # after the demo, whose own settings the options override
+    chosen = {"settings": args.settings}  # the demo's own settings too are the options'
     # Library: a folder on disk, else a collection of that name.
     if args.library:
         if os.path.isdir(args.library):
-            props.library_source, props.library_folder = "FOLDER", os.path.abspath(args.library)
+            chosen.update(library_source="FOLDER", library_folder=os.path.abspath(args.library))
         elif args.library in bpy.data.collections:
-            props.library_source = "COLLECTION"
-            props.library_collection = bpy.data.collections[args.library]
+            chosen.update(library_source="COLLECTION", library_collection=bpy.data.collections[args.library])
         else:
             _fail(f"--library {args.library!r} is neither a folder nor a collection in the scene", cli.EXIT_USAGE)
     if args.furniture:
         coll = bpy.data.collections.get(args.furniture)
         if coll is None:
             _fail(f"--furniture: no collection named {args.furniture!r}", cli.EXIT_USAGE)
-        props.furniture_collection = coll
+        chosen["furniture_collection"] = coll
     elif built is None:
-        props.furniture_collection = None
+        chosen["furniture_collection"] = None
     out_coll = bpy.data.collections.get(args.output_collection)
     if out_coll is None:
         out_coll = bpy.data.collections.new(args.output_collection)
         scene.collection.children.link(out_coll)
-    props.output_collection = out_coll
+    chosen["output_collection"] = out_coll
     if args.tags:
         try:
             with open(args.tags, "r", encoding="utf-8") as fh:
                 data = json.load(fh)
             tags = core_tags.tags_from_json(data)
-            _apply_tags(scene, props, tags)
+            _apply_tags(tags)
         except (ValueError, OSError) as exc:  # json.JSONDecodeError is a ValueError
             _fail(f"--tags {args.tags}: {exc}", cli.EXIT_USAGE)
-    return scene, props, built
+        chosen["default_composition"] = tuple(CompositionRow(path, w)
+                                              for path, w in tags["default"]["composition"].items())
+    return scene, dataclasses.replace(Run.from_props(scene.clutter), **chosen), built
 
 
-def _augment(args, scene, props, interrupt, picture):
+def _augment(args, scene, run, interrupt, picture):
     """Runs Augment (and the before and regions renders); returns the finished job."""
     import bpy
 
-    from clutter_panel import pipeline
+    from clutter_panel import augment_job, regions
 
     try:
-        job = pipeline.AugmentJob(bpy.context, props)
+        job = augment_job.AugmentJob(bpy.context, run)
         interrupt.job = job
         steps = job.prepare_steps()
         try:
@@ -340,7 +340,8 @@ def _augment(args, scene, props, interrupt, picture):
         # picture's colours (taken now with the clutter hidden, so it is what the scene was before).
         analysis = job.result.analysis
         print(f"Clutter: {len(analysis.regions)} regions kept, {len(analysis.dropped)} dismissed")
-        pipeline.show_regions(bpy.context, props, job.settings, analysis, job.objects, build_preview=bool(args.render))
+        regions.show_regions(bpy.context, scene.clutter, job.record.settings, analysis, job.objects,
+                             build_preview=bool(args.render))
         if args.render:
             picture("before", show_clutter=False, show_regions=False)
             picture("regions", show_clutter=False, show_regions=True)
@@ -356,7 +357,7 @@ def _write_results(args, input_path, scene, job, built, t0, outputs, interrupt, 
     names, then renamed into place together; returns 0."""
     import bpy
 
-    from clutter_panel import pipeline
+    from clutter_panel import gathering
 
     from clutter_panel.core import cli
 
@@ -382,7 +383,7 @@ def _write_results(args, input_path, scene, job, built, t0, outputs, interrupt, 
         interrupt.check()  # Cycles' engine swallows a Ctrl-C during the instance pass
     if args.pack_textures:
         from clutter_panel import library_io
-        library, _ = pipeline.library_collection(job.props, create=False)
+        library, _ = gathering.library_collection(job.record, create=False)
         if library is not None:
             library_io.pack_images(library)
     try:

@@ -5,9 +5,9 @@
 
 It builds the shared room of blender_tests/room.py (the 5 x 5 x 2.7 m shell and its seven pieces of
 ../shared/assets furniture) and the whole clutter library (42 models in 13 classes), as
-bench/room_bench.py does, and runs the add-on's Augment job (pipeline.AugmentJob, the operator's
+bench/room_bench.py does, and runs the add-on's Augment job (augment_job.AugmentJob, the operator's
 job) with default settings, ``--count`` items, at each neatness and seed. A neatness F_N is set by
-giving every furniture object (every object pipeline.gather_furniture returns: the furniture's
+giving every furniture object (every object gathering.gather_furniture returns: the furniture's
 meshes, their drawers and the room shell) an object tag (``Object.clutter_tag``) with that
 neatness, attraction 1 and an empty composition (the whole library, as the untagged default
 has); there is no global neatness. The core turns it into each batch's GA budget through
@@ -74,7 +74,7 @@ sys.dont_write_bytecode = True
 
 import helpers  # noqa: E402
 import room  # noqa: E402
-from clutter_panel import pipeline  # noqa: E402
+from clutter_panel import gathering  # noqa: E402
 
 SQUARE_DEG = 5.0     # squared to an edge: within this of parallel or perpendicular
 PILE_GAP = 0.002     # a bottom within this of another item's top
@@ -325,7 +325,7 @@ def main():
     props.library_source = "COLLECTION"
     props.library_collection = lib
     props.furniture_collection = None
-    furniture, _ = pipeline.gather_furniture(bpy.context.scene, bpy.context.view_layer, props, lib)
+    furniture, _ = gathering.gather_furniture(bpy.context.scene, bpy.context.view_layer, props, lib)
     before = os.path.join(tmp, "before.blend")
     if args.judge:
         room.save_copy(before)

@@ -16,7 +16,7 @@ from mathutils import Vector
 from mathutils.bvhtree import BVHTree
 
 import clutter_panel
-from clutter_panel import demo, operators, pipeline, scene_io
+from clutter_panel import augment_job, demo, operators, scene_io, writing
 
 TOL = 0.002  # 2 mm
 
@@ -86,7 +86,7 @@ def build_demo(count=24, **settings):
 def run_job(context=None, cancel_after=None):
     """Run an AugmentJob to the end on this thread (as the modal operator does, minus the timer)."""
     context = context or bpy.context
-    job = pipeline.AugmentJob(context)
+    job = augment_job.AugmentJob(context)
     try:
         job.prepare()
     except BaseException:
@@ -102,7 +102,7 @@ def run_job(context=None, cancel_after=None):
 
 def clutter_objects(scene=None):
     scene = scene or bpy.context.scene
-    return sorted((o for o in scene.objects if pipeline.ITEM_PROP in o.keys()), key=lambda o: o.name)
+    return sorted((o for o in scene.objects if writing.ITEM_PROP in o.keys()), key=lambda o: o.name)
 
 
 def world_mesh(obj, depsgraph=None, shrink=0.0):
@@ -263,6 +263,6 @@ def modal_operator():
     for name in ("_prepare_some", "_close_steps", "_lost", "_props", "_end", "_finish", "modal", "_modal", "cancel",
                  "_warn_capacity"):
         setattr(op, name, types.MethodType(getattr(operators.CLUTTER_OT_augment, name), op))
-    op._job = pipeline.AugmentJob(bpy.context)
+    op._job = augment_job.AugmentJob(bpy.context)
     op._steps = op._job.prepare_steps()
     return op

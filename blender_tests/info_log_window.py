@@ -47,7 +47,7 @@ def setup():
 
 def dump():
     """Every report of the Info log, one a line, through the clipboard."""
-    from clutter_panel import pipeline
+    from clutter_panel import writing
 
     win = bpy.context.window_manager.windows[0]
     area = min(win.screen.areas, key=lambda a: a.width * a.height)
@@ -59,7 +59,7 @@ def dump():
         bpy.ops.info.select_all(action="SELECT")
         bpy.ops.info.report_copy()
     props = win.scene.clutter
-    clutter = sum(1 for o in win.scene.objects if pipeline.ITEM_PROP in o.keys())
+    clutter = sum(1 for o in win.scene.objects if writing.ITEM_PROP in o.keys())
     return {"lines": bpy.context.window_manager.clipboard.splitlines(), "summary": props.last_summary,
             "regions": len(props.regions), "clutter": clutter}
 

@@ -41,7 +41,7 @@ ASSETS = os.path.normpath(os.path.join(REPO, "..", "shared", "assets", "base_mes
 
 ROOM_SIZE = (5.0, 5.0, 2.7)  # x, y, z in metres; the floor spans [-2.5, 2.5]^2 at z = 0
 WALL_GAP = 0.01              # furniture stands this far from the wall it backs onto
-# The add-on orders furniture by object name (pipeline.gather_furniture), and each object's index
+# The add-on orders furniture by object name (gathering.gather_furniture), and each object's index
 # seeds its regions' random streams. Named to sort after every furniture object, the room leaves
 # those indices, and so every verdict, the same when it is deleted (test_room_regions checks that).
 ROOM_NAME = "walls"

@@ -7,7 +7,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
-from clutter_panel import asset_catalog, library_io, panels, pipeline  # noqa: E402
+from clutter_panel import asset_catalog, library_io, panels, regions  # noqa: E402
 from clutter_panel.properties import find_override  # noqa: E402
 from clutter_panel.core import capacity  # noqa: E402
 from test_addon_catalog import asset_library, use_catalog  # noqa: E402
@@ -89,7 +89,7 @@ def test_a_new_library_drops_the_old_estimate():
     assert props.capacity == -1
     assert props.region_summary == (capacity.summary(len(kept), len(props.regions) - len(kept),
                                                      sum(r.area for r in kept), None) + capacity.LIBRARY_CHANGED)
-    assert pipeline.known_capacity(props) is None
+    assert regions.known_capacity(props) is None
 
 
 def test_warnings_stay_in_the_panel_until_the_next_run():

@@ -11,7 +11,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
-from clutter_panel import asset_catalog, library_io, pipeline, properties, scene_state  # noqa: E402
+from clutter_panel import asset_catalog, gathering, library_io, properties, scene_state, writing  # noqa: E402
 from clutter_panel.core import catalogs  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("addon_enabled")
@@ -82,10 +82,10 @@ def test_a_catalog_and_its_sub_catalogs_are_the_library(tmp_path):
     tree, objects = library_io.from_collection(root)
     assert sorted(objects) == ["crate", "kitchen/tin", "stationery/books/atlas", "stationery/books/novel"]
     assert all(o.asset_data is None for o in objects.values())  # no new assets in this file
-    assert {o[pipeline.ITEM_PROP] for o in made} <= set(objects) and len(made) >= 10
-    assert len({o[pipeline.ITEM_PROP].split("/")[0] for o in made}) >= 2
-    assert pipeline.internal_collection(root) == "an imported asset catalog"
-    furniture, _ = pipeline.gather_furniture(bpy.context.scene, bpy.context.view_layer, props)
+    assert {o[writing.ITEM_PROP] for o in made} <= set(objects) and len(made) >= 10
+    assert len({o[writing.ITEM_PROP].split("/")[0] for o in made}) >= 2
+    assert gathering.internal_collection(root) == "an imported asset catalog"
+    furniture, _ = gathering.gather_furniture(bpy.context.scene, bpy.context.view_layer, props)
     assert not set(furniture) & set(root.all_objects)
     assert scene_state.settings_hash() == settings
     # A second run reuses the import.
@@ -98,10 +98,10 @@ def test_a_sub_catalog_alone_and_the_whole_library(tmp_path):
     lib = asset_library(tmp_path)
     helpers.build_demo(count=5)
     props = use_catalog(lib, "Clutter/stationery")
-    coll, _ = pipeline.library_collection(props)
+    coll, _ = gathering.library_collection(props)
     assert sorted(library_io.from_collection(coll)[1]) == ["books/atlas", "books/novel"]
     props.asset_catalog = ""
-    coll, _ = pipeline.library_collection(props)
+    coll, _ = gathering.library_collection(props)
     assert sorted(library_io.from_collection(coll)[1]) == [
         "Clutter/crate", "Clutter/kitchen/tin", "Clutter/stationery/books/atlas", "Clutter/stationery/books/novel",
         "Props/lamp"]
@@ -118,7 +118,7 @@ def test_a_missing_catalog_file_or_catalog_is_refused_and_leaves_nothing(tmp_pat
     props = use_catalog(lib, "Nothing" if "catalog 'Nothing'" in match else "Clutter")
     before = helpers.scene_hash()
     with pytest.raises(ValueError, match=match):
-        pipeline.library_collection(props)
+        gathering.library_collection(props)
     assert helpers.scene_hash() == before
 
 
@@ -130,7 +130,7 @@ def test_a_catalog_with_no_object_asset_is_refused(tmp_path):
     props = use_catalog(lib, "Empty")
     before = helpers.scene_hash()
     with pytest.raises(ValueError, match="catalog Empty of .* holds no object asset"):
-        pipeline.library_collection(props)
+        gathering.library_collection(props)
     assert helpers.scene_hash() == before
 
 
@@ -141,7 +141,7 @@ def test_this_files_own_assets_with_the_catalogs_of_the_library_it_is_saved_in(t
         coll.clutter_tag.use = False
     props = use_catalog("", "Clutter/stationery")
     with pytest.raises(ValueError, match="this file is not saved"):
-        pipeline.library_collection(props)
+        gathering.library_collection(props)
     # This file's own assets: two books in Clutter/stationery/books, a lamp elsewhere.
     own = {}
     for name, catalog, size in (("diary", "Clutter/stationery/books", (0.12, 0.18, 0.025)),
@@ -157,7 +157,7 @@ def test_this_files_own_assets_with_the_catalogs_of_the_library_it_is_saved_in(t
     settings = scene_state.settings_hash()
     job = helpers.run_job()
     made = job.finish()
-    assert {o[pipeline.ITEM_PROP] for o in made} <= {"books/diary", "books/ledger"} and len(made) >= 3
+    assert {o[writing.ITEM_PROP] for o in made} <= {"books/diary", "books/ledger"} and len(made) >= 3
     assert scene_state.settings_hash() == settings
     root = asset_catalog.find_imported("", "Clutter/stationery")
     assert root is not None and root.get(asset_catalog.LINKED_PROP)

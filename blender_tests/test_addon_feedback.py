@@ -10,7 +10,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
-from clutter_panel import operators, pipeline  # noqa: E402
+from clutter_panel import augment_job, operators, regions  # noqa: E402
 from clutter_panel.core import capacity  # noqa: E402
 from test_library_io import real_library_folder  # noqa: E402
 
@@ -60,7 +60,7 @@ def test_progress_is_monotonic_and_smooth_with_a_folder_import(assets_dir, tmp_p
     assert importing and importing[-1] == "Importing 5 of 5 files"
     assert any(s.startswith("Placing clutter") for s in statuses)
     # The import has its share, then placement takes over from it.
-    assert pipeline.AugmentJob.IMPORT_SHARE in [round(p, 6) for p in seen]
+    assert augment_job.AugmentJob.IMPORT_SHARE in [round(p, 6) for p in seen]
 
 
 def test_progress_is_per_item_in_placement():
@@ -118,7 +118,7 @@ def test_capacity_after_find_regions_and_before_a_run():
     helpers.build_demo(count=20)
     props = bpy.context.scene.clutter
     assert props.capacity == -1 and props.region_summary == ""
-    analysis, _ = pipeline.find_regions(bpy.context, build_preview=False)
+    analysis, _ = regions.find_regions(bpy.context, build_preview=False)
     kept = [r.area for r in props.regions if not r.dropped]
     assert props.capacity == analysis.capacity > 20  # the core's, which Augment caps the count at
     assert f"at most {props.capacity} items fit side by side" in props.region_summary

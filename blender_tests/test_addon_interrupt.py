@@ -10,7 +10,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
-from clutter_panel import operators, pipeline  # noqa: E402
+from clutter_panel import augment_job, operators  # noqa: E402
 from test_library_io import real_library_folder  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("addon_enabled")
@@ -124,28 +124,28 @@ def test_what_the_result_needs_is_looked_up_a_few_times_a_second(monkeypatch):
     every LOST_EVERY seconds of it, and a deletion is still found: at the next look, or at once
     when the run ends."""
     helpers.build_demo(count=400)  # seconds of work, so the ticks below find it running
-    now, looks, real = [100.0], [], pipeline._pointers_by_name
-    monkeypatch.setattr(pipeline, "_clock", lambda: now[0])
-    monkeypatch.setattr(pipeline, "_pointers_by_name", lambda table: looks.append(table) or real(table))
+    now, looks, real = [100.0], [], augment_job._pointers_by_name
+    monkeypatch.setattr(augment_job, "_clock", lambda: now[0])
+    monkeypatch.setattr(augment_job, "_pointers_by_name", lambda table: looks.append(table) or real(table))
     op = started()
     while op._job.importing or not op._job._needs:
         op.modal(bpy.context, helpers.TIMER)
-    now[0] += pipeline.LOST_EVERY
+    now[0] += augment_job.LOST_EVERY
     assert op.modal(bpy.context, helpers.TIMER) == {"RUNNING_MODAL"} and looks
     del looks[:]
     for _ in range(5):  # within LOST_EVERY: no look
-        now[0] += pipeline.LOST_EVERY / 10
+        now[0] += augment_job.LOST_EVERY / 10
         assert op.modal(bpy.context, helpers.TIMER) == {"RUNNING_MODAL"} or op._job.done
     assert looks == []
     bpy.data.objects.remove(bpy.data.objects["desk"])
-    now[0] += pipeline.LOST_EVERY
+    now[0] += augment_job.LOST_EVERY
     assert run_out(op) == {"CANCELLED"} and looks
     assert bpy.context.scene.clutter.last_summary.startswith("Cancelled: the furniture 'desk' was deleted")
 
 
 def test_a_deletion_the_ticks_have_not_looked_for_is_found_when_the_run_ends(monkeypatch):
     helpers.build_demo(count=12)
-    monkeypatch.setattr(pipeline, "LOST_EVERY", 1e9)  # the ticks look once, then never again
+    monkeypatch.setattr(augment_job, "LOST_EVERY", 1e9)  # the ticks look once, then never again
     op = started()
     while op._job.importing or not op._job._needs:
         op.modal(bpy.context, helpers.TIMER)
@@ -159,7 +159,7 @@ def test_a_look_is_one_pass_over_a_big_scene():
     """4000 furniture objects among 8000: a look took a walk of the table per name (about 0.5 s
     at 20 looks a second); it is one pass per table now."""
     helpers.build_demo(count=6)
-    job = pipeline.AugmentJob(bpy.context)
+    job = augment_job.AugmentJob(bpy.context)
     mesh = bpy.data.meshes.new("m")
     blocks = [bpy.data.objects.new(f"furniture_{i:05d}", mesh) for i in range(8000)]
     job._needs = [("objects", b.name, b.as_pointer(), f"the furniture {b.name!r}") for b in blocks[::2]]

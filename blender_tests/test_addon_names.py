@@ -9,7 +9,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
-from clutter_panel import asset_catalog, library_io, pipeline, properties  # noqa: E402
+from clutter_panel import asset_catalog, gathering, library_io, properties  # noqa: E402
 from clutter_panel.core import reasons  # noqa: E402
 from test_addon_catalog import asset_library  # noqa: E402
 from test_library_io import real_library_folder  # noqa: E402
@@ -40,7 +40,7 @@ def test_imports_leave_plain_collection_names_to_the_user(assets_dir, tmp_path):
         assert bpy.data.collections.new(name).name == name  # not "stationery.001"
     props = bpy.context.scene.clutter
     props.library_source, props.library_folder = "FOLDER", str(tmp_path / "real_lib")
-    assert "stationery/books" in pipeline.library_class_paths(props)  # the classes keep their names
+    assert "stationery/books" in gathering.library_class_paths(props)  # the classes keep their names
 
 
 def test_whole_library_is_a_choice_and_nothing_reads_blank(capfd):

@@ -190,9 +190,9 @@ def test_class_paths_are_picked_from_the_library():
     helpers.build_demo(count=5)
     props = bpy.context.scene.clutter
     row = props.default_composition.add()
-    from clutter_panel import pipeline, properties
+    from clutter_panel import gathering, properties
 
-    paths = pipeline.library_class_paths(props)
+    paths = gathering.library_class_paths(props)
     assert "stationery/books" in paths and "" not in paths
     choices = properties._class_path_items(row, bpy.context)
     assert [c[0] for c in choices] == [properties.WHOLE] + paths

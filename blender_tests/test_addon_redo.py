@@ -10,7 +10,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
-from clutter_panel import panels, pipeline, redo, scene_state  # noqa: E402
+from clutter_panel import panels, redo, scene_state, writing  # noqa: E402
 from test_addon_panel import draw_panel  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("addon_enabled")
@@ -42,7 +42,7 @@ def test_redo_of_selected_items_leaves_the_others_bit_identical():
     chosen = free_standing(items)[:3]
     assert len(chosen) == 3
     others = {o.name: matrix_bytes(o) for o in items if o not in chosen}
-    before = {(o[pipeline.ITEM_PROP], o["clutter_region"]) for o in chosen}
+    before = {(o[writing.ITEM_PROP], o["clutter_region"]) for o in chosen}
     old = {o.name: matrix_bytes(o) for o in chosen}
     select_only(chosen)
     settings = scene_state.settings_hash()
@@ -52,7 +52,7 @@ def test_redo_of_selected_items_leaves_the_others_bit_identical():
     new = [o for o in after if o.name not in others]
     assert len(new) == 3, bpy.context.scene.clutter.last_summary
     # Their own items on their own regions, somewhere new.
-    assert {(o[pipeline.ITEM_PROP], o["clutter_region"]) for o in new} == before
+    assert {(o[writing.ITEM_PROP], o["clutter_region"]) for o in new} == before
     assert all(old.get(o.name) != matrix_bytes(o) for o in new)
     furniture = list(parts["furniture"].all_objects)
     assert helpers.overlaps(new, furniture + [o for o in after if o not in new]) == []

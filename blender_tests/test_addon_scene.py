@@ -10,7 +10,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
-from clutter_panel import library_io, operators, pipeline, preview, scene_state  # noqa: E402
+from clutter_panel import gathering, library_io, operators, preview, scene_state, writing  # noqa: E402
 from clutter_panel import properties  # noqa: E402
 from test_library_io import real_library_folder  # noqa: E402
 
@@ -126,13 +126,13 @@ def test_preview_is_not_rendered_not_picked_not_gathered():
     for name in ("library_collection", "furniture_collection", "output_collection"):
         assert not picker_offers(name, coll), name
         assert picker_offers(name, bpy.data.collections["Furniture"]), name
-    furniture, obstacles = pipeline.gather_furniture(scene, bpy.context.view_layer, props)
+    furniture, obstacles = gathering.gather_furniture(scene, bpy.context.view_layer, props)
     assert obj not in furniture and obj not in obstacles
     # Not in a library either, even when the user puts it under their library collection.
     props.library_collection.children.link(coll)
     tree, objects = library_io.from_collection(props.library_collection)
     assert preview.COLLECTION_NAME not in tree.class_paths() and obj not in objects.values()
-    assert preview.COLLECTION_NAME not in pipeline.library_class_paths(props)
+    assert preview.COLLECTION_NAME not in gathering.library_class_paths(props)
     props.library_collection.children.unlink(coll)
     # Augment leaves the preview in place, still out of renders; the CLI's regions picture shows it.
     op_run("augment")
@@ -146,7 +146,7 @@ def test_preview_is_not_rendered_not_picked_not_gathered():
 def test_pickers_leave_out_generated_and_imported_collections(assets_dir, tmp_path):
     user_scene()
     op_run("augment")
-    out = pipeline.output_collection(bpy.context.scene, bpy.context.scene.clutter, create=False)
+    out = writing.output_collection(bpy.context.scene, bpy.context.scene.clutter, create=False)
     assert not picker_offers("furniture_collection", out)
     assert not picker_offers("library_collection", out)
     lib = library_io.import_folder(str(real_library_folder(assets_dir, tmp_path)))

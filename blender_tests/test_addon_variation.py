@@ -12,7 +12,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
-from clutter_panel import library_io, panels, pipeline  # noqa: E402
+from clutter_panel import gathering, library_io, panels, writing  # noqa: E402
 from clutter_panel.core import library as core_library  # noqa: E402
 from test_addon_panel import draw_panel  # noqa: E402
 
@@ -45,7 +45,7 @@ def in_range(yaw, lo, hi, slack):
 
 def demo_with_book_variation(count=30):
     parts = helpers.build_demo(count=count, seed=2)
-    books = pipeline.class_collection(bpy.context.scene.clutter, BOOKS)
+    books = gathering.class_collection(bpy.context.scene.clutter, BOOKS)
     books["scale_range"] = list(SCALE)
     books["yaw_range"] = list(YAW)
     return parts
@@ -55,9 +55,9 @@ def test_scale_and_yaw_stay_within_the_class_ranges_and_placements_stay_plausibl
     parts = demo_with_book_variation()
     job = helpers.run_job()
     made = job.finish()
-    books = [o for o in made if o[pipeline.ITEM_PROP].startswith(BOOKS + "/")]
-    others = [o for o in made if not o[pipeline.ITEM_PROP].startswith(BOOKS + "/")]
-    assert len(books) >= 4 and others, [o[pipeline.ITEM_PROP] for o in made]
+    books = [o for o in made if o[writing.ITEM_PROP].startswith(BOOKS + "/")]
+    others = [o for o in made if not o[writing.ITEM_PROP].startswith(BOOKS + "/")]
+    assert len(books) >= 4 and others, [o[writing.ITEM_PROP] for o in made]
     scales, yaws = zip(*(placed_scale_and_yaw(o) for o in books))
     assert all(SCALE[0] - 1e-6 <= s <= SCALE[1] + 1e-6 for s in scales), scales
     assert max(scales) - min(scales) > 0.02, scales  # drawn, not one factor for all
@@ -110,7 +110,7 @@ def test_clutter_json_ranges_reach_the_core_and_children_inherit_them(tmp_path):
 ])
 def test_a_bad_range_is_refused_naming_the_class_and_the_field(key, value, message):
     helpers.build_demo(count=5)
-    pipeline.class_collection(bpy.context.scene.clutter, BOOKS)[key] = value
+    gathering.class_collection(bpy.context.scene.clutter, BOOKS)[key] = value
     with pytest.raises(ValueError, match=f"Collection 'books'.*{key}.*{message}".replace("[", r"\[")):
         helpers.run_job()
 
@@ -119,7 +119,7 @@ def test_the_variation_panel_adds_and_removes_a_class_range():
     helpers.build_demo(count=5)
     props = bpy.context.scene.clutter
     props.variation_class = BOOKS
-    books = pipeline.class_collection(props, BOOKS)
+    books = gathering.class_collection(props, BOOKS)
     log = draw_panel(panels.CLUTTER_PT_variation)
     adds = [e for e in log if e[0] == "operator" and e[1] == "clutter.variation_set"]
     assert [e[2] for e in adds] == ["Vary Scale", "Vary Yaw (°)"]

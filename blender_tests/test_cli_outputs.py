@@ -4,6 +4,7 @@ written fails the run before the analysis and leaves nothing, outputs that name 
 refused, a folder library's textures are linked, not packed, unless asked, and a closed room is
 framed from inside."""
 
+import json
 import os
 import struct
 import warnings
@@ -99,6 +100,34 @@ def test_the_saved_scene_keeps_its_render_settings(table, tmp_path, renders):
         for name in ("r_before.png", "r_regions.png", "r_after.png", "ids.png"):
             assert png_size(tmp_path / name) == (40, 24), name
         assert png_size(tmp_path / "r.png") == (80, 24)
+
+
+def panel_state():
+    """The scene's panel: its settings and its choices of library, furniture, output and composition."""
+    p = bpy.context.scene.clutter
+    chosen = {n: getattr(getattr(p, n), "name", None) for n in ("library_collection", "furniture_collection",
+                                                                "output_collection")}
+    return {"settings": p.to_settings().to_dict(), "library_source": p.library_source, **chosen,
+            "composition": [(r.class_path, r.weight) for r in p.default_composition]}
+
+
+def test_the_options_reach_the_job_as_parsed_and_the_saved_panel_keeps_its_own(table, tmp_path, addon_enabled):
+    """The CLI hands its settings to the job as parsed (float64): they once went through the panel's
+    32-bit properties and came back rounded. And the saved scene's panel is the input's, untouched."""
+    path, _, options = table
+    bpy.ops.wm.open_mainfile(filepath=path)
+    before = panel_state()
+    exact = {"min_height_above_floor": 0.1 + 1e-9, "phi_degrees": 33.3, "min_area": 0.0123}
+    assert all(struct.unpack("f", struct.pack("f", v))[0] != v for v in exact.values())  # 32 bits would round
+    given = [a for k, v in exact.items() for a in ("--" + k.replace("_", "-"), repr(v))]
+    code, out, err = run(path, "--library", "Lib", *options, *FAST, *given, "--output", tmp_path / "out.blend",
+                         "--report", tmp_path / "r.json")
+    assert code == 0, out + err
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert {k: report["settings"][k] for k in exact} == exact
+    bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "out.blend"))
+    assert len([o for o in bpy.data.objects if "clutter_item" in o.keys()]) == len(report["placed"]) > 0
+    assert panel_state() == before
 
 
 def test_a_cycles_render_works(table, tmp_path):

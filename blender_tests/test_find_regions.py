@@ -6,7 +6,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 import helpers  # noqa: E402
-from clutter_panel import pipeline, preview  # noqa: E402
+from clutter_panel import gathering, preview  # noqa: E402
 from clutter_panel.core import colors  # noqa: E402
 from clutter_panel.properties import find_override  # noqa: E402
 
@@ -70,7 +70,7 @@ def test_find_regions_on_demo_scene():
     assert all(m.name.startswith(preview.MATERIAL_PREFIX) for m in obj.data.materials)
     assert obj.hide_render
     # And it is never furniture.
-    furn, _ = pipeline.gather_furniture(bpy.context.scene, bpy.context.view_layer, props)
+    furn, _ = gathering.gather_furniture(bpy.context.scene, bpy.context.view_layer, props)
     assert obj not in furn
     # Hiding it removes it all.
     bpy.ops.clutter.clear_regions()
@@ -101,7 +101,7 @@ def test_region_overrides_survive_a_rerun():
     idx, face_rgba = preview_face_colours()
     j = list(props.regions).index(rows[0])
     assert tuple(face_rgba[idx == j][0]) == pytest.approx(colors.DISMISSED)  # marked as switched off
-    tags = pipeline.gather_tags(bpy.context.scene, props, [desk])
+    tags = gathering.gather_tags(bpy.context.scene, props, [desk])
     assert {"object": "desk", "polygon": key[1], "enabled": False, "weight_scale": 0.5,
             "composition": {"stationery/pens": 1.0}} in tags["regions"]
     # Re-enable from the list; the override object stays, switched on.
@@ -159,7 +159,7 @@ def test_find_regions_shows_the_weights_augment_uses():
     used = {r.id: r.weight for r in analysis.regions}
     assert shown == pytest.approx(used, rel=1e-6)  # the list holds single-precision floats
     # The obstacles' (walls', floor's) dropped regions are not listed; every other one is.
-    _, obstacles = pipeline.gather_furniture(bpy.context.scene, bpy.context.view_layer, props)
+    _, obstacles = gathering.gather_furniture(bpy.context.scene, bpy.context.view_layer, props)
     assert shown_dropped == {r.id for r in analysis.dropped if r.object_name not in {o.name for o in obstacles}}
     assert ("bookcase", shelves[1]) in shown_dropped
     # F_A = 2 doubles the desk top's weight once against an F_A of 1.

@@ -166,7 +166,7 @@ def _enable(installed):
     assert sys.modules[NAME] is mod
     assert NAME in bpy.context.preferences.addons
     assert addon_utils.check(NAME) == (True, True)
-    for sub in ("operators", "panels", "properties", "pipeline", "native"):
+    for sub in ("operators", "panels", "properties", "augment_job", "regions", "native"):
         assert under(sys.modules[f"{NAME}.{sub}"].__file__, installed), sub
     assert all(registered()), dict(zip(OPERATORS + PANELS + tuple(p for _, p in RNA_PROPS), registered()))
     ops_mod = sys.modules[f"{NAME}.operators"]
@@ -193,23 +193,23 @@ def _check_installed_loader(addons, installed, installed_so, repo_clutter, tmp_p
 
 
 def _find_regions_on_a_cube():
-    """Step 4: Find Regions on a cube as furniture, through the installed pipeline."""
+    """Step 4: Find Regions on a cube as furniture, through the installed add-on."""
     calls = []
-    inst_pipeline = sys.modules[f"{NAME}.pipeline"]
-    real_find = inst_pipeline.find_regions
+    inst_regions = sys.modules[f"{NAME}.regions"]
+    real_find = inst_regions.find_regions
 
     def spy(*a, **k):
         calls.append(1)
         return real_find(*a, **k)
 
-    inst_pipeline.find_regions = spy
+    inst_regions.find_regions = spy
     try:
         bpy.ops.mesh.primitive_cube_add(size=1.0, location=(0, 0, 0.5))
         cube = bpy.context.active_object
         assert bpy.ops.clutter.find_regions.poll()
         assert bpy.ops.clutter.find_regions() == {"FINISHED"}
     finally:
-        inst_pipeline.find_regions = real_find
+        inst_regions.find_regions = real_find
     assert calls == [1]
     scene = bpy.context.scene
     rows = [r for r in scene.clutter.regions if r.object_name == cube.name]

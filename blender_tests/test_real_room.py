@@ -70,7 +70,7 @@ def augment_room(room_blend, library, count, seed, tmp_path):
     r = job.result
     print(f"\n[{library}, {count} asked, seed {seed}] {job.summary}; timings "
           + ", ".join(f"{k} {float(v):.1f} s" for k, v in dict(r.timings).items())
-          + f"; unsettled {len(r.unsettled)}; shape {job.settings.collision_shape}")
+          + f"; unsettled {len(r.unsettled)}; shape {job.record.settings.collision_shape}")
     by_object = Counter(p.region[0] for p in r.placed)
     print("placed per furniture object: " + ", ".join(f"{k} {n}" for k, n in by_object.most_common()))
     print("regions kept: " + ", ".join(f"{x.object_name}@{float(x.bounds_max[2]):.2f}" for x in r.analysis.regions))

@@ -13,7 +13,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 import room as room_builder  # noqa: E402
-from clutter_panel import pipeline  # noqa: E402
+from clutter_panel import regions  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("addon_enabled")
 
@@ -25,8 +25,8 @@ def verdicts(analysis, furniture):
     """(object, first polygon) -> (kept, region) for every region of the furniture."""
     names = {o.name for objects in furniture.values() for o in objects}
     out = {}
-    for kept, regions in ((True, analysis.regions), (False, analysis.dropped)):
-        for r in regions:
+    for kept, listed in ((True, analysis.regions), (False, analysis.dropped)):
+        for r in listed:
             if r.object_name in names:
                 out[r.id] = (kept, r)
     return out
@@ -41,7 +41,7 @@ def describe(kept, r):
 def find_regions():
     props = bpy.context.scene.clutter
     assert props.furniture_collection is None
-    analysis, _ = pipeline.find_regions(bpy.context, props, build_preview=False)
+    analysis, _ = regions.find_regions(bpy.context, props, build_preview=False)
     return analysis
 
 

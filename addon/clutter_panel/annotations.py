@@ -26,11 +26,11 @@ def _local_box(obj):
     return [min(c[a] for c in corners) for a in range(3)], [max(c[a] for c in corners) for a in range(3)]
 
 
-def _source(src, props, item_path: str) -> dict:
+def _source(src, record, item_path: str) -> dict:
     """The library object an item copies, and the model file it came from: the folder library's
     file, or the .blend a linked library object lives in."""
-    if props.library_source == "FOLDER":
-        path = core.source_file(bpy.path.abspath(props.library_folder), item_path)
+    if record.library_source == "FOLDER":
+        path = core.source_file(bpy.path.abspath(record.library_folder), item_path)
     else:
         path = bpy.path.abspath(src.library.filepath) if src.library is not None else None
     return {"object": src.name, "mesh": src.data.name if src.data is not None else None, "file": path}
@@ -53,18 +53,18 @@ def label(context, job, scene_path: str, annotations_path: Optional[str], instan
     if instance_pass_path:
         render_instance_pass(scene, instance_pass_path, set(furniture + items), furniture, resolution)
     if annotations_path:
-        props = job.props
+        record = job.record
         item_entries = []
         for p, obj in zip(job.result.placed, items):
-            source = _source(job.item_objects[p.item_path], props, p.item_path)
+            source = _source(job.item_objects[p.item_path], record, p.item_path)
             item_entries.append(core.item_entry(ids[obj.name], obj.name, p.item_path, source,
                                                 _rows(obj.matrix_world), _local_box(obj),
                                                 (p.region[0], p.region[1]), p.batch, p.fitness))
         furniture_entries = [core.furniture_entry(ids[o.name], o.name, _rows(o.matrix_world), _local_box(o))
                              for o in sorted(furniture, key=lambda o: ids[o.name])]
-        library = ({"folder": bpy.path.abspath(props.library_folder)} if props.library_source == "FOLDER"
-                   else {"collection": props.library_collection.name if props.library_collection else None})
-        doc = core.document(scene_path or None, job.settings.seed, job.settings.to_dict(), library,
+        library = ({"folder": bpy.path.abspath(record.library_folder)} if record.library_source == "FOLDER"
+                   else {"collection": record.library_collection.name if record.library_collection else None})
+        doc = core.document(scene_path or None, record.settings.seed, record.settings.to_dict(), library,
                             furniture_entries, item_entries, len(job.result.rejected), run)
         with open(annotations_path, "w", encoding="utf-8") as fh:
             json.dump(doc, fh, indent=1)

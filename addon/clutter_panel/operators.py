@@ -15,7 +15,7 @@ import time
 import bpy
 from bpy.props import BoolProperty, EnumProperty, IntProperty
 
-from . import panels, pipeline, preview, properties, redo
+from . import augment_job, gathering, panels, preview, properties, redo, regions, scene_state, writing
 from .core import capacity as core_capacity
 from .core import tags as core_tags
 from .core import variation as core_variation
@@ -97,7 +97,7 @@ class CLUTTER_OT_find_regions(_WhileIdle, bpy.types.Operator):
     def execute(self, context):
         warnings = []
         try:
-            pipeline.find_regions(context, warnings=warnings)
+            regions.find_regions(context, warnings=warnings)
         except (ValueError, ImportError, RuntimeError) as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
@@ -160,14 +160,14 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
     def _warn_capacity(self, context):
         props = _props(context)
         if props.amount_mode == "COUNT":
-            warning = core_capacity.shortfall(props.count, pipeline.known_capacity(props))
+            warning = core_capacity.shortfall(props.count, regions.known_capacity(props))
             if warning:
                 self.report({"WARNING"}, warning)
 
     def execute(self, context):
         """Blocking run (scripts, the CLI): the same job, waited for on this thread."""
         _props(context).last_warnings = ""
-        job = pipeline.AugmentJob(context)
+        job = augment_job.AugmentJob(context)
         try:
             job.prepare()
         except (ValueError, ImportError, RuntimeError) as exc:
@@ -179,7 +179,7 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
         return self._finish(context, job)
 
     def invoke(self, context, event):
-        self._job = job = pipeline.AugmentJob(context)
+        self._job = job = augment_job.AugmentJob(context)
         self._steps = job.prepare_steps()
         self._warn_capacity(context)
         props = _props(context)
@@ -219,7 +219,7 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
         job = self._job
         if job.scene_alive() and context.scene is not None and context.scene != job.scene:
             return f"the window switched to scene {context.scene.name!r} during the run"
-        return job.lost(every=pipeline.LOST_EVERY)  # _finish looks again, at once, before writing
+        return job.lost(every=augment_job.LOST_EVERY)  # _finish looks again, at once, before writing
 
     def modal(self, context, event):
         try:
@@ -285,7 +285,7 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
     def _props(self, context):
         """The settings of the scene the run started in while it is there, else the context's."""
         if self._job is not None and self._job.scene_alive():
-            return self._job.props
+            return self._job.scene.clutter
         return _props(context) if context.scene is not None else None
 
     def _end(self, context):
@@ -342,6 +342,8 @@ class CLUTTER_OT_augment(_WhileIdle, bpy.types.Operator):
             props.last_summary = f"Failed while writing the result: {exc}"
             self.report({"ERROR"}, props.last_summary)
             return {"CANCELLED"}
+        props.output_collection = job.output  # the one it made, when none was chosen
+        props.last_summary = job.summary
         _report_warnings(self, job.warnings)
         props.last_warnings = "\n".join(job.warnings)  # the status bar shows a report for a moment only
         self.report({"INFO"}, "Clutter: " + job.summary)
@@ -356,9 +358,9 @@ class CLUTTER_OT_clear(_WhileIdle, bpy.types.Operator):
 
     def execute(self, context):
         props = _props(context)
-        coll = pipeline.output_collection(context.scene, props, create=False)
-        with pipeline.scene_state.kept(context.scene, context.view_layer):
-            n = pipeline.clear_output(coll)
+        coll = writing.output_collection(context.scene, props, create=False)
+        with scene_state.kept(context.scene, context.view_layer):
+            n = writing.clear_output(coll)
         props.last_summary = props.last_warnings = ""
         self.report({"INFO"}, f"Removed {n} clutter objects")
         return {"FINISHED"}
@@ -472,7 +474,7 @@ class CLUTTER_OT_redo(_WhileIdle, bpy.types.Operator):
 
     def execute(self, context):
         props = _props(context)
-        coll = pipeline.output_collection(context.scene, props, create=False)
+        coll = writing.output_collection(context.scene, props, create=False)
         if self.scope == "REGION":
             if not (0 <= props.region_index < len(props.regions)):
                 self.report({"ERROR"}, "No region is selected in the region list: run Find Regions")
@@ -514,7 +516,7 @@ class CLUTTER_OT_variation_set(bpy.types.Operator):
 
     def execute(self, context):
         props = _props(context)
-        coll = pipeline.class_collection(props, properties.variation_path(props))
+        coll = gathering.class_collection(props, properties.variation_path(props))
         if coll is None or props.library_source != "COLLECTION":
             self.report({"ERROR"}, "Pick a class of a collection library (a folder's ranges are in its clutter.json)")
             return {"CANCELLED"}

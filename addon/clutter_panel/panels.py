@@ -6,7 +6,7 @@ from typing import Optional
 
 import bpy
 
-from . import native, pipeline, preview, properties, scene_io
+from . import gathering, native, preview, properties, regions, scene_io
 from .core import capacity as core_capacity
 from .core import settings as core_settings
 from .core import variation as core_variation
@@ -111,7 +111,7 @@ class CLUTTER_UL_composition(bpy.types.UIList):
 
     def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index=0):
         row = layout.row(align=True)
-        known = pipeline.library_class_paths(context.scene.clutter)
+        known = gathering.library_class_paths(context.scene.clutter)
         if known and (not item.class_path or item.class_path in known):
             row.prop(item, "class_choice", text="")
         else:  # no library to pick from yet, or a path it does not have: the text, flagged
@@ -246,7 +246,7 @@ class CLUTTER_PT_main(ClutterPanelMixin, bpy.types.Panel):
         if props.region_summary:
             _labels(layout, props.region_summary, "SNAP_FACE")
         if props.amount_mode == "COUNT" and not props.running:
-            shortfall = core_capacity.shortfall(props.count, pipeline.known_capacity(props))
+            shortfall = core_capacity.shortfall(props.count, regions.known_capacity(props))
             if shortfall:
                 _labels(layout, shortfall, "ERROR")
 
@@ -294,7 +294,7 @@ def tag_collection(context):
     """The collection the Tags section edits (the Outliner's active one), or None for the scene's
     own collection and the add-on's collections."""
     coll = context.collection
-    if coll is None or coll == context.scene.collection or pipeline.internal_collection(coll):
+    if coll is None or coll == context.scene.collection or gathering.internal_collection(coll):
         return None
     return coll
 
@@ -352,7 +352,7 @@ class CLUTTER_PT_variation(ClutterPanelMixin, bpy.types.Panel):
         layout = self.layout
         props = context.scene.clutter
         layout.prop(props, "variation_class")
-        coll = pipeline.class_collection(props, properties.variation_path(props))
+        coll = gathering.class_collection(props, properties.variation_path(props))
         if coll is None:
             _labels(layout, "No library yet: pick a library collection, or run a folder once.", "INFO")
             return

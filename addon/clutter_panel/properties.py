@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Dict
 
 import bpy
 from bpy.props import (
@@ -54,9 +55,9 @@ def _from_choice(identifier: str) -> str:
 
 def _class_path_items(self, context):
     """The library's class paths, for the composition rows' picker (the whole library first)."""
-    from . import pipeline
+    from . import gathering
 
-    paths = pipeline.library_class_paths(context.scene.clutter) if context and context.scene else []
+    paths = gathering.library_class_paths(context.scene.clutter) if context and context.scene else []
     items = [(WHOLE, "Whole Library", "Every class of the library")]
     items += [(p, p, f"The library class {p}") for p in paths]
     _class_path_items.cache = items  # Blender needs the strings kept alive while the menu is open
@@ -160,6 +161,16 @@ def find_override(obj, polygon, create=False):
     return None
 
 
+def set_tag(tag, composition: Dict[str, float], attraction: float, neatness: float):
+    """Turn ``tag`` (a ClutterTag) on with this composition (class path -> share), F_A and F_N."""
+    tag.use = True
+    tag.composition.clear()
+    for path, w in composition.items():
+        row = tag.composition.add()
+        row.class_path, row.weight = path, w
+    tag.attraction, tag.neatness = attraction, neatness
+
+
 def _row_override(row, create=False):
     obj = bpy.data.objects.get(row.object_name)
     return find_override(obj, row.first_polygon, create)
@@ -201,23 +212,23 @@ def _amount_items():
 
 def _user_collection(self, coll):
     """The pickers offer the user's collections: not the preview, an imported library, or clutter."""
-    from . import pipeline
+    from . import gathering
 
-    return pipeline.internal_collection(coll) is None
+    return gathering.internal_collection(coll) is None
 
 
 def _library_collection(self, coll):
-    from . import pipeline
+    from . import gathering
 
-    return pipeline.internal_collection(coll) in (None, "an imported folder library")
+    return gathering.internal_collection(coll) in (None, "an imported folder library")
 
 
 def _library_update(self, context):
     """A new library: the region summary's capacity was the old one's."""
-    from . import pipeline
+    from . import gathering, regions
 
-    if self.region_summary and self.capacity_library != pipeline.library_key(self):
-        pipeline.refresh_region_summary(self, library_changed=True)
+    if self.region_summary and self.capacity_library != gathering.library_key(self):
+        regions.refresh_region_summary(self, library_changed=True)
 
 
 def _region_index_update(self, context):
@@ -346,12 +357,6 @@ class ClutterSettings(bpy.types.PropertyGroup):
         """The bpy-free settings record of these properties."""
         values = {f.name: f.type(getattr(self, f.name)) for f in dataclasses.fields(Settings)}
         return Settings(**dict(values, amount_mode=self.amount_mode.lower()))
-
-    def from_settings(self, s: Settings) -> None:
-        for name, value in s.to_dict().items():
-            if name == "amount_mode":
-                value = value.upper()
-            setattr(self, name, value)
 
 
 ClutterSettings.__annotations__.update(_setting_properties())

@@ -24,7 +24,7 @@ from typing import Dict, List, Tuple
 import bpy
 from mathutils import Vector
 
-from . import library_io, native, pipeline, scene_state
+from . import gathering, library_io, native, scene_state, writing
 from .core import tags as core_tags
 from .core.library import to_native as library_to_native
 
@@ -56,7 +56,7 @@ class RedoOutcome:
 
 
 def clutter_items(coll) -> List:
-    return sorted((o for o in coll.objects if pipeline.ITEM_PROP in o.keys()), key=lambda o: o.name) if coll else []
+    return sorted((o for o in coll.objects if writing.ITEM_PROP in o.keys()), key=lambda o: o.name) if coll else []
 
 
 def items_of_region(coll, key: str) -> List:
@@ -107,29 +107,29 @@ def redo(context, selected, props=None) -> RedoOutcome:
 def _redo(context, selected, props) -> RedoOutcome:
     scene, view_layer = context.scene, context.view_layer
     settings = props.to_settings().check()
-    coll = pipeline.output_collection(scene, props, create=False)
+    coll = writing.output_collection(scene, props, create=False)
     items = clutter_items(coll)
     chosen = [o for o in selected if o in items]
     if not chosen:
         raise ValueError("nothing to redo: select clutter items of the output collection "
-                         f"({coll.name if coll else pipeline.OUTPUT_NAME})")
+                         f"({coll.name if coll else writing.OUTPUT_NAME})")
     cn = native.load()
-    lib, _ = pipeline.library_collection(props, create=False)
+    lib, _ = gathering.library_collection(props, create=False)
     if lib is None:
         raise ValueError("the library is not in the scene (import the folder with Augment first)")
     depsgraph = context.evaluated_depsgraph_get()
     tree, sources = library_io.from_collection(lib, depsgraph)
     library = library_to_native(tree)
-    missing = sorted({o[pipeline.ITEM_PROP] for o in items} - set(sources))
+    missing = sorted({o[writing.ITEM_PROP] for o in items} - set(sources))
     if missing:
         raise ValueError(f"the library has no item {missing[0]!r} any more, which clutter of the output uses")
-    furniture, obstacles = pipeline.gather_furniture(scene, view_layer, props, lib)
+    furniture, obstacles = gathering.gather_furniture(scene, view_layer, props, lib)
     if not furniture:
         raise ValueError("no furniture: no visible mesh outside the library and the output")
     warnings: List[str] = []
-    tags = pipeline.gather_tags(scene, props, furniture, library, warnings)
-    objects = pipeline.export_scene(furniture, obstacles, depsgraph)
-    fixed = [{"item_path": o[pipeline.ITEM_PROP], "matrix": core_matrix(o, sources[o[pipeline.ITEM_PROP]])}
+    tags = gathering.gather_tags(scene, props, furniture, library, warnings)
+    objects = gathering.export_scene(furniture, obstacles, depsgraph)
+    fixed = [{"item_path": o[writing.ITEM_PROP], "matrix": core_matrix(o, sources[o[writing.ITEM_PROP]])}
              for o in items if o not in chosen]
     # One region at a time, so visibility decides nothing: the region held these items before.
     kwargs = settings.placement_kwargs()
@@ -141,7 +141,7 @@ def _redo(context, selected, props) -> RedoOutcome:
     outcome.perched = rested_on([o for o in items if o not in chosen], chosen)
     groups: Dict[Tuple[str, str], List] = {}
     for obj in chosen:
-        groups.setdefault((str(obj.get(REGION_PROP, "")), obj[pipeline.ITEM_PROP]), []).append(obj)
+        groups.setdefault((str(obj.get(REGION_PROP, "")), obj[writing.ITEM_PROP]), []).append(obj)
     count = int(coll.get(REDO_COUNT, 0)) + 1
     next_index = 1 + max((int(o.get("clutter_index", -1)) for o in items), default=-1)
     placed: List = []
@@ -185,6 +185,6 @@ def _redo(context, selected, props) -> RedoOutcome:
     for obj in redone:
         bpy.data.objects.remove(obj)
     for i, (p, seed) in enumerate(placed):
-        outcome.made.append(pipeline.write_item(p, coll, sources, seed, next_index + i))
+        outcome.made.append(writing.write_item(p, coll, sources, seed, next_index + i))
     coll[REDO_COUNT] = count
     return outcome

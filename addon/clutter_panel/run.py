@@ -1,0 +1,49 @@
+"""The Run record: what one Augment run places, from which library, on which furniture, into which
+collection, with which global composition; :class:`augment_job.AugmentJob` takes it. The panel
+builds it from its properties (:meth:`Run.from_props`). The CLI builds it from its parsed options,
+so its settings reach the job as parsed (float64), and a CLI run writes none of the panel's
+properties.
+
+Its fields carry the names of the panel's properties, so :mod:`gathering` reads either.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, NamedTuple, Optional, Tuple
+
+from .core.settings import Settings
+
+
+class CompositionRow(NamedTuple):
+    """One row of a composition, as the panel's rows are read: a class path and its share."""
+    class_path: str
+    weight: float
+
+
+@dataclass(frozen=True)
+class Run:
+    settings: Settings
+    library_source: str = "COLLECTION"  # COLLECTION, FOLDER or CATALOG, as the panel's choice
+    library_collection: Optional[Any] = None  # a bpy collection
+    library_folder: str = ""
+    asset_library: str = ""
+    asset_catalog: str = ""
+    furniture_collection: Optional[Any] = None  # None: every visible mesh outside the library and the output
+    output_collection: Optional[Any] = None  # None: the scene's "Clutter", made when the result is written
+    default_composition: Tuple[CompositionRow, ...] = ()  # for untagged furniture; empty: the whole library
+
+    @classmethod
+    def from_props(cls, props) -> "Run":
+        """The run the panel's properties (a scene's ``clutter``) describe."""
+        return cls(
+            settings=props.to_settings(),
+            library_source=props.library_source,
+            library_collection=props.library_collection,
+            library_folder=props.library_folder,
+            asset_library=props.asset_library,
+            asset_catalog=props.asset_catalog,
+            furniture_collection=props.furniture_collection,
+            output_collection=props.output_collection,
+            default_composition=tuple(CompositionRow(r.class_path, r.weight) for r in props.default_composition),
+        )
