@@ -22,8 +22,8 @@ enum class SettingKind {
 };
 
 struct SettingChoice {
-  const char* name;  // the Python spelling
-  int value;         // its enum's value
+  const char* name;   // the Python spelling
+  int value;          // its enum's value
   std::string label;  // the panel's
   std::string help;
 };
@@ -35,9 +35,9 @@ struct SettingSpec {
   const char* unit;  // "length", "area" (scene units at scene_scale 1), "degrees", "count" or "" (none)
   double min, max;   // the bounds; an open one is excluded
   bool minOpen, maxOpen;
-  const char* section;  // where the add-on offers it: "run", "surfaces" or "placement"; "" for nowhere
-  const char* label;  // the panel's: the name, short enough for the sidebar
-  std::string help;   // what it does and in which unit: the panel's tooltip and the CLI's --help
+  const char* section;                 // where the add-on offers it: "run", "surfaces" or "placement"; "" for nowhere
+  const char* label;                   // the panel's: the name, short enough for the sidebar
+  std::string help;                    // what it does and in which unit: the panel's tooltip and the CLI's --help
   std::vector<SettingChoice> choices;  // a Choice's, in its enum's order
   // Part 0 of the value (part 1: a Range's maximum), as a double: every value a setting takes is one
   // exactly (whole numbers lie within 2**53).
@@ -63,7 +63,7 @@ void assignSetting(T& member, double v) {
 }
 
 // The get and set of a SettingSpec whose value is the member `field` of Settings.
-#define CLUTTER_SETTING_FIELD(Settings, field)                          \
+#define CLUTTER_SETTING_FIELD(Settings, field)                             \
   [](const Settings& s, int) { return ::clutter::settingValue(s.field); }, \
       [](Settings& s, int, double v) { ::clutter::assignSetting(s.field, v); }
 
@@ -86,7 +86,8 @@ inline std::string formatReal(double v) {
 // "must lie in (0, 90)", "must be finite and >= 0": what the bounds of `spec` ask.
 template <class Settings>
 std::string boundsText(const SettingSpec<Settings>& spec) {
-  if (spec.max == kUnbounded) return std::string("must be finite and ") + (spec.minOpen ? "> " : ">= ") + formatReal(spec.min);
+  if (spec.max == kUnbounded)
+    return std::string("must be finite and ") + (spec.minOpen ? "> " : ">= ") + formatReal(spec.min);
   return std::string("must lie in ") + (spec.minOpen ? "(" : "[") + formatReal(spec.min) + ", " + formatReal(spec.max) +
          (spec.maxOpen ? ")" : "]");
 }
