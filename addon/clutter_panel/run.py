@@ -10,9 +10,10 @@ Its fields carry the names of the panel's properties, so :mod:`gathering` reads 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, NamedTuple, Optional, Tuple
+from typing import TYPE_CHECKING, Any, NamedTuple, Optional, Tuple
 
-from .core.settings import Settings
+if TYPE_CHECKING:  # Settings is made from the compiled module's schema, which may be missing
+    from .core.settings import Settings
 
 
 class CompositionRow(NamedTuple):

@@ -75,7 +75,7 @@ DEMO = 'scenes = ["@demo"]\nseeds = [1]\n' + FAKE
 
 
 @pytest.mark.parametrize("toml, env, message", [
-    (f'scenes = ["@demo"]\nseeds = [2, -1]\n{FAKE}', {}, "seed must be a whole number >= 0, not -1"),
+    (f'scenes = ["@demo"]\nseeds = [2, -1]\n{FAKE}', {}, "seed must be a whole number in [0, 2147483647], got -1"),
     (f"{DEMO}threads = 100000\n", {}, "threads must be a whole number in "),
     (f"{DEMO}count = 2000000\n", {}, "count must be a whole number in "),
     (f'scenes = ["@demo"]\nseeds = {{start = 0, stop = 1000000000000}}\n{FAKE}', {}, "seeds is more than a batch runs"),
