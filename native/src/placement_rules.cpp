@@ -15,7 +15,6 @@ namespace {
 constexpr double kSpawnGap = 0.001;  // dropped from 1 mm above its support
 constexpr double kSupportTolerance = 0.002;
 constexpr double kCornerAllowance = 0.005;
-constexpr double kExpectedDisruption = 0.8;
 constexpr double kFallAllowance = 0.01;  // an item this far below its region has fallen off it
 // A candidate's centre this far outside its region (m) is past the edge: it falls or ends off the
 // region, and its settle stops there. At density 27% of the solver steps went to candidates
@@ -333,10 +332,10 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
     if (!landing) continue;
     OrientedBox rest = landing->body.box;
     rest.centre.z -= kSpawnGap;
+    // A landing on placed clutter is predicted to disturb nothing, as one on furniture is: the
+    // settle measures what it pushes. Expecting some ranked every pile behind the furniture's
+    // poses, so piles were seldom settled, and seldom made.
     PatternScores where = scoreWhere(item, site, batch, rest, {});
-    // Landing on placed clutter may push it; the settle will tell how much, the prediction can
-    // only expect some, so that undisturbing poses rank first among otherwise equal ones.
-    if (landing->onClutter) where.disruption = kExpectedDisruption;
     const bool stable = stands(*landing, site);
     for (int face = pair; face < pair + 2; ++face) {
       g.face = face;

@@ -75,6 +75,20 @@ TEST_F(PlacementRules, LandLandsOnACarrier) {
   EXPECT_NEAR(on->body.box.centre.z, 0.79 + 0.01 + 0.001, 1e-6);
 }
 
+TEST_F(PlacementRules, APileIsPredictedToDisturbNoMoreThanTheDesk) {
+  freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.08, 0.08, 0.02}));  // a carrier 16 cm square
+  PlacementSettings settings;
+  settings.threads = 1;
+  Placer placer(*world, *analysis.rays, settings);
+  const auto on = placer.predictBestFace(boxItem(kBook), site, BatchState{}, {0.6, 0.3, 0, 0});
+  const auto beside = placer.predictBestFace(boxItem(kBook), site, BatchState{}, {0.3, 0.3, 0, 0});
+  ASSERT_TRUE(on.has_value());
+  ASSERT_TRUE(beside.has_value());
+  EXPECT_GT(on->spawn.box.centre.z, 0.79);  // on the carrier
+  EXPECT_DOUBLE_EQ(on->evaluation.scores.disruption, 1.0);
+  EXPECT_DOUBLE_EQ(on->evaluation.fitness, beside->evaluation.fitness);
+}
+
 TEST_F(PlacementRules, WhatCarriesDependsOnWhichSideIsUp) {
   // Carries only with its -Z side up: upright it carries nothing, turned over it does.
   const std::array<bool, 6> onlyUpsideDown{false, true, false, false, false, false};
