@@ -32,6 +32,9 @@ constexpr int kFootprintSamples = 5;  // per side
 constexpr double kBaseBand = 0.003, kBaseGap = 0.005;
 constexpr int kBaseSamples = 7;       // per side
 constexpr double kMinTipDegrees = 5;  // the judge's Bullet tilt allowance
+// An item on clutter tilted further than its face's rest on a level lies across a pile's edge,
+// half on the pile: in the demo a paper stack so, 4 degrees, slid 2 cm in Bullet with what it bore.
+constexpr double kPileLevelDegrees = 2;
 // A narrow item's centre this share of its half width inside its support (minSupportMargin where
 // that is less): a pencil on its hexagon's face rests 2.6 mm inside; a pen on its clip and body
 // 1.2 mm inside passed at a quarter, and Bullet rolled it over.
@@ -358,6 +361,20 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
   return best;
 }
 
+namespace {
+
+// How far the item leans past its die face's rest on a level (radians; 0 when it leans less).
+double leanPastRest(const ItemBody& item, const Quat& rotation) {
+  const Vec3 up = rotation.conjugate().rotate(kWorldUp);
+  const int face = faceUp(up);
+  const int axis = std::array<int, 3>{2, 0, 1}[static_cast<std::size_t>(face / 2)];  // faces: +-Z, +-X, +-Y
+  const double along = (face % 2 == 0 ? 1.0 : -1.0) * up[axis];
+  const double tilt = std::acos(std::clamp(along, -1.0, 1.0));
+  return std::max(0.0, tilt - item.rests[static_cast<std::size_t>(face)].tilt);
+}
+
+}  // namespace
+
 bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) const {
   const double margin = leastMargin(box, settings_.minSupportMargin);
   // A long round item on its side rests along its line of support, and rolls nowhere on a level
@@ -426,6 +443,8 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "rests on an item that carries nothing";
   else if (settled.onClutter && baseSupport(item, settled.pose) < settings_.minBaseSupport)
     e.problem = "perched: its base is mostly over air";
+  else if (settled.onClutter && leanPastRest(item, box.rotation) > kPileLevelDegrees * M_PI / 180)
+    e.problem = "lies tilted across a pile's edge";
   else if (top > site.shape.height + std::max(settings_.maxPileHeight, top - bottom + 0.01) + kSpawnGap)
     e.problem = "would pile higher than allowed";
   else if (!site.shape.contains(box.centre.x, box.centre.y))

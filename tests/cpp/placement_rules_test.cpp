@@ -89,6 +89,18 @@ TEST_F(PlacementRules, APileIsPredictedToDisturbNoMoreThanTheDesk) {
   EXPECT_DOUBLE_EQ(on->evaluation.fitness, beside->evaluation.fitness);
 }
 
+TEST_F(PlacementRules, ABookHalfOnAPileAndTiltedToTheDeskIsRefused) {
+  freeze(*world, boxBody({0.5, 0.3, 0.754}, {0.1, 0.1, 0.004}));  // a carrier 8 mm thick
+  const Vec3 book{0.1, 0.1, 0.01};
+  // Its centre 2 cm past the carrier's edge: it tips onto the desk and lies about 4 degrees.
+  const Evaluation across = score(boxItem(book), boxBody({0.62, 0.3, 0.758 + 0.01 + 0.001}, book));
+  EXPECT_FALSE(across.acceptable);
+  EXPECT_EQ(across.problem, "lies tilted across a pile's edge");
+  // Its centre over the carrier: it lies level on it, and overhangs.
+  const Evaluation on = score(boxItem(book), boxBody({0.56, 0.3, 0.758 + 0.01 + 0.001}, book));
+  EXPECT_TRUE(on.acceptable) << on.problem;
+}
+
 TEST_F(PlacementRules, WhatCarriesDependsOnWhichSideIsUp) {
   // Carries only with its -Z side up: upright it carries nothing, turned over it does.
   const std::array<bool, 6> onlyUpsideDown{false, true, false, false, false, false};
