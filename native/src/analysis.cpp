@@ -86,7 +86,7 @@ double floorLevel(const std::vector<AnalysedRegion>& regions, const std::vector<
 void dropShellAndLowRegions(const std::vector<AnalysedRegion>& regions, const std::vector<Bounds>& objects,
                             const std::vector<bool>& shell, double floor, double tolerance,
                             const AnalysisSettings& settings, std::vector<RegionScore>& scores) {
-  const double minHeight = settings.minHeightAboveFloor * settings.weighting.sceneScale;
+  const double minHeight = settings.minHeightAboveFloor;
   for (std::size_t i = 0; i < regions.size(); ++i) {
     if (!scores[i].dropReason.empty()) continue;
     const double height = regions[i].region.centroid.z - floor;
@@ -263,9 +263,8 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
   for (std::size_t i = 0; i < objects.size(); ++i) objectBounds[i] = objects[i].mesh.bounds();
   checkCancelled(context);
   setProgress(context, 0.3);
-  constexpr double kNotionalShellTolerance = 0.02;  // feet sunk into a floor, a gap under a ceiling
-  const double shellTolerance = kNotionalShellTolerance * settings.weighting.sceneScale;
-  const std::vector<bool> shell = findRoomShells(objectBounds, shellTolerance);
+  constexpr double kShellTolerance = 0.02;  // feet sunk into a floor, a gap under a ceiling
+  const std::vector<bool> shell = findRoomShells(objectBounds, kShellTolerance);
   std::vector<bool> joins(objects.size());
   for (std::size_t i = 0; i < objects.size(); ++i) joins[i] = !shell[i] && objects[i].attraction > 0;
 
@@ -281,8 +280,8 @@ SceneAnalysis analyseScene(const std::vector<SceneObject>& objects, const Analys
   std::vector<RegionScore> scores(all.size());
   for (std::size_t i = 0; i < all.size(); ++i) scores[i] = all[i].score;
   dropSmallRegions(scores, settings.weighting);
-  const double floor = floorLevel(all, objectBounds, shell, shellTolerance);
-  dropShellAndLowRegions(all, objectBounds, shell, floor, shellTolerance, settings, scores);
+  const double floor = floorLevel(all, objectBounds, shell, kShellTolerance);
+  dropShellAndLowRegions(all, objectBounds, shell, floor, kShellTolerance, settings, scores);
 
   // One ray scene of ALL geometry, so that one object can hide another's regions, for clearance
   // and later queries. Visibility leaves the room shells out, so that a room changes no verdict.

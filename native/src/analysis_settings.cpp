@@ -51,7 +51,7 @@ std::vector<Spec> makeSchema() {
        "Scene Scale",
        "scene units per metre: 1 for a scene modelled in metres, 100 for one in centimetres",
        {},
-       CLUTTER_SETTING_FIELD(AnalysisSettings, weighting.sceneScale)},
+       CLUTTER_SETTING_FIELD(AnalysisSettings, sceneScale)},
       {"visibility_rays",
        SettingKind::Whole,
        "count",

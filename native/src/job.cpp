@@ -13,7 +13,6 @@
 #include "clutter/batches.h"
 #include "clutter/errors.h"
 #include "clutter/region_map.h"
-#include "clutter/scene_units.h"
 #include "detail/format.h"
 #include "detail/parallel.h"
 
@@ -130,15 +129,14 @@ void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObjec
     const double along =
         std::hypot(r.region.bounds.max.x - r.region.bounds.min.x, r.region.bounds.max.y - r.region.bounds.min.y);
     const bool fits = std::any_of(items.begin(), items.end(), [&](int item) {
-      Vec3 s = library.shape(item).size * library.worldScale(item, settings.weighting.sceneScale);
+      Vec3 s = library.shape(item).size * library.worldScale(item);
       std::array<double, 3> d{s.x, s.y, s.z};
       std::sort(d.begin(), d.end());
       return d[0] < r.clearance && d[1] <= across && d[2] <= along;
     });
-    const double metres = settings.weighting.sceneScale;  // notional units per metre
-    if (across < kMinSurfaceWidth * metres)
+    if (across < kMinSurfaceWidth)
       r.score.dropReason = detail::format("%g cm across, under %g cm: a lip or a rail, not a surface",
-                                          std::round(1000 * across / metres) / 10, 100 * kMinSurfaceWidth);
+                                          std::round(1000 * across) / 10, 100 * kMinSurfaceWidth);
     else if (!fits)
       r.score.dropReason = "no item of its composition fits on it";
   }
@@ -163,8 +161,7 @@ SceneAnalysis analyseInNotionalUnits(const std::vector<SceneObject>& objects, co
 // An item's scale in the world, and whether it fits under a clearance.
 struct ItemScale {
   const Library& library;
-  double sceneScale;
-  double operator()(int item) const { return library.worldScale(item, sceneScale); }
+  double operator()(int item) const { return library.worldScale(item); }
   // Its box in the world at the least of its class's scale range, the smallest it is placed.
   Vec3 leastSize(int item) const {
     const auto& range = library.resolve(item).scaleRange;
@@ -280,7 +277,7 @@ class RegionMaps {
 // The capacity analyseForClutter gives: the count a run with no fixed clutter is capped at.
 std::int64_t holdingCapacity(const SceneAnalysis& analysis, const std::vector<SceneObject>& furniture,
                              const Library& library, const TagSet& tags, const AnalysisSettings& settings) {
-  const ItemScale scale{library, settings.weighting.sceneScale};
+  const ItemScale scale{library};
   // With no clutter committed the pile height bounds nothing.
   const RegionMaps maps(analysis, furniture, library, tags, settings, PlacementSettings{}.maxPileHeight, scale);
   const std::vector<std::int64_t> caps = maps.capacities(analysis);
@@ -685,14 +682,13 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
 
   // 5: the world with the fixed clutter, the regions' maps, then allocation, draws and batches.
   start = Clock::now();
-  const double sceneScale = settings.analysis.weighting.sceneScale;
-  const ItemScale scale{library, sceneScale};
+  const ItemScale scale{library};
   PhysicsSettings physics = settings.physics;
   physics.gridCell = neighbourhoodCell(library, scale);
   PhysicsWorld world(furniture, physics);
   for (const auto& [spawn, settled] : settings.fixed) world.commit(spawn, settled);
-  RegionMaps maps(result.analysis, furniture, library, tags, settings.analysis,
-                  settings.placement.maxPileHeight * sceneScale, scale);
+  RegionMaps maps(result.analysis, furniture, library, tags, settings.analysis, settings.placement.maxPileHeight,
+                  scale);
   for (std::size_t id = 0; id < settings.fixed.size(); ++id)
     maps.commit(world, static_cast<int>(id), settings.fixed[id].first.hull);
   std::vector<std::int64_t> counts;
@@ -704,10 +700,8 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
   // 6: placement, one item at a time.
   start = Clock::now();
   const RayScene& rays = *result.analysis.rays;  // the analysis's, of the same geometry
-  PlacementSettings placement = settings.placement;
-  placement.maxPileHeight *= sceneScale;
-  Placer placer(world, rays, placement);
-  PlacementPass pass(result, world, placer, placement, furniture, library, tags, settings, scale, maps);
+  Placer placer(world, rays, settings.placement);
+  PlacementPass pass(result, world, placer, settings.placement, furniture, library, tags, settings, scale, maps);
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     checkCancelled(context);
     const auto itemStart = Clock::now();
@@ -742,21 +736,64 @@ SceneAnalysis analyseForClutter(const std::vector<SceneObject>& objects, const T
     if (library) analysis.capacity = holdingCapacity(analysis, notional, *library, tags, inNotional);
     return analysis;
   };
-  const SceneUnits units(objects, settings.weighting.sceneScale);
+  const SceneUnits units(objects, settings.sceneScale);
   if (units.identity()) return analyse(objects, settings);
-  SceneAnalysis analysis = analyse(units.toNotional(objects), units.toNotional(settings));
+  SceneAnalysis analysis = analyse(units.toNotional(objects), settings);
   units.toScene(analysis, objects);
   return analysis;
+}
+
+JobSettings toNotional(const SceneUnits& units, JobSettings settings) {
+  const double scale = units.scale();
+  for (Attractor& a : settings.placement.attractors) {
+    a.centre = units.toNotional(a.centre);
+    a.radius /= scale;
+    a.falloff /= scale;
+  }
+  // Clutter kept from before (a redo): its world box, shape and rest pose, every length of them.
+  for (auto& [body, settled] : settings.fixed) {
+    body.box.centre = units.toNotional(body.box.centre);
+    body.box.halfExtents = body.box.halfExtents / scale;
+    for (Vec3& p : body.hull) p = p / scale;
+    body.collider.radius /= scale;
+    body.collider.massCentre = body.collider.massCentre / scale;
+    settled.pose.position = units.toNotional(settled.pose.position);
+    settled.penetration /= scale;
+    settled.supportMargin /= scale;
+    settled.supportHeight /= scale;
+    settled.lineMargin /= scale;
+    for (Pose& p : settled.wokenPoses) p.position = units.toNotional(p.position);
+    for (Movement& m : settled.moved) m.translation /= scale;
+  }
+  return settings;
+}
+
+void toScene(const SceneUnits& units, JobResult& result, const std::vector<SceneObject>& sceneObjects) {
+  units.toScene(result.analysis, sceneObjects);
+  const double scale = units.scale();
+  for (PlacedRecord& p : result.placed) {
+    p.pose.position = units.toScene(p.pose.position);
+    p.scale *= scale;
+    // Row-major 4 x 4: the turn and the item's own scale grow by the scene's scale; the
+    // translation is a point.
+    std::array<double, 16>& m = p.transform;
+    for (int row = 0; row < 3; ++row)
+      for (int column = 0; column < 3; ++column) m[static_cast<std::size_t>(4 * row + column)] *= scale;
+    const Vec3 origin = units.toScene(Vec3{m[3], m[7], m[11]});
+    m[3] = origin.x;
+    m[7] = origin.y;
+    m[11] = origin.z;
+  }
 }
 
 JobResult placeClutter(std::vector<SceneObject> furniture, const Library& library, const TagSet& tags,
                        const JobSettings& settings, Context* context) {
   settings.validate();
-  const SceneUnits units(furniture, settings.analysis.weighting.sceneScale);
+  const SceneUnits units(furniture, settings.analysis.sceneScale);
   if (units.identity()) return placeInNotionalUnits(furniture, library, tags, settings, context);
   JobResult result =
-      placeInNotionalUnits(units.toNotional(furniture), library, tags, units.toNotional(settings), context);
-  units.toScene(result, furniture);
+      placeInNotionalUnits(units.toNotional(furniture), library, tags, toNotional(units, settings), context);
+  toScene(units, result, furniture);
   return result;
 }
 

@@ -9,7 +9,7 @@ namespace clutter {
 using detail::format;
 
 void dropSmallRegions(std::vector<RegionScore>& regions, const WeightingSettings& settings) {
-  const double minimum = settings.minimumArea();
+  const double minimum = settings.notionalMinArea;
   for (RegionScore& r : regions)
     if (r.dropReason.empty() && r.area < minimum)
       r.dropReason = format("area %.9g is below the minimum area %.9g", r.area, minimum);

@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <thread>
 
 #include "clutter/analysis.h"
 #include "clutter/errors.h"
+#include "clutter/job.h"
 #include "scenes.h"
 #include "shapes.h"
 
@@ -77,7 +79,7 @@ TEST(Analysis, BadSettingsAndObjectsAreInvalidInput) {
   s.phiDegrees = 90;
   EXPECT_THROW(analyseScene(room(), s), InvalidInput);
   s = AnalysisSettings{};
-  s.weighting.sceneScale = 0;
+  s.sceneScale = 0;
   EXPECT_THROW(analyseScene(room(), s), InvalidInput);
   EXPECT_THROW(analyseScene({}, AnalysisSettings{}), InvalidInput);
   auto objects = room();
@@ -233,8 +235,9 @@ TEST(RoomShells, AFootBarJustAboveTheFloorIsDroppedUnlessAsked) {
     bar = regionAt(kept, "desk", 0.03, *objects);
     EXPECT_TRUE(bar->score.dropReason.empty()) << bar->score.dropReason;
     s.minHeightAboveFloor = 0.1;
-    s.weighting.sceneScale = 0.2;  // the threshold is 2 cm in scene units
-    const SceneAnalysis scaled = analyseScene(*objects, s);
+    s.sceneScale = 0.2;  // the threshold is 2 cm in scene units
+    std::vector<std::string> warnings;
+    const SceneAnalysis scaled = analyseForClutter(*objects, TagSet{}, nullptr, s, warnings);
     bar = regionAt(scaled, "desk", 0.03, *objects);
     EXPECT_TRUE(bar->score.dropReason.empty()) << bar->score.dropReason;
   }

@@ -476,7 +476,7 @@ TEST(PlacementJob, ARailIsNoSurface) {
     const ItemMesh pencil = test::closedBox({0.18 * unit, 0.008 * unit, 0.008 * unit});
     const Library lib = libraryOf("pencil", pencil);
     JobSettings s = smallJob(4);
-    s.analysis.weighting.sceneScale = unit;
+    s.analysis.sceneScale = unit;
     const JobResult r = placeClutter(scene, lib, TagSet{}, s);
     bool dropped = false;
     for (const AnalysedRegion& a : r.analysis.dropped)

@@ -1,9 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
+#include <string>
+#include <utility>
 
 #include "clutter/errors.h"
 #include "clutter/fixed_clutter.h"
+#include "clutter/job.h"
 #include "clutter/scene_units.h"
 #include "scenes.h"
 
@@ -26,7 +30,7 @@ JobSettings settingsAt(double scale, std::uint64_t seed = 3) {
   s.minimumBudget = {6, 6};
   s.maximumBudget = {8, 8};
   s.analysis.seed = seed;
-  s.analysis.weighting.sceneScale = scale;
+  s.analysis.sceneScale = scale;
   s.analysis.weighting.visibilityRays = 8;
   return s;
 }
@@ -75,12 +79,53 @@ TEST(SceneUnits, ConvertsTheAttractorsOfASetting) {
   JobSettings s = settingsAt(100);
   s.placement.attractors.push_back({{1e8 + 50, 20, 75}, 30, 10});
   const SceneUnits units(deskIn(100, {1e8, 0, 0}), 100);
-  const JobSettings notional = units.toNotional(s);
-  EXPECT_EQ(notional.analysis.weighting.sceneScale, 1);
+  const JobSettings notional = toNotional(units, s);
   EXPECT_NEAR(notional.placement.attractors[0].centre.x, -0.5, 1e-9);
   EXPECT_NEAR(notional.placement.attractors[0].centre.y, 0.2, 1e-15);
   EXPECT_NEAR(notional.placement.attractors[0].radius, 0.3, 1e-15);
   EXPECT_NEAR(notional.placement.attractors[0].falloff, 0.1, 1e-15);
+}
+
+// The schema's lengths and areas are notional: a threshold means the same at every scene scale. Each
+// is set to values that keep and drop different surfaces of the desk, its board and a stand with a
+// low step beside a tall post, and the scene in centimetres (scene_scale 100) keeps the same ones as
+// in metres. A length setting read in scene units, or converted at the door, keeps others.
+TEST(SceneUnits, EveryLengthAndAreaOfTheSchemaMeansTheSameAtEveryScale) {
+  const auto sceneIn = [](double scale) {
+    std::vector<SceneObject> scene = deskIn(scale, {});
+    PolygonMesh stand;
+    test::addBox(stand, {2, 0, 0}, {2.5, 0.4, 0.3});
+    test::addBox(stand, {2.5, 0, 0}, {2.6, 0.4, 1.5});
+    for (Vec3& v : stand.vertices) v = v * scale;
+    scene.push_back({"stand", stand, 1.0});
+    return scene;
+  };
+  const auto kept = [](const SceneAnalysis& a) {
+    std::vector<std::pair<Index, Index>> ids;
+    for (const AnalysedRegion& r : a.regions) ids.emplace_back(r.region.objectIndex, r.region.firstPolygon);
+    return ids;
+  };
+  int checked = 0;
+  for (const SettingSpec<AnalysisSettings>& spec : analysisSchema()) {
+    if (std::string(spec.unit) != "length" && std::string(spec.unit) != "area") continue;
+    ++checked;
+    std::set<std::size_t> counts;
+    for (const double value : {0.0, 0.5, 1.0, 5.0}) {
+      std::vector<std::string> warnings;
+      JobSettings metres = settingsAt(1), centimetres = settingsAt(100);
+      spec.set(metres.analysis, 0, value);
+      spec.set(centimetres.analysis, 0, value);
+      const SceneAnalysis a = analyseForClutter(sceneIn(1), deskTags(), nullptr, metres.analysis, warnings);
+      const SceneAnalysis b = analyseForClutter(sceneIn(100), deskTags(), nullptr, centimetres.analysis, warnings);
+      EXPECT_EQ(kept(a), kept(b)) << spec.name << " " << value;
+      counts.insert(a.regions.size());
+    }
+    EXPECT_GE(counts.size(), 2u) << spec.name << " should keep and drop different surfaces";
+  }
+  EXPECT_EQ(checked, 2);  // min_area and min_height_above_floor
+  // A length of the job's would need a placement at both scales here.
+  for (const SettingSpec<JobSettings>& spec : jobSchema())
+    EXPECT_TRUE(std::string(spec.unit) != "length" && std::string(spec.unit) != "area") << spec.name;
 }
 
 // Find Regions at centimetres and a million metres out answers as at metres, in the scene's units.

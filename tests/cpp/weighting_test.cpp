@@ -53,12 +53,10 @@ TEST(Weighting, AutomaticTrustsVisibilityOnlyWithManyRays) {
   EXPECT_TRUE(s.visibilityWeights());
 }
 
-TEST(Weighting, MinimumAreaScalesWithSceneScaleSquared) {
+TEST(Weighting, RegionsBelowTheMinimumAreaDrop) {
   WeightingSettings s;
-  s.notionalMinArea = 0.01;
-  s.sceneScale = 100;  // a scene modelled in centimetres
-  EXPECT_DOUBLE_EQ(s.minimumArea(), 100.0);
-  std::vector<RegionScore> r{{99.0, 1, 1, 0, ""}, {101.0, 1, 1, 0, ""}};
+  s.notionalMinArea = 1;
+  std::vector<RegionScore> r{{0.99, 1, 1, 0, ""}, {1.01, 1, 1, 0, ""}};
   dropSmallRegions(r, s);
   EXPECT_FALSE(r[0].dropReason.empty());
   EXPECT_TRUE(r[1].dropReason.empty());

@@ -30,8 +30,12 @@ struct AnalysisSettings {
   WeightingSettings weighting;
   HemisphereMode hemisphere = HemisphereMode::Furniture;
   int clearanceRays = 16;
-  bool floorRegions = false;         // keep the room's floor as a region
-  double minHeightAboveFloor = 0.1;  // notional (times weighting.sceneScale); lower surfaces drop
+  bool floorRegions = false;  // keep the room's floor as a region
+  // Scene lengths per notional length: the front door's (analyseForClutter and placeClutter convert
+  // the scene by it, scene_units.h). Everything below them, analyseScene too, runs in notional units
+  // and never reads it, so the lengths and areas of the schema are notional and take no conversion.
+  double sceneScale = 1.0;
+  double minHeightAboveFloor = 0.1;  // notional; lower surfaces drop
   double weldTolerance = 1e-6;       // relative to each object's bounding-box diagonal
   std::uint64_t seed = 0;
   int threads = 0;  // 0: one per core

@@ -12,6 +12,7 @@
 #include "clutter/library.h"
 #include "clutter/physics.h"
 #include "clutter/placement.h"
+#include "clutter/scene_units.h"
 #include "clutter/tags.h"
 
 namespace clutter {
@@ -97,6 +98,12 @@ void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObjec
 SceneAnalysis analyseForClutter(const std::vector<SceneObject>& objects, const TagSet& tags, const Library* library,
                                 const AnalysisSettings& settings, std::vector<std::string>& warnings,
                                 Context* context = nullptr);
+
+// What the job takes and gives in scene units beyond the analysis's, as placeClutter converts it:
+// the attractors and the fixed clutter (a redo's) into notional units, and every pose, matrix and
+// world scale of the placed items, with the analysis, back into the scene's.
+JobSettings toNotional(const SceneUnits& units, JobSettings settings);
+void toScene(const SceneUnits& units, JobResult& result, const std::vector<SceneObject>& sceneObjects);
 
 JobResult placeClutter(std::vector<SceneObject> furniture, const Library& library, const TagSet& tags,
                        const JobSettings& settings, Context* context = nullptr);

@@ -78,8 +78,8 @@ class Library {
   std::size_t itemCount(int node) const;  // items in the subtree
 
   ResolvedParams resolve(int node) const;
-  // An item's size in the world over its size here: scene_scale over its notional scale.
-  double worldScale(int item, double sceneScale) const { return sceneScale / resolve(item).notionalScale; }
+  // An item's size in the (notional) world over its size here: one over its notional scale.
+  double worldScale(int item) const { return 1 / resolve(item).notionalScale; }
   // The edge weight from a node's parent: explicit, or the subtree's item count.
   double edgeWeight(int node) const;
   // Whether pickItem can reach an item from `node`: through edges of positive weight.

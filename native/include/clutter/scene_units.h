@@ -5,11 +5,12 @@
 // converts its output back. A scene in millimetres, centimetres or metres, or a million units from
 // the origin, then gets the same clutter up to scale and offset. At scene_scale 1 near the origin
 // the conversion is the identity and is skipped, so results stay bit for bit what they were.
+// The settings are notional (AnalysisSettings::sceneScale): what converts is the scene's geometry,
+// here for the analysis and in job.cpp for what the job adds (attractors, fixed clutter, poses).
 #include <vector>
 
 #include "clutter/analysis.h"
 #include "clutter/geometry.h"
-#include "clutter/job.h"
 #include "clutter/scene_object.h"
 
 namespace clutter {
@@ -34,18 +35,12 @@ class SceneUnits {
 
   // Each mesh is checked in the scene's units first, so an error quotes the user's values.
   std::vector<SceneObject> toNotional(const std::vector<SceneObject>& sceneObjects) const;
-  // scene_scale becomes 1: its notional thresholds (min area, height above floor) stay as given.
-  AnalysisSettings toNotional(AnalysisSettings settings) const;
-  // Also the attractors and the fixed clutter (a redo's), which are in scene units.
-  JobSettings toNotional(JobSettings settings) const;
 
   // Every length, area, point and plane of the analysis back in scene units; the samplers are
   // rebuilt from `sceneObjects`, the objects as the caller gave them. The ray scene, in notional
   // units, is dropped (`rays` is null): rebuilding it more than doubled Find Regions' time on a
   // scene of 160,000 quads, for a ray scene that nothing outside the job queries.
   void toScene(SceneAnalysis& analysis, const std::vector<SceneObject>& sceneObjects) const;
-  // The analysis as above, and every pose, matrix and world scale of the placed items.
-  void toScene(JobResult& result, const std::vector<SceneObject>& sceneObjects) const;
 
  private:
   void toScene(AnalysedRegion& region, const std::vector<SceneObject>& sceneObjects) const;

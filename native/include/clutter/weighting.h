@@ -16,12 +16,10 @@ constexpr int kWeightingRays = 64;
 
 struct WeightingSettings {
   double notionalMinArea = 0.01;  // in notional units squared
-  double sceneScale = 1.0;        // scene lengths per notional length
   double visibilityThreshold = 0.1;
   VisibilityUse use = VisibilityUse::Automatic;
   int visibilityRays = 16;
 
-  double minimumArea() const { return notionalMinArea * sceneScale * sceneScale; }
   bool visibilityWeights() const {
     return use == VisibilityUse::Weight || (use == VisibilityUse::Automatic && visibilityRays >= kWeightingRays);
   }
