@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "clutter/context.h"
-#include "clutter/library.h"
+#include "clutter/patterns.h"
 #include "clutter/pose.h"
 #include "clutter/scene_object.h"
 #include "clutter/shape.h"
