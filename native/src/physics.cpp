@@ -11,7 +11,7 @@
 
 #include "clutter/errors.h"
 #include "clutter/hull.h"
-#include "detail/physics_parts.h"
+#include "physics_parts.h"
 
 namespace clutter {
 

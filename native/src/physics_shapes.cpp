@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "clutter/hull.h"
-#include "detail/physics_parts.h"
+#include "physics_parts.h"
 
 namespace clutter::detail {
 

@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "clutter/hull.h"
-#include "detail/physics_parts.h"
+#include "physics_parts.h"
 
 namespace clutter::detail {
 
