@@ -1,5 +1,6 @@
 #pragma once
-// A furniture mesh made of indexed polygons (n-gons), and the welded edge structure over it.
+// What the core computes on a mesh of indexed polygons (n-gons, scene_object.h's PolygonMesh):
+// polygon normals, centroids and triangles, welding, and the welded edge structure over it.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -7,29 +8,9 @@
 
 #include "clutter/context.h"
 #include "clutter/geometry.h"
+#include "clutter/scene_object.h"
 
 namespace clutter {
-
-using Index = std::uint32_t;
-using Triangle = std::array<Index, 3>;
-constexpr Index kNoIndex = 0xFFFFFFFFu;
-// Ray tracing runs in single precision; coordinates past this lose all meaning there.
-constexpr double kMaxCoordinate = 1e12;
-
-// Polygons as Blender stores them: polygon p uses loops[loopStart[p] .. loopStart[p]+loopTotal[p]).
-struct PolygonMesh {
-  std::vector<Vec3> vertices;
-  std::vector<Index> loopStart;
-  std::vector<Index> loopTotal;
-  std::vector<Index> loops;
-  std::vector<Triangle> triangles;  // for ray tracing; empty means "triangulate the polygons"
-
-  std::size_t polygonCount() const { return loopStart.size(); }
-  Index corner(std::size_t polygon, Index i) const { return loops[loopStart[polygon] + i]; }
-  // Throws InvalidInput naming `name` and the field at fault.
-  void validate(const std::string& name) const;
-  Bounds bounds() const;
-};
 
 // Newell's normal of a polygon: its direction is the normal, its length twice the area.
 Vec3 newellVector(const PolygonMesh& mesh, std::size_t polygon);
