@@ -94,7 +94,7 @@ struct PlacementSettings {
   int threads = 0;  // for the screening's predictions; 0: one per core
   double maxPenetration = 0.002;
   // The centre of mass this far inside the support (m), or less for a narrow item (see
-  // kNarrowMargin in placement.cpp).
+  // kNarrowMargin in placement_rules.cpp).
   double minSupportMargin = 0.003;
   // Resting on clutter, at least this share of its base must lie over something (paper, not a
   // glass's rim): the judge calls under 20% perched.
