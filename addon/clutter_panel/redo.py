@@ -135,7 +135,7 @@ def _redo(context, selected, props) -> RedoOutcome:
     kwargs = settings.placement_kwargs()
     kwargs.pop("count", None), kwargs.pop("volume", None)
     kwargs["visibility_threshold"] = 0.0
-    analysis_kwargs = {k: v for k, v in kwargs.items() if k not in ("population", "generations", "collision_shape")}
+    analysis_kwargs = dict(settings.analysis_kwargs(), visibility_threshold=0.0)
 
     outcome = RedoOutcome(warnings=warnings)
     outcome.perched = rested_on([o for o in items if o not in chosen], chosen)
