@@ -47,6 +47,16 @@ def test_bad_arguments_exit_2(tmp_path, args, message):
     assert not (tmp_path / "x.blend").exists()
 
 
+def test_a_bad_weight_in_a_tags_file_exits_2(tmp_path):
+    # Refused as it is read, before Blender's 0-bounded weight property could clamp it to 0.
+    tags = tmp_path / "neg.json"
+    tags.write_text(json.dumps({"objects": {"Cube": {"composition": {"books": -1, "mugs": 1}}}}))
+    code, out, err = run("--library", tmp_path, "--output", "x.blend", "--tags", tags, cwd=tmp_path)
+    assert code == 2, (out, err)
+    assert "objects.Cube: weight of 'books' must be finite and >= 0, not -1" in err
+    assert not (tmp_path / "x.blend").exists()
+
+
 def test_never_overwrites_its_input(tmp_path):
     scene = tmp_path / "in.blend"
     bpy.ops.mesh.primitive_cube_add()

@@ -169,10 +169,13 @@ def test_no_module_the_add_on_still_registers_and_its_panel_says_why(without_mod
     # the panel can name the problem instead of Blender refusing the add-on with a traceback.
     code = ("import sys; sys.path.insert(0, sys.argv[-1]); import bpy, clutter_panel; clutter_panel.register(); "
             "from clutter_panel import panels; print('REGISTERED', hasattr(bpy.types.Scene, 'clutter')); "
-            "print('PROBLEM', panels.module_problem())")
+            "print('PROBLEM', panels.module_problem()); "
+            "exec('try:\\n bpy.ops.clutter.find_regions()\\nexcept RuntimeError as e:\\n print(\\'FIND\\', e)')")
     p = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code", "1", "--python-expr",
                         code, "--", str(without_module / "addon")], capture_output=True, text=True, timeout=120,
                        env=dict(os.environ, PYTHONDONTWRITEBYTECODE="1"))
     assert p.returncode == 0, p.stdout + p.stderr
     assert "REGISTERED True" in p.stdout, p.stdout + p.stderr
     assert "PROBLEM Cannot load the Clutter native module" in p.stdout and "no clutter_native" in p.stdout
+    # An operator called anyway (from a script, or F3) says the same, not a traceback.
+    assert "FIND Error: Cannot load the Clutter native module" in p.stdout, p.stdout + p.stderr

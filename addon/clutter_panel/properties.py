@@ -28,6 +28,7 @@ from bpy.props import (
     StringProperty,
 )
 
+from . import native
 from .core import settings as core_settings
 
 try:
@@ -245,6 +246,7 @@ def _amount(name, **kw):
 
 # Decimals shown by unit: areas are small (0.01 m\u00b2).
 _PRECISION = {"area": 4}
+_STEP = {"area": 0.1}  # bpy's step is in hundredths: 0.001 m² a click, not its 0.03
 
 
 def _bound(spec, which, inward):
@@ -268,7 +270,7 @@ def _setting_property(spec, field, default):
         return BoolProperty(**kw)
     kw.update(_bound(spec, "min", math.inf), **_bound(spec, "max", -math.inf))
     if kind == "real":
-        return FloatProperty(precision=_PRECISION.get(spec["unit"], 3), **kw)
+        return FloatProperty(precision=_PRECISION.get(spec["unit"], 3), step=_STEP.get(spec["unit"], 3), **kw)
     return IntProperty(**kw)
 
 
@@ -355,6 +357,8 @@ class ClutterSettings(bpy.types.PropertyGroup):
 
     def to_settings(self) -> Settings:
         """The bpy-free settings record of these properties."""
+        if Settings is None:  # no compiled module: the loader says why
+            native.load()
         values = {f.name: f.type(getattr(self, f.name)) for f in dataclasses.fields(Settings)}
         return Settings(**dict(values, amount_mode=self.amount_mode.lower()))
 

@@ -54,7 +54,14 @@ ResolvedComposition resolveComposition(const Composition& composition, const std
       throw InvalidInput("tag '" + tagName + "': class '" + path + "' has weight " + number(weight) +
                          "; weights must be finite and >= 0");
     const int node = library.find(path);
-    if (node < 0) throw InvalidInput("tag '" + tagName + "': unknown class path '" + path + "' in the library");
+    if (node < 0) {
+      std::string classes;  // the paths it could have named
+      for (std::size_t n = 0; n < library.nodeCount(); ++n)
+        if (!library.isItem(static_cast<int>(n)) && static_cast<int>(n) != Library::kRoot)
+          classes += (classes.empty() ? "" : ", ") + library.path(static_cast<int>(n));
+      throw InvalidInput("tag '" + tagName + "': unknown class path '" + path +
+                         "' in the library (classes: " + (classes.empty() ? "none" : classes) + ")");
+    }
     if (library.itemCount(node) == 0)
       warnings.push_back("tag '" + tagName + "': class '" + path + "' holds no items, so it draws nothing");
     else if (!library.drawable(node))

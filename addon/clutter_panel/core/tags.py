@@ -48,6 +48,12 @@ def normalise_composition(
         path = str(path).strip().strip("/")
         comp[path] = comp.get(path, 0.0) + float(weight)
     if library is None or not comp:
+        # Checked where it is read (a --tags file, say), so that a bad weight is never written into
+        # a 0-bounded property that would clamp it; the core checks the rest against the library.
+        for path, weight in comp.items():
+            if not math.isfinite(weight) or weight < 0:
+                raise ValueError(f"{where}: weight of {path or '(whole library)'!r} must be finite and >= 0, "
+                                 f"not {weight}")
         return comp
     comp, said = native.load().normalise_composition(comp, library, where)
     if warnings is not None:

@@ -17,7 +17,8 @@ def test_compositions_merge_rows_and_the_core_normalises_them_with_its_warning()
     w = []
     assert tags.normalise_composition([("books", 0.3), ("mugs", 0.7000000149)], "t", LIBRARY, w)
     assert w == []  # single-precision noise is no warning
-    with pytest.raises(ValueError, match="tag 'desk': unknown class path 'pens'"):
+    with pytest.raises(ValueError, match=r"tag 'desk': unknown class path 'pens' in the library "
+                                         r"\(classes: books, mugs\)"):
         tags.normalise_composition([("pens", 1)], "desk", LIBRARY)
     with pytest.raises(ValueError, match=">= 0"):
         tags.normalise_composition([("books", -1)], "desk", LIBRARY)
@@ -26,6 +27,11 @@ def test_compositions_merge_rows_and_the_core_normalises_them_with_its_warning()
     assert tags.normalise_composition([], "x", LIBRARY) == {}
     # Without a library the rows are only merged: place_clutter checks them against its own.
     assert tags.normalise_composition([("books/", 2), ("books", -1)], "desk") == {"books": 1.0}
+    # but a weight no composition may hold is refused where it is read (a --tags file), before a
+    # property bounded at 0 could clamp it.
+    for bad in (-1, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="objects.desk: weight of 'books' must be finite and >= 0"):
+            tags.normalise_composition([("books", bad)], "objects.desk")
 
 
 def test_tags_take_the_cores_defaults(cn):
