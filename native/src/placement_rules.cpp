@@ -361,10 +361,13 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
   return best;
 }
 
-namespace {
-
-// How far the item leans past its die face's rest on a level (radians; 0 when it leans less).
 double leanPastRest(const ItemBody& item, const Quat& rotation) {
+  if (item.collider.mayLie) {
+    Vec3 local;
+    (item.collider.axis == 0 ? local.x : item.collider.axis == 1 ? local.y : local.z) = 1;
+    const double rise = std::fabs(rotation.rotate(local).z);
+    if (rise < std::sqrt(0.5)) return std::asin(rise);
+  }
   const Vec3 up = rotation.conjugate().rotate(kWorldUp);
   const int face = faceUp(up);
   const int axis = std::array<int, 3>{2, 0, 1}[static_cast<std::size_t>(face / 2)];  // faces: +-Z, +-X, +-Y
@@ -372,8 +375,6 @@ double leanPastRest(const ItemBody& item, const Quat& rotation) {
   const double tilt = std::acos(std::clamp(along, -1.0, 1.0));
   return std::max(0.0, tilt - item.rests[static_cast<std::size_t>(face)].tilt);
 }
-
-}  // namespace
 
 bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) const {
   const double margin = leastMargin(box, settings_.minSupportMargin);

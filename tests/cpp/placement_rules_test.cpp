@@ -101,6 +101,20 @@ TEST_F(PlacementRules, ABookHalfOnAPileAndTiltedToTheDeskIsRefused) {
   EXPECT_TRUE(on.acceptable) << on.problem;
 }
 
+TEST(PileLevel, ALyingRodLeansOnlyAsItsAxisDoesAndABoxAsItsFaceDoes) {
+  Library lib;
+  const ItemMesh mesh = test::prism(32, 0.01, 0.18, 0);
+  const ItemBody rod = itemBody(lib, lib.addItem(Library::kRoot, "rod", test::shapeOf(mesh), {}, mesh), 1.0);
+  ASSERT_TRUE(rod.collider.mayLie);
+  const auto degrees = [](double radians) { return radians * 180 / M_PI; };
+  const auto turn = [](Vec3 axis, double deg) { return Quat::fromAxisAngle(axis, deg * M_PI / 180); };
+  EXPECT_NEAR(degrees(leanPastRest(rod, turn({1, 0, 0}, 25))), 0.0, 1e-9);  // rolled about its axis
+  EXPECT_NEAR(degrees(leanPastRest(rod, turn({0, 1, 0}, 3))), 3.0, 1e-9);   // its axis rising
+  const ItemBody book = boxItem(kBook);
+  EXPECT_NEAR(degrees(leanPastRest(book, turn({1, 0, 0}, 3))), 3.0, 1e-9);
+  EXPECT_NEAR(degrees(leanPastRest(book, turn({0, 1, 0}, 1) * turn({1, 0, 0}, 90))), 1.0, 1e-9);  // on its side
+}
+
 TEST_F(PlacementRules, WhatCarriesDependsOnWhichSideIsUp) {
   // Carries only with its -Z side up: upright it carries nothing, turned over it does.
   const std::array<bool, 6> onlyUpsideDown{false, true, false, false, false, false};

@@ -137,6 +137,11 @@ enum class Preset { Stack, Row, Grid, Fan };
 std::vector<Preset> presetsFor(const ItemBody& item, const OrientedBox& mate);
 Genome presetGenome(Preset preset, const ItemBody& item, const OrientedBox& mate, int side);
 
+// How far an item in `rotation` leans past its die face's rest on a level (radians; 0 when it
+// leans less). A long round item lying on its side leans only as its axis does: it may roll to any
+// turn about it. On clutter, more than kPileLevelDegrees is lying across a pile's edge.
+double leanPastRest(const ItemBody& item, const Quat& rotation);
+
 class Placer {
  public:
   Placer(PhysicsWorld& world, const RayScene& rays, const PlacementSettings& settings);
