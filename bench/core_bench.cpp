@@ -11,8 +11,8 @@
 #include <string>
 
 #include "clutter/analysis.h"
-#include "clutter/visibility.h"
 #include "shapes.h"
+#include "visibility.h"
 
 namespace clutter {
 namespace {

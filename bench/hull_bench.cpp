@@ -22,9 +22,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "clutter/hull.h"
 #include "clutter/pose.h"
 #include "clutter/random.h"
+#include "hull.h"
 
 namespace clutter {
 namespace {

@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <string>
 
-#include "clutter/job.h"
+#include "job.h"
 #include "scenes.h"
 
 namespace clutter {

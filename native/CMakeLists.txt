@@ -29,3 +29,9 @@ add_library(clutter_core STATIC
 target_include_directories(clutter_core PUBLIC include PRIVATE src)
 target_link_libraries(clutter_core PUBLIC Threads::Threads PRIVATE embree PkgConfig::ODE clutter_galib clutter_warnings)
 add_library(clutter::core ALIAS clutter_core)
+# A user of the core sees include/ (clutter/clutter.h, its front door); what is built with it and
+# reaches its parts, the module, the C++ tests and the benchmarks, links this instead for src/.
+add_library(clutter_internal INTERFACE)
+target_include_directories(clutter_internal INTERFACE src)
+target_link_libraries(clutter_internal INTERFACE clutter_core)
+add_library(clutter::internal ALIAS clutter_internal)

@@ -1,6 +1,6 @@
 pybind11_add_module(clutter_native MODULE module.cpp convert.cpp bind_analysis.cpp bind_visibility.cpp
                     bind_allocation.cpp bind_placement.cpp bind_defaults.cpp bind_rules.cpp)
-target_link_libraries(clutter_native PRIVATE clutter::core clutter_warnings)
+target_link_libraries(clutter_native PRIVATE clutter::internal clutter_warnings)
 target_compile_definitions(clutter_native PRIVATE CLUTTER_VERSION="${PROJECT_VERSION}")
 # The add-on loads the module from its own folder.
 set(CLUTTER_ADDON_DIR "${PROJECT_SOURCE_DIR}/addon/clutter_panel")

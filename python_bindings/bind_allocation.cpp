@@ -1,6 +1,6 @@
 #include <pybind11/numpy.h>
 
-#include "clutter/allocation.h"
+#include "allocation.h"
 #include "clutter/errors.h"
 #include "convert.h"
 

@@ -7,9 +7,9 @@
 
 #include "clutter/analysis.h"
 #include "clutter/errors.h"
-#include "clutter/job.h"
 #include "clutter/tags.h"
 #include "convert.h"
+#include "job.h"
 
 namespace clutter::bindings {
 

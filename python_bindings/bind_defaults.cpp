@@ -4,10 +4,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "clutter/job.h"
 #include "clutter/library.h"
 #include "clutter/tags.h"
 #include "convert.h"
+#include "job.h"
 #include "names.h"
 
 namespace clutter::bindings {

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <optional>
 
-#include "clutter/allocation.h"
+#include "allocation.h"
 #include "clutter/errors.h"
-#include "clutter/job.h"
 #include "convert.h"
+#include "job.h"
 #include "names.h"
 
 namespace clutter::bindings {

@@ -1,8 +1,8 @@
 // The directions the visibility rays come from: a spiral over the hemisphere.
 #include <pybind11/numpy.h>
 
-#include "clutter/visibility.h"
 #include "convert.h"
+#include "visibility.h"
 
 namespace clutter::bindings {
 

@@ -14,8 +14,8 @@
 #include <set>
 
 #include "clutter/errors.h"
-#include "clutter/fixed_clutter.h"
-#include "clutter/job.h"
+#include "fixed_clutter.h"
+#include "job.h"
 #include "names.h"
 
 namespace py = pybind11;

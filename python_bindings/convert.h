@@ -13,11 +13,11 @@
 #include "clutter/analysis.h"
 #include "clutter/context.h"
 #include "clutter/geometry.h"
-#include "clutter/job.h"
 #include "clutter/library.h"
 #include "clutter/mesh.h"
-#include "clutter/physics.h"
 #include "clutter/tags.h"
+#include "job.h"
+#include "physics.h"
 
 namespace clutter::bindings {
 

@@ -1,4 +1,4 @@
-#include "clutter/allocation.h"
+#include "allocation.h"
 
 #include <algorithm>
 #include <cmath>

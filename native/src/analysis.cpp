@@ -6,10 +6,10 @@
 #include <limits>
 
 #include "clutter/errors.h"
-#include "clutter/shells.h"
-#include "clutter/visibility.h"
 #include "detail/format.h"
 #include "detail/parallel.h"
+#include "shells.h"
+#include "visibility.h"
 
 namespace clutter {
 

@@ -1,9 +1,9 @@
-#include "clutter/fixed_clutter.h"
+#include "fixed_clutter.h"
 
 #include <cmath>
 
 #include "clutter/errors.h"
-#include "clutter/placement.h"
+#include "placement.h"
 
 namespace clutter {
 

@@ -1,4 +1,4 @@
-#include "clutter/job.h"
+#include "job.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "clutter/allocation.h"
-#include "clutter/batches.h"
+#include "allocation.h"
+#include "batches.h"
 #include "clutter/errors.h"
-#include "clutter/region_map.h"
 #include "detail/format.h"
 #include "detail/parallel.h"
+#include "region_map.h"
 
 namespace clutter {
 

@@ -1,5 +1,5 @@
 // The schema of the settings JobSettings adds to its analysis's (setting_spec.h).
-#include "clutter/job.h"
+#include "job.h"
 
 namespace clutter {
 

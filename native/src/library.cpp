@@ -4,7 +4,7 @@
 #include <string>
 
 #include "clutter/errors.h"
-#include "clutter/hull.h"
+#include "hull.h"
 
 namespace clutter {
 

@@ -1,4 +1,4 @@
-#include "clutter/physics.h"
+#include "physics.h"
 
 #include <ode/ode.h>
 
@@ -10,7 +10,7 @@
 #include <mutex>
 
 #include "clutter/errors.h"
-#include "clutter/hull.h"
+#include "hull.h"
 #include "physics_parts.h"
 
 namespace clutter {

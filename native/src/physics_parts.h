@@ -10,7 +10,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "clutter/physics.h"
+#include "physics.h"
 
 namespace clutter::detail {
 

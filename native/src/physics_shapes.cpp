@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "clutter/hull.h"
+#include "hull.h"
 #include "physics_parts.h"
 
 namespace clutter::detail {

@@ -1,6 +1,6 @@
 // The only translation unit that includes GAlib: its headers declare a catch-all operator!= that
 // would hijack comparisons anywhere else.
-#include "clutter/placement.h"
+#include "placement.h"
 
 #include <ga/GARealGenome.h>
 #include <ga/GASelector.h>

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "clutter/hull.h"
-#include "clutter/placement.h"
+#include "hull.h"
+#include "placement.h"
 
 namespace clutter {
 

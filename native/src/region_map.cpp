@@ -1,11 +1,11 @@
-#include "clutter/region_map.h"
+#include "region_map.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 
-#include "clutter/hull.h"
-#include "clutter/visibility.h"
+#include "hull.h"
+#include "visibility.h"
 
 namespace clutter {
 

@@ -1,4 +1,4 @@
-#include "clutter/scene_units.h"
+#include "scene_units.h"
 
 #include <cmath>
 #include <memory>

@@ -5,8 +5,8 @@
 #include <optional>
 
 #include "clutter/errors.h"
-#include "clutter/hull.h"
 #include "clutter/pose.h"
+#include "hull.h"
 
 namespace clutter {
 

@@ -1,4 +1,4 @@
-#include "clutter/shells.h"
+#include "shells.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "clutter/visibility.h"
+#include "visibility.h"
 
 #include <embree3/rtcore.h>
 

@@ -23,8 +23,6 @@ add_executable(clutter_tests
   tags_test.cpp
   visibility_test.cpp
   weighting_test.cpp)
-target_link_libraries(clutter_tests PRIVATE clutter::core GTest::gtest_main clutter_warnings)
-# The parallel helpers are internal to the core; their test reaches them there.
-target_include_directories(clutter_tests PRIVATE ${PROJECT_SOURCE_DIR}/native/src)
+target_link_libraries(clutter_tests PRIVATE clutter::internal GTest::gtest_main clutter_warnings)
 include(GoogleTest)
 gtest_discover_tests(clutter_tests DISCOVERY_TIMEOUT 60)

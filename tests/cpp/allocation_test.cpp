@@ -2,7 +2,7 @@
 
 #include <numeric>
 
-#include "clutter/allocation.h"
+#include "allocation.h"
 #include "clutter/errors.h"
 #include "clutter/random.h"
 

@@ -7,7 +7,7 @@
 
 #include "clutter/analysis.h"
 #include "clutter/errors.h"
-#include "clutter/job.h"
+#include "job.h"
 #include "scenes.h"
 #include "shapes.h"
 

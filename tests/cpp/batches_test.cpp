@@ -1,4 +1,4 @@
-#include "clutter/batches.h"
+#include "batches.h"
 
 #include <gtest/gtest.h>
 

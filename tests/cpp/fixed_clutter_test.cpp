@@ -1,4 +1,4 @@
-#include "clutter/fixed_clutter.h"
+#include "fixed_clutter.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "clutter/hull.h"
+#include "hull.h"
 
 #include <gtest/gtest.h>
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "clutter/library.h"
-#include "clutter/physics.h"
+#include "physics.h"
 
 namespace clutter::test {
 

@@ -6,8 +6,8 @@
 #include <map>
 
 #include "clutter/errors.h"
-#include "clutter/hull.h"
-#include "clutter/region_map.h"
+#include "hull.h"
+#include "region_map.h"
 #include "scenes.h"
 
 namespace clutter {

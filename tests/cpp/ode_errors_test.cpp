@@ -8,7 +8,7 @@
 #include <string>
 
 #include "clutter/errors.h"
-#include "clutter/physics.h"
+#include "physics.h"
 #include "scenes.h"
 
 namespace clutter {

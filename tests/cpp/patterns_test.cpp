@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "clutter/errors.h"
-#include "clutter/hull.h"
 #include "clutter/random.h"
+#include "hull.h"
 
 namespace clutter {
 namespace {

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "clutter/errors.h"
-#include "clutter/physics.h"
-#include "clutter/placement.h"
 #include "items.h"
+#include "physics.h"
+#include "placement.h"
 #include "scenes.h"
 
 namespace clutter {

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <memory>
 
-#include "clutter/placement.h"
 #include "items.h"
+#include "placement.h"
 #include "scenes.h"
 
 namespace clutter {

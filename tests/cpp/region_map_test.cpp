@@ -1,14 +1,14 @@
 // RegionMap: a region's 2.5D grid of support, ceiling and what stands there (DESIGN.md data flow
 // step 4), kept as items are committed; whether an item still has room, and what a region holds.
-#include "clutter/region_map.h"
+#include "region_map.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "clutter/mesh.h"
-#include "clutter/visibility.h"
 #include "shapes.h"
+#include "visibility.h"
 
 namespace clutter {
 namespace {

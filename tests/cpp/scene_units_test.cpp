@@ -6,9 +6,9 @@
 #include <utility>
 
 #include "clutter/errors.h"
-#include "clutter/fixed_clutter.h"
-#include "clutter/job.h"
-#include "clutter/scene_units.h"
+#include "fixed_clutter.h"
+#include "job.h"
+#include "scene_units.h"
 #include "scenes.h"
 
 namespace clutter {

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "clutter/job.h"
+#include "job.h"
 #include "shapes.h"
 
 namespace clutter::test {

@@ -6,9 +6,9 @@
 #include <string>
 
 #include "clutter/analysis.h"
-#include "clutter/shells.h"
 #include "scenes.h"
 #include "shapes.h"
+#include "shells.h"
 
 // Room trim (issue 21, item 4): baseboards, door frames, sills and rails belong to the room.
 namespace clutter {

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "clutter/analysis.h"
-#include "clutter/visibility.h"
 #include "shapes.h"
+#include "visibility.h"
 
 namespace clutter {
 namespace {

@@ -13,8 +13,8 @@
 #include "clutter/regions.h"
 #include "clutter/scene_object.h"
 #include "clutter/setting_spec.h"
-#include "clutter/visibility.h"
 #include "clutter/weighting.h"
+#include "visibility.h"
 
 namespace clutter {
 

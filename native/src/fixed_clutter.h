@@ -7,7 +7,7 @@
 #include <utility>
 
 #include "clutter/library.h"
-#include "clutter/physics.h"
+#include "physics.h"
 
 namespace clutter {
 

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "clutter/batches.h"
+#include "batches.h"
 #include "clutter/patterns.h"
-#include "clutter/physics.h"
-#include "clutter/region_map.h"
-#include "clutter/visibility.h"
+#include "physics.h"
+#include "region_map.h"
+#include "visibility.h"
 
 namespace clutter {
 namespace detail {

@@ -7,13 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "batches.h"
 #include "clutter/analysis.h"
-#include "clutter/batches.h"
 #include "clutter/library.h"
-#include "clutter/physics.h"
-#include "clutter/placement.h"
-#include "clutter/scene_units.h"
 #include "clutter/tags.h"
+#include "physics.h"
+#include "placement.h"
+#include "scene_units.h"
 
 namespace clutter {
 
