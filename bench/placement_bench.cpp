@@ -13,6 +13,7 @@
 #include <string>
 
 #include "job.h"
+#include "physics.h"
 #include "scenes.h"
 
 namespace clutter {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "clutter/library.h"
+#include "clutter/placement_types.h"
 #include "clutter/tags.h"
 
 namespace clutter {
@@ -27,10 +28,6 @@ std::vector<Draw> drawItemsByVolume(const ResolvedComposition& composition, cons
                                     Random& random, const std::function<bool(int)>& eligible);
 
 // The processing budget between [minimum, maximum] from a batch's neatness O_N = mean(C_N) * F_N.
-struct Budget {
-  int population = 12;
-  int generations = 12;
-};
 Budget budgetFor(double neatness, const Budget& minimum, const Budget& maximum);
 
 }  // namespace clutter

@@ -14,6 +14,7 @@
 #include "clutter/errors.h"
 #include "detail/format.h"
 #include "detail/parallel.h"
+#include "placement.h"
 #include "region_map.h"
 
 namespace clutter {

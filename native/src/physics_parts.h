@@ -1,7 +1,7 @@
 #pragma once
 // What the physics world's pieces share (physics.cpp, physics_shapes.cpp, placed_items.cpp): a
 // placed item, its collision shapes and contact manifold, and the store of placed items with its
-// neighbourhood grid. Private to the core; physics.h is the public face.
+// neighbourhood grid. The world's own; physics.h is what the rest of the core sees.
 #include <ode/ode.h>
 
 #include <array>

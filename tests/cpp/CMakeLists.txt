@@ -24,5 +24,9 @@ add_executable(clutter_tests
   visibility_test.cpp
   weighting_test.cpp)
 target_link_libraries(clutter_tests PRIVATE clutter::internal GTest::gtest_main clutter_warnings)
+# The front door's user: the public headers only (front_door_test.cpp).
+add_executable(clutter_front_door_test front_door_test.cpp)
+target_link_libraries(clutter_front_door_test PRIVATE clutter::core GTest::gtest_main clutter_warnings)
 include(GoogleTest)
 gtest_discover_tests(clutter_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(clutter_front_door_test DISCOVERY_TIMEOUT 60)

@@ -5,13 +5,38 @@
 #include <cstring>
 #include <map>
 
+#include "batches.h"
 #include "clutter/errors.h"
 #include "hull.h"
+#include "physics.h"
+#include "placement.h"
 #include "region_map.h"
 #include "scenes.h"
+#include "visibility.h"
 
 namespace clutter {
 namespace {
+
+// Rebuilds the result in a fresh world and checks it: nothing cuts into anything by more than
+// 2 mm, nothing floats more than 2 mm above its support, and 2 more simulated seconds move no
+// item more than 1 cm.
+void expectPlausible(const std::vector<SceneObject>& furniture, const Library& lib, const JobResult& result) {
+  PhysicsWorld world(furniture, PhysicsSettings{});
+  for (const PlacedRecord& r : result.placed) {
+    Body body;
+    body.box = {r.pose.position, r.pose.rotation, test::halfExtentsOf(lib, r)};
+    SettleResult at;
+    at.pose = r.pose;
+    world.commit(body, at);
+  }
+  for (std::size_t i = 0; i < result.placed.size(); ++i) {
+    const int id = static_cast<int>(i);
+    EXPECT_LE(world.contactDepth(id, {}), 0.002) << result.placed[i].itemPath << " #" << i << " cuts into something";
+    EXPECT_GE(world.contactDepth(id, {0, 0, -0.002}), 0.0) << result.placed[i].itemPath << " #" << i << " floats";
+  }
+  const std::vector<int> moved = world.finalSettle(2.0, 0.01);
+  EXPECT_TRUE(moved.empty()) << moved.size() << " items moved more than 1 cm in 2 more seconds";
+}
 
 JobSettings deskSettings(std::int64_t count) {
   JobSettings s;
@@ -63,7 +88,7 @@ TEST(Job, Figure8DeskClutterFormsLoosePilesOnTheDesk) {
       EXPECT_LE(p.pose.position.y, 0.6);
       EXPECT_GT(p.pose.position.z, 0.75) << p.itemPath << " is off the desk";
     }
-    test::expectPlausible(scene, lib, r);
+    expectPlausible(scene, lib, r);
     if (seed == 3) piled = std::move(r);
   }
   EXPECT_GE(placed, 50u) << "of 56";
@@ -143,7 +168,7 @@ TEST(Job, Figure7BooksStandInARowWithSpinesOut) {
   double gaps = 0;
   for (std::size_t i = 1; i < xs.size(); ++i) gaps += xs[i] - xs[i - 1] - 0.03;
   EXPECT_LT(gaps / (xs.size() - 1), 0.03) << "mean gap between neighbours";
-  test::expectPlausible(scene, lib, r);
+  expectPlausible(scene, lib, r);
 }
 
 TEST(Job, Figure7SpinesFaceTheRoomBesideASideWall) {
@@ -168,7 +193,7 @@ TEST(Job, Figure7SpinesFaceTheRoomBesideASideWall) {
             0.01)
       << "mean gap between neighbours";
   EXPECT_GT(xs.back(), 1.2 - 0.05) << "the row ends by the side wall";
-  test::expectPlausible(scene, lib, r);
+  expectPlausible(scene, lib, r);
 }
 
 TEST(Job, ScreenedSearchIsNearSettlingEveryCandidate) {
@@ -201,7 +226,7 @@ TEST(Job, ScreenedSearchIsNearSettlingEveryCandidate) {
     // Every candidate that can land is settled; some cannot (on a mug, which carries nothing).
     EXPECT_LE(b.candidatesSettled, b.candidatesEvaluated);
     EXPECT_GE(b.candidatesSettled, 0.9 * b.candidatesEvaluated);
-    test::expectPlausible(scene, lib, a);
+    expectPlausible(scene, lib, a);
   }
   std::printf("over the seeds: screened %.4f, settling every candidate %.4f (%.1f%%); screened settled %lld of %lld\n",
               screenedSum / 4, everySum / 4, 100 * screenedSum / everySum, static_cast<long long>(settled),
@@ -442,7 +467,7 @@ TEST(Job, ItemsGoOnATableBesideTheBinsOnItAndNeverUnderThem) {
       beside += c.z < 1.06;
   }
   EXPECT_GE(beside, 10) << "of " << r.placed.size() << " placed";
-  test::expectPlausible(scene, lib, r);
+  expectPlausible(scene, lib, r);
 }
 
 // A sofa's three seat cushions (0.6 x 0.55 m, crowned 4 cm over 0.56 m) on a base, and a back
@@ -486,7 +511,7 @@ TEST(Job, EachSeatOfASofaUnderItsLeaningBackGetsItems) {
   std::map<std::string, int> on;
   for (const PlacedRecord& p : r.placed) ++on[p.regionObject];
   for (const char* seat : {"cushion0", "cushion1", "cushion2"}) EXPECT_GE(on[seat], 1) << seat;
-  test::expectPlausible(scene, lib, r);
+  expectPlausible(scene, lib, r);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "job.h"
+#include "clutter/clutter.h"
 #include "shapes.h"
 
 namespace clutter::test {
@@ -185,27 +185,6 @@ inline std::vector<SceneObject> roomFurniture() {
 
 inline Vec3 halfExtentsOf(const Library& lib, const PlacedRecord& r, double sceneScale = 1.0) {
   return lib.shape(r.item).size * (0.5 * sceneScale / lib.resolve(r.item).notionalScale);
-}
-
-// Rebuilds the result in a fresh world and checks it: nothing cuts into anything by more than
-// 2 mm, nothing floats more than 2 mm above its support, and 2 more simulated seconds move no
-// item more than 1 cm.
-inline void expectPlausible(const std::vector<SceneObject>& furniture, const Library& lib, const JobResult& result) {
-  PhysicsWorld world(furniture, PhysicsSettings{});
-  for (const PlacedRecord& r : result.placed) {
-    Body body;
-    body.box = {r.pose.position, r.pose.rotation, halfExtentsOf(lib, r)};
-    SettleResult at;
-    at.pose = r.pose;
-    world.commit(body, at);
-  }
-  for (std::size_t i = 0; i < result.placed.size(); ++i) {
-    const int id = static_cast<int>(i);
-    EXPECT_LE(world.contactDepth(id, {}), 0.002) << result.placed[i].itemPath << " #" << i << " cuts into something";
-    EXPECT_GE(world.contactDepth(id, {0, 0, -0.002}), 0.0) << result.placed[i].itemPath << " #" << i << " floats";
-  }
-  const std::vector<int> moved = world.finalSettle(2.0, 0.01);
-  EXPECT_TRUE(moved.empty()) << moved.size() << " items moved more than 1 cm in 2 more seconds";
 }
 
 }  // namespace clutter::test

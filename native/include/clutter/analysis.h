@@ -14,9 +14,10 @@
 #include "clutter/scene_object.h"
 #include "clutter/setting_spec.h"
 #include "clutter/weighting.h"
-#include "visibility.h"
 
 namespace clutter {
+
+class RayScene;  // visibility.h, private: the rays the analysis keeps for later queries
 
 // The visibility hemisphere is centred on the region's centroid and is the smallest one that
 // encloses the bounds of the region itself, of its furniture (its object, joined with any
@@ -67,7 +68,7 @@ struct SceneAnalysis {
   std::vector<Index> shells;             // objects recognised as room shells (shells.h), ascending
   double floorLevel = 0;                 // the shells' floor, else the scene's lowest point
   // The most items of the library the kept regions hold side by side, the count placeClutter caps
-  // a run with no fixed clutter at; analyseForClutter (job.h) gives it with a library.
+  // a run with no fixed clutter at; analyseForClutter (clutter.h) gives it with a library.
   std::optional<std::int64_t> capacity;
 };
 

@@ -2,7 +2,7 @@
 // The schema of a settings struct: per setting its Python name, kind, bounds, unit, label, help and
 // choices, and how to read and write it. The module publishes it (clutter_native.settings_schema),
 // reads its keywords by it and checks ranges with settingProblems, so a setting is written once:
-// its struct member and its entry (analysisSchema in analysis.h, jobSchema in job.h).
+// its struct member and its entry (analysisSchema in analysis.h, jobSchema in clutter.h).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>

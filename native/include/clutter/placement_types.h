@@ -1,0 +1,55 @@
+#pragma once
+// Placement's settings, its GA budget and the score of a placed item: the data the job takes and
+// gives; the Placer that uses them is placement.h's, private.
+#include <string>
+#include <vector>
+
+#include "clutter/patterns.h"
+
+namespace clutter {
+
+// The GA's processing budget for one item; batches.h's budgetFor sets it from its batch's neatness.
+struct Budget {
+  int population = 12;
+  int generations = 12;
+};
+
+struct PlacementSettings {
+  bool screening = true;  // false: settle every candidate (slow; the reference for screening)
+  // Settle at most one candidate in this many (screened search). The predictions are close
+  // enough that 1 in 40 placed as well as 1 in 10 on the figure 8 desk (paired over 30 seeds:
+  // 101.2% and 102.0% of settling every candidate), at about half the cost.
+  int settleShare = 40;
+  int minSettles = 3;
+  int maxSettles = 16;
+  // An item whose first this many settles here all failed gives this region up: it tries
+  // another (or another pick) instead. In a full room most settles went to items that then
+  // failed all the same, each run to the step limit.
+  int failedSettlesBeforeGivingUp = 12;
+  // The same on a fallback region, or where the item before found no pose. Measured on the
+  // shared room (bench/room_bench.py, 200 asked): at 4, 188 placed with 11.7 settles an item,
+  // against 168 with 13.6 at 12; 4 for the retries of a pick as well placed 167.
+  int failedSettlesOnSecondChance = 4;
+  int threads = 0;  // for the screening's predictions; 0: one per core
+  double maxPenetration = 0.002;
+  // The centre of mass this far inside the support (m), or less for a narrow item (see
+  // kNarrowMargin in placement_rules.cpp).
+  double minSupportMargin = 0.003;
+  // Resting on clutter, at least this share of its base must lie over something (paper, not a
+  // glass's rim): the judge calls under 20% perched.
+  double minBaseSupport = 0.5;
+  double maxPileHeight = 0.5;  // no pile grows taller over its region than this (m)
+  // At least this share of the footprint over its region (paper 4.2's containment floor): a box
+  // a third over a table's corner held in ODE and toppled in Bullet, and no one puts it there.
+  double minContainment = 0.75;
+  std::vector<Attractor> attractors;
+};
+
+struct Evaluation {
+  PatternScores scores;
+  double fitness = 0;
+  bool acceptable = false;
+  std::string problem;  // why not acceptable
+};
+
+}  // namespace clutter
