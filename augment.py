@@ -399,6 +399,7 @@ def _write_results(args, input_path, scene, job, built, t0, outputs, interrupt, 
             })
             with open(outputs[args.report], "w", encoding="utf-8") as fh:
                 json.dump(report, fh, indent=1)
+        job.record.write_to(scene.clutter)  # the saved file's Redo and Clear take this run's choices
         os.remove(outputs[args.output])  # else Blender keeps the reserved empty file as a .blend1
         result = bpy.ops.wm.save_as_mainfile(filepath=outputs[args.output], copy=True)
         if "FINISHED" not in result:

@@ -4,7 +4,9 @@ written fails the run before the analysis and leaves nothing, outputs that name 
 refused, a folder library's textures are linked, not packed, unless asked, and a closed room is
 framed from inside."""
 
+import hashlib
 import json
+import pathlib
 import os
 import struct
 import warnings
@@ -111,23 +113,27 @@ def panel_state():
             "composition": [(r.class_path, r.weight) for r in p.default_composition]}
 
 
-def test_the_options_reach_the_job_as_parsed_and_the_saved_panel_keeps_its_own(table, tmp_path, addon_enabled):
+def test_the_options_reach_the_job_as_parsed_and_the_saved_panel_records_the_run(table, tmp_path, addon_enabled):
     """The CLI hands its settings to the job as parsed (float64): they once went through the panel's
-    32-bit properties and came back rounded. And the saved scene's panel is the input's, untouched."""
+    32-bit properties and came back rounded. And the saved scene's panel records the run, so that
+    Redo and Clear there take its settings, library and output; the input file is left as it was."""
     path, _, options = table
-    bpy.ops.wm.open_mainfile(filepath=path)
-    before = panel_state()
-    exact = {"min_height_above_floor": 0.1 + 1e-9, "phi_degrees": 33.3, "min_area": 0.0123}
-    assert all(struct.unpack("f", struct.pack("f", v))[0] != v for v in exact.values())  # 32 bits would round
+    digest = hashlib.sha256(pathlib.Path(path).read_bytes()).hexdigest()
+    exact = {"min_height_above_floor": 0.1 + 1e-9, "phi_degrees": 33.3, "min_area": 0.0123, "seed": 7}
+    assert all(struct.unpack("f", struct.pack("f", v))[0] != v for k, v in exact.items() if k != "seed")
     given = [a for k, v in exact.items() for a in ("--" + k.replace("_", "-"), repr(v))]
     code, out, err = run(path, "--library", "Lib", *options, *FAST, *given, "--output", tmp_path / "out.blend",
-                         "--report", tmp_path / "r.json")
+                         "--report", tmp_path / "r.json", "--output-collection", "Made")
     assert code == 0, out + err
     report = json.loads((tmp_path / "r.json").read_text())
     assert {k: report["settings"][k] for k in exact} == exact
+    assert hashlib.sha256(pathlib.Path(path).read_bytes()).hexdigest() == digest
     bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "out.blend"))
     assert len([o for o in bpy.data.objects if "clutter_item" in o.keys()]) == len(report["placed"]) > 0
-    assert panel_state() == before
+    saved = panel_state()
+    assert saved["library_collection"] == "Lib" and saved["output_collection"] == "Made"
+    for k, v in exact.items():
+        assert saved["settings"][k] == pytest.approx(v, rel=1e-6), k  # as 32-bit properties hold it
 
 
 def test_a_cycles_render_works(table, tmp_path):

@@ -362,6 +362,12 @@ class ClutterSettings(bpy.types.PropertyGroup):
         values = {f.name: f.type(getattr(self, f.name)) for f in dataclasses.fields(Settings)}
         return Settings(**dict(values, amount_mode=self.amount_mode.lower()))
 
+    def from_settings(self, settings) -> None:
+        """Sets these properties from a settings record (to_settings' inverse, in 32-bit floats)."""
+        for f in dataclasses.fields(Settings):
+            value = getattr(settings, f.name)
+            setattr(self, f.name, value.upper() if f.name == "amount_mode" else value)
+
 
 ClutterSettings.__annotations__.update(_setting_properties())
 

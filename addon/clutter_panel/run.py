@@ -9,7 +9,7 @@ Its fields carry the names of the panel's properties, so :mod:`gathering` reads 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING, Any, NamedTuple, Optional, Tuple
 
 if TYPE_CHECKING:  # Settings is made from the compiled module's schema, which may be missing
@@ -48,3 +48,19 @@ class Run:
             output_collection=props.output_collection,
             default_composition=tuple(CompositionRow(r.class_path, r.weight) for r in props.default_composition),
         )
+
+    def write_to(self, props) -> None:
+        """Records this run in the panel's properties (a scene's ``clutter``), as from_props reads them:
+        the CLI does so in the file it saves, so that its Redo and Clear take the run's choices. The
+        run itself never reads them back (its settings stay as parsed, in float64)."""
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name == "settings":
+                props.from_settings(value)
+            elif f.name == "default_composition":
+                props.default_composition.clear()
+                for path, weight in value:
+                    row = props.default_composition.add()
+                    row.class_path, row.weight = path, weight
+            else:
+                setattr(props, f.name, value)
