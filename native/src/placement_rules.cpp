@@ -363,17 +363,13 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
 
 double leanPastRest(const ItemBody& item, const Quat& rotation) {
   if (item.collider.mayLie) {
-    Vec3 local;
-    (item.collider.axis == 0 ? local.x : item.collider.axis == 1 ? local.y : local.z) = 1;
-    const double rise = std::fabs(rotation.rotate(local).z);
+    const double rise = std::fabs(OrientedBox{{}, rotation, item.halfExtents}.axis(item.collider.axis).z);
     if (rise < std::sqrt(0.5)) return std::asin(rise);
   }
   const Vec3 up = rotation.conjugate().rotate(kWorldUp);
   const int face = faceUp(up);
-  const int axis = std::array<int, 3>{2, 0, 1}[static_cast<std::size_t>(face / 2)];  // faces: +-Z, +-X, +-Y
-  const double along = (face % 2 == 0 ? 1.0 : -1.0) * up[axis];
-  const double tilt = std::acos(std::clamp(along, -1.0, 1.0));
-  return std::max(0.0, tilt - item.rests[static_cast<std::size_t>(face)].tilt);
+  const double along = dot(up, dieFaceRotation(face).conjugate().rotate(kWorldUp));  // the face's side
+  return std::max(0.0, std::acos(std::clamp(along, -1.0, 1.0)) - item.rests[static_cast<std::size_t>(face)].tilt);
 }
 
 bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) const {
