@@ -1,8 +1,8 @@
 """The Run record: what one Augment run places, from which library, on which furniture, into which
 collection, with which global composition; :class:`augment_job.AugmentJob` takes it. The panel
 builds it from its properties (:meth:`Run.from_props`). The CLI builds it from its parsed options,
-so its settings reach the job as parsed (float64), and a CLI run writes none of the panel's
-properties.
+so its settings reach the job as parsed (float64), and records it in the panel's properties of the
+file it saves only after the run (:meth:`Run.write_to`), for that file's Redo and Clear.
 
 Its fields carry the names of the panel's properties, so :mod:`gathering` reads either.
 """
