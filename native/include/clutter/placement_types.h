@@ -24,8 +24,12 @@ struct PlacementSettings {
   int maxSettles = 16;
   // An item whose first this many settles here all failed gives this region up: it tries
   // another (or another pick) instead. In a full room most settles went to items that then
-  // failed all the same, each run to the step limit.
-  int failedSettlesBeforeGivingUp = 12;
+  // failed all the same, each run to the step limit. On the shop at 1,000 (seed 1), at 12 half
+  // the settles' steps went to tries that failed, a fifth of them to tries failing 12 settles,
+  // where 96.5% of the tries that placed did so within their first 6; at 6: 4.1 settles an item,
+  // not 5.0, all 1,000 placed, and Bullet moved 3, not 5; the room at 400 (seeds 1, 2) placed
+  // 443, not 436.
+  int failedSettlesBeforeGivingUp = 6;
   // The same on a fallback region, or where the item before found no pose. Measured on the
   // shared room (bench/room_bench.py, 200 asked): at 4, 188 placed with 11.7 settles an item,
   // against 168 with 13.6 at 12; 4 for the retries of a pick as well placed 167.
