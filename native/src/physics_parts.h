@@ -46,17 +46,24 @@ inline Pose bodyPose(dBodyID b) {
   return {{p[0], p[1], p[2]}, normalizedQuat({q[0], q[1], q[2], q[3]})};
 }
 
+// A convex hull collider's data for ODE, about geomOrigin: the origin of the geom's frame in the
+// box's (0 but for a hull that does not hold the box's centre).
+struct HullCollider {
+  std::vector<dReal> planes, points;
+  std::vector<unsigned> polygons;
+  Vec3 geomOrigin;
+};
+
 // A placed item. Its geom is made once, at commit (a hull's edges cost more to build than a
 // settle's steps); out of a settle it is in no space, and a settle poses it, lends it to the
 // dynamic or the context space, and takes it back. No collision state of ODE's survives that.
 struct PlacedItem {
   OrientedBox box;  // its pose is the box's centre and rotation
   Bounds bounds;
+  std::vector<std::array<double, 2>> footprint;  // footprintHull(box), kept for highestUnder's many calls
   ColliderKind kind = ColliderKind::Box;
   Collider collider;
-  std::vector<dReal> planes, points;  // convex hull data, when the shape is a hull, about geomOrigin
-  Vec3 geomOrigin;                    // of the geom's frame, in the box's (see makeItem)
-  std::vector<unsigned> polygons;
+  HullCollider hull;  // when the shape is a hull
   std::array<bool, 6> carriesByFace{true, true, true, true, true, true};
   bool carries = true;  // in its pose: whether its side up carries
   bool removed = false;
@@ -65,6 +72,8 @@ struct PlacedItem {
 
 // --- The shapes and their contact manifold (physics_shapes.cpp) ---
 
+// The XY convex hull of a box's corners, counter-clockwise.
+std::vector<std::array<double, 2>> footprintHull(const OrientedBox& box);
 // Which side is up decides whether an item carries.
 void poseItem(PlacedItem& item, const Pose& pose);
 // An item of `body` at `at`, its collider chosen by `shape` (and by how a round item lies).
@@ -122,7 +131,11 @@ struct PlacedItems {
   void index(int id);
   void unindex(int id);
   void move(int id, const Pose& to);
-  std::vector<int> near(const Bounds& query);
+  // The items whose bounds overlap `query`, sorted.
+  std::vector<int> near(const Bounds& query) const;
+  // Calls f(id) for each of them, in no order and some more than once (an item in several cells).
+  template <class F>
+  void visitNear(const Bounds& query, F&& f) const;
 
   // The queries of PhysicsWorld's that read placed items only (physics.h says what they answer).
   double surfaceBelow(double x, double y, double top, double bottom, bool* carries);

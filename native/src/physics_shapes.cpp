@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "hull.h"
@@ -20,12 +21,68 @@ constexpr double kManifoldSlack = 0.00005;  // m: 0.5 mm propped a pen 6 degrees
 constexpr double kManifoldSpacing = 0.005;  // m
 constexpr double kManifoldProbe = 0.01;     // m
 
+HullCollider hullCollider(const std::vector<Vec3>& points) {
+  HullCollider out;
+  const ConvexHull hull = convexHull(points);
+  std::vector<Vec3> normals;
+  bool centreInside = true;
+  for (const auto& t : hull.triangles) {
+    const Vec3& a = hull.vertices[static_cast<std::size_t>(t[0])];
+    normals.push_back(normalized(
+        cross(hull.vertices[static_cast<std::size_t>(t[1])] - a, hull.vertices[static_cast<std::size_t>(t[2])] - a)));
+    centreInside &= dot(normals.back(), a) > 0;
+  }
+  // ODE's convex geom wants its origin inside (it warns on stdout for each face otherwise, and
+  // libccd starts from it): a hull that does not hold the box's centre gets its vertices' mean.
+  if (!centreInside) {
+    for (const Vec3& v : hull.vertices) out.geomOrigin = out.geomOrigin + v;
+    out.geomOrigin = out.geomOrigin * (1.0 / static_cast<double>(hull.vertices.size()));
+  }
+  for (const Vec3& v : hull.vertices) {
+    const Vec3 p = v - out.geomOrigin;
+    out.points.insert(out.points.end(), {p.x, p.y, p.z});
+  }
+  for (std::size_t k = 0; k < hull.triangles.size(); ++k) {
+    const auto& t = hull.triangles[k];
+    const Vec3& n = normals[k];
+    out.planes.insert(out.planes.end(),
+                      {n.x, n.y, n.z, dot(n, hull.vertices[static_cast<std::size_t>(t[0])] - out.geomOrigin)});
+    out.polygons.insert(out.polygons.end(),
+                        {3u, static_cast<unsigned>(t[0]), static_cast<unsigned>(t[1]), static_cast<unsigned>(t[2])});
+  }
+  return out;
+}
+
+// An item's settles (five an item at density, and a slender one's two nudges) and its commit make
+// the same hull, and making it cost more than the settles' own code (6% of the shop at 1,000):
+// each thread keeps its last one.
+const HullCollider& hullColliderOf(const std::vector<Vec3>& points) {
+  thread_local std::vector<Vec3> lastPoints;
+  thread_local HullCollider last;
+  // Compared bit for bit, so that a -0 is not taken for a 0.
+  const bool same = !lastPoints.empty() && lastPoints.size() == points.size() &&
+                    std::memcmp(lastPoints.data(), points.data(), points.size() * sizeof(Vec3)) == 0;
+  if (!same) {
+    lastPoints.clear();  // until the new one is made
+    last = hullCollider(points);
+    lastPoints = points;
+  }
+  return last;
+}
+
 }  // namespace
+
+std::vector<std::array<double, 2>> footprintHull(const OrientedBox& box) {
+  std::vector<std::array<double, 2>> p;
+  for (const Vec3& c : box.corners()) p.push_back({c.x, c.y});
+  return convexHull2D(std::move(p));
+}
 
 void poseItem(PlacedItem& item, const Pose& pose) {
   item.box.centre = pose.position;
   item.box.rotation = pose.rotation;
   item.bounds = boxBounds(item.box);
+  item.footprint = footprintHull(item.box);
   item.carries = item.carriesByFace[static_cast<std::size_t>(faceUp(pose.rotation.conjugate().rotate(kWorldUp)))];
 }
 
@@ -53,33 +110,7 @@ PlacedItem makeItem(const Body& body, const Pose& at, CollisionShape shape) {
     item.kind = ColliderKind::Hull;
   if (item.kind == ColliderKind::Hull && body.hull.size() < 4) item.kind = ColliderKind::Box;
   if (item.kind == ColliderKind::Hull) {
-    const ConvexHull hull = convexHull(body.hull);
-    std::vector<Vec3> normals;
-    bool centreInside = true;
-    for (const auto& t : hull.triangles) {
-      const Vec3& a = hull.vertices[static_cast<std::size_t>(t[0])];
-      normals.push_back(normalized(
-          cross(hull.vertices[static_cast<std::size_t>(t[1])] - a, hull.vertices[static_cast<std::size_t>(t[2])] - a)));
-      centreInside &= dot(normals.back(), a) > 0;
-    }
-    // ODE's convex geom wants its origin inside (it warns on stdout for each face otherwise, and
-    // libccd starts from it): a hull that does not hold the box's centre gets its vertices' mean.
-    if (!centreInside) {
-      for (const Vec3& v : hull.vertices) item.geomOrigin = item.geomOrigin + v;
-      item.geomOrigin = item.geomOrigin * (1.0 / static_cast<double>(hull.vertices.size()));
-    }
-    for (const Vec3& v : hull.vertices) {
-      const Vec3 p = v - item.geomOrigin;
-      item.points.insert(item.points.end(), {p.x, p.y, p.z});
-    }
-    for (std::size_t k = 0; k < hull.triangles.size(); ++k) {
-      const auto& t = hull.triangles[k];
-      const Vec3& n = normals[k];
-      item.planes.insert(item.planes.end(),
-                         {n.x, n.y, n.z, dot(n, hull.vertices[static_cast<std::size_t>(t[0])] - item.geomOrigin)});
-      item.polygons.insert(item.polygons.end(),
-                           {3u, static_cast<unsigned>(t[0]), static_cast<unsigned>(t[1]), static_cast<unsigned>(t[2])});
-    }
+    item.hull = hullColliderOf(body.hull);
   }
   return item;
 }
@@ -90,14 +121,15 @@ Quat cylinderTurn(const PlacedItem& item) {
 }
 
 Pose geomPose(const PlacedItem& item) {
-  return {item.box.centre + item.box.rotation.rotate(item.geomOrigin), item.box.rotation * cylinderTurn(item)};
+  return {item.box.centre + item.box.rotation.rotate(item.hull.geomOrigin), item.box.rotation * cylinderTurn(item)};
 }
 
 dGeomID makeGeom(const PlacedItem& item, dSpaceID space) {
   dGeomID g;
   if (item.kind == ColliderKind::Hull) {
-    g = dCreateConvex(space, item.planes.data(), static_cast<unsigned>(item.planes.size() / 4), item.points.data(),
-                      static_cast<unsigned>(item.points.size() / 3), item.polygons.data());
+    g = dCreateConvex(space, item.hull.planes.data(), static_cast<unsigned>(item.hull.planes.size() / 4),
+                      item.hull.points.data(), static_cast<unsigned>(item.hull.points.size() / 3),
+                      item.hull.polygons.data());
   } else if (item.kind == ColliderKind::Cylinder) {
     g = dCreateCylinder(space, item.collider.radius, 2 * item.box.halfExtents[item.collider.axis]);
   } else {
@@ -121,7 +153,7 @@ dBodyID makeBody(dWorldID world, const PhysicsSettings& settings, dGeomID g, con
   const Quat turn = cylinderTurn(item);
   dQuaternion q{turn.w, turn.x, turn.y, turn.z};
   dGeomSetOffsetQuaternion(g, q);
-  const Vec3 back = item.geomOrigin - item.collider.massCentre;
+  const Vec3 back = item.hull.geomOrigin - item.collider.massCentre;
   dGeomSetOffsetPosition(g, back.x, back.y, back.z);
   return b;
 }
@@ -155,8 +187,9 @@ int hullManifold(dGeomID a, dGeomID b, int n, int limit, std::vector<dContact>& 
   const Quat rotation = normalizedQuat({q[0], q[1], q[2], q[3]});
   std::vector<Vec3> corners;
   double reach = -INFINITY;
-  for (std::size_t i = 0; i + 2 < item.points.size(); i += 3) {
-    corners.push_back(position + rotation.rotate({item.points[i], item.points[i + 1], item.points[i + 2]}));
+  for (std::size_t i = 0; i + 2 < item.hull.points.size(); i += 3) {
+    corners.push_back(position +
+                      rotation.rotate({item.hull.points[i], item.hull.points[i + 1], item.hull.points[i + 2]}));
     reach = std::max(reach, dot(corners.back(), into));
   }
   // Thin items too: a pencil's face is 5 mm wide, and corners 5 mm apart left it on a line.

@@ -42,10 +42,10 @@ void PlacedItems::move(int id, const Pose& to) {
   index(id);
 }
 
-std::vector<int> PlacedItems::near(const Bounds& query) {
-  std::vector<int> found;
+template <class F>
+void PlacedItems::visitNear(const Bounds& query, F&& f) const {
   auto take = [&](int id) {
-    if (overlaps(items[static_cast<std::size_t>(id)].bounds, query)) found.push_back(id);
+    if (overlaps(items[static_cast<std::size_t>(id)].bounds, query)) f(id);
   };
   const CellSpan s = span(query);
   if (s.small) {
@@ -59,6 +59,11 @@ std::vector<int> PlacedItems::near(const Bounds& query) {
     for (std::size_t id = 0; id < items.size(); ++id)
       if (!items[id].removed) take(static_cast<int>(id));
   }
+}
+
+std::vector<int> PlacedItems::near(const Bounds& query) const {
+  std::vector<int> found;
+  visitNear(query, [&](int id) { found.push_back(id); });
   std::sort(found.begin(), found.end());
   found.erase(std::unique(found.begin(), found.end()), found.end());
   return found;
@@ -86,13 +91,6 @@ double downwardHit(const Vec3& origin, const OrientedBox& box) {
   return t0;
 }
 
-// The XY convex hull of a box's corners, counter-clockwise.
-std::vector<std::array<double, 2>> footprintHull(const OrientedBox& box) {
-  std::vector<std::array<double, 2>> p;
-  for (const Vec3& c : box.corners()) p.push_back({c.x, c.y});
-  return convexHull2D(std::move(p));
-}
-
 }  // namespace
 
 double PlacedItems::surfaceBelow(double x, double y, double top, double bottom, bool* carries) {
@@ -101,15 +99,14 @@ double PlacedItems::surfaceBelow(double x, double y, double top, double bottom, 
   Bounds column;
   column.extend({x, y, bottom});
   column.extend({x, y, top});
+  // The nearest, and of equals the lowest id, as a pass over near(column) in order takes it.
   double nearest = std::numeric_limits<double>::infinity();
-  for (int id : near(column)) {
-    const auto& item = items[static_cast<std::size_t>(id)];
-    const double d = downwardHit({x, y, top}, item.box);
-    if (d < nearest) {
-      nearest = d;
-      if (carries) *carries = item.carries;
-    }
-  }
+  int hit = -1;
+  visitNear(column, [&](int id) {
+    const double d = downwardHit({x, y, top}, items[static_cast<std::size_t>(id)].box);
+    if (d < nearest || (d == nearest && hit >= 0 && id < hit)) nearest = d, hit = id;
+  });
+  if (carries && hit >= 0) *carries = items[static_cast<std::size_t>(hit)].carries;
   return nearest <= reach ? top - nearest : -std::numeric_limits<double>::infinity();
 }
 
@@ -118,15 +115,16 @@ double PlacedItems::highestUnder(const OrientedBox& box, double ceiling, bool* c
   column.min.z = -INFINITY;
   column.max.z = ceiling;
   const auto mine = footprintHull(box);
+  // The highest, and of equals the lowest id, as a pass over near(column) in order takes it.
   double top = -INFINITY;
-  for (int id : near(column)) {
+  int under = -1;
+  visitNear(column, [&](int id) {
     const auto& item = items[static_cast<std::size_t>(id)];
-    if (item.bounds.max.z > ceiling || item.bounds.max.z <= top) continue;
-    if (convexPolygonsOverlap2D(mine, footprintHull(item.box))) {
-      top = item.bounds.max.z;
-      if (carries) *carries = item.carries;
-    }
-  }
+    const double z = item.bounds.max.z;
+    if (z > ceiling || z < top || (z == top && (under < 0 || id >= under))) return;
+    if (convexPolygonsOverlap2D(mine, item.footprint)) top = z, under = id;
+  });
+  if (carries && under >= 0) *carries = items[static_cast<std::size_t>(under)].carries;
   return top;
 }
 

@@ -12,6 +12,7 @@ add_executable(clutter_tests
   parallel_test.cpp
   patterns_test.cpp
   physics_test.cpp
+  placed_items_test.cpp
   placement_rules_test.cpp
   pose_test.cpp
   region_map_test.cpp
