@@ -185,7 +185,9 @@ int hullManifold(dGeomID a, dGeomID b, int n, int limit, std::vector<dContact>& 
   dGeomGetQuaternion(hull, q);
   const Vec3 position{p[0], p[1], p[2]};
   const Quat rotation = normalizedQuat({q[0], q[1], q[2], q[3]});
-  std::vector<Vec3> corners;
+  // Called for every hull's contact pair at every step: the corners' room is kept per thread.
+  thread_local std::vector<Vec3> corners;
+  corners.clear();
   double reach = -INFINITY;
   for (std::size_t i = 0; i + 2 < item.hull.points.size(); i += 3) {
     corners.push_back(position +
@@ -197,13 +199,14 @@ int hullManifold(dGeomID a, dGeomID b, int n, int limit, std::vector<dContact>& 
   const double spacing = std::min(kManifoldSpacing, 0.4 * std::min({h.x, h.y, h.z}));
   const Vec3 t1 = normalized(cross(normal, std::fabs(normal.z) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0}));
   const Vec3 t2 = cross(normal, t1);
-  dGeomID ray = dCreateRay(nullptr, 1.0);
+  dGeomID ray = nullptr;  // made when a corner is probed
   for (const Vec3& tilt : {t1, t1 * -1.0, t2, t2 * -1.0}) {
     if (n >= limit) break;
     const Vec3 direction = normalized(into + tilt * kManifoldTilt);
     const Vec3* far = &corners.front();
+    double farthest = dot(*far, direction);
     for (const Vec3& v : corners)
-      if (dot(v, direction) > dot(*far, direction)) far = &v;
+      if (const double d = dot(v, direction); d > farthest) far = &v, farthest = d;
     const double depth = base.depth - (reach - dot(*far, into));
     if (depth < -kManifoldSlack) continue;  // that side does not touch
     bool fresh = true;
@@ -211,6 +214,7 @@ int hullManifold(dGeomID a, dGeomID b, int n, int limit, std::vector<dContact>& 
       fresh = length(*far - Vec3{c[i].geom.pos[0], c[i].geom.pos[1], c[i].geom.pos[2]}) > spacing;
     if (!fresh) continue;
     const Vec3 start = *far - into * kManifoldProbe;
+    if (!ray) ray = dCreateRay(nullptr, 1.0);
     dGeomRaySetLength(ray, kManifoldProbe + std::max(0.0, depth) + kManifoldSlack);
     dGeomRaySet(ray, start.x, start.y, start.z, into.x, into.y, into.z);
     dContactGeom hit;
@@ -222,7 +226,7 @@ int hullManifold(dGeomID a, dGeomID b, int n, int limit, std::vector<dContact>& 
     k.pos[2] = far->z;
     k.depth = std::max(0.0, depth);
   }
-  dGeomDestroy(ray);
+  if (ray) dGeomDestroy(ray);
   return n;
 }
 
