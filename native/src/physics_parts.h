@@ -60,7 +60,9 @@ struct HullCollider {
 struct PlacedItem {
   OrientedBox box;  // its pose is the box's centre and rotation
   Bounds bounds;
-  std::vector<std::array<double, 2>> footprint;  // footprintHull(box), kept for highestUnder's many calls
+  // Of its pose, kept for the many calls of surfaceBelow and highestUnder:
+  std::array<Vec3, 3> axes;                      // box.axis(i)
+  std::vector<std::array<double, 2>> footprint;  // footprintHull(box)
   ColliderKind kind = ColliderKind::Box;
   Collider collider;
   HullCollider hull;  // when the shape is a hull
@@ -112,8 +114,14 @@ struct PlacedItems {
   double gridCell = 0;
 
   static constexpr std::int64_t kMaxCells = 64;
-  std::unordered_map<std::uint64_t, std::vector<int>> grid;
-  std::vector<int> oversized;  // placed items in no cell
+  // An item's id and a copy of its bounds: a query rejects most of a cell's items, and reading
+  // their bounds here spares it a cache miss on each item (land() asks 25 points a face pair).
+  struct Entry {
+    int id;
+    Bounds bounds;
+  };
+  std::unordered_map<std::uint64_t, std::vector<Entry>> grid;
+  std::vector<Entry> oversized;  // placed items in no cell
 
   static std::uint64_t cellKey(std::int64_t x, std::int64_t y) {
     return (static_cast<std::uint64_t>(x) << 32) ^ static_cast<std::uint64_t>(y & 0xFFFFFFFF);

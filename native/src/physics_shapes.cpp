@@ -82,6 +82,7 @@ void poseItem(PlacedItem& item, const Pose& pose) {
   item.box.centre = pose.position;
   item.box.rotation = pose.rotation;
   item.bounds = boxBounds(item.box);
+  for (int i = 0; i < 3; ++i) item.axes[static_cast<std::size_t>(i)] = item.box.axis(i);
   item.footprint = footprintHull(item.box);
   item.carries = item.carriesByFace[static_cast<std::size_t>(faceUp(pose.rotation.conjugate().rotate(kWorldUp)))];
 }

@@ -18,17 +18,20 @@ PlacedItems::CellSpan PlacedItems::span(const Bounds& b) const {
 }
 
 void PlacedItems::index(int id) {
-  const CellSpan s = span(items[static_cast<std::size_t>(id)].bounds);
+  const Entry entry{id, items[static_cast<std::size_t>(id)].bounds};
+  const CellSpan s = span(entry.bounds);
   if (!s.small) {
-    oversized.push_back(id);
+    oversized.push_back(entry);
     return;
   }
-  forCells(s, [&](std::uint64_t k) { grid[k].push_back(id); });
+  forCells(s, [&](std::uint64_t k) { grid[k].push_back(entry); });
 }
 
 void PlacedItems::unindex(int id) {
   const CellSpan s = span(items[static_cast<std::size_t>(id)].bounds);
-  auto drop = [id](std::vector<int>& v) { v.erase(std::remove(v.begin(), v.end(), id), v.end()); };
+  auto drop = [id](std::vector<Entry>& v) {
+    v.erase(std::remove_if(v.begin(), v.end(), [id](const Entry& e) { return e.id == id; }), v.end());
+  };
   if (!s.small) {
     drop(oversized);
     return;
@@ -44,20 +47,20 @@ void PlacedItems::move(int id, const Pose& to) {
 
 template <class F>
 void PlacedItems::visitNear(const Bounds& query, F&& f) const {
-  auto take = [&](int id) {
-    if (overlaps(items[static_cast<std::size_t>(id)].bounds, query)) f(id);
-  };
   const CellSpan s = span(query);
   if (s.small) {
+    auto take = [&](const Entry& e) {
+      if (overlaps(e.bounds, query)) f(e.id);
+    };
     forCells(s, [&](std::uint64_t k) {
       auto it = grid.find(k);
       if (it != grid.end())
-        for (int id : it->second) take(id);
+        for (const Entry& e : it->second) take(e);
     });
-    for (int id : oversized) take(id);
+    for (const Entry& e : oversized) take(e);
   } else {
     for (std::size_t id = 0; id < items.size(); ++id)
-      if (!items[id].removed) take(static_cast<int>(id));
+      if (!items[id].removed && overlaps(items[id].bounds, query)) f(static_cast<int>(id));
   }
 }
 
@@ -71,12 +74,13 @@ std::vector<int> PlacedItems::near(const Bounds& query) const {
 
 namespace {
 
-// Distance along a downward ray from `origin` to an oriented box (slab test), or +infinity.
-double downwardHit(const Vec3& origin, const OrientedBox& box) {
+// Distance along a downward ray from `origin` to an item's box (slab test), or +infinity.
+double downwardHit(const Vec3& origin, const PlacedItem& item) {
   const Vec3 d{0, 0, -1};
+  const OrientedBox& box = item.box;
   double t0 = 0, t1 = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 3; ++i) {
-    const Vec3 axis = box.axis(i);
+    const Vec3& axis = item.axes[static_cast<std::size_t>(i)];
     const double e = dot(axis, box.centre - origin), f = dot(axis, d), h = box.halfExtents[i];
     if (std::fabs(f) < 1e-12) {
       if (std::fabs(e) > h) return std::numeric_limits<double>::infinity();
@@ -103,7 +107,7 @@ double PlacedItems::surfaceBelow(double x, double y, double top, double bottom, 
   double nearest = std::numeric_limits<double>::infinity();
   int hit = -1;
   visitNear(column, [&](int id) {
-    const double d = downwardHit({x, y, top}, items[static_cast<std::size_t>(id)].box);
+    const double d = downwardHit({x, y, top}, items[static_cast<std::size_t>(id)]);
     if (d < nearest || (d == nearest && hit >= 0 && id < hit)) nearest = d, hit = id;
   });
   if (carries && hit >= 0) *carries = items[static_cast<std::size_t>(hit)].carries;
