@@ -197,10 +197,13 @@ bool withinYawRange(const std::optional<std::array<double, 2>>& range, const Qua
 
 double Placer::surfaceBelow(double x, double y, double top, double bottom, bool* carries) {
   const double reach = top - bottom;
-  const double d = rays_.firstHit({x, y, top}, {0, 0, -1});
-  const double furniture = d <= reach ? top - d : -INFINITY;
   bool itemCarries = true;
   const double item = world_.placedSurfaceBelow(x, y, top, bottom, &itemCarries);
+  // Furniture under a placed item changes nothing here, so the ray need not pass the item's top
+  // (give or take the rounding of top - d); Embree then skips what lies below.
+  const double d =
+      rays_.firstHit({x, y, top}, {0, 0, -1}, nullptr, std::min(reach, top - item) + 1e-9 * (1 + std::fabs(top)));
+  const double furniture = d <= reach ? top - d : -INFINITY;
   if (carries) *carries = item > furniture ? itemCarries : true;
   return std::max(furniture, item);
 }

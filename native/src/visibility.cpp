@@ -118,7 +118,7 @@ const Bounds& RayScene::bounds() const { return impl_->bounds; }
 
 void* RayScene::embreeScene() const { return impl_->scene; }
 
-double RayScene::firstHit(const Vec3& origin, const Vec3& direction, bool* leaving) const {
+double RayScene::firstHit(const Vec3& origin, const Vec3& direction, bool* leaving, double reach) const {
   RTCRayHit hit{};
   hit.ray.org_x = static_cast<float>(origin.x);
   hit.ray.org_y = static_cast<float>(origin.y);
@@ -127,7 +127,10 @@ double RayScene::firstHit(const Vec3& origin, const Vec3& direction, bool* leavi
   hit.ray.dir_y = static_cast<float>(direction.y);
   hit.ray.dir_z = static_cast<float>(direction.z);
   hit.ray.tnear = 0.0f;
-  hit.ray.tfar = std::numeric_limits<float>::infinity();
+  // Rounded up, so that every hit this returns within `reach` is found: the nearest in range is
+  // the nearest of all, found as it was without a reach (its distance does not depend on tfar).
+  hit.ray.tfar = std::nextafter(static_cast<float>(reach / length(direction) * (1 + 1e-6)),
+                                std::numeric_limits<float>::infinity());
   hit.ray.mask = 0xFFFFFFFFu;
   hit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   RTCIntersectContext context;

@@ -74,6 +74,21 @@ TEST(Visibility, ARaySaysWhetherItLeavesAClosedObject) {
   EXPECT_TRUE(leaving) << "onto its top from inside";
 }
 
+TEST(Visibility, ARayWithAReachFindsTheSameHitWithinIt) {
+  const PolygonMesh box = test::box({0, 0, 0}, {1, 1, 1});
+  RayScene scene;
+  scene.addMesh(box.vertices, triangulate(box));
+  scene.commit();
+  const Vec3 origin{0.3, 0.7, 1.37}, down{0, 0, -1};
+  const double far = scene.firstHit(origin, down);
+  ASSERT_NEAR(far, 0.37, 1e-6);
+  // Bit for bit, up to a reach exactly at the hit (a caller's rounding of it), and missed short of it.
+  EXPECT_EQ(scene.firstHit(origin, down, nullptr, 10.0), far);
+  EXPECT_EQ(scene.firstHit(origin, down, nullptr, far), far);
+  EXPECT_EQ(scene.firstHit(origin, {0, 0, -2}, nullptr, far), far) << "the reach is a distance, not a ray parameter";
+  EXPECT_EQ(scene.firstHit(origin, down, nullptr, 0.3), INFINITY);
+}
+
 TEST(Visibility, ShelfInsideClosedBoxIsHiddenAndTopIsSeen) {
   // As one object, and as a separate shelf object that only the carcass around it hides.
   for (bool separate : {false, true})
