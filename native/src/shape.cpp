@@ -228,8 +228,10 @@ ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hullPoints, c
                                                     facts.topCover[static_cast<std::size_t>(opposite)] >= kCarryCover &&
                                                     size[up] <= std::min(size[(up + 1) % 3], size[(up + 2) % 3]);
   }
-  facts.rests = facts.collider.kind == ColliderKind::Box ? boxRests(size, facts.collider)
-                                                         : faceRests(hull.vertices, facts.collider);
+  // On its hull even where its collider is its box: a book's box stands flat on its spine, where
+  // its hull, which the judge's Bullet and the world see, rolls off a rounded ridge. Over seeds 1-6
+  // of the shared room at 150, 4 of the 5 books that Bullet tilted stood so.
+  facts.rests = faceRests(hull.vertices, facts.collider);
   return facts;
 }
 

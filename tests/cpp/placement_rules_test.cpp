@@ -221,6 +221,29 @@ TEST_F(PlacementRules, AThinBoardRestsOnlyFlat) {
   for (int face = 0; face < 6; ++face) EXPECT_TRUE(placer.restsOn(boxItem({0.1, 0.1, 0.1}), face)) << face;
 }
 
+TEST_F(PlacementRules, ABookIsABoxToTheSettleButDoesNotRestOnItsRoundedSpine) {
+  // The shared library's book_01 (13.5 x 21.5 x 3.4 cm): its spine (-X) is rounded, its depth
+  // from the box 0.3 mm at 5 mm from the ridge, 1.2 mm at 11 and 4.5 at the covers. Its hull
+  // fills its box, so ODE settles a box, which stands flat on the spine; Bullet's hull rolls off
+  // the ridge and tilted four such books 10 to 25 degrees on the shared room (seeds 1-6 at 150).
+  std::vector<Vec3> hull;
+  const std::vector<std::pair<double, double>> spine{{-0.017, 0.0045}, {-0.011, 0.00123}, {-0.005, 0.0003}, {0, 0},
+                                                     {0.005, 0.0003},  {0.011, 0.00123},  {0.017, 0.0045}};
+  for (double y : {-0.1075, 0.1075}) {
+    for (const auto& [z, depth] : spine) hull.push_back({-0.0675 + depth, y, z});
+    for (double z : {-0.017, 0.017}) hull.push_back({0.0675, y, z});
+  }
+  const ShapeFacts facts = measureShape({0.135, 0.215, 0.034}, hull, {}, {});
+  ASSERT_EQ(facts.collider.kind, ColliderKind::Box);
+  PlacementSettings settings;
+  settings.threads = 1;
+  const Placer placer(*world, *analysis.rays, settings);
+  ItemBody book = boxItem({0.0675, 0.1075, 0.017});
+  book.rests = facts.rests;
+  EXPECT_FALSE(placer.restsOn(book, 2)) << "+X up, on its spine: tilts " << facts.rests[2].tilt * 180 / M_PI;
+  for (int face : {0, 1, 3, 4, 5}) EXPECT_TRUE(placer.restsOn(book, face)) << face;
+}
+
 TEST_F(PlacementRules, AThinBoardOnItsEdgeBalancesAndIsRejected) {
   // Standing on a face 12 mm wide with its centre 0.1 up: a 5 degree tilt would tip it.
   const Vec3 thin{0.1, 0.006, 0.1};

@@ -53,7 +53,7 @@ struct FaceRest {
 
 struct ShapeFacts {
   Collider collider;
-  std::array<FaceRest, 6> rests;  // per die face up, on its collider's shape
+  std::array<FaceRest, 6> rests;  // per die face up, on its hull (else its box)
   double hullFill = 1;            // hull volume over box volume (1 without a hull)
   // Per die face (see dieFaceRotation: 0 +Z up, 1 -Z, 2 +X, 3 -X, 4 +Y, 5 -Y), the share of the
   // footprint that a flat face of the mesh covers at the top.
