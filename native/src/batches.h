@@ -17,9 +17,11 @@ struct Draw {
 };
 
 // Draws `count` items for a region. The first item of a batch comes from a composition class
-// picked by weight; each later item, with the previous item's batch likelihood, is drawn from
-// the same class and joins its batch, else it starts a new batch. Items `eligible` rejects (too
-// tall for the clearance, say) are never drawn; a class with none left is skipped.
+// picked by weight; each later item, with the previous item's batch likelihood, joins its batch,
+// else it starts a new batch. A batch's next item is drawn from the previous item's own class (its
+// parent) where that item carries others, so that its kind piles, else from the composition class.
+// Every Draw keeps its composition class. Items `eligible` rejects (too tall for the clearance,
+// say) are never drawn; a class with none left is skipped.
 std::vector<Draw> drawItems(const ResolvedComposition& composition, const Library& library, std::size_t count,
                             Random& random, const std::function<bool(int)>& eligible);
 

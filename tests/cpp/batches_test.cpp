@@ -55,6 +55,36 @@ TEST(Batches, LikelihoodOneMakesOneBatchFromOneClass) {
   EXPECT_GT(items.size(), 1u);  // the items still vary within the class
 }
 
+// The default composition is the root. A batch of items that carry is still of one kind (books
+// with books, to pile), while one of items that carry nothing (pens, here) draws from the root;
+// a composition class that is an item makes batches of that item.
+TEST(Batches, ABatchOfCarriersFromTheRootIsOfOneKind) {
+  Fixture f(0.8);
+  ClassParams glass;
+  glass.carries = false;
+  const int glasses = f.lib.addClass(Library::kRoot, "glasses", glass);
+  for (const char* n : {"tumbler", "flute"}) f.lib.addItem(glasses, n, {{0.08, 0.08, 0.1}, {}, {}});
+  Random r(8);
+  const auto d = drawItems({{Library::kRoot}, {1.0}}, f.lib, 4000, r, kAll);
+  ASSERT_EQ(d.size(), 4000u);
+  int afterBooks = 0, mixed = 0;
+  for (std::size_t i = 1; i < d.size(); ++i) {
+    EXPECT_EQ(d[i].classNode, Library::kRoot);
+    if (d[i].batch != d[i - 1].batch) continue;
+    const int before = f.classOf(d[i - 1].item);
+    if (before != glasses) {
+      ++afterBooks;
+      EXPECT_EQ(f.classOf(d[i].item), before) << "draw " << i;
+    } else {
+      mixed += f.classOf(d[i].item) != glasses;
+    }
+  }
+  EXPECT_GT(afterBooks, 1000);
+  EXPECT_GT(mixed, 50);
+  const int atlas = f.lib.find("books/atlas");
+  for (const Draw& x : drawItems({{atlas}, {1.0}}, f.lib, 50, r, kAll)) EXPECT_EQ(x.item, atlas);
+}
+
 TEST(Batches, LikelihoodHalfGivesGeometricBatchesOfMeanTwo) {
   const Fixture f(0.5, 0.8);
   Random r(3);
