@@ -27,9 +27,8 @@ py::dict itemShapes(const py::object& libraryArg) {
     const int n = static_cast<int>(node);
     if (!library.isItem(n)) continue;
     const ShapeFacts& f = library.facts(n);
-    const std::optional<bool> carries = library.resolve(n).carries;
     py::list carry;
-    for (std::size_t face = 0; face < 6; ++face) carry.append(carries.value_or(f.carries[face]));
+    for (const bool c : library.carries(n)) carry.append(c);
     py::dict d;
     d["collider"] = kinds[static_cast<int>(f.collider.kind)];
     d["axis"] = f.collider.axis;

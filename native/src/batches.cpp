@@ -1,6 +1,7 @@
 #include "batches.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -75,10 +76,9 @@ class Drawer {
   // fell to 47).
   int kindOf(const Draw& d) const {
     if (d.item == d.classNode) return d.item;
-    const ShapeFacts& facts = library_.facts(d.item);
-    const bool carries = library_.resolve(d.item).carries.value_or(
-        std::any_of(facts.carries.begin(), facts.carries.end(), [](bool c) { return c; }));
-    return carries ? library_.parent(d.item) : d.classNode;
+    const std::array<bool, 6> carries = library_.carries(d.item);
+    return std::any_of(carries.begin(), carries.end(), [](bool c) { return c; }) ? library_.parent(d.item)
+                                                                                 : d.classNode;
   }
 
   bool finish(int item, int classNode, int batch, Draw& out) {

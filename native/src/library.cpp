@@ -218,6 +218,12 @@ const ShapeFacts& Library::facts(int item) const {
   return nodes_[static_cast<std::size_t>(item)].facts;
 }
 
+std::array<bool, 6> Library::carries(int item) const {
+  std::array<bool, 6> out = facts(item).carries;
+  if (const std::optional<bool> said = resolve(item).carries) out.fill(*said);
+  return out;
+}
+
 std::size_t Library::nodeCount() const { return nodes_.size(); }
 
 std::size_t Library::itemCount(int node) const {

@@ -43,7 +43,7 @@ ItemBody itemBody(const Library& library, int item, double scale) {
   body.collider = facts.collider;
   body.collider.radius *= scale;
   body.collider.massCentre = body.collider.massCentre * scale;
-  for (std::size_t face = 0; face < 6; ++face) body.carries[face] = body.params.carries.value_or(facts.carries[face]);
+  body.carries = library.carries(item);
   body.rests = facts.rests;
   scaleRests(body.rests, scale);
   return body;

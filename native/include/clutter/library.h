@@ -74,6 +74,8 @@ class Library {
   bool isItem(int node) const;
   const ItemShape& shape(int item) const;
   const ShapeFacts& facts(int item) const;
+  // Per die face up, whether other items may rest on the item: its class says, else its mesh.
+  std::array<bool, 6> carries(int item) const;
   std::size_t nodeCount() const;
   std::size_t itemCount(int node) const;  // items in the subtree
 
