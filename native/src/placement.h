@@ -142,6 +142,11 @@ class Placer {
   // (world snapshot, genome) -> (settled state, score): settles from the spawn, scores the result.
   Evaluation settleAndScore(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Body& spawn,
                             SettleResult& settled);
+  // How deep the item in `pose` (its box centre) reaches into the furniture (m): along the
+  // faces' normals, the most that the segment from its centre to a hull point (a corner
+  // without a hull) passes through a face. A thin wall lets ODE's contacts push a convex through
+  // it, and a settle then ends 3-8 cm into it with no deep contact (shared room, seeds 2 and 5).
+  double furnitureDepth(const ItemBody& item, const Pose& pose) const;
   // Runs the GA for one item with the given budget and seed. Does not commit. Polls `context`
   // between predictions and settles, and throws Cancelled. `giveUpAfter` failed settles with
   // none acceptable, the item gives the region up (0: the settings' failedSettlesBeforeGivingUp).

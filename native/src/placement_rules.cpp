@@ -405,6 +405,26 @@ bool Placer::restsOn(const ItemBody& item, int face) const {
   return true;
 }
 
+double Placer::furnitureDepth(const ItemBody& item, const Pose& pose) const {
+  std::vector<Vec3> points = item.hull;
+  if (points.empty())
+    for (int corner = 0; corner < 8; ++corner) {
+      const Vec3& h = item.halfExtents;
+      points.push_back({corner & 1 ? h.x : -h.x, corner & 2 ? h.y : -h.y, corner & 4 ? h.z : -h.z});
+    }
+  double deepest = 0;
+  for (const Vec3& p : points) {
+    const Vec3 out = pose.rotation.rotate(p);
+    const double reach = length(out);
+    if (!(reach > 0)) continue;
+    const Vec3 along = out * (1 / reach);
+    Vec3 normal;
+    const double hit = rays_.firstHit(pose.position, along, nullptr, reach, &normal);
+    if (hit < reach) deepest = std::max(deepest, (reach - hit) * std::fabs(dot(along, normal)));
+  }
+  return deepest;
+}
+
 double Placer::baseMargin(const ItemBody& item, const Pose& pose) {
   if (item.hull.size() < 4) return 0;  // a box: its contacts are its corners
   double low = 0;
@@ -453,6 +473,8 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "does not fit under what is above";
   else if (!withinYawRange(item.params.yawRange, box.rotation))
     e.problem = "turned out of its class's yaw range";
+  if (e.problem.empty() && furnitureDepth(item, settled.pose) > settings_.maxPenetration)
+    e.problem = "cuts into the furniture";
   if (e.problem.empty() && !staysPut(item, settled, fallen)) e.problem = "rolls over when nudged";
   e.acceptable = e.problem.empty();
   return e;

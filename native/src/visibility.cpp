@@ -118,7 +118,7 @@ const Bounds& RayScene::bounds() const { return impl_->bounds; }
 
 void* RayScene::embreeScene() const { return impl_->scene; }
 
-double RayScene::firstHit(const Vec3& origin, const Vec3& direction, bool* leaving, double reach) const {
+double RayScene::firstHit(const Vec3& origin, const Vec3& direction, bool* leaving, double reach, Vec3* normal) const {
   RTCRayHit hit{};
   hit.ray.org_x = static_cast<float>(origin.x);
   hit.ray.org_y = static_cast<float>(origin.y);
@@ -139,6 +139,7 @@ double RayScene::firstHit(const Vec3& origin, const Vec3& direction, bool* leavi
   if (hit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::numeric_limits<double>::infinity();
   // Embree's geometric normal of a counter-clockwise triangle is its outward normal.
   if (leaving) *leaving = hit.hit.Ng_x * direction.x + hit.hit.Ng_y * direction.y + hit.hit.Ng_z * direction.z > 0;
+  if (normal) *normal = normalized(Vec3{hit.hit.Ng_x, hit.hit.Ng_y, hit.hit.Ng_z});
   return hit.ray.tfar * length(direction);
 }
 

@@ -35,9 +35,10 @@ class RayScene {
 
   // Distance to the first hit, or +infinity. `leaving`, when given, says whether the ray hit the
   // back of an outward (counter-clockwise) face: it started inside a closed object. A hit beyond
-  // `reach` may be missed (+infinity): Embree then skips what lies beyond it.
+  // `reach` may be missed (+infinity): Embree then skips what lies beyond it. `normal`, when
+  // given, takes the hit face's unit normal.
   double firstHit(const Vec3& origin, const Vec3& direction, bool* leaving = nullptr,
-                  double reach = std::numeric_limits<double>::infinity()) const;
+                  double reach = std::numeric_limits<double>::infinity(), Vec3* normal = nullptr) const;
   // The Embree scene, for benchmarks that measure Embree alone on the same geometry.
   void* embreeScene() const;
 

@@ -14,6 +14,7 @@
 namespace clutter {
 namespace {
 
+using test::addBox;
 using test::boxBody;
 using test::freeze;
 using test::kBook;
@@ -57,6 +58,47 @@ class PlacementRules : public ::testing::Test {
   RegionSite site;
   std::unique_ptr<PhysicsWorld> world;
 };
+
+// A settle can end with an item through a thin wall and no deep contact (the shared room's
+// walls, seeds 2 and 5): the rays measure how far it reaches into the furniture.
+TEST_F(PlacementRules, HowFarAPoseReachesIntoTheFurnitureIsMeasuredAlongItsFaces) {
+  PlacementSettings settings;
+  settings.threads = 1;
+  const Placer placer(*world, *analysis.rays, settings);
+  const auto at = [](double x, double y, double z) { return Pose{{x, y, z}, Quat{}}; };
+  const ItemBody box = boxItem({0.04, 0.04, 0.03});  // 6 cm tall: its centre stays over the top
+  EXPECT_EQ(placer.furnitureDepth(box, at(0.6, 0.3, 0.75 + 0.03 + 0.001)), 0) << "over the desk";
+  EXPECT_NEAR(placer.furnitureDepth(box, at(0.6, 0.3, 0.75 + 0.03 - 0.001)), 0.001, 1e-6) << "sunk 1 mm";
+  EXPECT_NEAR(placer.furnitureDepth(box, at(0.6, 0.3, 0.75 + 0.03 - 0.02)), 0.02, 1e-6) << "sunk 2 cm";
+  // A book's side 3 cm into the desk's end, beside its top: measured along the end's normal.
+  EXPECT_NEAR(placer.furnitureDepth(boxItem(kBook), at(1.2 + kBook.x - 0.03, 0.3, 0.735)), 0.03, 1e-6);
+  // A hull is measured by its points: one whose lowest point is half the box's low reaches less.
+  ItemBody round = box;
+  round.hull = {{0, 0, -0.015}, {0.04, 0, 0}, {-0.04, 0, 0}, {0, 0.04, 0}, {0, -0.04, 0}, {0, 0, 0.03}};
+  const Pose low = at(0.6, 0.3, 0.75 + 0.015 - 0.001);
+  EXPECT_NEAR(placer.furnitureDepth(round, low), 0.001, 1e-6);
+  EXPECT_NEAR(placer.furnitureDepth(box, low), 0.016, 1e-6);
+}
+
+// The settle's world lacks a thin wall that the rays see: what rests through it
+// is refused, as the judge's BVH would find it cutting in.
+TEST_F(PlacementRules, ASettleThatEndsThroughTheFurnitureIsRefused) {
+  std::vector<SceneObject> walled = scene;
+  PolygonMesh wall;
+  addBox(wall, {0.62, 0.0, 0.75}, {0.622, 0.6, 1.0});  // 2 cm inside the book at x 0.6
+  walled.push_back({"wall", wall, 1.0});
+  const SceneAnalysis seen = analyseScene(walled, AnalysisSettings{});
+  PlacementSettings settings;
+  settings.threads = 1;
+  Placer placer(*world, *seen.rays, settings);
+  SettleResult settled;
+  const Evaluation through =
+      placer.settleAndScore(boxItem(kBook), site, BatchState{}, boxBody({0.6, 0.3, 0.762}, kBook), settled);
+  EXPECT_EQ(through.problem, "cuts into the furniture");
+  const Evaluation beside =
+      placer.settleAndScore(boxItem(kBook), site, BatchState{}, boxBody({0.3, 0.3, 0.762}, kBook), settled);
+  EXPECT_TRUE(beside.acceptable) << beside.problem;
+}
 
 TEST_F(PlacementRules, LandRefusesToLandOnAnItemThatCarriesNothing) {
   freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.05, 0.05, 0.02}, kCarriesNothing));
