@@ -41,10 +41,12 @@ class PlacementRules : public ::testing::Test {
     site = {&top->region, top->sampler.get(), regionShape(top->region), top->clearance};
     world = std::make_unique<PhysicsWorld>(scene, PhysicsSettings{});
   }
-  // Settles `spawn` (as Placer::place would, bypassing land) and scores it.
-  Evaluation score(const ItemBody& item, const Body& spawn, PlacementSettings settings = {}) {
+  // Settles `spawn` (as Placer::place would, bypassing land) and scores it, with the desk's rays
+  // unless given others.
+  Evaluation score(const ItemBody& item, const Body& spawn, PlacementSettings settings = {},
+                   const RayScene* rays = nullptr) {
     settings.threads = 1;
-    Placer placer(*world, *analysis.rays, settings);
+    Placer placer(*world, rays ? *rays : *analysis.rays, settings);
     SettleResult settled;
     return placer.settleAndScore(item, site, BatchState{}, spawn, settled);
   }
@@ -88,15 +90,9 @@ TEST_F(PlacementRules, ASettleThatEndsThroughTheFurnitureIsRefused) {
   addBox(wall, {0.62, 0.0, 0.75}, {0.622, 0.6, 1.0});  // 2 cm inside the book at x 0.6
   walled.push_back({"wall", wall, 1.0});
   const SceneAnalysis seen = analyseScene(walled, AnalysisSettings{});
-  PlacementSettings settings;
-  settings.threads = 1;
-  Placer placer(*world, *seen.rays, settings);
-  SettleResult settled;
-  const Evaluation through =
-      placer.settleAndScore(boxItem(kBook), site, BatchState{}, boxBody({0.6, 0.3, 0.762}, kBook), settled);
-  EXPECT_EQ(through.problem, "cuts into the furniture");
-  const Evaluation beside =
-      placer.settleAndScore(boxItem(kBook), site, BatchState{}, boxBody({0.3, 0.3, 0.762}, kBook), settled);
+  EXPECT_EQ(score(boxItem(kBook), boxBody({0.6, 0.3, 0.762}, kBook), {}, seen.rays.get()).problem,
+            "cuts into the furniture");
+  const Evaluation beside = score(boxItem(kBook), boxBody({0.3, 0.3, 0.762}, kBook), {}, seen.rays.get());
   EXPECT_TRUE(beside.acceptable) << beside.problem;
 }
 
