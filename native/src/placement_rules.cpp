@@ -406,22 +406,19 @@ bool Placer::restsOn(const ItemBody& item, int face) const {
 }
 
 double Placer::furnitureDepth(const ItemBody& item, const Pose& pose) const {
-  std::vector<Vec3> points = item.hull;
-  if (points.empty())
-    for (int corner = 0; corner < 8; ++corner) {
-      const Vec3& h = item.halfExtents;
-      points.push_back({corner & 1 ? h.x : -h.x, corner & 2 ? h.y : -h.y, corner & 4 ? h.z : -h.z});
-    }
   double deepest = 0;
-  for (const Vec3& p : points) {
-    const Vec3 out = pose.rotation.rotate(p);
+  const auto measure = [&](const Vec3& out) {  // from the centre to a point of the item
     const double reach = length(out);
-    if (!(reach > 0)) continue;
+    if (!(reach > 0)) return;
     const Vec3 along = out * (1 / reach);
     Vec3 normal;
     const double hit = rays_.firstHit(pose.position, along, nullptr, reach, &normal);
     if (hit < reach) deepest = std::max(deepest, (reach - hit) * std::fabs(dot(along, normal)));
-  }
+  };
+  if (item.hull.empty())
+    for (const Vec3& c : OrientedBox{pose.position, pose.rotation, item.halfExtents}.corners())
+      measure(c - pose.position);
+  for (const Vec3& p : item.hull) measure(pose.rotation.rotate(p));
   return deepest;
 }
 
