@@ -66,19 +66,48 @@ double meanBatchConformity(const Library& lib, const JobResult& r) {
   return n ? sum / n : 1.0;
 }
 
+// A batch's spread: the mean plan distance of its items' centres from their centroid. Summed
+// over the batches of two or more, with the count of their items, per run.
+struct Spread {
+  double sum = 0;
+  std::size_t items = 0;
+  void add(const JobResult& r) {
+    std::map<std::pair<std::string, int>, std::vector<Vec3>> batches;
+    for (const PlacedRecord& p : r.placed) batches[{p.regionObject, p.batch}].push_back(p.pose.position);
+    for (const auto& [batch, centres] : batches) {
+      if (centres.size() < 2) continue;
+      Vec3 mean;
+      for (const Vec3& c : centres) mean = mean + c * (1.0 / static_cast<double>(centres.size()));
+      for (const Vec3& c : centres) sum += std::hypot(c.x - mean.x, c.y - mean.y);
+      items += centres.size();
+    }
+  }
+  double mean() const { return items ? sum / static_cast<double>(items) : 0.0; }
+};
+
 TEST(Job, Figure8DeskClutterFormsLoosePilesOnTheDesk) {
   const auto scene = test::deskScene();
   const Library lib = test::deskLibrary();
   TagSet tags;
   tags.defaultTag.composition = {{"books", 0.5}, {"papers", 0.4}, {"pens", 0.1}};
+  // A random scatter of the same items: only containment counts.
+  ClassParams none;
+  none.patterns = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  Library flat;
+  for (const char* cls : {"books", "papers", "pens"}) {
+    ClassParams p = none;
+    p.batchLikelihood = lib.resolve(lib.find(cls)).batchLikelihood;
+    const int c = flat.addClass(Library::kRoot, cls, p);
+    for (int child : lib.children(lib.find(cls))) flat.addItem(c, lib.name(child), lib.shape(child));
+  }
   // Over four seeds: an item that will not rest in the final settle is taken out, as 4 pads of
-  // a pile were at seed 3 (the one kept for the comparison below).
+  // a pile were at seed 3.
   std::size_t placed = 0;
-  JobResult piled;
+  Spread ga, scatter;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     JobSettings settings = deskSettings(14);
     settings.analysis.seed = seed;
-    JobResult r = placeClutter(scene, lib, tags, settings);
+    const JobResult r = placeClutter(scene, lib, tags, settings);
     EXPECT_GE(r.placed.size(), 10u) << "seed " << seed;
     placed += r.placed.size();
     for (const PlacedRecord& p : r.placed) {
@@ -89,26 +118,15 @@ TEST(Job, Figure8DeskClutterFormsLoosePilesOnTheDesk) {
       EXPECT_GT(p.pose.position.z, 0.75) << p.itemPath << " is off the desk";
     }
     expectPlausible(scene, lib, r);
-    if (seed == 3) piled = std::move(r);
+    ga.add(r);
+    scatter.add(placeClutter(scene, flat, tags, settings));
   }
   EXPECT_GE(placed, 50u) << "of 56";
-
-  // A random scatter of the same items: only containment counts.
-  TagSet same = tags;
-  JobSettings s = deskSettings(14);
-  ClassParams none;
-  none.patterns = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  Library flat;
-  for (const char* cls : {"books", "papers", "pens"}) {
-    ClassParams p = none;
-    p.batchLikelihood = lib.resolve(lib.find(cls)).batchLikelihood;
-    const int c = flat.addClass(Library::kRoot, cls, p);
-    for (int child : lib.children(lib.find(cls))) flat.addItem(c, lib.name(child), lib.shape(child));
-  }
-  const JobResult scattered = placeClutter(scene, flat, same, s);
-  const double ga = meanBatchConformity(lib, piled), random = meanBatchConformity(flat, scattered);
-  std::printf("positional conformity: GA %.3f, random scatter %.3f\n", ga, random);
-  EXPECT_GT(ga, random);
+  // Issue 24's figure 8: a batch spreads at most half as far as a scatter of the same items.
+  const double ratio = ga.mean() / scatter.mean();
+  std::printf("batch spread over 4 seeds: GA %.3f m (%zu items), scatter %.3f m (%zu items), ratio %.2f\n", ga.mean(),
+              ga.items, scatter.mean(), scatter.items, ratio);
+  EXPECT_LE(ratio, 0.5);
 }
 
 TEST(Job, ANeaterBatchKeepsCloserTogether) {
