@@ -20,9 +20,14 @@ The measures, per run (a neatness and a seed) and per region (result.placed[i].r
 * **batch spread**: a batch is the placed items that share a region and a batch number
   (placed[i].region and placed[i].batch). Its spread is the mean plan (x, y) distance of its
   items' centres (placed[i].position, the bounding-box centre) from their centroid, divided by
-  the same for a scatter: as many points drawn uniformly on the region's polygon (its
-  result.analysis.regions boundary_loops in plan, even-odd, so holes count), the mean over
-  ``--draws`` draws. 1 is as spread as a scatter, 0 all at one point. A region's and a run's
+  the same for a scatter of the same items on the region's polygon (its result.analysis.regions
+  boundary_loops in plan, even-odd, so holes count), the mean over ``--draws`` draws. Each item of
+  the scatter is a disc about its centre inscribed in its plan footprint, drawn uniformly where it
+  overlaps none drawn before it: two books cannot lie closer than their sides, and on a shelf a
+  scatter of points would put them closer than any real batch can be. The disc is the smallest
+  honest footprint (a book's disc is its width across), so the scatter is still tighter than one
+  of whole footprints. 1 is as spread as a scatter, 0 all at one point. ``points`` is the same
+  against a scatter of points (the item-less figure of earlier versions). A region's and a run's
   figure is the item-weighted mean over its batches of 2 items or more.
 * **squared**: the share of items whose yaw is within 5 degrees of parallel or perpendicular to
   the nearest edge (in plan, to the item's centre) of its region's polygon. The yaw is that of
@@ -162,6 +167,40 @@ class RegionShape:
             self._scatter[n] = float(np.linalg.norm(pts - c, axis=2).mean())
         return self._scatter[n]
 
+    def disc_scatter_spread(self, radii, draws, rng, tries=64):
+        """The same for a scatter of discs of these radii that do not overlap: each disc in turn at
+        the first of ``tries`` uniform points clear of the discs before it; a draw where some disc
+        finds none is dropped. NaN when fewer than a tenth of the draws succeed."""
+        r = np.asarray(radii, dtype=np.float64)
+        centres = np.zeros((draws, len(r), 2))
+        ok = np.ones(draws, dtype=bool)
+        for k in range(len(r)):
+            cand = self.pool[rng.integers(0, len(self.pool), size=(draws, tries))]
+            clear = np.ones((draws, tries), dtype=bool)
+            for j in range(k):
+                clear &= np.linalg.norm(cand - centres[:, j:j + 1], axis=2) >= r[k] + r[j]
+            first = clear.argmax(axis=1)
+            ok &= clear.any(axis=1)
+            centres[:, k] = cand[np.arange(draws), first]
+        if ok.sum() < draws / 10:
+            return float("nan")
+        c = centres[ok]
+        return float(np.linalg.norm(c - c.mean(axis=1, keepdims=True), axis=2).mean())
+
+
+def inscribed_radius(hull, centre):
+    """The radius of the largest disc about plan point ``centre`` inside convex polygon ``hull``
+    (0 when the centre lies outside it)."""
+    if len(hull) < 3:
+        return 0.0
+    d = np.roll(hull, -1, axis=0) - hull
+    length = np.linalg.norm(d, axis=1)
+    keep = length > 1e-9
+    cross = d[keep, 0] * (centre[1] - hull[keep, 1]) - d[keep, 1] * (centre[0] - hull[keep, 0])
+    dist = cross / length[keep]
+    inside = (dist >= 0).all() or (dist <= 0).all()
+    return float(np.abs(dist).min()) if inside else 0.0
+
 
 def box_yaw(matrix):
     """The yaw in degrees of an item's box in plan: of the two axes other than the one nearest world
@@ -258,22 +297,32 @@ def measure(job, objects, args, rng, round_items):
         inside = bool(shape.inside(np.asarray(p.position, dtype=np.float64)[None, :2])[0])
         d["items"].append({"path": p.item_path, "off_deg": off, "yaw_means": meaningful, "inside": inside,
                            "on": [r.placed[j].item_path for j in rests[i]]})
-        d["batches"].setdefault(int(p.batch), []).append(np.asarray(p.position, dtype=np.float64)[:2])
+        centre = np.asarray(p.position, dtype=np.float64)[:2]
+        d["batches"].setdefault(int(p.batch), []).append((centre, inscribed_radius(geo[i][2], centre)))
     rows = {}
     for key, d in sorted(per_region.items()):
         batches = []
         for b, pts in sorted(d["batches"].items()):
             if len(pts) < 2:
                 continue
-            pts = np.array(pts)
-            spread = float(np.linalg.norm(pts - pts.mean(axis=0), axis=1).mean())
-            scatter = shapes[key].scatter_spread(len(pts), args.draws, rng)
-            batches.append({"batch": b, "n": len(pts), "spread_m": spread, "scatter_m": scatter,
-                            "ratio": spread / scatter if scatter > 0 else float("nan")})
+            centres = np.array([c for c, _ in pts])
+            spread = float(np.linalg.norm(centres - centres.mean(axis=0), axis=1).mean())
+            points = shapes[key].scatter_spread(len(pts), args.draws, rng)
+            discs = shapes[key].disc_scatter_spread([r for _, r in pts], args.draws, rng)
+            batches.append({"batch": b, "n": len(pts), "spread_m": spread, "scatter_m": discs, "points_m": points,
+                            "ratio": spread / discs if discs > 0 else float("nan"),
+                            "ratio_pts": spread / points if points > 0 else float("nan")})
         rows[region_key(key)] = figures(d["items"], batches) | {"from_bounds": shapes[key].from_bounds}
     allitems = [it for d in per_region.values() for it in d["items"]]
     allbatches = [b for k in rows for b in rows[k]["batch_list"]]
     return rows, figures(allitems, allbatches)
+
+
+def weighted(batches, key):
+    """The item-weighted mean of a batch figure, over the batches where it is a number."""
+    known = [b for b in batches if not math.isnan(b[key])]
+    w = sum(b["n"] for b in known)
+    return sum(b["n"] * b[key] for b in known) / w if w else float("nan")
 
 
 def figures(items, batches):
@@ -284,7 +333,8 @@ def figures(items, batches):
         "items": n,
         "batches2": len(batches),
         "batched_items": w,
-        "spread": sum(b["n"] * b["ratio"] for b in batches) / w if w else float("nan"),
+        "spread": weighted(batches, "ratio"),
+        "spread_pts": weighted(batches, "ratio_pts"),
         "squared": sum(it["off_deg"] <= SQUARE_DEG for it in items) / n if n else float("nan"),
         "sq_cut": sum(it["off_deg"] <= SQUARE_DEG for it in cut) / len(cut) if cut else float("nan"),
         "piles": sum(bool(it["on"]) for it in items) / n if n else float("nan"),
@@ -294,12 +344,12 @@ def figures(items, batches):
     }
 
 
-FIELDS = ("spread", "squared", "sq_cut", "piles", "own")
+FIELDS = ("spread", "spread_pts", "squared", "sq_cut", "piles", "own")
 
 
 def line(f):
     return (f"items={f['items']:3d} batches>=2={f['batches2']:2d} ({f['batched_items']:3d} items) "
-            f"spread={f['spread']:.3f} squared={100 * f['squared']:5.1f}% sq_cut={100 * f['sq_cut']:5.1f}% "
+            f"spread={f['spread']:.3f} (points {f['spread_pts']:.3f}) squared={100 * f['squared']:5.1f}% sq_cut={100 * f['sq_cut']:5.1f}% "
             f"piles={100 * f['piles']:5.1f}% own={100 * f['own']:5.1f}% inside={100 * f['inside']:.0f}%")
 
 
@@ -369,31 +419,33 @@ def main():
             runs.append(run)
 
     print()
-    print(f"{'neatness':>8} {'seed':>5} {'placed':>6} {'spread':>7} {'squared':>8} {'sq_cut':>7} "
+    print(f"{'neatness':>8} {'seed':>5} {'placed':>6} {'spread':>7} {'points':>7} {'squared':>8} {'sq_cut':>7} "
           f"{'piles':>6} {'own':>6}")
     means = {}
     for neat in args.neatness:
         mine = [r for r in runs if r["neatness"] == neat]
         for r in mine:
             f = r["total"]
-            print(f"{neat:8g} {r['seed']:5d} {r['placed']:6d} {f['spread']:7.3f} {100 * f['squared']:7.1f}% "
+            print(f"{neat:8g} {r['seed']:5d} {r['placed']:6d} {f['spread']:7.3f} {f['spread_pts']:7.3f} {100 * f['squared']:7.1f}% "
                   f"{100 * f['sq_cut']:6.1f}% {100 * f['piles']:5.1f}% {100 * f['own']:5.1f}%")
         m = {k: statistics.fmean(r["total"][k] for r in mine) for k in FIELDS}
         m["placed"] = statistics.fmean(r["placed"] for r in mine)
         means[neat] = m
-        print(f"{neat:8g} {'mean':>5} {m['placed']:6.1f} {m['spread']:7.3f} {100 * m['squared']:7.1f}% "
+        print(f"{neat:8g} {'mean':>5} {m['placed']:6.1f} {m['spread']:7.3f} {m['spread_pts']:7.3f} {100 * m['squared']:7.1f}% "
               f"{100 * m['sq_cut']:6.1f}% {100 * m['piles']:5.1f}% {100 * m['own']:5.1f}%")
     order = sorted(args.neatness)
     ordered = {}
     for k in FIELDS:
         v = [means[n][k] for n in order]
-        ordered[k] = all(b <= a for a, b in zip(v, v[1:])) if k == "spread" else all(b >= a for a, b in zip(v, v[1:]))
+        falling = k.startswith("spread")
+        ordered[k] = all(b <= a for a, b in zip(v, v[1:])) if falling else all(b >= a for a, b in zip(v, v[1:]))
         print(f"ORDER {k}: {' -> '.join(f'{x:.3f}' for x in v)} over neatness {order}: "
-              f"{'ordered' if ordered[k] else 'NOT ordered'} ({'falling' if k == 'spread' else 'rising'} wanted)")
+              f"{'ordered' if ordered[k] else 'NOT ordered'} ({'falling' if falling else 'rising'} wanted)")
     top = means[order[-1]]
     print(f"TARGET at neatness {order[-1]:g}: squared {100 * top['squared']:.1f}% (>= {100 * TARGET_SQUARED:.0f}%): "
           f"{'met' if top['squared'] >= TARGET_SQUARED else 'NOT met'}; spread {top['spread']:.3f} "
-          f"(<= {TARGET_SPREAD}): {'met' if top['spread'] <= TARGET_SPREAD else 'NOT met'}; "
+          f"(<= {TARGET_SPREAD}): {'met' if top['spread'] <= TARGET_SPREAD else 'NOT met'} "
+          f"(against points: {top['spread_pts']:.3f}, {'met' if top['spread_pts'] <= TARGET_SPREAD else 'NOT met'}); "
           f"all figures ordered: {'yes' if all(ordered.values()) else 'NO'}")
     if args.report:
         with open(args.report, "w") as f:
