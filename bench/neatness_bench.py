@@ -349,8 +349,14 @@ FIELDS = ("spread", "spread_pts", "squared", "sq_cut", "piles", "own")
 
 def line(f):
     return (f"items={f['items']:3d} batches>=2={f['batches2']:2d} ({f['batched_items']:3d} items) "
-            f"spread={f['spread']:.3f} (points {f['spread_pts']:.3f}) squared={100 * f['squared']:5.1f}% sq_cut={100 * f['sq_cut']:5.1f}% "
-            f"piles={100 * f['piles']:5.1f}% own={100 * f['own']:5.1f}% inside={100 * f['inside']:.0f}%")
+            f"spread={f['spread']:.3f} (points {f['spread_pts']:.3f}) squared={100 * f['squared']:5.1f}% "
+            f"sq_cut={100 * f['sq_cut']:5.1f}% piles={100 * f['piles']:5.1f}% own={100 * f['own']:5.1f}% "
+            f"inside={100 * f['inside']:.0f}%")
+
+
+def table_row(neat, seed, placed, f):
+    return (f"{neat:8g} {seed} {placed} {f['spread']:7.3f} {f['spread_pts']:7.3f} {100 * f['squared']:7.1f}% "
+            f"{100 * f['sq_cut']:6.1f}% {100 * f['piles']:5.1f}% {100 * f['own']:5.1f}%")
 
 
 def round_axes(job):
@@ -426,13 +432,11 @@ def main():
         mine = [r for r in runs if r["neatness"] == neat]
         for r in mine:
             f = r["total"]
-            print(f"{neat:8g} {r['seed']:5d} {r['placed']:6d} {f['spread']:7.3f} {f['spread_pts']:7.3f} {100 * f['squared']:7.1f}% "
-                  f"{100 * f['sq_cut']:6.1f}% {100 * f['piles']:5.1f}% {100 * f['own']:5.1f}%")
+            print(table_row(neat, f"{r['seed']:5d}", f"{r['placed']:6d}", f))
         m = {k: statistics.fmean(r["total"][k] for r in mine) for k in FIELDS}
         m["placed"] = statistics.fmean(r["placed"] for r in mine)
         means[neat] = m
-        print(f"{neat:8g} {'mean':>5} {m['placed']:6.1f} {m['spread']:7.3f} {m['spread_pts']:7.3f} {100 * m['squared']:7.1f}% "
-              f"{100 * m['sq_cut']:6.1f}% {100 * m['piles']:5.1f}% {100 * m['own']:5.1f}%")
+        print(table_row(neat, f"{'mean':>5}", f"{m['placed']:6.1f}", m))
     order = sorted(args.neatness)
     ordered = {}
     for k in FIELDS:
