@@ -284,18 +284,23 @@ GARealAlleleSetArray allelesFor(const ItemBody& item, const Bounds& area) {
   return alleles;
 }
 
+double middleHalfExtent(const Vec3& h) {
+  return h.x + h.y + h.z - std::max({h.x, h.y, h.z}) - std::min({h.x, h.y, h.z});
+}
+
 // One item's settles: each candidate settled once, the best acceptable result kept in `out`.
 class Settles {
  public:
   Settles(Placer& placer, const ItemBody& item, const RegionSite& site, const BatchState& batch, PlacementOutcome& out,
-          int giveUpAfter)
+          int giveUpAfter, double failedNear)
       : placer_(placer),
         item_(item),
         site_(site),
         batch_(batch),
         out_(out),
         giveUpAfter_(giveUpAfter),
-        near_(0.3 * std::min(item.halfExtents.x, item.halfExtents.y) + 0.002) {}
+        near_(0.3 * std::min(item.halfExtents.x, item.halfExtents.y) + 0.002),
+        failedNear_(failedNear * middleHalfExtent(item.halfExtents)) {}
 
   // Settles a candidate, keeping the best acceptable result; returns its settled fitness.
   double settle(const Genome& candidate, const Body& spawn) {
@@ -312,7 +317,17 @@ class Settles {
     } else if (!out_.placed && out_.reason.empty()) {
       out_.reason = e.problem;
     }
+    if (!e.acceptable) failed_.push_back(candidate);
+    failures_ += e.acceptable ? 0 : 1;
     return e.acceptable ? e.fitness : 0.0;
+  }
+  // Whether the pose lies near one whose settle failed (failedNear): it is then not settled, and
+  // counts as a failure itself.
+  bool nearFailure(const Genome& g) {
+    const bool near = std::any_of(failed_.begin(), failed_.end(),
+                                  [&](const Genome& f) { return std::hypot(f.x - g.x, f.y - g.y) < failedNear_; });
+    failures_ += near ? 1 : 0;
+    return near;
   }
   // Near-copies of a pose already settled would settle alike: spend the settles on variety.
   bool alreadyTried(const Genome& g) const {
@@ -321,7 +336,7 @@ class Settles {
       return std::hypot(t.x - g.x, t.y - g.y) < near_ && t.face == g.face && turn < 10.0;
     });
   }
-  bool hopeless() const { return !out_.placed && out_.candidatesSettled >= giveUpAfter_; }
+  bool hopeless() const { return !out_.placed && failures_ >= giveUpAfter_; }
 
  private:
   Placer& placer_;
@@ -331,7 +346,10 @@ class Settles {
   PlacementOutcome& out_;
   const int giveUpAfter_;
   const double near_;
+  const double failedNear_;
   std::vector<Genome> tried_;
+  std::vector<Genome> failed_;  // the poses whose settle failed
+  int failures_ = 0;            // failed settles, and poses near them
 };
 
 // After the GA: fill the quota with the best predictions not yet settled; when nothing settled
@@ -352,6 +370,7 @@ void settleBestPredictions(std::vector<Search::Seen>& seen, Settles& settles, Pl
     // prediction left, no later one can do better, as far as predictions tell.
     if (out.placed && out.evaluation.fitness + kWorthSettling >= seen[next].evaluation.fitness) break;
     if (settles.alreadyTried(seen[next].genome) || !seen[next].evaluation.acceptable) continue;  // see stands
+    if (settles.nearFailure(seen[next].genome)) continue;
     settles.settle(seen[next].genome, seen[next].spawn);
     if (out.candidatesSettled == limit && !out.placed && limit == fill) limit += std::max(1, fill / 2);
   }
@@ -402,7 +421,8 @@ PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, co
   ga.initialize(0);  // 0: keep the generator as just reset
 
   PlacementOutcome out;
-  Settles settles(*this, item, site, batch, out, giveUpAfter > 0 ? giveUpAfter : settings_.failedSettlesBeforeGivingUp);
+  Settles settles(*this, item, site, batch, out, giveUpAfter > 0 ? giveUpAfter : settings_.failedSettlesBeforeGivingUp,
+                  settings_.failedNear);
   const int share = std::max(1, settings_.settleShare);
   const int expected = std::max(2, budget.population) * std::max(1, budget.generations);
   const int quota = std::clamp(expected / share, settings_.minSettles, settings_.maxSettles);
@@ -417,6 +437,11 @@ PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, co
     if (out.placed && best.score() <= out.evaluation.fitness + kWorthSettling) continue;
     const Genome g = decode(best);
     if (settles.alreadyTried(g)) continue;
+    if (settles.nearFailure(g)) {  // scored as the failure it is taken for
+      best.score(0.0f);
+      const_cast<GAPopulation&>(ga.population()).touch();
+      continue;
+    }
     const std::optional<Landing> landing = land(item, site, g);
     if (!landing || !stands(*landing, site) || !restsOn(item, g.face)) continue;
     best.score(static_cast<float>(settles.settle(g, landing->body)));

@@ -322,6 +322,22 @@ TEST_F(PlacementRules, AnItemGivesTheRegionUpAfterTheFailedSettlesAsked) {
   EXPECT_EQ(asked.reason, "cuts into something");
 }
 
+TEST_F(PlacementRules, APoseNearAFailedSettleIsTakenToFailAlike) {
+  PlacementSettings settings;
+  settings.threads = 1;
+  settings.maxPenetration = -1;  // every settle fails
+  settings.failedNear = 1e6;     // and every pose lies near the first failure
+  Placer placer(*world, *analysis.rays, settings);
+  const Budget budget{40, 20};
+  const PlacementOutcome near = placer.place(boxItem(kBook), site, BatchState{}, budget, 7);
+  EXPECT_FALSE(near.placed);
+  EXPECT_EQ(near.candidatesSettled, 1) << "the other poses count as failures unsettled";
+  settings.failedNear = 0;  // none is near: each failure is a settle
+  Placer settlesAll(*world, *analysis.rays, settings);
+  EXPECT_EQ(settlesAll.place(boxItem(kBook), site, BatchState{}, budget, 7).candidatesSettled,
+            settings.failedSettlesBeforeGivingUp);
+}
+
 // ------------------------------------------------------------------------------- the job
 
 // A small table: top 0.3 x 0.3 at 0.75 on four legs.

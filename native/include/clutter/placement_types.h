@@ -34,6 +34,13 @@ struct PlacementSettings {
   // shared room (bench/room_bench.py, 200 asked): at 4, 188 placed with 11.7 settles an item,
   // against 168 with 13.6 at 12; 4 for the retries of a pick as well placed 167.
   int failedSettlesOnSecondChance = 4;
+  // A pose closer than this many of the item's middle half extents to one whose settle failed, on
+  // any face and yaw, is taken to fail alike: not settled, it counts as a failed settle. On the
+  // shop at 1,000 (seed 1) half the settles after a failure lay that near one, where it jammed
+  // among its neighbours again: at 1, 3.4 settles an item, not 4.3, and 65 steps a settle, not
+  // 76; all 1,000 placed, not 997, and fitness 0.946, not 0.943 (at 0.5: 3.7 settles, 0.950; at
+  // 2: 3.1, 0.947, but a tenth more poses predicted, the retries' searches).
+  double failedNear = 1.0;
   int threads = 0;  // for the screening's predictions; 0: one per core
   double maxPenetration = 0.002;
   // The centre of mass this far inside the support (m), or less for a narrow item (see
