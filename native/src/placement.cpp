@@ -89,6 +89,7 @@ struct Search {
   bool queueing = false;
   std::vector<GARealGenome*> queued;  // genomes waiting for their prediction
   const Context* context = nullptr;   // polled between predictions and settles
+  bool acceptableSeen = false;        // a prediction that stands and rests on its face
 };
 
 // The position genes are float32 (GAlib's real genome) and relative to the region's lowest
@@ -110,6 +111,7 @@ float takePrediction(Search& s, GARealGenome& g, const std::optional<Placer::Pre
   ++s.evaluations;
   if (!best) return 0.0f;
   g.gene(2, static_cast<float>(best->genome.face));
+  s.acceptableSeen |= best->evaluation.acceptable;
   s.seen.push_back({best->genome, best->spawn, best->evaluation, {}});
   return static_cast<float>(best->evaluation.fitness);
 }
@@ -426,9 +428,11 @@ PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, co
   const int share = std::max(1, settings_.settleShare);
   const int expected = std::max(2, budget.population) * std::max(1, budget.generations);
   const int quota = std::clamp(expected / share, settings_.minSettles, settings_.maxSettles);
+  const int stalled = static_cast<int>(std::ceil(settings_.stalledSearch * std::max(1, budget.generations)));
   while (!ga.done()) {
     checkCancelled(context);
     ga.step();
+    if (settings_.screening && !search.acceptableSeen && ga.generation() >= stalled) break;  // nothing to settle
     // Surrogate correction: each generation's best prediction is settled and scored for real,
     // so the search cannot keep chasing a score that only the prediction believes.
     if (!settings_.screening || out.candidatesSettled >= quota - 2 || settles.hopeless()) continue;

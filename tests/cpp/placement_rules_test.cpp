@@ -338,6 +338,25 @@ TEST_F(PlacementRules, APoseNearAFailedSettleIsTakenToFailAlike) {
             settings.failedSettlesBeforeGivingUp);
 }
 
+TEST_F(PlacementRules, ASearchThatFindsNothingThatStandsStopsHalfWay) {
+  PlacementSettings settings;
+  settings.threads = 1;
+  RegionSite low = site;
+  low.clearance = 0.01;  // under a board 1 cm over the desk no book fits: no landing at all
+  const Budget budget{10, 10};
+  settings.stalledSearch = 1;
+  const PlacementOutcome full =
+      Placer(*world, *analysis.rays, settings).place(boxItem(kBook), low, BatchState{}, budget, 7);
+  settings.stalledSearch = 0.5;
+  const PlacementOutcome half =
+      Placer(*world, *analysis.rays, settings).place(boxItem(kBook), low, BatchState{}, budget, 7);
+  EXPECT_FALSE(full.placed);
+  EXPECT_FALSE(half.placed);
+  EXPECT_EQ(half.reason, "no pose fits under what is above");
+  EXPECT_LT(half.candidatesEvaluated, 0.6 * full.candidatesEvaluated);
+  EXPECT_GT(half.candidatesEvaluated, 0.4 * full.candidatesEvaluated);
+}
+
 // ------------------------------------------------------------------------------- the job
 
 // A small table: top 0.3 x 0.3 at 0.75 on four legs.

@@ -41,6 +41,13 @@ struct PlacementSettings {
   // 76; all 1,000 placed, not 997, and fitness 0.946, not 0.943 (at 0.5: 3.7 settles, 0.950; at
   // 2: 3.1, 0.947, but a tenth more poses predicted, the retries' searches).
   double failedNear = 1.0;
+  // A screened search that has predicted no pose that stands (nothing it would settle) in this
+  // share of its generations stops: the item has no place here. On the shop at 1,000 (seed 1),
+  // 345 of 1,749 tries predicted none in all their generations, and 17 of the 1,000 that placed
+  // first found one past half of theirs: at 0.5, 639 candidates an item, not 698, and 1,257
+  // poses predicted, not 1,325; 999 placed, not 1,000, fitness 0.946 both (at 0.3: 604
+  // candidates but 1,276 poses, the retries' searches).
+  double stalledSearch = 0.5;
   int threads = 0;  // for the screening's predictions; 0: one per core
   double maxPenetration = 0.002;
   // The centre of mass this far inside the support (m), or less for a narrow item (see
