@@ -449,6 +449,11 @@ double PhysicsWorld::placedSurfaceBelow(double x, double y, double top, double b
   return impl_->surfaceBelow(x, y, top, bottom, carries);
 }
 
+void PhysicsWorld::placedSurfacesBelow(const std::vector<std::array<double, 2>>& points, double top, double bottom,
+                                       std::vector<double>& heights, std::vector<char>& carries) const {
+  impl_->surfacesBelow(points, top, bottom, heights, carries);
+}
+
 double PhysicsWorld::highestItemUnder(const OrientedBox& box, double ceiling, bool* carries) {
   return impl_->highestUnder(box, ceiling, carries);
 }

@@ -39,6 +39,9 @@ class PhysicsWorld {
   // -infinity. (Furniture is the ray tracer's to answer: it is much faster at it.)
   // `carries`, when given, says whether that item carries others.
   double placedSurfaceBelow(double x, double y, double top, double bottom, bool* carries = nullptr);
+  // The same at each point (x, y), with whether each item found carries (true where none is).
+  void placedSurfacesBelow(const std::vector<std::array<double, 2>>& points, double top, double bottom,
+                           std::vector<double>& heights, std::vector<char>& carries) const;
 
   // The highest top, below `ceiling`, of the placed items whose XY footprint overlaps that of
   // `box`; -infinity when none does. Rays alone miss an item that only a footprint's corner covers.

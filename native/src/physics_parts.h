@@ -147,6 +147,10 @@ struct PlacedItems {
 
   // The queries of PhysicsWorld's that read placed items only (physics.h says what they answer).
   double surfaceBelow(double x, double y, double top, double bottom, bool* carries);
+  // surfaceBelow at each point (x, y), from one top down to one bottom: the items near them all
+  // are found once, not per point (a footprint's samples lie in the same few cells).
+  void surfacesBelow(const std::vector<std::array<double, 2>>& points, double top, double bottom,
+                     std::vector<double>& heights, std::vector<char>& carries) const;
   double highestUnder(const OrientedBox& box, double ceiling, bool* carries);
 };
 

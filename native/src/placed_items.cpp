@@ -98,20 +98,40 @@ double downwardHit(const Vec3& origin, const PlacedItem& item) {
 }  // namespace
 
 double PlacedItems::surfaceBelow(double x, double y, double top, double bottom, bool* carries) {
+  std::vector<double> heights;
+  std::vector<char> carried;
+  surfacesBelow({{x, y}}, top, bottom, heights, carried);
+  if (carries && std::isfinite(heights[0])) *carries = carried[0];
+  return heights[0];
+}
+
+void PlacedItems::surfacesBelow(const std::vector<std::array<double, 2>>& points, double top, double bottom,
+                                std::vector<double>& heights, std::vector<char>& carries) const {
+  heights.assign(points.size(), -std::numeric_limits<double>::infinity());
+  carries.assign(points.size(), 1);
   const double reach = top - bottom;
-  if (!(reach > 0)) return -std::numeric_limits<double>::infinity();
-  Bounds column;
-  column.extend({x, y, bottom});
-  column.extend({x, y, top});
-  // The nearest, and of equals the lowest id, as a pass over near(column) in order takes it.
-  double nearest = std::numeric_limits<double>::infinity();
-  int hit = -1;
-  visitNear(column, [&](int id) {
-    const double d = downwardHit({x, y, top}, items[static_cast<std::size_t>(id)]);
-    if (d < nearest || (d == nearest && hit >= 0 && id < hit)) nearest = d, hit = id;
-  });
-  if (carries && hit >= 0) *carries = items[static_cast<std::size_t>(hit)].carries;
-  return nearest <= reach ? top - nearest : -std::numeric_limits<double>::infinity();
+  if (!(reach > 0) || points.empty()) return;
+  Bounds columns;
+  for (const auto& p : points) {
+    columns.extend({p[0], p[1], bottom});
+    columns.extend({p[0], p[1], top});
+  }
+  const std::vector<int> ids = near(columns);  // sorted: of equally near items the first placed answers
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double x = points[i][0], y = points[i][1];
+    double nearest = std::numeric_limits<double>::infinity();
+    int hit = -1;
+    for (int id : ids) {
+      const PlacedItem& item = items[static_cast<std::size_t>(id)];
+      if (x < item.bounds.min.x || x > item.bounds.max.x || y < item.bounds.min.y || y > item.bounds.max.y) continue;
+      const double d = downwardHit({x, y, top}, item);
+      if (d < nearest) nearest = d, hit = id;
+    }
+    if (hit >= 0 && nearest <= reach) {
+      heights[i] = top - nearest;
+      carries[i] = items[static_cast<std::size_t>(hit)].carries;
+    }
+  }
 }
 
 double PlacedItems::highestUnder(const OrientedBox& box, double ceiling, bool* carries) {

@@ -156,9 +156,10 @@ class Placer {
   PhysicsWorld& world() { return world_; }
 
  private:
-  // The first surface, furniture or placed clutter, below (x, y) between top and bottom.
-  // `carries`, when given, says whether what is there carries others (furniture always does).
-  double surfaceBelow(double x, double y, double top, double bottom, bool* carries = nullptr);
+  // The first surface, furniture or placed clutter, below each point (x, y) between top and
+  // bottom (-infinity where none), and whether what is there carries others (furniture always does).
+  void surfacesBelow(const std::vector<std::array<double, 2>>& points, double top, double bottom,
+                     std::vector<double>& heights, std::vector<char>& carries);
   // The highest an item of that half height may reach over the site: its clearance, or the pile
   // limit (land() lowers it to the map's cells under the footprint).
   double ceiling(const RegionSite& site, double halfHeight) const;

@@ -195,17 +195,20 @@ bool withinYawRange(const std::optional<std::array<double, 2>>& range, const Qua
   return past <= (*range)[1] - (*range)[0] + kYawSlack || past >= 360.0 - kYawSlack;
 }
 
-double Placer::surfaceBelow(double x, double y, double top, double bottom, bool* carries) {
+void Placer::surfacesBelow(const std::vector<std::array<double, 2>>& points, double top, double bottom,
+                           std::vector<double>& heights, std::vector<char>& carries) {
   const double reach = top - bottom;
-  bool itemCarries = true;
-  const double item = world_.placedSurfaceBelow(x, y, top, bottom, &itemCarries);
-  // Furniture under a placed item changes nothing here, so the ray need not pass the item's top
-  // (give or take the rounding of top - d); Embree then skips what lies below.
-  const double d =
-      rays_.firstHit({x, y, top}, {0, 0, -1}, nullptr, std::min(reach, top - item) + 1e-9 * (1 + std::fabs(top)));
-  const double furniture = d <= reach ? top - d : -INFINITY;
-  if (carries) *carries = item > furniture ? itemCarries : true;
-  return std::max(furniture, item);
+  world_.placedSurfacesBelow(points, top, bottom, heights, carries);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double item = heights[i];
+    // Furniture under a placed item changes nothing here, so the ray need not pass the item's top
+    // (give or take the rounding of top - d); Embree then skips what lies below.
+    const double d = rays_.firstHit({points[i][0], points[i][1], top}, {0, 0, -1}, nullptr,
+                                    std::min(reach, top - item) + 1e-9 * (1 + std::fabs(top)));
+    const double furniture = d <= reach ? top - d : -INFINITY;
+    if (!(item > furniture)) carries[i] = 1;
+    heights[i] = std::max(furniture, item);
+  }
 }
 
 double Placer::ceiling(const RegionSite& site, double halfHeight) const {
@@ -222,15 +225,17 @@ double Placer::baseSupport(const ItemBody& item, const Pose& pose) {
     x0 = std::min(x0, p[0]), x1 = std::max(x1, p[0]);
     y0 = std::min(y0, p[1]), y1 = std::max(y1, p[1]);
   }
-  int inside = 0, held = 0;
+  std::vector<std::array<double, 2>> inside;
   for (int i = 0; i < kBaseSamples; ++i)
     for (int j = 0; j < kBaseSamples; ++j) {
       const double x = x0 + (x1 - x0) * (i + 0.5) / kBaseSamples, y = y0 + (y1 - y0) * (j + 0.5) / kBaseSamples;
-      if (!convexHullContains2D(hull, {x, y})) continue;
-      ++inside;
-      held += surfaceBelow(x, y, low + 0.001, low - kBaseGap) > -INFINITY;
+      if (convexHullContains2D(hull, {x, y})) inside.push_back({x, y});
     }
-  return inside ? static_cast<double>(held) / inside : 1.0;
+  std::vector<double> heights;
+  std::vector<char> carries;
+  surfacesBelow(inside, low + 0.001, low - kBaseGap, heights, carries);
+  const auto held = std::count_if(heights.begin(), heights.end(), [](double h) { return h > -INFINITY; });
+  return inside.empty() ? 1.0 : static_cast<double>(held) / static_cast<double>(inside.size());
 }
 
 std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSite& site, const Genome& genome) {
@@ -243,17 +248,18 @@ std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSi
   const double base = site.shape.height;
   const std::vector<FootprintPoint> points = footprint(body.box);
   const double ceiling = std::min(this->ceiling(site, hz), mapCeiling(site, points));
-  std::vector<double> heights(points.size());
+  std::vector<std::array<double, 2>> where;
+  for (const FootprintPoint& p : points) where.push_back({p.x, p.y});
+  std::vector<double> heights;
+  std::vector<char> carriesAt;
+  surfacesBelow(where, ceiling, base - 0.05, heights, carriesAt);
   double support = -std::numeric_limits<double>::infinity();
   bool carried = true;  // by what lies highest under it
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    bool carries = true;
-    heights[i] = surfaceBelow(points[i].x, points[i].y, ceiling, base - 0.05, &carries);
+  for (std::size_t i = 0; i < points.size(); ++i)
     if (heights[i] > support) {
       support = heights[i];
-      carried = carries;
+      carried = carriesAt[i];
     }
-  }
   // An item the rays missed (under a corner between samples) still bars the way down.
   bool cornerCarries = true;
   const double cornered = world_.highestItemUnder(body.box, ceiling, &cornerCarries);

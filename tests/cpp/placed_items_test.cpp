@@ -78,6 +78,27 @@ TEST(PlacedItems, QueriesAnswerAsAPassOverEveryItem) {
     if (std::isfinite(want)) {
       ASSERT_EQ(carries, wantCarries) << "at " << x << ", " << y;
     }
+    // At a footprint's samples at once (5 x 5 over 12 cm, as land() asks), each as alone.
+    std::vector<std::array<double, 2>> samples;
+    for (int u = -2; u <= 2; ++u)
+      for (int v = -2; v <= 2; ++v) samples.push_back({x + 0.03 * u, y + 0.03 * v});
+    std::vector<double> heights;
+    std::vector<char> carried;
+    store.surfacesBelow(samples, 1.0, 0.0, heights, carried);
+    ASSERT_EQ(heights.size(), samples.size());
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      double sampleWant = -INFINITY;
+      bool sampleCarries = true;
+      for (PlacedItems& one : alone) {
+        bool c = true;
+        const double h = one.surfaceBelow(samples[k][0], samples[k][1], 1.0, 0.0, &c);
+        if (h > sampleWant) sampleWant = h, sampleCarries = c;
+      }
+      ASSERT_EQ(heights[k], sampleWant) << "at sample " << k << " of " << x << ", " << y;
+      if (std::isfinite(sampleWant)) {
+        ASSERT_EQ(static_cast<bool>(carried[k]), sampleCarries);
+      }
+    }
     // The highest item whose footprint overlaps the box's, the first placed of equals.
     const OrientedBox box{{x, y, 0.9}, Quat::fromAxisAngle(kWorldUp, yaw(rng)), {size(rng), size(rng), 0.01}};
     double top = -INFINITY;
