@@ -74,12 +74,7 @@ class Drawer {
   // carry nothing draws from the composition class: of one kind, glasses stood apart from the
   // books and pads that carried them (on the shared room at 150, seeds 1-6, 77 items on items
   // fell to 47).
-  int kindOf(const Draw& d) const {
-    if (d.item == d.classNode) return d.item;
-    const std::array<bool, 6> carries = library_.carries(d.item);
-    return std::any_of(carries.begin(), carries.end(), [](bool c) { return c; }) ? library_.parent(d.item)
-                                                                                 : d.classNode;
-  }
+  int kindOf(const Draw& d) const { return batchKind(library_, d.item, d.classNode); }
 
   bool finish(int item, int classNode, int batch, Draw& out) {
     out = Draw{item, classNode, batch};
@@ -100,6 +95,12 @@ class Drawer {
 };
 
 }  // namespace
+
+int batchKind(const Library& library, int previous, int classNode) {
+  if (previous == classNode) return previous;
+  const std::array<bool, 6> carries = library.carries(previous);
+  return std::any_of(carries.begin(), carries.end(), [](bool c) { return c; }) ? library.parent(previous) : classNode;
+}
 
 std::vector<Draw> drawItems(const ResolvedComposition& composition, const Library& library, std::size_t count,
                             Random& random, const std::function<bool(int)>& eligible) {

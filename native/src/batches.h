@@ -25,6 +25,11 @@ struct Draw {
 std::vector<Draw> drawItems(const ResolvedComposition& composition, const Library& library, std::size_t count,
                             Random& random, const std::function<bool(int)>& eligible);
 
+// The class a batch's next item comes from after `previous`, drawn from composition class
+// `classNode`: the previous item's own class (its parent) where that item carries others on any
+// face, else the composition class; an item that is its own composition class, itself.
+int batchKind(const Library& library, int previous, int classNode);
+
 // As drawItems, but draws until the bounding-box volumes reach `volume` (the last item may pass it).
 std::vector<Draw> drawItemsByVolume(const ResolvedComposition& composition, const Library& library, double volume,
                                     Random& random, const std::function<bool(int)>& eligible);

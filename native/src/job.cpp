@@ -513,13 +513,29 @@ class PlacementPass {
     return false;
   }
 
+  // The item of a job in its home region r: the one drawn, unless its batch's last placed item
+  // asks another kind (batchKind), then a pick of that kind. The draws chose each kind from the
+  // item drawn before, and a retry may have placed another pick: after a glass drawn and a book
+  // placed in its stead, the next draw was anything. On the shared room at 150, seeds 1-6, items
+  // on their own kind went from 21 to 27 with this.
+  int ofBatchKind(std::size_t r, const ItemJob& job, const AnalysedRegion& region, Random& picks) const {
+    const auto last = batchLast_.find({r, job.draw.batch});
+    if (last == batchLast_.end()) return job.draw.item;
+    const int kind = batchKind(library_, last->second.first, last->second.second);
+    for (int n = job.draw.item; n >= 0; n = library_.parent(n))
+      if (n == kind) return job.draw.item;
+    const int pick =
+        library_.pickItem(kind, picks, [&](int candidate) { return scale_.fitsUnder(candidate, region.clearance); });
+    return pick >= 0 ? pick : job.draw.item;
+  }
+
   // Try `t` of item `j`, on region `r`: the item, then on its own region other picks of its class.
   bool placeOn(std::size_t j, const ItemJob& job, std::size_t t, std::size_t r, std::string& lastReason,
                Context* context) {
     const AnalysedRegion& region = result_.analysis.regions[r];
     const std::string& object = furniture_[region.region.objectIndex].name;
     Random picks(deriveSeed(settings_.analysis.seed, 0xA11C0000ull + j + (t << 40)));
-    int item = job.draw.item;
+    int item = t == 0 ? ofBatchKind(r, job, region, picks) : job.draw.item;
     const int retries = t == 0 ? settings_.retries : 0;  // elsewhere, the item itself once
     for (int attempt = 0; attempt <= retries && item >= 0; ++attempt) {
       const ItemBody body = neatBody(itemBody(library_, item, scale_(item)), job.neatness);
@@ -547,6 +563,7 @@ class PlacementPass {
       const int id = world_.commit(outcome.spawn, outcome.settled);
       maps_.commit(world_, id, outcome.spawn.hull);
       batchMembers_[{r, job.draw.batch}].push_back(id);
+      batchLast_[{r, job.draw.batch}] = {item, job.draw.classNode};
       freeArea_[r] -= footprintArea(world_.itemBox(id));
       result_.placed.push_back(record(item, object, region, job, outcome));
       worldIds_.push_back(id);
@@ -584,6 +601,8 @@ class PlacementPass {
   std::vector<int> worldIds_;                                             // per placed record
   std::size_t current_ = 0;                                               // the item being placed
   std::map<std::pair<std::size_t, int>, std::vector<int>> batchMembers_;  // (region, batch) -> world ids
+  // (region, batch) -> the library item placed last and the composition class of its draw
+  std::map<std::pair<std::size_t, int>, std::pair<int, int>> batchLast_;
   // Its own items in a row that found no pose, per region: at kFullAfter the region is full, and
   // the rest of its items go elsewhere or are rejected at once instead of each spending a search
   // on it. foreignMisses counts others' items that failed there as a fallback.

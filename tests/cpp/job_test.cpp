@@ -149,6 +149,34 @@ TEST(Job, ANeaterBatchKeepsCloserTogether) {
   EXPECT_GT(neat, scatter + 0.05);
 }
 
+// A batch goes on in the kind of what was placed, not of what was drawn: a stick that stands on
+// no face (too long to lie on the table, too thin to stand) is drawn, a retry places a book in its
+// stead, and the next items, drawn after a stick from the root, must still be books, to pile.
+TEST(Job, ABatchGoesOnInTheKindOfItsLastPlacedCarrier) {
+  const std::vector<SceneObject> scene{{"table", test::box({0, 0, 0}, {0.6, 0.4, 0.75}), 1.0}};
+  Library lib;
+  ClassParams carrier, nothing;
+  carrier.batchLikelihood = nothing.batchLikelihood = 1.0;
+  nothing.carries = false;
+  lib.addItem(lib.addClass(Library::kRoot, "sticks", nothing), "stick", {{0.02, 0.02, 2.0}, {0, 0, 1.0}, {}});
+  lib.addItem(lib.addClass(Library::kRoot, "books", carrier), "book", {{0.2, 0.14, 0.03}, {0, 0, 0.015}, {}});
+  lib.addItem(lib.addClass(Library::kRoot, "glasses", nothing), "glass", {{0.06, 0.06, 0.1}, {0, 0, 0.05}, {}});
+  int afterBooks = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    JobSettings s = deskSettings(8);
+    s.analysis.seed = seed;
+    s.analysis.weighting.visibilityThreshold = 0.0;
+    const JobResult r = placeClutter(scene, lib, TagSet{}, s);
+    for (std::size_t i = 1; i < r.placed.size(); ++i) {
+      const PlacedRecord &a = r.placed[i - 1], &b = r.placed[i];
+      if (a.batch != b.batch || a.itemPath != "books/book") continue;
+      ++afterBooks;
+      EXPECT_EQ(b.itemPath, "books/book") << "seed " << seed << ", item " << i;
+    }
+  }
+  EXPECT_GT(afterBooks, 5);
+}
+
 // Figure 7: ten books of test::rowLibrary on a shelf, drawn to an attractor at `end`.
 JobResult figure7(const std::vector<SceneObject>& scene, const Library& lib, const Vec3& end) {
   JobSettings s;
