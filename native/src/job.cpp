@@ -541,7 +541,11 @@ class PlacementPass {
       const ItemBody body = neatBody(itemBody(library_, item, scale_(item)), job.neatness);
       std::vector<OrientedBox> mates;
       for (int id : batchMembers_[{r, job.draw.batch}]) mates.push_back(world_.itemBox(id));
-      const BatchState batch(std::move(mates), job.neatness);
+      std::vector<OrientedBox> kin;
+      for (const auto& [id, placed] : regionPlaced_[r])
+        if (library_.parent(placed) == library_.parent(item) && world_.itemCarries(id))
+          kin.push_back(world_.itemBox(id));
+      const BatchState batch(std::move(mates), job.neatness, std::move(kin));
       const std::uint64_t seed = deriveSeed(
           settings_.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt) | (t << 48));
       // A fallback, or a region where the last item found no pose, is a second chance: it gets
@@ -564,6 +568,7 @@ class PlacementPass {
       maps_.commit(world_, id, outcome.spawn.hull);
       batchMembers_[{r, job.draw.batch}].push_back(id);
       batchLast_[{r, job.draw.batch}] = {item, job.draw.classNode};
+      regionPlaced_[r].push_back({id, item});
       freeArea_[r] -= footprintArea(world_.itemBox(id));
       result_.placed.push_back(record(item, object, region, job, outcome));
       worldIds_.push_back(id);
@@ -603,6 +608,7 @@ class PlacementPass {
   std::map<std::pair<std::size_t, int>, std::vector<int>> batchMembers_;  // (region, batch) -> world ids
   // (region, batch) -> the library item placed last and the composition class of its draw
   std::map<std::pair<std::size_t, int>, std::pair<int, int>> batchLast_;
+  std::map<std::size_t, std::vector<std::pair<int, int>>> regionPlaced_;  // region -> (world id, item), as placed
   // Its own items in a row that found no pose, per region: at kFullAfter the region is full, and
   // the rest of its items go elsewhere or are rejected at once instead of each spending a search
   // on it. foreignMisses counts others' items that failed there as a fallback.

@@ -49,8 +49,8 @@ ItemBody itemBody(const Library& library, int item, double scale) {
   return body;
 }
 
-BatchState::BatchState(std::vector<OrientedBox> boxes, double neatness)
-    : boxes_(std::move(boxes)), neatness_(neatness), hull_(patterns::batchHull(boxes_)) {
+BatchState::BatchState(std::vector<OrientedBox> boxes, double neatness, std::vector<OrientedBox> kin)
+    : boxes_(std::move(boxes)), neatness_(neatness), kin_(std::move(kin)), hull_(patterns::batchHull(boxes_)) {
   std::vector<Quat> rotations;
   for (const OrientedBox& b : boxes_) rotations.push_back(b.rotation);
   orientation_ = patterns::batchOrientation(rotations);
@@ -238,18 +238,24 @@ void initialiseAnywhere(GARealGenome& g, Search& s) {
 constexpr double kPresetShare = 0.5;
 constexpr std::size_t kPresetMates = 3;
 
-// Initial genomes: anywhere, or a preset pattern from one of the batch's latest mates.
+// Initial genomes: anywhere, or a preset pattern from one of the batch's latest mates. A batch's
+// first item has no mates: it starts from its kin instead, on them, so that books go on the
+// books of an earlier batch. Before, only books drawn in one batch piled: on the shared room at
+// 150, seeds 1-6, 22 of 23 books placed after a mate lying flat went on it, and none of the 28
+// that began a batch went on a book. With kin, 3 of the 5 that had any went on them, and items
+// on their own kind went from 27 to 32.
 void initialise(GAGenome& genome) {
   auto& g = static_cast<GARealGenome&>(genome);
   auto* s = static_cast<Search*>(g.userData());
   const auto& range = s->item->params.yawRange;
-  const std::vector<OrientedBox>& mates = s->batch->boxes();
+  const bool fromKin = s->batch->boxes().empty();
+  const std::vector<OrientedBox>& mates = fromKin ? s->batch->kin() : s->batch->boxes();
   // A batch of neatness 0 draws as it did before there were presets.
   const double share = kPresetShare * s->batch->neatness();
   const std::size_t latest = std::min(kPresetMates, mates.size());
   if (latest > 0 && share > 0 && s->random->uniform() < share) {
     const OrientedBox& mate = mates[mates.size() - 1 - s->random->below(static_cast<int>(latest))];
-    const std::vector<Preset> presets = presetsFor(*s->item, mate);
+    const std::vector<Preset> presets = fromKin ? std::vector<Preset>{Preset::Stack} : presetsFor(*s->item, mate);
     if (presets.empty()) return initialiseAnywhere(g, *s);
     const Preset preset = presets[static_cast<std::size_t>(s->random->below(static_cast<int>(presets.size())))];
     Genome p = presetGenome(preset, *s->item, mate, s->random->uniform() < 0.5 ? 1 : -1);

@@ -63,8 +63,10 @@ struct Genome {
 // batch's neatness O_N (paper 4.3), which sets how many searches start from a preset pattern.
 class BatchState {
  public:
-  explicit BatchState(std::vector<OrientedBox> boxes = {}, double neatness = 0);
+  // `kin`: placed items of the item's own class on its region that carry it, in the order placed.
+  explicit BatchState(std::vector<OrientedBox> boxes = {}, double neatness = 0, std::vector<OrientedBox> kin = {});
   const std::vector<OrientedBox>& boxes() const { return boxes_; }
+  const std::vector<OrientedBox>& kin() const { return kin_; }
   const patterns::BatchHull& hull() const { return hull_; }
   const patterns::BatchOrientation& orientation() const { return orientation_; }
   double neatness() const { return neatness_; }
@@ -72,6 +74,7 @@ class BatchState {
  private:
   std::vector<OrientedBox> boxes_;
   double neatness_;
+  std::vector<OrientedBox> kin_;
   patterns::BatchHull hull_;
   patterns::BatchOrientation orientation_;
 };

@@ -177,6 +177,29 @@ TEST(Job, ABatchGoesOnInTheKindOfItsLastPlacedCarrier) {
   EXPECT_GT(afterBooks, 5);
 }
 
+// A batch's first item starts part of its search on its kin, the placed items of its class that
+// carry it: books drawn one batch each still go on each other's piles.
+TEST(Job, ABatchsFirstItemGoesOnItsKin) {
+  const std::vector<SceneObject> scene{{"table", test::box({0, 0, 0}, {1.2, 0.8, 0.75}), 1.0}};
+  Library lib;
+  ClassParams alone;
+  alone.batchLikelihood = 0.0;
+  lib.addItem(lib.addClass(Library::kRoot, "books", alone), "book", {{0.2, 0.14, 0.03}, {0, 0, 0.015}, {}});
+  int piled = 0, placed = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    JobSettings s = deskSettings(8);
+    s.analysis.seed = seed;
+    s.analysis.weighting.visibilityThreshold = 0.0;
+    const JobResult r = placeClutter(scene, lib, TagSet{}, s);
+    for (const PlacedRecord& p : r.placed) {
+      ++placed;
+      piled += p.pose.position.z > 0.75 + 0.03;  // its centre above a book's top: on another book
+    }
+  }
+  std::printf("%d of %d books on books\n", piled, placed);
+  EXPECT_GT(piled, placed / 4);
+}
+
 // Figure 7: ten books of test::rowLibrary on a shelf, drawn to an attractor at `end`.
 JobResult figure7(const std::vector<SceneObject>& scene, const Library& lib, const Vec3& end) {
   JobSettings s;
