@@ -36,11 +36,12 @@ struct PlacementSettings {
   int failedSettlesOnSecondChance = 4;
   // A pose closer than this many of the item's middle half extents to one whose settle failed, on
   // any face and yaw, is taken to fail alike: not settled, it counts as a failed settle. On the
-  // shop at 1,000 (seed 1) half the settles after a failure lay that near one, where it jammed
-  // among its neighbours again: at 1, 3.4 settles an item, not 4.3, and 65 steps a settle, not
-  // 76; all 1,000 placed, not 997, and fitness 0.946, not 0.943 (at 0.5: 3.7 settles, 0.950; at
-  // 2: 3.1, 0.947, but a tenth more poses predicted, the retries' searches).
-  double failedNear = 1.0;
+  // shop at 1,000 (seed 1) half the settles after a failure lay near one, where it jammed among
+  // its neighbours again. At 0.5: 3.5 settles an item, not 4.3, 66 steps a settle, not 76, all
+  // 1,000 placed and fitness 0.950, not 0.943. At 1 the settles were as few (3.4, 65 steps, 0.946),
+  // but on the shared room at 150 (seeds 1 to 3) Bullet moved 3, 0 and 3 items, against 2, 0
+  // and 2 at 0.5 (books on books that slid, with what they carried; 0, 1 and 0 without it).
+  double failedNear = 0.5;
   // A screened search that has predicted no pose that stands (nothing it would settle) in this
   // share of its generations stops: the item has no place here. On the shop at 1,000 (seed 1),
   // 345 of 1,749 tries predicted none in all their generations, and 17 of the 1,000 that placed
