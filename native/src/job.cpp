@@ -513,20 +513,21 @@ class PlacementPass {
     return false;
   }
 
-  // The item of a job in its home region r: the one drawn, unless its batch's last placed item
-  // asks another kind (batchKind), then a pick of that kind. The draws chose each kind from the
-  // item drawn before, and a retry may have placed another pick: after a glass drawn and a book
-  // placed in its stead, the next draw was anything. On the shared room at 150, seeds 1-6, items
-  // on their own kind went from 21 to 27 with this.
-  int ofBatchKind(std::size_t r, const ItemJob& job, const AnalysedRegion& region, Random& picks) const {
+  // The class a job's picks come from in its home region r: its batch's kind (batchKind of the
+  // last placed item) where the batch has placed one, else the draw's class. The draws chose each
+  // kind from the item drawn before, and a retry may have placed another pick: after a glass
+  // drawn and a book placed in its stead, the next draw was anything. On the shared room at 150,
+  // seeds 1-6, items on their own kind went from 21 to 27 with this.
+  int pickClass(std::size_t r, const ItemJob& job) const {
     const auto last = batchLast_.find({r, job.draw.batch});
-    if (last == batchLast_.end()) return job.draw.item;
-    const int kind = batchKind(library_, last->second.first, last->second.second);
-    for (int n = job.draw.item; n >= 0; n = library_.parent(n))
-      if (n == kind) return job.draw.item;
-    const int pick =
-        library_.pickItem(kind, picks, [&](int candidate) { return scale_.fitsUnder(candidate, region.clearance); });
-    return pick >= 0 ? pick : job.draw.item;
+    return last == batchLast_.end() ? job.draw.classNode : batchKind(library_, last->second.first, last->second.second);
+  }
+
+  // Whether `item` is of class `cls` (or is it).
+  bool isOf(int item, int cls) const {
+    for (int n = item; n >= 0; n = library_.parent(n))
+      if (n == cls) return true;
+    return false;
   }
 
   // Try `t` of item `j`, on region `r`: the item, then on its own region other picks of its class.
@@ -535,8 +536,15 @@ class PlacementPass {
     const AnalysedRegion& region = result_.analysis.regions[r];
     const std::string& object = furniture_[region.region.objectIndex].name;
     Random picks(deriveSeed(settings_.analysis.seed, 0xA11C0000ull + j + (t << 40)));
-    int item = t == 0 ? ofBatchKind(r, job, region, picks) : job.draw.item;
-    const int retries = t == 0 ? settings_.retries : 0;  // elsewhere, the item itself once
+    const auto fits = [&](int candidate) { return scale_.fitsUnder(candidate, region.clearance); };
+    // Elsewhere the item itself, once; at home its picks and retries keep to its batch's kind.
+    const int cls = t == 0 ? pickClass(r, job) : job.draw.classNode;
+    int item = job.draw.item;
+    if (!isOf(item, cls)) {
+      const int pick = library_.pickItem(cls, picks, fits);
+      if (pick >= 0) item = pick;
+    }
+    const int retries = t == 0 ? settings_.retries : 0;
     for (int attempt = 0; attempt <= retries && item >= 0; ++attempt) {
       const ItemBody body = neatBody(itemBody(library_, item, scale_(item)), job.neatness);
       std::vector<OrientedBox> mates;
@@ -560,8 +568,7 @@ class PlacementPass {
       if (!outcome.placed) {
         lastReason = outcome.reason;
         // Retry with another pick of the same class.
-        item = library_.pickItem(job.draw.classNode, picks,
-                                 [&](int candidate) { return scale_.fitsUnder(candidate, region.clearance); });
+        item = library_.pickItem(cls, picks, fits);
         continue;
       }
       const int id = world_.commit(outcome.spawn, outcome.settled);
