@@ -249,7 +249,7 @@ class PlacementResult:
     counters: dict[str, int]
     """What placement cost: candidates_evaluated (GA genomes scored), candidates_settled,
     poses_predicted, settles (ODE settles, nudges included), settle_steps (solver steps over all
-    settles), body_steps (awake dynamic bodies summed over the steps), woken (placed items that joined a settle as
+    settles), body_steps (dynamic bodies times steps), woken (placed items that joined a settle as
     bodies), context (as static geometry), unrested (settles that never came to rest) and contacts
     (contact joints over all steps)."""
     seed: int

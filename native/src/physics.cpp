@@ -111,18 +111,6 @@ using detail::poseOf;
 using detail::setGeomPose;
 
 constexpr int kItemContacts = 4;
-
-// Puts a body to sleep once it rests (ODE's auto-disable, on its speed averaged over the rest
-// window): asleep, it is neither stepped nor collided until something moving touches it and ODE
-// wakes it.
-void sleepWhenAtRest(dBodyID b, const PhysicsSettings& settings) {
-  dBodySetAutoDisableFlag(b, 1);
-  dBodySetAutoDisableLinearThreshold(b, settings.restLinear);
-  dBodySetAutoDisableAngularThreshold(b, settings.restAngular);
-  dBodySetAutoDisableAverageSamplesCount(b, static_cast<unsigned>(settings.restSteps));
-  dBodySetAutoDisableSteps(b, settings.restSteps);
-  dBodySetAutoDisableTime(b, 0);
-}
 constexpr int kProgressEvery = 8;  // steps between progress reports of a final settle, which steps every item
 constexpr int kLostEvery = 8;      // steps between asking a settle's `lost` test: it may cost a polygon test
 
@@ -159,7 +147,6 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
   detail::FurnitureMeshes meshes;
 
   PhysicsStats stats;
-  std::int64_t awakeSteps = 0;  // bodies awake, summed over the steps of the last run()
   // Per-step collision state.
   std::vector<dContact> scratch;
   double deepest = 0;
@@ -273,7 +260,6 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
     const double drift = settings.restLinear * window, turn = settings.restAngular * window;
     std::vector<Pose> anchors(bodies.size());
     int calm = 0, step = 0;
-    awakeSteps = 0;
     for (; step < maxSteps; ++step) {
       checkCancelled(context);  // a step on a fine trimesh can take tens of milliseconds
       if (progress && step % kProgressEvery == 0) progress->setProgress(static_cast<double>(step) / maxSteps);
@@ -285,7 +271,6 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
         dWorldQuickStep(world, settings.timeStep);
       }
       dJointGroupEmpty(contacts);
-      for (dBodyID b : bodies) awakeSteps += dBodyIsEnabled(b);
       if (!bodies.empty() && dBodyGetPosition(bodies[0])[2] < giveUpBelow) return {step + 1, false};
       if (lost && !bodies.empty() && step % kLostEvery == kLostEvery - 1) {
         const dReal* c = dBodyGetPosition(bodies[0]);
@@ -383,10 +368,6 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const C
   for (int id : woken) {
     lent.push_back(w.lend(id, w.dynamicSpace));
     bodies.push_back(makeBody(w.world, w.settings, lent.back(), w.items[static_cast<std::size_t>(id)]));
-    // Woken items the candidate does not reach sleep. On the shop at 1,000 (seed 1) that took a
-    // sixth of the bodies out of the steps (750 to 620 thousand awake body-steps), with 997
-    // placed, not 998, and the same fitness (0.943).
-    sleepWhenAtRest(bodies.back(), w.settings);
   }
   for (int id : context)
     if (!std::binary_search(woken.begin(), woken.end(), id)) lent.push_back(w.lend(id, w.contextSpace));
@@ -407,7 +388,7 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const C
   result.rested = rested;
   ++w.stats.settles;
   w.stats.steps += steps;
-  w.stats.bodySteps += w.awakeSteps;
+  w.stats.bodySteps += static_cast<std::int64_t>(bodies.size()) * steps;
   w.stats.woken += static_cast<std::int64_t>(woken.size());
   w.stats.context += static_cast<std::int64_t>(lent.size() + 1 - bodies.size());
   w.stats.unrested += rested ? 0 : 1;
@@ -500,7 +481,15 @@ std::vector<int> PhysicsWorld::finalSettle(double seconds, double tolerance, Con
     ids.push_back(static_cast<int>(i));
     lent.push_back(w.lend(static_cast<int>(i), w.dynamicSpace));
     bodies.push_back(makeBody(w.world, w.settings, lent.back(), item));
-    sleepWhenAtRest(bodies.back(), w.settings);
+    // Items at rest are put to sleep (ODE's auto-disable, on the speed averaged over the rest
+    // window) and cost nothing until something moving touches them and ODE wakes them.
+    dBodyID b = bodies.back();
+    dBodySetAutoDisableFlag(b, 1);
+    dBodySetAutoDisableLinearThreshold(b, w.settings.restLinear);
+    dBodySetAutoDisableAngularThreshold(b, w.settings.restAngular);
+    dBodySetAutoDisableAverageSamplesCount(b, static_cast<unsigned>(w.settings.restSteps));
+    dBodySetAutoDisableSteps(b, w.settings.restSteps);
+    dBodySetAutoDisableTime(b, 0);
   }
   const int steps = std::max(1, static_cast<int>(std::lround(seconds / w.settings.timeStep)));
   try {

@@ -67,19 +67,6 @@ TEST(Physics, ASettleThatWakesItemsHasTheShorterStepLimit) {
   EXPECT_THROW(PhysicsWorld(test::deskScene(), settings), InvalidInput);
 }
 
-TEST(Physics, AWokenItemTheCandidateDoesNotReachSleeps) {
-  // A box 1 cm beside where a book falls 11 cm wakes with it (wakeMargin 2 cm), but nothing
-  // touches it: it falls asleep, and the steps after cost the book alone.
-  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
-  freeze(world, flatBox({0.6, 0.3, 0.8}, {0.075, 0.11, 0.05}));
-  const SettleResult r = world.settle(flatBox({0.76, 0.3, 0.88}, {0.075, 0.11, 0.015}));
-  ASSERT_EQ(r.woken.size(), 1u);
-  EXPECT_TRUE(r.rested);
-  EXPECT_LT(r.moved[0].translation, 1e-3);
-  const PhysicsStats& stats = world.stats();
-  EXPECT_LT(stats.bodySteps, 2 * stats.steps - 20);
-}
-
 TEST(Physics, CommitTakesTheDisturbanceToEarlierItems) {
   PhysicsWorld world(test::deskScene(), PhysicsSettings{});
   const int under = freeze(world, flatBox({0.6, 0.3, 0.765}, {0.075, 0.11, 0.015}));
