@@ -37,10 +37,10 @@ struct PlacementSettings {
   // A pose closer than this many of the item's middle half extents to one whose settle failed, on
   // any face and yaw, is taken to fail alike: not settled, it counts as a failed settle. On the
   // shop at 1,000 (seed 1) half the settles after a failure lay near one, where it jammed among
-  // its neighbours again. At 0.5: 3.5 settles an item, not 4.3, 66 steps a settle, not 76, all
-  // 1,000 placed and fitness 0.950, not 0.943. At 1 the settles were as few (3.4, 65 steps, 0.946),
-  // but on the shared room at 150 (seeds 1 to 3) Bullet moved 3, 0 and 3 items, against 2, 0
-  // and 2 at 0.5 (books on books that slid, with what they carried; 0, 1 and 0 without it).
+  // its neighbours again. At 0.5: 3.7 settles an item, not 4.4, 67 steps a settle, not 75, 998
+  // placed, fitness 0.948, not 0.943, and Bullet moved 7. At 1 it settled less still, but on the
+  // shared room at 150 Bullet moved 4 and 2 items (seeds 1 and 3), against 0 and 3 at 0.5 (books
+  // on books that slid, with what they carried; main: 0 and 0).
   double failedNear = 0.5;
   // A screened search that has predicted no pose that stands (nothing it would settle) in this
   // share of its generations stops: the item has no place here. On the shop at 1,000 (seed 1),
