@@ -66,7 +66,8 @@ def test_a_table_with_a_lamp_and_a_fruit_bowl_on_it_takes_clutter_beside_them(ta
     report = room.run_judge(path, after, str(tmp_path / "judge.json"))
     s = report["summary"]
     print(f"\n[seed {seed}] {job.summary}; on the table {on[TABLE]}; judge {s}")
-    assert s["cutting_in"] == 0 and s["floating"] == 0 and s["perched"] == 0, room.judge_examples(report, "cuts")
+    for key in ("cutting_in", "floating", "perched"):
+        assert s[key] == 0, f"{key}: {s[key]}, e.g. {room.judge_examples(report, key)}"
     # At most one moved, as for the pens: at seed 2 Bullet tips a book standing free near the
     # table's edge 30 degrees, the fault of free-standing books that issue 24's note describes.
     assert s["unstable_bullet"] <= 1, room.judge_examples(report, "unstable")
