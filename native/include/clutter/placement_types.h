@@ -37,11 +37,11 @@ struct PlacementSettings {
   // A pose closer than this many of the item's middle half extents to one whose settle failed, on
   // any face and yaw, is taken to fail alike: not settled, it counts as a failed settle. On the
   // shop at 1,000 (seed 1) half the settles after a failure lay near one, where it jammed among
-  // its neighbours again. At 0.5: 3.7 settles an item, not 4.4, 67 steps a settle, not 75, 998
-  // placed, fitness 0.948, not 0.943, and Bullet moved 7. At 1 it settled less still, but on the
-  // shared room at 150 Bullet moved 4 and 2 items (seeds 1 and 3), against 0 and 3 at 0.5 (books
-  // on books that slid, with what they carried; main: 0 and 0).
-  double failedNear = 0.5;
+  // its neighbours again. On the shared room at 150 (seeds 1-6, bench/room_bench.py) Bullet moved
+  // 10, 3, 6 and 12 of about 890 items at 0, 0.25, 0.5 and 1 (books on books that slid, with what
+  // they carried), at 5.8, 4.7, 4.3 and 3.8 settles an item. At 0.25 the shop at 1,000 takes 3.7
+  // settles an item, not 4.4, 72 steps a settle, not 75, and 0.84 of the time.
+  double failedNear = 0.25;
   // A screened search that has predicted no pose that stands (nothing it would settle) in this
   // share of its generations stops: the item has no place here. On the shop at 1,000 (seed 1),
   // 345 of 1,749 tries predicted none in all their generations, and 17 of the 1,000 that placed
