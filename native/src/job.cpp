@@ -508,9 +508,7 @@ class PlacementPass {
 
   // Whether region r's composition holds the item's class.
   bool holds(std::size_t r, int item) const {
-    for (int n = item; n >= 0; n = library_.parent(n))
-      if (std::find(classes_[r].begin(), classes_[r].end(), n) != classes_[r].end()) return true;
-    return false;
+    return std::any_of(classes_[r].begin(), classes_[r].end(), [&](int cls) { return isOf(item, cls); });
   }
 
   // The class a job's picks come from in its home region r: its batch's kind (batchKind of the
