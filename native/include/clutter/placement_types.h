@@ -43,7 +43,8 @@ struct PlacementSettings {
   // settles an item, not 4.4, 72 steps a settle, not 75, and 0.84 of the time.
   double failedNear = 0.25;
   // A screened search that has predicted no pose that stands (nothing it would settle) in this
-  // share of its generations stops: the item has no place here. On the shop at 1,000 (seed 1),
+  // share of its generations stops: the item has no place here. On the shop at 1,000 (seed 1;
+  // measured on a build that also put woken items to sleep, since reverted),
   // 345 of 1,749 tries predicted none in all their generations, and 17 of the 1,000 that placed
   // first found one past half of theirs: at 0.5, 639 candidates an item, not 698, and 1,257
   // poses predicted, not 1,325; 999 placed, not 1,000, fitness 0.946 both (at 0.3: 604
