@@ -7,6 +7,7 @@
 #include <numeric>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "allocation.h"
@@ -363,7 +364,7 @@ class PlacementPass {
  public:
   PlacementPass(JobResult& result, PhysicsWorld& world, Placer& placer, const PlacementSettings& placement,
                 const std::vector<SceneObject>& furniture, const Library& library, const TagSet& tags,
-                const JobSettings& settings, const ItemScale& scale, RegionMaps& maps)
+                const JobSettings& settings, const ItemScale& scale, RegionMaps& maps, const std::vector<ItemJob>& jobs)
       : result_(result),
         world_(world),
         placer_(placer),
@@ -380,6 +381,8 @@ class PlacementPass {
       sites_.push_back({&a.region, a.sampler.get(), regionShape(a.region), a.clearance, a.seenFrom, &maps.map(r)});
     }
     misses_.assign(regions.size(), 0);
+    nextBatch_.assign(regions.size(), 0);
+    for (const ItemJob& job : jobs) nextBatch_[job.region] = std::max(nextBatch_[job.region], job.draw.batch + 1);
     foreignMisses_ = misses_;
     for (const AnalysedRegion& r : regions) freeArea_.push_back(r.region.area);
     classes_.resize(regions.size());
@@ -491,19 +494,27 @@ class PlacementPass {
 
   // One item drawn for region r, in a batch of its own (after the region's last), as drawJobs
   // would; nullopt when nothing of the composition fits its clearance.
-  std::optional<ItemJob> topUpJob(std::size_t r, std::size_t j) const {
+  std::optional<ItemJob> topUpJob(std::size_t r, std::size_t j) {
     const AnalysedRegion& region = result_.analysis.regions[r];
     Random random(deriveSeed(settings_.analysis.seed, 0x70900000ull + j));
     const std::vector<Draw> draws = drawItems(compositions_[r], library_, 1, random,
                                               [&](int item) { return scale_.fitsUnder(item, region.clearance); });
     if (draws.empty()) return std::nullopt;
     Draw draw = draws[0];
-    draw.batch = 0;
-    for (const auto& [key, members] : batchMembers_)
-      if (key.first == r) draw.batch = std::max(draw.batch, key.second + 1);
+    draw.batch = nextBatch_[r]++;
     const double neatness =
         library_.resolve(draw.item).neatness * tags_.tagFor(furniture_[region.region.objectIndex].name).neatness;
     return ItemJob{r, draw, budgetFor(neatness, settings_.minimumBudget, settings_.maximumBudget), neatness};
+  }
+
+  // A job's batch on region r: its draw's on its home region; elsewhere one of its own there, after
+  // r's draws, which the items of its home batch that go to r share. Before, a fallback took the
+  // batch of r's draws with its home batch's number: unrelated items, whose kind it then set.
+  int batchOn(std::size_t r, const ItemJob& job) {
+    if (r == job.region) return job.draw.batch;
+    const auto [spill, added] = spills_.try_emplace({r, job.region, job.draw.batch}, nextBatch_[r]);
+    if (added) ++nextBatch_[r];
+    return spill->second;
   }
 
   // Whether region r's composition holds the item's class.
@@ -511,13 +522,13 @@ class PlacementPass {
     return std::any_of(classes_[r].begin(), classes_[r].end(), [&](int cls) { return isOf(item, cls); });
   }
 
-  // The class a job's picks come from in its home region r: its batch's kind (batchKind of the
-  // last placed item) where the batch has placed one, else the draw's class. The draws chose each
+  // The class a job's picks come from in its home region r: the kind of its batch there, batchNo
+  // (batchKind of the last placed item), where the batch has placed one, else the draw's class. The draws chose each
   // kind from the item drawn before, and a retry may have placed another pick: after a glass
   // drawn and a book placed in its stead, the next draw was anything. On the shared room at 150,
   // seeds 1-6, items on their own kind went from 21 to 27 with this.
-  int pickClass(std::size_t r, const ItemJob& job) const {
-    const auto last = batchLast_.find({r, job.draw.batch});
+  int pickClass(std::size_t r, int batchNo, const ItemJob& job) const {
+    const auto last = batchLast_.find({r, batchNo});
     return last == batchLast_.end() ? job.draw.classNode : batchKind(library_, last->second.first, last->second.second);
   }
 
@@ -536,7 +547,8 @@ class PlacementPass {
     Random picks(deriveSeed(settings_.analysis.seed, 0xA11C0000ull + j + (t << 40)));
     const auto fits = [&](int candidate) { return scale_.fitsUnder(candidate, region.clearance); };
     // Elsewhere the item itself, once; at home its picks and retries keep to its batch's kind.
-    const int cls = t == 0 ? pickClass(r, job) : job.draw.classNode;
+    const int batchNo = batchOn(r, job);
+    const int cls = t == 0 ? pickClass(r, batchNo, job) : job.draw.classNode;
     int item = job.draw.item;
     if (!isOf(item, cls)) {
       const int pick = library_.pickItem(cls, picks, fits);
@@ -546,7 +558,7 @@ class PlacementPass {
     for (int attempt = 0; attempt <= retries && item >= 0; ++attempt) {
       const ItemBody body = neatBody(itemBody(library_, item, scale_(item)), job.neatness);
       std::vector<OrientedBox> mates;
-      for (int id : batchMembers_[{r, job.draw.batch}]) mates.push_back(world_.itemBox(id));
+      for (int id : batchMembers_[{r, batchNo}]) mates.push_back(world_.itemBox(id));
       std::vector<OrientedBox> kin;
       for (const auto& [id, placed] : regionPlaced_[r])
         if (library_.parent(placed) == library_.parent(item) && world_.itemCarries(id))
@@ -571,11 +583,11 @@ class PlacementPass {
       }
       const int id = world_.commit(outcome.spawn, outcome.settled);
       maps_.commit(world_, id, outcome.spawn.hull);
-      batchMembers_[{r, job.draw.batch}].push_back(id);
-      batchLast_[{r, job.draw.batch}] = {item, job.draw.classNode};
+      batchMembers_[{r, batchNo}].push_back(id);
+      batchLast_[{r, batchNo}] = {item, job.draw.classNode};
       regionPlaced_[r].push_back({id, item});
       freeArea_[r] -= footprintArea(world_.itemBox(id));
-      result_.placed.push_back(record(item, object, region, job, outcome));
+      result_.placed.push_back(record(item, object, region, batchNo, outcome));
       worldIds_.push_back(id);
       return true;
     }
@@ -583,14 +595,14 @@ class PlacementPass {
   }
 
   // The record of a placed item; its pose and matrix are written after the final settle.
-  PlacedRecord record(int item, const std::string& object, const AnalysedRegion& region, const ItemJob& job,
+  PlacedRecord record(int item, const std::string& object, const AnalysedRegion& region, int batchNo,
                       const PlacementOutcome& outcome) const {
     PlacedRecord record;
     record.item = item;
     record.itemPath = library_.path(item);
     record.regionObject = object;
     record.regionPolygon = region.region.firstPolygon;
-    record.batch = job.draw.batch;
+    record.batch = batchNo;
     record.evaluation = outcome.evaluation;
     record.settleSteps = outcome.settled.steps;
     record.scale = outcome.scale;
@@ -613,6 +625,9 @@ class PlacementPass {
   std::map<std::pair<std::size_t, int>, std::vector<int>> batchMembers_;  // (region, batch) -> world ids
   // (region, batch) -> the library item placed last and the composition class of its draw
   std::map<std::pair<std::size_t, int>, std::pair<int, int>> batchLast_;
+  std::vector<int> nextBatch_;  // per region, the number of the next batch of its own
+  // (fallback region, home region, home batch) -> the batch on the fallback region (batchOn)
+  std::map<std::tuple<std::size_t, std::size_t, int>, int> spills_;
   std::map<std::size_t, std::vector<std::pair<int, int>>> regionPlaced_;  // region -> (world id, item), as placed
   // Its own items in a row that found no pose, per region: at kFullAfter the region is full, and
   // the rest of its items go elsewhere or are rejected at once instead of each spending a search
@@ -732,7 +747,7 @@ JobResult placeInNotionalUnits(const std::vector<SceneObject>& furniture, const 
   start = Clock::now();
   const RayScene& rays = *result.analysis.rays;  // the analysis's, of the same geometry
   Placer placer(world, rays, settings.placement);
-  PlacementPass pass(result, world, placer, settings.placement, furniture, library, tags, settings, scale, maps);
+  PlacementPass pass(result, world, placer, settings.placement, furniture, library, tags, settings, scale, maps, jobs);
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     checkCancelled(context);
     const auto itemStart = Clock::now();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <set>
 
 #include "batches.h"
 #include "clutter/errors.h"
@@ -177,6 +178,44 @@ TEST(Job, ABatchGoesOnInTheKindOfItsLastPlacedCarrier) {
     }
   }
   EXPECT_GT(afterBooks, 5);
+}
+
+// An item that finds no pose on its home region and goes to another is in a batch of its own
+// there, numbered after that region's draws, not in the batch of its draws that has its home
+// batch's number: whose kind it then set. A stool too small for its share of glasses (one batch)
+// spills them onto a table whose books each start a batch.
+TEST(Job, AFallbackJoinsNoBatchOfItsNewRegion) {
+  const std::vector<SceneObject> scene{{"stool", test::box({0, 0, 0}, {0.2, 0.2, 0.5}), 1.0},
+                                       {"table", test::box({1, 0, 0}, {2.2, 0.8, 0.75}), 1.0}};
+  Library lib;
+  ClassParams together, alone;
+  together.batchLikelihood = 1.0;
+  together.carries = false;
+  alone.batchLikelihood = 0.0;
+  lib.addItem(lib.addClass(Library::kRoot, "glasses", together), "glass", {{0.08, 0.08, 0.1}, {0, 0, 0.05}, {}});
+  lib.addItem(lib.addClass(Library::kRoot, "books", alone), "book", {{0.2, 0.14, 0.03}, {0, 0, 0.015}, {}});
+  TagSet tags;
+  tags.objectTags["stool"].composition = {{"glasses", 1.0}};
+  tags.objectTags["stool"].attraction = 30.0;  // its share beyond what it holds
+  tags.objectTags["table"].composition = {{"books", 0.999}, {"glasses", 0.001}};
+  int spilled = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    JobSettings s = deskSettings(20);
+    s.analysis.seed = seed;
+    s.analysis.weighting.visibilityThreshold = 0.0;
+    const JobResult r = placeClutter(scene, lib, tags, s);
+    ASSERT_TRUE(r.rejected.empty()) << "seed " << seed;  // no top-up, whose batches come after all
+    std::set<int> books, glasses;                        // the table's batches
+    for (const PlacedRecord& p : r.placed)
+      if (p.regionObject == "table") (p.itemPath == "books/book" ? books : glasses).insert(p.batch);
+    spilled += !glasses.empty();
+    EXPECT_LE(glasses.size(), 1u) << "seed " << seed << ": the stool's one batch spills as one";
+    if (!glasses.empty() && !books.empty()) {
+      EXPECT_GT(*glasses.begin(), *books.rbegin())
+          << "seed " << seed << ": a spilled glass is in a batch of the table's";
+    }
+  }
+  EXPECT_EQ(spilled, 3) << "glasses must go from the stool to the table in every run for the test to say anything";
 }
 
 // A batch's first item starts part of its search on its kin, the placed items of its class that
