@@ -248,7 +248,9 @@ class PlacementResult:
     """Seconds per phase."""
     counters: dict[str, int]
     """What placement cost: candidates_evaluated (GA genomes scored), candidates_settled,
-    poses_predicted, settles (ODE settles, nudges included), settle_steps (solver steps over all
+    poses_predicted, searches (GA searches: one per region an item tried and per other pick it
+    retried there), searches_failed (of them, those that found no pose), settles (ODE settles,
+    nudges included), settle_steps (solver steps over all
     settles), body_steps (dynamic bodies times steps), woken (placed items that joined a settle as
     bodies), context (as static geometry), unrested (settles that never came to rest) and contacts
     (contact joints over all steps)."""

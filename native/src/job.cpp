@@ -575,6 +575,8 @@ class PlacementPass {
       result_.candidatesEvaluated += outcome.candidatesEvaluated;
       result_.candidatesSettled += outcome.candidatesSettled;
       result_.posesPredicted += outcome.posesPredicted;
+      ++result_.searches;
+      result_.searchesFailed += outcome.placed ? 0 : 1;
       if (!outcome.placed) {
         lastReason = outcome.reason;
         // Retry with another pick of the same class.

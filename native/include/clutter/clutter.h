@@ -85,7 +85,11 @@ struct JobResult {
   std::int64_t candidatesEvaluated = 0;   // GA candidates scored, over all items
   std::int64_t candidatesSettled = 0;     // of which ODE settled
   std::int64_t posesPredicted = 0;        // poses the screening scored by prediction
-  PhysicsStats physics;                   // of placement's settles (not the final settle)
+  // GA searches, one for each region an item tried and each other pick it retried there, and of
+  // them those that found no pose: a search that fails costs as much as one that places.
+  std::int64_t searches = 0;
+  std::int64_t searchesFailed = 0;
+  PhysicsStats physics;  // of placement's settles (not the final settle)
   std::uint64_t seed = 0;
   SceneAnalysis analysis;
 };
