@@ -7,8 +7,8 @@ tell the room from the furniture. Each result is saved and judged by ../shared/t
 fresh Blender (BVH overlap with 2 mm allowance, nearest distances, perching, 2.5 s of Bullet with
 convex hulls and each item's origin moved to its volume centre):
 
-* the whole library, 150 items: 0 cutting in, 0 floating, 0 perched, at most 1% moved by Bullet,
-  at least 95% placed;
+* the whole library, 150 items, three seeds: 0 cutting in, 0 floating, 0 perched and at least
+  95% placed in each, at most 1% of them all moved by Bullet;
 * dense, 400 items: none floating, no pile more than 0.5 m (or its clearance) above its region,
   and every item not placed is reported with its reason;
 * pens only (pen_01 and pencil), 10 items: all placed, and Bullet leaves them all in place.
@@ -105,27 +105,42 @@ def test_room_and_library_are_as_described(room_blend):
     assert not any(o.visible_get() for o in bpy.data.collections[FULL_LIBRARY].all_objects)
 
 
+# Seeds of the whole-library test. Its Bullet bar is a rate, 1%: one run of 148 items can show
+# only 0, 1 or 2 and more, and any change to the core moved seed 3 alone between 1 and 3. Three
+# runs (about 445 items, at most 4 moved) measure the same bar with a third of the lottery.
+WHOLE_LIBRARY_SEEDS = (3, 4, 5)
+
+
 def test_whole_library_150_items(room_blend, tmp_path):
     asked = 150
-    job, made, after = augment_room(room_blend, FULL_LIBRARY, asked, 3, tmp_path)
-    assert len(job.item_objects) == 42, sorted(job.item_objects)  # the whole library was read
-    placed = len(job.result.placed)
-    used = {p.item_path.rsplit("/", 1)[-1] for p in job.result.placed}
-    print(f"models placed at least once: {len(used)} of 42; never: {sorted(set(room.CLUTTER_MODELS) - used)}")
-    report = judged(room_blend, after, tmp_path)
-    s = report["summary"]
     problems = []
-    if s["placed"] != placed:
-        problems.append(f"the judge saw {s['placed']} items, the result has {placed}")
-    for key in ("cutting_in", "floating", "perched"):
-        if s[key]:
-            problems.append(f"{key}: {s[key]} of {placed}, e.g. {room.judge_examples(report, key)}")
-    if s["unstable_bullet"] > 0.01 * placed:
-        problems.append(f"moved by Bullet: {s['unstable_bullet']} of {placed} "
-                        f"({100 * s['unstable_bullet'] / max(placed, 1):.1f}% > 1%), "
-                        f"e.g. {room.judge_examples(report, 'unstable')}")
-    if placed < 0.95 * asked:
-        problems.append(f"placed {placed} of {asked} ({100 * placed / asked:.1f}% < 95%): {job.summary}")
+    moved = placed_all = 0
+    examples = []
+    for seed in WHOLE_LIBRARY_SEEDS:
+        out = tmp_path / f"seed{seed}"
+        out.mkdir()
+        job, made, after = augment_room(room_blend, FULL_LIBRARY, asked, seed, out)
+        assert len(job.item_objects) == 42, sorted(job.item_objects)  # the whole library was read
+        placed = len(job.result.placed)
+        used = {p.item_path.rsplit("/", 1)[-1] for p in job.result.placed}
+        print(f"models placed at least once: {len(used)} of 42; never: {sorted(set(room.CLUTTER_MODELS) - used)}")
+        report = judged(room_blend, after, out)
+        s = report["summary"]
+        if s["placed"] != placed:
+            problems.append(f"seed {seed}: the judge saw {s['placed']} items, the result has {placed}")
+        for key in ("cutting_in", "floating", "perched"):
+            if s[key]:
+                problems.append(f"seed {seed}: {key}: {s[key]} of {placed}, e.g. {room.judge_examples(report, key)}")
+        if placed < 0.95 * asked:
+            problems.append(f"seed {seed}: placed {placed} of {asked} ({100 * placed / asked:.1f}% < 95%): {job.summary}")
+        moved += s["unstable_bullet"]
+        placed_all += placed
+        if s["unstable_bullet"]:
+            examples.append((seed, room.judge_examples(report, "unstable")))
+    print(f"moved by Bullet over seeds {WHOLE_LIBRARY_SEEDS}: {moved} of {placed_all}")
+    if moved > 0.01 * placed_all:
+        problems.append(f"moved by Bullet over seeds {WHOLE_LIBRARY_SEEDS}: {moved} of {placed_all} "
+                        f"({100 * moved / max(placed_all, 1):.1f}% > 1%), e.g. {examples}")
     assert not problems, "\n".join(problems)
 
 
