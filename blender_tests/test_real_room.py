@@ -132,7 +132,8 @@ def test_whole_library_150_items(room_blend, tmp_path):
             if s[key]:
                 problems.append(f"seed {seed}: {key}: {s[key]} of {placed}, e.g. {room.judge_examples(report, key)}")
         if placed < 0.95 * asked:
-            problems.append(f"seed {seed}: placed {placed} of {asked} ({100 * placed / asked:.1f}% < 95%): {job.summary}")
+            problems.append(f"seed {seed}: placed {placed} of {asked} ({100 * placed / asked:.1f}% < 95%): "
+                            f"{job.summary}")
         moved += s["unstable_bullet"]
         placed_all += placed
         if s["unstable_bullet"]:
