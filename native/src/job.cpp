@@ -525,8 +525,8 @@ class PlacementPass {
   // The class a job's picks come from in its home region r: the kind of its batch there, batchNo
   // (batchKind of the last placed item), where the batch has placed one, else the draw's class.
   // The draws chose each kind from the item drawn before, and a retry may have placed another
-  // pick: after a glass drawn and a book placed in its stead, the next draw was anything. On the shared room at 150,
-  // seeds 1-6, items on their own kind went from 21 to 27 with this.
+  // pick: after a glass drawn and a book placed in its stead, the next draw was anything. On the
+  // shared room at 150, seeds 1-6, items on their own kind went from 21 to 27 with this.
   int pickClass(std::size_t r, int batchNo, const ItemJob& job) const {
     const auto last = batchLast_.find({r, batchNo});
     return last == batchLast_.end() ? job.draw.classNode : batchKind(library_, last->second.first, last->second.second);
