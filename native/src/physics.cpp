@@ -426,10 +426,6 @@ int PhysicsWorld::commit(const Body& spawn, const SettleResult& settled) {
   return id;
 }
 
-double PhysicsWorld::placedSurfaceBelow(double x, double y, double top, double bottom, bool* carries) {
-  return impl_->surfaceBelow(x, y, top, bottom, carries);
-}
-
 void PhysicsWorld::placedSurfacesBelow(const std::vector<std::array<double, 2>>& points, double top, double bottom,
                                        std::vector<double>& heights, std::vector<char>& carries) const {
   impl_->surfacesBelow(points, top, bottom, heights, carries);

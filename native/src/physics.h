@@ -35,11 +35,9 @@ class PhysicsWorld {
   // take their settled poses. Returns the new item's id.
   int commit(const Body& spawn, const SettleResult& settled);
 
-  // Height of the first placed item's surface below (x, y) from `top` down to `bottom`, or
-  // -infinity. (Furniture is the ray tracer's to answer: it is much faster at it.)
-  // `carries`, when given, says whether that item carries others.
-  double placedSurfaceBelow(double x, double y, double top, double bottom, bool* carries = nullptr);
-  // The same at each point (x, y), with whether each item found carries (true where none is).
+  // Per point (x, y), the height of the first placed item's surface below it from `top` down to
+  // `bottom`, or -infinity, and whether that item carries others (true where none is).
+  // (Furniture is the ray tracer's to answer: it is much faster at it.)
   void placedSurfacesBelow(const std::vector<std::array<double, 2>>& points, double top, double bottom,
                            std::vector<double>& heights, std::vector<char>& carries) const;
 

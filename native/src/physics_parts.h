@@ -60,7 +60,7 @@ struct HullCollider {
 struct PlacedItem {
   OrientedBox box;  // its pose is the box's centre and rotation
   Bounds bounds;
-  // Of its pose, kept for the many calls of surfaceBelow and highestUnder:
+  // Of its pose, kept for the many calls of surfacesBelow and highestUnder:
   std::array<Vec3, 3> axes;                      // box.axis(i)
   std::vector<std::array<double, 2>> footprint;  // footprintHull(box)
   ColliderKind kind = ColliderKind::Box;
@@ -146,9 +146,8 @@ struct PlacedItems {
   void visitNear(const Bounds& query, F&& f) const;
 
   // The queries of PhysicsWorld's that read placed items only (physics.h says what they answer).
-  double surfaceBelow(double x, double y, double top, double bottom, bool* carries);
-  // surfaceBelow at each point (x, y), from one top down to one bottom: the items near them all
-  // are found once, not per point (a footprint's samples lie in the same few cells).
+  // Each point (x, y) from one top down to one bottom: the items near them all are found once,
+  // not per point (a footprint's samples lie in the same few cells).
   void surfacesBelow(const std::vector<std::array<double, 2>>& points, double top, double bottom,
                      std::vector<double>& heights, std::vector<char>& carries) const;
   double highestUnder(const OrientedBox& box, double ceiling, bool* carries);

@@ -97,14 +97,6 @@ double downwardHit(const Vec3& origin, const PlacedItem& item) {
 
 }  // namespace
 
-double PlacedItems::surfaceBelow(double x, double y, double top, double bottom, bool* carries) {
-  std::vector<double> heights;
-  std::vector<char> carried;
-  surfacesBelow({{x, y}}, top, bottom, heights, carried);
-  if (carries && std::isfinite(heights[0])) *carries = carried[0];
-  return heights[0];
-}
-
 void PlacedItems::surfacesBelow(const std::vector<std::array<double, 2>>& points, double top, double bottom,
                                 std::vector<double>& heights, std::vector<char>& carries) const {
   heights.assign(points.size(), -std::numeric_limits<double>::infinity());

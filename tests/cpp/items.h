@@ -130,4 +130,23 @@ inline int freeze(PhysicsWorld& world, const Body& b) {
   return world.commit(b, at);
 }
 
+// A batch surface query (PhysicsWorld::placedSurfacesBelow, detail::PlacedItems::surfacesBelow),
+// called as query(points, top, bottom, heights, carries), asked at the one point (x, y): the
+// height found (-infinity: none) and, where there is one, whether it carries.
+template <class Query>
+double surfaceAt(const Query& query, double x, double y, double top, double bottom, bool* carries = nullptr) {
+  const std::vector<std::array<double, 2>> points{{x, y}};
+  std::vector<double> heights;
+  std::vector<char> carried;
+  query(points, top, bottom, heights, carried);
+  if (carries && std::isfinite(heights.at(0))) *carries = carried.at(0) != 0;
+  return heights.at(0);
+}
+
+// The first placed item's surface below (x, y) in `world`, as surfaceAt asks it.
+inline double surfaceBelow(const PhysicsWorld& world, double x, double y, double top, double bottom,
+                           bool* carries = nullptr) {
+  return surfaceAt([&](auto&&... a) { world.placedSurfacesBelow(a...); }, x, y, top, bottom, carries);
+}
+
 }  // namespace clutter::test

@@ -17,6 +17,7 @@ using test::boxBody;
 using test::freeze;
 using test::kBook;
 using test::kCarriesNothing;
+using test::surfaceBelow;
 
 Body flatBox(Vec3 centre, Vec3 half, double yaw = 0) {
   Body b;
@@ -262,13 +263,13 @@ TEST(Physics, FinalSettleOfAnEmptyWorldMovesNothing) {
   EXPECT_TRUE(world.finalSettle(0.5, 0.01).empty());
 }
 
-TEST(Physics, PlacedSurfaceBelowSeesTurnedItems) {
+TEST(Physics, PlacedSurfacesBelowSeeTurnedItems) {
   PhysicsWorld world(test::deskScene(), PhysicsSettings{});
-  EXPECT_TRUE(std::isinf(world.placedSurfaceBelow(0.6, 0.3, 2.0, 0.5)));
+  EXPECT_TRUE(std::isinf(surfaceBelow(world, 0.6, 0.3, 2.0, 0.5)));
   freeze(world, flatBox({0.6, 0.3, 0.765}, {0.075, 0.11, 0.015}, 0.4));
-  EXPECT_NEAR(world.placedSurfaceBelow(0.6, 0.3, 2.0, 0.5), 0.78, 1e-9);
-  EXPECT_TRUE(std::isinf(world.placedSurfaceBelow(0.6, 0.3, 2.0, 0.9))) << "its top lies below the reach";
-  EXPECT_TRUE(std::isinf(world.placedSurfaceBelow(0.75, 0.3, 2.0, 0.5))) << "beside the turned box";
+  EXPECT_NEAR(surfaceBelow(world, 0.6, 0.3, 2.0, 0.5), 0.78, 1e-9);
+  EXPECT_TRUE(std::isinf(surfaceBelow(world, 0.6, 0.3, 2.0, 0.9))) << "its top lies below the reach";
+  EXPECT_TRUE(std::isinf(surfaceBelow(world, 0.75, 0.3, 2.0, 0.5))) << "beside the turned box";
   EXPECT_NEAR(world.highestItemUnder({{0.7, 0.3, 0.9}, {}, {0.05, 0.05, 0.01}}, 2.0), 0.78, 1e-3);
 }
 
@@ -397,15 +398,15 @@ TEST(PhysicsGrid, ItemsAndQueriesWiderThanTheGridAreStillFound) {
   PhysicsWorld world(test::deskScene(), settings);
   const int slab = freeze(world, boxBody({0.6, 0.3, 0.77}, {1000, 1000, 0.01}));
   const int small = freeze(world, boxBody({0.3, 0.3, 0.80}, {0.02, 0.02, 0.02}));
-  EXPECT_NEAR(world.placedSurfaceBelow(400.0, -300.0, 1.0, 0.7), 0.78, 1e-9);  // far out on the slab
-  EXPECT_NEAR(world.placedSurfaceBelow(0.3, 0.3, 1.0, 0.7), 0.82, 1e-9);       // the small one on top
+  EXPECT_NEAR(surfaceBelow(world, 400.0, -300.0, 1.0, 0.7), 0.78, 1e-9);  // far out on the slab
+  EXPECT_NEAR(surfaceBelow(world, 0.3, 0.3, 1.0, 0.7), 0.82, 1e-9);       // the small one on top
   EXPECT_NEAR(world.highestItemUnder({{0.3, 0.3, 0.9}, {}, {5000, 5000, 0.01}}, 1.0), 0.82, 1e-9);
   // A candidate dropped far out on the slab has it in its settle (and, of the small ones, nothing).
   const SettleResult r = world.settle(boxBody({-200.0, 100.0, 0.80}, kBook));
   EXPECT_EQ(r.woken, std::vector<int>{slab});
   world.remove(slab);
-  EXPECT_EQ(world.placedSurfaceBelow(400.0, -300.0, 1.0, 0.7), -INFINITY);
-  EXPECT_NEAR(world.placedSurfaceBelow(0.3, 0.3, 1.0, 0.7), 0.82, 1e-9);
+  EXPECT_EQ(surfaceBelow(world, 400.0, -300.0, 1.0, 0.7), -INFINITY);
+  EXPECT_NEAR(surfaceBelow(world, 0.3, 0.3, 1.0, 0.7), 0.82, 1e-9);
   (void)small;
 }
 
@@ -419,12 +420,12 @@ TEST(PhysicsRemove, ARemovedItemIsNoLongerThere) {
   PhysicsWorld world(test::deskScene(), PhysicsSettings{});
   const int kept = freeze(world, boxBody({0.3, 0.3, 0.77}, {0.05, 0.05, 0.02}));
   const int gone = freeze(world, boxBody({0.6, 0.3, 0.77}, {0.05, 0.05, 0.02}));
-  EXPECT_NEAR(world.placedSurfaceBelow(0.6, 0.3, 1.0, 0.7), 0.79, 1e-9);
+  EXPECT_NEAR(surfaceBelow(world, 0.6, 0.3, 1.0, 0.7), 0.79, 1e-9);
   world.remove(gone);
   world.remove(gone);  // twice is harmless
-  EXPECT_EQ(world.placedSurfaceBelow(0.6, 0.3, 1.0, 0.7), -INFINITY);
+  EXPECT_EQ(surfaceBelow(world, 0.6, 0.3, 1.0, 0.7), -INFINITY);
   EXPECT_EQ(world.highestItemUnder({{0.6, 0.3, 0.9}, {}, kBook}, 1.0), -INFINITY);
-  EXPECT_NEAR(world.placedSurfaceBelow(0.3, 0.3, 1.0, 0.7), 0.79, 1e-9);
+  EXPECT_NEAR(surfaceBelow(world, 0.3, 0.3, 1.0, 0.7), 0.79, 1e-9);
   // A drop there falls to the desk, touching nothing placed.
   const SettleResult r = world.settle(boxBody({0.6, 0.3, 0.80}, kBook));
   EXPECT_NEAR(r.pose.position.z, 0.76, 0.002);

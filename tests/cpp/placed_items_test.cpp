@@ -6,10 +6,16 @@
 #include <random>
 
 #include "hull.h"
+#include "items.h"
 #include "physics_parts.h"
 
 namespace clutter::detail {
 namespace {
+
+// The store's batch query asked at one point (test::surfaceAt).
+double surfaceBelow(const PlacedItems& store, double x, double y, double top, double bottom, bool* carries) {
+  return test::surfaceAt([&](auto&&... a) { store.surfacesBelow(a...); }, x, y, top, bottom, carries);
+}
 
 Body boxAt(const Vec3& centre, const Vec3& half, double yaw, bool carries) {
   Body b;
@@ -30,7 +36,7 @@ TEST(PlacedItems, OfEquallyHighItemsTheFirstPlacedAnswersWhateverOrderItsCellsHo
   store.move(0, {centre, {}});
   store.move(2, {centre, {}});  // its cells list 1, 0, 2: neither the first listed nor the last is 0
   bool carries = true;
-  EXPECT_NEAR(store.surfaceBelow(0, 0, 1.0, 0.0, &carries), 0.51, 1e-12);
+  EXPECT_NEAR(surfaceBelow(store, 0, 0, 1.0, 0.0, &carries), 0.51, 1e-12);
   EXPECT_FALSE(carries) << "item 0, the first placed, answers";
   carries = true;
   EXPECT_NEAR(store.highestUnder({{0.02, 0, 0.7}, {}, half}, 1.0, &carries), 0.51, 1e-12);
@@ -70,11 +76,11 @@ TEST(PlacedItems, QueriesAnswerAsAPassOverEveryItem) {
     bool wantCarries = true;
     for (PlacedItems& one : alone) {
       bool c = true;
-      const double h = one.surfaceBelow(x, y, 1.0, 0.0, &c);
+      const double h = surfaceBelow(one, x, y, 1.0, 0.0, &c);
       if (h > want) want = h, wantCarries = c;
     }
     bool carries = true;
-    ASSERT_EQ(store.surfaceBelow(x, y, 1.0, 0.0, &carries), want) << "at " << x << ", " << y;
+    ASSERT_EQ(surfaceBelow(store, x, y, 1.0, 0.0, &carries), want) << "at " << x << ", " << y;
     if (std::isfinite(want)) {
       ASSERT_EQ(carries, wantCarries) << "at " << x << ", " << y;
     }
@@ -91,7 +97,7 @@ TEST(PlacedItems, QueriesAnswerAsAPassOverEveryItem) {
       bool sampleCarries = true;
       for (PlacedItems& one : alone) {
         bool c = true;
-        const double h = one.surfaceBelow(samples[k][0], samples[k][1], 1.0, 0.0, &c);
+        const double h = surfaceBelow(one, samples[k][0], samples[k][1], 1.0, 0.0, &c);
         if (h > sampleWant) sampleWant = h, sampleCarries = c;
       }
       ASSERT_EQ(heights[k], sampleWant) << "at sample " << k << " of " << x << ", " << y;

@@ -19,6 +19,7 @@ using test::boxBody;
 using test::freeze;
 using test::kBook;
 using test::kCarriesNothing;
+using test::surfaceBelow;
 
 ItemBody boxItem(Vec3 half) {
   ItemBody item;
@@ -159,9 +160,9 @@ TEST_F(PlacementRules, WhatCarriesDependsOnWhichSideIsUp) {
   freeze(*world, boxBody({0.3, 0.3, 0.77}, {0.05, 0.05, 0.02}, onlyUpsideDown));
   freeze(*world, boxBody({0.9, 0.3, 0.77}, {0.05, 0.05, 0.02}, onlyUpsideDown, dieFaceRotation(1)));
   bool carries = true;
-  EXPECT_NEAR(world->placedSurfaceBelow(0.3, 0.3, 1.0, 0.7, &carries), 0.79, 1e-9);
+  EXPECT_NEAR(surfaceBelow(*world, 0.3, 0.3, 1.0, 0.7, &carries), 0.79, 1e-9);
   EXPECT_FALSE(carries);
-  EXPECT_NEAR(world->placedSurfaceBelow(0.9, 0.3, 1.0, 0.7, &carries), 0.79, 1e-9);
+  EXPECT_NEAR(surfaceBelow(*world, 0.9, 0.3, 1.0, 0.7, &carries), 0.79, 1e-9);
   EXPECT_TRUE(carries);
   carries = true;
   EXPECT_NEAR(world->highestItemUnder({{0.36, 0.36, 0.9}, {}, kBook}, 1.0, &carries), 0.79, 1e-9);
