@@ -131,9 +131,7 @@ void dropRegionsNoItemFits(SceneAnalysis& analysis, const std::vector<SceneObjec
     const double along =
         std::hypot(r.region.bounds.max.x - r.region.bounds.min.x, r.region.bounds.max.y - r.region.bounds.min.y);
     const bool fits = std::any_of(items.begin(), items.end(), [&](int item) {
-      Vec3 s = library.shape(item).size * library.worldScale(item);
-      std::array<double, 3> d{s.x, s.y, s.z};
-      std::sort(d.begin(), d.end());
+      const std::array<double, 3> d = sortedComponents(library.shape(item).size * library.worldScale(item));
       return d[0] < r.clearance && d[1] <= across && d[2] <= along;
     });
     if (across < kMinSurfaceWidth)

@@ -292,10 +292,6 @@ GARealAlleleSetArray allelesFor(const ItemBody& item, const Bounds& area) {
   return alleles;
 }
 
-double middleHalfExtent(const Vec3& h) {
-  return h.x + h.y + h.z - std::max({h.x, h.y, h.z}) - std::min({h.x, h.y, h.z});
-}
-
 // One item's settles: each candidate settled once, the best acceptable result kept in `out`.
 class Settles {
  public:
@@ -308,7 +304,7 @@ class Settles {
         out_(out),
         giveUpAfter_(giveUpAfter),
         near_(0.3 * std::min(item.halfExtents.x, item.halfExtents.y) + 0.002),
-        failedNear_(failedNear * middleHalfExtent(item.halfExtents)) {}
+        failedNear_(failedNear * sortedComponents(item.halfExtents)[1]) {}
 
   // Settles a candidate, keeping the best acceptable result; returns its settled fitness.
   double settle(const Genome& candidate, const Body& spawn) {

@@ -149,8 +149,7 @@ constexpr double kFanDegrees = 20.0;  // the turn of a fan's next sheet
 }  // namespace
 
 std::vector<Preset> presetsFor(const ItemBody& item, const OrientedBox& mate) {
-  std::array<double, 3> d{item.halfExtents.x, item.halfExtents.y, item.halfExtents.z};
-  std::sort(d.begin(), d.end());
+  const std::array<double, 3> d = sortedComponents(item.halfExtents);
   // Pens and pencils side by side: Bullet rolled 2 of 10 in the shared room (test_real_room.py).
   if (d[2] >= kSlender * d[1]) return {};
   if (d[0] >= kFlat * d[1]) return {Preset::Row, Preset::Grid};
@@ -485,8 +484,7 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
 
 bool Placer::staysPut(const ItemBody& item, const SettleResult& settled, double fallen) {
   const Vec3& h = item.halfExtents;
-  std::array<double, 3> d{h.x, h.y, h.z};
-  std::sort(d.begin(), d.end());
+  const std::array<double, 3> d = sortedComponents(h);
   if (d[2] < kSlender * d[1]) return true;
   const Vec3 axis = unitAxis(largestAxis(h));
   for (const double sign : {1.0, -1.0}) {

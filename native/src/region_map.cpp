@@ -11,12 +11,6 @@ namespace clutter {
 
 namespace {
 
-std::array<double, 3> sorted(const Vec3& size) {
-  std::array<double, 3> d{size.x, size.y, size.z};
-  std::sort(d.begin(), d.end());
-  return d;
-}
-
 // Whether p lies in the counter-clockwise convex polygon (on its boundary too).
 bool insideConvex(const std::vector<std::array<double, 2>>& hull, double x, double y) {
   for (std::size_t i = 0; i < hull.size(); ++i) {
@@ -114,10 +108,10 @@ bool RegionMap::open(const Cell& c, double thickness) const {
   return c.support + thickness < ceiling;
 }
 
-double RegionMap::squareFor(const Vec3& size) { return sorted(size)[1] / std::sqrt(2.0); }
+double RegionMap::squareFor(const Vec3& size) { return sortedComponents(size)[1] / std::sqrt(2.0); }
 
 bool RegionMap::roomFor(const Vec3& size) const {
-  const std::array<double, 3> d = sorted(size);
+  const std::array<double, 3> d = sortedComponents(size);
   // The square in cells, less one for the grid's offset.
   const int side = std::max(1, static_cast<int>(std::floor(squareFor(size) / cell_)) - 1);
   // Per cell, the side of the largest square ending there of cells open or off the region (an
@@ -147,7 +141,7 @@ bool RegionMap::roomFor(const Vec3& size) const {
 std::int64_t RegionMap::capacity(const std::vector<Vec3>& sizes) const {
   double most = 0;
   for (const Vec3& s : sizes) {
-    const std::array<double, 3> d = sorted(s);
+    const std::array<double, 3> d = sortedComponents(s);
     for (std::size_t up = 0; up < 3; ++up) {
       std::size_t openCells = 0;
       for (const Cell& c : cells_) openCells += open(c, d[up]);
@@ -159,7 +153,7 @@ std::int64_t RegionMap::capacity(const std::vector<Vec3>& sizes) const {
 
 double regionMapCell(const std::vector<Vec3>& itemSizes, const Bounds& regionBounds) {
   std::vector<double> smallest;
-  for (const Vec3& s : itemSizes) smallest.push_back(sorted(s)[0]);
+  for (const Vec3& s : itemSizes) smallest.push_back(sortedComponents(s)[0]);
   double cell = 0.01;  // m, without items
   if (!smallest.empty()) {
     std::nth_element(smallest.begin(), smallest.begin() + static_cast<std::ptrdiff_t>(smallest.size() / 2),

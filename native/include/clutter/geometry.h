@@ -2,6 +2,7 @@
 // Small vector maths shared by the core.
 #include <array>
 #include <cmath>
+#include <utility>
 
 namespace clutter {
 
@@ -44,6 +45,14 @@ constexpr Vec3 kWorldUp{0, 0, 1};
 inline Vec3 unitAxis(int axis) { return axis == 0 ? Vec3{1, 0, 0} : (axis == 1 ? Vec3{0, 1, 0} : Vec3{0, 0, 1}); }
 // The axis (0, 1, 2) of the largest component of v (half extents: an item's longest axis).
 inline int largestAxis(const Vec3& v) { return v.x >= v.y && v.x >= v.z ? 0 : (v.y >= v.z ? 1 : 2); }
+// v's components, smallest first (a box's sides: its thickness, middle side and length).
+inline std::array<double, 3> sortedComponents(const Vec3& v) {
+  std::array<double, 3> d{v.x, v.y, v.z};
+  if (d[0] > d[1]) std::swap(d[0], d[1]);
+  if (d[1] > d[2]) std::swap(d[1], d[2]);
+  if (d[0] > d[1]) std::swap(d[0], d[1]);
+  return d;
+}
 
 struct Bounds {
   Vec3 min{INFINITY, INFINITY, INFINITY};
