@@ -5,6 +5,7 @@
 #include <complex>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "clutter/errors.h"
 #include "hull.h"
@@ -177,6 +178,26 @@ double boundaryAlignment(const OrientedBox& box, const RegionShape& region) {
   const std::complex<double> edge(dir[0], dir[1]);
   // In 4-theta space a fold to [0, 45] degrees is the absolute wrapped difference in [0, pi].
   const double diff = std::fabs(std::arg(yaw / ((edge * edge) * (edge * edge))));
+  return clamp01(1.0 - diff / M_PI);
+}
+
+namespace {
+constexpr double kSquareInPlan = 0.9;  // shorter over longer level side
+// A box's longer level side's heading (radians), and whether its level sides are alike.
+std::pair<double, bool> levelHeading(const OrientedBox& b) {
+  const int vertical = b.verticalAxis();
+  int a = (vertical + 1) % 3, c = (vertical + 2) % 3;
+  if (b.halfExtents[a] < b.halfExtents[c]) std::swap(a, c);
+  const Vec3 side = b.axis(a);
+  return {std::atan2(side.y, side.x), b.halfExtents[c] >= kSquareInPlan * b.halfExtents[a]};
+}
+}  // namespace
+
+double alignedWith(const OrientedBox& box, const OrientedBox& under) {
+  const auto [mine, squareMine] = levelHeading(box);
+  const auto [theirs, squareTheirs] = levelHeading(under);
+  const double turns = squareMine || squareTheirs ? 4.0 : 2.0;  // the symmetries: quarter or half turns
+  const double diff = std::fabs(std::remainder(turns * (mine - theirs), 2 * M_PI));
   return clamp01(1.0 - diff / M_PI);
 }
 

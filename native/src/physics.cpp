@@ -427,8 +427,9 @@ int PhysicsWorld::commit(const Body& spawn, const SettleResult& settled) {
 }
 
 void PhysicsWorld::placedSurfacesBelow(const std::vector<std::array<double, 2>>& points, double top, double bottom,
-                                       std::vector<double>& heights, std::vector<char>& carries) const {
-  impl_->surfacesBelow(points, top, bottom, heights, carries);
+                                       std::vector<double>& heights, std::vector<char>& carries,
+                                       std::vector<int>* found) const {
+  impl_->surfacesBelow(points, top, bottom, heights, carries, found);
 }
 
 double PhysicsWorld::highestItemUnder(const OrientedBox& box, double ceiling, bool* carries) {

@@ -36,10 +36,12 @@ class PhysicsWorld {
   int commit(const Body& spawn, const SettleResult& settled);
 
   // Per point (x, y), the height of the first placed item's surface below it from `top` down to
-  // `bottom`, or -infinity, and whether that item carries others (true where none is).
-  // (Furniture is the ray tracer's to answer: it is much faster at it.)
+  // `bottom`, or -infinity, and whether that item carries others (true where none is); `found`,
+  // when given, that item's id (-1 for none). (Furniture is the ray tracer's to answer: it is much
+  // faster at it.)
   void placedSurfacesBelow(const std::vector<std::array<double, 2>>& points, double top, double bottom,
-                           std::vector<double>& heights, std::vector<char>& carries) const;
+                           std::vector<double>& heights, std::vector<char>& carries,
+                           std::vector<int>* found = nullptr) const;
 
   // The highest top, below `ceiling`, of the placed items whose XY footprint overlaps that of
   // `box`; -infinity when none does. Rays alone miss an item that only a footprint's corner covers.

@@ -149,7 +149,7 @@ struct PlacedItems {
   // Each point (x, y) from one top down to one bottom: the items near them all are found once,
   // not per point (a footprint's samples lie in the same few cells).
   void surfacesBelow(const std::vector<std::array<double, 2>>& points, double top, double bottom,
-                     std::vector<double>& heights, std::vector<char>& carries) const;
+                     std::vector<double>& heights, std::vector<char>& carries, std::vector<int>* found = nullptr) const;
   double highestUnder(const OrientedBox& box, double ceiling, bool* carries);
 };
 

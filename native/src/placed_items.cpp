@@ -98,9 +98,11 @@ double downwardHit(const Vec3& origin, const PlacedItem& item) {
 }  // namespace
 
 void PlacedItems::surfacesBelow(const std::vector<std::array<double, 2>>& points, double top, double bottom,
-                                std::vector<double>& heights, std::vector<char>& carries) const {
+                                std::vector<double>& heights, std::vector<char>& carries,
+                                std::vector<int>* found) const {
   heights.assign(points.size(), -std::numeric_limits<double>::infinity());
   carries.assign(points.size(), 1);
+  if (found) found->assign(points.size(), -1);
   const double reach = top - bottom;
   if (!(reach > 0) || points.empty()) return;
   Bounds columns;
@@ -122,6 +124,7 @@ void PlacedItems::surfacesBelow(const std::vector<std::array<double, 2>>& points
     if (hit >= 0 && nearest <= reach) {
       heights[i] = top - nearest;
       carries[i] = items[static_cast<std::size_t>(hit)].carries;
+      if (found) (*found)[i] = hit;
     }
   }
 }

@@ -129,6 +129,12 @@ class Placer {
   // Whether a landing stands: its centre over the region and inside its support, and more than
   // a third of its footprint held. Only those are settled.
   static bool stands(const Landing& landing, const RegionSite& site);
+  // Whether the pile under `box` still stands with it: at each item down the pile below the one it
+  // rests on, the centre of mass of what the pile holds above that item lies kClutterMargin inside
+  // its level footprint.
+  bool pileHolds(const OrientedBox& box) const;
+  // The placed item right under the box's centre, within kBaseGap; -1 for none.
+  int itemUnder(const OrientedBox& box) const;
   // Whether put down on die face `face` it comes to rest near that face, by stablyHeld's rule on
   // a level (FaceRest); any face of an item that rests on none (its settles then decide).
   // Predictions on other faces are not settled.

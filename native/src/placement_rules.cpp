@@ -289,13 +289,54 @@ bool Placer::stands(const Landing& landing, const RegionSite& site) {
          3 * landing.supported.size() > static_cast<std::size_t>(kFootprintSamples * kFootprintSamples);
 }
 
+int Placer::itemUnder(const OrientedBox& box) const {
+  // From just under its lowest point: a placed item's own box would answer from inside it.
+  const double bottom = box.centre.z - verticalHalfExtent(box) - 1e-5;
+  std::vector<double> height;
+  std::vector<char> carries;
+  std::vector<int> under;
+  world_.placedSurfacesBelow({{box.centre.x, box.centre.y}}, bottom, bottom - kBaseGap, height, carries, &under);
+  return under[0];
+}
+
+bool Placer::pileHolds(const OrientedBox& box) const {
+  // A settle wakes only a pile's top (participants), so a pile leaning a little more at each item
+  // rested at every settle: on figure 8's desk (seed 11) one grew to 11 items, 33 cm, and the
+  // final settle brought 6 of them down.
+  constexpr int kDeepest = 64;  // items: a bound on the walk, far past any pile's height
+  Vec3 weighted = box.centre * box.volume();
+  double mass = box.volume();
+  OrientedBox on = box;
+  for (int depth = 0; depth < kDeepest; ++depth) {
+    const int under = itemUnder(on);
+    if (under < 0) return true;  // on furniture
+    const OrientedBox& u = world_.itemBox(under);
+    if (depth > 0) {  // on the item right under it the rules of a settle judge the margin
+      const Vec3 local = u.rotation.conjugate().rotate(weighted * (1 / mass) - u.centre);
+      const int vertical = u.verticalAxis();
+      for (int a = 0; a < 3; ++a)
+        if (a != vertical && std::fabs(local[a]) > u.halfExtents[a] - kClutterMargin) return false;
+    }
+    weighted = weighted + u.centre * u.volume();
+    mass += u.volume();
+    on = u;
+  }
+  return true;
+}
+
 PatternScores Placer::scoreWhere(const ItemBody& item, const RegionSite& site, const BatchState& batch,
                                  const OrientedBox& box, const std::vector<Movement>& moved) {
   const PatternWeights& w = item.params.patterns;
   PatternScores s;
   s.containment = patterns::containment(box, site.shape);
   if (w.positional > 0) s.positional = patterns::positionalConformity(box, batch.hull());
-  if (w.boundaryAlignment > 0) s.boundaryAlignment = patterns::boundaryAlignment(box, site.shape);
+  if (w.boundaryAlignment > 0) {
+    s.boundaryAlignment = patterns::boundaryAlignment(box, site.shape);
+    // On a placed item, squared to it is squared: scored by the region's edges alone, a pile on a
+    // mate that was not squared scored low, and a squared place beside it won.
+    if (const int under = itemUnder(box); under >= 0)
+      s.boundaryAlignment = std::max(s.boundaryAlignment, patterns::alignedWith(box, world_.itemBox(under)));
+  }
   s.disruption = patterns::disruption(moved, 2.0 * length(item.halfExtents));
   if (w.attractor > 0) s.attractor = patterns::attraction(box.centre, settings_.attractors);
   return s;
@@ -347,7 +388,7 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
     // settle measures what it pushes. Expecting some ranked every pile behind the furniture's
     // poses, so piles were seldom settled, and seldom made.
     PatternScores where = scoreWhere(item, site, batch, rest, {});
-    const bool stable = stands(*landing, site);
+    const bool stable = stands(*landing, site) && (!landing->onClutter || pileHolds(rest));
     for (int face = pair; face < pair + 2; ++face) {
       g.face = face;
       Evaluation e;
@@ -467,6 +508,8 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "perched: its base is mostly over air";
   else if (settled.onClutter && leanPastRest(item, box.rotation) > kPileLevelDegrees * M_PI / 180)
     e.problem = "lies tilted across a pile's edge";
+  else if (settled.onClutter && !pileHolds(box))
+    e.problem = "would tip the pile under it";
   else if (top > site.shape.height + std::max(settings_.maxPileHeight, top - bottom + 0.01) + kSpawnGap)
     e.problem = "would pile higher than allowed";
   else if (!site.shape.contains(box.centre.x, box.centre.y))

@@ -258,5 +258,24 @@ TEST(PatternsFacing, AwayIsOneTowardsIsZero) {
   }
 }
 
+// Squared to what it rests on: oblong boxes by half turns (crossed is not squared), a square one
+// by quarter turns.
+TEST(PatternsAlignedWith, HalfTurnsForOblongBoxesQuarterTurnsForSquareOnes) {
+  const auto turned = [](Vec3 half, double degrees) {
+    return OrientedBox{{0, 0, 0}, Quat::fromAxisAngle(kWorldUp, degrees * M_PI / 180), half};
+  };
+  const Vec3 book{0.1, 0.07, 0.017}, pad{0.04, 0.04, 0.01};
+  EXPECT_NEAR(patterns::alignedWith(turned(book, 10), turned(book, 10)), 1.0, 1e-9);
+  EXPECT_NEAR(patterns::alignedWith(turned(book, 190), turned(book, 10)), 1.0, 1e-9);
+  EXPECT_NEAR(patterns::alignedWith(turned(book, 100), turned(book, 10)), 0.0, 1e-9);
+  EXPECT_NEAR(patterns::alignedWith(turned(book, 95), turned(book, 10)), 1.0 - 170.0 / 180.0, 1e-9);
+  EXPECT_NEAR(patterns::alignedWith(turned(book, 55), turned(book, 10)), 0.5, 1e-9);
+  EXPECT_NEAR(patterns::alignedWith(turned(pad, 100), turned(book, 10)), 1.0, 1e-9);
+  EXPECT_NEAR(patterns::alignedWith(turned(pad, 32.5), turned(book, 10)), 0.5, 1e-9);
+  // a book lying on its side (its long side still level) is judged by that side
+  const OrientedBox onSide{{0, 0, 0}, Quat::fromAxisAngle({1, 0, 0}, M_PI / 2), book};
+  EXPECT_NEAR(patterns::alignedWith(onSide, turned(book, 0)), 1.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace clutter

@@ -56,6 +56,12 @@ class PlacementRules : public ::testing::Test {
     Placer placer(*world, *analysis.rays, settings);
     return placer.land(item, site, g);
   }
+  std::optional<Placer::Prediction> predict(const ItemBody& item, const Genome& g) {
+    PlacementSettings settings;
+    settings.threads = 1;
+    Placer placer(*world, *analysis.rays, settings);
+    return placer.predictBestFace(item, site, BatchState{}, g);
+  }
   std::vector<SceneObject> scene = test::deskScene();
   SceneAnalysis analysis;
   RegionSite site;
@@ -116,16 +122,41 @@ TEST_F(PlacementRules, LandLandsOnACarrier) {
 
 TEST_F(PlacementRules, APileIsPredictedToDisturbNoMoreThanTheDesk) {
   freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.08, 0.08, 0.02}));  // a carrier 16 cm square
-  PlacementSettings settings;
-  settings.threads = 1;
-  Placer placer(*world, *analysis.rays, settings);
-  const auto on = placer.predictBestFace(boxItem(kBook), site, BatchState{}, {0.6, 0.3, 0, 0});
-  const auto beside = placer.predictBestFace(boxItem(kBook), site, BatchState{}, {0.3, 0.3, 0, 0});
+  const auto on = predict(boxItem(kBook), {0.6, 0.3, 0, 0});
+  const auto beside = predict(boxItem(kBook), {0.3, 0.3, 0, 0});
   ASSERT_TRUE(on.has_value());
   ASSERT_TRUE(beside.has_value());
   EXPECT_GT(on->spawn.box.centre.z, 0.79);  // on the carrier
   EXPECT_DOUBLE_EQ(on->evaluation.scores.disruption, 1.0);
   EXPECT_DOUBLE_EQ(on->evaluation.fitness, beside->evaluation.fitness);
+}
+
+// A book on a book turned 30 degrees to the desk's edges is squared to the book: it scores its
+// boundary alignment as a book squared to the edge would; crossed on it, it does not.
+TEST_F(PlacementRules, APileSquaredToWhatItRestsOnIsSquared) {
+  const Vec3 book{0.1, 0.07, 0.017};
+  const Quat turned = Quat::fromAxisAngle(kWorldUp, 30 * M_PI / 180);
+  freeze(*world, boxBody({0.6, 0.3, 0.75 + book.z}, book, {true, true, true, true, true, true}, turned));
+  const auto squared = predict(boxItem(book), {0.6, 0.3, 0, 30});
+  const auto crossed = predict(boxItem(book), {0.6, 0.3, 0, 120});
+  ASSERT_TRUE(squared && crossed);
+  ASSERT_GT(squared->spawn.box.centre.z, 0.75 + 2 * book.z);  // on the book
+  EXPECT_NEAR(squared->evaluation.scores.boundaryAlignment, 1.0, 1e-6);
+  EXPECT_NEAR(crossed->evaluation.scores.boundaryAlignment, 1.0 - 120.0 / 180.0, 1e-6);  // the desk's edge only
+}
+
+// A book on a book that itself rests near a pad's edge: over the book it is held, but the two
+// together would lean past the pad's edge, so the pile under it is not taken to stand.
+TEST_F(PlacementRules, APileThatWouldLeanPastWhatHoldsItIsRefused) {
+  const Vec3 pad{0.1, 0.1, 0.005}, book{0.1, 0.07, 0.017};
+  freeze(*world, boxBody({0.5, 0.3, 0.75 + pad.z}, pad));                  // y 0.2 to 0.4
+  freeze(*world, boxBody({0.5, 0.385, 0.75 + 2 * pad.z + book.z}, book));  // y 0.315 to 0.455
+  const auto centred = predict(boxItem(book), {0.5, 0.385, 0, 0});
+  const auto leaning = predict(boxItem(book), {0.5, 0.44, 0, 0});
+  ASSERT_TRUE(centred && leaning);
+  ASSERT_GT(leaning->spawn.box.centre.z, 0.75 + 2 * pad.z + 2 * book.z);  // on the book
+  EXPECT_TRUE(centred->evaluation.acceptable);
+  EXPECT_FALSE(leaning->evaluation.acceptable);  // with the book under it, 1.25 cm past the pad's edge less 1 cm
 }
 
 TEST_F(PlacementRules, ABookHalfOnAPileAndTiltedToTheDeskIsRefused) {

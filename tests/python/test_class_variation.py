@@ -62,10 +62,10 @@ def test_a_range_is_of_headings_whatever_its_turn():
 
 
 def test_a_narrow_range_holds_after_the_final_settle_of_a_pile():
-    # 40 books on the desk pile up; the final settle turned some of them 3-46 degrees out of range.
-    # (A seed at which the final settle turns some: 1, 4, 7 and 12 of 1-15 on 10d18e7; only 15 of
-    # 1-15 since a batch of books draws from its own class, which spends one draw less a pick.)
-    result = run(books(yaw_range=(10.0, 12.0)), count=40, seed=15)
+    # 70 books on the desk pile up; the final settle turns some of them out of range. (A seed at
+    # which it does: 11, 15 and 18 of 1-20. At 40 books none of 1-40 does, since a pile that
+    # leans is refused, Placer::pileHolds; before, 15 of 1-15 did.)
+    result = run(books(yaw_range=(10.0, 12.0)), count=70, seed=18)
     yaws = [yaw_of(p.matrix) for p in result.placed]
     assert len(yaws) >= 25 and all(9.0 <= y <= 13.0 for y in yaws), yaws
     turned = [r for r in result.rejected if r.reason == "turned out of its class's yaw range in the final settle"]

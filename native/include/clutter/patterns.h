@@ -75,6 +75,11 @@ BatchOrientation batchOrientation(const std::vector<Quat>& batch);
 double orientationConformity(const Quat& rotation, const BatchOrientation& batch);
 // 1 when the side of the box nearest the region's edge is parallel to that edge, 0 at 45 degrees.
 double boundaryAlignment(const OrientedBox& box, const RegionShape& region);
+// How squared `box` lies to `under`, the item it rests on, as boundaryAlignment to an edge: 1 when
+// their longer level sides run alike, 0 when crossed. By half turns where both are oblong (a book
+// crossed on a book is not squared, and its overhang tips it), by quarter turns where either is
+// square in plan.
+double alignedWith(const OrientedBox& box, const OrientedBox& under);
 // 1 when nothing moved, falling as earlier items are pushed (translation relative to the item's
 // scale, rotation in radians).
 double disruption(const std::vector<Movement>& moved, double itemScale);
