@@ -449,7 +449,7 @@ PlacementOutcome Placer::place(const ItemBody& given, const RegionSite& site, co
       continue;
     }
     const std::optional<Landing> landing = land(item, site, g);
-    if (!landing || !stands(*landing, site) || !restsOn(item, g.face)) continue;
+    if (!landing || !standsOnWhatHoldsIt(*landing, site) || !restsOn(item, g.face)) continue;
     best.score(static_cast<float>(settles.settle(g, landing->body)));
     const_cast<GAPopulation&>(ga.population()).touch();
   }

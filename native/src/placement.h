@@ -133,6 +133,10 @@ class Placer {
   // rests on, the centre of mass of what the pile holds above that item lies kClutterMargin inside
   // its level footprint.
   bool pileHolds(const OrientedBox& box) const;
+  // Whether a landing is settled: it stands, and on clutter the pile under it holds.
+  bool standsOnWhatHoldsIt(const Landing& landing, const RegionSite& site) const {
+    return stands(landing, site) && (!landing.onClutter || pileHolds(landing.body.box));
+  }
   // The placed item right under the box's centre, within kBaseGap; -1 for none.
   int itemUnder(const OrientedBox& box) const;
   // Whether put down on die face `face` it comes to rest near that face, by stablyHeld's rule on

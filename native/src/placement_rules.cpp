@@ -388,7 +388,7 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
     // settle measures what it pushes. Expecting some ranked every pile behind the furniture's
     // poses, so piles were seldom settled, and seldom made.
     PatternScores where = scoreWhere(item, site, batch, rest, {});
-    const bool stable = stands(*landing, site) && (!landing->onClutter || pileHolds(rest));
+    const bool stable = standsOnWhatHoldsIt(*landing, site);
     for (int face = pair; face < pair + 2; ++face) {
       g.face = face;
       Evaluation e;
