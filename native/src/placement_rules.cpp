@@ -282,11 +282,17 @@ std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSi
 bool Placer::stands(const Landing& landing, const RegionSite& site) {
   const Vec3& c = landing.body.box.centre;
   // Tipping: the support under the footprint must surround the centre of mass. And it must hold
-  // more than a third of the footprint: on the shared room at 1,000 asked, of 950 settles of
-  // landings held under a third, none was placed (of the 337 held from a third to a half, 1%).
-  // Half saved more, but Bullet then moved 2 of 144 on the whole library (test_real_room.py).
+  // enough of the footprint. On furniture, more than 70%: what is not held hangs over the
+  // region's edge or a step down. On the shop at 1,000 asked (seed 1), of 375 settles of such
+  // landings held under 70%, 14 were acceptable, and most slid or rocked to the step limit or
+  // fell. On clutter, more than half: a book on a smaller book is held only where they meet. Of
+  // 211 settles there held from a third to 60%, 9 were acceptable; but at 64% figure 8's piles
+  // spread (Job.Figure8DeskClutterFormsLoosePilesOnTheDesk: 0.56 against 0.33 at half). Before,
+  // a third everywhere; half everywhere, once tried, let Bullet move 2 of 144 on the whole
+  // library (test_real_room.py).
+  const std::size_t samples = kFootprintSamples * kFootprintSamples, held = landing.supported.size();
   return site.shape.contains(c.x, c.y) && centreSupported(landing.supported) &&
-         3 * landing.supported.size() > static_cast<std::size_t>(kFootprintSamples * kFootprintSamples);
+         (landing.onClutter ? 2 * held > samples : 10 * held > 7 * samples);
 }
 
 int Placer::itemUnder(const OrientedBox& box) const {

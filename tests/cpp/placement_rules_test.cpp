@@ -235,20 +235,29 @@ TEST_F(PlacementRules, ABoardOnAWideBlockIsNotPerched) {
   EXPECT_TRUE(e.acceptable) << e.problem;
 }
 
-TEST_F(PlacementRules, OnlyALandingHoldingMoreThanAThirdOfItsFootprintStands) {
+TEST_F(PlacementRules, OnlyALandingHoldingEnoughOfItsFootprintStands) {
   const Vec3 board{0.12, 0.12, 0.005};
-  // On a block under 6% of it, only the footprint's middle samples are held: it is not settled.
-  const int small = freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.03, 0.03, 0.02}));
-  const auto onSmall = land(boxItem(board), {0.6, 0.3, 0, 0});
-  ASSERT_TRUE(onSmall.has_value());
-  EXPECT_LT(3 * onSmall->supported.size(), 25u);
-  EXPECT_FALSE(Placer::stands(*onSmall, site));
-  world->remove(small);
-  // On a block under 69% of it, most are held: it stands.
+  // Over the desk's end by 2 of its 5 columns of samples, 15 of 25 (60%) are held: on furniture
+  // that is not enough, as what is not held hangs over the edge.
+  const auto overEdge = land(boxItem(board), {1.17, 0.3, 0, 0});
+  ASSERT_TRUE(overEdge.has_value());
+  EXPECT_EQ(overEdge->supported.size(), 15u);
+  EXPECT_FALSE(overEdge->onClutter);
+  EXPECT_FALSE(Placer::stands(*overEdge, site));
+  // On clutter, half is enough: a book on a smaller book. On a block under 3 of its 5 columns, 15
+  // are held: it stands.
+  const int under3 = freeze(*world, boxBody({0.555, 0.3, 0.77}, {0.075, 0.12, 0.02}));
+  const auto onPart = land(boxItem(board), {0.6, 0.3, 0, 0});
+  ASSERT_TRUE(onPart.has_value());
+  EXPECT_EQ(onPart->supported.size(), 15u);
+  EXPECT_TRUE(Placer::stands(*onPart, site));
+  world->remove(under3);
+  // On a block of 69% of it (its middle 9 samples): it slides or rocks off the block's edge.
   freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.1, 0.1, 0.02}));
-  const auto onWide = land(boxItem(board), {0.6, 0.3, 0, 0});
-  ASSERT_TRUE(onWide.has_value());
-  EXPECT_TRUE(Placer::stands(*onWide, site));
+  const auto onBlock = land(boxItem(board), {0.6, 0.3, 0, 0});
+  ASSERT_TRUE(onBlock.has_value());
+  EXPECT_EQ(onBlock->supported.size(), 9u);
+  EXPECT_FALSE(Placer::stands(*onBlock, site));
 }
 
 TEST_F(PlacementRules, PilesGrowNoHigherThanTheLimit) {
