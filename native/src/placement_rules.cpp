@@ -123,15 +123,23 @@ std::vector<FootprintPoint> footprint(const OrientedBox& b) {
   return points;
 }
 
-// The least free height of the site's map cells under the points (a lamp, a bin or a sofa's back
-// over part of the region lowers it there only); +infinity without a map.
-double mapCeiling(const RegionSite& site, const std::vector<FootprintPoint>& points) {
-  double top = INFINITY;
+// What the site's map holds under the points (no map: nothing): the least free height of its
+// cells (a lamp, a bin or a sofa's back over part of the region lowers it there only), their
+// highest support, and whether what stands highest carries.
+struct MapUnder {
+  double ceiling = INFINITY;
+  double support = -INFINITY;
+  bool carries = true;
+};
+MapUnder mapUnder(const RegionSite& site, const std::vector<FootprintPoint>& points) {
+  MapUnder under;
   if (site.map)
     for (const FootprintPoint& p : points)
-      if (const RegionMap::Cell* c = site.map->cellAt(p.x, p.y); c && c->standing != RegionMap::kOutside)
-        top = std::min(top, c->ceiling - 1e-4);
-  return top;
+      if (const RegionMap::Cell* c = site.map->cellAt(p.x, p.y); c && c->standing != RegionMap::kOutside) {
+        under.ceiling = std::min(under.ceiling, c->ceiling - 1e-4);
+        if (c->support > under.support) under.support = c->support, under.carries = c->carries;
+      }
+  return under;
 }
 
 // Whether the centre (0, 0) lies in the closed convex hull of the supported grid offsets (on its
@@ -246,7 +254,13 @@ std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSi
   const double hz = verticalHalfExtent(body.box);
   const double base = site.shape.height;
   const std::vector<FootprintPoint> points = footprint(body.box);
-  const double ceiling = std::min(this->ceiling(site, hz), mapCeiling(site, points));
+  const MapUnder mapped = mapUnder(site, points);
+  const double ceiling = std::min(this->ceiling(site, hz), mapped.ceiling);
+  // What the map shows under the footprint refuses at once what the rays would: the highest
+  // clutter there carries nothing (a glass, a bottle), or leaves no room for the item under the
+  // ceiling. On the shop at 1,000 asked, a third of the failed searches landed nothing, each
+  // casting its rays for ~220 candidates.
+  if (!mapped.carries || mapped.support + 2 * hz > ceiling) return std::nullopt;
   std::vector<std::array<double, 2>> where;
   for (const FootprintPoint& p : points) where.push_back({p.x, p.y});
   std::vector<double> heights;

@@ -112,6 +112,29 @@ TEST_F(PlacementRules, LandRefusesToLandOnAnItemThatCarriesNothing) {
   EXPECT_NEAR(beside->body.box.centre.z, 0.75 + 0.01 + 0.001, 1e-6);
 }
 
+// The map alone refuses a landing, before any ray: here it holds what the world does not (a
+// glass, then a tall box, committed to it only), so only the map can refuse.
+TEST_F(PlacementRules, LandRefusesWhereTheMapShowsNoRoomBeforeCastingRays) {
+  RegionMap map(site.shape, site.region->bounds, 0.01, 0, site.clearance, PlacementSettings{}.maxPileHeight);
+  RegionSite mapped = site;
+  mapped.map = &map;
+  PlacementSettings settings;
+  settings.threads = 1;
+  Placer placer(*world, *analysis.rays, settings);
+  const ItemBody book = boxItem(kBook);
+  ASSERT_TRUE(placer.land(book, mapped, {0.6, 0.3, 0, 0}).has_value()) << "the desk is bare";
+  const auto put = [&](const Vec3& centre, const Vec3& half, bool carries) {
+    const std::array<Vec3, 8> corners = OrientedBox{centre, Quat{}, half}.corners();
+    map.commit(RegionMap::Footprint::of({corners.begin(), corners.end()}), 0, carries);
+  };
+  put({0.6, 0.3, 0.79}, {0.04, 0.04, 0.04}, false);  // a glass under the book's footprint
+  EXPECT_FALSE(placer.land(book, mapped, {0.6, 0.3, 0, 0}).has_value());
+  // A box whose top, 0.49 over the desk, leaves no room for the book (2 cm) under the pile limit.
+  put({0.3, 0.3, 0.995}, {0.04, 0.04, 0.245}, true);
+  EXPECT_FALSE(placer.land(book, mapped, {0.3, 0.3, 0, 0}).has_value());
+  EXPECT_TRUE(placer.land(book, mapped, {1.0, 0.3, 0, 0}).has_value()) << "beside them the map shows the desk";
+}
+
 TEST_F(PlacementRules, LandLandsOnACarrier) {
   freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.05, 0.05, 0.02}));
   const auto on = land(boxItem(kBook), {0.6, 0.3, 0, 0});
