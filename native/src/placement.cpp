@@ -46,6 +46,7 @@ ItemBody itemBody(const Library& library, int item, double scale) {
   body.carries = library.carries(item);
   body.rests = facts.rests;
   scaleRests(body.rests, scale);
+  body.defaultFace = defaultFace(body);
   return body;
 }
 

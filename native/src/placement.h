@@ -42,10 +42,15 @@ struct ItemBody {
   std::array<bool, 6> carries{true, true, true, true, true, true};  // per die face up
   std::array<FaceRest, 6> rests;                                    // per die face up, scaled
   ResolvedParams params;
-  double scale = 1;  // world size over library size
+  double scale = 1;     // world size over library size
+  int defaultFace = 0;  // the die face that the default orientation pattern takes as upright
 };
 // Library item `item` at `scale` times its library size.
 ItemBody itemBody(const Library& library, int item, double scale);
+// The die face a flat item (see presetsFor) lies on when its broad side carries others and its
+// modelled top does not (a product box, modelled standing, whose hanging tab carries nothing): so
+// that it lies flat, as its kind piles; else 0, as modelled.
+int defaultFace(const ItemBody& item);
 
 // Whether a pose's yaw lies in a class's yaw range (degrees about world up, any turn of them), give
 // or take kYawSlack: a settle turns items a little, and the search keeps them at the range's ends

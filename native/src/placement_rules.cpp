@@ -191,6 +191,16 @@ Genome presetGenome(Preset preset, const ItemBody& item, const OrientedBox& mate
   return g;
 }
 
+int defaultFace(const ItemBody& item) {
+  const Vec3& h = item.halfExtents;
+  const int thin = h.x <= h.y && h.x <= h.z ? 0 : (h.y <= h.z ? 1 : 2);
+  const double next = std::min(h[(thin + 1) % 3], h[(thin + 2) % 3]);
+  if (thin == 2 || item.carries[0] || h[thin] >= kFlat * next) return 0;
+  const int face = thin == 0 ? 2 : 4;  // +X or +Y up
+  if (item.carries[static_cast<std::size_t>(face)]) return face;
+  return item.carries[static_cast<std::size_t>(face + 1)] ? face + 1 : 0;
+}
+
 // rotationOf turns die faces about X (0, 1, 4, 5) or Y (2, 3), so one of those local axes stays
 // level and its heading is the yaw (less a quarter turn for Y).
 bool withinYawRange(const std::optional<std::array<double, 2>>& range, const Quat& rotation) {
@@ -365,7 +375,13 @@ PatternScores Placer::scoreWhere(const ItemBody& item, const RegionSite& site, c
 void Placer::scoreHow(const ItemBody& item, const RegionSite& site, const BatchState& batch, const Quat& rotation,
                       PatternScores& s) {
   const PatternWeights& w = item.params.patterns;
+  // An item that lies on another face by default still stands as modelled before it stands on an
+  // end: a product box lies flat, else stands, and seldom stands on its end.
   s.defaultOrientation = patterns::defaultOrientation(rotation);
+  if (item.defaultFace != 0)
+    s.defaultOrientation = (2 * patterns::defaultOrientation(rotation * dieFaceRotation(item.defaultFace).conjugate()) +
+                            s.defaultOrientation) /
+                           3;
   if (w.orientationConformity > 0)
     s.orientationConformity = patterns::orientationConformity(rotation, batch.orientation());
   if (w.facing > 0 && item.params.facingAxis >= 0) {

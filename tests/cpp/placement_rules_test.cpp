@@ -323,6 +323,33 @@ TEST_F(PlacementRules, AThinBoardRestsOnlyFlat) {
   for (int face = 0; face < 6; ++face) EXPECT_TRUE(placer.restsOn(boxItem({0.1, 0.1, 0.1}), face)) << face;
 }
 
+// A product box modelled standing (the shared one, 0.2 x 0.042 x 0.169 m) carries others only
+// lying on its broad side, since its hanging tab carries nothing: it takes that side as its
+// default, and lies so on an empty desk, as its kind piles. A flat item that carries on its
+// modelled top, one that carries nowhere, and one that is not flat keep face 0.
+TEST_F(PlacementRules, AFlatItemModelledStandingLiesOnTheBroadSideItCarriesOn) {
+  ItemBody box = boxItem({0.1, 0.021, 0.085});
+  box.carries = {false, false, false, false, true, true};
+  box.rests = measureShape({0.2, 0.042, 0.17}, {}, {}, {}).rests;
+  box.defaultFace = defaultFace(box);
+  EXPECT_EQ(box.defaultFace, 4);
+  ItemBody book = boxItem(kBook);
+  EXPECT_EQ(defaultFace(book), 0);  // carries on its modelled top
+  ItemBody binder = box;
+  binder.carries.fill(false);
+  EXPECT_EQ(defaultFace(binder), 0);
+  ItemBody tidy = boxItem({0.045, 0.12, 0.135});  // not flat: a paper tidy carries on its side
+  tidy.carries = {false, false, true, true, false, false};
+  EXPECT_EQ(defaultFace(tidy), 0);
+  PlacementSettings settings;
+  settings.threads = 1;
+  Placer placer(*world, *analysis.rays, settings);
+  const PlacementOutcome out = placer.place(box, site, BatchState{}, Budget{20, 10}, 7);
+  ASSERT_TRUE(out.placed) << out.reason;
+  const Vec3 up = out.settled.pose.rotation.conjugate().rotate(kWorldUp);
+  EXPECT_GT(std::fabs(up.y), 0.99) << up.x << " " << up.y << " " << up.z;
+}
+
 TEST_F(PlacementRules, ABookIsABoxToTheSettleButDoesNotRestOnItsRoundedSpine) {
   // The shared library's book_01 (13.5 x 21.5 x 3.4 cm): its spine (-X) is rounded, its depth
   // from the box 0.3 mm at 5 mm from the ridge, 1.2 mm at 11 and 4.5 at the covers. Its hull
