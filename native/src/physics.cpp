@@ -111,8 +111,9 @@ using detail::poseOf;
 using detail::setGeomPose;
 
 constexpr int kItemContacts = 4;
-constexpr int kProgressEvery = 8;  // steps between progress reports of a final settle, which steps every item
-constexpr int kLostEvery = 8;      // steps between asking a settle's `lost` test: it may cost a polygon test
+constexpr int kProgressEvery = 8;    // steps between progress reports of a final settle, which steps every item
+constexpr int kLostEvery = 8;        // steps between asking a settle's `lost` test: it may cost a polygon test
+constexpr double kLevelCos = 0.999;  // a furniture triangle whose normal is this near up is level
 
 // The world: the furniture's trimeshes, the placed items (the base) and what one settle steps.
 struct PhysicsWorld::Impl : detail::PlacedItems {
@@ -145,6 +146,11 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
   dSpaceID furnitureSpace = nullptr, dynamicSpace = nullptr, contextSpace = nullptr;
   dJointGroupID contacts = nullptr;
   detail::FurnitureMeshes meshes;
+  struct LevelEdge {
+    std::array<double, 2> a, b;
+    double z;
+  };
+  std::vector<LevelEdge> levelEdges;  // of the furniture's triangles that face up
 
   PhysicsStats stats;
   // Per-step collision state.
@@ -328,6 +334,34 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
   w.scratch.resize(static_cast<std::size_t>(settings.contactsPerPair));
   w.gridCell = settings.gridCell;
   for (const SceneObject& o : furniture) detail::addFurnitureMesh(o, w.meshes, w.furnitureSpace);
+  for (std::size_t m = 0; m < w.meshes.vertices.size(); ++m) {
+    const std::vector<double>& v = w.meshes.vertices[m];
+    const std::vector<dTriIndex>& idx = w.meshes.indices[m];
+    const auto at = [&](dTriIndex i) { return Vec3{v[3 * i], v[3 * i + 1], v[3 * i + 2]}; };
+    for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
+      const Vec3 p[3] = {at(idx[t]), at(idx[t + 1]), at(idx[t + 2])};
+      const Vec3 n = cross(p[1] - p[0], p[2] - p[0]);
+      if (!(n.z > kLevelCos * length(n))) continue;
+      for (int k = 0; k < 3; ++k)
+        w.levelEdges.push_back(
+            {{p[k].x, p[k].y}, {p[(k + 1) % 3].x, p[(k + 1) % 3].y}, (p[k].z + p[(k + 1) % 3].z) / 2});
+    }
+  }
+}
+
+double PhysicsWorld::levelEdgeDistance(const std::vector<std::array<double, 2>>& points, double height,
+                                       double band) const {
+  double nearest = INFINITY;
+  for (const Impl::LevelEdge& e : impl_->levelEdges) {
+    if (std::fabs(e.z - height) > band) continue;
+    const double ex = e.b[0] - e.a[0], ey = e.b[1] - e.a[1], len2 = ex * ex + ey * ey;
+    for (const auto& q : points) {
+      const double px = q[0] - e.a[0], py = q[1] - e.a[1];
+      const double t = len2 > 0 ? std::clamp((px * ex + py * ey) / len2, 0.0, 1.0) : 0.0;
+      nearest = std::min(nearest, std::hypot(px - t * ex, py - t * ey));
+    }
+  }
+  return nearest;
 }
 
 PhysicsWorld::~PhysicsWorld() = default;

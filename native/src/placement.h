@@ -187,6 +187,9 @@ class Placer {
   bool stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) const;
   // For a slender item, whether nudged about its long axis it settles back (see kSlender).
   bool staysPut(const ItemBody& item, const SettleResult& settled, double fallen);
+  // Whether a tall carrier in `pose` on furniture has a base corner on an edge of the furniture's
+  // triangles, where Bullet rocks it (see kTallCarrier).
+  bool rocksOnMeshEdge(const ItemBody& item, const Pose& pose, const OrientedBox& box) const;
   // How far its centre of mass lies inside the base of its hull in `pose` (m).
   static double baseMargin(const ItemBody& item, const Pose& pose);
   // The scores that depend on where the box lies, then those that depend on which way it is turned.

@@ -44,6 +44,17 @@ constexpr double kNarrowMargin = 0.4;
 // rested in ODE, and Bullet rolled it 87 degrees.
 constexpr double kSlender = 4, kNudgeDegrees = 3;
 constexpr double kClutterMargin = 0.01;  // m: on clutter, how far the centre of mass lies inside its support
+// Blender's Bullet (the judge's) rocks a convex hull whose base corner lies within a few mm of an
+// edge of the furniture's triangles (their boundary or a diagonal inside a top), and a tall
+// carrier's lid then shakes off what it carries. Shared room at 150, seeds 1-12: a storage box
+// (19 cm) alone on a desk, its corner 0.5 mm from the top's diagonal, moved 8 mm and turned 2.3
+// degrees, and 0.1 mm once 1 cm away; shifted about it by up to 8 mm, it moved over 1 cm in 4 of
+// the 11 shifts with a corner within 2 mm of an edge and in none of the 14 beyond. Of the 9
+// storage boxes with a corner within 2 mm that carried, 2 had all they carried moved (7 items);
+// of the 21 lower carriers so (books, pads, product boxes lying), none.
+constexpr double kTallCarrier = 0.1;      // m: its top over its base
+constexpr double kEdgeClearance = 0.003;  // m: from its base corners to a furniture edge
+constexpr double kLevelBand = 0.002;      // m: the furniture edges at its base's height
 
 Quat rotationOf(const Genome& g) {
   return Quat::fromAxisAngle(kWorldUp, g.yawDegrees * M_PI / 180.0) * dieFaceRotation(g.face);
@@ -504,6 +515,18 @@ double Placer::furnitureDepth(const ItemBody& item, const Pose& pose) const {
   return deepest;
 }
 
+bool Placer::rocksOnMeshEdge(const ItemBody& item, const Pose& pose, const OrientedBox& box) const {
+  const int face = faceUp(pose.rotation.conjugate().rotate(kWorldUp));
+  // As the mesh's carry rule (measureShape) has it, one taller than wide carries nothing: so for
+  // an item without a mesh too.
+  const double height = 2 * verticalHalfExtent(box);
+  if (!item.carries[static_cast<std::size_t>(face)] || height < kTallCarrier || height > 2 * narrowestHalfWidth(box))
+    return false;
+  double low = 0;
+  const std::vector<std::array<double, 2>> base = convexHull2D(basePoints(item, pose, kRestBand, low));
+  return world_.levelEdgeDistance(base, low, kLevelBand) < kEdgeClearance;
+}
+
 double Placer::baseMargin(const ItemBody& item, const Pose& pose) {
   if (item.hull.size() < 4) return 0;  // a box: its contacts are its corners
   double low = 0;
@@ -540,6 +563,8 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "balances on an edge or a line";
   else if (settled.onNonCarrier)
     e.problem = "rests on an item that carries nothing";
+  else if (!settled.onClutter && rocksOnMeshEdge(item, settled.pose, box))
+    e.problem = "a tall carrier with a base corner on an edge of the furniture's mesh";
   else if (settled.onClutter && baseSupport(item, settled.pose) < settings_.minBaseSupport)
     e.problem = "perched: its base is mostly over air";
   else if (settled.onClutter && leanPastRest(item, box.rotation) > kPileLevelDegrees * M_PI / 180)

@@ -350,6 +350,36 @@ TEST_F(PlacementRules, AFlatItemModelledStandingLiesOnTheBroadSideItCarriesOn) {
   EXPECT_GT(std::fabs(up.y), 0.99) << up.x << " " << up.y << " " << up.z;
 }
 
+// The desk's top is two triangles, split along its diagonal y = x / 2. A storage box (19 cm
+// tall, its base 3 mm inside its lid, as the shared one) with a base corner on that diagonal is
+// not kept: Bullet rocks it there and its lid shakes off what it carries. Its corner 9 mm off the
+// diagonal, and a book (a low carrier) or the box carrying nothing on it, are kept.
+TEST_F(PlacementRules, ATallCarrierKeepsItsBaseCornersOffTheFurnituresMeshEdges) {
+  const Vec3 half{0.127, 0.175, 0.095};
+  ItemBody box = boxItem(half);
+  for (double z : {-half.z, half.z})
+    for (double x : {-1.0, 1.0})
+      for (double y : {-1.0, 1.0}) {
+        const double inset = z < 0 ? 0.003 : 0.0;
+        box.hull.push_back({x * (half.x - inset), y * (half.y - inset), z});
+      }
+  const std::string onEdge = "a tall carrier with a base corner on an edge of the furniture's mesh";
+  // Its base's corner (x - 0.124, y - 0.172) on the diagonal: y = 0.172 + (0.6 - 0.124) / 2.
+  const Vec3 at{0.6, 0.172 + 0.238, 0.75 + half.z + 0.0005};
+  EXPECT_EQ(score(box, boxBody(at, half)).problem, onEdge);
+  EXPECT_EQ(score(box, boxBody(at + Vec3{0, 0.01, 0}, half)).problem, "");
+  ItemBody book = boxItem(kBook);
+  const Vec3 bookAt{0.6, 0.3 + kBook.y - 0.5 * kBook.x, 0.75 + kBook.z + 0.0005};
+  EXPECT_EQ(score(book, boxBody(bookAt, kBook)).problem, "");  // its corner (0.6 - x, 0.3 - x / 2)
+  ItemBody carriesNothing = box;
+  carriesNothing.carries.fill(false);
+  EXPECT_EQ(score(carriesNothing, boxBody(at, half)).problem, "");
+  // Nor is one standing taller than wide (carries nothing by the mesh's rule) on a corner there.
+  const Vec3 standing{0.02, 0.07, 0.11};
+  const Vec3 standingAt{0.6, 0.07 + 0.29, 0.75 + standing.z + 0.0005};
+  EXPECT_NE(score(boxItem(standing), boxBody(standingAt, standing)).problem, onEdge);
+}
+
 TEST_F(PlacementRules, ABookIsABoxToTheSettleButDoesNotRestOnItsRoundedSpine) {
   // The shared library's book_01 (13.5 x 21.5 x 3.4 cm): its spine (-X) is rounded, its depth
   // from the box 0.3 mm at 5 mm from the ridge, 1.2 mm at 11 and 4.5 at the covers. Its hull
