@@ -8,6 +8,9 @@
 #include <cstdio>
 #include <limits>
 #include <mutex>
+#include <set>
+#include <unordered_map>
+#include <utility>
 
 #include "clutter/errors.h"
 #include "hull.h"
@@ -146,11 +149,32 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
   dSpaceID furnitureSpace = nullptr, dynamicSpace = nullptr, contextSpace = nullptr;
   dJointGroupID contacts = nullptr;
   detail::FurnitureMeshes meshes;
+  // The edges of the furniture's triangles that face up, each once, binned
+  // in plan so that a query reads only the cells near its points.
   struct LevelEdge {
     std::array<double, 2> a, b;
     double z;
   };
-  std::vector<LevelEdge> levelEdges;  // of the furniture's triangles that face up
+  static constexpr double kEdgeCell = 0.1;  // m
+  std::vector<LevelEdge> levelEdges;
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> edgeCells;
+  static std::int64_t cellOf(double v) { return static_cast<std::int64_t>(std::floor(v / kEdgeCell)); }
+  static std::int64_t cellKey(std::int64_t ix, std::int64_t iy) { return ix * 4294967296LL + (iy & 0xffffffffLL); }
+  // Calls f(edge id) for the edges in the cells that [x0, x1] x [y0, y1] touches, some more than once.
+  template <class F>
+  void visitEdgeCells(double x0, double x1, double y0, double y1, F&& f) const {
+    for (std::int64_t ix = cellOf(x0); ix <= cellOf(x1); ++ix)
+      for (std::int64_t iy = cellOf(y0); iy <= cellOf(y1); ++iy)
+        if (const auto cell = edgeCells.find(cellKey(ix, iy)); cell != edgeCells.end())
+          for (std::size_t id : cell->second) f(id);
+  }
+  void addLevelEdge(const LevelEdge& e) {
+    const std::size_t id = levelEdges.size();
+    levelEdges.push_back(e);
+    for (std::int64_t ix = cellOf(std::min(e.a[0], e.b[0])); ix <= cellOf(std::max(e.a[0], e.b[0])); ++ix)
+      for (std::int64_t iy = cellOf(std::min(e.a[1], e.b[1])); iy <= cellOf(std::max(e.a[1], e.b[1])); ++iy)
+        edgeCells[cellKey(ix, iy)].push_back(id);
+  }
 
   PhysicsStats stats;
   // Per-step collision state.
@@ -338,30 +362,34 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& furniture, const Phys
     const std::vector<double>& v = w.meshes.vertices[m];
     const std::vector<dTriIndex>& idx = w.meshes.indices[m];
     const auto at = [&](dTriIndex i) { return Vec3{v[3 * i], v[3 * i + 1], v[3 * i + 2]}; };
+    std::set<std::pair<dTriIndex, dTriIndex>> seen;  // an edge of two triangles is one edge
     for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
       const Vec3 p[3] = {at(idx[t]), at(idx[t + 1]), at(idx[t + 2])};
       const Vec3 n = cross(p[1] - p[0], p[2] - p[0]);
       if (!(n.z > kLevelCos * length(n))) continue;
-      for (int k = 0; k < 3; ++k)
-        w.levelEdges.push_back(
-            {{p[k].x, p[k].y}, {p[(k + 1) % 3].x, p[(k + 1) % 3].y}, (p[k].z + p[(k + 1) % 3].z) / 2});
+      for (int k = 0; k < 3; ++k) {
+        const dTriIndex i = idx[t + k], j = idx[t + (k + 1) % 3];
+        if (!seen.insert({std::min(i, j), std::max(i, j)}).second) continue;
+        const Vec3 a = p[k], b = p[(k + 1) % 3];
+        w.addLevelEdge({{a.x, a.y}, {b.x, b.y}, (a.z + b.z) / 2});
+      }
     }
   }
 }
 
-double PhysicsWorld::levelEdgeDistance(const std::vector<std::array<double, 2>>& points, double height,
-                                       double band) const {
-  double nearest = INFINITY;
-  for (const Impl::LevelEdge& e : impl_->levelEdges) {
-    if (std::fabs(e.z - height) > band) continue;
-    const double ex = e.b[0] - e.a[0], ey = e.b[1] - e.a[1], len2 = ex * ex + ey * ey;
-    for (const auto& q : points) {
+bool PhysicsWorld::nearLevelEdge(const std::vector<std::array<double, 2>>& points, double height, double band,
+                                 double within) const {
+  bool near = false;
+  for (const auto& q : points)
+    impl_->visitEdgeCells(q[0] - within, q[0] + within, q[1] - within, q[1] + within, [&](std::size_t id) {
+      const Impl::LevelEdge& e = impl_->levelEdges[id];
+      if (near || std::fabs(e.z - height) > band) return;
+      const double ex = e.b[0] - e.a[0], ey = e.b[1] - e.a[1], len2 = ex * ex + ey * ey;
       const double px = q[0] - e.a[0], py = q[1] - e.a[1];
       const double t = len2 > 0 ? std::clamp((px * ex + py * ey) / len2, 0.0, 1.0) : 0.0;
-      nearest = std::min(nearest, std::hypot(px - t * ex, py - t * ey));
-    }
-  }
-  return nearest;
+      near = std::hypot(px - t * ex, py - t * ey) < within;
+    });
+  return near;
 }
 
 PhysicsWorld::~PhysicsWorld() = default;

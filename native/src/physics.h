@@ -47,9 +47,9 @@ class PhysicsWorld {
   // `box`; -infinity when none does. Rays alone miss an item that only a footprint's corner covers.
   double highestItemUnder(const OrientedBox& box, double ceiling, bool* carries = nullptr);
 
-  // The least XY distance from `points` to an edge of a furniture triangle that faces up and lies
-  // within `band` of `height` (its boundary or a diagonal inside a top); +infinity where none is.
-  double levelEdgeDistance(const std::vector<std::array<double, 2>>& points, double height, double band) const;
+  // Whether any of `points` lies within `within` (XY) of an edge of a level furniture triangle
+  // within `band` of `height`: its boundary or a diagonal inside a top.
+  bool nearLevelEdge(const std::vector<std::array<double, 2>>& points, double height, double band, double within) const;
 
   // Deepest contact of placed item `id`, shifted by `offset`, with furniture or any other placed
   // item; negative when it touches nothing. For plausibility checks.

@@ -526,7 +526,7 @@ bool Placer::rocksOnMeshEdge(const ItemBody& item, const Pose& pose, const Orien
     return false;
   double low = 0;
   const std::vector<std::array<double, 2>> base = convexHull2D(basePoints(item, pose, kRestBand, low));
-  return world_.levelEdgeDistance(base, low, kLevelBand) < kEdgeClearance;
+  return world_.nearLevelEdge(base, low, kLevelBand, kEdgeClearance);
 }
 
 double Placer::baseMargin(const ItemBody& item, const Pose& pose) {
