@@ -103,8 +103,9 @@ TEST(Job, Figure8DeskClutterFormsLoosePilesOnTheDesk) {
   }
   // Issue 24 measures figure 8 over four seeds, but four runs of 14 items are too few: seeds 1-4
   // gave a ratio of 0.41 on 280f5d5 and 0.61 after changes elsewhere that left seeds 1-12 at
-  // 0.47 (0.50 from 9be1483 on; 0.46 since a pile squared to what it rests on is squared). An
-  // item that will not rest in the final settle is taken out, as 4 pads of a pile were.
+  // 0.47 (0.50 from 9be1483 on; 0.40 since piles are squared to what they rest on and a
+  // landing must hold 70% of its footprint on furniture). An item that will not rest in the final
+  // settle is taken out, as 4 pads of a pile were.
   constexpr std::uint64_t kSeeds = 12;
   std::size_t placed = 0;
   Spread ga, scatter;
@@ -575,7 +576,7 @@ TEST(Job, ItemsGoOnATableBesideTheBinsOnItAndNeverUnderThem) {
     if (inABin(c.x, c.y))
       EXPECT_GT(c.z, 1.01) << "a can stands under a bin";
     else
-      beside += c.z < 1.06;
+      ++beside;  // on the table's free top, or piled on the cans that stand there
   }
   EXPECT_GE(beside, 10) << "of " << r.placed.size() << " placed";
   expectPlausible(scene, lib, r);

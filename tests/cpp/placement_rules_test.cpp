@@ -274,20 +274,21 @@ TEST_F(PlacementRules, OnlyALandingHoldingEnoughOfItsFootprintStands) {
   EXPECT_FALSE(overItemBelow->onClutter);
   EXPECT_FALSE(Placer::stands(*overItemBelow, site));
   world->remove(below);
-  // On clutter, half is enough: a book on a smaller book. On a block under 3 of its 5 columns, 15
-  // are held: it stands.
-  const int under3 = freeze(*world, boxBody({0.555, 0.3, 0.77}, {0.075, 0.12, 0.02}));
-  const auto onPart = land(boxItem(board), {0.6, 0.3, 0, 0});
-  ASSERT_TRUE(onPart.has_value());
-  EXPECT_EQ(onPart->supported.size(), 15u);
-  EXPECT_TRUE(Placer::stands(*onPart, site));
-  world->remove(under3);
-  // On a block of 69% of it (its middle 9 samples): it slides or rocks off the block's edge.
-  freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.1, 0.1, 0.02}));
+  // On clutter, a third is enough: a book on a smaller book. On a block of 69% of it, its middle
+  // 9 samples are held: it stands.
+  const int under = freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.1, 0.1, 0.02}));
   const auto onBlock = land(boxItem(board), {0.6, 0.3, 0, 0});
   ASSERT_TRUE(onBlock.has_value());
+  EXPECT_TRUE(onBlock->onClutter);
   EXPECT_EQ(onBlock->supported.size(), 9u);
-  EXPECT_FALSE(Placer::stands(*onBlock, site));
+  EXPECT_TRUE(Placer::stands(*onBlock, site));
+  world->remove(under);
+  // On a block under 6% of it, only the footprint's middle samples are held: it does not stand.
+  freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.03, 0.03, 0.02}));
+  const auto onSmall = land(boxItem(board), {0.6, 0.3, 0, 0});
+  ASSERT_TRUE(onSmall.has_value());
+  EXPECT_LT(3 * onSmall->supported.size(), 25u);
+  EXPECT_FALSE(Placer::stands(*onSmall, site));
 }
 
 TEST_F(PlacementRules, PilesGrowNoHigherThanTheLimit) {
