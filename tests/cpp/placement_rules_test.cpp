@@ -385,7 +385,7 @@ TEST_F(PlacementRules, ATallCarrierKeepsItsBaseCornersOffTheFurnituresMeshEdges)
   // Nor is one standing taller than wide (carries nothing by the mesh's rule) on a corner there.
   const Vec3 standing{0.02, 0.07, 0.11};
   const Vec3 standingAt{0.6, 0.07 + 0.29, 0.75 + standing.z + 0.0005};
-  EXPECT_NE(score(boxItem(standing), boxBody(standingAt, standing)).problem, onEdge);
+  EXPECT_EQ(score(boxItem(standing), boxBody(standingAt, standing)).problem, "");
 }
 
 TEST_F(PlacementRules, ABookIsABoxToTheSettleButDoesNotRestOnItsRoundedSpine) {
