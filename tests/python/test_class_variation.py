@@ -62,14 +62,13 @@ def test_a_range_is_of_headings_whatever_its_turn():
 
 
 def test_a_narrow_range_holds_after_the_final_settle_of_a_pile():
-    # 70 books on the desk pile up; the final settle turns some of them out of range. (A seed at
-    # which it does: 11, 15 and 18 of 1-20. At 40 books none of 1-40 does, since a pile that
-    # leans is refused, Placer::pileHolds; before, 15 of 1-15 did.)
+    # 70 books on the desk pile up; the final settle used to turn some of them out of range, and
+    # those are taken out. Since piles that lean are refused (Placer::pileHolds) and landings on
+    # clutter are held better, no seed of 1-20 at 40, 70 or 100 books turns one any more, so this
+    # checks what is written only; the removal itself has no case that reaches it now.
     result = run(books(yaw_range=(10.0, 12.0)), count=70, seed=18)
     yaws = [yaw_of(p.matrix) for p in result.placed]
     assert len(yaws) >= 25 and all(9.0 <= y <= 13.0 for y in yaws), yaws
-    turned = [r for r in result.rejected if r.reason == "turned out of its class's yaw range in the final settle"]
-    assert turned and any("yaw range in the final settle" in w for w in result.warnings), result.warnings
 
 
 def test_no_range_and_a_one_point_scale_range_give_the_same_result_bit_for_bit():
