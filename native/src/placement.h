@@ -121,7 +121,7 @@ class Placer {
   Placer& operator=(const Placer&) = delete;
 
   // A spawn and what lies under its footprint: the grid offsets of the footprint samples that
-  // touch the support, and whether that support is placed clutter. The body leaves out the item's
+  // touch the support, and whether placed clutter lies under it. The body leaves out the item's
   // hull, which only settles need (settleAndScore and the outcome's spawn add it).
   struct Landing {
     Body body;

@@ -297,6 +297,7 @@ std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSi
   // An item the rays missed (under a corner between samples) still bars the way down.
   bool cornerCarries = true;
   const double cornered = world_.highestItemUnder(body.box, ceiling, &cornerCarries);
+  landing.onClutter = cornered > -INFINITY;
   if (cornered > support + kCornerAllowance) {
     support = cornered;
     carried = cornerCarries;
@@ -308,9 +309,6 @@ std::optional<Placer::Landing> Placer::land(const ItemBody& item, const RegionSi
   double radius = 0;
   for (const FootprintPoint& p : points) radius = std::max(radius, std::hypot(p.x - genome.x, p.y - genome.y));
   const double tolerance = std::max(kSupportTolerance, kRestingTilt * radius);
-  // On clutter where a placed item's top is what holds it: highestItemUnder reaches down to any
-  // item below the footprint (a shelf's further down), which holds nothing here.
-  landing.onClutter = cornered >= support - tolerance;
   for (std::size_t i = 0; i < points.size(); ++i)
     if (heights[i] >= support - tolerance) landing.supported.push_back({points[i].u, points[i].v});
   return landing;

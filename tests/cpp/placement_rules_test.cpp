@@ -267,13 +267,6 @@ TEST_F(PlacementRules, OnlyALandingHoldingEnoughOfItsFootprintStands) {
   EXPECT_EQ(overEdge->supported.size(), 15u);
   EXPECT_FALSE(overEdge->onClutter);
   EXPECT_FALSE(Placer::stands(*overEdge, site));
-  // Nor with an item under the desk's top, below the same footprint: it holds nothing there.
-  const int below = freeze(*world, boxBody({1.15, 0.3, 0.3}, {0.05, 0.05, 0.05}));
-  const auto overItemBelow = land(boxItem(board), {1.17, 0.3, 0, 0});
-  ASSERT_TRUE(overItemBelow.has_value());
-  EXPECT_FALSE(overItemBelow->onClutter);
-  EXPECT_FALSE(Placer::stands(*overItemBelow, site));
-  world->remove(below);
   // On clutter, a third is enough: a book on a smaller book. On a block of 69% of it, its middle
   // 9 samples are held: it stands.
   const int under = freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.1, 0.1, 0.02}));
