@@ -121,7 +121,7 @@ class Placer {
   Placer& operator=(const Placer&) = delete;
 
   // A spawn and what lies under its footprint: the grid offsets of the footprint samples that
-  // touch the support, and whether placed clutter lies under it. The body leaves out the item's
+  // touch the support, and whether that support is placed clutter. The body leaves out the item's
   // hull, which only settles need (settleAndScore and the outcome's spawn add it).
   struct Landing {
     Body body;
@@ -136,7 +136,7 @@ class Placer {
   static bool stands(const Landing& landing, const RegionSite& site);
   // Whether the pile under `box` still stands with it: at each item down the pile below the one it
   // rests on, the centre of mass of what the pile holds above that item lies kClutterMargin inside
-  // its level footprint.
+  // its level footprint; and the pile under `box` is no taller than its narrowest item is wide.
   bool pileHolds(const OrientedBox& box) const;
   // Whether a landing is settled: it stands, and on clutter the pile under it holds.
   bool standsOnWhatHoldsIt(const Landing& landing, const RegionSite& site) const {

@@ -182,6 +182,44 @@ TEST_F(PlacementRules, APileThatWouldLeanPastWhatHoldsItIsRefused) {
   EXPECT_FALSE(leaning->evaluation.acceptable);  // with the book under it, 1.25 cm past the pad's edge less 1 cm
 }
 
+// A board across two blocks, with nothing under its centre, is taken; nothing is taken on it,
+// since what the blocks would hold cannot be weighed. On one block as wide, a book is taken.
+TEST_F(PlacementRules, NothingGoesOnAnItemThatBridgesOthers) {
+  const Vec3 block{0.05, 0.05, 0.01}, board{0.1, 0.06, 0.005}, book{0.04, 0.03, 0.01};
+  freeze(*world, boxBody({0.44, 0.3, 0.75 + block.z}, block));  // x 0.39 to 0.49
+  freeze(*world, boxBody({0.56, 0.3, 0.75 + block.z}, block));  // x 0.51 to 0.61
+  const auto across = predict(boxItem(board), {0.5, 0.3, 0, 0});
+  ASSERT_TRUE(across && across->spawn.box.centre.z > 0.75 + 2 * block.z);
+  EXPECT_TRUE(across->evaluation.acceptable) << across->evaluation.problem;
+  freeze(*world, boxBody({0.5, 0.3, 0.75 + 2 * block.z + board.z + 0.001}, board));
+  const auto onBridge = predict(boxItem(book), {0.5, 0.3, 0, 0});
+  ASSERT_TRUE(onBridge && onBridge->spawn.box.centre.z > 0.75 + 2 * (block.z + board.z));
+  EXPECT_FALSE(onBridge->evaluation.acceptable);
+  freeze(*world, boxBody({0.9, 0.3, 0.75 + block.z}, {0.11, 0.07, 0.01}));
+  freeze(*world, boxBody({0.9, 0.3, 0.75 + 2 * block.z + board.z + 0.001}, board));
+  const auto onBlock = predict(boxItem(book), {0.9, 0.3, 0, 0});
+  ASSERT_TRUE(onBlock && onBlock->spawn.box.centre.z > 0.75 + 2 * (block.z + board.z));
+  EXPECT_TRUE(onBlock->evaluation.acceptable) << onBlock->evaluation.problem;
+}
+
+// A pile no taller than its narrowest item is wide takes a book: on one box 10 cm wide and 6 cm
+// high it is taken, on two (12 cm) not. Beside the pile, on the desk, it is taken.
+TEST_F(PlacementRules, APileTallerThanItIsWideTakesNoMore) {
+  const Vec3 box{0.05, 0.05, 0.03}, book{0.04, 0.03, 0.01};
+  freeze(*world, boxBody({0.5, 0.3, 0.75 + box.z}, box));
+  const auto onOne = predict(boxItem(book), {0.5, 0.3, 0, 0});
+  ASSERT_TRUE(onOne && onOne->spawn.box.centre.z > 0.75 + 2 * box.z);
+  EXPECT_TRUE(onOne->evaluation.acceptable) << onOne->evaluation.problem;
+  freeze(*world, boxBody({0.5, 0.3, 0.75 + 3 * box.z + 0.001}, box));
+  const auto onTwo = predict(boxItem(book), {0.5, 0.3, 0, 0});
+  ASSERT_TRUE(onTwo.has_value());
+  ASSERT_GT(onTwo->spawn.box.centre.z, 0.75 + 4 * box.z);
+  EXPECT_FALSE(onTwo->evaluation.acceptable);
+  const auto beside = predict(boxItem(book), {0.8, 0.3, 0, 0});
+  ASSERT_TRUE(beside.has_value());
+  EXPECT_TRUE(beside->evaluation.acceptable) << beside->evaluation.problem;
+}
+
 TEST_F(PlacementRules, ABookHalfOnAPileAndTiltedToTheDeskIsRefused) {
   freeze(*world, boxBody({0.5, 0.3, 0.754}, {0.1, 0.1, 0.004}));  // a carrier 8 mm thick
   const Vec3 book{0.1, 0.1, 0.01};
@@ -267,6 +305,13 @@ TEST_F(PlacementRules, OnlyALandingHoldingEnoughOfItsFootprintStands) {
   EXPECT_EQ(overEdge->supported.size(), 15u);
   EXPECT_FALSE(overEdge->onClutter);
   EXPECT_FALSE(Placer::stands(*overEdge, site));
+  // Nor with an item under the desk's top, below the same footprint: it holds nothing there.
+  const int below = freeze(*world, boxBody({1.15, 0.3, 0.3}, {0.05, 0.05, 0.05}));
+  const auto overItemBelow = land(boxItem(board), {1.17, 0.3, 0, 0});
+  ASSERT_TRUE(overItemBelow.has_value());
+  EXPECT_FALSE(overItemBelow->onClutter);
+  EXPECT_FALSE(Placer::stands(*overItemBelow, site));
+  world->remove(below);
   // On clutter, a third is enough: a book on a smaller book. On a block of 69% of it, its middle
   // 9 samples are held: it stands.
   const int under = freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.1, 0.1, 0.02}));
