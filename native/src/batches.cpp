@@ -14,7 +14,6 @@ namespace {
 
 // A volume this many items cannot reach is a mistake (units, say), not a request to wait forever.
 constexpr std::size_t kMaxDraws = 1000000;
-constexpr double kSameItem = 0.5;
 
 // The draw sequence shared by both entry points: one call per item, in a fixed pattern of random
 // numbers so that a seed fixes the result.
@@ -42,11 +41,7 @@ class Drawer {
   // False when no composition class has an eligible item left.
   bool next(Draw& out) {
     if (havePrevious_ && random_.uniform() < previousLikelihood_) {
-      const int kind = kindOf(previous_);
-      // A kind that piles goes on as the same item half the time: a pile of one box or pad.
-      const bool same = kind != previous_.classNode && kind == library_.parent(previous_.item) &&
-                        random_.uniform() < kSameItem && (!eligible_ || eligible_(previous_.item));
-      const int item = same ? previous_.item : pick(kind);
+      const int item = pick(kindOf(previous_));
       if (item >= 0) return finish(item, previous_.classNode, previous_.batch, out);
     }
     while (true) {
@@ -73,13 +68,12 @@ class Drawer {
     return library_.pickItem(classNode, random_, [this](int item) { return !eligible_ || eligible_(item); });
   }
 
-  // Where a batch's next item comes from. A batch of a kind that piles is of that kind (paper
+  // Where a batch's next item comes from. A batch of items that carry is of their kind (paper
   // 4.2.1: "clutter of the same type"), so that books pile on books: from the composition class,
-  // which by default is the library's root, a batch of books took glasses. It stays so after an
-  // item of the kind that carries nothing (a sticky note), so that the batch may still take a
-  // pad. A batch of a kind that does not pile draws from the composition class: of one kind,
-  // glasses stood apart from the books and pads that carried them (on the shared room at 150,
-  // seeds 1-6, 77 items on items fell to 47).
+  // which by default is the library's root, a batch of books took glasses. A batch of items that
+  // carry nothing draws from the composition class: of one kind, glasses stood apart from the
+  // books and pads that carried them (on the shared room at 150, seeds 1-6, 77 items on items
+  // fell to 47).
   int kindOf(const Draw& d) const { return batchKind(library_, d.item, d.classNode); }
 
   bool finish(int item, int classNode, int batch, Draw& out) {
@@ -102,29 +96,10 @@ class Drawer {
 
 }  // namespace
 
-bool carriesOnAnyFace(const Library& library, int item) {
-  const std::array<bool, 6> carries = library.carries(item);
-  return std::any_of(carries.begin(), carries.end(), [](bool c) { return c; });
-}
-
-bool piles(const Library& library, int node) {
-  if (library.isItem(node)) return carriesOnAnyFace(library, node);
-  const std::vector<int>& children = library.children(node);
-  return std::any_of(children.begin(), children.end(), [&](int c) { return piles(library, c); });
-}
-
-void carriersFirst(std::vector<Draw>& draws, const Library& library) {
-  for (auto begin = draws.begin(); begin != draws.end();) {
-    const auto end = std::find_if(begin, draws.end(), [&](const Draw& d) { return d.batch != begin->batch; });
-    std::stable_partition(begin, end, [&](const Draw& d) { return carriesOnAnyFace(library, d.item); });
-    begin = end;
-  }
-}
-
 int batchKind(const Library& library, int previous, int classNode) {
   if (previous == classNode) return previous;
-  const int kind = library.parent(previous);
-  return piles(library, kind) ? kind : classNode;
+  const std::array<bool, 6> carries = library.carries(previous);
+  return std::any_of(carries.begin(), carries.end(), [](bool c) { return c; }) ? library.parent(previous) : classNode;
 }
 
 std::vector<Draw> drawItems(const ResolvedComposition& composition, const Library& library, std::size_t count,

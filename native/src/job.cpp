@@ -334,7 +334,6 @@ std::vector<ItemJob> drawJobs(JobResult& result, const std::vector<SceneObject>&
         capped = true;
       }
     }
-    carriersFirst(draws, library);
     const std::size_t wanted = counts.empty() ? draws.size() : static_cast<std::size_t>(counts[r]);
     for (std::size_t k = draws.size(); k < wanted; ++k)
       result.rejected.push_back(
@@ -557,16 +556,12 @@ class PlacementPass {
     for (int attempt = 0; attempt <= retries && item >= 0; ++attempt) {
       const ItemBody body = neatBody(itemBody(library_, item, scale_(item)), job.neatness);
       std::vector<OrientedBox> mates;
-      std::vector<char> carrying;
-      for (int id : batchMembers_[{r, batchNo}]) {
-        mates.push_back(world_.itemBox(id));
-        carrying.push_back(world_.itemCarries(id));
-      }
+      for (int id : batchMembers_[{r, batchNo}]) mates.push_back(world_.itemBox(id));
       std::vector<OrientedBox> kin;
       for (const auto& [id, placed] : regionPlaced_[r])
         if (library_.parent(placed) == library_.parent(item) && world_.itemCarries(id))
           kin.push_back(world_.itemBox(id));
-      const BatchState batch(std::move(mates), job.neatness, std::move(kin), std::move(carrying));
+      const BatchState batch(std::move(mates), job.neatness, std::move(kin));
       const std::uint64_t seed = deriveSeed(
           settings_.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt) | (t << 48));
       // A fallback, or a region where the last item found no pose, is a second chance: it gets
@@ -586,17 +581,7 @@ class PlacementPass {
         item = library_.pickItem(cls, picks, fits);
         continue;
       }
-      // Piles are of one kind: an item on another kind carries nothing, so that a pad on a
-      // storage box takes no sticky note or glass. A kind holds its subkinds: in a class of
-      // stationery, a book on its pads still carries.
-      Body spawn = outcome.spawn;
-      const int under =
-          placer_.itemUnder({outcome.settled.pose.position, outcome.settled.pose.rotation, spawn.box.halfExtents});
-      if (const auto u = placedItems_.find(under);
-          u != placedItems_.end() && !isOf(item, library_.parent(u->second)) && !isOf(u->second, library_.parent(item)))
-        spawn.carries.fill(false);
-      const int id = world_.commit(spawn, outcome.settled);
-      placedItems_[id] = item;
+      const int id = world_.commit(outcome.spawn, outcome.settled);
       maps_.commit(world_, id, outcome.spawn.hull);
       batchMembers_[{r, batchNo}].push_back(id);
       batchLast_[{r, batchNo}] = {item, job.draw.classNode};
@@ -638,7 +623,6 @@ class PlacementPass {
   std::vector<int> worldIds_;                                             // per placed record
   std::size_t current_ = 0;                                               // the item being placed
   std::map<std::pair<std::size_t, int>, std::vector<int>> batchMembers_;  // (region, batch) -> world ids
-  std::map<int, int> placedItems_;  // world id -> library item, of the items placed here
   // (region, batch) -> the library item placed last and the composition class of its draw
   std::map<std::pair<std::size_t, int>, std::pair<int, int>> batchLast_;
   std::vector<int> nextBatch_;  // per region, the number of the next batch of its own

@@ -68,12 +68,9 @@ struct Genome {
 // batch's neatness O_N (paper 4.3), which sets how many searches start from a preset pattern.
 class BatchState {
  public:
-  // `kin`: placed items of the item's own class on its region that carry it, in the order placed;
-  // `carrying`: per box, whether it carries others as it lies (none where not given).
-  explicit BatchState(std::vector<OrientedBox> boxes = {}, double neatness = 0, std::vector<OrientedBox> kin = {},
-                      std::vector<char> carrying = {});
+  // `kin`: placed items of the item's own class on its region that carry it, in the order placed.
+  explicit BatchState(std::vector<OrientedBox> boxes = {}, double neatness = 0, std::vector<OrientedBox> kin = {});
   const std::vector<OrientedBox>& boxes() const { return boxes_; }
-  bool carries(std::size_t box) const { return box < carrying_.size() && carrying_[box]; }
   const std::vector<OrientedBox>& kin() const { return kin_; }
   const patterns::BatchHull& hull() const { return hull_; }
   const patterns::BatchOrientation& orientation() const { return orientation_; }
@@ -83,7 +80,6 @@ class BatchState {
   std::vector<OrientedBox> boxes_;
   double neatness_;
   std::vector<OrientedBox> kin_;
-  std::vector<char> carrying_;
   patterns::BatchHull hull_;
   patterns::BatchOrientation orientation_;
 };
@@ -109,9 +105,7 @@ struct PlacementOutcome {
 // grids. The GA starts a share of its population from them, in proportion to the batch's
 // neatness, and still decides.
 enum class Preset { Stack, Row, Grid, Fan };
-// Any item that is not slender also takes a stack from a mate that carries others and whose top
-// its base fits on (a take-away box on a storage box).
-std::vector<Preset> presetsFor(const ItemBody& item, const OrientedBox& mate, bool mateCarries = false);
+std::vector<Preset> presetsFor(const ItemBody& item, const OrientedBox& mate);
 Genome presetGenome(Preset preset, const ItemBody& item, const OrientedBox& mate, int side);
 
 // How far an item in `rotation` leans past its die face's rest on a level (radians; 0 when it
@@ -138,12 +132,11 @@ class Placer {
   // when the item cannot fit under what is above the region.
   std::optional<Landing> land(const ItemBody& item, const RegionSite& site, const Genome& genome);
   // Whether a landing stands: its centre over the region and inside its support, and more than
-  // 70% of its footprint held (half, on clutter). Only those are settled.
+  // 70% of its footprint held (a third, on clutter). Only those are settled.
   static bool stands(const Landing& landing, const RegionSite& site);
   // Whether the pile under `box` still stands with it: at each item down the pile below the one it
   // rests on, the centre of mass of what the pile holds above that item lies kClutterMargin inside
-  // its level footprint; and no item down the pile bridges others, with none right under its
-  // centre.
+  // its level footprint; and the pile under `box` is no taller than its narrowest item is wide.
   bool pileHolds(const OrientedBox& box) const;
   // Whether a landing is settled: it stands, and on clutter the pile under it holds.
   bool standsOnWhatHoldsIt(const Landing& landing, const RegionSite& site) const {

@@ -167,18 +167,11 @@ constexpr double kFanDegrees = 20.0;  // the turn of a fan's next sheet
 
 }  // namespace
 
-std::vector<Preset> presetsFor(const ItemBody& item, const OrientedBox& mate, bool mateCarries) {
+std::vector<Preset> presetsFor(const ItemBody& item, const OrientedBox& mate) {
   const std::array<double, 3> d = sortedComponents(item.halfExtents);
   // Pens and pencils side by side: Bullet rolled 2 of 10 in the shared room (test_real_room.py).
   if (d[2] >= kSlender * d[1]) return {};
-  if (d[0] >= kFlat * d[1]) {
-    // A stack turned as the mate is, on the mate's face: its base there within the mate's top.
-    const int axis = mate.verticalAxis();
-    const double a = item.halfExtents[(axis + 1) % 3], b = item.halfExtents[(axis + 2) % 3];
-    const bool fits = a <= mate.halfExtents[(axis + 1) % 3] && b <= mate.halfExtents[(axis + 2) % 3];
-    if (mateCarries && fits) return {Preset::Row, Preset::Grid, Preset::Stack};
-    return {Preset::Row, Preset::Grid};
-  }
+  if (d[0] >= kFlat * d[1]) return {Preset::Row, Preset::Grid};
   // Books standing free in a row: Bullet knocked over a row of six in the shared room at 400 items.
   const double up = mate.halfExtents[mate.verticalAxis()];
   const bool lying = up <= std::min({mate.halfExtents.x, mate.halfExtents.y, mate.halfExtents.z});
@@ -329,17 +322,15 @@ bool Placer::stands(const Landing& landing, const RegionSite& site) {
   // enough of the footprint. On furniture, more than 70%: what is not held hangs over the
   // region's edge or a step down. On the shop at 1,000 asked (seed 1), of 375 settles of such
   // landings held under 70%, 14 were acceptable, and most slid or rocked to the step limit or
-  // fell. On clutter, more than half: a book on a smaller book is held only where they meet. Of
-  // 211 settles there held from a third to 60%, 9 were acceptable, but 60% lost piles: on the
-  // shared room at 150 (seeds 1-12, measured with f3e3f12, whose fix 5320b47 restored) on items fell from 221
-  // to 177 and own kind from 69 to 56, and Bullet moved 9 against 5; at 64% figure 8's piles
-  // spread (Job.Figure8DeskClutterFormsLoosePilesOnTheDesk: 0.56). A third, once batches of a kind
-  // put their carriers first, let a clipboard and a storage box rest on product boxes that held
-  // 38% and 54% of their bases, every vertex of theirs over 2 mm clear of it (floating), and
-  // Bullet moved 14 of 1,767 against 9 with half (seeds 1-12 again).
+  // fell. On clutter, more than a third, as before everywhere: a book on a smaller book is held
+  // only where they meet. Of 211 settles there held from a third to 60%, 9 were acceptable, but
+  // half lost piles: on the shared room at 150 (seeds 1-12, measured with f3e3f12, since reverted)
+  // on items fell from 221 to 177 and own kind from 69 to 56, and Bullet moved 9 against 5; at
+  // 64% figure 8's piles spread (Job.Figure8DeskClutterFormsLoosePilesOnTheDesk: 0.56). Half
+  // everywhere, once tried, let Bullet move 2 of 144 on the whole library (test_real_room.py).
   const std::size_t samples = kFootprintSamples * kFootprintSamples, held = landing.supported.size();
   return site.shape.contains(c.x, c.y) && centreSupported(landing.supported) &&
-         (landing.onClutter ? 2 * held > samples : 10 * held > 7 * samples);
+         (landing.onClutter ? 3 * held > samples : 10 * held > 7 * samples);
 }
 
 int Placer::itemUnder(const OrientedBox& box) const {
@@ -356,20 +347,27 @@ bool Placer::pileHolds(const OrientedBox& box) const {
   // A settle wakes only a pile's top (participants), so a pile leaning a little more at each item
   // rested at every settle: on figure 8's desk (seed 11) one grew to 11 items, 33 cm, and the
   // final settle brought 6 of them down.
+  // The pile under an item is no taller than its narrowest item is wide, as a carrier is
+  // (measureShape): in the judge's Bullet each level rises by twice the margin and the top
+  // jitters, and a neat pile of five of the shared book (17 cm on 13.5 cm) moved its top 10.5 mm.
   constexpr int kDeepest = 64;  // items: a bound on the walk, far past any pile's height
   Vec3 weighted = box.centre * box.volume();
   double mass = box.volume();
   OrientedBox on = box;
+  const double base = box.centre.z - verticalHalfExtent(box);
+  double narrowest = INFINITY;
   for (int depth = 0; depth < kDeepest; ++depth) {
     const int under = itemUnder(on);
     if (under < 0) {
+      const double bottom = on.centre.z - verticalHalfExtent(on);
       // Nothing right under a placed item's centre, but clutter under its base: it bridges others
       // (a pad across two books), and this walk cannot weigh what they hold. Room at 150, seed 9:
       // a pen tidy on such a pad's overhang tipped it, and the final settle brought down five.
-      const double bottom = on.centre.z - verticalHalfExtent(on);
-      return depth == 0 || world_.highestItemUnder(on, bottom + kSupportTolerance) < bottom - kBaseGap;
+      if (depth > 0 && world_.highestItemUnder(on, bottom + kSupportTolerance) >= bottom - kBaseGap) return false;
+      return base - bottom <= 2 * narrowest;  // on furniture
     }
     const OrientedBox& u = world_.itemBox(under);
+    narrowest = std::min(narrowest, narrowestHalfWidth(u));
     if (depth > 0) {  // on the item right under it the rules of a settle judge the margin
       const Vec3 local = u.rotation.conjugate().rotate(weighted * (1 / mass) - u.centre);
       const int vertical = u.verticalAxis();

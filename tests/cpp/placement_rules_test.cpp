@@ -202,6 +202,24 @@ TEST_F(PlacementRules, NothingGoesOnAnItemThatBridgesOthers) {
   EXPECT_TRUE(onBlock->evaluation.acceptable) << onBlock->evaluation.problem;
 }
 
+// A pile no taller than its narrowest item is wide takes a book: on one box 10 cm wide and 6 cm
+// high it is taken, on two (12 cm) not. Beside the pile, on the desk, it is taken.
+TEST_F(PlacementRules, APileTallerThanItIsWideTakesNoMore) {
+  const Vec3 box{0.05, 0.05, 0.03}, book{0.04, 0.03, 0.01};
+  freeze(*world, boxBody({0.5, 0.3, 0.75 + box.z}, box));
+  const auto onOne = predict(boxItem(book), {0.5, 0.3, 0, 0});
+  ASSERT_TRUE(onOne && onOne->spawn.box.centre.z > 0.75 + 2 * box.z);
+  EXPECT_TRUE(onOne->evaluation.acceptable) << onOne->evaluation.problem;
+  freeze(*world, boxBody({0.5, 0.3, 0.75 + 3 * box.z + 0.001}, box));
+  const auto onTwo = predict(boxItem(book), {0.5, 0.3, 0, 0});
+  ASSERT_TRUE(onTwo.has_value());
+  ASSERT_GT(onTwo->spawn.box.centre.z, 0.75 + 4 * box.z);
+  EXPECT_FALSE(onTwo->evaluation.acceptable);
+  const auto beside = predict(boxItem(book), {0.8, 0.3, 0, 0});
+  ASSERT_TRUE(beside.has_value());
+  EXPECT_TRUE(beside->evaluation.acceptable) << beside->evaluation.problem;
+}
+
 TEST_F(PlacementRules, ABookHalfOnAPileAndTiltedToTheDeskIsRefused) {
   freeze(*world, boxBody({0.5, 0.3, 0.754}, {0.1, 0.1, 0.004}));  // a carrier 8 mm thick
   const Vec3 book{0.1, 0.1, 0.01};
@@ -294,21 +312,14 @@ TEST_F(PlacementRules, OnlyALandingHoldingEnoughOfItsFootprintStands) {
   EXPECT_FALSE(overItemBelow->onClutter);
   EXPECT_FALSE(Placer::stands(*overItemBelow, site));
   world->remove(below);
-  // On clutter, half is enough: a book on a smaller book. On a block of 69% of it, its middle 9
-  // samples are held, not enough; on a block as long as it and as wide, 15.
-  int under = freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.1, 0.1, 0.02}));
+  // On clutter, a third is enough: a book on a smaller book. On a block of 69% of it, its middle
+  // 9 samples are held: it stands.
+  const int under = freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.1, 0.1, 0.02}));
   const auto onBlock = land(boxItem(board), {0.6, 0.3, 0, 0});
   ASSERT_TRUE(onBlock.has_value());
   EXPECT_TRUE(onBlock->onClutter);
   EXPECT_EQ(onBlock->supported.size(), 9u);
-  EXPECT_FALSE(Placer::stands(*onBlock, site));
-  world->remove(under);
-  under = freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.1, 0.13, 0.02}));
-  const auto onLongBlock = land(boxItem(board), {0.6, 0.3, 0, 0});
-  ASSERT_TRUE(onLongBlock.has_value());
-  EXPECT_TRUE(onLongBlock->onClutter);
-  EXPECT_EQ(onLongBlock->supported.size(), 15u);
-  EXPECT_TRUE(Placer::stands(*onLongBlock, site));
+  EXPECT_TRUE(Placer::stands(*onBlock, site));
   world->remove(under);
   // On a block under 6% of it, only the footprint's middle samples are held: it does not stand.
   freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.03, 0.03, 0.02}));
@@ -641,14 +652,6 @@ TEST(Presets, GoOnFromAMateAsARowAStackAGridOrAFan) {
   EXPECT_EQ(presetsFor(mug, {{0, 0, 0.8}, Quat{}, mug.halfExtents}), (std::vector<Preset>{Preset::Row, Preset::Grid}));
   const ItemBody pen = boxItem({0.004, 0.004, 0.07});
   EXPECT_TRUE(presetsFor(pen, {{0, 0, 0.8}, Quat{}, pen.halfExtents}).empty());
-  // On a mate that carries and whose top holds its base, a box also takes a stack: a take-away
-  // box on a storage box; not on one too small for it, and not on one that carries nothing.
-  const ItemBody takeAway = boxItem({0.125, 0.125, 0.075});
-  const OrientedBox storage{{0, 0, 0.85}, Quat{}, {0.127, 0.175, 0.095}};
-  EXPECT_EQ(presetsFor(takeAway, storage, true), (std::vector<Preset>{Preset::Row, Preset::Grid, Preset::Stack}));
-  EXPECT_EQ(presetsFor(takeAway, storage), (std::vector<Preset>{Preset::Row, Preset::Grid}));
-  EXPECT_EQ(presetsFor(takeAway, {{0, 0, 0.8}, Quat{}, {0.1, 0.175, 0.05}}, true),
-            (std::vector<Preset>{Preset::Row, Preset::Grid}));
 }
 
 TEST(PlacementJob, CupsAreNeverPlacedOnCups) {
@@ -669,50 +672,6 @@ TEST(PlacementJob, BooksPileOnBooks) {
   const JobResult r = placeClutter(smallTable(), lib, TagSet{}, smallJob(8));
   EXPECT_EQ(r.placed.size() + r.rejected.size(), 8u);
   EXPECT_GT(stacked(boxesOf(lib, r)), 0) << r.placed.size() << " placed; a carrier must be able to carry";
-}
-
-// Piles are of one kind: books and pads alike (flat closed boxes), in classes of their own, pile
-// on the small table as it fills, but one whose centre rests on the other kind carries nothing:
-// no item's centre rests on it. A kind holds its subkinds: with the books a class within the
-// pads' class (as stationery holds its books), such piles do carry.
-TEST(PlacementJob, AnItemOnAnotherKindCarriesNothing) {
-  const ItemMesh book = test::closedBox({0.12, 0.16, 0.025});
-  const auto onForeign = [&](bool nested) {
-    Library lib;
-    const int pads = lib.addClass(Library::kRoot, "pads");
-    lib.addItem(pads, "one", test::shapeOf(book), {}, book);
-    lib.addItem(lib.addClass(nested ? pads : Library::kRoot, "books"), "one", test::shapeOf(book), {}, book);
-    int foreign = 0, on = 0;
-    for (const std::uint64_t seed : {5, 6, 7, 8}) {
-      const JobResult r = placeClutter(smallTable(), lib, TagSet{}, smallJob(14, seed));
-      const std::vector<OrientedBox> boxes = boxesOf(lib, r);
-      // The item whose top holds the centre of item `up`, within 5 mm; -1 for the table.
-      const auto under = [&](std::size_t up) {
-        for (std::size_t low = 0; low < boxes.size(); ++low) {
-          const Vec3 local = boxes[low].rotation.conjugate().rotate(boxes[up].centre - boxes[low].centre);
-          const int v = boxes[low].verticalAxis();
-          const bool over = std::fabs(local[(v + 1) % 3]) < boxes[low].halfExtents[(v + 1) % 3] &&
-                            std::fabs(local[(v + 2) % 3]) < boxes[low].halfExtents[(v + 2) % 3];
-          if (low != up && over && std::fabs(bottomOf(boxes[up]) - topOf(boxes[low])) < 0.005)
-            return static_cast<int>(low);
-        }
-        return -1;
-      };
-      std::vector<int> below(boxes.size());
-      for (std::size_t k = 0; k < boxes.size(); ++k) below[k] = under(k);
-      for (std::size_t b = 0; b < boxes.size(); ++b) {
-        if (below[b] < 0 ||
-            lib.parent(r.placed[b].item) == lib.parent(r.placed[static_cast<std::size_t>(below[b])].item))
-          continue;
-        ++foreign;
-        on += static_cast<int>(std::count(below.begin(), below.end(), static_cast<int>(b)));
-      }
-    }
-    EXPECT_GT(foreign, 0) << "the kinds must pile on each other for the check to say anything";
-    return on;
-  };
-  EXPECT_EQ(onForeign(false), 0);
-  EXPECT_GT(onForeign(true), 0);
 }
 
 TEST(PlacementJob, ACarriesOverrideLetsCupsCarry) {
