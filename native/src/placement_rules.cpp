@@ -324,7 +324,7 @@ bool Placer::stands(const Landing& landing, const RegionSite& site) {
   // landings held under 70%, 14 were acceptable, and most slid or rocked to the step limit or
   // fell. On clutter, more than a third, as before everywhere: a book on a smaller book is held
   // only where they meet. Of 211 settles there held from a third to 60%, 9 were acceptable, but
-  // half lost piles: on the shared room at 150 (seeds 1-12, measured with f3e3f12, since reverted)
+  // half lost piles: on the shared room at 150 (seeds 1-12, measured with f3e3f12, as 5320b47 has it)
   // on items fell from 221 to 177 and own kind from 69 to 56, and Bullet moved 9 against 5; at
   // 64% figure 8's piles spread (Job.Figure8DeskClutterFormsLoosePilesOnTheDesk: 0.56). Half
   // everywhere, once tried, let Bullet move 2 of 144 on the whole library (test_real_room.py).
