@@ -363,7 +363,9 @@ bool Placer::pileHolds(const OrientedBox& box) const {
       // Nothing right under a placed item's centre, but clutter under its base: it bridges others
       // (a pad across two books), and this walk cannot weigh what they hold. Room at 150, seed 9:
       // a pen tidy on such a pad's overhang tipped it, and the final settle brought down five.
-      if (depth > 0 && world_.highestItemUnder(on, bottom + kSupportTolerance) >= bottom - kBaseGap) return false;
+      // Below its own top, or a sheet thinner than the tolerance would find itself.
+      const double below = std::min(bottom + kSupportTolerance, on.centre.z + verticalHalfExtent(on) - 1e-5);
+      if (depth > 0 && world_.highestItemUnder(on, below) >= bottom - kBaseGap) return false;
       return base - bottom <= 2 * narrowest;  // on furniture
     }
     const OrientedBox& u = world_.itemBox(under);

@@ -200,6 +200,11 @@ TEST_F(PlacementRules, NothingGoesOnAnItemThatBridgesOthers) {
   const auto onBlock = predict(boxItem(book), {0.9, 0.3, 0, 0});
   ASSERT_TRUE(onBlock && onBlock->spawn.box.centre.z > 0.75 + 2 * (block.z + board.z));
   EXPECT_TRUE(onBlock->evaluation.acceptable) << onBlock->evaluation.problem;
+  // A sheet 1 mm thick on the desk bridges nothing: a book is taken on it.
+  freeze(*world, boxBody({0.2, 0.3, 0.7505}, {0.07, 0.07, 0.0005}));
+  const auto onSheet = predict(boxItem(book), {0.2, 0.3, 0, 0});
+  ASSERT_TRUE(onSheet && onSheet->spawn.box.centre.z > 0.751);
+  EXPECT_TRUE(onSheet->evaluation.acceptable) << onSheet->evaluation.problem;
 }
 
 // A pile no taller than its narrowest item is wide takes a book: on one box 10 cm wide and 6 cm
