@@ -46,6 +46,8 @@ ItemBody itemBody(const Library& library, int item, double scale) {
   body.carries = library.carries(item);
   body.rests = facts.rests;
   scaleRests(body.rests, scale);
+  for (std::size_t face = 0; face < 6; ++face)
+    for (const Vec3& v : facts.baseVertices[face]) body.baseVertices[face].push_back(v * scale);
   body.defaultFace = defaultFace(body);
   return body;
 }

@@ -41,6 +41,7 @@ struct ItemBody {
   Collider collider;                                                // scaled
   std::array<bool, 6> carries{true, true, true, true, true, true};  // per die face up
   std::array<FaceRest, 6> rests;                                    // per die face up, scaled
+  std::array<std::vector<Vec3>, 6> baseVertices;                    // ShapeFacts', scaled
   ResolvedParams params;
   double scale = 1;     // world size over library size
   int defaultFace = 0;  // the die face that the default orientation pattern takes as upright
@@ -191,6 +192,9 @@ class Placer {
   // Whether a tall carrier in `pose` on furniture has a base corner on an edge of the furniture's
   // triangles, where Bullet rocks it (see kTallCarrier).
   bool rocksOnMeshEdge(const ItemBody& item, const Pose& pose, const OrientedBox& box) const;
+  // Whether some vertex of its mesh's base, in `pose`, lies right over something, within
+  // kVertexGap; true without a mesh (see kVertexGap).
+  bool touchesByAVertex(const ItemBody& item, const Pose& pose);
   // How far its centre of mass lies inside the base of its hull in `pose` (m).
   static double baseMargin(const ItemBody& item, const Pose& pose);
   // The scores that depend on where the box lies, then those that depend on which way it is turned.

@@ -43,6 +43,11 @@ constexpr double kNarrowMargin = 0.4;
 // its long axis each way after its settle, and must come back: a pen balanced on its clip's edge
 // rested in ODE, and Bullet rolled it 87 degrees.
 constexpr double kSlender = 4, kNudgeDegrees = 3;
+// The judge calls an item floating when no vertex of its mesh lies within 2 mm of anything. Face
+// down on a smaller carrier, an item overhangs it where its vertices are, on its outline: a
+// storage box on its end on a lying product box read 3.2 mm off (shared room, seed 9). Measured
+// straight down, so never nearer than the judge finds it.
+constexpr double kVertexGap = 0.0015;
 constexpr double kClutterMargin = 0.01;  // m: on clutter, how far the centre of mass lies inside its support
 // Blender's Bullet (the judge's) rocks a convex hull whose base corner lies within a few mm of an
 // edge of the furniture's triangles (their boundary or a diagonal inside a top), and a tall
@@ -545,6 +550,27 @@ bool Placer::rocksOnMeshEdge(const ItemBody& item, const Pose& pose, const Orien
   return world_.nearLevelEdge(base, low, kLevelBand, kEdgeClearance);
 }
 
+bool Placer::touchesByAVertex(const ItemBody& item, const Pose& pose) {
+  const int face = faceUp(pose.rotation.conjugate().rotate(kWorldUp));
+  const std::vector<Vec3>& base = item.baseVertices[static_cast<std::size_t>(face)];
+  if (base.empty()) return true;
+  std::vector<Vec3> placed;
+  double low = INFINITY;
+  for (const Vec3& v : base) {
+    placed.push_back(pose.position + pose.rotation.rotate(v));
+    low = std::min(low, placed.back().z);
+  }
+  std::vector<std::array<double, 2>> points;
+  std::vector<double> heights, zs;
+  for (const Vec3& p : placed)
+    if (p.z <= low + kSupportTolerance) points.push_back({p.x, p.y}), zs.push_back(p.z);
+  std::vector<char> carries;
+  surfacesBelow(points, low + kSupportTolerance + kSpawnGap, low - kVertexGap, heights, carries);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (zs[i] - heights[i] <= kVertexGap) return true;
+  return false;
+}
+
 double Placer::baseMargin(const ItemBody& item, const Pose& pose) {
   if (item.hull.size() < 4) return 0;  // a box: its contacts are its corners
   double low = 0;
@@ -585,6 +611,8 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "a tall carrier with a base corner on an edge of the furniture's mesh";
   else if (settled.onClutter && baseSupport(item, settled.pose) < settings_.minBaseSupport)
     e.problem = "perched: its base is mostly over air";
+  else if (settled.onClutter && !touchesByAVertex(item, settled.pose))
+    e.problem = "overhangs what holds it wherever its mesh has a vertex";
   else if (settled.onClutter && leanPastRest(item, box.rotation) > kPileLevelDegrees * M_PI / 180)
     e.problem = "lies tilted across a pile's edge";
   else if (settled.onClutter && !pileHolds(box))

@@ -170,6 +170,16 @@ int faceUp(const Vec3& localUp) {
 ShapeFacts measureShape(const Vec3& size, const std::vector<Vec3>& hullPoints, const std::vector<Vec3>& meshVertices,
                         const std::vector<Triangle>& meshTriangles) {
   ShapeFacts facts;
+  for (int face = 0; face < 6; ++face) {
+    const int axis = kFaceAxis[face];
+    const double up = face % 2 == 0 ? 1.0 : -1.0;
+    std::vector<Vec3> base;
+    for (const Vec3& v : meshVertices)
+      if (up * v[axis] + 0.5 * size[axis] <= kBaseVertexBand * size[axis]) base.push_back(v);
+    const std::size_t stride = (base.size() + kMaxBaseVertices - 1) / kMaxBaseVertices;
+    for (std::size_t i = 0; i < base.size(); i += std::max<std::size_t>(stride, 1))
+      facts.baseVertices[static_cast<std::size_t>(face)].push_back(base[i]);
+  }
   ConvexHull hull;
   try {
     if (hullPoints.size() >= 4) hull = convexHull(hullPoints);

@@ -301,6 +301,26 @@ TEST_F(PlacementRules, ABoardOnAWideBlockIsNotPerched) {
   EXPECT_TRUE(e.acceptable) << e.problem;
 }
 
+// The judge measures from an item's mesh vertices. A board whose mesh has only its corners lies
+// flat on a smaller block yet reads as floating, as it overhangs the block wherever its vertices
+// are; with vertices inside its outline it touches.
+TEST_F(PlacementRules, OnClutterSomeVertexOfItsBaseTouchesWhatHoldsIt) {
+  const Vec3 board{0.12, 0.12, 0.005};
+  const Body spawn = boxBody({0.6, 0.3, 0.79 + 0.005 + 0.001}, board);
+  freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.1, 0.1, 0.02}));
+  ItemBody corners = boxItem(board);
+  for (const double x : {-1.0, 1.0})
+    for (const double y : {-1.0, 1.0}) corners.baseVertices[0].push_back({x * board.x, y * board.y, -board.z});
+  const Evaluation e = score(corners, spawn);
+  EXPECT_FALSE(e.acceptable);
+  EXPECT_EQ(e.problem, "overhangs what holds it wherever its mesh has a vertex");
+  ItemBody gridded = corners;
+  for (int i = -2; i <= 2; ++i)
+    for (int j = -2; j <= 2; ++j) gridded.baseVertices[0].push_back({i * board.x / 2, j * board.y / 2, -board.z});
+  const Evaluation held = score(gridded, spawn);
+  EXPECT_TRUE(held.acceptable) << held.problem;
+}
+
 TEST_F(PlacementRules, OnlyALandingHoldingEnoughOfItsFootprintStands) {
   const Vec3 board{0.12, 0.12, 0.005};
   // Over the desk's end by 2 of its 5 columns of samples, 15 of 25 (60%) are held: on furniture

@@ -192,6 +192,18 @@ TEST(ShapeTopCover, AnOpenCupHasNoTopButAFlatBottom) {
   EXPECT_GT(thick.topCover[1], 0.7);
 }
 
+TEST(ShapeBaseVertices, EachFaceKeepsTheVerticesOfTheSideItStandsOn) {
+  const ShapeFacts f = measure(test::closedBox({0.15, 0.22, 0.03}));
+  for (int face = 0; face < 6; ++face) {
+    const auto& base = f.baseVertices[static_cast<std::size_t>(face)];
+    EXPECT_EQ(base.size(), 4u) << "face " << face;  // a box's four corners there
+    const int axis = face < 2 ? 2 : (face < 4 ? 0 : 1);
+    for (const Vec3& v : base) EXPECT_LT((face % 2 == 0 ? 1.0 : -1.0) * v[axis], 0) << "face " << face;
+  }
+  // Without a mesh the judge's vertices are not known: none.
+  EXPECT_TRUE(measure(test::closedBox({0.15, 0.22, 0.03}), false).baseVertices[0].empty());
+}
+
 TEST(ShapeCarries, ABookLyingFlatCarriesButNotOnItsEdge) {
   const ShapeFacts f = measure(test::closedBox({0.15, 0.22, 0.03}));
   EXPECT_TRUE(f.carries[0]);

@@ -28,6 +28,10 @@ constexpr double kLyingLength = 1.5;  // its length over its diameter
 // the side it stands on (an upturned glass's foot is flat, but it stands on a rim), and it stands
 // no taller than it is wide (a tray on its edge has a flat rim, and whatever it carries topples it).
 constexpr double kCarryCover = 0.5;
+// The share of an item's extent, from its base up, whose mesh vertices ShapeFacts keeps as its
+// base's (a settled item's tilt lifts some of them), and at most this many, evenly taken.
+constexpr double kBaseVertexBand = 0.1;
+constexpr std::size_t kMaxBaseVertices = 256;
 
 struct Collider {
   ColliderKind kind = ColliderKind::Box;
@@ -59,6 +63,9 @@ struct ShapeFacts {
   // footprint that a flat face of the mesh covers at the top.
   std::array<double, 6> topCover{1, 1, 1, 1, 1, 1};
   std::array<bool, 6> carries{true, true, true, true, true, true};  // per die face, by the above
+  // Per die face up, the mesh's vertices in the lowest kBaseVertexBand of the item (none without a
+  // mesh): where the judge, which measures from vertices, finds it touching what it rests on.
+  std::array<std::vector<Vec3>, 6> baseVertices;
 };
 
 // `hull` and the mesh's vertices are in the item's frame about its bounding box's centre;
