@@ -68,12 +68,13 @@ class Drawer {
     return library_.pickItem(classNode, random_, [this](int item) { return !eligible_ || eligible_(item); });
   }
 
-  // Where a batch's next item comes from. A batch of items that carry is of their kind (paper
+  // Where a batch's next item comes from. A batch of a kind that piles is of that kind (paper
   // 4.2.1: "clutter of the same type"), so that books pile on books: from the composition class,
-  // which by default is the library's root, a batch of books took glasses. A batch of items that
-  // carry nothing draws from the composition class: of one kind, glasses stood apart from the
-  // books and pads that carried them (on the shared room at 150, seeds 1-6, 77 items on items
-  // fell to 47).
+  // which by default is the library's root, a batch of books took glasses. It stays so after an
+  // item of the kind that carries nothing (a sticky note), so that the batch may still take a
+  // pad. A batch of a kind that does not pile draws from the composition class: of one kind,
+  // glasses stood apart from the books and pads that carried them (on the shared room at 150,
+  // seeds 1-6, 77 items on items fell to 47).
   int kindOf(const Draw& d) const { return batchKind(library_, d.item, d.classNode); }
 
   bool finish(int item, int classNode, int batch, Draw& out) {
@@ -96,10 +97,29 @@ class Drawer {
 
 }  // namespace
 
+bool carriesOnAnyFace(const Library& library, int item) {
+  const std::array<bool, 6> carries = library.carries(item);
+  return std::any_of(carries.begin(), carries.end(), [](bool c) { return c; });
+}
+
+bool piles(const Library& library, int node) {
+  if (library.isItem(node)) return carriesOnAnyFace(library, node);
+  const std::vector<int>& children = library.children(node);
+  return std::any_of(children.begin(), children.end(), [&](int c) { return piles(library, c); });
+}
+
+void carriersFirst(std::vector<Draw>& draws, const Library& library) {
+  for (auto begin = draws.begin(); begin != draws.end();) {
+    const auto end = std::find_if(begin, draws.end(), [&](const Draw& d) { return d.batch != begin->batch; });
+    std::stable_partition(begin, end, [&](const Draw& d) { return carriesOnAnyFace(library, d.item); });
+    begin = end;
+  }
+}
+
 int batchKind(const Library& library, int previous, int classNode) {
   if (previous == classNode) return previous;
-  const std::array<bool, 6> carries = library.carries(previous);
-  return std::any_of(carries.begin(), carries.end(), [](bool c) { return c; }) ? library.parent(previous) : classNode;
+  const int kind = library.parent(previous);
+  return piles(library, kind) ? kind : classNode;
 }
 
 std::vector<Draw> drawItems(const ResolvedComposition& composition, const Library& library, std::size_t count,

@@ -19,16 +19,27 @@ struct Draw {
 // Draws `count` items for a region. The first item of a batch comes from a composition class
 // picked by weight; each later item, with the previous item's batch likelihood, joins its batch,
 // else it starts a new batch. A batch's next item is drawn from the previous item's own class (its
-// parent) where that item carries others, so that its kind piles, else from the composition class.
+// parent) where that class piles (holds an item that carries others), else from the composition
+// class.
 // Every Draw keeps its composition class. Items `eligible` rejects (too tall for the clearance,
 // say) are never drawn; a class with none left is skipped.
 std::vector<Draw> drawItems(const ResolvedComposition& composition, const Library& library, std::size_t count,
                             Random& random, const std::function<bool(int)>& eligible);
 
 // The class a batch's next item comes from after `previous`, drawn from composition class
-// `classNode`: the previous item's own class (its parent) where that item carries others on any
-// face, else the composition class; an item that is its own composition class, itself.
+// `classNode`: the previous item's own class (its parent) where that class piles, else the
+// composition class; an item that is its own composition class, itself.
 int batchKind(const Library& library, int previous, int classNode);
+
+// Whether `item` carries others on any of its faces.
+bool carriesOnAnyFace(const Library& library, int item);
+// Whether class `node` holds an item that carries others: a kind that piles.
+bool piles(const Library& library, int node);
+
+// Reorders each batch (a run of draws of one batch number) so that its items that carry others
+// come first, in their drawn order, and the rest after them in theirs: placed in that order, the
+// rest may go on them.
+void carriersFirst(std::vector<Draw>& draws, const Library& library);
 
 // As drawItems, but draws until the bounding-box volumes reach `volume` (the last item may pass it).
 std::vector<Draw> drawItemsByVolume(const ResolvedComposition& composition, const Library& library, double volume,

@@ -334,6 +334,7 @@ std::vector<ItemJob> drawJobs(JobResult& result, const std::vector<SceneObject>&
         capped = true;
       }
     }
+    carriersFirst(draws, library);
     const std::size_t wanted = counts.empty() ? draws.size() : static_cast<std::size_t>(counts[r]);
     for (std::size_t k = draws.size(); k < wanted; ++k)
       result.rejected.push_back(

@@ -85,6 +85,51 @@ TEST(Batches, ABatchOfCarriersFromTheRootIsOfOneKind) {
   for (const Draw& x : drawItems({{atlas}, {1.0}}, f.lib, 50, r, kAll)) EXPECT_EQ(x.item, atlas);
 }
 
+// Sheets: a pad that carries others and a sticky note that carries nothing, beside glasses that
+// carry nothing. A batch of sheets stays of sheets after the sticky note too, since its kind piles
+// (before, the draw after a sticky note came from the root: a glass as often as a sheet), and
+// carriersFirst puts each batch's pads first, so that what follows may go on them.
+TEST(Batches, ABatchOfAKindThatPilesKeepsToItsKindWithItsCarriersFirst) {
+  Library lib;
+  ClassParams likely, none;
+  likely.batchLikelihood = 0.8;
+  none.carries = false;
+  const int sheets = lib.addClass(Library::kRoot, "sheets", likely);
+  const int pad = lib.addItem(sheets, "pad", {{0.2, 0.3, 0.01}, {}, {}});
+  const int sticky = lib.addItem(sheets, "sticky", {{0.08, 0.08, 0.01}, {}, {}}, none);
+  const int glasses = lib.addClass(Library::kRoot, "glasses", none);
+  for (const char* n : {"tumbler", "flute"}) lib.addItem(glasses, n, {{0.08, 0.08, 0.1}, {}, {}}, likely);
+  EXPECT_TRUE(piles(lib, sheets));
+  EXPECT_FALSE(piles(lib, glasses));
+  EXPECT_EQ(batchKind(lib, sticky, Library::kRoot), sheets);
+  EXPECT_EQ(batchKind(lib, lib.find("glasses/flute"), Library::kRoot), Library::kRoot);
+  Random r(11);
+  std::vector<Draw> d = drawItems({{Library::kRoot}, {1.0}}, lib, 4000, r, kAll);
+  ASSERT_EQ(d.size(), 4000u);
+  const auto padsAfterSticky = [&] {
+    int afterSticky = 0, pads = 0;
+    for (std::size_t i = 1; i < d.size(); ++i)
+      if (d[i].batch == d[i - 1].batch && d[i - 1].item == sticky) {
+        ++afterSticky;
+        pads += d[i].item == pad;
+        EXPECT_EQ(lib.parent(d[i].item), sheets) << "draw " << i;
+      }
+    EXPECT_GT(afterSticky, 100);
+    return pads;
+  };
+  EXPECT_GT(padsAfterSticky(), 100);
+  const std::vector<Draw> drawn = d;
+  carriersFirst(d, lib);
+  EXPECT_EQ(padsAfterSticky(), 0);
+  // Each batch keeps its items and its place.
+  ASSERT_EQ(d.size(), drawn.size());
+  for (std::size_t i = 0; i < d.size(); ++i) EXPECT_EQ(d[i].batch, drawn[i].batch);
+  std::map<std::pair<int, int>, int> before, after;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    ++before[{drawn[i].batch, drawn[i].item}], ++after[{d[i].batch, d[i].item}];
+  EXPECT_EQ(before, after);
+}
+
 TEST(Batches, LikelihoodHalfGivesGeometricBatchesOfMeanTwo) {
   const Fixture f(0.5, 0.8);
   Random r(3);
