@@ -14,6 +14,7 @@ namespace {
 
 // A volume this many items cannot reach is a mistake (units, say), not a request to wait forever.
 constexpr std::size_t kMaxDraws = 1000000;
+constexpr double kSameItem = 0.5;
 
 // The draw sequence shared by both entry points: one call per item, in a fixed pattern of random
 // numbers so that a seed fixes the result.
@@ -41,7 +42,11 @@ class Drawer {
   // False when no composition class has an eligible item left.
   bool next(Draw& out) {
     if (havePrevious_ && random_.uniform() < previousLikelihood_) {
-      const int item = pick(kindOf(previous_));
+      const int kind = kindOf(previous_);
+      // A kind that piles goes on as the same item half the time: a pile of one box or pad.
+      const bool same = kind != previous_.classNode && kind == library_.parent(previous_.item) &&
+                        random_.uniform() < kSameItem && (!eligible_ || eligible_(previous_.item));
+      const int item = same ? previous_.item : pick(kind);
       if (item >= 0) return finish(item, previous_.classNode, previous_.batch, out);
     }
     while (true) {

@@ -557,12 +557,16 @@ class PlacementPass {
     for (int attempt = 0; attempt <= retries && item >= 0; ++attempt) {
       const ItemBody body = neatBody(itemBody(library_, item, scale_(item)), job.neatness);
       std::vector<OrientedBox> mates;
-      for (int id : batchMembers_[{r, batchNo}]) mates.push_back(world_.itemBox(id));
+      std::vector<char> carrying;
+      for (int id : batchMembers_[{r, batchNo}]) {
+        mates.push_back(world_.itemBox(id));
+        carrying.push_back(world_.itemCarries(id));
+      }
       std::vector<OrientedBox> kin;
       for (const auto& [id, placed] : regionPlaced_[r])
         if (library_.parent(placed) == library_.parent(item) && world_.itemCarries(id))
           kin.push_back(world_.itemBox(id));
-      const BatchState batch(std::move(mates), job.neatness, std::move(kin));
+      const BatchState batch(std::move(mates), job.neatness, std::move(kin), std::move(carrying));
       const std::uint64_t seed = deriveSeed(
           settings_.analysis.seed, (static_cast<std::uint64_t>(j) << 8) | static_cast<unsigned>(attempt) | (t << 48));
       // A fallback, or a region where the last item found no pose, is a second chance: it gets

@@ -52,8 +52,13 @@ ItemBody itemBody(const Library& library, int item, double scale) {
   return body;
 }
 
-BatchState::BatchState(std::vector<OrientedBox> boxes, double neatness, std::vector<OrientedBox> kin)
-    : boxes_(std::move(boxes)), neatness_(neatness), kin_(std::move(kin)), hull_(patterns::batchHull(boxes_)) {
+BatchState::BatchState(std::vector<OrientedBox> boxes, double neatness, std::vector<OrientedBox> kin,
+                       std::vector<char> carrying)
+    : boxes_(std::move(boxes)),
+      neatness_(neatness),
+      kin_(std::move(kin)),
+      carrying_(std::move(carrying)),
+      hull_(patterns::batchHull(boxes_)) {
   std::vector<Quat> rotations;
   for (const OrientedBox& b : boxes_) rotations.push_back(b.rotation);
   orientation_ = patterns::batchOrientation(rotations);
@@ -257,8 +262,10 @@ void initialise(GAGenome& genome) {
   const double share = kPresetShare * s->batch->neatness();
   const std::size_t latest = std::min(kPresetMates, mates.size());
   if (latest > 0 && share > 0 && s->random->uniform() < share) {
-    const OrientedBox& mate = mates[mates.size() - 1 - s->random->below(static_cast<int>(latest))];
-    const std::vector<Preset> presets = fromKin ? std::vector<Preset>{Preset::Stack} : presetsFor(*s->item, mate);
+    const std::size_t index = mates.size() - 1 - static_cast<std::size_t>(s->random->below(static_cast<int>(latest)));
+    const OrientedBox& mate = mates[index];
+    const std::vector<Preset> presets =
+        fromKin ? std::vector<Preset>{Preset::Stack} : presetsFor(*s->item, mate, s->batch->carries(index));
     if (presets.empty()) return initialiseAnywhere(g, *s);
     const Preset preset = presets[static_cast<std::size_t>(s->random->below(static_cast<int>(presets.size())))];
     Genome p = presetGenome(preset, *s->item, mate, s->random->uniform() < 0.5 ? 1 : -1);

@@ -69,9 +69,12 @@ struct Genome {
 // batch's neatness O_N (paper 4.3), which sets how many searches start from a preset pattern.
 class BatchState {
  public:
-  // `kin`: placed items of the item's own class on its region that carry it, in the order placed.
-  explicit BatchState(std::vector<OrientedBox> boxes = {}, double neatness = 0, std::vector<OrientedBox> kin = {});
+  // `kin`: placed items of the item's own class on its region that carry it, in the order placed;
+  // `carrying`: per box, whether it carries others as it lies (none where not given).
+  explicit BatchState(std::vector<OrientedBox> boxes = {}, double neatness = 0, std::vector<OrientedBox> kin = {},
+                      std::vector<char> carrying = {});
   const std::vector<OrientedBox>& boxes() const { return boxes_; }
+  bool carries(std::size_t box) const { return box < carrying_.size() && carrying_[box]; }
   const std::vector<OrientedBox>& kin() const { return kin_; }
   const patterns::BatchHull& hull() const { return hull_; }
   const patterns::BatchOrientation& orientation() const { return orientation_; }
@@ -81,6 +84,7 @@ class BatchState {
   std::vector<OrientedBox> boxes_;
   double neatness_;
   std::vector<OrientedBox> kin_;
+  std::vector<char> carrying_;
   patterns::BatchHull hull_;
   patterns::BatchOrientation orientation_;
 };
@@ -106,7 +110,9 @@ struct PlacementOutcome {
 // grids. The GA starts a share of its population from them, in proportion to the batch's
 // neatness, and still decides.
 enum class Preset { Stack, Row, Grid, Fan };
-std::vector<Preset> presetsFor(const ItemBody& item, const OrientedBox& mate);
+// Any item that is not slender also takes a stack from a mate that carries others and whose top
+// its base fits on (a take-away box on a storage box).
+std::vector<Preset> presetsFor(const ItemBody& item, const OrientedBox& mate, bool mateCarries = false);
 Genome presetGenome(Preset preset, const ItemBody& item, const OrientedBox& mate, int side);
 
 // How far an item in `rotation` leans past its die face's rest on a level (radians; 0 when it

@@ -172,11 +172,18 @@ constexpr double kFanDegrees = 20.0;  // the turn of a fan's next sheet
 
 }  // namespace
 
-std::vector<Preset> presetsFor(const ItemBody& item, const OrientedBox& mate) {
+std::vector<Preset> presetsFor(const ItemBody& item, const OrientedBox& mate, bool mateCarries) {
   const std::array<double, 3> d = sortedComponents(item.halfExtents);
   // Pens and pencils side by side: Bullet rolled 2 of 10 in the shared room (test_real_room.py).
   if (d[2] >= kSlender * d[1]) return {};
-  if (d[0] >= kFlat * d[1]) return {Preset::Row, Preset::Grid};
+  if (d[0] >= kFlat * d[1]) {
+    // A stack turned as the mate is, on the mate's face: its base there within the mate's top.
+    const int axis = mate.verticalAxis();
+    const double a = item.halfExtents[(axis + 1) % 3], b = item.halfExtents[(axis + 2) % 3];
+    const bool fits = a <= mate.halfExtents[(axis + 1) % 3] && b <= mate.halfExtents[(axis + 2) % 3];
+    if (mateCarries && fits) return {Preset::Row, Preset::Grid, Preset::Stack};
+    return {Preset::Row, Preset::Grid};
+  }
   // Books standing free in a row: Bullet knocked over a row of six in the shared room at 400 items.
   const double up = mate.halfExtents[mate.verticalAxis()];
   const bool lying = up <= std::min({mate.halfExtents.x, mate.halfExtents.y, mate.halfExtents.z});

@@ -85,6 +85,21 @@ TEST(Batches, ABatchOfCarriersFromTheRootIsOfOneKind) {
   for (const Draw& x : drawItems({{atlas}, {1.0}}, f.lib, 50, r, kAll)) EXPECT_EQ(x.item, atlas);
 }
 
+// A batch of a kind that piles (boxes, which carry) goes on as the same item half the time, else
+// as any of its kind: of the books (3 items) after a book, 1/2 + 1/6 are that book, against a
+// third for a pick from the kind alone. One batch here, of books or pens, from the root.
+TEST(Batches, ABatchOfCarriersGoesOnAsTheSameItemHalfTheTime) {
+  Fixture f(1.0);
+  for (const std::uint64_t seed : {9, 10}) {
+    Random r(seed);
+    const auto d = drawItems({{Library::kRoot}, {1.0}}, f.lib, 6000, r, kAll);
+    int same = 0;
+    for (std::size_t i = 1; i < d.size(); ++i) same += d[i].item == d[i - 1].item;
+    const double items = static_cast<double>(f.lib.children(f.classOf(d[0].item)).size());
+    EXPECT_NEAR(static_cast<double>(same) / (d.size() - 1), 0.5 + 0.5 / items, 0.03) << "seed " << seed;
+  }
+}
+
 // Sheets: a pad that carries others and a sticky note that carries nothing, beside glasses that
 // carry nothing. A batch of sheets stays of sheets after the sticky note too, since its kind piles
 // (before, the draw after a sticky note came from the root: a glass as often as a sheet), and

@@ -677,6 +677,14 @@ TEST(Presets, GoOnFromAMateAsARowAStackAGridOrAFan) {
   EXPECT_EQ(presetsFor(mug, {{0, 0, 0.8}, Quat{}, mug.halfExtents}), (std::vector<Preset>{Preset::Row, Preset::Grid}));
   const ItemBody pen = boxItem({0.004, 0.004, 0.07});
   EXPECT_TRUE(presetsFor(pen, {{0, 0, 0.8}, Quat{}, pen.halfExtents}).empty());
+  // On a mate that carries and whose top holds its base, a box also takes a stack: a take-away
+  // box on a storage box; not on one too small for it, and not on one that carries nothing.
+  const ItemBody takeAway = boxItem({0.125, 0.125, 0.075});
+  const OrientedBox storage{{0, 0, 0.85}, Quat{}, {0.127, 0.175, 0.095}};
+  EXPECT_EQ(presetsFor(takeAway, storage, true), (std::vector<Preset>{Preset::Row, Preset::Grid, Preset::Stack}));
+  EXPECT_EQ(presetsFor(takeAway, storage), (std::vector<Preset>{Preset::Row, Preset::Grid}));
+  EXPECT_EQ(presetsFor(takeAway, {{0, 0, 0.8}, Quat{}, {0.1, 0.175, 0.05}}, true),
+            (std::vector<Preset>{Preset::Row, Preset::Grid}));
 }
 
 TEST(PlacementJob, CupsAreNeverPlacedOnCups) {
