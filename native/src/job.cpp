@@ -586,7 +586,16 @@ class PlacementPass {
         item = library_.pickItem(cls, picks, fits);
         continue;
       }
-      const int id = world_.commit(outcome.spawn, outcome.settled);
+      // Piles are of one kind: an item on another kind carries nothing, so that a pad on a
+      // storage box takes no sticky note or glass.
+      Body spawn = outcome.spawn;
+      const int under =
+          placer_.itemUnder({outcome.settled.pose.position, outcome.settled.pose.rotation, spawn.box.halfExtents});
+      if (const auto u = placedItems_.find(under);
+          u != placedItems_.end() && library_.parent(u->second) != library_.parent(item))
+        spawn.carries.fill(false);
+      const int id = world_.commit(spawn, outcome.settled);
+      placedItems_[id] = item;
       maps_.commit(world_, id, outcome.spawn.hull);
       batchMembers_[{r, batchNo}].push_back(id);
       batchLast_[{r, batchNo}] = {item, job.draw.classNode};
@@ -628,6 +637,7 @@ class PlacementPass {
   std::vector<int> worldIds_;                                             // per placed record
   std::size_t current_ = 0;                                               // the item being placed
   std::map<std::pair<std::size_t, int>, std::vector<int>> batchMembers_;  // (region, batch) -> world ids
+  std::map<int, int> placedItems_;  // world id -> library item, of the items placed here
   // (region, batch) -> the library item placed last and the composition class of its draw
   std::map<std::pair<std::size_t, int>, std::pair<int, int>> batchLast_;
   std::vector<int> nextBatch_;  // per region, the number of the next batch of its own
