@@ -139,7 +139,7 @@ class Placer {
   // when the item cannot fit under what is above the region.
   std::optional<Landing> land(const ItemBody& item, const RegionSite& site, const Genome& genome);
   // Whether a landing stands: its centre over the region and inside its support, and more than
-  // 70% of its footprint held (a third, on clutter). Only those are settled.
+  // 70% of its footprint held (half, on clutter). Only those are settled.
   static bool stands(const Landing& landing, const RegionSite& site);
   // Whether the pile under `box` still stands with it: at each item down the pile below the one it
   // rests on, the centre of mass of what the pile holds above that item lies kClutterMargin inside

@@ -334,15 +334,17 @@ bool Placer::stands(const Landing& landing, const RegionSite& site) {
   // enough of the footprint. On furniture, more than 70%: what is not held hangs over the
   // region's edge or a step down. On the shop at 1,000 asked (seed 1), of 375 settles of such
   // landings held under 70%, 14 were acceptable, and most slid or rocked to the step limit or
-  // fell. On clutter, more than a third, as before everywhere: a book on a smaller book is held
-  // only where they meet. Of 211 settles there held from a third to 60%, 9 were acceptable, but
-  // half lost piles: on the shared room at 150 (seeds 1-12, measured with f3e3f12, as 5320b47 has it)
-  // on items fell from 221 to 177 and own kind from 69 to 56, and Bullet moved 9 against 5; at
-  // 64% figure 8's piles spread (Job.Figure8DeskClutterFormsLoosePilesOnTheDesk: 0.56). Half
-  // everywhere, once tried, let Bullet move 2 of 144 on the whole library (test_real_room.py).
+  // fell. On clutter, more than half: a book on a smaller book is held only where they meet. Of
+  // 211 settles there held from a third to 60%, 9 were acceptable, but 60% lost piles: on the
+  // shared room at 150 (seeds 1-12, measured with f3e3f12, whose fix 5320b47 restored) on items fell from 221
+  // to 177 and own kind from 69 to 56, and Bullet moved 9 against 5; at 64% figure 8's piles
+  // spread (Job.Figure8DeskClutterFormsLoosePilesOnTheDesk: 0.56). A third, once batches of a kind
+  // put their carriers first, let a clipboard and a storage box rest on product boxes that held
+  // 38% and 54% of their bases, every vertex of theirs over 2 mm clear of it (floating), and
+  // Bullet moved 14 of 1,767 against 9 with half (seeds 1-12 again).
   const std::size_t samples = kFootprintSamples * kFootprintSamples, held = landing.supported.size();
   return site.shape.contains(c.x, c.y) && centreSupported(landing.supported) &&
-         (landing.onClutter ? 3 * held > samples : 10 * held > 7 * samples);
+         (landing.onClutter ? 2 * held > samples : 10 * held > 7 * samples);
 }
 
 int Placer::itemUnder(const OrientedBox& box) const {

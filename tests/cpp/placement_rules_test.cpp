@@ -337,14 +337,21 @@ TEST_F(PlacementRules, OnlyALandingHoldingEnoughOfItsFootprintStands) {
   EXPECT_FALSE(overItemBelow->onClutter);
   EXPECT_FALSE(Placer::stands(*overItemBelow, site));
   world->remove(below);
-  // On clutter, a third is enough: a book on a smaller book. On a block of 69% of it, its middle
-  // 9 samples are held: it stands.
-  const int under = freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.1, 0.1, 0.02}));
+  // On clutter, half is enough: a book on a smaller book. On a block of 69% of it, its middle 9
+  // samples are held, not enough; on a block as long as it and as wide, 15.
+  int under = freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.1, 0.1, 0.02}));
   const auto onBlock = land(boxItem(board), {0.6, 0.3, 0, 0});
   ASSERT_TRUE(onBlock.has_value());
   EXPECT_TRUE(onBlock->onClutter);
   EXPECT_EQ(onBlock->supported.size(), 9u);
-  EXPECT_TRUE(Placer::stands(*onBlock, site));
+  EXPECT_FALSE(Placer::stands(*onBlock, site));
+  world->remove(under);
+  under = freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.1, 0.13, 0.02}));
+  const auto onLongBlock = land(boxItem(board), {0.6, 0.3, 0, 0});
+  ASSERT_TRUE(onLongBlock.has_value());
+  EXPECT_TRUE(onLongBlock->onClutter);
+  EXPECT_EQ(onLongBlock->supported.size(), 15u);
+  EXPECT_TRUE(Placer::stands(*onLongBlock, site));
   world->remove(under);
   // On a block under 6% of it, only the footprint's middle samples are held: it does not stand.
   freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.03, 0.03, 0.02}));
