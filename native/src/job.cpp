@@ -587,12 +587,13 @@ class PlacementPass {
         continue;
       }
       // Piles are of one kind: an item on another kind carries nothing, so that a pad on a
-      // storage box takes no sticky note or glass.
+      // storage box takes no sticky note or glass. A kind holds its subkinds: in a class of
+      // stationery, a book on its pads still carries.
       Body spawn = outcome.spawn;
       const int under =
           placer_.itemUnder({outcome.settled.pose.position, outcome.settled.pose.rotation, spawn.box.halfExtents});
       if (const auto u = placedItems_.find(under);
-          u != placedItems_.end() && library_.parent(u->second) != library_.parent(item))
+          u != placedItems_.end() && !isOf(item, library_.parent(u->second)) && !isOf(u->second, library_.parent(item)))
         spawn.carries.fill(false);
       const int id = world_.commit(spawn, outcome.settled);
       placedItems_[id] = item;

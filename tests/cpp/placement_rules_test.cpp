@@ -716,39 +716,46 @@ TEST(PlacementJob, BooksPileOnBooks) {
 
 // Piles are of one kind: books and pads alike (flat closed boxes), in classes of their own, pile
 // on the small table as it fills, but one whose centre rests on the other kind carries nothing:
-// no item's centre rests on it.
+// no item's centre rests on it. A kind holds its subkinds: with the books a class within the
+// pads' class (as stationery holds its books), such piles do carry.
 TEST(PlacementJob, AnItemOnAnotherKindCarriesNothing) {
-  Library lib;
   const ItemMesh book = test::closedBox({0.12, 0.16, 0.025});
-  for (const char* kind : {"books", "pads"})
-    lib.addItem(lib.addClass(Library::kRoot, kind), "one", test::shapeOf(book), {}, book);
-  int foreign = 0, onForeign = 0;
-  for (const std::uint64_t seed : {5, 6, 7, 8}) {
-    const JobResult r = placeClutter(smallTable(), lib, TagSet{}, smallJob(14, seed));
-    const std::vector<OrientedBox> boxes = boxesOf(lib, r);
-    // The item whose top holds the centre of item `up`, within 5 mm; -1 for the table.
-    const auto under = [&](std::size_t up) {
-      for (std::size_t low = 0; low < boxes.size(); ++low) {
-        const Vec3 local = boxes[low].rotation.conjugate().rotate(boxes[up].centre - boxes[low].centre);
-        const int v = boxes[low].verticalAxis();
-        const bool over = std::fabs(local[(v + 1) % 3]) < boxes[low].halfExtents[(v + 1) % 3] &&
-                          std::fabs(local[(v + 2) % 3]) < boxes[low].halfExtents[(v + 2) % 3];
-        if (low != up && over && std::fabs(bottomOf(boxes[up]) - topOf(boxes[low])) < 0.005)
-          return static_cast<int>(low);
+  const auto onForeign = [&](bool nested) {
+    Library lib;
+    const int pads = lib.addClass(Library::kRoot, "pads");
+    lib.addItem(pads, "one", test::shapeOf(book), {}, book);
+    lib.addItem(lib.addClass(nested ? pads : Library::kRoot, "books"), "one", test::shapeOf(book), {}, book);
+    int foreign = 0, on = 0;
+    for (const std::uint64_t seed : {5, 6, 7, 8}) {
+      const JobResult r = placeClutter(smallTable(), lib, TagSet{}, smallJob(14, seed));
+      const std::vector<OrientedBox> boxes = boxesOf(lib, r);
+      // The item whose top holds the centre of item `up`, within 5 mm; -1 for the table.
+      const auto under = [&](std::size_t up) {
+        for (std::size_t low = 0; low < boxes.size(); ++low) {
+          const Vec3 local = boxes[low].rotation.conjugate().rotate(boxes[up].centre - boxes[low].centre);
+          const int v = boxes[low].verticalAxis();
+          const bool over = std::fabs(local[(v + 1) % 3]) < boxes[low].halfExtents[(v + 1) % 3] &&
+                            std::fabs(local[(v + 2) % 3]) < boxes[low].halfExtents[(v + 2) % 3];
+          if (low != up && over && std::fabs(bottomOf(boxes[up]) - topOf(boxes[low])) < 0.005)
+            return static_cast<int>(low);
+        }
+        return -1;
+      };
+      std::vector<int> below(boxes.size());
+      for (std::size_t k = 0; k < boxes.size(); ++k) below[k] = under(k);
+      for (std::size_t b = 0; b < boxes.size(); ++b) {
+        if (below[b] < 0 ||
+            lib.parent(r.placed[b].item) == lib.parent(r.placed[static_cast<std::size_t>(below[b])].item))
+          continue;
+        ++foreign;
+        on += static_cast<int>(std::count(below.begin(), below.end(), static_cast<int>(b)));
       }
-      return -1;
-    };
-    std::vector<int> below(boxes.size());
-    for (std::size_t k = 0; k < boxes.size(); ++k) below[k] = under(k);
-    for (std::size_t b = 0; b < boxes.size(); ++b) {
-      if (below[b] < 0 || lib.parent(r.placed[b].item) == lib.parent(r.placed[static_cast<std::size_t>(below[b])].item))
-        continue;
-      ++foreign;
-      onForeign += static_cast<int>(std::count(below.begin(), below.end(), static_cast<int>(b)));
     }
-  }
-  EXPECT_GT(foreign, 0) << "the kinds must pile on each other for the check to say anything";
-  EXPECT_EQ(onForeign, 0);
+    EXPECT_GT(foreign, 0) << "the kinds must pile on each other for the check to say anything";
+    return on;
+  };
+  EXPECT_EQ(onForeign(false), 0);
+  EXPECT_GT(onForeign(true), 0);
 }
 
 TEST(PlacementJob, ACarriesOverrideLetsCupsCarry) {
