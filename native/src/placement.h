@@ -143,8 +143,8 @@ class Placer {
   static bool stands(const Landing& landing, const RegionSite& site);
   // Whether the pile under `box` still stands with it: at each item down the pile below the one it
   // rests on, the centre of mass of what the pile holds above that item lies kClutterMargin inside
-  // its level footprint; and no item down the pile bridges others, with none right under its
-  // centre.
+  // its level footprint; the pile under `box` is no taller than its narrowest item is wide; and no
+  // item down the pile bridges others, with none right under its centre.
   bool pileHolds(const OrientedBox& box) const;
   // Whether a landing is settled: it stands, and on clutter the pile under it holds.
   bool standsOnWhatHoldsIt(const Landing& landing, const RegionSite& site) const {

@@ -361,22 +361,29 @@ bool Placer::pileHolds(const OrientedBox& box) const {
   // A settle wakes only a pile's top (participants), so a pile leaning a little more at each item
   // rested at every settle: on figure 8's desk (seed 11) one grew to 11 items, 33 cm, and the
   // final settle brought 6 of them down.
+  // The pile under an item is no taller than its narrowest item is wide, as a carrier is
+  // (measureShape): in the judge's Bullet each level rises by twice the margin and the top
+  // jitters, and a neat pile of five of the shared book (17 cm on 13.5 cm) moved its top 10.5 mm.
   constexpr int kDeepest = 64;  // items: a bound on the walk, far past any pile's height
   Vec3 weighted = box.centre * box.volume();
   double mass = box.volume();
   OrientedBox on = box;
+  const double base = box.centre.z - verticalHalfExtent(box);
+  double narrowest = INFINITY;
   for (int depth = 0; depth < kDeepest; ++depth) {
     const int under = itemUnder(on);
     if (under < 0) {
+      const double bottom = on.centre.z - verticalHalfExtent(on);
       // Nothing right under a placed item's centre, but clutter under its base: it bridges others
       // (a pad across two books), and this walk cannot weigh what they hold. Room at 150, seed 9:
       // a pen tidy on such a pad's overhang tipped it, and the final settle brought down five.
       // Below its own top, or a sheet thinner than the tolerance would find itself.
-      const double bottom = on.centre.z - verticalHalfExtent(on);
       const double below = std::min(bottom + kSupportTolerance, on.centre.z + verticalHalfExtent(on) - 1e-5);
-      return depth == 0 || world_.highestItemUnder(on, below) < bottom - kBaseGap;
+      if (depth > 0 && world_.highestItemUnder(on, below) >= bottom - kBaseGap) return false;
+      return base - bottom <= 2 * narrowest;  // on furniture
     }
     const OrientedBox& u = world_.itemBox(under);
+    narrowest = std::min(narrowest, narrowestHalfWidth(u));
     if (depth > 0) {  // on the item right under it the rules of a settle judge the margin
       const Vec3 local = u.rotation.conjugate().rotate(weighted * (1 / mass) - u.centre);
       const int vertical = u.verticalAxis();

@@ -207,6 +207,24 @@ TEST_F(PlacementRules, NothingGoesOnAnItemThatBridgesOthers) {
   EXPECT_TRUE(onSheet->evaluation.acceptable) << onSheet->evaluation.problem;
 }
 
+// A pile no taller than its narrowest item is wide takes a book: on one box 10 cm wide and 6 cm
+// high it is taken, on two (12 cm) not. Beside the pile, on the desk, it is taken.
+TEST_F(PlacementRules, APileTallerThanItIsWideTakesNoMore) {
+  const Vec3 box{0.05, 0.05, 0.03}, book{0.04, 0.03, 0.01};
+  freeze(*world, boxBody({0.5, 0.3, 0.75 + box.z}, box));
+  const auto onOne = predict(boxItem(book), {0.5, 0.3, 0, 0});
+  ASSERT_TRUE(onOne && onOne->spawn.box.centre.z > 0.75 + 2 * box.z);
+  EXPECT_TRUE(onOne->evaluation.acceptable) << onOne->evaluation.problem;
+  freeze(*world, boxBody({0.5, 0.3, 0.75 + 3 * box.z + 0.001}, box));
+  const auto onTwo = predict(boxItem(book), {0.5, 0.3, 0, 0});
+  ASSERT_TRUE(onTwo.has_value());
+  ASSERT_GT(onTwo->spawn.box.centre.z, 0.75 + 4 * box.z);
+  EXPECT_FALSE(onTwo->evaluation.acceptable);
+  const auto beside = predict(boxItem(book), {0.8, 0.3, 0, 0});
+  ASSERT_TRUE(beside.has_value());
+  EXPECT_TRUE(beside->evaluation.acceptable) << beside->evaluation.problem;
+}
+
 TEST_F(PlacementRules, ABookHalfOnAPileAndTiltedToTheDeskIsRefused) {
   freeze(*world, boxBody({0.5, 0.3, 0.754}, {0.1, 0.1, 0.004}));  // a carrier 8 mm thick
   const Vec3 book{0.1, 0.1, 0.01};
