@@ -243,7 +243,7 @@ void initialiseAnywhere(GARealGenome& g, Search& s) {
 
 // Of the initial genomes at neatness 1, the share that start from a preset pattern (presetGenome),
 // where the batch has mates placed; the presets go on from its latest kPresetMates.
-constexpr double kPresetShare = 0.5;
+constexpr double kPresetShare = 1.0;
 constexpr std::size_t kPresetMates = 3;
 
 // Initial genomes: anywhere, or a preset pattern from one of the batch's latest mates. A batch's

@@ -103,13 +103,13 @@ def test_new_items_rest_on_and_never_cut_into_fixed_items():
     first = run(lib, count=10, seed=1)
     fixed = [{"item_path": p.item_path, "matrix": p.matrix} for p in first.placed]
     boxes = [(np.asarray(p.position), quat_matrix(np.asarray(p.rotation)), BOOK_SIZE / 2) for p in first.placed]
-    second = run(lib, count=10, seed=2, fixed=fixed)
+    # The same call as the first: without the fixed items it would put every book where they are.
+    second = run(lib, count=10, seed=1, fixed=fixed)
     assert second.placed
     for p in second.placed:
         mine = (np.asarray(p.position), quat_matrix(np.asarray(p.rotation)), BOOK_SIZE / 2)
         assert max(penetration(mine, b) for b in boxes) <= TOL, p.item_path
-    # Without them the same call puts some books where the fixed ones are.
-    alone = run(lib, count=10, seed=2)
+    alone = run(lib, count=10, seed=1)
     worst = max(penetration((np.asarray(p.position), quat_matrix(np.asarray(p.rotation)), BOOK_SIZE / 2), b)
                 for p in alone.placed for b in boxes)
     assert worst > TOL
