@@ -114,8 +114,16 @@ using detail::poseOf;
 using detail::setGeomPose;
 
 constexpr int kItemContacts = 4;
-constexpr int kProgressEvery = 8;    // steps between progress reports of a final settle, which steps every item
-constexpr int kLostEvery = 8;        // steps between asking a settle's `lost` test: it may cost a polygon test
+constexpr int kProgressEvery = 8;  // steps between progress reports of a final settle, which steps every item
+constexpr int kLostEvery = 8;      // steps between asking a settle's `lost` test: it may cost a polygon test
+// Steps between asking a settle's `refused` test (each ask collides once more), the asks in a row
+// that must say refused, and from what share of the step limit on. On the shop at 1,000 asked
+// (seed 1), of the settles refused so from 60% of the limit, 4 in 885 came to rest acceptably when
+// left to run, and they took 15% of the settles' steps. From half the limit, 14 in 964 and 22%,
+// and the searches an item rose on seed 2 (1.75 to 1.83; from 60%, 1.74).
+constexpr int kRefusedEvery = 16;
+constexpr int kRefusedInARow = 2;
+constexpr int kRefusedFromPercent = 60;
 constexpr double kLevelCos = 0.999;  // a furniture triangle whose normal is this near up is level
 
 // The world: the furniture's trimeshes, the placed items (the base) and what one settle steps.
@@ -279,7 +287,8 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
   // zero while it goes nowhere, and a speed test then never sees it rest.
   std::pair<int, bool> run(const std::vector<dBodyID>& bodies, int maxSteps, double giveUpBelow = -INFINITY,
                            const Context* context = nullptr, const PhysicsWorld::LostTest& lost = {},
-                           bool* wasLost = nullptr, Context* progress = nullptr) {
+                           bool* wasLost = nullptr, Context* progress = nullptr,
+                           const std::function<bool()>& refused = {}) {
     // QuickStep shuffles constraints with ODE's global generator: reseed it, so that a settle
     // depends on its inputs alone, and hold it for the whole settle, so that one running at the
     // same time in another world (another call, another thread) cannot draw from it meanwhile.
@@ -289,7 +298,7 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
     const double window = settings.restSteps * settings.timeStep;
     const double drift = settings.restLinear * window, turn = settings.restAngular * window;
     std::vector<Pose> anchors(bodies.size());
-    int calm = 0, step = 0;
+    int calm = 0, step = 0, refusals = 0;
     for (; step < maxSteps; ++step) {
       checkCancelled(context);  // a step on a fine trimesh can take tens of milliseconds
       if (progress && step % kProgressEvery == 0) progress->setProgress(static_cast<double>(step) / maxSteps);
@@ -308,6 +317,12 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
           if (wasLost) *wasLost = true;
           return {step + 1, false};
         }
+      }
+      // Asked from just under one ask before kRefusedFromPercent of the limit.
+      if (refused && (step + 1) % kRefusedEvery == 0 &&
+          100 * (step + 1 + kRefusedEvery) > kRefusedFromPercent * maxSteps) {
+        refusals = refused() ? refusals + 1 : 0;
+        if (refusals >= kRefusedInARow && 100 * (step + 1) >= kRefusedFromPercent * maxSteps) return {step + 1, false};
       }
       bool still = calm > 0;
       for (std::size_t k = 0; still && k < bodies.size(); ++k) {
@@ -415,7 +430,8 @@ void PhysicsWorld::Impl::readFinalContacts(dBodyID body, const Item& candidate, 
   result.onNonCarrier = supportOnNonCarrier;
 }
 
-SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const Context* cancel, const LostTest& lost) {
+SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const Context* cancel, const LostTest& lost,
+                                  const RefusedTest& refused) {
   Impl& w = *impl_;
   const OdeCall call(w.ode);
   initPhysicsForThread();
@@ -435,11 +451,19 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const C
     if (!std::binary_search(woken.begin(), woken.end(), id)) lent.push_back(w.lend(id, w.contextSpace));
 
   SettleResult result;
+  std::function<bool()> refusedNow;
+  if (refused)
+    refusedNow = [&] {
+      SettleResult now;
+      w.readFinalContacts(bodies[0], candidate, now);
+      now.penetration = w.deepest;
+      return refused(now);
+    };
   std::pair<int, bool> ran;
   try {
     ran =
         w.run(bodies, bodies.size() > 1 ? std::min(w.settings.maxSteps, w.settings.crowdedSteps) : w.settings.maxSteps,
-              giveUpBelow, cancel, lost, &result.lost);
+              giveUpBelow, cancel, lost, &result.lost, nullptr, refusedNow);
   } catch (const Cancelled&) {
     dJointGroupEmpty(w.contacts);
     Impl::release(lent, own, bodies);  // the snapshot itself was never touched

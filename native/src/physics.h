@@ -27,10 +27,14 @@ class PhysicsWorld {
   // Settles a candidate from `spawn` with the placed items near it; the world is left exactly as
   // it was, so every candidate starts from the same snapshot. A candidate whose centre falls
   // below `giveUpBelow`, or for which `lost` (asked every few steps of its centre) says it is
-  // lost, is stopped there, not at rest. Polls `context` and throws Cancelled.
+  // lost, is stopped there, not at rest. Past 60% of its step limit, a candidate not yet at rest
+  // is also stopped when `refused` says, of the state it is in (its pose, support and penetration,
+  // as a settle's result gives them), at two of its asks in a row, that it would be refused
+  // there. Polls `context` and throws Cancelled.
   using LostTest = std::function<bool(const Vec3& centre)>;
+  using RefusedTest = std::function<bool(const SettleResult& now)>;
   SettleResult settle(const Body& spawn, double giveUpBelow = -INFINITY, const Context* context = nullptr,
-                      const LostTest& lost = {});
+                      const LostTest& lost = {}, const RefusedTest& refused = {});
   // Commits a settled candidate: the item is frozen at its settled pose, and the items it woke
   // take their settled poses. Returns the new item's id.
   int commit(const Body& spawn, const SettleResult& settled);

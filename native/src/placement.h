@@ -191,6 +191,10 @@ class Placer {
   double ceiling(const RegionSite& site, double halfHeight) const;
   // The share of the item's base, in `pose`, that has something right under it.
   double baseSupport(const ItemBody& item, const Pose& pose);
+  // The first of the settle's refusals that the item's pose, support and penetration alone give
+  // (it cuts in, hangs over the region's edge, or is not stably held); nullptr for none.
+  const char* refusedAsItLies(const ItemBody& item, const RegionSite& site, const SettleResult& settled,
+                              const OrientedBox& box) const;
   // Whether a settled item is held: see kMinTipDegrees.
   bool stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) const;
   // For a slender item, whether nudged about its long axis it settles back (see kSlender).

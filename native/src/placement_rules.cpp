@@ -500,6 +500,14 @@ double leanPastRest(const ItemBody& item, const Quat& rotation) {
   return std::max(0.0, std::acos(std::clamp(along, -1.0, 1.0)) - item.rests[static_cast<std::size_t>(face)].tilt);
 }
 
+const char* Placer::refusedAsItLies(const ItemBody& item, const RegionSite& site, const SettleResult& settled,
+                                    const OrientedBox& box) const {
+  if (settled.penetration > settings_.maxPenetration) return "cuts into something";
+  if (patterns::containment(box, site.shape) < settings_.minContainment) return "hangs over its region's edge";
+  if (!stablyHeld(item, settled, box)) return "balances on an edge or a line";
+  return nullptr;
+}
+
 bool Placer::stablyHeld(const ItemBody& item, const SettleResult& settled, const OrientedBox& box) const {
   const double margin = leastMargin(box, settings_.minSupportMargin);
   // A long round item on its side rests along its line of support, and rolls nowhere on a level
@@ -597,7 +605,12 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
   const auto offRegion = [&site](const Vec3& c) {
     return !site.shape.contains(c.x, c.y) && site.shape.nearestEdge(c.x, c.y, nullptr) > kOffRegion;
   };
-  settled = world_.settle(body, fallen, context_, offRegion);
+  // A settle still under way that lies as it would be refused at rest rocks on an edge, hangs over
+  // the region's edge or cuts in, and is stopped (see PhysicsWorld::settle).
+  const auto refused = [&](const SettleResult& now) {
+    return refusedAsItLies(item, site, now, {now.pose.position, now.pose.rotation, item.halfExtents}) != nullptr;
+  };
+  settled = world_.settle(body, fallen, context_, offRegion, refused);
   OrientedBox box{settled.pose.position, settled.pose.rotation, item.halfExtents};
   Evaluation e;
   e.scores = scoreWhere(item, site, batch, box, settled.moved);
@@ -608,12 +621,8 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "fell off its region";
   else if (!settled.rested)
     e.problem = "did not come to rest";
-  else if (settled.penetration > settings_.maxPenetration)
-    e.problem = "cuts into something";
-  else if (e.scores.containment < settings_.minContainment)
-    e.problem = "hangs over its region's edge";
-  else if (!stablyHeld(item, settled, box))
-    e.problem = "balances on an edge or a line";
+  else if (const char* problem = refusedAsItLies(item, site, settled, box))
+    e.problem = problem;
   else if (settled.onNonCarrier)
     e.problem = "rests on an item that carries nothing";
   else if (!settled.onClutter && rocksOnMeshEdge(item, settled.pose, box))

@@ -190,6 +190,40 @@ TEST(Physics, SettleStopsWhenTheLostTestSaysSo) {
   EXPECT_EQ(kept.pose.position.x, fell.pose.position.x);
 }
 
+TEST(Physics, SettleStopsPast60PercentOfItsLimitWhenRefusedTwiceInARow) {
+  // Dropped half over a book, the box tips and pushes it to the crowded limit (80 here): refused
+  // at every ask (one each 16 steps), it is stopped at the second ask past 48 steps, unrested.
+  PhysicsSettings settings;
+  settings.crowdedSteps = 80;
+  PhysicsWorld world(test::deskScene(), settings);
+  freeze(world, flatBox({0.6, 0.3, 0.765}, {0.075, 0.11, 0.015}));
+  const Body tipping = flatBox({0.68, 0.3, 0.80}, {0.075, 0.11, 0.015});
+  const SettleResult left = world.settle(tipping);
+  ASSERT_EQ(left.woken.size(), 1u);
+  ASSERT_EQ(left.steps, 80);
+  int asked = 0;
+  std::vector<double> margins;
+  const SettleResult stopped = world.settle(tipping, -INFINITY, nullptr, {}, [&](const SettleResult& now) {
+    ++asked;
+    margins.push_back(now.supportMargin);
+    return true;
+  });
+  EXPECT_EQ(stopped.steps, 64);
+  EXPECT_FALSE(stopped.rested);
+  EXPECT_EQ(asked, 2) << "asked at steps 48 and 64, not before";
+  EXPECT_GT(margins.back(), 0) << "asked of the state the settle is in, with its support";
+  // Refused at one ask in two, it is never refused twice in a row, and runs as without the test.
+  bool say = false;
+  const SettleResult alternating = world.settle(tipping, -INFINITY, nullptr, {}, [&](const SettleResult&) {
+    say = !say;
+    return say;
+  });
+  EXPECT_EQ(alternating.steps, left.steps);
+  EXPECT_EQ(alternating.rested, left.rested);
+  EXPECT_EQ(alternating.pose.position.x, left.pose.position.x) << "asking does not change the settle";
+  EXPECT_EQ(alternating.pose.rotation.w, left.pose.rotation.w);
+}
+
 TEST(Physics, CancelledFinalSettleLeavesTheItemsWhereTheyWere) {
   PhysicsWorld world(test::deskScene(), PhysicsSettings{});
   const int hanging = freeze(world, flatBox({1.24, 0.3, 0.765}, {0.075, 0.11, 0.015}));  // mostly off the edge

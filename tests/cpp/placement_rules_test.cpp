@@ -506,6 +506,26 @@ TEST_F(PlacementRules, ACandidateSlidingOffTheRegionIsStoppedAsFallen) {
   EXPECT_LT(settled.steps, PhysicsSettings{}.maxSteps);
 }
 
+TEST_F(PlacementRules, ASettleThatStillTipsPast60PercentOfItsLimitIsStopped) {
+  // Dropped half over a book, a book tips and pushes it to the crowded limit (80 here): it is
+  // still not stably held at the asks at 48 and 64 steps, so its settle stops there, refused as
+  // not at rest.
+  PhysicsSettings physics;
+  physics.crowdedSteps = 80;
+  world = std::make_unique<PhysicsWorld>(scene, physics);
+  const Vec3 book{0.075, 0.11, 0.015};
+  freeze(*world, boxBody({0.6, 0.3, 0.765}, book));
+  const Body tipping = boxBody({0.68, 0.3, 0.80}, book);
+  ASSERT_EQ(world->settle(tipping).steps, 80);
+  PlacementSettings settings;
+  settings.threads = 1;
+  Placer placer(*world, *analysis.rays, settings);
+  SettleResult settled;
+  const Evaluation e = placer.settleAndScore(boxItem(book), site, BatchState{}, tipping, settled);
+  EXPECT_EQ(e.problem, "did not come to rest");
+  EXPECT_EQ(settled.steps, 64);
+}
+
 TEST_F(PlacementRules, AnItemGivesTheRegionUpAfterTheFailedSettlesAsked) {
   PlacementSettings settings;
   settings.threads = 1;
