@@ -110,23 +110,22 @@ void checkFinite(const std::vector<Vec3>& points) {
 // points are close enough to the hull to skip, which always leaves the exact hull of a subset.
 class HullBuilder {
  public:
-  explicit HullBuilder(const std::vector<Vec3>& input) {
-    Bounds b;
-    for (const Vec3& p : input) b.extend(p);
-    const Vec3 e = b.max - b.min;
+  HullBuilder() = default;
+  explicit HullBuilder(const std::vector<Vec3>& input) : HullBuilder(input, boundsOf(input)) {}
+  // Snapped to a grid over `domain`, which must hold every point hulled (see GrowingHull).
+  HullBuilder(const std::vector<Vec3>& input, const Bounds& domain) {
+    const Vec3 e = domain.max - domain.min;
     const double widest = std::fmax(e.x, std::fmax(e.y, e.z));
     if (!(widest > 0)) return;
-    origin_ = b.min;
+    origin_ = domain.min;
     scale_ = kGridSteps / widest;
     grid_.reserve(input.size());
-    for (const Vec3& p : input)
-      grid_.push_back({std::llround((p.x - b.min.x) * scale_), std::llround((p.y - b.min.y) * scale_),
-                       std::llround((p.z - b.min.z) * scale_)});
-    eps_ = kRelativeEpsilon * b.diagonal() * scale_;
+    for (const Vec3& p : input) grid_.push_back(snap(p));
+    eps_ = kRelativeEpsilon * domain.diagonal() * scale_;
     // Farthest from the centre first: an endpoint of a segment is never nearer than the points
     // along it, so points that end up inside a hull edge or face mostly arrive once it is there
     // and are skipped, rather than becoming vertices that later lie flat.
-    const Vec3 c = b.centre();
+    const Vec3 c = boundsOf(input).centre();
     order_.resize(input.size());
     for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<int>(i);
     std::stable_sort(order_.begin(), order_.end(), [&](int i, int j) {
@@ -140,6 +139,26 @@ class HullBuilder {
     if (!startTetrahedron()) return false;
     for (int i : order_) addPoint(i);
     return true;
+  }
+
+  // Adds `more` to a built hull as the input's next points: volume() then wants them appended.
+  void addMore(const std::vector<Vec3>& more) {
+    for (const Vec3& p : more) {
+      grid_.push_back(snap(p));
+      addPoint(static_cast<int>(grid_.size() - 1));
+    }
+  }
+
+  // Drops the dead faces, so that a copy to grow from copies only the live ones.
+  void compact() {
+    std::vector<Face> live;
+    for (const Face& f : faces_)
+      if (f.alive) live.push_back(f);
+    faces_.clear();
+    aliveIds_.clear();
+    visibleMark_.clear();
+    edges_ = EdgeTable();
+    for (const Face& f : live) addFace(f.v[0], f.v[1], f.v[2]);
   }
 
   // How far p lies outside the hull (negative inside), in the input's units.
@@ -182,6 +201,15 @@ class HullBuilder {
   }
 
  private:
+  static Bounds boundsOf(const std::vector<Vec3>& input) {
+    Bounds b;
+    for (const Vec3& p : input) b.extend(p);
+    return b;
+  }
+  IPoint snap(const Vec3& p) const {
+    return {std::llround((p.x - origin_.x) * scale_), std::llround((p.y - origin_.y) * scale_),
+            std::llround((p.z - origin_.z) * scale_)};
+  }
   static const Vec3& at(const std::vector<Vec3>& v, int i) { return v[static_cast<std::size_t>(i)]; }
   const IPoint& g(int i) const { return grid_[static_cast<std::size_t>(i)]; }
   Vec3 asVec(int i) const {
@@ -396,6 +424,42 @@ double convexHullVolume(const std::vector<Vec3>& points) {
   checkFinite(points);
   HullBuilder builder(points);
   return builder.build() ? builder.volume(points) : 0.0;
+}
+
+struct GrowingHull::Impl {
+  std::vector<Vec3> points;
+  Bounds domain;
+  bool solid = false;
+  HullBuilder built;  // of `points`, when solid
+};
+
+GrowingHull::GrowingHull(const std::vector<Vec3>& points, const Bounds& domain) {
+  checkFinite(points);
+  auto h = std::make_shared<Impl>();
+  h->points = points;
+  h->domain = domain;
+  impl_ = h;
+  for (const Vec3& p : points)
+    if (!inside(p)) throw InvalidInput("a growing hull's point lies outside its domain");
+  h->built = HullBuilder(points, domain);
+  h->solid = h->built.build();
+  if (h->solid) h->built.compact();
+}
+
+bool GrowingHull::inside(const Vec3& p) const {
+  const Bounds& d = impl_->domain;
+  return p.x >= d.min.x && p.x <= d.max.x && p.y >= d.min.y && p.y <= d.max.y && p.z >= d.min.z && p.z <= d.max.z;
+}
+
+double GrowingHull::volumeWith(const std::vector<Vec3>& more) const {
+  std::vector<Vec3> all = impl_->points;
+  all.insert(all.end(), more.begin(), more.end());
+  if (!impl_->solid || !std::all_of(more.begin(), more.end(), [&](const Vec3& p) { return inside(p); }))
+    return convexHullVolume(all);
+  thread_local HullBuilder grown;  // assigned to, so that its vectors keep their capacity
+  grown = impl_->built;
+  grown.addMore(more);
+  return grown.volume(all);
 }
 
 ConvexHull convexHull(const std::vector<Vec3>& points) {

@@ -1,6 +1,7 @@
 #pragma once
 // Convex hulls of small point sets, for positional conformity and item collision shapes.
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "clutter/geometry.h"
@@ -9,6 +10,21 @@ namespace clutter {
 
 // Volume of the convex hull of `points` (0 for fewer than 4 or coplanar points).
 double convexHullVolume(const std::vector<Vec3>& points);
+
+// The volume of the hull of fixed points and a few more, from a hull of the fixed ones built
+// once: positional conformity hulls a batch's corners with each candidate's, a thousand times a
+// search. Points are snapped to a grid over `domain`; the fixed ones must lie in it (else
+// InvalidInput), and more points that do not are hulled with them anew. Copies share the hull.
+class GrowingHull {
+ public:
+  GrowingHull(const std::vector<Vec3>& points, const Bounds& domain);
+  double volumeWith(const std::vector<Vec3>& more) const;
+
+ private:
+  struct Impl;
+  bool inside(const Vec3& p) const;
+  std::shared_ptr<const Impl> impl_;
+};
 
 // The hull's vertices (a subset of `points`) and outward triangles indexing into that subset.
 struct ConvexHull {

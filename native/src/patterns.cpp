@@ -123,14 +123,26 @@ BatchHull batchHull(const std::vector<OrientedBox>& batch) {
     for (const Vec3& c : b.corners()) out.vertices.push_back(c);
   }
   if (convexHullVolume(out.vertices) > 0) out.vertices = convexHull(out.vertices).vertices;
+  if (out.vertices.empty()) return out;
+  // The candidates scored against a batch lie on its region, seldom more than a shelf's length
+  // away; one farther is hulled anew (GrowingHull).
+  constexpr double kReach = 2.0;
+  Bounds domain;
+  for (const Vec3& v : out.vertices) domain.extend(v);
+  const Vec3 e = domain.max - domain.min;
+  const double reach = kReach + std::fmax(e.x, std::fmax(e.y, e.z));
+  domain.min = domain.min - Vec3{reach, reach, reach};
+  domain.max = domain.max + Vec3{reach, reach, reach};
+  out.grown = std::make_shared<const GrowingHull>(out.vertices, domain);
   return out;
 }
 
 double positionalConformity(const OrientedBox& box, const BatchHull& batch) {
   if (batch.boxes == 0) return 1.0;
-  std::vector<Vec3> corners = batch.vertices;
-  for (const Vec3& c : box.corners()) corners.push_back(c);
-  const double hull = convexHullVolume(corners);
+  const std::array<Vec3, 8> own = box.corners();
+  std::vector<Vec3> corners(own.begin(), own.end());
+  if (!batch.grown) corners.insert(corners.begin(), batch.vertices.begin(), batch.vertices.end());
+  const double hull = batch.grown ? batch.grown->volumeWith(corners) : convexHullVolume(corners);
   if (!(hull > 0)) return 1.0;  // flat boxes all in one plane: nothing is spread out
   return clamp01((batch.volume + box.volume()) / hull);
 }

@@ -139,6 +139,49 @@ TEST(Hull, DegenerateSetsHaveNoVolume) {
   EXPECT_THROW(convexHull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}), InvalidInput);
 }
 
+TEST(Hull, GrowingHullGivesTheVolumeOfAFreshHull) {
+  // A batch's hull grown by a candidate's corners, many times from one build: each volume is
+  // that of hulling every point anew, and no call changes what the next one sees.
+  Random r(11);
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<Vec3> fixed;
+    for (int k = 0; k <= static_cast<int>(r.below(5)); ++k) {
+      const auto c = cubeCorners({r.uniform(0, 0.4), r.uniform(0, 0.4), r.uniform(0, 0.1)}, r.uniform(0.02, 0.2));
+      fixed.insert(fixed.end(), c.begin(), c.end());
+    }
+    fixed = convexHull(fixed).vertices;
+    const GrowingHull grown(fixed, {{-2, -2, -2}, {3, 3, 3}});
+    std::vector<std::vector<Vec3>> added;
+    std::vector<double> first;
+    for (int k = 0; k < 5; ++k) {
+      const auto more = cubeCorners({r.uniform(-0.2, 0.8), r.uniform(-0.2, 0.8), r.uniform(0, 0.3)}, 0.05);
+      std::vector<Vec3> all = fixed;
+      all.insert(all.end(), more.begin(), more.end());
+      const double fresh = convexHullVolume(all);
+      first.push_back(grown.volumeWith(more));
+      EXPECT_NEAR(first.back(), fresh, 1e-12 * fresh);
+      added.push_back(more);
+    }
+    for (std::size_t k = 0; k < added.size(); ++k) EXPECT_EQ(grown.volumeWith(added[k]), first[k]);
+  }
+}
+
+TEST(Hull, GrowingHullHullsAnewWhatItCannotGrow) {
+  const auto cube = cubeCorners();
+  const GrowingHull grown(cube, {{-1, -1, -1}, {2, 2, 2}});
+  // Out of its domain: the points are hulled anew, as convexHullVolume would.
+  const std::vector<Vec3> far{{5, 0.5, 0.5}};
+  std::vector<Vec3> all = cube;
+  all.push_back(far[0]);
+  EXPECT_EQ(grown.volumeWith(far), convexHullVolume(all));
+  EXPECT_NEAR(grown.volumeWith({{1.5, 0.5, 0.5}}), 1 + 1.0 / 6, 1e-12);
+  // Flat fixed points: a single box's corners on top make the volume.
+  const std::vector<Vec3> square{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  EXPECT_NEAR(GrowingHull(square, {{-1, -1, -1}, {2, 2, 2}}).volumeWith({{0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}}),
+              1.0, 1e-12);
+  EXPECT_THROW(GrowingHull(cube, {{0.5, 0, 0}, {2, 2, 2}}), InvalidInput);
+}
+
 TEST(Hull, DuplicatesAreHarmless) {
   std::vector<Vec3> c;
   for (int k = 0; k < 3; ++k)

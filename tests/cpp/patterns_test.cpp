@@ -112,6 +112,7 @@ TEST(PatternsPositional, BatchHullGivesTheSameScoreAsAllCorners) {
     const double expected = std::min(1.0, (volume + candidate.volume()) / convexHullVolume(corners));
     const patterns::BatchHull hull = patterns::batchHull(batch);
     EXPECT_LE(hull.vertices.size(), 8 * batch.size());
+    ASSERT_TRUE(hull.grown) << "the batch's hull is built once, for its candidates to grow";
     EXPECT_NEAR(patterns::positionalConformity(candidate, hull), expected, 1e-9);
   }
 }

@@ -3,6 +3,7 @@
 // weighted mean that makes a candidate's fitness. All are pure functions of their arguments.
 #include <array>
 #include <complex>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -10,6 +11,8 @@
 #include "clutter/region_shape.h"
 
 namespace clutter {
+
+class GrowingHull;  // hull.h
 
 struct PatternWeights {
   double containment = 1.0;
@@ -51,11 +54,12 @@ double containment(const OrientedBox& box, const RegionShape& region);
 double positionalConformity(const OrientedBox& box, const std::vector<OrientedBox>& batch);
 // What positional conformity needs of a batch, computed once for the many candidates of an item:
 // the summed volume, and the vertices of the boxes' joint hull (the hull of those and a box's
-// corners is the hull of all the corners).
+// corners is the hull of all the corners), and that hull, built once to add a box's corners to.
 struct BatchHull {
   std::vector<Vec3> vertices;
   double volume = 0;
   std::size_t boxes = 0;
+  std::shared_ptr<const GrowingHull> grown;  // none for an empty batch
 };
 BatchHull batchHull(const std::vector<OrientedBox>& batch);
 double positionalConformity(const OrientedBox& box, const BatchHull& batch);
