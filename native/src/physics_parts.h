@@ -80,6 +80,8 @@ std::vector<std::array<double, 2>> footprintHull(const OrientedBox& box);
 void poseItem(PlacedItem& item, const Pose& pose);
 // An item of `body` at `at`, its collider chosen by `shape` (and by how a round item lies).
 PlacedItem makeItem(const Body& body, const Pose& at, CollisionShape shape);
+// How many hull colliders makeItem has made on this thread: a hull among its latest few it reuses.
+std::size_t hullCollidersMade();
 // ODE's cylinder lies along its local Z: this turns Z onto the item's round axis.
 Quat cylinderTurn(const PlacedItem& item);
 // Where an item's geom lies when the item is at its box's pose.

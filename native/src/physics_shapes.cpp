@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <limits>
 
 #include "hull.h"
@@ -54,23 +55,32 @@ HullCollider hullCollider(const std::vector<Vec3>& points) {
 }
 
 // An item's settles (five an item at density, and a slender one's two nudges) and its commit make
-// the same hull, and making it cost more than the settles' own code (6% of the shop at 1,000):
-// each thread keeps its last one.
+// the same hull, and making it cost more than the settles' own code (6% of the shop at 1,000).
+// The library's few models come back again and again: each thread keeps the last kCachedHulls.
+constexpr std::size_t kCachedHulls = 64;
+thread_local std::size_t collidersMade = 0;
+
 const HullCollider& hullColliderOf(const std::vector<Vec3>& points) {
-  thread_local std::vector<Vec3> lastPoints;
-  thread_local HullCollider last;
+  struct Made {
+    std::vector<Vec3> points;
+    HullCollider collider;
+  };
+  thread_local std::deque<Made> made;  // the latest first
   // Compared bit for bit, so that a -0 is not taken for a 0.
-  const bool same = !lastPoints.empty() && lastPoints.size() == points.size() &&
-                    std::memcmp(lastPoints.data(), points.data(), points.size() * sizeof(Vec3)) == 0;
-  if (!same) {
-    lastPoints.clear();  // until the new one is made
-    last = hullCollider(points);
-    lastPoints = points;
-  }
-  return last;
+  for (const Made& m : made)
+    if (m.points.size() == points.size() &&
+        std::memcmp(m.points.data(), points.data(), points.size() * sizeof(Vec3)) == 0)
+      return m.collider;
+  HullCollider collider = hullCollider(points);  // before the cache changes: it may throw
+  ++collidersMade;
+  if (made.size() == kCachedHulls) made.pop_back();
+  made.push_front({points, std::move(collider)});
+  return made.front().collider;
 }
 
 }  // namespace
+
+std::size_t hullCollidersMade() { return collidersMade; }
 
 std::vector<std::array<double, 2>> footprintHull(const OrientedBox& box) {
   std::vector<std::array<double, 2>> p;

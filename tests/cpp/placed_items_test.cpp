@@ -141,5 +141,24 @@ TEST(PlacedItems, AnItemsHullColliderIsItsOwnWhateverWasMadeBefore) {
   EXPECT_EQ(other.hull.polygons.size(), 4 * direct.triangles.size());
 }
 
+TEST(PlacedItems, AHullColliderMadeRecentlyIsNotMadeAgain) {
+  // Items of a library's few models alternate: each model's hull is made once, not at each turn.
+  Body a = boxAt({0, 0, 1}, {1, 1, 1}, 0, true), b = a;
+  // Hulls of their own, so that no other test has made them on this thread.
+  a.hull = {{-1, -1, -1}, {1, -1, -1}, {-1, 1, -1}, {1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {-1, 1, 1}, {1, 1, 1}};
+  for (Vec3& p : a.hull) p = p * 0.37;
+  b.hull = a.hull;
+  b.hull[7] = {0.2, 0.2, 0.2};
+  const std::size_t vertices = convexHull(b.hull).vertices.size();
+  const Pose pose{{0, 0, 1}, {}};
+  const std::size_t before = hullCollidersMade();
+  const PlacedItem first = makeItem(a, pose, CollisionShape::ConvexHull);
+  for (int turn = 0; turn < 5; ++turn) {
+    EXPECT_EQ(makeItem(b, pose, CollisionShape::ConvexHull).hull.points.size(), 3 * vertices);
+    EXPECT_EQ(makeItem(a, pose, CollisionShape::ConvexHull).hull.planes, first.hull.planes);
+  }
+  EXPECT_EQ(hullCollidersMade() - before, 2u);
+}
+
 }  // namespace
 }  // namespace clutter::detail
