@@ -64,6 +64,17 @@ BatchState::BatchState(std::vector<OrientedBox> boxes, double neatness, std::vec
   orientation_ = patterns::batchOrientation(rotations);
 }
 
+bool BatchState::keepsTogether(const OrientedBox& box) const {
+  if (boxes_.empty() || !(neatness_ > 0)) return true;
+  const auto radius = [](const OrientedBox& b) {
+    return std::max({b.halfExtents.x, b.halfExtents.y, b.halfExtents.z});
+  };
+  return std::any_of(boxes_.begin(), boxes_.end(), [&](const OrientedBox& mate) {
+    return std::hypot(box.centre.x - mate.centre.x, box.centre.y - mate.centre.y) * neatness_ <=
+           radius(box) + radius(mate);
+  });
+}
+
 Placer::Placer(PhysicsWorld& world, const RayScene& rays, const PlacementSettings& settings)
     : world_(world), rays_(rays), settings_(settings), pool_(std::make_unique<detail::WorkerPool>(settings.threads)) {}
 

@@ -475,7 +475,7 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
       const Quat rotation = rotationOf(g, item);
       scoreHow(item, site, batch, rotation, e.scores);
       e.fitness = weightedFitness(e.scores, item.params.patterns);
-      e.acceptable = stable && restsOn(item, face);
+      e.acceptable = stable && restsOn(item, face) && batch.keepsTogether(rest);
       if (!e.acceptable) e.fitness *= 0.5;  // may tip or fall: keep it, but behind stable poses
       ++predictions_;
       // Ties go to the lower face, as if the faces were tried in order.
@@ -646,6 +646,7 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
   if (e.problem.empty() && furnitureDepth(item, settled.pose) > settings_.maxPenetration)
     e.problem = "cuts into the furniture";
   if (e.problem.empty() && !staysPut(item, settled, fallen)) e.problem = "rolls over when nudged";
+  if (e.problem.empty() && !batch.keepsTogether(box)) e.problem = "strays from its batch";
   e.acceptable = e.problem.empty();
   return e;
 }

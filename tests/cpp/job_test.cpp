@@ -207,16 +207,14 @@ TEST(Job, AFallbackJoinsNoBatchOfItsNewRegion) {
     s.analysis.seed = seed;
     s.analysis.weighting.visibilityThreshold = 0.0;
     const JobResult r = placeClutter(scene, lib, tags, s);
-    ASSERT_TRUE(r.rejected.empty()) << "seed " << seed;  // no top-up, whose batches come after all
-    std::set<int> books, glasses;                        // the table's batches
+    ASSERT_TRUE(r.rejected.empty()) << "seed " << seed;
+    std::set<int> books, glasses;  // the table's batches
     for (const PlacedRecord& p : r.placed)
       if (p.regionObject == "table") (p.itemPath == "books/book" ? books : glasses).insert(p.batch);
     spilled += !glasses.empty();
     EXPECT_LE(glasses.size(), 1u) << "seed " << seed << ": the stool's one batch spills as one";
-    if (!glasses.empty() && !books.empty()) {
-      EXPECT_GT(*glasses.begin(), *books.rbegin())
-          << "seed " << seed << ": a spilled glass is in a batch of the table's";
-    }
+    // A top-up's books come in batches after it; a spill in one of the table's draws shares its number.
+    for (int g : glasses) EXPECT_EQ(books.count(g), 0u) << "seed " << seed << ": a spilled glass is in a book's batch";
   }
   EXPECT_EQ(spilled, 3) << "glasses must go from the stool to the table in every run for the test to say anything";
 }

@@ -526,6 +526,38 @@ TEST_F(PlacementRules, ASettleThatStillTipsPast60PercentOfItsLimitIsStopped) {
   EXPECT_EQ(settled.steps, 64);
 }
 
+// A batch keeps together as neat as it is: at neatness 1 a book stays within the two books' largest
+// half extents of a mate, centre to centre; at 0.5 twice that; at 0 anywhere.
+TEST_F(PlacementRules, ANeatBatchsItemStaysNearAMate) {
+  const Vec3 book{0.075, 0.11, 0.015};
+  const OrientedBox mate{{0.15, 0.3, 0.765}, {}, book};
+  const auto problem = [&](double x, double neatness) {
+    PlacementSettings settings;
+    settings.threads = 1;
+    Placer placer(*world, *analysis.rays, settings);
+    SettleResult settled;
+    return placer
+        .settleAndScore(boxItem(book), site, BatchState({mate}, neatness), boxBody({x, 0.3, 0.78}, book), settled)
+        .problem;
+  };
+  EXPECT_EQ(problem(0.15 + 0.2, 1.0), "");  // beside it: 0.2 m apart, within 0.22
+  EXPECT_EQ(problem(0.15 + 0.3, 1.0), "strays from its batch");
+  EXPECT_EQ(problem(0.15 + 0.3, 0.5), "");
+  EXPECT_EQ(problem(1.05, 0.5), "strays from its batch");
+  EXPECT_EQ(problem(1.05, 0.0), "");
+  // Predicted so, it is not settled at all.
+  PlacementSettings settings;
+  settings.threads = 1;
+  Placer placer(*world, *analysis.rays, settings);
+  const auto predicted = [&](double x, const BatchState& batch) {
+    const auto p = placer.predictBestFace(boxItem(book), site, batch, {x, 0.3, 0, 0});
+    return p && p->evaluation.acceptable;
+  };
+  EXPECT_TRUE(predicted(0.35, BatchState({mate}, 1.0)));
+  EXPECT_FALSE(predicted(1.05, BatchState({mate}, 1.0)));
+  EXPECT_TRUE(predicted(1.05, BatchState({}, 1.0))) << "a batch's first item goes anywhere";
+}
+
 TEST_F(PlacementRules, AnItemGivesTheRegionUpAfterTheFailedSettlesAsked) {
   PlacementSettings settings;
   settings.threads = 1;
