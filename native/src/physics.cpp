@@ -125,6 +125,10 @@ constexpr int kRefusedEvery = 16;
 constexpr int kRefusedInARow = 2;
 constexpr int kRefusedFromPercent = 60;
 constexpr double kLevelCos = 0.999;  // a furniture triangle whose normal is this near up is level
+// A contact whose normal points down more steeply than this (its z, of a unit normal) presses
+// from above: a beam's edge over a round item's shoulder (see Placer's kWedgeGap), not a wall
+// beside it, which pushes level.
+constexpr double kPressedSlope = 0.25;
 
 // The world: the furniture's trimeshes, the placed items (the base) and what one settle steps.
 struct PhysicsWorld::Impl : detail::PlacedItems {
@@ -520,6 +524,32 @@ void PhysicsWorld::placedSurfacesBelow(const std::vector<std::array<double, 2>>&
 
 double PhysicsWorld::highestItemUnder(const OrientedBox& box, double ceiling, bool* carries) {
   return impl_->highestUnder(box, ceiling, carries);
+}
+
+bool PhysicsWorld::pressedFromAbove(const Body& body, const Pose& pose, double gap) {
+  Impl& w = *impl_;
+  const OdeCall call(w.ode);
+  const Pose raised{pose.position + Vec3{0, 0, gap}, pose.rotation};
+  const Impl::Item probe = makeItem(body, raised, CollisionShape::ConvexHull);
+  const dGeomID g = makeGeom(probe, nullptr);
+  dReal reach[6];
+  dGeomGetAABB(g, reach);
+  bool pressed = false;
+  for (int i = 0; i < dSpaceGetNumGeoms(w.furnitureSpace) && !pressed; ++i) {
+    const dGeomID f = dSpaceGetGeom(w.furnitureSpace, i);
+    dReal b[6];
+    dGeomGetAABB(f, b);
+    if (b[0] > reach[1] || reach[0] > b[1] || b[2] > reach[3] || reach[2] > b[3] || b[4] > reach[5] || reach[4] > b[5])
+      continue;
+    const int n = dCollide(g, f, static_cast<int>(w.scratch.size()), &w.scratch[0].geom, sizeof(dContact));
+    // The normal points into the probe (ODE's order): down, where what presses it lies above.
+    for (int k = 0; k < n && !pressed; ++k) {
+      const dContactGeom& c = w.scratch[static_cast<std::size_t>(k)].geom;
+      pressed = c.depth > 0 && c.normal[2] < -kPressedSlope;
+    }
+  }
+  dGeomDestroy(g);
+  return pressed;
 }
 
 double PhysicsWorld::contactDepth(int id, const Vec3& offset) {

@@ -55,6 +55,12 @@ class PhysicsWorld {
   // within `band` of `height`: its boundary or a diagonal inside a top.
   bool nearLevelEdge(const std::vector<std::array<double, 2>>& points, double height, double band, double within) const;
 
+  // Whether furniture comes within `gap` of the convex hull of `body` (its box without one) in
+  // `pose` from above: raised by `gap`, the hull touches furniture that pushes it down (a contact
+  // normal more than physics.cpp's kPressedSlope below level). Only furniture whose bounds meet the hull's is
+  // collided, each through ODE's own tree of its triangles: nothing grows with the scene's extent.
+  bool pressedFromAbove(const Body& body, const Pose& pose, double gap);
+
   // Deepest contact of placed item `id`, shifted by `offset`, with furniture or any other placed
   // item; negative when it touches nothing. For plausibility checks.
   double contactDepth(int id, const Vec3& offset);

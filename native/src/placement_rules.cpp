@@ -60,6 +60,11 @@ constexpr double kClutterMargin = 0.01;  // m: on clutter, how far the centre of
 constexpr double kTallCarrier = 0.1;      // m: its top over its base
 constexpr double kEdgeClearance = 0.003;  // m: from its base corners to a furniture edge
 constexpr double kLevelBand = 0.002;      // m: the furniture edges at its base's height
+// The judge's Bullet collides convex hulls, and a hull reaches where its mesh does not: on the
+// shop at 1,000 (seed 1) a 42 cm globe under a shelf's C-channel beam cleared it by its mesh, but
+// the beam's lower edge lay 0.23 mm inside its hull, and in the first frame Bullet squeezed it
+// 12.7 mm sideways. Shifted about, it stayed put with about 2 mm between its hull and the beam.
+constexpr double kWedgeGap = 0.002;  // m
 
 Quat rotationOf(const Genome& g) {
   return Quat::fromAxisAngle(kWorldUp, g.yawDegrees * M_PI / 180.0) * dieFaceRotation(g.face);
@@ -645,10 +650,19 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "turned out of its class's yaw range";
   if (e.problem.empty() && furnitureDepth(item, settled.pose) > settings_.maxPenetration)
     e.problem = "cuts into the furniture";
+  if (e.problem.empty() && wedgedUnderFurniture(item, settled.pose)) e.problem = "wedged under the furniture above";
   if (e.problem.empty() && !staysPut(item, settled, fallen)) e.problem = "rolls over when nudged";
   if (e.problem.empty() && !batch.keepsTogether(box)) e.problem = "strays from its batch";
   e.acceptable = e.problem.empty();
   return e;
+}
+
+bool Placer::wedgedUnderFurniture(const ItemBody& item, const Pose& pose) {
+  Body body;
+  body.box = {pose.position, pose.rotation, item.halfExtents};
+  body.hull = item.hull;
+  body.collider = item.collider;
+  return world_.pressedFromAbove(body, pose, kWedgeGap);
 }
 
 bool Placer::staysPut(const ItemBody& item, const SettleResult& settled, double fallen) {

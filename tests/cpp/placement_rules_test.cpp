@@ -103,6 +103,58 @@ TEST_F(PlacementRules, ASettleThatEndsThroughTheFurnitureIsRefused) {
   EXPECT_TRUE(beside.acceptable) << beside.problem;
 }
 
+// The judge's Bullet collides hulls: furniture within 2 mm of an item's hull from above (a 42 cm
+// globe's shoulder under a shelf's beam, on the shop) squeezes it out sideways in the first frame.
+TEST_F(PlacementRules, AnItemIsNotWedgedUnderTheFurnitureAbove) {
+  // A dome on a box base, 20 cm tall, its hull a vertex at every 22.5 degrees up and 30 round.
+  const double r = 0.1;
+  ItemBody dome = boxItem({r, r, r});
+  dome.collider.kind = ColliderKind::Hull;
+  dome.carries.fill(false);  // no tall carrier's mesh-edge rule
+  for (double x : {-r, r})
+    for (double y : {-r, r}) dome.hull.push_back({x, y, -r});
+  for (int up = 0; up <= 4; ++up)
+    for (int round = 0; round < (up == 4 ? 1 : 12); ++round) {
+      const double a = up * M_PI / 8, b = round * M_PI / 6;
+      dome.hull.push_back({r * std::cos(a) * std::cos(b), r * std::cos(a) * std::sin(b), r * std::sin(a)});
+    }
+  const Vec3 at{0.4, 0.3, 0.75 + r + 0.0005};
+  const double top = 0.75 + 2 * r;
+  const auto under = [&](const Vec3& low, const Vec3& high) {
+    std::vector<SceneObject> beamed = scene;
+    PolygonMesh beam;
+    addBox(beam, low, high);
+    beamed.push_back({"beam", beam, 0.0});
+    world = std::make_unique<PhysicsWorld>(beamed, PhysicsSettings{});
+    const SceneAnalysis seen = analyseScene(beamed, AnalysisSettings{});
+    return score(dome, Body{{at, {}, dome.halfExtents}, dome.hull, dome.collider, dome.carries}, {}, seen.rays.get());
+  };
+  const std::string wedged = "wedged under the furniture above";
+  EXPECT_EQ(under({0.2, 0, top + 0.001}, {0.6, 0.6, top + 0.03}).problem, wedged) << "1 mm over its top";
+  const Evaluation clear = under({0.2, 0, top + 0.003}, {0.6, 0.6, top + 0.03});
+  EXPECT_TRUE(clear.acceptable) << "3 mm over its top: " << clear.problem;
+  // A beam's lower edge 1 mm off its shoulder (the vertex 45 degrees up), as the globe's was.
+  const double edge = (r + 0.001) * std::sqrt(0.5);
+  EXPECT_EQ(under({at.x + edge, 0, at.z - 0.0005 + edge}, {at.x + 0.3, 0.6, top + 0.05}).problem, wedged);
+  const double far = (r + 0.004) * std::sqrt(0.5);
+  const Evaluation beside = under({at.x + far, 0, at.z - 0.0005 + far}, {at.x + 0.3, 0.6, top + 0.05});
+  EXPECT_TRUE(beside.acceptable) << "4 mm off its shoulder: " << beside.problem;
+  // A wall it touches presses it sideways, not down: a box against it is not pressed from above.
+  std::vector<SceneObject> walled = scene;
+  PolygonMesh wall;
+  addBox(wall, {0.5, 0, 0.75}, {0.52, 0.6, 1.2});
+  walled.push_back({"wall", wall, 0.0});
+  PhysicsWorld inWall(walled, PhysicsSettings{});
+  const Vec3 half{0.05, 0.05, 0.05};
+  std::vector<Vec3> corners;
+  for (const Vec3& c : OrientedBox{{}, {}, half}.corners()) corners.push_back(c);
+  const auto pressed = [&](double x) {
+    return inWall.pressedFromAbove(Body{{{x, 0.3, 0.8}, {}, half}, corners, {}, {}}, {{x, 0.3, 0.8}, {}}, 0.002);
+  };
+  EXPECT_FALSE(pressed(0.5 - 0.05 + 0.0005)) << "0.5 mm into the wall beside it";
+  EXPECT_FALSE(pressed(0.5 - 0.05 - 0.001)) << "1 mm off it";
+}
+
 TEST_F(PlacementRules, LandRefusesToLandOnAnItemThatCarriesNothing) {
   freeze(*world, boxBody({0.6, 0.3, 0.77}, {0.05, 0.05, 0.02}, kCarriesNothing));
   EXPECT_FALSE(land(boxItem(kBook), {0.6, 0.3, 0, 0}).has_value());
