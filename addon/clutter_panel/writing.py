@@ -50,6 +50,10 @@ def write_item(p, coll, item_objects: Dict[str, Any], seed: int, index: int):
     if src is None:
         raise ValueError(f"placed item {p.item_path!r} is not in the library")
     obj = bpy.data.objects.new(f"{src.name}.clutter", src.data)
+    # Euler XYZ is at gimbal lock for an item whose local X stands up (lying on its +-X face), and
+    # Blender's float32 decomposition there turned a storage box 2.4 degrees from the core's pose,
+    # 5.6 mm into a shelf's side (shop, 1,000 items, seed 1). A quaternion keeps the pose as placed.
+    obj.rotation_mode = "QUATERNION"
     obj.matrix_world = Matrix([list(row) for row in p.matrix]) @ library_io.item_frame(src)
     obj[ITEM_PROP] = p.item_path
     obj["clutter_region"] = core_tags.region_key(p.region[0], p.region[1])
