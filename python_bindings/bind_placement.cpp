@@ -110,13 +110,13 @@ py::object wrapPlaced(const PlacedRecord& r) {
 // What placement cost: candidates, settles and solver steps.
 py::dict countersOf(const JobResult& result) {
   const PhysicsStats& ps = result.physics;
-  return py::dict(
-      py::arg("candidates_evaluated") = result.candidatesEvaluated,
-      py::arg("candidates_settled") = result.candidatesSettled, py::arg("poses_predicted") = result.posesPredicted,
-      py::arg("searches") = result.searches, py::arg("searches_failed") = result.searchesFailed,
-      py::arg("searches_refused") = result.searchesRefused, py::arg("settles") = ps.settles,
-      py::arg("settle_steps") = ps.steps, py::arg("body_steps") = ps.bodySteps, py::arg("woken") = ps.woken,
-      py::arg("context") = ps.context, py::arg("unrested") = ps.unrested, py::arg("contacts") = ps.contacts);
+  return py::dict(py::arg("candidates_evaluated") = result.candidatesEvaluated,
+                  py::arg("candidates_settled") = result.candidatesSettled,
+                  py::arg("poses_predicted") = result.posesPredicted, py::arg("searches") = result.searches,
+                  py::arg("searches_failed") = result.searchesFailed, py::arg("settles") = ps.settles,
+                  py::arg("settle_steps") = ps.steps, py::arg("body_steps") = ps.bodySteps, py::arg("woken") = ps.woken,
+                  py::arg("context") = ps.context, py::arg("unrested") = ps.unrested,
+                  py::arg("contacts") = ps.contacts);
 }
 
 py::object wrapJobResult(JobResult result, const std::vector<SceneObject>& objects, std::uint64_t seed) {

@@ -56,13 +56,6 @@ double neighbourhoodCell(const Library& library, const Scale& worldScale) {
 using Clock = std::chrono::steady_clock;
 // Items in a row with no pose before a region counts as full, where its map still shows room.
 constexpr int kFullAfter = 3;
-// A search that found nowhere on a region that the item stands, by prediction, so that it
-// settled nothing, stands for every item no smaller in each half extent there until the next
-// placement on it, or for this many items drawn after it: those are refused at once. A search
-// whose settles all failed (fell off, did not rest) is the luck of its draws, and is not
-// remembered: remembered, it kept a sofa's round cushion free of books (a job test).
-constexpr std::size_t kNoPoseItems = 3;
-constexpr const char* kNoSmallerFit = "no pose: a smaller item just found nowhere it stands there";
 constexpr const char* kNoRoom = "region full: its map has no room for it";
 constexpr int kFinalPasses = 2;  // settles after the first final settle
 constexpr int kFitSamples = 64;  // points that find a region's widest inscribed circle
@@ -387,7 +380,6 @@ class PlacementPass {
       sites_.push_back({&a.region, a.sampler.get(), regionShape(a.region), a.clearance, a.seenFrom, &maps.map(r)});
     }
     misses_.assign(regions.size(), 0);
-    noPose_.resize(regions.size());
     nextBatch_.assign(regions.size(), 0);
     for (const ItemJob& job : jobs) nextBatch_[job.region] = std::max(nextBatch_[job.region], job.draw.batch + 1);
     foreignMisses_ = misses_;
@@ -582,12 +574,6 @@ class PlacementPass {
       // first did not: it gets the full count.
       const bool second = t > 0 || (attempt == 0 && misses_[r] > 0);
       const int giveUp = second ? placement_.failedSettlesOnSecondChance : 0;
-      if (noSmallerFailed(r, body)) {
-        ++result_.searchesRefused;
-        lastReason = kNoSmallerFit;
-        item = library_.pickItem(cls, picks, fits);
-        continue;
-      }
       const PlacementOutcome outcome = placer_.place(body, sites_[r], batch, job.budget, seed, context, giveUp);
       result_.candidatesEvaluated += outcome.candidatesEvaluated;
       result_.candidatesSettled += outcome.candidatesSettled;
@@ -596,10 +582,6 @@ class PlacementPass {
       result_.searchesFailed += outcome.placed ? 0 : 1;
       if (!outcome.placed) {
         lastReason = outcome.reason;
-        // As searched: a class's scale range sizes each placement (outcome.scale over body.scale).
-        // Only where nothing stood to be settled (see kNoPoseItems).
-        if (outcome.candidatesSettled == 0)
-          noPose_[r].push_back({sortedComponents(body.halfExtents * (outcome.scale / body.scale)), current_});
         // Retry with another pick of the same class.
         item = library_.pickItem(cls, picks, fits);
         continue;
@@ -614,7 +596,6 @@ class PlacementPass {
           u != placedItems_.end() && !isOf(item, library_.parent(u->second)) && !isOf(u->second, library_.parent(item)))
         spawn.carries.fill(false);
       const int id = world_.commit(spawn, outcome.settled);
-      noPose_[r].clear();  // what found nowhere to stand before may stand beside what is here now
       placedItems_[id] = item;
       maps_.commit(world_, id, outcome.spawn.hull);
       batchMembers_[{r, batchNo}].push_back(id);
@@ -626,21 +607,6 @@ class PlacementPass {
       return true;
     }
     return false;
-  }
-
-  // Whether a search on region r that found nowhere the item stands, kNoPoseItems items ago at
-  // most and with no placement there since, was for an item no larger in any sorted half extent than `body` at
-  // the least size its class's scale range may give it.
-  bool noSmallerFailed(std::size_t r, const ItemBody& body) {
-    std::vector<NoPose>& failed = noPose_[r];
-    failed.erase(
-        std::remove_if(failed.begin(), failed.end(), [&](const NoPose& f) { return current_ > f.item + kNoPoseItems; }),
-        failed.end());
-    const double least = body.params.scaleRange ? (*body.params.scaleRange)[0] : 1.0;
-    const std::array<double, 3> size = sortedComponents(body.halfExtents * least);
-    return std::any_of(failed.begin(), failed.end(), [&](const NoPose& f) {
-      return size[0] >= f.size[0] && size[1] >= f.size[1] && size[2] >= f.size[2];
-    });
   }
 
   // The record of a placed item; its pose and matrix are written after the final settle.
@@ -683,13 +649,6 @@ class PlacementPass {
   // the rest of its items go elsewhere or are rejected at once instead of each spending a search
   // on it. foreignMisses counts others' items that failed there as a fallback.
   std::vector<int> misses_, foreignMisses_;
-  // Per region, the searches that found no pose there (noSmallerFailed): sorted half extents as
-  // searched, and the drawn item that searched.
-  struct NoPose {
-    std::array<double, 3> size;
-    std::size_t item;
-  };
-  std::vector<std::vector<NoPose>> noPose_;
   // Where an item finds no pose on its own region it may go to one of kFallbacks others that
   // hold its class, the freest first (area less the footprints placed on it): a shelf's
   // clearance or a full desk is no reason to drop it.

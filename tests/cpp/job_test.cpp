@@ -9,7 +9,6 @@
 #include "batches.h"
 #include "clutter/errors.h"
 #include "hull.h"
-#include "items.h"
 #include "physics.h"
 #include "placement.h"
 #include "region_map.h"
@@ -503,32 +502,6 @@ TEST(Job, ItemsTallerThanTheClearanceAreNeverChosen) {
     }
   }
   EXPECT_GT(under, 0) << "something must be placed under the lid for the test to say anything";
-}
-
-// On a table one layer of books fills, a book's search that finds nowhere it stands there stands
-// for the next books' (no smaller): they are refused at once, until a placement there or three
-// items on.
-TEST(Job, AnItemNoSmallerThanOneThatFoundNoPoseIsNotSearchedForAgain) {
-  Library lib;
-  const ItemMesh book = test::closedBox({0.12, 0.16, 0.025});
-  lib.addItem(lib.addClass(Library::kRoot, "things"), "book", test::shapeOf(book), {}, book);
-  JobSettings s = deskSettings(13);
-  s.placement.maxPileHeight = 0.03;  // one layer
-  s.analysis.weighting.visibilityThreshold = 0;
-  const std::vector<SceneObject> table{{"table", test::box({0, 0, 0}, {0.2, 0.2, 0.75}), 1.0}};
-  const JobResult r = placeClutter(table, lib, TagSet{}, s);
-  ASSERT_FALSE(r.placed.empty());
-  ASSERT_GE(r.searchesFailed, 1);
-  EXPECT_GT(r.searchesRefused, 0) << "every book after the first that found no pose is as large";
-  // A refusal is no search: the searches that found a pose are still the placements.
-  const auto unsettled = std::count_if(r.rejected.begin(), r.rejected.end(), [](const RejectedRecord& x) {
-    return x.reason.find("final settle") != std::string::npos;
-  });
-  EXPECT_EQ(r.searches - r.searchesFailed, static_cast<std::int64_t>(r.placed.size()) + unsettled);
-  const auto refused = std::count_if(r.rejected.begin(), r.rejected.end(), [](const RejectedRecord& x) {
-    return x.reason == "no pose: a smaller item just found nowhere it stands there";
-  });
-  EXPECT_GT(refused, 0);
 }
 
 // Issue 21's table: 1.5 x 2.2 m at 1 m, with two open bins (0.56 x 0.42 x 0.21 m, 1 cm walls)

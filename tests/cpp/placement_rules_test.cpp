@@ -927,15 +927,12 @@ TEST(PlacementJob, ATinyRegionFillsAndTheRestIsRejectedAsFull) {
   EXPECT_GE(f.item, r.placed.size());
   EXPECT_FALSE(f.why.empty());
   // Every placed item took one search that found a pose; each miss before the region was full
-  // took at least one that found none, or was refused unsearched as no smaller than an item
-  // whose search had just found none there (the first miss was searched); "region full" ones
-  // took none at all.
+  // took at least one that found none, and "region full" ones none at all.
   const auto unsettled = std::count_if(r.rejected.begin(), r.rejected.end(), [](const RejectedRecord& x) {
     return x.reason.find("final settle") != std::string::npos;
   });
   EXPECT_EQ(r.searches - r.searchesFailed, static_cast<std::int64_t>(r.placed.size()) + unsettled);
-  EXPECT_GE(r.searchesFailed, 1);
-  EXPECT_GE(r.searchesFailed + r.searchesRefused, static_cast<std::int64_t>(r.rejected.size()) - full);
+  EXPECT_GE(r.searchesFailed, static_cast<std::int64_t>(r.rejected.size()) - full);
 }
 
 TEST(PlacementJob, ARailIsNoSurface) {

@@ -155,12 +155,10 @@ def test_counters_say_what_placement_cost():
     result = place(count=6, seed=3)
     c = result.counters
     assert set(c) == {"candidates_evaluated", "candidates_settled", "poses_predicted", "searches", "searches_failed",
-                      "searches_refused", "settles", "settle_steps", "body_steps", "woken", "context", "unrested",
-                      "contacts"}
+                      "settles", "settle_steps", "body_steps", "woken", "context", "unrested", "contacts"}
     assert c["candidates_evaluated"] > 0 and c["poses_predicted"] >= c["candidates_evaluated"]
     # One search found each placed item's pose, and the failed ones found none.
     assert c["searches"] - c["searches_failed"] >= len(result.placed) and c["searches_failed"] >= 0
-    assert c["searches_refused"] >= 0
     # Every settled candidate is a settle; nudges of slender items are settles too.
     assert c["settles"] >= c["candidates_settled"] > 0
     assert c["settles"] <= c["settle_steps"] <= 240 * c["settles"]  # the candidate's step limit

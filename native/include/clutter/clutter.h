@@ -89,8 +89,6 @@ struct JobResult {
   // them those that found no pose: a search that fails costs as much as one that places.
   std::int64_t searches = 0;
   std::int64_t searchesFailed = 0;
-  // Tries refused without a search: a smaller item's search had just found nowhere it stood there.
-  std::int64_t searchesRefused = 0;
   PhysicsStats physics;  // of placement's settles (not the final settle)
   std::uint64_t seed = 0;
   SceneAnalysis analysis;
