@@ -172,20 +172,43 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
   std::unordered_map<std::int64_t, std::vector<std::size_t>> edgeCells;
   static std::int64_t cellOf(double v) { return static_cast<std::int64_t>(std::floor(v / kEdgeCell)); }
   static std::int64_t cellKey(std::int64_t ix, std::int64_t iy) { return ix * 4294967296LL + (iy & 0xffffffffLL); }
+  // An edge crossing more cells than this is kept in longEdges, which every query reads: binned
+  // over its bounds, one flat triangle of 400 m took 2.9 s to bin, and a fuzzed scene may be
+  // kilometres across.
+  static constexpr std::int64_t kMaxEdgeCells = 4096;
+  std::vector<std::size_t> longEdges;
   // Calls f(edge id) for the edges in the cells that [x0, x1] x [y0, y1] touches, some more than once.
   template <class F>
   void visitEdgeCells(double x0, double x1, double y0, double y1, F&& f) const {
+    for (std::size_t id : longEdges) f(id);
     for (std::int64_t ix = cellOf(x0); ix <= cellOf(x1); ++ix)
       for (std::int64_t iy = cellOf(y0); iy <= cellOf(y1); ++iy)
         if (const auto cell = edgeCells.find(cellKey(ix, iy)); cell != edgeCells.end())
           for (std::size_t id : cell->second) f(id);
   }
+  // Bins the edge in the cells it crosses: per column of cells, the rows its span there covers.
   void addLevelEdge(const LevelEdge& e) {
     const std::size_t id = levelEdges.size();
     levelEdges.push_back(e);
-    for (std::int64_t ix = cellOf(std::min(e.a[0], e.b[0])); ix <= cellOf(std::max(e.a[0], e.b[0])); ++ix)
-      for (std::int64_t iy = cellOf(std::min(e.a[1], e.b[1])); iy <= cellOf(std::max(e.a[1], e.b[1])); ++iy)
-        edgeCells[cellKey(ix, iy)].push_back(id);
+    const auto [a, b] = e.a[0] <= e.b[0] ? std::pair{e.a, e.b} : std::pair{e.b, e.a};
+    const std::int64_t c0 = cellOf(a[0]), c1 = cellOf(b[0]);
+    const double dx = b[0] - a[0];
+    const auto yAt = [&](double x) {
+      return dx > 0 ? a[1] + (b[1] - a[1]) * std::clamp((x - a[0]) / dx, 0.0, 1.0) : a[1];
+    };
+    std::vector<std::int64_t> cells;
+    for (std::int64_t ix = c0; ix <= c1; ++ix) {
+      const double ya = ix == c0 ? a[1] : yAt(static_cast<double>(ix) * kEdgeCell);
+      const double yb = ix == c1 ? b[1] : yAt(static_cast<double>(ix + 1) * kEdgeCell);
+      for (std::int64_t iy = cellOf(std::min(ya, yb)); iy <= cellOf(std::max(ya, yb)); ++iy) {
+        if (static_cast<std::int64_t>(cells.size()) >= kMaxEdgeCells || c1 - c0 >= kMaxEdgeCells) {
+          longEdges.push_back(id);
+          return;
+        }
+        cells.push_back(cellKey(ix, iy));
+      }
+    }
+    for (std::int64_t key : cells) edgeCells[key].push_back(id);
   }
 
   PhysicsStats stats;

@@ -473,3 +473,33 @@ TEST(PhysicsRemove, ARemovedItemIsNoLongerThere) {
 
 }  // namespace
 }  // namespace clutter
+
+namespace clutter {
+namespace {
+
+// One level triangle (a floor of side `side`) with its hypotenuse from (side, 0) to (0, side).
+SceneObject levelTriangle(double side) {
+  SceneObject o{"floor", {}, 1.0};
+  o.mesh.vertices = {{0, 0, 0}, {side, 0, 0}, {0, side, 0}};
+  o.mesh.loopStart = {0};
+  o.mesh.loopTotal = {3};
+  o.mesh.loops = {0, 1, 2};
+  return o;
+}
+
+// The level edges are binned in the cells they cross, and an edge across more than kMaxEdgeCells is
+// read by every query: binned over its bounds, a 400 m triangle took 2.9 s, and a 10 km one would
+// not finish.
+TEST(Physics, LevelEdgesAreFoundAlongALongDiagonalAndOnAHugeFloor) {
+  for (const double side : {30.0, 10000.0}) {
+    const PhysicsWorld world({levelTriangle(side)}, PhysicsSettings{});
+    const double mid = side / 2;
+    EXPECT_TRUE(world.nearLevelEdge({{mid + 0.001, mid + 0.001}}, 0.0, 0.002, 0.003)) << side;
+    EXPECT_TRUE(world.nearLevelEdge({{side * 0.37, 0.001}}, 0.0, 0.002, 0.003)) << side;
+    EXPECT_FALSE(world.nearLevelEdge({{mid - 1, mid - 1}}, 0.0, 0.002, 0.003)) << side;
+    EXPECT_FALSE(world.nearLevelEdge({{mid + 0.001, mid + 0.001}}, 0.5, 0.002, 0.003)) << side << ": another height";
+  }
+}
+
+}  // namespace
+}  // namespace clutter
