@@ -84,7 +84,7 @@ class BatchState {
   // largest half extents of some mate's, in plan. Else a batch's item went wherever there was
   // room when the room beside its mates was taken (on the shared room at 150, 79% of the row and
   // grid presets landed nowhere), across the desk: at F_N 1 (O_N 0.5; seeds 1-12) a batch's
-  // spread was 0.59 of a scatter's, and 0.43 with this, which sends the item to another pick or
+  // spread was 0.59 of a scatter's, and 0.44 with this, which sends the item to another pick or
   // region instead.
   bool keepsTogether(const OrientedBox& box) const;
 
