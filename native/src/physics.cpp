@@ -196,12 +196,16 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
     const auto yAt = [&](double x) {
       return dx > 0 ? a[1] + (b[1] - a[1]) * std::clamp((x - a[0]) / dx, 0.0, 1.0) : a[1];
     };
+    if (c1 - c0 >= kMaxEdgeCells) {
+      longEdges.push_back(id);
+      return;
+    }
     std::vector<std::int64_t> cells;
     for (std::int64_t ix = c0; ix <= c1; ++ix) {
       const double ya = ix == c0 ? a[1] : yAt(static_cast<double>(ix) * kEdgeCell);
       const double yb = ix == c1 ? b[1] : yAt(static_cast<double>(ix + 1) * kEdgeCell);
       for (std::int64_t iy = cellOf(std::min(ya, yb)); iy <= cellOf(std::max(ya, yb)); ++iy) {
-        if (static_cast<std::int64_t>(cells.size()) >= kMaxEdgeCells || c1 - c0 >= kMaxEdgeCells) {
+        if (static_cast<std::int64_t>(cells.size()) >= kMaxEdgeCells) {
           longEdges.push_back(id);
           return;
         }

@@ -82,8 +82,8 @@ class BatchState {
   // Whether a box in the batch lies near enough to a mate for the batch's neatness (always, with
   // no mates or at neatness 0): its centre within 1 / neatness times the sum of the two boxes'
   // largest half extents of some mate's, in plan. Else a batch's item went wherever there was
-  // room when the room beside its mates was taken (on the shared room at 150, 79% of the row and
-  // grid presets landed nowhere), across the desk: at F_N 1 (O_N 0.5; seeds 1-12) a batch's
+  // room when the room beside its mates was taken (on the shared room at 150, 79% of the preset
+  // starts landed nowhere, seeds 1-4), across the desk: at F_N 1 (O_N 0.5; seeds 1-12) a batch's
   // spread was 0.59 of a scatter's, and 0.44 with this, which sends the item to another pick or
   // region instead.
   bool keepsTogether(const OrientedBox& box) const;

@@ -472,7 +472,7 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
     // settle measures what it pushes. Expecting some ranked every pile behind the furniture's
     // poses, so piles were seldom settled, and seldom made.
     PatternScores where = scoreWhere(item, site, batch, rest, {});
-    const bool stable = standsOnWhatHoldsIt(*landing, site);
+    const bool stable = standsOnWhatHoldsIt(*landing, site) && batch.keepsTogether(rest);
     for (int face = pair; face < pair + 2; ++face) {
       g.face = face;
       Evaluation e;
@@ -480,7 +480,7 @@ std::optional<Placer::Prediction> Placer::predictBestFace(const ItemBody& item, 
       const Quat rotation = rotationOf(g, item);
       scoreHow(item, site, batch, rotation, e.scores);
       e.fitness = weightedFitness(e.scores, item.params.patterns);
-      e.acceptable = stable && restsOn(item, face) && batch.keepsTogether(rest);
+      e.acceptable = stable && restsOn(item, face);
       if (!e.acceptable) e.fitness *= 0.5;  // may tip or fall: keep it, but behind stable poses
       ++predictions_;
       // Ties go to the lower face, as if the faces were tried in order.
@@ -648,11 +648,12 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
     e.problem = "does not fit under what is above";
   else if (!withinYawRange(item.params.yawRange, box.rotation))
     e.problem = "turned out of its class's yaw range";
+  // Before the costlier checks below (rays, collisions, a nudge): a straying pose is refused anyway.
+  if (e.problem.empty() && !batch.keepsTogether(box)) e.problem = "strays from its batch";
   if (e.problem.empty() && furnitureDepth(item, settled.pose) > settings_.maxPenetration)
     e.problem = "cuts into the furniture";
   if (e.problem.empty() && wedgedUnderFurniture(item, settled.pose)) e.problem = "wedged under the furniture above";
   if (e.problem.empty() && !staysPut(item, settled, fallen)) e.problem = "rolls over when nudged";
-  if (e.problem.empty() && !batch.keepsTogether(box)) e.problem = "strays from its batch";
   e.acceptable = e.problem.empty();
   return e;
 }
