@@ -477,6 +477,10 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const C
   for (int id : woken) {
     lent.push_back(w.lend(id, w.dynamicSpace));
     bodies.push_back(makeBody(w.world, w.settings, lent.back(), w.items[static_cast<std::size_t>(id)]));
+    // It lies at rest as committed: asleep, it is neither stepped nor collided with what holds it
+    // until something moving touches it and ODE wakes it (unlike sleeping once at rest, which
+    // froze items mid-slide: d6dac86). Shop at 1,000 (seed 1): 10.1 contacts a step, now 5.7.
+    dBodyDisable(bodies.back());
   }
   for (int id : context)
     if (!std::binary_search(woken.begin(), woken.end(), id)) lent.push_back(w.lend(id, w.contextSpace));

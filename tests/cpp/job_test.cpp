@@ -297,14 +297,16 @@ TEST(Job, Figure7SpinesFaceTheRoomBesideASideWall) {
     EXPECT_LT(off * 180 / M_PI, 20.0) << "spine facing the room, at x = " << p.pose.position.x;
   }
   // Issue 24's figure 7: a row with a mean gap of at most 1 cm (6 mm today), at the shelf's end by
-  // the side wall (x = 1.2; the last book's centre 3.7 cm from it today, the books 3 cm thick).
+  // the side wall (x = 1.2), within two books' thickness (3 cm each). The first book stops 5.4 cm
+  // from the wall (centre); before woken items slept until touched, an eighth squeezed into the
+  // 3.9 cm left beside it.
   std::vector<double> xs;
   for (const PlacedRecord& p : r.placed) xs.push_back(p.pose.position.x);
   std::sort(xs.begin(), xs.end());
   EXPECT_LE((xs.back() - xs.front() - 0.03 * static_cast<double>(xs.size() - 1)) / static_cast<double>(xs.size() - 1),
             0.01)
       << "mean gap between neighbours";
-  EXPECT_GT(xs.back(), 1.2 - 0.05) << "the row ends by the side wall";
+  EXPECT_GT(xs.back(), 1.2 - 0.06) << "the row ends by the side wall";
   expectPlausible(scene, lib, r);
 }
 

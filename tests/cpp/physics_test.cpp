@@ -49,6 +49,21 @@ TEST(Physics, SettleLeavesTheWorldAsItWas) {
   EXPECT_EQ(before.rotation.w, after.rotation.w);
 }
 
+TEST(Physics, AWokenItemThatNothingTouchesStaysExactlyWhereItLay) {
+  // A book 1 cm beside the drop is within reach, so it takes part; untouched, it must cost no
+  // steps of its own and come back where it lay, bit for bit (before, it was stepped and drifted).
+  PhysicsWorld world(test::deskScene(), PhysicsSettings{});
+  const int beside = freeze(world, flatBox({0.6, 0.3, 0.765}, {0.075, 0.11, 0.015}));
+  const Pose before = world.itemPose(beside);
+  const SettleResult r = world.settle(flatBox({0.76, 0.3, 0.80}, {0.075, 0.11, 0.015}));
+  ASSERT_EQ(r.woken, std::vector<int>{beside});
+  EXPECT_TRUE(r.rested);
+  EXPECT_EQ(r.moved[0].translation, 0.0);
+  EXPECT_EQ(r.moved[0].rotation, 0.0);
+  EXPECT_EQ(r.wokenPoses[0].position.z, before.position.z);
+  EXPECT_EQ(r.wokenPoses[0].rotation.w, before.rotation.w);
+}
+
 TEST(Physics, ASettleThatWakesItemsHasTheShorterStepLimit) {
   // Dropped half over a book, a book tips and pushes it for longer than 10 steps: with the
   // crowded limit at 10 it is stopped there, unrested; alone on the desk it runs past it.
@@ -191,27 +206,28 @@ TEST(Physics, SettleStopsWhenTheLostTestSaysSo) {
 }
 
 TEST(Physics, SettleStopsPast60PercentOfItsLimitWhenRefusedTwiceInARow) {
-  // Dropped half over a book, the box tips and pushes it to the crowded limit (80 here): refused
-  // at every ask (one each 16 steps), it is stopped at the second ask past 48 steps, unrested.
+  // Dropped half over a book, the box tips and pushes it past the crowded limit (64 here; it
+  // rests after 81): refused at every ask (one each 16 steps), it is stopped at the second ask
+  // from just under one ask before 60% of the limit, unrested.
   PhysicsSettings settings;
-  settings.crowdedSteps = 80;
+  settings.crowdedSteps = 64;
   PhysicsWorld world(test::deskScene(), settings);
   freeze(world, flatBox({0.6, 0.3, 0.765}, {0.075, 0.11, 0.015}));
-  const Body tipping = flatBox({0.68, 0.3, 0.80}, {0.075, 0.11, 0.015});
+  const Body tipping = flatBox({0.67, 0.3, 0.81}, {0.075, 0.11, 0.015});
   const SettleResult left = world.settle(tipping);
   ASSERT_EQ(left.woken.size(), 1u);
-  ASSERT_EQ(left.steps, 80);
+  ASSERT_EQ(left.steps, 64);
   int asked = 0;
-  std::vector<double> margins;
+  std::vector<double> heights;
   const SettleResult stopped = world.settle(tipping, -INFINITY, nullptr, {}, [&](const SettleResult& now) {
     ++asked;
-    margins.push_back(now.supportMargin);
+    heights.push_back(now.supportHeight);
     return true;
   });
-  EXPECT_EQ(stopped.steps, 64);
+  EXPECT_EQ(stopped.steps, 48);
   EXPECT_FALSE(stopped.rested);
-  EXPECT_EQ(asked, 2) << "asked at steps 48 and 64, not before";
-  EXPECT_GT(margins.back(), 0) << "asked of the state the settle is in, with its support";
+  EXPECT_EQ(asked, 2) << "asked at steps 32 and 48, not before";
+  EXPECT_GT(heights.back(), 0) << "asked of the state the settle is in, with its support";
   // Refused at one ask in two, it is never refused twice in a row, and runs as without the test.
   bool say = false;
   const SettleResult alternating = world.settle(tipping, -INFINITY, nullptr, {}, [&](const SettleResult&) {

@@ -559,23 +559,23 @@ TEST_F(PlacementRules, ACandidateSlidingOffTheRegionIsStoppedAsFallen) {
 }
 
 TEST_F(PlacementRules, ASettleThatStillTipsPast60PercentOfItsLimitIsStopped) {
-  // Dropped half over a book, a book tips and pushes it to the crowded limit (80 here): it is
-  // still not stably held at the asks at 48 and 64 steps, so its settle stops there, refused as
+  // Dropped half over a book, a book tips and pushes it past the crowded limit (64 here): it is
+  // still not stably held at the asks at 32 and 48 steps, so its settle stops there, refused as
   // not at rest.
   PhysicsSettings physics;
-  physics.crowdedSteps = 80;
+  physics.crowdedSteps = 64;
   world = std::make_unique<PhysicsWorld>(scene, physics);
   const Vec3 book{0.075, 0.11, 0.015};
   freeze(*world, boxBody({0.6, 0.3, 0.765}, book));
-  const Body tipping = boxBody({0.68, 0.3, 0.80}, book);
-  ASSERT_EQ(world->settle(tipping).steps, 80);
+  const Body tipping = boxBody({0.67, 0.3, 0.81}, book);
+  ASSERT_EQ(world->settle(tipping).steps, 64);
   PlacementSettings settings;
   settings.threads = 1;
   Placer placer(*world, *analysis.rays, settings);
   SettleResult settled;
   const Evaluation e = placer.settleAndScore(boxItem(book), site, BatchState{}, tipping, settled);
   EXPECT_EQ(e.problem, "did not come to rest");
-  EXPECT_EQ(settled.steps, 64);
+  EXPECT_EQ(settled.steps, 48);
 }
 
 // A batch keeps together as neat as it is: at neatness 1 a book stays within the two books' largest
