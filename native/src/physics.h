@@ -1,7 +1,8 @@
 #pragma once
 // The physical world (ODE, paper 4.1): furniture as static trimeshes, placed clutter frozen into
 // static geometry, and candidates settled as dynamic bodies together with only the placed items
-// near them, so that the cost of a settle does not grow with the clutter already placed.
+// near them (asleep until something moving touches them), so that the cost of a settle does not
+// grow with the clutter already placed.
 #include <functional>
 #include <memory>
 #include <vector>
