@@ -900,23 +900,24 @@ TEST(PlacementJob, NothingPilesAboveTheLimit) {
 
 TEST(PlacementJob, ATinyRegionFillsAndTheRestIsRejectedAsFull) {
   const Library lib = libraryOf("book", test::closedBox({0.12, 0.16, 0.025}));
-  JobSettings s = smallJob(30);
+  JobSettings s = smallJob(40);
   s.placement.maxPileHeight = 0.03;  // one layer
-  const JobResult r = placeClutter(smallTable(0.2), lib, TagSet{}, s);
-  // 30 is more than the table could ever hold: the count is capped first, with a warning, at
-  // what its map holds side by side, 13 books on their spines (0.04 m2 over 0.12 x 0.025 m).
+  const JobResult r = placeClutter(smallTable(), lib, TagSet{}, s);
+  // 40 is more than the table could ever hold: the count is capped first, with a warning, at
+  // what its map holds side by side, 30 books on their spines (0.09 m2 over 0.12 x 0.025 m).
+  // Lying flat, as books rest, it takes about four: the rest find no pose.
   const auto warning = std::find_if(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
     return w.find("more than the regions can hold") != std::string::npos;
   });
   ASSERT_NE(warning, r.warnings.end());
   const std::size_t capacity = std::stoul(warning->substr(warning->find("at most ") + 8));
-  EXPECT_NEAR(static_cast<double>(capacity), 13, 1);
+  EXPECT_NEAR(static_cast<double>(capacity), 30, 2);
   EXPECT_EQ(r.placed.size() + r.rejected.size(), capacity);
   const auto full = std::count_if(r.rejected.begin(), r.rejected.end(),
                                   [](const RejectedRecord& x) { return x.reason == "region full"; });
   EXPECT_GT(full, 0);
-  // Full only after kFullAfter (3) misses in a row, each with its own reason.
-  EXPECT_GE(r.rejected.size(), static_cast<std::size_t>(full) + 3);
+  // Full only after kFullAfter (10) misses in a row, each with its own reason.
+  EXPECT_GE(r.rejected.size(), static_cast<std::size_t>(full) + 10);
   for (const RejectedRecord& x : r.rejected) EXPECT_EQ(x.itemPath, "things/book");
   // It is declared full once, after what it took and before the items it then refused.
   ASSERT_EQ(r.fullRegions.size(), 1u);
