@@ -133,7 +133,7 @@ def cost_line(run):
             f"{c['poses_predicted'] / n:.0f} poses predicted, "
             f"{c['searches'] / n:.2f} searches ({c['searches_failed'] / n:.2f} failed), "
             f"{c['settles'] / n:.1f} settles; per settle: {c['settle_steps'] / settles:.0f} steps, "
-            f"{c['body_steps'] / max(1, c['settle_steps']):.2f} bodies, {c['woken'] / settles:.2f} woken, "
+            f"{c['body_steps'] / max(1, c['settle_steps']):.2f} awake bodies, {c['woken'] / settles:.2f} woken, "
             f"{c['context'] / settles:.1f} context, {c['contacts'] / max(1, c['settle_steps']):.1f} contacts a step, "
             f"{100 * c['unrested'] / settles:.0f}% never rested")
 

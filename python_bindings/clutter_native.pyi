@@ -251,7 +251,7 @@ class PlacementResult:
     poses_predicted, searches (GA searches: one per region an item tried and per other pick it
     retried there), searches_failed (of them, those that found no pose), settles (ODE settles,
     nudges included), settle_steps (solver steps over all
-    settles), body_steps (dynamic bodies times steps), woken (placed items that joined a settle as
+    settles), body_steps (awake dynamic bodies times steps), woken (placed items that joined a settle as
     bodies), context (as static geometry), unrested (settles that never came to rest) and contacts
     (contact joints over all steps)."""
     seed: int

@@ -216,6 +216,7 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
   }
 
   PhysicsStats stats;
+  std::int64_t awakeSteps = 0;  // bodies awake, summed over the steps of the last run()
   // Per-step collision state.
   std::vector<dContact> scratch;
   double deepest = 0;
@@ -330,6 +331,7 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
     const double drift = settings.restLinear * window, turn = settings.restAngular * window;
     std::vector<Pose> anchors(bodies.size());
     int calm = 0, step = 0, refusals = 0;
+    awakeSteps = 0;
     for (; step < maxSteps; ++step) {
       checkCancelled(context);  // a step on a fine trimesh can take tens of milliseconds
       if (progress && step % kProgressEvery == 0) progress->setProgress(static_cast<double>(step) / maxSteps);
@@ -341,6 +343,7 @@ struct PhysicsWorld::Impl : detail::PlacedItems {
         dWorldQuickStep(world, settings.timeStep);
       }
       dJointGroupEmpty(contacts);
+      for (dBodyID b : bodies) awakeSteps += dBodyIsEnabled(b);
       if (!bodies.empty() && dBodyGetPosition(bodies[0])[2] < giveUpBelow) return {step + 1, false};
       if (lost && !bodies.empty() && step % kLostEvery == kLostEvery - 1) {
         const dReal* c = dBodyGetPosition(bodies[0]);
@@ -509,7 +512,7 @@ SettleResult PhysicsWorld::settle(const Body& spawn, double giveUpBelow, const C
   result.rested = rested;
   ++w.stats.settles;
   w.stats.steps += steps;
-  w.stats.bodySteps += static_cast<std::int64_t>(bodies.size()) * steps;
+  w.stats.bodySteps += w.awakeSteps;
   w.stats.woken += static_cast<std::int64_t>(woken.size());
   w.stats.context += static_cast<std::int64_t>(lent.size() + 1 - bodies.size());
   w.stats.unrested += rested ? 0 : 1;

@@ -55,9 +55,11 @@ TEST(Physics, AWokenItemThatNothingTouchesStaysExactlyWhereItLay) {
   PhysicsWorld world(test::deskScene(), PhysicsSettings{});
   const int beside = freeze(world, flatBox({0.6, 0.3, 0.765}, {0.075, 0.11, 0.015}));
   const Pose before = world.itemPose(beside);
+  const std::int64_t stepped = world.stats().bodySteps;
   const SettleResult r = world.settle(flatBox({0.76, 0.3, 0.80}, {0.075, 0.11, 0.015}));
   ASSERT_EQ(r.woken, std::vector<int>{beside});
   EXPECT_TRUE(r.rested);
+  EXPECT_EQ(world.stats().bodySteps - stepped, r.steps) << "only the candidate was stepped";
   EXPECT_EQ(r.moved[0].translation, 0.0);
   EXPECT_EQ(r.moved[0].rotation, 0.0);
   EXPECT_EQ(r.wokenPoses[0].position.z, before.position.z);

@@ -88,7 +88,7 @@ struct SettleResult {
 struct PhysicsStats {
   std::int64_t settles = 0;
   std::int64_t steps = 0;      // solver steps over all settles
-  std::int64_t bodySteps = 0;  // dynamic bodies times steps: what QuickStep's cost follows
+  std::int64_t bodySteps = 0;  // awake dynamic bodies times steps: what QuickStep's cost follows
   std::int64_t woken = 0;      // placed items that joined a settle as bodies
   std::int64_t context = 0;    // placed items that joined a settle as static geometry
   std::int64_t unrested = 0;   // settles that ran to the step limit or fell
