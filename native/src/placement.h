@@ -181,9 +181,6 @@ class Placer {
   // without a hull) passes through a face. A thin wall lets ODE's contacts push a convex through
   // it, and a settle then ends 3-8 cm into it with no deep contact (shared room, seeds 2 and 5).
   double furnitureDepth(const ItemBody& item, const Pose& pose) const;
-  // Whether furniture comes within kWedgeGap of the item's convex hull in `pose` from above, where
-  // Bullet, which collides hulls, squeezes it out sideways (see kWedgeGap).
-  bool wedgedUnderFurniture(const ItemBody& item, const Pose& pose);
   // Runs the GA for one item with the given budget and seed. Does not commit. Polls `context`
   // between predictions and settles, and throws Cancelled. `giveUpAfter` failed settles with
   // none acceptable, the item gives the region up (0: the settings' failedSettlesBeforeGivingUp).

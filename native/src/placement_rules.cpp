@@ -652,18 +652,13 @@ Evaluation Placer::settleAndScore(const ItemBody& item, const RegionSite& site, 
   if (e.problem.empty() && !batch.keepsTogether(box)) e.problem = "strays from its batch";
   if (e.problem.empty() && furnitureDepth(item, settled.pose) > settings_.maxPenetration)
     e.problem = "cuts into the furniture";
-  if (e.problem.empty() && wedgedUnderFurniture(item, settled.pose)) e.problem = "wedged under the furniture above";
+  // Bullet, which collides hulls, squeezes an item out sideways from under furniture that comes
+  // within kWedgeGap of its hull from above.
+  if (e.problem.empty() && world_.pressedFromAbove(body, settled.pose, kWedgeGap))
+    e.problem = "wedged under the furniture above";
   if (e.problem.empty() && !staysPut(item, settled, fallen)) e.problem = "rolls over when nudged";
   e.acceptable = e.problem.empty();
   return e;
-}
-
-bool Placer::wedgedUnderFurniture(const ItemBody& item, const Pose& pose) {
-  Body body;
-  body.box = {pose.position, pose.rotation, item.halfExtents};
-  body.hull = item.hull;
-  body.collider = item.collider;
-  return world_.pressedFromAbove(body, pose, kWedgeGap);
 }
 
 bool Placer::staysPut(const ItemBody& item, const SettleResult& settled, double fallen) {
