@@ -58,7 +58,8 @@ using Clock = std::chrono::steady_clock;
 // then takes fewer than about one item in five. At 3, a run of bad luck ended regions half full,
 // and asking for more placed fewer: on the shared room (bench/room_bench.py, seeds 1-3 summed), 3
 // placed 583 at 400 asked and 521 at 1,000; 10 placed 762 and 725, at much the same share moved
-// by Bullet (1.05% at 400, against 1.03%). Seed 1 at 1,000: 174 at 3, 294 at 10, 332 at 20.
+// by Bullet (1.05% at 400, against 1.03%), with one item cutting in (seed 3 at 400, not traced).
+// Seed 1 at 1,000: 174 at 3, 294 at 10, 332 at 20.
 constexpr int kFullAfter = 10;
 constexpr const char* kNoRoom = "region full: its map has no room for it";
 constexpr int kFinalPasses = 2;  // settles after the first final settle
