@@ -489,12 +489,6 @@ TEST(PhysicsRemove, ARemovedItemIsNoLongerThere) {
   EXPECT_EQ(world.itemCount(), 2u);  // its id stays unused
 }
 
-}  // namespace
-}  // namespace clutter
-
-namespace clutter {
-namespace {
-
 // One level triangle (a floor of side `side`) with its hypotenuse from (side, 0) to (0, side).
 SceneObject levelTriangle(double side) {
   SceneObject o{"floor", {}, 1.0};

@@ -905,7 +905,7 @@ TEST(PlacementJob, ATinyRegionFillsAndTheRestIsRejectedAsFull) {
   const JobResult r = placeClutter(smallTable(), lib, TagSet{}, s);
   // 40 is more than the table could ever hold: the count is capped first, with a warning, at
   // what its map holds side by side, 30 books on their spines (0.09 m2 over 0.12 x 0.025 m).
-  // Lying flat, as books rest, it takes about four: the rest find no pose.
+  // It takes 7 (seed 5); the rest find no pose.
   const auto warning = std::find_if(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
     return w.find("more than the regions can hold") != std::string::npos;
   });
