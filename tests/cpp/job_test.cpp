@@ -106,8 +106,8 @@ TEST(Job, Figure8DeskClutterFormsLoosePilesOnTheDesk) {
   // 0.47 (0.50 from 9be1483 on; 0.40 since piles are squared to what they rest on and a
   // landing must hold 70% of its footprint on furniture; 0.46 since a pile is no taller than it is
   // wide; 0.43 since batches of a kind and kPresetShare 1; 0.38 since a neat batch keeps
-  // together). An item that will not rest in the final settle is taken out, as 4 pads of a pile
-  // were.
+  // together; 0.40 since woken items sleep until touched and a region takes 10 misses). An item
+  // that will not rest in the final settle is taken out, as 4 pads of a pile were.
   constexpr std::uint64_t kSeeds = 12;
   std::size_t placed = 0;
   Spread ga, scatter;
